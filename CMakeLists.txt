@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(glean VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(GLEAN_NATIVE "Tune the numeric code for this machine's CPU (-march=native)" ON)
+option(GLEAN_BUILD_TESTS "Build the tests" ON)
+option(GLEAN_BUILD_BENCHMARKS "Build glean-bench" ON)
+
+find_package(Threads REQUIRED)
+find_package(absl REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Protobuf REQUIRED)
+
+# Warnings as errors on our own targets only (design.md 5.9).
+add_library(glean_warnings INTERFACE)
+target_compile_options(glean_warnings INTERFACE -Wall -Wextra -Werror -Wno-unused-parameter)
+if(GLEAN_NATIVE)
+  add_library(glean_native INTERFACE)
+  # GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics
+  # headers when Eigen inlines them (GCC bug 105593).
+  target_compile_options(glean_native INTERFACE -march=native -Wno-uninitialized
+                         -Wno-maybe-uninitialized)
+else()
+  add_library(glean_native INTERFACE)
+endif()
+add_library(glean::warnings ALIAS glean_warnings)
+add_library(glean::native ALIAS glean_native)
+
+if(GLEAN_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(base)
+add_subdirectory(proto)
+add_subdirectory(models)
+add_subdirectory(client)
+if(GLEAN_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(GLEAN_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

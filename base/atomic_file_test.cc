@@ -1,0 +1,65 @@
+#include "base/atomic_file.h"
+
+#include <dirent.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "gtest/gtest.h"
+
+namespace glean {
+namespace {
+
+std::string TempDir() {
+  std::string templ = std::string(::testing::TempDir()) + "/atomic_file_XXXXXX";
+  return ::mkdtemp(templ.data());
+}
+
+int CountEntries(const std::string& dir) {
+  DIR* d = ::opendir(dir.c_str());
+  int n = 0;
+  while (dirent* e = ::readdir(d)) n += std::string(e->d_name) != "." && std::string(e->d_name) != "..";
+  ::closedir(d);
+  return n;
+}
+
+TEST(AtomicFileTest, WritesAndReplaces) {
+  const std::string dir = TempDir(), path = dir + "/f.bin";
+  ASSERT_TRUE(WriteFileAtomically(path, "first").ok());
+  ASSERT_TRUE(WriteFileAtomically(path, std::string("sec\0ond", 7)).ok());
+  auto read = ReadFile(path);
+  ASSERT_TRUE(read.ok()) << read.status();
+  EXPECT_EQ(*read, std::string("sec\0ond", 7));
+  EXPECT_EQ(CountEntries(dir), 1) << "no temporary file may be left behind";
+}
+
+TEST(AtomicFileTest, MissingFileIsNotFoundAndNamesThePath) {
+  auto read = ReadFile("/nonexistent/dir/x.pb");
+  EXPECT_EQ(read.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_NE(read.status().message().find("/nonexistent/dir/x.pb"), std::string::npos);
+}
+
+TEST(AtomicFileTest, UnwritableDirectoryFailsAndKeepsNothing) {
+  const absl::Status s = WriteFileAtomically("/nonexistent/dir/x.pb", "data");
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("/nonexistent/dir/x.pb"), std::string::npos);
+}
+
+TEST(AtomicFileTest, FailedRenameLeavesNoTemporaryFile) {
+  const std::string dir = TempDir();
+  ASSERT_TRUE(MakeDirectories(dir + "/target").ok());
+  EXPECT_FALSE(WriteFileAtomically(dir + "/target", "data").ok()) << "cannot replace a directory";
+  EXPECT_EQ(CountEntries(dir), 1);
+}
+
+TEST(AtomicFileTest, MakeDirectoriesCreatesParents) {
+  const std::string dir = TempDir();
+  ASSERT_TRUE(MakeDirectories(dir + "/a/b/c").ok());
+  EXPECT_TRUE(MakeDirectories(dir + "/a/b/c").ok()) << "existing directories are fine";
+  ASSERT_TRUE(WriteFileAtomically(dir + "/file", "x").ok());
+  EXPECT_FALSE(MakeDirectories(dir + "/file/sub").ok()) << "a file is not a directory";
+}
+
+}  // namespace
+}  // namespace glean

@@ -1,0 +1,98 @@
+#include "models/network_spec.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace glean::models {
+
+int NetworkSpec::total_neurons() const {
+  int n = 0;
+  for (const LayerSpec& l : layers) n += l.neurons;
+  return n;
+}
+
+int NetworkSpec::neuron_offset(int l) const {
+  int n = 0;
+  for (int i = 0; i < l; ++i) n += layers[i].neurons;
+  return n;
+}
+
+int NetworkSpec::max_z() const {
+  int z = 0;
+  for (const LayerSpec& l : layers) z = std::max(z, l.z_units);
+  return z;
+}
+
+absl::Status NetworkSpec::Validate() const {
+  if (layers.empty()) return absl::InvalidArgumentError("architecture: layers is empty; need >= 1");
+  if (layers.size() > 16) {
+    return absl::InvalidArgumentError(absl::StrCat("architecture: ", layers.size(), " layers; at most 16"));
+  }
+  for (size_t i = 0; i < layers.size(); ++i) {
+    const LayerSpec& l = layers[i];
+    const std::string where = absl::StrCat("architecture: layer ", i + 1);
+    if (l.neurons < 1 || l.neurons > 4096) {
+      return absl::InvalidArgumentError(absl::StrCat(where, " neurons = ", l.neurons, "; need 1..4096"));
+    }
+    if (l.z_units < 1 || l.z_units > 4096) {
+      return absl::InvalidArgumentError(absl::StrCat(where, " z_units = ", l.z_units, "; need 1..4096"));
+    }
+    if (!std::isfinite(l.tau) || l.tau < 1) {
+      return absl::InvalidArgumentError(absl::StrCat(where, " tau = ", l.tau, "; need a finite tau >= 1"));
+    }
+    if (!std::isfinite(l.w) || l.w < 0) {
+      return absl::InvalidArgumentError(absl::StrCat(where, " meta_prior = ", l.w, "; need >= 0"));
+    }
+  }
+  if (!std::isfinite(w_init) || w_init < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("architecture: w_init = ", w_init, "; need >= 0"));
+  }
+  if (timesteps < 2 || timesteps > 100000) {
+    return absl::InvalidArgumentError(absl::StrCat("architecture: timesteps = ", timesteps, "; need 2..100000"));
+  }
+  absl::Status codec_status = codec.Validate();
+  if (!codec_status.ok()) return absl::InvalidArgumentError(absl::StrCat("architecture: ", codec_status.message()));
+  for (int g : goal_dims) {
+    if (g < 0 || g >= codec.raw_dims()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("architecture: goal_dims has ", g, "; need 0..", codec.raw_dims() - 1));
+    }
+  }
+  return absl::OkStatus();
+}
+
+ParamLayout::ParamLayout(const NetworkSpec& spec) {
+  const int L = spec.num_layers();
+  for (int l = 0; l < L; ++l) {
+    const int n = spec.layers[l].neurons, z = spec.layers[l].z_units;
+    const std::string s = absl::StrCat(l + 1);
+    Layer idx;
+    idx.Wz = Add("Wz" + s, z, n);
+    idx.bz = Add("bz" + s, 1, n);
+    idx.Wcl = Add("Wcl" + s, n, n);
+    idx.bcl = Add("bcl" + s, 1, n);
+    if (l + 1 < L) {
+      idx.Whl = Add("Whl" + s, spec.layers[l + 1].neurons, n);
+      idx.bhl = Add("bhl" + s, 1, n);
+    }
+    idx.Wh = Add("Wh" + s, n, n);
+    idx.bh = Add("bh" + s, 1, n);
+    idx.Wpm = Add("Wpm" + s, n, z);
+    idx.bpm = Add("bpm" + s, 1, z);
+    idx.Wps = Add("Wps" + s, n, z);
+    idx.bps = Add("bps" + s, 1, z);
+    layers_.push_back(idx);
+  }
+  w_out_ = Add("Wout", spec.layers[0].neurons, spec.codec.channels());
+  b_out_ = Add("bout", 1, spec.codec.channels());
+}
+
+int ParamLayout::Add(std::string name, int rows, int cols) {
+  slots_.push_back({std::move(name), rows, cols, total_});
+  total_ += rows * cols;
+  return static_cast<int>(slots_.size()) - 1;
+}
+
+}  // namespace glean::models

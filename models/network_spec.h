@@ -1,0 +1,72 @@
+// The architecture of a PV-RNN (pvrnn-reference.md sec. 2) and the layout of its weights.
+#ifndef GLEAN_MODELS_NETWORK_SPEC_H_
+#define GLEAN_MODELS_NETWORK_SPEC_H_
+
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "models/codec.h"
+
+namespace glean::models {
+
+// One MTRNN layer. Layer index 0 here is the paper's layer 1, the fastest.
+struct LayerSpec {
+  int neurons = 0;   // |d^l|
+  int z_units = 0;   // |z^l|
+  double tau = 1;    // time constant
+  double w = 0;      // meta-prior for steps k >= 1
+};
+
+struct NetworkSpec {
+  std::vector<LayerSpec> layers;
+  double w_init = 0;  // w_I, the meta-prior at k = 0
+  int timesteps = 0;  // T
+  Codec codec;
+  std::vector<int> goal_dims;  // raw dims a goal gives; empty means all
+
+  int num_layers() const { return static_cast<int>(layers.size()); }
+  int total_neurons() const;  // sum of |d^l|, the width of the stacked state
+  int neuron_offset(int l) const;
+  int max_z() const;
+
+  // Every count positive and bounded, tau >= 1 and finite, w >= 0, the codec valid. The error
+  // names the field and the value.
+  absl::Status Validate() const;
+};
+
+// One named weight tensor inside the flat parameter vector; [rows, cols] row-major, i.e. the
+// reference's [in, out] kernel layout. A bias is [1, cols].
+struct TensorSlot {
+  std::string name;
+  int rows = 0;
+  int cols = 0;
+  int offset = 0;
+  int size() const { return rows * cols; }
+};
+
+// Where each weight tensor sits in the flat vector, in the reference order
+// (per layer: Wz bz Wcl bcl [Whl bhl] Wh bh Wpm bpm Wps bps; then Wout bout).
+class ParamLayout {
+ public:
+  explicit ParamLayout(const NetworkSpec& spec);
+
+  struct Layer {
+    int Wz, bz, Wcl, bcl, Whl = -1, bhl = -1, Wh, bh, Wpm, bpm, Wps, bps;  // slot indices
+  };
+  const std::vector<TensorSlot>& slots() const { return slots_; }
+  const Layer& layer(int l) const { return layers_[l]; }
+  int Wout() const { return w_out_; }
+  int bout() const { return b_out_; }
+  int total() const { return total_; }
+
+ private:
+  int Add(std::string name, int rows, int cols);
+  std::vector<TensorSlot> slots_;
+  std::vector<Layer> layers_;
+  int w_out_ = 0, b_out_ = 0, total_ = 0;
+};
+
+}  // namespace glean::models
+
+#endif  // GLEAN_MODELS_NETWORK_SPEC_H_

@@ -1,0 +1,116 @@
+// The PV-RNN's forward pass, loss and hand-written BPTT for one shard of batch rows
+// (pvrnn-reference.md sec. 2-3), batched so that every weight is a GEMM operand.
+//
+// Rows are laid out step-major: row k*B + i is batch row i at step k, so one step's rows are one
+// contiguous block. z comes from the posterior (A) at every step, as in training and planning;
+// then z, the prior and the output do not feed the recurrence, so they are computed for all steps
+// in a few large GEMMs, and only the stacked d of all layers is carried step by step.
+#ifndef GLEAN_MODELS_PVRNN_KERNEL_H_
+#define GLEAN_MODELS_PVRNN_KERNEL_H_
+
+#include <vector>
+
+#include "models/eigen_types.h"
+#include "models/network_spec.h"
+
+namespace glean::models {
+
+// Read-only and writable views of one tensor of a flat weight vector.
+template <typename S>
+Eigen::Map<const MatR<S>> WeightTensor(const ParamLayout& layout, const S* flat, int slot) {
+  const TensorSlot& t = layout.slots()[slot];
+  return Eigen::Map<const MatR<S>>(flat + t.offset, t.rows, t.cols);
+}
+template <typename S>
+Eigen::Map<MatR<S>> WeightTensor(const ParamLayout& layout, S* flat, int slot) {
+  const TensorSlot& t = layout.slots()[slot];
+  return Eigen::Map<MatR<S>>(flat + t.offset, t.rows, t.cols);
+}
+
+// Products of weights that the recurrence uses, computed once per weight update and shared by
+// every shard. Owned by the caller; read-only during a pass.
+template <typename S>
+struct FusedWeights {
+  // Stacked d_{k-1} (all layers) -> the h_k increment: M = [Wcl Wh | Whl Wh] scaled by 1/tau.
+  MatR<S> forward;   // [Ntot, Ntot]
+  MatR<S> backward;  // diag(1/tau) M^T, for dH_k -> dL/dd_{k-1}
+  RowVecX<S> decay;  // 1 - 1/tau per stacked unit
+  RowVecX<S> inv_tau;
+
+  void Compute(const NetworkSpec& spec, const ParamLayout& layout, const S* weights);
+};
+
+// The inputs of one shard. Owned by the caller; constant during a pass.
+template <typename S>
+struct ShardInputs {
+  int rows = 0;                   // B
+  std::vector<MatR<S>> a;         // per layer [T*B, 2 Z_l]: sigma pre-activations, then mu
+  std::vector<MatR<S>> eps;       // per layer [T*B, Z_l]: posterior noise
+  MatR<S> weighted_target;        // [T*B, C]: target times the channel mask
+  MatR<S> log_target;             // [T*B, C]: ln(target), 0 where the target is 0
+  VecX<S> frame_weight;           // [T*B]: the weight of e_{n,k}; steps never scored are 0
+  std::vector<int> scored_steps;  // steps whose output the loss reads, ascending
+};
+
+// Loss terms of one pass over a shard.
+template <typename S>
+struct ShardLoss {
+  double reconstruction = 0;       // sum of frame_weight * e
+  std::vector<double> complexity;  // per layer: REG_l = sum of w * kappa (<= 0)
+  VecX<S> row_loss;                // per batch row: its reconstruction - sum_l its REG_l
+};
+
+// Workspace and results of one shard. Owned by one thread at a time; not thread-safe.
+template <typename S>
+class PvrnnKernel {
+ public:
+  PvrnnKernel(const NetworkSpec& spec, const ParamLayout& layout, int rows);
+
+  // The forward pass and the loss. REQUIRES: inputs.rows == rows().
+  void Forward(const S* weights, const FusedWeights<S>& fused, const ShardInputs<S>& inputs);
+
+  // BPTT of the loss of the last Forward. Adds weight gradients to `weight_grad` (flat, the
+  // layout's size) and writes the A gradients (per layer, the shape of inputs.a).
+  void Backward(const S* weights, const FusedWeights<S>& fused, const ShardInputs<S>& inputs,
+                S* weight_grad, std::vector<MatR<S>>* a_grad);
+
+  int rows() const { return rows_; }
+  const ShardLoss<S>& loss() const { return loss_; }
+  // Softmax outputs [T*B, C]; only rows of scored steps are filled.
+  const MatR<S>& output() const { return x_; }
+  // Stacked d of all layers [T*B, Ntot].
+  const MatR<S>& d() const { return d_; }
+  // Unweighted KL(q||p) summed over the units of each layer: [T*B, L].
+  const MatR<S>& kl() const { return kl_; }
+
+ private:
+  void OutputLoss(const S* weights, const ShardInputs<S>& inputs, int r0, int n);
+
+  const NetworkSpec& spec_;
+  const ParamLayout& layout_;
+  int rows_, T_, L_, N_, C_, Q_;
+  // Per layer, [T*B, Z_l]: posterior sigma, mu, z; prior mu, sigma.
+  std::vector<MatR<S>> sq_, mq_, z_, mp_, sp_;
+  MatR<S> h_;      // [T*B, Ntot]; reused as dL/dh in Backward
+  MatR<S> d_;      // [T*B, Ntot]
+  MatR<S> x_;      // [T*B, C] softmax outputs
+  MatR<S> go_;     // [T*B, C] dLoss/dlogits
+  MatR<S> lr_;     // [T*B, C] ln(target / x)
+  MatR<S> kl_;     // [T*B, L]
+  VecX<S> row_rec_;  // [T*B] reconstruction per row and step
+  // Scratch.
+  VecX<S> group_max_, group_sum_, group_w_;
+  MatR<S> s_, ds_, dz_;
+  ShardLoss<S> loss_;
+  // Complexity-term gradients per layer, [T*B, 2Z] for A and [T*B, 2Z] for the prior logits.
+  std::vector<MatR<S>> ga_kl_, gprior_;
+};
+
+extern template struct FusedWeights<float>;
+extern template struct FusedWeights<double>;
+extern template class PvrnnKernel<float>;
+extern template class PvrnnKernel<double>;
+
+}  // namespace glean::models
+
+#endif  // GLEAN_MODELS_PVRNN_KERNEL_H_
