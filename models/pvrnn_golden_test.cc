@@ -6,6 +6,7 @@
 
 #include "gtest/gtest.h"
 #include "models/dataset.h"
+#include "models/generator.h"
 #include "models/pvrnn_kernel.h"
 #include "models/reference_specs.h"
 
@@ -206,6 +207,48 @@ TYPED_TEST(GoldenTest, Gradients) {
   ExpectRel<S>(wg[wout.offset + 3 * wout.cols + 7], -0.0293519, tol, "dWout[3,7]");
   const TensorSlot& bh1 = g.layout.slots()[g.layout.layer(0).bh];
   ExpectRel<S>(wg[bh1.offset + 4], 0.8459498, tol, "dbh1[4]");
+}
+
+// Prior mode: z from the prior at every step, eps_p = the golden noise with offset 1.2.
+TEST(GoldenGeneratorTest, PriorMode) {
+  GoldenSetup<float> g;
+  const int T = g.spec.timesteps;
+  std::vector<MatR<double>> a, eps_q, eps_p;
+  for (int l = 0; l < g.spec.num_layers(); ++l) {
+    a.push_back(g.inputs.a[l].cast<double>());
+    eps_q.push_back(g.inputs.eps[l].cast<double>());
+    MatR<double> e(T * kSeqs, g.spec.layers[l].z_units);
+    for (int t = 0; t < T; ++t) {
+      for (int n = 0; n < kSeqs; ++n) {
+        for (int j = 0; j < e.cols(); ++j) {
+          e(t * kSeqs + n, j) = std::sin(0.37 * t + 1.1 * n + 2.3 * (l + 1) + 0.7 * j + 1.2);
+        }
+      }
+    }
+    eps_p.push_back(e);
+  }
+  const Generation gen = GenerateWithNoise(g.spec, g.weights, a, eps_q, eps_p, 0);
+  const double expected[] = {0.0838054174, 0.0925197045, 0.105647326, 0.118076473, 0.12310542,
+                             0.117513949,  0.104719789,  0.0914521834, 0.0827274849, 0.0804322533};
+  for (int i = 0; i < 10; ++i) ExpectRel<float>(gen.outputs[0](29, i), expected[i], 2e-5, "prior x");
+
+  // With z from the posterior everywhere, the step-by-step generator and the batched kernel
+  // compute the same network.
+  const Generation post = GenerateWithNoise(g.spec, g.weights, a, eps_q, eps_p, T);
+  FusedWeights<double> fused;
+  std::vector<double> wd(g.weights.begin(), g.weights.end());
+  fused.Compute(g.spec, g.layout, wd.data());
+  GoldenSetup<double> gd;
+  PvrnnKernel<double> kernel(gd.spec, gd.layout, kSeqs);
+  kernel.Forward(wd.data(), fused, gd.inputs);
+  for (int n = 0; n < kSeqs; ++n) {
+    for (int k = 0; k < T; ++k) {
+      for (int c = 0; c < g.spec.codec.channels(); ++c) {
+        ASSERT_NEAR(post.outputs[n](k, c), kernel.output()(k * kSeqs + n, c), 1e-6);
+      }
+      ASSERT_NEAR(post.kl(k * kSeqs + n, 0), kernel.kl()(k * kSeqs + n, 0), 1e-6);
+    }
+  }
 }
 
 }  // namespace

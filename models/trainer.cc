@@ -1,0 +1,212 @@
+#include "models/trainer.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "models/noise.h"
+
+namespace glean::models {
+namespace {
+
+int AdaptationSize(const NetworkSpec& spec, int sequences) {
+  int n = 0;
+  for (const LayerSpec& l : spec.layers) n += spec.timesteps * sequences * 2 * l.z_units;
+  return n;
+}
+
+AdamOptions MakeAdamOptions(const TrainOptions& o) {
+  AdamOptions a;
+  a.learning_rate = o.learning_rate;
+  a.epsilon = o.adam_epsilon > 0 ? o.adam_epsilon : o.learning_rate / 10;
+  return a;
+}
+
+}  // namespace
+
+double EpochLoss::total() const {
+  double t = reconstruction;
+  for (double c : complexity) t += c;
+  return t;
+}
+
+TrainingState InitialState(const NetworkSpec& spec, int sequences, const TrainOptions& options) {
+  const ParamLayout layout(spec);
+  TrainingState state;
+  state.weights = VecX<float>::Zero(layout.total());
+  const CounterRng rng = NoiseStream(options.seed, NoisePurpose::kInit, 0);
+  uint64_t draw = 0;
+  for (const TensorSlot& t : layout.slots()) {
+    if (t.name[0] != 'W') continue;  // biases stay zero
+    // TF's glorot_normal: a normal truncated at 2 s_raw, s_raw = sqrt(2 / (in + out)) / 0.8796...
+    const double s_raw = std::sqrt(2.0 / (t.rows + t.cols)) / 0.87962566103423978;
+    for (int i = 0; i < t.size(); ++i) {
+      double v;
+      do {
+        v = NormalAt(rng, draw++);
+      } while (std::abs(v) > 2.0);
+      state.weights[t.offset + i] = static_cast<float>(v * s_raw);
+    }
+  }
+  for (const LayerSpec& l : spec.layers) {
+    state.a.push_back(MatR<float>::Zero(spec.timesteps * sequences, 2 * l.z_units));
+  }
+  const AdamOptions adam = MakeAdamOptions(options);
+  state.weights_adam = Adam<float>(layout.total(), adam);
+  state.a_adam = Adam<float>(AdaptationSize(spec, sequences), adam);
+  return state;
+}
+
+Trainer::Trainer(const NetworkSpec& spec, const TrainOptions& options, TrainingState state, int sequences)
+    : spec_(spec), layout_(spec_), options_(options), state_(std::move(state)), sequences_(sequences) {}
+
+absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec,
+                                                         const TrainOptions& options,
+                                                         const std::vector<MatR<double>>& targets,
+                                                         TrainingState state) {
+  if (absl::Status s = spec.Validate(); !s.ok()) return s;
+  const int S = static_cast<int>(targets.size()), T = spec.timesteps, C = spec.codec.channels();
+  if (S < 1) return absl::InvalidArgumentError("training data: no sequences");
+  if (!(options.learning_rate > 0) || !std::isfinite(options.learning_rate)) {
+    return absl::InvalidArgumentError(absl::StrCat("learning_rate = ", options.learning_rate, "; need > 0"));
+  }
+  if (!(options.dropout >= 0 && options.dropout < 1)) {
+    return absl::InvalidArgumentError(absl::StrCat("dropout = ", options.dropout, "; need [0, 1)"));
+  }
+  if (options.batch_shards < 1 || options.batch_shards > S) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("batch_shards = ", options.batch_shards, "; need 1..", S, " (the sequences)"));
+  }
+  for (int n = 0; n < S; ++n) {
+    if (targets[n].rows() != T || targets[n].cols() != C) {
+      return absl::InvalidArgumentError(absl::StrCat("training sequence ", n, " is ", targets[n].rows(),
+                                                     " x ", targets[n].cols(), "; need ", T, " x ", C));
+    }
+  }
+  const ParamLayout layout(spec);
+  if (state.weights.size() != layout.total() || state.a.size() != spec.layers.size() ||
+      state.weights_adam.size() != layout.total() ||
+      state.a_adam.size() != AdaptationSize(spec, S)) {
+    return absl::InvalidArgumentError("training state does not fit the architecture and data");
+  }
+  for (int l = 0; l < spec.num_layers(); ++l) {
+    if (state.a[l].rows() != T * S || state.a[l].cols() != 2 * spec.layers[l].z_units) {
+      return absl::InvalidArgumentError(absl::StrCat("A of layer ", l + 1, " is ", state.a[l].rows(), " x ",
+                                                     state.a[l].cols(), "; need ", T * S, " x ",
+                                                     2 * spec.layers[l].z_units));
+    }
+  }
+
+  std::unique_ptr<Trainer> t(new Trainer(spec, options, std::move(state), S));
+  const int threads = options.threads > 0 ? options.threads : ThreadPool::HardwareThreads();
+  t->pool_ = std::make_unique<ThreadPool>(std::min(threads, options.batch_shards));
+  t->weight_grad_.resize(t->layout_.total());
+  t->a_flat_.resize(AdaptationSize(spec, S));
+  t->a_grad_flat_.resize(t->a_flat_.size());
+  for (int s = 0; s < options.batch_shards; ++s) {
+    Shard shard;
+    shard.first = s * S / options.batch_shards;
+    const int B = (s + 1) * S / options.batch_shards - shard.first;
+    ShardInputs<float>& in = shard.inputs;
+    in.rows = B;
+    in.weighted_target.resize(T * B, C);
+    in.log_target.resize(T * B, C);
+    for (int k = 0; k < T; ++k) {
+      for (int i = 0; i < B; ++i) {
+        for (int c = 0; c < C; ++c) {
+          // The reference feeds float32 data; tiny probabilities underflow to 0 there too.
+          const float v = static_cast<float>(targets[shard.first + i](k, c));
+          in.weighted_target(k * B + i, c) = v;
+          in.log_target(k * B + i, c) = v > 0 ? std::log(v) : 0.0f;
+        }
+      }
+    }
+    in.frame_weight.resize(T * B);
+    for (int k = 0; k < T; ++k) in.scored_steps.push_back(k);
+    for (const LayerSpec& l : spec.layers) {
+      in.a.emplace_back(T * B, 2 * l.z_units);
+      in.eps.emplace_back(T * B, l.z_units);
+      shard.a_grad.emplace_back(T * B, 2 * l.z_units);
+    }
+    shard.kernel = std::make_unique<PvrnnKernel<float>>(t->spec_, t->layout_, B);
+    shard.weight_grad.resize(t->layout_.total());
+    t->shards_.push_back(std::move(shard));
+  }
+  return t;
+}
+
+EpochLoss Trainer::RunEpoch() { return Pass(true); }
+
+EpochLoss Trainer::Evaluate() { return Pass(false); }
+
+EpochLoss Trainer::Pass(bool train) {
+  const int T = spec_.timesteps, S = sequences_, L = spec_.num_layers();
+  const double inv_channels = 1.0 / spec_.codec.channels();
+  const uint64_t epoch = static_cast<uint64_t>(state_.epoch);
+  const CounterRng posterior = NoiseStream(options_.seed, NoisePurpose::kPosterior, epoch);
+  const CounterRng dropout = NoiseStream(options_.seed, NoisePurpose::kDropout, epoch);
+  fused_.Compute(spec_, layout_, state_.weights.data());
+
+  pool_->ParallelFor(static_cast<int>(shards_.size()), [&](int s) {
+    Shard& shard = shards_[s];
+    ShardInputs<float>& in = shard.inputs;
+    const int B = in.rows;
+    for (int l = 0; l < L; ++l) {
+      for (int k = 0; k < T; ++k) {
+        in.a[l].middleRows(k * B, B) = state_.a[l].middleRows(k * S + shard.first, B);
+      }
+      FillNormals(posterior, l, shard.first, S, T, &in.eps[l]);
+    }
+    const double keep = 1.0 - options_.dropout;
+    for (int k = 0; k < T; ++k) {
+      for (int i = 0; i < B; ++i) {
+        const uint64_t index = static_cast<uint64_t>(shard.first + i) * T + k;
+        const bool kept = !train || options_.dropout == 0 || dropout.Uniform(index) <= keep;
+        in.frame_weight[k * B + i] =
+            static_cast<float>(kept ? (train ? inv_channels / keep : inv_channels) : 0.0);
+      }
+    }
+    shard.kernel->Forward(state_.weights.data(), fused_, in);
+    if (!train) return;
+    shard.weight_grad.setZero();
+    shard.kernel->Backward(state_.weights.data(), fused_, in, shard.weight_grad.data(), &shard.a_grad);
+  });
+
+  EpochLoss loss;
+  loss.epoch = state_.epoch;
+  loss.complexity.assign(L, 0.0);
+  for (const Shard& shard : shards_) {  // fixed order: the sum does not depend on threads
+    loss.reconstruction += shard.kernel->loss().reconstruction / T;
+    for (int l = 0; l < L; ++l) loss.complexity[l] -= shard.kernel->loss().complexity[l] / T;
+  }
+  if (!train) return loss;
+
+  weight_grad_.setZero();
+  for (const Shard& shard : shards_) {
+    weight_grad_ += shard.weight_grad;
+  }
+  // A and its gradient, flattened layer by layer.
+  Eigen::Index at = 0;
+  for (int l = 0; l < L; ++l) {
+    const Eigen::Index size = state_.a[l].size();
+    Eigen::Map<MatR<float>> grad(a_grad_flat_.data() + at, state_.a[l].rows(), state_.a[l].cols());
+    for (const Shard& shard : shards_) {
+      const int B = shard.inputs.rows;
+      for (int k = 0; k < T; ++k) grad.middleRows(k * S + shard.first, B) = shard.a_grad[l].middleRows(k * B, B);
+    }
+    a_flat_.segment(at, size) = Eigen::Map<const VecX<float>>(state_.a[l].data(), size);
+    at += size;
+  }
+  state_.weights_adam.Step(state_.weights.data(), weight_grad_.data());
+  state_.a_adam.Step(a_flat_.data(), a_grad_flat_.data());
+  at = 0;
+  for (int l = 0; l < L; ++l) {
+    const Eigen::Index size = state_.a[l].size();
+    Eigen::Map<VecX<float>>(state_.a[l].data(), size) = a_flat_.segment(at, size);
+    at += size;
+  }
+  ++state_.epoch;
+  return loss;
+}
+
+}  // namespace glean::models

@@ -1,0 +1,109 @@
+#include "models/trainer.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "gtest/gtest.h"
+#include "models/dataset.h"
+#include "models/reference_specs.h"
+
+namespace glean::models {
+namespace {
+
+std::vector<MatR<double>> TrainingTargets(const NetworkSpec& spec) {
+  auto data = LoadDataset(GLEAN_SOURCE_DIR "/data/branching_path/train/path_2g_60_softmax10.npy",
+                          spec.codec, spec.timesteps);
+  EXPECT_TRUE(data.ok()) << data.status();
+  return data->encoded;
+}
+
+std::unique_ptr<Trainer> MakeTrainer(const NetworkSpec& spec, const TrainOptions& options,
+                                     const std::vector<MatR<double>>& targets) {
+  auto t = Trainer::Create(spec, options, targets, InitialState(spec, targets.size(), options));
+  EXPECT_TRUE(t.ok()) << t.status();
+  return *std::move(t);
+}
+
+bool SameState(const TrainingState& a, const TrainingState& b) {
+  if (a.epoch != b.epoch || a.weights != b.weights) return false;
+  for (size_t l = 0; l < a.a.size(); ++l) {
+    if (a.a[l] != b.a[l]) return false;
+  }
+  return a.weights_adam.m() == b.weights_adam.m() && a.weights_adam.v() == b.weights_adam.v();
+}
+
+TEST(TrainerTest, ReconstructionFallsOnTheBranchingData) {
+  const NetworkSpec spec = Branching2dSpec(0.01, 0.005, 0.01);
+  const auto targets = TrainingTargets(spec);
+  TrainOptions options;
+  options.seed = 3;
+  auto trainer = MakeTrainer(spec, options, targets);
+  const double before = trainer->Evaluate().reconstruction;
+  for (int e = 0; e < 400; ++e) trainer->RunEpoch();
+  const double after = trainer->Evaluate().reconstruction;
+  std::printf("reconstruction/T: %.4f at epoch 0, %.4f after 400 epochs\n", before, after);
+  // Measured with seed 3: 10.39 before and 3.89 after 400 epochs.
+  EXPECT_GT(before, 8.0);
+  EXPECT_LT(after, 4.5);
+}
+
+TEST(TrainerTest, ResultsDoNotDependOnTheThreadCount) {
+  const NetworkSpec spec = Branching2dSpec(0.01, 0.005, 0.01);
+  const auto targets = TrainingTargets(spec);
+  TrainOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  auto a = MakeTrainer(spec, one, targets), b = MakeTrainer(spec, two, targets);
+  for (int e = 0; e < 20; ++e) {
+    a->RunEpoch();
+    b->RunEpoch();
+  }
+  EXPECT_TRUE(SameState(a->state(), b->state()));
+}
+
+TEST(TrainerTest, SeedsAreReproducibleAndDistinct) {
+  const NetworkSpec spec = Branching2dSpec(0.01, 0.005, 0.01);
+  const auto targets = TrainingTargets(spec);
+  TrainOptions s1, s2;
+  s1.seed = 1;
+  s2.seed = 2;
+  auto a = MakeTrainer(spec, s1, targets), b = MakeTrainer(spec, s1, targets),
+       c = MakeTrainer(spec, s2, targets);
+  for (int e = 0; e < 10; ++e) {
+    a->RunEpoch();
+    b->RunEpoch();
+    c->RunEpoch();
+  }
+  EXPECT_TRUE(SameState(a->state(), b->state()));
+  EXPECT_FALSE(SameState(a->state(), c->state()));
+}
+
+TEST(TrainerTest, ContinuingFromAStateIsBitIdentical) {
+  const NetworkSpec spec = Branching2dSpec(0.01, 0.005, 0.01);
+  const auto targets = TrainingTargets(spec);
+  TrainOptions options;
+  options.seed = 5;
+  auto whole = MakeTrainer(spec, options, targets);
+  for (int e = 0; e < 30; ++e) whole->RunEpoch();
+  auto first = MakeTrainer(spec, options, targets);
+  for (int e = 0; e < 15; ++e) first->RunEpoch();
+  auto second = Trainer::Create(spec, options, targets, first->state());
+  ASSERT_TRUE(second.ok());
+  for (int e = 0; e < 15; ++e) (*second)->RunEpoch();
+  EXPECT_TRUE(SameState(whole->state(), (*second)->state()));
+}
+
+TEST(TrainerTest, RejectsAStateThatDoesNotFit) {
+  const NetworkSpec spec = Branching2dSpec(0.01, 0.005, 0.01);
+  const auto targets = TrainingTargets(spec);
+  TrainOptions options;
+  TrainingState state = InitialState(spec, 59, options);
+  auto t = Trainer::Create(spec, options, targets, state);
+  EXPECT_EQ(t.status().code(), absl::StatusCode::kInvalidArgument);
+  options.batch_shards = 0;
+  t = Trainer::Create(spec, options, targets, InitialState(spec, 60, options));
+  EXPECT_NE(t.status().message().find("batch_shards"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace glean::models
