@@ -1,0 +1,18 @@
+# The glean CLI (and, later, the C++ client library).
+find_package(absl REQUIRED COMPONENTS flags flags_parse)
+
+add_library(glean_cli
+  branching_task.cc
+  generate_command.cc
+  progress.cc
+  train_command.cc
+)
+target_include_directories(glean_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(glean_cli
+  PUBLIC glean::models glean::model_io glean::base absl::status absl::statusor absl::strings
+         absl::str_format absl::time
+  PRIVATE glean::warnings)
+target_compile_definitions(glean_cli PRIVATE GLEAN_VERSION="${PROJECT_VERSION}")
+
+add_executable(glean glean_main.cc)
+target_link_libraries(glean PRIVATE glean_cli absl::flags absl::flags_parse glean::warnings)

@@ -4,21 +4,34 @@ add_library(glean_models
   codec.cc
   csv.cc
   dataset.cc
+  generator.cc
   network_spec.cc
+  noise.cc
   npy.cc
   pvrnn_kernel.cc
+  trainer.cc
 )
 add_library(glean::models ALIAS glean_models)
 target_include_directories(glean_models PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(glean_models
-  PUBLIC glean::base Eigen3::Eigen absl::status absl::statusor absl::strings
-  PRIVATE glean::warnings glean::native)
+  # PUBLIC: every user of Eigen types must be compiled for the same vector width, or Eigen's
+  # aligned allocations and struct layouts differ between translation units.
+  PUBLIC glean::base Eigen3::Eigen absl::status absl::statusor absl::strings glean::native
+  PRIVATE glean::warnings)
 target_compile_options(glean_models PRIVATE -O3)
+
+add_subdirectory(io)
 
 
 if(GLEAN_BUILD_TESTS)
   add_executable(models_test
+    codec_test.cc
+    csv_test.cc
+    dataset_test.cc
+    npy_test.cc
     pvrnn_golden_test.cc
+    pvrnn_gradient_test.cc
+    trainer_test.cc
   )
   target_link_libraries(models_test PRIVATE glean::models glean::warnings glean::native GTest::gtest_main)
   target_compile_definitions(models_test PRIVATE GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

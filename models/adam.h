@@ -45,6 +45,7 @@ class Adam {
   const VecX<S>& m() const { return m_; }
   const VecX<S>& v() const { return v_; }
   const AdamOptions& options() const { return options_; }
+  void set_options(const AdamOptions& options) { options_ = options; }
 
   // Restores a saved state. REQUIRES: m.size() == v.size() == size().
   void Restore(int64_t step, const VecX<S>& m, const VecX<S>& v) {

@@ -77,6 +77,10 @@ absl::StatusOr<std::vector<Trajectory>> SequencesFromCsv(const CsvTable& table) 
          ParseSeqDimColumn(table.header[first + dims], &seq, &dim) && seq == 0) {
     ++dims;
   }
+  if (dims == 0) {
+    return absl::InvalidArgumentError(absl::StrCat("csv: column ", first, " is '", table.header[first],
+                                                   "', expected 's0_d0'"));
+  }
   if (columns % dims != 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("csv: ", columns, " value columns is not a multiple of ", dims, " dims"));

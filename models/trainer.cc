@@ -97,6 +97,9 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec
     }
   }
 
+  // A restored state continues with the configured optimiser settings.
+  state.weights_adam.set_options(MakeAdamOptions(options));
+  state.a_adam.set_options(MakeAdamOptions(options));
   std::unique_ptr<Trainer> t(new Trainer(spec, options, std::move(state), S));
   const int threads = options.threads > 0 ? options.threads : ThreadPool::HardwareThreads();
   t->pool_ = std::make_unique<ThreadPool>(std::min(threads, options.batch_shards));

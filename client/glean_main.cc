@@ -1,0 +1,80 @@
+// The glean command-line tool.
+#include <csignal>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "client/generate_command.h"
+#include "client/train_command.h"
+
+ABSL_FLAG(std::string, config, "", "train: the training config (protobuf text format)");
+ABSL_FLAG(std::string, out, "", "train: the output directory; generate: the CSV to write");
+ABSL_FLAG(bool, resume, false, "train: continue from <out>/checkpoint.pb");
+ABSL_FLAG(int, threads, 0, "train: worker threads (0: all cores); results do not depend on it");
+ABSL_FLAG(int64_t, stop_after_epoch, 0, "train: stop with a checkpoint at this epoch (0: never)");
+ABSL_FLAG(std::string, model, "", "generate: the model file");
+ABSL_FLAG(std::string, mode, "prior", "generate: prior, posterior or target");
+ABSL_FLAG(int, sequence, 0, "generate --mode target: the trained sequence whose A_1 starts every sample");
+ABSL_FLAG(int, samples, 60, "generate: number of samples (prior and target modes)");
+ABSL_FLAG(uint64_t, seed, 0, "generate: noise seed");
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop.store(true); }
+
+int Report(const absl::Status& status) {
+  if (status.ok()) return 0;
+  std::fprintf(stderr, "glean: %s\n", std::string(status.message()).c_str());
+  return status.code() == absl::StatusCode::kCancelled ? 130 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "glean <command> [flags]\n"
+      "  train     --config FILE --out DIR [--resume]\n"
+      "  generate  --model FILE --mode prior|posterior|target [--sequence N] [--samples 60] [--out CSV]");
+  std::vector<char*> args = absl::ParseCommandLine(argc, argv);
+  if (args.size() != 2) {
+    std::fprintf(stderr, "%s\n", absl::ProgramUsageMessage().data());
+    return 2;
+  }
+  const std::string command = args[1];
+  if (command == "train") {
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    glean::cli::TrainCommand c;
+    c.config_path = absl::GetFlag(FLAGS_config);
+    c.out_dir = absl::GetFlag(FLAGS_out);
+    c.resume = absl::GetFlag(FLAGS_resume);
+    c.threads = absl::GetFlag(FLAGS_threads);
+    c.stop_after_epoch = absl::GetFlag(FLAGS_stop_after_epoch);
+    c.stop_requested = &g_stop;
+    if (c.config_path.empty() || c.out_dir.empty()) {
+      std::fprintf(stderr, "glean train: --config and --out are required\n");
+      return 2;
+    }
+    return Report(glean::cli::RunTrain(c));
+  }
+  if (command == "generate") {
+    glean::cli::GenerateCommand c;
+    c.model_path = absl::GetFlag(FLAGS_model);
+    c.mode = absl::GetFlag(FLAGS_mode);
+    c.sequence = absl::GetFlag(FLAGS_sequence);
+    c.samples = absl::GetFlag(FLAGS_samples);
+    c.seed = absl::GetFlag(FLAGS_seed);
+    c.out_path = absl::GetFlag(FLAGS_out);
+    if (c.model_path.empty()) {
+      std::fprintf(stderr, "glean generate: --model is required\n");
+      return 2;
+    }
+    return Report(glean::cli::RunGenerate(c));
+  }
+  std::fprintf(stderr, "glean: unknown command '%s'\n%s\n", command.c_str(), absl::ProgramUsageMessage().data());
+  return 2;
+}

@@ -1,0 +1,58 @@
+#include "models/io/architecture_proto.h"
+
+namespace glean::models {
+
+absl::StatusOr<NetworkSpec> SpecFromProto(const glean::v1::Architecture& proto) {
+  NetworkSpec spec;
+  for (const auto& l : proto.layers()) spec.layers.push_back({l.neurons(), l.z_units(), l.tau(), l.meta_prior()});
+  spec.w_init = proto.w_init();
+  spec.timesteps = proto.timesteps();
+  std::vector<DimCodec> dims;
+  for (const auto& d : proto.dims()) dims.push_back({d.name(), d.unit(), d.min(), d.max(), d.sigma(), d.bins()});
+  spec.codec = Codec(std::move(dims));
+  spec.goal_dims.assign(proto.goal_dims().begin(), proto.goal_dims().end());
+  if (absl::Status s = spec.Validate(); !s.ok()) return s;
+  if (!spec.codec.uniform_bins()) {
+    return absl::InvalidArgumentError("architecture: every dim must have the same number of bins");
+  }
+  return spec;
+}
+
+void SpecToProto(const NetworkSpec& spec, glean::v1::Architecture* proto) {
+  proto->Clear();
+  for (const LayerSpec& l : spec.layers) {
+    auto* p = proto->add_layers();
+    p->set_neurons(l.neurons);
+    p->set_z_units(l.z_units);
+    p->set_tau(l.tau);
+    p->set_meta_prior(l.w);
+  }
+  proto->set_w_init(spec.w_init);
+  proto->set_timesteps(spec.timesteps);
+  for (const DimCodec& d : spec.codec.dims()) {
+    auto* p = proto->add_dims();
+    p->set_name(d.name);
+    p->set_unit(d.unit);
+    p->set_min(d.min);
+    p->set_max(d.max);
+    p->set_sigma(d.sigma);
+    p->set_bins(d.bins);
+  }
+  for (int g : spec.goal_dims) proto->add_goal_dims(g);
+}
+
+PlanDefaults PlanDefaultsFromProto(const glean::v1::PlanDefaults& proto) {
+  PlanDefaults d;
+  if (proto.iterations() > 0) d.iterations = proto.iterations();
+  if (proto.rate() > 0) d.rate = proto.rate();
+  if (proto.candidates() > 0) d.candidates = proto.candidates();
+  return d;
+}
+
+void PlanDefaultsToProto(const PlanDefaults& d, glean::v1::PlanDefaults* proto) {
+  proto->set_iterations(d.iterations);
+  proto->set_rate(d.rate);
+  proto->set_candidates(d.candidates);
+}
+
+}  // namespace glean::models

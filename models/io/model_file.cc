@@ -1,0 +1,199 @@
+#include "models/io/model_file.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "base/atomic_file.h"
+#include "base/status_macros.h"
+#include "glean/v1/model.pb.h"
+#include "models/io/architecture_proto.h"
+
+namespace glean::models {
+namespace {
+
+constexpr char kFormat[] = "glean.model.v1";
+
+absl::Status Corrupt(absl::string_view what) {
+  return absl::DataLossError(absl::StrCat("model file: ", what));
+}
+
+void TensorToProto(const std::string& name, std::vector<int64_t> shape, const float* values, int64_t n,
+                   glean::v1::Tensor* t) {
+  t->set_name(name);
+  for (int64_t s : shape) t->add_shape(s);
+  t->mutable_values()->Add(values, values + n);
+}
+
+absl::Status CheckTensor(const glean::v1::Tensor& t, const std::string& name, const std::vector<int64_t>& shape) {
+  if (t.name() != name) return Corrupt(absl::StrCat("tensor '", t.name(), "' where '", name, "' belongs"));
+  if (std::vector<int64_t>(t.shape().begin(), t.shape().end()) != shape) {
+    return Corrupt(absl::StrCat("tensor '", name, "' has shape [", absl::StrJoin(t.shape(), ", "),
+                                "]; the architecture needs [", absl::StrJoin(shape, ", "), "]"));
+  }
+  int64_t count = 1;
+  for (int64_t s : shape) count *= s;
+  if (t.values_size() != count) {
+    return Corrupt(absl::StrCat("tensor '", name, "' has ", t.values_size(), " values; its shape needs ", count));
+  }
+  for (int i = 0; i < t.values_size(); ++i) {
+    if (!std::isfinite(t.values(i))) {
+      return Corrupt(absl::StrCat("tensor '", name, "' value ", i, " is ", t.values(i)));
+    }
+  }
+  return absl::OkStatus();
+}
+
+void ModelToProto(const Model& m, glean::v1::Model* p) {
+  p->set_format(kFormat);
+  p->set_name(m.name);
+  p->set_kind(m.kind);
+  SpecToProto(m.spec, p->mutable_architecture());
+  const ParamLayout layout(m.spec);
+  for (const TensorSlot& s : layout.slots()) {
+    std::vector<int64_t> shape = s.rows == 1 && s.name[0] == 'b' ? std::vector<int64_t>{s.cols}
+                                                                  : std::vector<int64_t>{s.rows, s.cols};
+    TensorToProto(s.name, shape, m.weights.data() + s.offset, s.size(), p->add_weights());
+  }
+  for (size_t l = 0; l < m.a.size(); ++l) {
+    TensorToProto(absl::StrCat("A", l + 1), {m.spec.timesteps, m.sequences, m.a[l].cols()}, m.a[l].data(),
+                  m.a[l].size(), p->add_adaptation());
+  }
+  auto* pv = p->mutable_provenance();
+  pv->set_epochs(m.provenance.epochs);
+  pv->set_seed(m.provenance.seed);
+  pv->set_final_reconstruction(m.provenance.final_reconstruction);
+  for (double k : m.provenance.final_kld) pv->add_final_kld(k);
+  pv->set_dataset_path(m.provenance.dataset_path);
+  pv->set_dataset_digest(m.provenance.dataset_digest);
+  pv->set_sequences(m.sequences);
+  pv->set_config_text(m.provenance.config_text);
+  pv->set_wall_time_s(m.provenance.wall_time_s);
+  pv->set_glean_version(m.provenance.glean_version);
+  PlanDefaultsToProto(m.plan_defaults, p->mutable_plan_defaults());
+}
+
+absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
+  if (p.format() != kFormat) {
+    return Corrupt(absl::StrCat("format is '", p.format(), "', not '", kFormat, "' (not a glean model file?)"));
+  }
+  Model m;
+  m.name = p.name();
+  m.kind = p.kind();
+  if (m.kind != "glean") return Corrupt(absl::StrCat("kind '", m.kind, "' is not supported"));
+  auto spec = SpecFromProto(p.architecture());
+  if (!spec.ok()) return Corrupt(spec.status().message());
+  m.spec = *std::move(spec);
+  const ParamLayout layout(m.spec);
+  if (p.weights_size() != static_cast<int>(layout.slots().size())) {
+    return Corrupt(absl::StrCat(p.weights_size(), " weight tensors; the architecture needs ", layout.slots().size()));
+  }
+  m.weights.resize(layout.total());
+  for (size_t i = 0; i < layout.slots().size(); ++i) {
+    const TensorSlot& s = layout.slots()[i];
+    std::vector<int64_t> shape = s.name[0] == 'b' ? std::vector<int64_t>{s.cols} : std::vector<int64_t>{s.rows, s.cols};
+    RETURN_IF_ERROR(CheckTensor(p.weights(i), s.name, shape));
+    std::copy(p.weights(i).values().begin(), p.weights(i).values().end(), m.weights.begin() + s.offset);
+  }
+  m.sequences = p.provenance().sequences();
+  if (m.sequences < 1 || m.sequences > 1000000) {
+    return Corrupt(absl::StrCat("provenance.sequences = ", m.sequences, "; need 1..1000000"));
+  }
+  if (p.adaptation_size() != m.spec.num_layers()) {
+    return Corrupt(absl::StrCat(p.adaptation_size(), " adaptation tensors; the architecture has ",
+                                m.spec.num_layers(), " layers"));
+  }
+  for (int l = 0; l < m.spec.num_layers(); ++l) {
+    const int cols = 2 * m.spec.layers[l].z_units;
+    RETURN_IF_ERROR(CheckTensor(p.adaptation(l), absl::StrCat("A", l + 1), {m.spec.timesteps, m.sequences, cols}));
+    MatR<float> a(m.spec.timesteps * m.sequences, cols);
+    std::copy(p.adaptation(l).values().begin(), p.adaptation(l).values().end(), a.data());
+    m.a.push_back(std::move(a));
+  }
+  const auto& pv = p.provenance();
+  m.provenance.epochs = pv.epochs();
+  m.provenance.seed = pv.seed();
+  m.provenance.final_reconstruction = pv.final_reconstruction();
+  m.provenance.final_kld.assign(pv.final_kld().begin(), pv.final_kld().end());
+  m.provenance.dataset_path = pv.dataset_path();
+  m.provenance.dataset_digest = pv.dataset_digest();
+  m.provenance.config_text = pv.config_text();
+  m.provenance.wall_time_s = pv.wall_time_s();
+  m.provenance.glean_version = pv.glean_version();
+  m.plan_defaults = PlanDefaultsFromProto(p.plan_defaults());
+  return m;
+}
+
+void AdamToProto(const Adam<float>& adam, glean::v1::AdamState* p) {
+  p->set_step(adam.step());
+  p->mutable_m()->Add(adam.m().data(), adam.m().data() + adam.size());
+  p->mutable_v()->Add(adam.v().data(), adam.v().data() + adam.size());
+}
+
+absl::Status AdamFromProto(const glean::v1::AdamState& p, absl::string_view what, Adam<float>* adam) {
+  if (p.m_size() != adam->size() || p.v_size() != adam->size() || p.step() < 0) {
+    return absl::DataLossError(absl::StrCat("checkpoint: ", what, " Adam state has ", p.m_size(), "/",
+                                            p.v_size(), " values; need ", adam->size()));
+  }
+  VecX<float> m = Eigen::Map<const VecX<float>>(p.m().data(), p.m_size());
+  VecX<float> v = Eigen::Map<const VecX<float>>(p.v().data(), p.v_size());
+  adam->Restore(p.step(), m, v);
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<Model> ParseModel(absl::string_view bytes) {
+  glean::v1::Model p;
+  if (bytes.empty()) return Corrupt("empty file");
+  if (!p.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+    return Corrupt(absl::StrCat("cannot parse ", bytes.size(), " bytes (truncated or not a model file)"));
+  }
+  return ModelFromProto(p);
+}
+
+std::string SerializeModel(const Model& model) {
+  glean::v1::Model p;
+  ModelToProto(model, &p);
+  return p.SerializeAsString();
+}
+
+absl::StatusOr<Model> ReadModelFile(absl::string_view path) {
+  ASSIGN_OR_RETURN(std::string bytes, ReadFile(path));
+  auto model = ParseModel(bytes);
+  if (!model.ok()) return absl::Status(model.status().code(), absl::StrCat(path, ": ", model.status().message()));
+  return model;
+}
+
+absl::Status WriteModelFile(absl::string_view path, const Model& model) {
+  return WriteFileAtomically(path, SerializeModel(model));
+}
+
+absl::StatusOr<Checkpoint> ParseCheckpoint(absl::string_view bytes) {
+  glean::v1::Checkpoint p;
+  if (bytes.empty() || !p.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+    return absl::DataLossError(absl::StrCat("checkpoint: cannot parse ", bytes.size(), " bytes"));
+  }
+  Checkpoint c;
+  ASSIGN_OR_RETURN(c.model, ModelFromProto(p.model()));
+  TrainOptions options;  // only the shapes matter here; the Adam options come from the config
+  c.state = InitialState(c.model.spec, c.model.sequences, options);
+  c.state.epoch = p.epoch();
+  if (c.state.epoch < 0) return absl::DataLossError(absl::StrCat("checkpoint: epoch ", c.state.epoch));
+  c.state.weights = Eigen::Map<const VecX<float>>(c.model.weights.data(), c.model.weights.size());
+  c.state.a = c.model.a;
+  RETURN_IF_ERROR(AdamFromProto(p.weights_adam(), "weights", &c.state.weights_adam));
+  RETURN_IF_ERROR(AdamFromProto(p.adaptation_adam(), "adaptation", &c.state.a_adam));
+  return c;
+}
+
+std::string SerializeCheckpoint(const Model& model, const TrainingState& state) {
+  glean::v1::Checkpoint p;
+  ModelToProto(model, p.mutable_model());
+  p.set_epoch(state.epoch);
+  AdamToProto(state.weights_adam, p.mutable_weights_adam());
+  AdamToProto(state.a_adam, p.mutable_adaptation_adam());
+  return p.SerializeAsString();
+}
+
+}  // namespace glean::models

@@ -1,0 +1,121 @@
+#include "models/io/model_file.h"
+
+#include <string>
+
+#include "glean/v1/model.pb.h"
+#include "gtest/gtest.h"
+#include "models/reference_specs.h"
+#include "models/trainer.h"
+
+namespace glean::models {
+namespace {
+
+Model SmallModel() {
+  Model m;
+  m.name = "branching_test";
+  m.spec = Branching2dSpec(0.01, 0.005, 0.01);
+  m.sequences = 4;
+  TrainOptions options;
+  options.seed = 9;
+  TrainingState s = InitialState(m.spec, m.sequences, options);
+  m.weights.assign(s.weights.data(), s.weights.data() + s.weights.size());
+  for (MatR<float>& a : s.a) a.setRandom();
+  m.a = s.a;
+  m.provenance.epochs = 12;
+  m.provenance.dataset_digest = "fnv1a64:0123456789abcdef";
+  m.provenance.final_kld = {0.1, 0.2};
+  return m;
+}
+
+void ExpectDataLoss(const absl::StatusOr<Model>& m, const std::string& needle) {
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.status().code(), absl::StatusCode::kDataLoss) << m.status();
+  EXPECT_NE(m.status().message().find(needle), std::string::npos) << m.status();
+}
+
+TEST(ModelFileTest, RoundTripsEverything) {
+  const Model m = SmallModel();
+  auto back = ParseModel(SerializeModel(m));
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->name, m.name);
+  EXPECT_EQ(back->weights, m.weights);
+  ASSERT_EQ(back->a.size(), m.a.size());
+  for (size_t l = 0; l < m.a.size(); ++l) EXPECT_EQ(back->a[l], m.a[l]);
+  EXPECT_EQ(back->spec.layers[1].neurons, 10);
+  EXPECT_EQ(back->spec.codec.dim(1).name, "y");
+  EXPECT_EQ(back->provenance.dataset_digest, m.provenance.dataset_digest);
+  EXPECT_EQ(back->provenance.final_kld, m.provenance.final_kld);
+  EXPECT_EQ(back->sequences, 4);
+}
+
+TEST(ModelFileTest, RejectsTruncatedFiles) {
+  const std::string bytes = SerializeModel(SmallModel());
+  ExpectDataLoss(ParseModel(""), "empty");
+  // Every cut either fails to parse or loses tensors or values: never a crash or a silent model.
+  for (size_t cut : {bytes.size() / 7, bytes.size() / 2, bytes.size() - 3}) {
+    auto m = ParseModel(bytes.substr(0, cut));
+    EXPECT_FALSE(m.ok()) << "cut at " << cut;
+    EXPECT_EQ(m.status().code(), absl::StatusCode::kDataLoss);
+  }
+}
+
+TEST(ModelFileTest, RejectsForeignFiles) {
+  ExpectDataLoss(ParseModel("this is a text file, not a model\n"), "");
+  glean::v1::Model other;
+  other.set_format("tensorflow.checkpoint");
+  ExpectDataLoss(ParseModel(other.SerializeAsString()), "format");
+}
+
+TEST(ModelFileTest, RejectsInconsistentFiles) {
+  glean::v1::Model p;
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+
+  glean::v1::Model wrong_shape = p;
+  wrong_shape.mutable_weights(0)->set_shape(0, 3);
+  ExpectDataLoss(ParseModel(wrong_shape.SerializeAsString()), "'Wz1' has shape");
+
+  glean::v1::Model missing_values = p;
+  missing_values.mutable_weights(2)->mutable_values()->RemoveLast();
+  ExpectDataLoss(ParseModel(missing_values.SerializeAsString()), "'Wcl1' has 399 values");
+
+  glean::v1::Model nan = p;
+  nan.mutable_weights(4)->set_values(7, std::nanf(""));
+  ExpectDataLoss(ParseModel(nan.SerializeAsString()), "'Whl1' value 7 is nan");
+
+  glean::v1::Model renamed = p;
+  renamed.mutable_weights(1)->set_name("bias");
+  ExpectDataLoss(ParseModel(renamed.SerializeAsString()), "'bias' where 'bz1' belongs");
+
+  glean::v1::Model fewer = p;
+  fewer.mutable_weights()->RemoveLast();
+  ExpectDataLoss(ParseModel(fewer.SerializeAsString()), "23 weight tensors");
+
+  glean::v1::Model a_shape = p;
+  a_shape.mutable_provenance()->set_sequences(5);
+  ExpectDataLoss(ParseModel(a_shape.SerializeAsString()), "'A1' has shape");
+
+  glean::v1::Model no_layers = p;
+  no_layers.mutable_architecture()->clear_layers();
+  ExpectDataLoss(ParseModel(no_layers.SerializeAsString()), "layers is empty");
+}
+
+TEST(CheckpointTest, RoundTripsTheOptimiserState) {
+  const Model m = SmallModel();
+  TrainOptions options;
+  TrainingState s = InitialState(m.spec, m.sequences, options);
+  s.weights = Eigen::Map<const VecX<float>>(m.weights.data(), m.weights.size());
+  s.a = m.a;
+  s.epoch = 12;
+  VecX<float> g = VecX<float>::Ones(s.weights.size());
+  s.weights_adam.Step(s.weights.data(), g.data());
+  auto back = ParseCheckpoint(SerializeCheckpoint(m, s));
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->state.epoch, 12);
+  EXPECT_EQ(back->state.weights_adam.step(), 1);
+  EXPECT_EQ(back->state.weights_adam.m(), s.weights_adam.m());
+  EXPECT_EQ(back->state.weights_adam.v(), s.weights_adam.v());
+  EXPECT_EQ(ParseCheckpoint("garbage").status().code(), absl::StatusCode::kDataLoss);
+}
+
+}  // namespace
+}  // namespace glean::models

@@ -1,0 +1,47 @@
+// A trained model as the rest of the system holds it: architecture, weights, the trained A and
+// where it came from. The file form is models/io/model_file.h.
+#ifndef GLEAN_MODELS_MODEL_H_
+#define GLEAN_MODELS_MODEL_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "models/eigen_types.h"
+#include "models/network_spec.h"
+
+namespace glean::models {
+
+struct PlanDefaults {
+  int iterations = 500;
+  double rate = 0.05;
+  int candidates = 60;
+};
+
+struct Provenance {
+  int64_t epochs = 0;
+  uint64_t seed = 0;
+  double final_reconstruction = 0;  // REC / T, test form
+  std::vector<double> final_kld;    // per layer, weighted complexity / T
+  std::string dataset_path;
+  std::string dataset_digest;
+  std::string config_text;
+  double wall_time_s = 0;
+  std::string glean_version;
+};
+
+// Immutable once built; shared read-only between threads (e.g. as shared_ptr<const Model>).
+struct Model {
+  std::string name;
+  std::string kind = "glean";
+  NetworkSpec spec;
+  std::vector<float> weights;   // ParamLayout order
+  int sequences = 0;            // trained sequences
+  std::vector<MatR<float>> a;   // per layer [T * sequences, 2 Z_l], row k * sequences + n
+  PlanDefaults plan_defaults;
+  Provenance provenance;
+};
+
+}  // namespace glean::models
+
+#endif  // GLEAN_MODELS_MODEL_H_
