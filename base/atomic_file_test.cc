@@ -19,7 +19,8 @@ std::string TempDir() {
 int CountEntries(const std::string& dir) {
   DIR* d = ::opendir(dir.c_str());
   int n = 0;
-  while (dirent* e = ::readdir(d)) n += std::string(e->d_name) != "." && std::string(e->d_name) != "..";
+  while (dirent* e = ::readdir(d))
+    n += std::string(e->d_name) != "." && std::string(e->d_name) != "..";
   ::closedir(d);
   return n;
 }

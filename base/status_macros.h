@@ -9,9 +9,9 @@
 #define GLEAN_CONCAT_(a, b) GLEAN_CONCAT_INNER_(a, b)
 
 // Returns from the enclosing function if `expr` (an absl::Status) is not OK.
-#define RETURN_IF_ERROR(expr)                    \
-  do {                                           \
-    const ::absl::Status glean_status_ = (expr); \
+#define RETURN_IF_ERROR(expr)                      \
+  do {                                             \
+    const ::absl::Status glean_status_ = (expr);   \
     if (!glean_status_.ok()) return glean_status_; \
   } while (0)
 
@@ -21,7 +21,7 @@
   GLEAN_ASSIGN_OR_RETURN_IMPL_(GLEAN_CONCAT_(glean_statusor_, __LINE__), lhs, rexpr)
 
 #define GLEAN_ASSIGN_OR_RETURN_IMPL_(statusor, lhs, rexpr) \
-  auto statusor = (rexpr);                                \
+  auto statusor = (rexpr);                                 \
   if (!statusor.ok()) return std::move(statusor).status(); \
   lhs = std::move(statusor).value()
 

@@ -30,9 +30,7 @@ ThreadPool::~ThreadPool() {
   for (std::thread& t : workers_) t.join();
 }
 
-int ThreadPool::HardwareThreads() {
-  return std::max(1u, std::thread::hardware_concurrency());
-}
+int ThreadPool::HardwareThreads() { return std::max(1u, std::thread::hardware_concurrency()); }
 
 void ThreadPool::RunItems() {
   while (true) {

@@ -13,9 +13,15 @@ GoalSplit CountGoals(const std::vector<models::Trajectory>& trajectories) {
   GoalSplit s;
   for (const auto& t : trajectories) {
     switch (ClassifyBranchingGoal(t)) {
-      case BranchingGoal::kLeft: ++s.left; break;
-      case BranchingGoal::kRight: ++s.right; break;
-      case BranchingGoal::kNeither: ++s.neither; break;
+      case BranchingGoal::kLeft:
+        ++s.left;
+        break;
+      case BranchingGoal::kRight:
+        ++s.right;
+        break;
+      case BranchingGoal::kNeither:
+        ++s.neither;
+        break;
     }
   }
   return s;

@@ -17,7 +17,8 @@ ABSL_FLAG(int, threads, 0, "train: worker threads (0: all cores); results do not
 ABSL_FLAG(int64_t, stop_after_epoch, 0, "train: stop with a checkpoint at this epoch (0: never)");
 ABSL_FLAG(std::string, model, "", "generate: the model file");
 ABSL_FLAG(std::string, mode, "prior", "generate: prior, posterior or target");
-ABSL_FLAG(int, sequence, 0, "generate --mode target: the trained sequence whose A_1 starts every sample");
+ABSL_FLAG(int, sequence, 0,
+          "generate --mode target: the trained sequence whose A_1 starts every sample");
 ABSL_FLAG(int, samples, 60, "generate: number of samples (prior and target modes)");
 ABSL_FLAG(uint64_t, seed, 0, "generate: noise seed");
 
@@ -38,7 +39,8 @@ int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
       "glean <command> [flags]\n"
       "  train     --config FILE --out DIR [--resume]\n"
-      "  generate  --model FILE --mode prior|posterior|target [--sequence N] [--samples 60] [--out CSV]");
+      "  generate  --model FILE --mode prior|posterior|target [--sequence N] [--samples 60] [--out "
+      "CSV]");
   std::vector<char*> args = absl::ParseCommandLine(argc, argv);
   if (args.size() != 2) {
     std::fprintf(stderr, "%s\n", absl::ProgramUsageMessage().data());
@@ -75,6 +77,7 @@ int main(int argc, char** argv) {
     }
     return Report(glean::cli::RunGenerate(c));
   }
-  std::fprintf(stderr, "glean: unknown command '%s'\n%s\n", command.c_str(), absl::ProgramUsageMessage().data());
+  std::fprintf(stderr, "glean: unknown command '%s'\n%s\n", command.c_str(),
+               absl::ProgramUsageMessage().data());
   return 2;
 }

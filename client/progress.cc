@@ -7,15 +7,19 @@
 namespace glean::cli {
 
 ProgressLine::ProgressLine(int64_t done, int64_t total, std::string unit, std::FILE* out)
-    : start_done_(done), total_(total), unit_(std::move(unit)), out_(out),
-      tty_(::isatty(::fileno(out)) != 0), start_(absl::Now()) {}
+    : start_done_(done),
+      total_(total),
+      unit_(std::move(unit)),
+      out_(out),
+      tty_(::isatty(::fileno(out)) != 0),
+      start_(absl::Now()) {}
 
 void ProgressLine::Update(int64_t done, const std::string& detail) {
   const double elapsed = absl::ToDoubleSeconds(absl::Now() - start_);
   rate_ = elapsed > 0 ? (done - start_done_) / elapsed : 0;
   const double eta = rate_ > 0 ? (total_ - done) / rate_ : 0;
-  const std::string line = absl::StrFormat("%s %d/%d  %.0f %s/s  %s  ETA %.0fs", unit_, done, total_, rate_,
-                                           unit_, detail, eta);
+  const std::string line = absl::StrFormat("%s %d/%d  %.0f %s/s  %s  ETA %.0fs", unit_, done,
+                                           total_, rate_, unit_, detail, eta);
   if (tty_) {
     absl::FPrintF(out_, "\r\033[K%s", line);
   } else {

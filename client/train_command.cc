@@ -20,8 +20,9 @@ namespace {
 using models::Model;
 using models::TrainingState;
 
-Model MakeModel(const models::TrainConfig& config, const models::Dataset& data, const TrainingState& state,
-                const models::EpochLoss& final_loss, double wall_time_s) {
+Model MakeModel(const models::TrainConfig& config, const models::Dataset& data,
+                const TrainingState& state, const models::EpochLoss& final_loss,
+                double wall_time_s) {
   Model m;
   m.name = config.name;
   m.spec = config.spec;
@@ -52,8 +53,8 @@ std::string LossText(const models::EpochLoss& loss) {
 absl::Status RunTrain(const TrainCommand& command) {
   ASSIGN_OR_RETURN(models::TrainConfig config, models::ReadTrainConfig(command.config_path));
   config.options.threads = command.threads;
-  ASSIGN_OR_RETURN(models::Dataset data,
-                   models::LoadDataset(config.train_data, config.spec.codec, config.spec.timesteps));
+  ASSIGN_OR_RETURN(models::Dataset data, models::LoadDataset(config.train_data, config.spec.codec,
+                                                             config.spec.timesteps));
   RETURN_IF_ERROR(MakeDirectories(command.out_dir));
   const std::string checkpoint_path = command.out_dir + "/checkpoint.pb";
 
@@ -63,24 +64,28 @@ absl::Status RunTrain(const TrainCommand& command) {
     ASSIGN_OR_RETURN(std::string bytes, ReadFile(checkpoint_path));
     auto checkpoint = models::ParseCheckpoint(bytes);
     if (!checkpoint.ok()) {
-      return absl::DataLossError(absl::StrCat(checkpoint_path, ": ", checkpoint.status().message()));
+      return absl::DataLossError(
+          absl::StrCat(checkpoint_path, ": ", checkpoint.status().message()));
     }
     if (checkpoint->model.provenance.config_text != config.text) {
-      return absl::FailedPreconditionError(
-          absl::StrCat(checkpoint_path, " was written by a different config than ", command.config_path));
+      return absl::FailedPreconditionError(absl::StrCat(
+          checkpoint_path, " was written by a different config than ", command.config_path));
     }
     if (checkpoint->model.provenance.dataset_digest != data.digest) {
-      return absl::FailedPreconditionError(absl::StrCat(checkpoint_path, " was trained on other data (",
-                                                        checkpoint->model.provenance.dataset_digest, ", now ",
-                                                        data.digest, ")"));
+      return absl::FailedPreconditionError(
+          absl::StrCat(checkpoint_path, " was trained on other data (",
+                       checkpoint->model.provenance.dataset_digest, ", now ", data.digest, ")"));
     }
     state = std::move(checkpoint->state);
     previous_wall_s = checkpoint->model.provenance.wall_time_s;
-    std::fprintf(stderr, "resuming %s at epoch %lld\n", config.name.c_str(), static_cast<long long>(state.epoch));
+    std::fprintf(stderr, "resuming %s at epoch %lld\n", config.name.c_str(),
+                 static_cast<long long>(state.epoch));
   } else {
-    state = models::InitialState(config.spec, static_cast<int>(data.encoded.size()), config.options);
+    state =
+        models::InitialState(config.spec, static_cast<int>(data.encoded.size()), config.options);
   }
-  ASSIGN_OR_RETURN(auto trainer, models::Trainer::Create(config.spec, config.options, data.encoded, std::move(state)));
+  ASSIGN_OR_RETURN(auto trainer, models::Trainer::Create(config.spec, config.options, data.encoded,
+                                                         std::move(state)));
 
   const absl::Time start = absl::Now();
   auto wall = [&] { return previous_wall_s + absl::ToDoubleSeconds(absl::Now() - start); };
@@ -94,11 +99,13 @@ absl::Status RunTrain(const TrainCommand& command) {
   while (trainer->state().epoch < config.epochs) {
     loss = trainer->RunEpoch();
     if (!std::isfinite(loss.total())) {
-      return absl::InternalError(absl::StrCat("loss is ", loss.total(), " at epoch ", loss.epoch,
-                                              "; training stopped (the checkpoint before it is kept)"));
+      return absl::InternalError(
+          absl::StrCat("loss is ", loss.total(), " at epoch ", loss.epoch,
+                       "; training stopped (the checkpoint before it is kept)"));
     }
     const int64_t epoch = trainer->state().epoch;
-    if (epoch % config.progress_interval == 0 || epoch == config.epochs) progress.Update(epoch, LossText(loss));
+    if (epoch % config.progress_interval == 0 || epoch == config.epochs)
+      progress.Update(epoch, LossText(loss));
     const bool stop = (command.stop_requested && command.stop_requested->load()) ||
                       (command.stop_after_epoch > 0 && epoch >= command.stop_after_epoch);
     if ((config.checkpoint_interval > 0 && epoch % config.checkpoint_interval == 0) || stop) {
@@ -106,8 +113,8 @@ absl::Status RunTrain(const TrainCommand& command) {
     }
     if (stop && epoch < config.epochs) {
       progress.Finish();
-      return absl::CancelledError(absl::StrCat("stopped at epoch ", epoch, "; checkpoint in ", checkpoint_path,
-                                               "; continue with --resume"));
+      return absl::CancelledError(absl::StrCat("stopped at epoch ", epoch, "; checkpoint in ",
+                                               checkpoint_path, "; continue with --resume"));
     }
   }
   progress.Finish();
@@ -116,8 +123,9 @@ absl::Status RunTrain(const TrainCommand& command) {
   RETURN_IF_ERROR(save_checkpoint(final_loss));
   RETURN_IF_ERROR(models::WriteModelFile(command.out_dir + "/model.pb", model));
   RETURN_IF_ERROR(WriteFileAtomically(command.out_dir + "/config.textproto", config.text));
-  std::fprintf(stderr, "trained %s: %lld epochs in %.1f s; final (no dropout) %s\n", config.name.c_str(),
-               static_cast<long long>(trainer->state().epoch), wall(), LossText(final_loss).c_str());
+  std::fprintf(stderr, "trained %s: %lld epochs in %.1f s; final (no dropout) %s\n",
+               config.name.c_str(), static_cast<long long>(trainer->state().epoch), wall(),
+               LossText(final_loss).c_str());
   return absl::OkStatus();
 }
 

@@ -23,14 +23,16 @@ template <typename S>
 class Adam {
  public:
   Adam() = default;
-  Adam(int size, AdamOptions options) : options_(options), m_(VecX<S>::Zero(size)), v_(VecX<S>::Zero(size)) {}
+  Adam(int size, AdamOptions options)
+      : options_(options), m_(VecX<S>::Zero(size)), v_(VecX<S>::Zero(size)) {}
 
   // One update of `params` (size()) by `grad`.
   void Step(S* params, const S* grad) {
     ++step_;
     const double t = static_cast<double>(step_);
-    const S lr_t = static_cast<S>(options_.learning_rate * std::sqrt(1 - std::pow(options_.beta2, t)) /
-                                  (1 - std::pow(options_.beta1, t)));
+    const S lr_t =
+        static_cast<S>(options_.learning_rate * std::sqrt(1 - std::pow(options_.beta2, t)) /
+                       (1 - std::pow(options_.beta1, t)));
     const S b1 = static_cast<S>(options_.beta1), b2 = static_cast<S>(options_.beta2);
     const S eps = static_cast<S>(options_.epsilon);
     Eigen::Map<VecX<S>> p(params, size());

@@ -36,8 +36,8 @@ absl::Status Codec::Validate() const {
 
 absl::StatusOr<MatR<double>> Codec::Encode(const Trajectory& raw) const {
   if (raw.cols() != raw_dims()) {
-    return absl::InvalidArgumentError(absl::StrCat("trajectory has ", raw.cols(),
-                                                   " dims, the codec has ", raw_dims()));
+    return absl::InvalidArgumentError(
+        absl::StrCat("trajectory has ", raw.cols(), " dims, the codec has ", raw_dims()));
   }
   MatR<double> out(raw.rows(), channels_);
   for (Eigen::Index k = 0; k < raw.rows(); ++k) {
@@ -45,9 +45,9 @@ absl::StatusOr<MatR<double>> Codec::Encode(const Trajectory& raw) const {
       const DimCodec& d = dims_[j];
       const double x = raw(k, j);
       if (!std::isfinite(x) || x < d.min || x > d.max) {
-        return absl::InvalidArgumentError(absl::StrCat("step ", k, " dim ", j, " ('", d.name,
-                                                       "'): value ", x, " outside the codec range [",
-                                                       d.min, ", ", d.max, "]"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("step ", k, " dim ", j, " ('", d.name, "'): value ", x,
+                         " outside the codec range [", d.min, ", ", d.max, "]"));
       }
       // Subtracting the largest exponent keeps every term representable.
       double best = -INFINITY;
@@ -73,7 +73,8 @@ Trajectory Codec::DecodeExpectation(const MatR<double>& encoded) const {
   for (Eigen::Index k = 0; k < encoded.rows(); ++k) {
     for (int j = 0; j < raw_dims(); ++j) {
       double x = 0;
-      for (int q = 0; q < dims_[j].bins; ++q) x += encoded(k, offsets_[j] + q) * dims_[j].reference(q);
+      for (int q = 0; q < dims_[j].bins; ++q)
+        x += encoded(k, offsets_[j] + q) * dims_[j].reference(q);
       out(k, j) = x;
     }
   }

@@ -18,8 +18,8 @@ bool ParseSeqDimColumn(absl::string_view name, int* seq, int* dim) {
   if (!absl::ConsumePrefix(&name, "s")) return false;
   const size_t sep = name.find("_d");
   if (sep == absl::string_view::npos) return false;
-  return absl::SimpleAtoi(name.substr(0, sep), seq) && absl::SimpleAtoi(name.substr(sep + 2), dim) &&
-         *seq >= 0 && *dim >= 0;
+  return absl::SimpleAtoi(name.substr(0, sep), seq) &&
+         absl::SimpleAtoi(name.substr(sep + 2), dim) && *seq >= 0 && *dim >= 0;
 }
 
 }  // namespace
@@ -39,7 +39,8 @@ absl::StatusOr<CsvTable> ParseCsv(absl::string_view text) {
     }
     if (fields.size() != table.header.size()) {
       return absl::InvalidArgumentError(absl::StrCat("csv line ", line_number, ": ", fields.size(),
-                                                     " fields, the header has ", table.header.size()));
+                                                     " fields, the header has ",
+                                                     table.header.size()));
     }
     std::vector<double>& row = rows.emplace_back();
     row.reserve(fields.size());
@@ -56,7 +57,8 @@ absl::StatusOr<CsvTable> ParseCsv(absl::string_view text) {
   }
   if (table.header.empty()) return absl::InvalidArgumentError("csv: empty file");
   if (rows.empty()) return absl::InvalidArgumentError("csv: a header but no rows");
-  table.rows.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(table.header.size()));
+  table.rows.resize(static_cast<Eigen::Index>(rows.size()),
+                    static_cast<Eigen::Index>(table.header.size()));
   for (size_t r = 0; r < rows.size(); ++r) {
     for (size_t c = 0; c < rows[r].size(); ++c) table.rows(r, c) = rows[r][c];
   }
@@ -78,8 +80,8 @@ absl::StatusOr<std::vector<Trajectory>> SequencesFromCsv(const CsvTable& table) 
     ++dims;
   }
   if (dims == 0) {
-    return absl::InvalidArgumentError(absl::StrCat("csv: column ", first, " is '", table.header[first],
-                                                   "', expected 's0_d0'"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("csv: column ", first, " is '", table.header[first], "', expected 's0_d0'"));
   }
   if (columns % dims != 0) {
     return absl::InvalidArgumentError(
@@ -90,7 +92,8 @@ absl::StatusOr<std::vector<Trajectory>> SequencesFromCsv(const CsvTable& table) 
     const std::string& name = table.header[first + c];
     if (!ParseSeqDimColumn(name, &seq, &dim) || seq != c / dims || dim != c % dims) {
       return absl::InvalidArgumentError(absl::StrCat("csv: column ", first + c, " is '", name,
-                                                     "', expected 's", c / dims, "_d", c % dims, "'"));
+                                                     "', expected 's", c / dims, "_d", c % dims,
+                                                     "'"));
     }
   }
   for (size_t s = 0; s < out.size(); ++s) out[s] = table.rows.middleCols(first + s * dims, dims);
@@ -101,7 +104,8 @@ std::string TrajectoryToCsv(const Trajectory& trajectory, const std::vector<std:
   std::string out = absl::StrCat("t,", absl::StrJoin(names, ","), "\n");
   for (Eigen::Index k = 0; k < trajectory.rows(); ++k) {
     absl::StrAppend(&out, k);
-    for (Eigen::Index j = 0; j < trajectory.cols(); ++j) absl::StrAppendFormat(&out, ",%.9g", trajectory(k, j));
+    for (Eigen::Index j = 0; j < trajectory.cols(); ++j)
+      absl::StrAppendFormat(&out, ",%.9g", trajectory(k, j));
     out += "\n";
   }
   return out;

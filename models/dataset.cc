@@ -18,8 +18,8 @@ absl::Status WithFile(absl::string_view name, const absl::Status& s) {
   return absl::Status(s.code(), absl::StrCat(name, ": ", s.message()));
 }
 
-absl::StatusOr<Dataset> FromEncoded(absl::string_view name, const NpyArray& array, const Codec& codec,
-                                    int timesteps) {
+absl::StatusOr<Dataset> FromEncoded(absl::string_view name, const NpyArray& array,
+                                    const Codec& codec, int timesteps) {
   std::vector<int64_t> shape = array.shape;
   if (shape.size() == 2) shape.insert(shape.begin(), 1);
   if (shape.size() != 3) {
@@ -49,8 +49,8 @@ absl::StatusOr<Dataset> FromEncoded(absl::string_view name, const NpyArray& arra
           sum += v;
         }
         if (std::abs(sum - 1) > 1e-6) {
-          return absl::InvalidArgumentError(absl::StrCat(name, ": sequence ", s, " step ", k, " dim ",
-                                                         j, ": bins sum to ", sum, ", not 1"));
+          return absl::InvalidArgumentError(absl::StrCat(
+              name, ": sequence ", s, " step ", k, " dim ", j, ": bins sum to ", sum, ", not 1"));
         }
       }
     }
@@ -70,7 +70,10 @@ absl::StatusOr<Dataset> FromRaw(absl::string_view name, std::vector<Trajectory> 
           sequences[s].rows(), sequences[s].cols(), timesteps, codec.raw_dims()));
     }
     auto enc = codec.Encode(sequences[s]);
-    if (!enc.ok()) return WithFile(name, absl::Status(enc.status().code(), absl::StrCat("sequence ", s, " ", enc.status().message())));
+    if (!enc.ok())
+      return WithFile(name,
+                      absl::Status(enc.status().code(),
+                                   absl::StrCat("sequence ", s, " ", enc.status().message())));
     out.encoded.push_back(*std::move(enc));
   }
   out.raw = std::move(sequences);
@@ -102,7 +105,8 @@ absl::StatusOr<Dataset> ParseDataset(absl::string_view name, absl::string_view b
     if (!sequences.ok()) return WithFile(name, sequences.status());
     out = FromRaw(name, *std::move(sequences), codec, timesteps);
   } else {
-    return absl::InvalidArgumentError(absl::StrCat(name, ": unknown dataset type; need .npy or .csv"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(name, ": unknown dataset type; need .npy or .csv"));
   }
   if (out.ok()) out->digest = DigestOf(out->encoded);
   return out;

@@ -32,19 +32,22 @@ Generation GenerateWithNoise(const NetworkSpec& spec, const std::vector<float>& 
       const double tau = spec.layers[l].tau;
       MatR<double> mp = MatR<double>::Zero(B, Z), sp = MatR<double>::Ones(B, Z);
       if (k > 0) {
-        mp = ((d[l] * WeightTensor(layout, w, ix.Wpm)).rowwise() + WeightTensor(layout, w, ix.bpm).row(0))
+        mp = ((d[l] * WeightTensor(layout, w, ix.Wpm)).rowwise() +
+              WeightTensor(layout, w, ix.bpm).row(0))
                  .array()
                  .tanh();
-        sp = ((d[l] * WeightTensor(layout, w, ix.Wps)).rowwise() + WeightTensor(layout, w, ix.bps).row(0))
+        sp = ((d[l] * WeightTensor(layout, w, ix.Wps)).rowwise() +
+              WeightTensor(layout, w, ix.bps).row(0))
                  .array()
                  .exp();
       }
       const auto ak = a[l].middleRows(k * B, B);
       const MatR<double> sq = ak.leftCols(Z).array().exp();
       const MatR<double> mq = ak.middleCols(Z, Z).array().tanh();
-      const MatR<double> z = k < posterior_steps
-                                 ? MatR<double>(mq.array() + sq.array() * eps_q[l].middleRows(k * B, B).array())
-                                 : MatR<double>(mp.array() + sp.array() * eps_p[l].middleRows(k * B, B).array());
+      const MatR<double> z =
+          k < posterior_steps
+              ? MatR<double>(mq.array() + sq.array() * eps_q[l].middleRows(k * B, B).array())
+              : MatR<double>(mp.array() + sp.array() * eps_p[l].middleRows(k * B, B).array());
       // KL(q||p) per unit: ln(sp/sq) + (sq^2 + (mq-mp)^2) / (2 sp^2) - 1/2, with the reference's
       // variance clipping inside the logs.
       const auto clip = [](const auto& v) { return v.max(1e-4).min(1e4).log(); };
@@ -53,12 +56,16 @@ Generation GenerateWithNoise(const NetworkSpec& spec, const std::vector<float>& 
                    ((mq - mp).array().square() + sq.array().square()) / sp.array().square()))
               .rowwise()
               .sum();
-      MatR<double> s = (z * WeightTensor(layout, w, ix.Wz)).rowwise() + WeightTensor(layout, w, ix.bz).row(0);
-      s += (d[l] * WeightTensor(layout, w, ix.Wcl)).rowwise() + WeightTensor(layout, w, ix.bcl).row(0);
+      MatR<double> s =
+          (z * WeightTensor(layout, w, ix.Wz)).rowwise() + WeightTensor(layout, w, ix.bz).row(0);
+      s += (d[l] * WeightTensor(layout, w, ix.Wcl)).rowwise() +
+           WeightTensor(layout, w, ix.bcl).row(0);
       if (l + 1 < L) {
-        s += (d[l + 1] * WeightTensor(layout, w, ix.Whl)).rowwise() + WeightTensor(layout, w, ix.bhl).row(0);
+        s += (d[l + 1] * WeightTensor(layout, w, ix.Whl)).rowwise() +
+             WeightTensor(layout, w, ix.bhl).row(0);
       }
-      const MatR<double> u = (s * WeightTensor(layout, w, ix.Wh)).rowwise() + WeightTensor(layout, w, ix.bh).row(0);
+      const MatR<double> u =
+          (s * WeightTensor(layout, w, ix.Wh)).rowwise() + WeightTensor(layout, w, ix.bh).row(0);
       h_next[l] = (1 - 1 / tau) * h[l] + (1 / tau) * u;
       d_next[l] = h_next[l].array().tanh();
     }
@@ -70,7 +77,8 @@ Generation GenerateWithNoise(const NetworkSpec& spec, const std::vector<float>& 
       for (int j = 0; j < spec.codec.raw_dims(); ++j) {
         auto g = o.row(n).segment(spec.codec.offset(j), spec.codec.dim(j).bins).array();
         const Eigen::ArrayXd e = (g - g.maxCoeff()).exp();
-        x.row(k * B + n).segment(spec.codec.offset(j), spec.codec.dim(j).bins) = (e / e.sum()).matrix().transpose();
+        x.row(k * B + n).segment(spec.codec.offset(j), spec.codec.dim(j).bins) =
+            (e / e.sum()).matrix().transpose();
       }
     }
   }
@@ -87,13 +95,16 @@ absl::StatusOr<Generation> Generate(const NetworkSpec& spec, const std::vector<f
                                     const std::vector<MatR<float>>& trained_a, int sequences,
                                     const GenerationRequest& request) {
   const int T = spec.timesteps, L = spec.num_layers();
-  if (request.mode != GenerationMode::kPosterior && (request.samples < 1 || request.samples > 100000)) {
-    return absl::InvalidArgumentError(absl::StrCat("samples = ", request.samples, "; need 1..100000"));
+  if (request.mode != GenerationMode::kPosterior &&
+      (request.samples < 1 || request.samples > 100000)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("samples = ", request.samples, "; need 1..100000"));
   }
   if (request.mode == GenerationMode::kTarget &&
       (request.target_sequence < 0 || request.target_sequence >= sequences)) {
     return absl::InvalidArgumentError(absl::StrCat("sequence = ", request.target_sequence,
-                                                   "; the model has trained sequences 0..", sequences - 1));
+                                                   "; the model has trained sequences 0..",
+                                                   sequences - 1));
   }
   const int B = request.mode == GenerationMode::kPosterior ? sequences : request.samples;
   std::vector<MatR<double>> a(L), eps_q(L), eps_p(L);
@@ -105,7 +116,8 @@ absl::StatusOr<Generation> Generate(const NetworkSpec& spec, const std::vector<f
     if (request.mode == GenerationMode::kPosterior) {
       a[l] = trained_a[l].cast<double>();
     } else if (request.mode == GenerationMode::kTarget) {
-      for (int n = 0; n < B; ++n) a[l].row(n) = trained_a[l].row(request.target_sequence).cast<double>();
+      for (int n = 0; n < B; ++n)
+        a[l].row(n) = trained_a[l].row(request.target_sequence).cast<double>();
     }
     eps_q[l].resize(T * B, Z);
     eps_p[l].resize(T * B, Z);

@@ -35,9 +35,9 @@ struct Model {
   std::string name;
   std::string kind = "glean";
   NetworkSpec spec;
-  std::vector<float> weights;   // ParamLayout order
-  int sequences = 0;            // trained sequences
-  std::vector<MatR<float>> a;   // per layer [T * sequences, 2 Z_l], row k * sequences + n
+  std::vector<float> weights;  // ParamLayout order
+  int sequences = 0;           // trained sequences
+  std::vector<MatR<float>> a;  // per layer [T * sequences, 2 Z_l], row k * sequences + n
   PlanDefaults plan_defaults;
   Provenance provenance;
 };

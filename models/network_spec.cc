@@ -28,32 +28,39 @@ int NetworkSpec::max_z() const {
 absl::Status NetworkSpec::Validate() const {
   if (layers.empty()) return absl::InvalidArgumentError("architecture: layers is empty; need >= 1");
   if (layers.size() > 16) {
-    return absl::InvalidArgumentError(absl::StrCat("architecture: ", layers.size(), " layers; at most 16"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("architecture: ", layers.size(), " layers; at most 16"));
   }
   for (size_t i = 0; i < layers.size(); ++i) {
     const LayerSpec& l = layers[i];
     const std::string where = absl::StrCat("architecture: layer ", i + 1);
     if (l.neurons < 1 || l.neurons > 4096) {
-      return absl::InvalidArgumentError(absl::StrCat(where, " neurons = ", l.neurons, "; need 1..4096"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, " neurons = ", l.neurons, "; need 1..4096"));
     }
     if (l.z_units < 1 || l.z_units > 4096) {
-      return absl::InvalidArgumentError(absl::StrCat(where, " z_units = ", l.z_units, "; need 1..4096"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, " z_units = ", l.z_units, "; need 1..4096"));
     }
     if (!std::isfinite(l.tau) || l.tau < 1) {
-      return absl::InvalidArgumentError(absl::StrCat(where, " tau = ", l.tau, "; need a finite tau >= 1"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, " tau = ", l.tau, "; need a finite tau >= 1"));
     }
     if (!std::isfinite(l.w) || l.w < 0) {
       return absl::InvalidArgumentError(absl::StrCat(where, " meta_prior = ", l.w, "; need >= 0"));
     }
   }
   if (!std::isfinite(w_init) || w_init < 0) {
-    return absl::InvalidArgumentError(absl::StrCat("architecture: w_init = ", w_init, "; need >= 0"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("architecture: w_init = ", w_init, "; need >= 0"));
   }
   if (timesteps < 2 || timesteps > 100000) {
-    return absl::InvalidArgumentError(absl::StrCat("architecture: timesteps = ", timesteps, "; need 2..100000"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("architecture: timesteps = ", timesteps, "; need 2..100000"));
   }
   absl::Status codec_status = codec.Validate();
-  if (!codec_status.ok()) return absl::InvalidArgumentError(absl::StrCat("architecture: ", codec_status.message()));
+  if (!codec_status.ok())
+    return absl::InvalidArgumentError(absl::StrCat("architecture: ", codec_status.message()));
   for (int g : goal_dims) {
     if (g < 0 || g >= codec.raw_dims()) {
       return absl::InvalidArgumentError(

@@ -12,10 +12,10 @@ namespace glean::models {
 
 // One MTRNN layer. Layer index 0 here is the paper's layer 1, the fastest.
 struct LayerSpec {
-  int neurons = 0;   // |d^l|
-  int z_units = 0;   // |z^l|
-  double tau = 1;    // time constant
-  double w = 0;      // meta-prior for steps k >= 1
+  int neurons = 0;  // |d^l|
+  int z_units = 0;  // |z^l|
+  double tau = 1;   // time constant
+  double w = 0;     // meta-prior for steps k >= 1
 };
 
 struct NetworkSpec {

@@ -17,7 +17,7 @@ void FillNormals(const CounterRng& rng, int layer, int first_row, int total_rows
       for (int j = 0; j < Z; ++j, ++e) {
         const uint64_t index = 2 * ((row * timesteps + k) * Z + j);
         u1[e] = static_cast<float>((rng.Bits(index) >> 40) + 1) * 0x1.0p-24f;  // (0, 1]
-        u2[e] = static_cast<float>(rng.Bits(index + 1) >> 40) * 0x1.0p-24f;      // [0, 1)
+        u2[e] = static_cast<float>(rng.Bits(index + 1) >> 40) * 0x1.0p-24f;    // [0, 1)
       }
     }
   }

@@ -25,7 +25,8 @@ absl::StatusOr<std::string> DictValue(absl::string_view header, absl::string_vie
   const size_t at = header.find(quoted);
   if (at == absl::string_view::npos) return Bad(absl::StrCat("header has no '", key, "' key"));
   size_t pos = header.find(':', at + quoted.size());
-  if (pos == absl::string_view::npos) return Bad(absl::StrCat("header key '", key, "' has no value"));
+  if (pos == absl::string_view::npos)
+    return Bad(absl::StrCat("header key '", key, "' has no value"));
   ++pos;
   int depth = 0;
   size_t end = pos;
@@ -52,7 +53,8 @@ absl::StatusOr<NpyArray> ParseNpy(absl::string_view bytes) {
   } else if (major == 2 || major == 3) {
     if (bytes.size() < 12) return Bad("truncated header");
     header_len = 0;
-    for (int i = 0; i < 4; ++i) header_len |= size_t{static_cast<unsigned char>(bytes[8 + i])} << (8 * i);
+    for (int i = 0; i < 4; ++i)
+      header_len |= size_t{static_cast<unsigned char>(bytes[8 + i])} << (8 * i);
     header_start = 12;
   } else {
     return Bad(absl::StrCat("unsupported format version ", major));
@@ -76,7 +78,8 @@ absl::StatusOr<NpyArray> ParseNpy(absl::string_view bytes) {
     shape_text = *v;
   }
   if (descr != "'<f8'") {
-    return Bad(absl::StrCat("dtype ", descr, " is not supported; need '<f8' (little-endian float64)"));
+    return Bad(
+        absl::StrCat("dtype ", descr, " is not supported; need '<f8' (little-endian float64)"));
   }
   if (fortran != "False") return Bad(absl::StrCat("fortran_order is ", fortran, "; need False"));
   if (shape_text.size() < 2 || shape_text.front() != '(' || shape_text.back() != ')') {
@@ -89,8 +92,10 @@ absl::StatusOr<NpyArray> ParseNpy(absl::string_view bytes) {
     part = absl::StripAsciiWhitespace(part);
     if (part.empty()) continue;
     int64_t n;
-    if (!absl::SimpleAtoi(part, &n) || n < 0) return Bad(absl::StrCat("malformed shape ", shape_text));
-    if (n > 0 && count > kMaxElements / n) return Bad(absl::StrCat("shape ", shape_text, " is too large"));
+    if (!absl::SimpleAtoi(part, &n) || n < 0)
+      return Bad(absl::StrCat("malformed shape ", shape_text));
+    if (n > 0 && count > kMaxElements / n)
+      return Bad(absl::StrCat("shape ", shape_text, " is too large"));
     count *= n;
     out.shape.push_back(n);
   }
@@ -98,7 +103,8 @@ absl::StatusOr<NpyArray> ParseNpy(absl::string_view bytes) {
   const size_t expected = static_cast<size_t>(count) * sizeof(double);
   if (bytes.size() - data_start != expected) {
     return Bad(absl::StrCat("payload is ", bytes.size() - data_start, " bytes; shape ", shape_text,
-                            " needs ", expected, bytes.size() - data_start < expected ? " (truncated)" : ""));
+                            " needs ", expected,
+                            bytes.size() - data_start < expected ? " (truncated)" : ""));
   }
   out.values.resize(count);
   std::memcpy(out.values.data(), bytes.data() + data_start, expected);  // x86-64 is little-endian
@@ -120,7 +126,8 @@ std::string SerializeNpy(const NpyArray& array) {
   out.push_back(static_cast<char>(header.size() & 0xff));
   out.push_back(static_cast<char>(header.size() >> 8));
   out += header;
-  out.append(reinterpret_cast<const char*>(array.values.data()), array.values.size() * sizeof(double));
+  out.append(reinterpret_cast<const char*>(array.values.data()),
+             array.values.size() * sizeof(double));
   return out;
 }
 

@@ -34,8 +34,8 @@ struct GoldenSetup {
                                                       : 0.1 * std::cos(0.3 * k + (p + 1)));
       }
     }
-    auto dataset = LoadDataset(GLEAN_SOURCE_DIR "/data/branching_path/train/path_2g_60_softmax10.npy",
-                               spec.codec, T);
+    auto dataset = LoadDataset(
+        GLEAN_SOURCE_DIR "/data/branching_path/train/path_2g_60_softmax10.npy", spec.codec, T);
     EXPECT_TRUE(dataset.ok()) << dataset.status();
     for (int n = 0; n < kSeqs; ++n) {
       data.push_back(dataset->encoded[n].template cast<float>().template cast<double>());
@@ -76,7 +76,8 @@ struct GoldenSetup {
         for (int c = 0; c < C; ++c) {
           const double v = seqs[n](k, c);
           inputs.weighted_target(k * kSeqs + n, c) = static_cast<S>(v);
-          inputs.log_target(k * kSeqs + n, c) = v > 0 ? static_cast<S>(std::log(static_cast<S>(v))) : S(0);
+          inputs.log_target(k * kSeqs + n, c) =
+              v > 0 ? static_cast<S>(std::log(static_cast<S>(v))) : S(0);
         }
       }
     }
@@ -130,17 +131,18 @@ TYPED_TEST(GoldenTest, ForwardValues) {
   const double tol = Tolerance<S>();
   const double d1[] = {0.0892575094, 0.0448145664, -0.0250011253, -0.0893223248, -0.119660696};
   for (int i = 0; i < 5; ++i) ExpectRel<S>(kernel.d()(0, i), d1[i], tol, "d1[t=0][seq0]");
-  const double x0[] = {0.0916092517, 0.0958353473, 0.101956896, 0.107915753, 0.111115709,
+  const double x0[] = {0.0916092517, 0.0958353473, 0.101956896,  0.107915753,  0.111115709,
                        0.109882509,  0.104654465,  0.0976730148, 0.0915111844, 0.0878458698};
   for (int i = 0; i < 10; ++i) ExpectRel<S>(kernel.output()(0, i), x0[i], tol, "x[seq0][t=0]");
-  const double x29[] = {0.0960840118, 0.102856445, 0.10999032,  0.112899685, 0.109254157,
+  const double x29[] = {0.0960840118, 0.102856445, 0.10999032,   0.112899685,  0.109254157,
                         0.100970456,  0.092563748, 0.0880538171, 0.0896213257, 0.0977060339};
   for (int i = 0; i < 10; ++i) {
     ExpectRel<S>(kernel.output()(29 * kSeqs + 2, 10 + i), x29[i], tol, "x[seq2][t=29]");
   }
   // The golden file prints -2 KL / Z per layer.
   const double kl1[] = {-0.196290412, -0.103866934, -0.177262164};
-  for (int t = 0; t < 3; ++t) ExpectRel<S>(-2 * kernel.kl()(t * kSeqs, 0) / 2, kl1[t], tol, "KL l1");
+  for (int t = 0; t < 3; ++t)
+    ExpectRel<S>(-2 * kernel.kl()(t * kSeqs, 0) / 2, kl1[t], tol, "KL l1");
   ExpectRel<S>(-2 * kernel.kl()(29 * kSeqs + 1, 1), -0.241908845, tol, "KL l2");
 }
 
@@ -228,9 +230,10 @@ TEST(GoldenGeneratorTest, PriorMode) {
     eps_p.push_back(e);
   }
   const Generation gen = GenerateWithNoise(g.spec, g.weights, a, eps_q, eps_p, 0);
-  const double expected[] = {0.0838054174, 0.0925197045, 0.105647326, 0.118076473, 0.12310542,
+  const double expected[] = {0.0838054174, 0.0925197045, 0.105647326,  0.118076473,  0.12310542,
                              0.117513949,  0.104719789,  0.0914521834, 0.0827274849, 0.0804322533};
-  for (int i = 0; i < 10; ++i) ExpectRel<float>(gen.outputs[0](29, i), expected[i], 2e-5, "prior x");
+  for (int i = 0; i < 10; ++i)
+    ExpectRel<float>(gen.outputs[0](29, i), expected[i], 2e-5, "prior x");
 
   // With z from the posterior everywhere, the step-by-step generator and the batched kernel
   // compute the same network.

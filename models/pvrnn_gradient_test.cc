@@ -48,7 +48,8 @@ struct RandomSetup {
     for (int k = 0; k < T; ++k) {
       for (int n = 0; n < kRows; ++n) {
         const bool scored = !plan_form || k == 0 || k == T - 1;
-        inputs.frame_weight[k * kRows + n] = scored ? (plan_form ? 0.7 : 0.2 * (1 + (k + n) % 2)) : 0;
+        inputs.frame_weight[k * kRows + n] =
+            scored ? (plan_form ? 0.7 : 0.2 * (1 + (k + n) % 2)) : 0;
       }
       if (!plan_form || k == 0 || k == T - 1) inputs.scored_steps.push_back(k);
     }

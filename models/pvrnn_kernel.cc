@@ -91,7 +91,8 @@ void PvrnnKernel<S>::Forward(const S* w, const FusedWeights<S>& fused, const Sha
 
   // Posterior and z for all steps; the z and bias part of the cell input, scaled into h units.
   for (int l = 0; l < L_; ++l) {
-    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l), n = spec_.layers[l].neurons;
+    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l),
+              n = spec_.layers[l].neurons;
     const auto& ix = layout_.layer(l);
     sq_[l] = in.a[l].leftCols(Z).array().exp();
     mq_[l] = in.a[l].middleCols(Z, Z).array().tanh();
@@ -99,7 +100,8 @@ void PvrnnKernel<S>::Forward(const S* w, const FusedWeights<S>& fused, const Sha
 
     auto s0 = s_.middleCols(off, n);
     s0.noalias() = z_[l] * WeightTensor(layout_, w, ix.Wz);
-    RowVecX<S> bias = WeightTensor(layout_, w, ix.bz).row(0) + WeightTensor(layout_, w, ix.bcl).row(0);
+    RowVecX<S> bias =
+        WeightTensor(layout_, w, ix.bz).row(0) + WeightTensor(layout_, w, ix.bcl).row(0);
     if (ix.bhl >= 0) bias += WeightTensor(layout_, w, ix.bhl).row(0);
     s0.rowwise() += bias;
     auto h0 = h_.middleCols(off, n);
@@ -121,7 +123,8 @@ void PvrnnKernel<S>::Forward(const S* w, const FusedWeights<S>& fused, const Sha
   // Prior: N(0, I) at k = 0, else from the same layer's d_{k-1}; the KL per step and layer.
   loss_.row_loss.setZero();
   for (int l = 0; l < L_; ++l) {
-    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l), n = spec_.layers[l].neurons;
+    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l),
+              n = spec_.layers[l].neurons;
     const auto& ix = layout_.layer(l);
     mp_[l].topRows(B).setZero();
     sp_[l].topRows(B).setOnes();
@@ -223,7 +226,8 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
 
   // Complexity term: gradients on A and on the prior logits (the latter reach d_{k-1}).
   for (int l = 0; l < L_; ++l) {
-    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l), n = spec_.layers[l].neurons;
+    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l),
+              n = spec_.layers[l].neurons;
     const auto& ix = layout_.layer(l);
     const auto sq = sq_[l].array(), mq = mq_[l].array(), sp = sp_[l].array(), mp = mp_[l].array();
     const auto vq = sq.square();
@@ -233,8 +237,7 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
     MatR<S>& gp = gprior_[l];
     // d(-w (1/Z) kappa): with c = -w / Z per row.
     ga.leftCols(Z).array() =
-        S(2) * ((vq >= S(kClipLo)) && (vq <= S(kClipHi))).template cast<S>() -
-        S(2) * vq / vp;
+        S(2) * ((vq >= S(kClipLo)) && (vq <= S(kClipHi))).template cast<S>() - S(2) * vq / vp;
     ga.rightCols(Z).array() = S(-2) * diff / vp * (S(1) - mq.square());
     gp.leftCols(Z).array() = S(2) * diff / vp * (S(1) - mp.square());
     gp.rightCols(Z).array() =
@@ -263,20 +266,24 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
     auto gk = h_.middleRows(k * B, B);
     if (k + 1 < T_) gk.noalias() += h_.middleRows((k + 1) * B, B) * fused.backward;
     gk.array() *= S(1) - d_.middleRows(k * B, B).array().square();
-    if (k + 1 < T_) gk.array() += h_.middleRows((k + 1) * B, B).array().rowwise() * fused.decay.array();
+    if (k + 1 < T_)
+      gk.array() += h_.middleRows((k + 1) * B, B).array().rowwise() * fused.decay.array();
   }
   h_.array().rowwise() *= fused.inv_tau.array();  // now dL/du
 
   // Per layer: u = s Wh + bh, s = z Wz + d_{k-1} Wcl + d^{l+1}_{k-1} Whl + biases.
   for (int l = 0; l < L_; ++l) {
-    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l), n = spec_.layers[l].neurons;
+    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l),
+              n = spec_.layers[l].neurons;
     const auto& ix = layout_.layer(l);
     const auto du = h_.middleCols(off, n);
     auto s = s_.middleCols(off, n);  // holds z Wz + biases from Forward
-    s.bottomRows(m).noalias() += d_.topRows(m).middleCols(off, n) * WeightTensor(layout_, w, ix.Wcl);
+    s.bottomRows(m).noalias() +=
+        d_.topRows(m).middleCols(off, n) * WeightTensor(layout_, w, ix.Wcl);
     if (ix.Whl >= 0) {
       const int up = spec_.neuron_offset(l + 1), nu = spec_.layers[l + 1].neurons;
-      s.bottomRows(m).noalias() += d_.topRows(m).middleCols(up, nu) * WeightTensor(layout_, w, ix.Whl);
+      s.bottomRows(m).noalias() +=
+          d_.topRows(m).middleCols(up, nu) * WeightTensor(layout_, w, ix.Whl);
     }
     WeightTensor(layout_, wg, ix.Wh).noalias() += s.transpose() * du;
     WeightTensor(layout_, wg, ix.bh) += du.colwise().sum();

@@ -91,12 +91,12 @@ class PvrnnKernel {
   int rows_, T_, L_, N_, C_, Q_;
   // Per layer, [T*B, Z_l]: posterior sigma, mu, z; prior mu, sigma.
   std::vector<MatR<S>> sq_, mq_, z_, mp_, sp_;
-  MatR<S> h_;      // [T*B, Ntot]; reused as dL/dh in Backward
-  MatR<S> d_;      // [T*B, Ntot]
-  MatR<S> x_;      // [T*B, C] softmax outputs
-  MatR<S> go_;     // [T*B, C] dLoss/dlogits
-  MatR<S> lr_;     // [T*B, C] ln(target / x)
-  MatR<S> kl_;     // [T*B, L]
+  MatR<S> h_;        // [T*B, Ntot]; reused as dL/dh in Backward
+  MatR<S> d_;        // [T*B, Ntot]
+  MatR<S> x_;        // [T*B, C] softmax outputs
+  MatR<S> go_;       // [T*B, C] dLoss/dlogits
+  MatR<S> lr_;       // [T*B, C] ln(target / x)
+  MatR<S> kl_;       // [T*B, L]
   VecX<S> row_rec_;  // [T*B] reconstruction per row and step
   // Scratch.
   VecX<S> group_max_, group_sum_, group_w_;

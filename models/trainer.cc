@@ -57,8 +57,13 @@ TrainingState InitialState(const NetworkSpec& spec, int sequences, const TrainOp
   return state;
 }
 
-Trainer::Trainer(const NetworkSpec& spec, const TrainOptions& options, TrainingState state, int sequences)
-    : spec_(spec), layout_(spec_), options_(options), state_(std::move(state)), sequences_(sequences) {}
+Trainer::Trainer(const NetworkSpec& spec, const TrainOptions& options, TrainingState state,
+                 int sequences)
+    : spec_(spec),
+      layout_(spec_),
+      options_(options),
+      state_(std::move(state)),
+      sequences_(sequences) {}
 
 absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec,
                                                          const TrainOptions& options,
@@ -68,7 +73,8 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec
   const int S = static_cast<int>(targets.size()), T = spec.timesteps, C = spec.codec.channels();
   if (S < 1) return absl::InvalidArgumentError("training data: no sequences");
   if (!(options.learning_rate > 0) || !std::isfinite(options.learning_rate)) {
-    return absl::InvalidArgumentError(absl::StrCat("learning_rate = ", options.learning_rate, "; need > 0"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("learning_rate = ", options.learning_rate, "; need > 0"));
   }
   if (!(options.dropout >= 0 && options.dropout < 1)) {
     return absl::InvalidArgumentError(absl::StrCat("dropout = ", options.dropout, "; need [0, 1)"));
@@ -79,8 +85,9 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec
   }
   for (int n = 0; n < S; ++n) {
     if (targets[n].rows() != T || targets[n].cols() != C) {
-      return absl::InvalidArgumentError(absl::StrCat("training sequence ", n, " is ", targets[n].rows(),
-                                                     " x ", targets[n].cols(), "; need ", T, " x ", C));
+      return absl::InvalidArgumentError(absl::StrCat("training sequence ", n, " is ",
+                                                     targets[n].rows(), " x ", targets[n].cols(),
+                                                     "; need ", T, " x ", C));
     }
   }
   const ParamLayout layout(spec);
@@ -91,9 +98,9 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec
   }
   for (int l = 0; l < spec.num_layers(); ++l) {
     if (state.a[l].rows() != T * S || state.a[l].cols() != 2 * spec.layers[l].z_units) {
-      return absl::InvalidArgumentError(absl::StrCat("A of layer ", l + 1, " is ", state.a[l].rows(), " x ",
-                                                     state.a[l].cols(), "; need ", T * S, " x ",
-                                                     2 * spec.layers[l].z_units));
+      return absl::InvalidArgumentError(
+          absl::StrCat("A of layer ", l + 1, " is ", state.a[l].rows(), " x ", state.a[l].cols(),
+                       "; need ", T * S, " x ", 2 * spec.layers[l].z_units));
     }
   }
 
@@ -172,7 +179,8 @@ EpochLoss Trainer::Pass(bool train) {
     shard.kernel->Forward(state_.weights.data(), fused_, in);
     if (!train) return;
     shard.weight_grad.setZero();
-    shard.kernel->Backward(state_.weights.data(), fused_, in, shard.weight_grad.data(), &shard.a_grad);
+    shard.kernel->Backward(state_.weights.data(), fused_, in, shard.weight_grad.data(),
+                           &shard.a_grad);
   });
 
   EpochLoss loss;
@@ -195,7 +203,8 @@ EpochLoss Trainer::Pass(bool train) {
     Eigen::Map<MatR<float>> grad(a_grad_flat_.data() + at, state_.a[l].rows(), state_.a[l].cols());
     for (const Shard& shard : shards_) {
       const int B = shard.inputs.rows;
-      for (int k = 0; k < T; ++k) grad.middleRows(k * S + shard.first, B) = shard.a_grad[l].middleRows(k * B, B);
+      for (int k = 0; k < T; ++k)
+        grad.middleRows(k * S + shard.first, B) = shard.a_grad[l].middleRows(k * B, B);
     }
     a_flat_.segment(at, size) = Eigen::Map<const VecX<float>>(state_.a[l].data(), size);
     at += size;

@@ -18,19 +18,19 @@ namespace glean::models {
 struct TrainOptions {
   double learning_rate = 0.001;
   double adam_epsilon = 0;  // 0: learning_rate / 10
-  double dropout = 0.5;     // probability that a frame's error is dropped; survivors scale by 1/(1-p)
+  double dropout = 0.5;  // probability that a frame's error is dropped; survivors scale by 1/(1-p)
   uint64_t seed = 0;
-  int batch_shards = 2;     // fixed split of the batch; results do not depend on `threads`
-  int threads = 0;          // 0: the hardware threads
+  int batch_shards = 2;  // fixed split of the batch; results do not depend on `threads`
+  int threads = 0;       // 0: the hardware threads
 };
 
 // Everything that a checkpoint holds: the trainable variables and Adam's state.
 struct TrainingState {
   int64_t epoch = 0;
-  VecX<float> weights;           // flat, ParamLayout order
-  std::vector<MatR<float>> a;    // per layer [T * sequences, 2 Z_l], row k * sequences + n
+  VecX<float> weights;         // flat, ParamLayout order
+  std::vector<MatR<float>> a;  // per layer [T * sequences, 2 Z_l], row k * sequences + n
   Adam<float> weights_adam;
-  Adam<float> a_adam;            // over all layers' A, concatenated in layer order
+  Adam<float> a_adam;  // over all layers' A, concatenated in layer order
 };
 
 // Losses of one epoch, as the reference prints them: sums over sequences divided by T.

@@ -1,0 +1,8 @@
+# Integration tests: they run the real binaries from build/bin.
+add_executable(train_cli_test train_cli_test.cc)
+target_link_libraries(train_cli_test PRIVATE glean::model_io glean::base glean::warnings GTest::gtest_main)
+target_compile_definitions(train_cli_test PRIVATE
+  GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(train_cli_test glean)
+gtest_discover_tests(train_cli_test PROPERTIES TIMEOUT 300)

@@ -4,11 +4,13 @@ namespace glean::models {
 
 absl::StatusOr<NetworkSpec> SpecFromProto(const glean::v1::Architecture& proto) {
   NetworkSpec spec;
-  for (const auto& l : proto.layers()) spec.layers.push_back({l.neurons(), l.z_units(), l.tau(), l.meta_prior()});
+  for (const auto& l : proto.layers())
+    spec.layers.push_back({l.neurons(), l.z_units(), l.tau(), l.meta_prior()});
   spec.w_init = proto.w_init();
   spec.timesteps = proto.timesteps();
   std::vector<DimCodec> dims;
-  for (const auto& d : proto.dims()) dims.push_back({d.name(), d.unit(), d.min(), d.max(), d.sigma(), d.bins()});
+  for (const auto& d : proto.dims())
+    dims.push_back({d.name(), d.unit(), d.min(), d.max(), d.sigma(), d.bins()});
   spec.codec = Codec(std::move(dims));
   spec.goal_dims.assign(proto.goal_dims().begin(), proto.goal_dims().end());
   if (absl::Status s = spec.Validate(); !s.ok()) return s;

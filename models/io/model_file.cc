@@ -18,15 +18,17 @@ absl::Status Corrupt(absl::string_view what) {
   return absl::DataLossError(absl::StrCat("model file: ", what));
 }
 
-void TensorToProto(const std::string& name, std::vector<int64_t> shape, const float* values, int64_t n,
-                   glean::v1::Tensor* t) {
+void TensorToProto(const std::string& name, std::vector<int64_t> shape, const float* values,
+                   int64_t n, glean::v1::Tensor* t) {
   t->set_name(name);
   for (int64_t s : shape) t->add_shape(s);
   t->mutable_values()->Add(values, values + n);
 }
 
-absl::Status CheckTensor(const glean::v1::Tensor& t, const std::string& name, const std::vector<int64_t>& shape) {
-  if (t.name() != name) return Corrupt(absl::StrCat("tensor '", t.name(), "' where '", name, "' belongs"));
+absl::Status CheckTensor(const glean::v1::Tensor& t, const std::string& name,
+                         const std::vector<int64_t>& shape) {
+  if (t.name() != name)
+    return Corrupt(absl::StrCat("tensor '", t.name(), "' where '", name, "' belongs"));
   if (std::vector<int64_t>(t.shape().begin(), t.shape().end()) != shape) {
     return Corrupt(absl::StrCat("tensor '", name, "' has shape [", absl::StrJoin(t.shape(), ", "),
                                 "]; the architecture needs [", absl::StrJoin(shape, ", "), "]"));
@@ -34,7 +36,8 @@ absl::Status CheckTensor(const glean::v1::Tensor& t, const std::string& name, co
   int64_t count = 1;
   for (int64_t s : shape) count *= s;
   if (t.values_size() != count) {
-    return Corrupt(absl::StrCat("tensor '", name, "' has ", t.values_size(), " values; its shape needs ", count));
+    return Corrupt(absl::StrCat("tensor '", name, "' has ", t.values_size(),
+                                " values; its shape needs ", count));
   }
   for (int i = 0; i < t.values_size(); ++i) {
     if (!std::isfinite(t.values(i))) {
@@ -51,13 +54,14 @@ void ModelToProto(const Model& m, glean::v1::Model* p) {
   SpecToProto(m.spec, p->mutable_architecture());
   const ParamLayout layout(m.spec);
   for (const TensorSlot& s : layout.slots()) {
-    std::vector<int64_t> shape = s.rows == 1 && s.name[0] == 'b' ? std::vector<int64_t>{s.cols}
-                                                                  : std::vector<int64_t>{s.rows, s.cols};
+    std::vector<int64_t> shape = s.rows == 1 && s.name[0] == 'b'
+                                     ? std::vector<int64_t>{s.cols}
+                                     : std::vector<int64_t>{s.rows, s.cols};
     TensorToProto(s.name, shape, m.weights.data() + s.offset, s.size(), p->add_weights());
   }
   for (size_t l = 0; l < m.a.size(); ++l) {
-    TensorToProto(absl::StrCat("A", l + 1), {m.spec.timesteps, m.sequences, m.a[l].cols()}, m.a[l].data(),
-                  m.a[l].size(), p->add_adaptation());
+    TensorToProto(absl::StrCat("A", l + 1), {m.spec.timesteps, m.sequences, m.a[l].cols()},
+                  m.a[l].data(), m.a[l].size(), p->add_adaptation());
   }
   auto* pv = p->mutable_provenance();
   pv->set_epochs(m.provenance.epochs);
@@ -75,7 +79,8 @@ void ModelToProto(const Model& m, glean::v1::Model* p) {
 
 absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
   if (p.format() != kFormat) {
-    return Corrupt(absl::StrCat("format is '", p.format(), "', not '", kFormat, "' (not a glean model file?)"));
+    return Corrupt(absl::StrCat("format is '", p.format(), "', not '", kFormat,
+                                "' (not a glean model file?)"));
   }
   Model m;
   m.name = p.name();
@@ -86,14 +91,17 @@ absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
   m.spec = *std::move(spec);
   const ParamLayout layout(m.spec);
   if (p.weights_size() != static_cast<int>(layout.slots().size())) {
-    return Corrupt(absl::StrCat(p.weights_size(), " weight tensors; the architecture needs ", layout.slots().size()));
+    return Corrupt(absl::StrCat(p.weights_size(), " weight tensors; the architecture needs ",
+                                layout.slots().size()));
   }
   m.weights.resize(layout.total());
   for (size_t i = 0; i < layout.slots().size(); ++i) {
     const TensorSlot& s = layout.slots()[i];
-    std::vector<int64_t> shape = s.name[0] == 'b' ? std::vector<int64_t>{s.cols} : std::vector<int64_t>{s.rows, s.cols};
+    std::vector<int64_t> shape =
+        s.name[0] == 'b' ? std::vector<int64_t>{s.cols} : std::vector<int64_t>{s.rows, s.cols};
     RETURN_IF_ERROR(CheckTensor(p.weights(i), s.name, shape));
-    std::copy(p.weights(i).values().begin(), p.weights(i).values().end(), m.weights.begin() + s.offset);
+    std::copy(p.weights(i).values().begin(), p.weights(i).values().end(),
+              m.weights.begin() + s.offset);
   }
   m.sequences = p.provenance().sequences();
   if (m.sequences < 1 || m.sequences > 1000000) {
@@ -105,7 +113,8 @@ absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
   }
   for (int l = 0; l < m.spec.num_layers(); ++l) {
     const int cols = 2 * m.spec.layers[l].z_units;
-    RETURN_IF_ERROR(CheckTensor(p.adaptation(l), absl::StrCat("A", l + 1), {m.spec.timesteps, m.sequences, cols}));
+    RETURN_IF_ERROR(CheckTensor(p.adaptation(l), absl::StrCat("A", l + 1),
+                                {m.spec.timesteps, m.sequences, cols}));
     MatR<float> a(m.spec.timesteps * m.sequences, cols);
     std::copy(p.adaptation(l).values().begin(), p.adaptation(l).values().end(), a.data());
     m.a.push_back(std::move(a));
@@ -130,10 +139,11 @@ void AdamToProto(const Adam<float>& adam, glean::v1::AdamState* p) {
   p->mutable_v()->Add(adam.v().data(), adam.v().data() + adam.size());
 }
 
-absl::Status AdamFromProto(const glean::v1::AdamState& p, absl::string_view what, Adam<float>* adam) {
+absl::Status AdamFromProto(const glean::v1::AdamState& p, absl::string_view what,
+                           Adam<float>* adam) {
   if (p.m_size() != adam->size() || p.v_size() != adam->size() || p.step() < 0) {
-    return absl::DataLossError(absl::StrCat("checkpoint: ", what, " Adam state has ", p.m_size(), "/",
-                                            p.v_size(), " values; need ", adam->size()));
+    return absl::DataLossError(absl::StrCat("checkpoint: ", what, " Adam state has ", p.m_size(),
+                                            "/", p.v_size(), " values; need ", adam->size()));
   }
   VecX<float> m = Eigen::Map<const VecX<float>>(p.m().data(), p.m_size());
   VecX<float> v = Eigen::Map<const VecX<float>>(p.v().data(), p.v_size());
@@ -147,7 +157,8 @@ absl::StatusOr<Model> ParseModel(absl::string_view bytes) {
   glean::v1::Model p;
   if (bytes.empty()) return Corrupt("empty file");
   if (!p.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
-    return Corrupt(absl::StrCat("cannot parse ", bytes.size(), " bytes (truncated or not a model file)"));
+    return Corrupt(
+        absl::StrCat("cannot parse ", bytes.size(), " bytes (truncated or not a model file)"));
   }
   return ModelFromProto(p);
 }
@@ -161,7 +172,8 @@ std::string SerializeModel(const Model& model) {
 absl::StatusOr<Model> ReadModelFile(absl::string_view path) {
   ASSIGN_OR_RETURN(std::string bytes, ReadFile(path));
   auto model = ParseModel(bytes);
-  if (!model.ok()) return absl::Status(model.status().code(), absl::StrCat(path, ": ", model.status().message()));
+  if (!model.ok())
+    return absl::Status(model.status().code(), absl::StrCat(path, ": ", model.status().message()));
   return model;
 }
 
@@ -179,7 +191,8 @@ absl::StatusOr<Checkpoint> ParseCheckpoint(absl::string_view bytes) {
   TrainOptions options;  // only the shapes matter here; the Adam options come from the config
   c.state = InitialState(c.model.spec, c.model.sequences, options);
   c.state.epoch = p.epoch();
-  if (c.state.epoch < 0) return absl::DataLossError(absl::StrCat("checkpoint: epoch ", c.state.epoch));
+  if (c.state.epoch < 0)
+    return absl::DataLossError(absl::StrCat("checkpoint: epoch ", c.state.epoch));
   c.state.weights = Eigen::Map<const VecX<float>>(c.model.weights.data(), c.model.weights.size());
   c.state.a = c.model.a;
   RETURN_IF_ERROR(AdamFromProto(p.weights_adam(), "weights", &c.state.weights_adam));

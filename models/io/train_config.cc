@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "absl/strings/str_cat.h"
 #include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "base/atomic_file.h"
 #include "base/status_macros.h"
 #include "glean/v1/model.pb.h"
@@ -18,7 +18,8 @@ namespace {
 class FirstError : public google::protobuf::io::ErrorCollector {
  public:
   void AddError(int line, int column, const std::string& message) override {
-    if (error_.empty()) error_ = absl::StrCat("line ", line + 1, " column ", column + 1, ": ", message);
+    if (error_.empty())
+      error_ = absl::StrCat("line ", line + 1, " column ", column + 1, ": ", message);
   }
   const std::string& error() const { return error_; }
 
@@ -51,11 +52,14 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::strin
     return Bad(absl::StrCat("learning_rate = ", p.learning_rate(), "; need (0, 10)"));
   }
   c.options.adam_epsilon = p.adam_epsilon();
-  if (p.adam_epsilon() < 0) return Bad(absl::StrCat("adam_epsilon = ", p.adam_epsilon(), "; need >= 0"));
+  if (p.adam_epsilon() < 0)
+    return Bad(absl::StrCat("adam_epsilon = ", p.adam_epsilon(), "; need >= 0"));
   c.epochs = p.epochs();
-  if (c.epochs < 1 || c.epochs > 1000000000) return Bad(absl::StrCat("epochs = ", c.epochs, "; need 1..1e9"));
+  if (c.epochs < 1 || c.epochs > 1000000000)
+    return Bad(absl::StrCat("epochs = ", c.epochs, "; need 1..1e9"));
   c.options.dropout = p.dropout();
-  if (!(p.dropout() >= 0 && p.dropout() < 1)) return Bad(absl::StrCat("dropout = ", p.dropout(), "; need [0, 1)"));
+  if (!(p.dropout() >= 0 && p.dropout() < 1))
+    return Bad(absl::StrCat("dropout = ", p.dropout(), "; need [0, 1)"));
   c.options.seed = p.seed();
   c.options.batch_shards = p.batch_shards() == 0 ? 2 : p.batch_shards();
   if (c.options.batch_shards < 1 || c.options.batch_shards > 256) {
@@ -66,7 +70,8 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::strin
     return Bad(absl::StrCat("checkpoint_interval = ", c.checkpoint_interval, "; need >= 0"));
   }
   c.progress_interval = p.progress_interval() == 0 ? 100 : p.progress_interval();
-  if (c.progress_interval < 1) return Bad(absl::StrCat("progress_interval = ", p.progress_interval(), "; need >= 1"));
+  if (c.progress_interval < 1)
+    return Bad(absl::StrCat("progress_interval = ", p.progress_interval(), "; need >= 1"));
   if (p.train_data().empty()) return Bad("train_data is empty");
   c.train_data = absl::StartsWith(p.train_data(), "/") || base_dir.empty()
                      ? p.train_data()
@@ -78,9 +83,12 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::strin
 absl::StatusOr<TrainConfig> ReadTrainConfig(absl::string_view path) {
   ASSIGN_OR_RETURN(std::string text, ReadFile(path));
   const size_t slash = path.rfind('/');
-  const std::string dir = slash == absl::string_view::npos ? "." : std::string(path.substr(0, slash));
+  const std::string dir =
+      slash == absl::string_view::npos ? "." : std::string(path.substr(0, slash));
   auto config = ParseTrainConfig(text, dir);
-  if (!config.ok()) return absl::Status(config.status().code(), absl::StrCat(path, ": ", config.status().message()));
+  if (!config.ok())
+    return absl::Status(config.status().code(),
+                        absl::StrCat(path, ": ", config.status().message()));
   return config;
 }
 

@@ -21,7 +21,7 @@ struct TrainConfig {
   int64_t progress_interval = 100;
   std::string train_data;  // resolved against the config's directory
   PlanDefaults plan_defaults;
-  std::string text;        // the config as given
+  std::string text;  // the config as given
 };
 
 // Parses and validates; errors name the field and the value. `base_dir` resolves a relative

@@ -50,13 +50,17 @@ TEST(TrainConfigTest, ParsesAndAppliesDefaults) {
 }
 
 TEST(TrainConfigTest, RejectsBadFieldsNamingThem) {
-  ExpectInvalid(With("layers { neurons: 20 z_units: 2 tau: 4 meta_prior: 0.01 }\n    layers { neurons: 10 z_units: 1 tau: 8 meta_prior: 0.005 }", ""),
+  ExpectInvalid(With("layers { neurons: 20 z_units: 2 tau: 4 meta_prior: 0.01 }\n    layers { "
+                     "neurons: 10 z_units: 1 tau: 8 meta_prior: 0.005 }",
+                     ""),
                 "layers is empty");
   ExpectInvalid(With("tau: 8", "tau: -2"), "layer 2 tau = -2");
   ExpectInvalid(With("neurons: 20", "neurons: 0"), "layer 1 neurons = 0");
-  ExpectInvalid(With("sigma: 0.005 bins: 10 }\n    dims { name: \"y\"", "sigma: -1 bins: 10 }\n    dims { name: \"y\""),
+  ExpectInvalid(With("sigma: 0.005 bins: 10 }\n    dims { name: \"y\"",
+                     "sigma: -1 bins: 10 }\n    dims { name: \"y\""),
                 "sigma = -1");
-  ExpectInvalid(With("min: 0 max: 1 sigma: 0.005 bins: 10 }\n  }", "min: 2 max: 1 sigma: 0.005 bins: 10 }\n  }"),
+  ExpectInvalid(With("min: 0 max: 1 sigma: 0.005 bins: 10 }\n  }",
+                     "min: 2 max: 1 sigma: 0.005 bins: 10 }\n  }"),
                 "'y'");
   ExpectInvalid(With("learning_rate: 0.001", "learning_rate: 0"), "learning_rate = 0");
   ExpectInvalid(With("epochs: 100", "epochs: -5"), "epochs = -5");
@@ -72,9 +76,10 @@ TEST(TrainConfigTest, ReportsTextFormatErrorsWithTheirPosition) {
 }
 
 TEST(TrainConfigTest, ShippedConfigsParse) {
-  for (const char* name : {"branching_weak", "branching_intermediate", "branching_strong", "arm_weak",
-                           "arm_intermediate", "arm_strong"}) {
-    auto c = ReadTrainConfig(std::string(GLEAN_SOURCE_DIR "/models/configs/") + name + ".textproto");
+  for (const char* name : {"branching_weak", "branching_intermediate", "branching_strong",
+                           "arm_weak", "arm_intermediate", "arm_strong"}) {
+    auto c =
+        ReadTrainConfig(std::string(GLEAN_SOURCE_DIR "/models/configs/") + name + ".textproto");
     ASSERT_TRUE(c.ok()) << name << ": " << c.status();
     EXPECT_EQ(c->name, name);
   }

@@ -1,0 +1,96 @@
+// One training epoch (forward, BPTT, Adam) of the paper's networks, on 1 and 2 threads.
+//   2D:  60 sequences x 30 steps, 2 dims x 10 bins (the shipped dataset)
+//   arm: 120 sequences x 80 steps, 17 dims x 10 bins (smooth synthetic trajectories of the
+//        demonstrations' shape; the numbers do not depend on the values)
+#include <cmath>
+
+#include "benchmark/benchmark.h"
+#include "models/dataset.h"
+#include "models/reference_specs.h"
+#include "models/trainer.h"
+
+namespace glean::models {
+namespace {
+
+NetworkSpec ArmSpec() {
+  NetworkSpec spec;
+  spec.layers = {{30, 3, 2.0, 0.0008}, {20, 2, 4.0, 0.0004}, {10, 1, 8.0, 0.0002}};
+  spec.w_init = 0.001;
+  spec.timesteps = 80;
+  std::vector<DimCodec> dims;
+  for (int j = 0; j < 17; ++j) dims.push_back({"d" + std::to_string(j), "", -30, 120, 220, 10});
+  spec.codec = Codec(dims);
+  return spec;
+}
+
+std::vector<MatR<double>> ArmTargets(const NetworkSpec& spec) {
+  std::vector<MatR<double>> out;
+  for (int n = 0; n < 120; ++n) {
+    Trajectory raw(spec.timesteps, 17);
+    for (int k = 0; k < spec.timesteps; ++k) {
+      for (int j = 0; j < 17; ++j)
+        raw(k, j) = 45 + 40 * std::sin(0.05 * k * (1 + j % 5) + 0.3 * n + j);
+    }
+    out.push_back(*spec.codec.Encode(raw));
+  }
+  return out;
+}
+
+// Multiply-adds of one forward pass per (sequence, step), counted on the unfused network; an
+// epoch is counted as three forward passes (forward + backward), the usual convention.
+double ForwardFlopsPerRowStep(const NetworkSpec& spec) {
+  double f = 0;
+  for (int l = 0; l < spec.num_layers(); ++l) {
+    const double n = spec.layers[l].neurons, z = spec.layers[l].z_units;
+    const double up = l + 1 < spec.num_layers() ? spec.layers[l + 1].neurons : 0;
+    f += 2 * z * n + 2 * n * n + 2 * up * n + 2 * n * n + 4 * n * z;
+  }
+  return f + 2.0 * spec.layers[0].neurons * spec.codec.channels();
+}
+
+void RunEpochs(benchmark::State& st, const NetworkSpec& spec,
+               const std::vector<MatR<double>>& targets) {
+  TrainOptions options;
+  options.threads = static_cast<int>(st.range(0));
+  options.batch_shards = 2;
+  auto trainer =
+      *Trainer::Create(spec, options, targets, InitialState(spec, targets.size(), options));
+  for (int i = 0; i < 20; ++i) trainer->RunEpoch();  // warm up
+  for (auto _ : st) benchmark::DoNotOptimize(trainer->RunEpoch().reconstruction);
+  const double flops = 3 * ForwardFlopsPerRowStep(spec) * spec.timesteps * targets.size();
+  st.counters["ms_per_epoch"] = benchmark::Counter(
+      1e3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  st.counters["GFLOPs"] =
+      benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_TrainEpoch2D(benchmark::State& st) {
+  const NetworkSpec spec = Branching2dSpec(0.01, 0.005, 0.01);
+  const auto data =
+      LoadDataset(GLEAN_SOURCE_DIR "/data/branching_path/train/path_2g_60_softmax10.npy",
+                  spec.codec, spec.timesteps);
+  RunEpochs(st, spec, data->encoded);
+}
+
+void BM_TrainEpochArm(benchmark::State& st) {
+  const NetworkSpec spec = ArmSpec();
+  RunEpochs(st, spec, ArmTargets(spec));
+}
+
+BENCHMARK(BM_TrainEpoch2D)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TrainEpochArm)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace glean::models
+
+BENCHMARK_MAIN();

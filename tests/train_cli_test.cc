@@ -1,0 +1,155 @@
+// `glean train` and `glean generate` as a user runs them: a real process, stopped by SIGTERM and
+// resumed, must end bit-identical to an uninterrupted run.
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "base/atomic_file.h"
+#include "gtest/gtest.h"
+#include "models/io/model_file.h"
+
+namespace glean {
+namespace {
+
+const std::string kGlean = GLEAN_BIN_DIR "/glean";
+
+std::string TempDir() {
+  std::string templ = std::string(::testing::TempDir()) + "/train_cli_XXXXXX";
+  return ::mkdtemp(templ.data());
+}
+
+std::string WriteConfig(const std::string& dir, int epochs) {
+  const std::string path = dir + "/tiny.textproto";
+  const std::string text = std::string(R"pb(
+                             name: "tiny"
+                             architecture {
+                               layers { neurons: 20 z_units: 2 tau: 4 meta_prior: 0.01 }
+                               layers { neurons: 10 z_units: 1 tau: 8 meta_prior: 0.005 }
+                               w_init: 0.01
+                               timesteps: 30
+                               dims { name: "x" min: 0 max: 1 sigma: 0.005 bins: 10 }
+                               dims { name: "y" min: 0 max: 1 sigma: 0.005 bins: 10 }
+                             }
+                             learning_rate: 0.001
+                             dropout: 0.5
+                             seed: 11
+                             checkpoint_interval: 200
+                             progress_interval: 200
+                             train_data: ")pb") +
+                           GLEAN_SOURCE_DIR
+                           "/data/branching_path/train/path_2g_60_softmax10.npy\"\n" +
+                           "epochs: " + std::to_string(epochs) + "\n";
+  EXPECT_TRUE(WriteFileAtomically(path, text).ok());
+  return path;
+}
+
+pid_t Spawn(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int Wait(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int RunToExit(const std::vector<std::string>& args) { return Wait(Spawn(args)); }
+
+bool Exists(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+TEST(TrainCliTest, StoppedAndResumedEndsBitIdentical) {
+  const std::string dir = TempDir();
+  const std::string config = WriteConfig(dir, 6000);
+  ASSERT_EQ(
+      RunToExit({kGlean, "train", "--config", config, "--out", dir + "/whole", "--threads", "2"}),
+      0);
+
+  const pid_t pid =
+      Spawn({kGlean, "train", "--config", config, "--out", dir + "/parts", "--threads", "1"});
+  for (int i = 0; i < 3000 && !Exists(dir + "/parts/checkpoint.pb"); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(Exists(dir + "/parts/checkpoint.pb")) << "no checkpoint within 30 s";
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(Wait(pid), 130) << "a stopped run exits 130 after writing its checkpoint";
+  auto bytes = ReadFile(dir + "/parts/checkpoint.pb");
+  ASSERT_TRUE(bytes.ok());
+  auto stopped = models::ParseCheckpoint(*bytes);
+  ASSERT_TRUE(stopped.ok()) << stopped.status();
+  EXPECT_LT(stopped->state.epoch, 6000);
+  EXPECT_FALSE(Exists(dir + "/parts/model.pb"));
+
+  ASSERT_EQ(RunToExit({kGlean, "train", "--config", config, "--out", dir + "/parts", "--resume",
+                       "--threads", "2"}),
+            0);
+  auto whole = models::ReadModelFile(dir + "/whole/model.pb");
+  auto parts = models::ReadModelFile(dir + "/parts/model.pb");
+  ASSERT_TRUE(whole.ok() && parts.ok());
+  EXPECT_EQ(whole->provenance.epochs, 6000);
+  EXPECT_EQ(parts->provenance.epochs, 6000);
+  EXPECT_EQ(whole->weights, parts->weights);
+  for (size_t l = 0; l < whole->a.size(); ++l)
+    EXPECT_EQ(whole->a[l], parts->a[l]) << "A of layer " << l + 1;
+  EXPECT_EQ(whole->provenance.final_reconstruction, parts->provenance.final_reconstruction);
+}
+
+TEST(TrainCliTest, ResumeRefusesAChangedConfig) {
+  const std::string dir = TempDir();
+  ASSERT_EQ(RunToExit({kGlean, "train", "--config", WriteConfig(dir, 200), "--out", dir + "/run"}),
+            0);
+  EXPECT_EQ(RunToExit({kGlean, "train", "--config", WriteConfig(dir, 400), "--out", dir + "/run",
+                       "--resume"}),
+            1);
+}
+
+TEST(TrainCliTest, BadInputFailsCleanly) {
+  const std::string dir = TempDir();
+  EXPECT_EQ(
+      RunToExit({kGlean, "train", "--config", dir + "/missing.textproto", "--out", dir + "/x"}), 1);
+  ASSERT_TRUE(WriteFileAtomically(dir + "/bad.pb", "not a model").ok());
+  EXPECT_EQ(RunToExit({kGlean, "generate", "--model", dir + "/bad.pb"}), 1);
+  EXPECT_EQ(RunToExit({kGlean, "generate", "--model", dir + "/bad.pb", "--mode", "sideways"}), 1);
+  EXPECT_EQ(RunToExit({kGlean, "frobnicate"}), 2);
+}
+
+TEST(TrainCliTest, GeneratesFromATrainedModel) {
+  const std::string dir = TempDir();
+  ASSERT_EQ(RunToExit({kGlean, "train", "--config", WriteConfig(dir, 200), "--out", dir + "/run"}),
+            0);
+  for (const char* mode : {"prior", "posterior", "target"}) {
+    const std::string out = dir + "/" + mode + ".csv";
+    ASSERT_EQ(RunToExit({kGlean, "generate", "--model", dir + "/run/model.pb", "--mode", mode,
+                         "--samples", "7", "--sequence", "3", "--out", out}),
+              0)
+        << mode;
+    auto csv = ReadFile(out);
+    ASSERT_TRUE(csv.ok());
+    const size_t lines = std::count(csv->begin(), csv->end(), '\n');
+    EXPECT_EQ(lines, 31u) << mode << ": a header and 30 steps";
+  }
+  EXPECT_EQ(RunToExit({kGlean, "generate", "--model", dir + "/run/model.pb", "--mode", "target",
+                       "--sequence", "60"}),
+            1)
+      << "the model has sequences 0..59";
+}
+
+}  // namespace
+}  // namespace glean
