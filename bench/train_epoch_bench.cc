@@ -58,8 +58,6 @@ void RunEpochs(benchmark::State& st, const NetworkSpec& spec,
   for (int i = 0; i < 20; ++i) trainer->RunEpoch();  // warm up
   for (auto _ : st) benchmark::DoNotOptimize(trainer->RunEpoch().reconstruction);
   const double flops = 3 * ForwardFlopsPerRowStep(spec) * spec.timesteps * targets.size();
-  st.counters["ms_per_epoch"] = benchmark::Counter(
-      1e3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   st.counters["GFLOPs"] =
       benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }

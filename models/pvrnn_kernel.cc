@@ -80,6 +80,12 @@ PvrnnKernel<S>::PvrnnKernel(const NetworkSpec& spec, const ParamLayout& layout, 
   group_max_.resize(TB * spec.codec.raw_dims());
   group_sum_.resize(TB * spec.codec.raw_dims());
   group_w_.resize(TB * spec.codec.raw_dims());
+  group_rows_.resize(TB, spec.codec.raw_dims());
+  spread_rows_.resize(TB, C_);
+  group_of_channel_.setZero(C_, spec.codec.raw_dims());
+  for (int j = 0; j < spec.codec.raw_dims(); ++j) {
+    group_of_channel_.block(spec.codec.offset(j), j, spec.codec.dim(j).bins, 1).setOnes();
+  }
   loss_.complexity.assign(L_, 0.0);
   loss_.row_loss.resize(rows_);
 }
@@ -169,12 +175,47 @@ void PvrnnKernel<S>::Forward(const S* w, const FusedWeights<S>& fused, const Sha
 
 template <typename S>
 void PvrnnKernel<S>::OutputLoss(const S* w, const ShardInputs<S>& in, int r0, int n) {
-  const int D = spec_.codec.raw_dims(), G = n * D;
-  const Eigen::Index at = static_cast<Eigen::Index>(r0) * C_;
   auto o = x_.middleRows(r0, n);
   o.noalias() = d_.middleRows(r0, n).leftCols(spec_.layers[0].neurons) *
                 WeightTensor(layout_, w, layout_.Wout());
   o.rowwise() += WeightTensor(layout_, w, layout_.bout()).row(0);
+  // exp() of logits this small neither overflows nor underflows float, so the softmax needs no
+  // max subtraction and can run on whole rows; larger logits take the per-group stable path.
+  if (o.cwiseAbs().maxCoeff() < S(60)) {
+    OutputLossRows(in, r0, n);
+  } else {
+    OutputLossGroups(in, r0, n);
+  }
+}
+
+template <typename S>
+void PvrnnKernel<S>::OutputLossRows(const ShardInputs<S>& in, int r0, int n) {
+  auto x = x_.middleRows(r0, n);
+  auto log_ratio = lr_.middleRows(r0, n);
+  auto grad = go_.middleRows(r0, n);
+  auto group = group_rows_.topRows(n);  // [n, D] per-group sums
+  auto spread = spread_rows_.topRows(n);  // [n, C] a per-group value in each of its bins
+  log_ratio = in.log_target.middleRows(r0, n) - x;
+  x = x.array().exp();
+  group.noalias() = x * group_of_channel_;
+  spread.noalias() = group * group_of_channel_.transpose();
+  x.array() /= spread.array();
+  spread.noalias() = group.array().log().matrix() * group_of_channel_.transpose();
+  log_ratio += spread;  // + logsumexp of the group
+  const auto weighted =
+      in.weighted_target.middleRows(r0, n).array().colwise() * in.frame_weight.segment(r0, n).array();
+  const auto lr = log_ratio.array();
+  grad.array() = ((lr >= S(kLogClipLo)) && (lr <= S(kLogClipHi))).select(weighted, S(0));
+  row_rec_.segment(r0, n) = (weighted * lr.max(S(kLogClipLo)).min(S(kLogClipHi))).rowwise().sum();
+  group.noalias() = grad * group_of_channel_;
+  spread.noalias() = group * group_of_channel_.transpose();
+  grad.array() = x.array() * spread.array() - grad.array();
+}
+
+template <typename S>
+void PvrnnKernel<S>::OutputLossGroups(const ShardInputs<S>& in, int r0, int n) {
+  const int D = spec_.codec.raw_dims(), G = n * D;
+  const Eigen::Index at = static_cast<Eigen::Index>(r0) * C_;
 
   // Each row of these views is one (row, dim) group of Q bins.
   Eigen::Map<MatR<S>> x(x_.data() + at, G, Q_);

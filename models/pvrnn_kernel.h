@@ -84,7 +84,10 @@ class PvrnnKernel {
   const MatR<S>& kl() const { return kl_; }
 
  private:
+  // The output logits, softmax and reconstruction loss of rows [r0, r0 + n).
   void OutputLoss(const S* weights, const ShardInputs<S>& inputs, int r0, int n);
+  void OutputLossRows(const ShardInputs<S>& inputs, int r0, int n);
+  void OutputLossGroups(const ShardInputs<S>& inputs, int r0, int n);
 
   const NetworkSpec& spec_;
   const ParamLayout& layout_;
@@ -100,6 +103,8 @@ class PvrnnKernel {
   VecX<S> row_rec_;  // [T*B] reconstruction per row and step
   // Scratch.
   VecX<S> group_max_, group_sum_, group_w_;
+  MatR<S> group_rows_, spread_rows_;
+  MatR<S> group_of_channel_;  // [C, D]: 1 where channel c belongs to dim j
   MatR<S> s_, ds_, dz_;
   ShardLoss<S> loss_;
   // Complexity-term gradients per layer, [T*B, 2Z] for A and [T*B, 2Z] for the prior logits.
