@@ -119,10 +119,11 @@ absl::StatusOr<Generation> Generate(const NetworkSpec& spec, const std::vector<f
       for (int n = 0; n < B; ++n)
         a[l].row(n) = trained_a[l].row(request.target_sequence).cast<double>();
     }
-    eps_q[l].resize(T * B, Z);
-    eps_p[l].resize(T * B, Z);
-    FillNormals(q, l, 0, B, T, &eps_q[l]);
-    FillNormals(p, l, 0, B, T, &eps_p[l]);
+    MatR<double> noise(Z, T * B);
+    FillNormals(q, l, 0, B, T, &noise);
+    eps_q[l] = noise.transpose();
+    FillNormals(p, l, 0, B, T, &noise);
+    eps_p[l] = noise.transpose();
   }
   const int posterior_steps = request.mode == GenerationMode::kPosterior ? T
                               : request.mode == GenerationMode::kTarget  ? 1

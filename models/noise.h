@@ -22,7 +22,8 @@ inline CounterRng NoiseStream(uint64_t seed, NoisePurpose purpose, uint64_t epoc
   return CounterRng(seed, static_cast<uint64_t>(purpose)).Substream(epoch);
 }
 
-// Fills `out` ([T*B, Z], step-major rows) with standard normals. Batch row i is global row
+// Fills `out` ([Z, T*B], column k*B + i for batch row i at step k) with standard normals. Batch
+// row i is global row
 // `first_row + i` of `total_rows`, so a shard draws exactly what the whole batch would.
 // Box-Muller from two counter uniforms per value; float precision is ample for noise.
 template <typename S>

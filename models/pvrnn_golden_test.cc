@@ -44,15 +44,15 @@ struct GoldenSetup {
     const int max_z = spec.max_z();
     for (int l = 0; l < L; ++l) {
       const int Z = spec.layers[l].z_units;
-      MatR<S> a(T * kSeqs, 2 * Z), eps(T * kSeqs, Z);
+      MatR<S> a(2 * Z, T * kSeqs), eps(Z, T * kSeqs);
       for (int t = 0; t < T; ++t) {
         for (int n = 0; n < kSeqs; ++n) {
           for (int c = 0; c < 2 * Z; ++c) {
             const int flat = ((t * (L + 1) + (l + 1)) * kSeqs + n) * (2 * max_z) + c;
-            a(t * kSeqs + n, c) = static_cast<S>(0.3 * std::sin(0.13 * flat + 0.5));
+            a(c, t * kSeqs + n) = static_cast<S>(0.3 * std::sin(0.13 * flat + 0.5));
           }
           for (int j = 0; j < Z; ++j) {
-            eps(t * kSeqs + n, j) =
+            eps(j, t * kSeqs + n) =
                 static_cast<S>(std::sin(0.37 * t + 1.1 * n + 2.3 * (l + 1) + 0.7 * j + 0.2));
           }
         }
@@ -68,15 +68,15 @@ struct GoldenSetup {
   template <typename F>
   void SetTargets(const std::vector<MatR<double>>& seqs, F keep) {
     const int T = spec.timesteps, C = spec.codec.channels();
-    inputs.weighted_target.setZero(T * kSeqs, C);
-    inputs.log_target.setZero(T * kSeqs, C);
+    inputs.weighted_target.setZero(C, T * kSeqs);
+    inputs.log_target.setZero(C, T * kSeqs);
     for (int k = 0; k < T; ++k) {
       for (int n = 0; n < kSeqs; ++n) {
         if (!keep(k, n)) continue;
         for (int c = 0; c < C; ++c) {
           const double v = seqs[n](k, c);
-          inputs.weighted_target(k * kSeqs + n, c) = static_cast<S>(v);
-          inputs.log_target(k * kSeqs + n, c) =
+          inputs.weighted_target(c, k * kSeqs + n) = static_cast<S>(v);
+          inputs.log_target(c, k * kSeqs + n) =
               v > 0 ? static_cast<S>(std::log(static_cast<S>(v))) : S(0);
         }
       }
@@ -202,9 +202,9 @@ TYPED_TEST(GoldenTest, Gradients) {
   kernel.Backward(g.weights.data(), fused, g.inputs, wg.data(), &ag);
   // The golden gradients are central differences with h = 1e-6 in float64, good to ~1e-7.
   const double tol = std::is_same_v<S, float> ? 1e-4 : 1e-6;
-  ExpectRel<S>(ag[0](0 * kSeqs + 0, 0), 0.01155372, tol, "dA[0,1,0,0]");
-  ExpectRel<S>(ag[0](5 * kSeqs + 1, 2), -0.009171472, tol, "dA[5,1,1,2]");
-  ExpectRel<S>(ag[1](29 * kSeqs + 2, 1), 0.007153388, tol, "dA[29,2,2,1]");
+  ExpectRel<S>(ag[0](0, 0 * kSeqs + 0), 0.01155372, tol, "dA[0,1,0,0]");
+  ExpectRel<S>(ag[0](2, 5 * kSeqs + 1), -0.009171472, tol, "dA[5,1,1,2]");
+  ExpectRel<S>(ag[1](1, 29 * kSeqs + 2), 0.007153388, tol, "dA[29,2,2,1]");
   const TensorSlot& wout = g.layout.slots()[g.layout.Wout()];
   ExpectRel<S>(wg[wout.offset + 3 * wout.cols + 7], -0.0293519, tol, "dWout[3,7]");
   const TensorSlot& bh1 = g.layout.slots()[g.layout.layer(0).bh];
@@ -217,8 +217,8 @@ TEST(GoldenGeneratorTest, PriorMode) {
   const int T = g.spec.timesteps;
   std::vector<MatR<double>> a, eps_q, eps_p;
   for (int l = 0; l < g.spec.num_layers(); ++l) {
-    a.push_back(g.inputs.a[l].cast<double>());
-    eps_q.push_back(g.inputs.eps[l].cast<double>());
+    a.push_back(g.inputs.a[l].transpose().cast<double>());
+    eps_q.push_back(g.inputs.eps[l].transpose().cast<double>());
     MatR<double> e(T * kSeqs, g.spec.layers[l].z_units);
     for (int t = 0; t < T; ++t) {
       for (int n = 0; n < kSeqs; ++n) {

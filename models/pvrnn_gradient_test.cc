@@ -19,7 +19,7 @@ struct RandomSetup {
   std::vector<double> weights;
   ShardInputs<double> inputs;
 
-  explicit RandomSetup(bool plan_form) {
+  RandomSetup(bool plan_form, double logit_scale) {
     spec.layers = {{5, 2, 2.0, 0.1}, {4, 1, 3.0, 0.05}, {3, 2, 5.0, 0.02}};
     spec.w_init = 0.03;
     spec.timesteps = 6;
@@ -30,10 +30,14 @@ struct RandomSetup {
     std::uniform_real_distribution<double> unit(0, 1);
     weights.resize(layout->total());
     for (double& w : weights) w = normal(rng);
+    // Large output weights push logits past the range of the whole-row softmax, onto the
+    // per-group stable path.
+    const TensorSlot& wout = layout->slots()[layout->Wout()];
+    for (int i = 0; i < wout.size(); ++i) weights[wout.offset + i] *= logit_scale;
     const int T = spec.timesteps;
     inputs.rows = kRows;
     for (const LayerSpec& l : spec.layers) {
-      MatR<double> a(T * kRows, 2 * l.z_units), eps(T * kRows, l.z_units);
+      MatR<double> a(2 * l.z_units, T * kRows), eps(l.z_units, T * kRows);
       for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = normal(rng);
       for (Eigen::Index i = 0; i < eps.size(); ++i) eps.data()[i] = normal(rng);
       inputs.a.push_back(a);
@@ -41,7 +45,7 @@ struct RandomSetup {
     }
     Trajectory raw(T * kRows, 2);
     for (int r = 0; r < T * kRows; ++r) raw(r, 0) = -1 + 2 * unit(rng), raw(r, 1) = 10 * unit(rng);
-    const MatR<double> target = *spec.codec.Encode(raw);
+    const MatR<double> target = spec.codec.Encode(raw)->transpose();
     inputs.weighted_target = target;
     inputs.log_target = target.array().log();
     inputs.frame_weight.resize(T * kRows);
@@ -54,7 +58,7 @@ struct RandomSetup {
       if (!plan_form || k == 0 || k == T - 1) inputs.scored_steps.push_back(k);
     }
     if (plan_form) {  // the goal frame gives only dim 1, as an arm goal gives only some dims
-      inputs.weighted_target.bottomRows(kRows).leftCols(5).setZero();
+      inputs.weighted_target.rightCols(kRows).topRows(5).setZero();
     }
   }
 
@@ -69,8 +73,8 @@ struct RandomSetup {
   }
 };
 
-void CheckAllGradients(bool plan_form) {
-  RandomSetup s(plan_form);
+void CheckAllGradients(bool plan_form, double logit_scale = 1) {
+  RandomSetup s(plan_form, logit_scale);
   FusedWeights<double> fused;
   fused.Compute(s.spec, *s.layout, s.weights.data());
   PvrnnKernel<double> kernel(s.spec, *s.layout, kRows);
@@ -106,6 +110,22 @@ void CheckAllGradients(bool plan_form) {
 TEST(PvrnnGradientTest, TrainingFormMatchesFiniteDifferences) { CheckAllGradients(false); }
 
 TEST(PvrnnGradientTest, PlanFormMatchesFiniteDifferences) { CheckAllGradients(true); }
+
+TEST(PvrnnGradientTest, LargeLogitsMatchFiniteDifferences) {
+  RandomSetup s(false, 40);
+  FusedWeights<double> fused;
+  fused.Compute(s.spec, *s.layout, s.weights.data());
+  PvrnnKernel<double> kernel(s.spec, *s.layout, kRows);
+  kernel.Forward(s.weights.data(), fused, s.inputs);
+  ASSERT_TRUE(kernel.output().allFinite());
+  const MatR<double> logits =
+      (kernel.d().leftCols(s.spec.layers[0].neurons) *
+       WeightTensor(*s.layout, s.weights.data(), s.layout->Wout()))
+          .rowwise() +
+      WeightTensor(*s.layout, s.weights.data(), s.layout->bout()).row(0);
+  ASSERT_GT(logits.cwiseAbs().maxCoeff(), 60) << "the stable path must be the one tested";
+  CheckAllGradients(false, 40);
+}
 
 }  // namespace
 }  // namespace glean::models

@@ -1,10 +1,12 @@
 // The PV-RNN's forward pass, loss and hand-written BPTT for one shard of batch rows
 // (pvrnn-reference.md sec. 2-3), batched so that every weight is a GEMM operand.
 //
-// Rows are laid out step-major: row k*B + i is batch row i at step k, so one step's rows are one
-// contiguous block. z comes from the posterior (A) at every step, as in training and planning;
-// then z, the prior and the output do not feed the recurrence, so they are computed for all steps
-// in a few large GEMMs, and only the stacked d of all layers is carried step by step.
+// Batch row i at step k is column (or row) r = k*B + i. z comes from the posterior (A) at every
+// step, as in training and planning; then z, the prior and the output do not feed the
+// recurrence, so they are computed for all steps at once and only the stacked d of all layers is
+// carried step by step. The stacked d and h are [T*B, Ntot] (one step = one contiguous block of
+// rows); everything per z unit or per output channel is stored transposed, [units, T*B], so that
+// the elementwise work and the per-group softmax run along contiguous rows of T*B values.
 #ifndef GLEAN_MODELS_PVRNN_KERNEL_H_
 #define GLEAN_MODELS_PVRNN_KERNEL_H_
 
@@ -27,8 +29,8 @@ Eigen::Map<MatR<S>> WeightTensor(const ParamLayout& layout, S* flat, int slot) {
   return Eigen::Map<MatR<S>>(flat + t.offset, t.rows, t.cols);
 }
 
-// Products of weights that the recurrence uses, computed once per weight update and shared by
-// every shard. Owned by the caller; read-only during a pass.
+// Products of weights that the passes use, computed once per weight update and shared by every
+// shard. Owned by the caller; read-only during a pass.
 template <typename S>
 struct FusedWeights {
   // Stacked d_{k-1} (all layers) -> the h_k increment: M = [Wcl Wh | Whl Wh] scaled by 1/tau.
@@ -36,6 +38,11 @@ struct FusedWeights {
   MatR<S> backward;  // diag(1/tau) M^T, for dH_k -> dL/dd_{k-1}
   RowVecX<S> decay;  // 1 - 1/tau per stacked unit
   RowVecX<S> inv_tau;
+  // Per layer: z -> h increment, Wz Wh / tau [Z, N]; the biases' part, ((bz + bcl + bhl) Wh + bh) / tau.
+  std::vector<MatR<S>> z_to_h;
+  std::vector<RowVecX<S>> bias_to_h;
+  // Per layer: Wz Wh [Z, N], for the gradient on z.
+  std::vector<MatR<S>> z_to_u;
 
   void Compute(const NetworkSpec& spec, const ParamLayout& layout, const S* weights);
 };
@@ -44,10 +51,10 @@ struct FusedWeights {
 template <typename S>
 struct ShardInputs {
   int rows = 0;                   // B
-  std::vector<MatR<S>> a;         // per layer [T*B, 2 Z_l]: sigma pre-activations, then mu
-  std::vector<MatR<S>> eps;       // per layer [T*B, Z_l]: posterior noise
-  MatR<S> weighted_target;        // [T*B, C]: target times the channel mask
-  MatR<S> log_target;             // [T*B, C]: ln(target), 0 where the target is 0
+  std::vector<MatR<S>> a;         // per layer [2 Z_l, T*B]: sigma pre-activations, then mu
+  std::vector<MatR<S>> eps;       // per layer [Z_l, T*B]: posterior noise
+  MatR<S> weighted_target;        // [C, T*B]: target times the channel mask
+  MatR<S> log_target;             // [C, T*B]: ln(target), 0 where the target is 0
   VecX<S> frame_weight;           // [T*B]: the weight of e_{n,k}; steps never scored are 0
   std::vector<int> scored_steps;  // steps whose output the loss reads, ascending
 };
@@ -69,45 +76,42 @@ class PvrnnKernel {
   // The forward pass and the loss. REQUIRES: inputs.rows == rows().
   void Forward(const S* weights, const FusedWeights<S>& fused, const ShardInputs<S>& inputs);
 
-  // BPTT of the loss of the last Forward. Adds weight gradients to `weight_grad` (flat, the
-  // layout's size) and writes the A gradients (per layer, the shape of inputs.a).
+  // BPTT of the loss of the last Forward (once per Forward). Adds weight gradients to
+  // `weight_grad` (flat, the layout's size) and writes the A gradients (per layer, the shape of
+  // inputs.a).
   void Backward(const S* weights, const FusedWeights<S>& fused, const ShardInputs<S>& inputs,
                 S* weight_grad, std::vector<MatR<S>>* a_grad);
 
   int rows() const { return rows_; }
   const ShardLoss<S>& loss() const { return loss_; }
-  // Softmax outputs [T*B, C]; only rows of scored steps are filled.
-  const MatR<S>& output() const { return x_; }
+  // Softmax outputs as [T*B, C]; only rows of scored steps are filled.
+  Eigen::Transpose<const MatR<S>> output() const { return x_.transpose(); }
   // Stacked d of all layers [T*B, Ntot].
   const MatR<S>& d() const { return d_; }
-  // Unweighted KL(q||p) summed over the units of each layer: [T*B, L].
-  const MatR<S>& kl() const { return kl_; }
+  // Unweighted KL(q||p) summed over the units of each layer, as [T*B, L].
+  Eigen::Transpose<const MatR<S>> kl() const { return kl_.transpose(); }
 
  private:
-  // The output logits, softmax and reconstruction loss of rows [r0, r0 + n).
   void OutputLoss(const S* weights, const ShardInputs<S>& inputs, int r0, int n);
-  void OutputLossRows(const ShardInputs<S>& inputs, int r0, int n);
-  void OutputLossGroups(const ShardInputs<S>& inputs, int r0, int n);
 
   const NetworkSpec& spec_;
   const ParamLayout& layout_;
-  int rows_, T_, L_, N_, C_, Q_;
-  // Per layer, [T*B, Z_l]: posterior sigma, mu, z; prior mu, sigma.
+  int rows_, T_, L_, N_, C_;
+  // Per layer, [Z_l, T*B]: posterior sigma, mu, z; prior mu, sigma.
   std::vector<MatR<S>> sq_, mq_, z_, mp_, sp_;
-  MatR<S> h_;        // [T*B, Ntot]; reused as dL/dh in Backward
+  MatR<S> h_;        // [T*B, Ntot]; reused as dL/dh, then dL/du, in Backward
   MatR<S> d_;        // [T*B, Ntot]
-  MatR<S> x_;        // [T*B, C] softmax outputs
-  MatR<S> go_;       // [T*B, C] dLoss/dlogits
-  MatR<S> lr_;       // [T*B, C] ln(target / x)
-  MatR<S> kl_;       // [T*B, L]
+  MatR<S> x_;        // [C, T*B] softmax outputs
+  MatR<S> go_;       // [C, T*B] dLoss/dlogits
+  MatR<S> lr_;       // [C, T*B] ln(target / x)
+  MatR<S> kl_;       // [L, T*B]
   VecX<S> row_rec_;  // [T*B] reconstruction per row and step
   // Scratch.
-  VecX<S> group_max_, group_sum_, group_w_;
-  MatR<S> group_rows_, spread_rows_;
-  MatR<S> group_of_channel_;  // [C, D]: 1 where channel c belongs to dim j
-  MatR<S> s_, ds_, dz_;
+  RowVecX<S> group_a_, group_b_;  // [T*B]
+  MatR<S> dd_;                    // [Ntot, Ntot]: d_{k-1}^T dU summed over steps
+  MatR<S> dz_;                    // [max Z, T*B]
   ShardLoss<S> loss_;
-  // Complexity-term gradients per layer, [T*B, 2Z] for A and [T*B, 2Z] for the prior logits.
+  // Complexity-term gradients per layer, [2Z, T*B]: on A, and on the prior logits.
   std::vector<MatR<S>> ga_kl_, gprior_;
 };
 

@@ -119,24 +119,24 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec
     const int B = (s + 1) * S / options.batch_shards - shard.first;
     ShardInputs<float>& in = shard.inputs;
     in.rows = B;
-    in.weighted_target.resize(T * B, C);
-    in.log_target.resize(T * B, C);
+    in.weighted_target.resize(C, T * B);
+    in.log_target.resize(C, T * B);
     for (int k = 0; k < T; ++k) {
       for (int i = 0; i < B; ++i) {
         for (int c = 0; c < C; ++c) {
           // The reference feeds float32 data; tiny probabilities underflow to 0 there too.
           const float v = static_cast<float>(targets[shard.first + i](k, c));
-          in.weighted_target(k * B + i, c) = v;
-          in.log_target(k * B + i, c) = v > 0 ? std::log(v) : 0.0f;
+          in.weighted_target(c, k * B + i) = v;
+          in.log_target(c, k * B + i) = v > 0 ? std::log(v) : 0.0f;
         }
       }
     }
     in.frame_weight.resize(T * B);
     for (int k = 0; k < T; ++k) in.scored_steps.push_back(k);
     for (const LayerSpec& l : spec.layers) {
-      in.a.emplace_back(T * B, 2 * l.z_units);
-      in.eps.emplace_back(T * B, l.z_units);
-      shard.a_grad.emplace_back(T * B, 2 * l.z_units);
+      in.a.emplace_back(2 * l.z_units, T * B);
+      in.eps.emplace_back(l.z_units, T * B);
+      shard.a_grad.emplace_back(2 * l.z_units, T * B);
     }
     shard.kernel = std::make_unique<PvrnnKernel<float>>(t->spec_, t->layout_, B);
     shard.weight_grad.resize(t->layout_.total());
@@ -163,7 +163,7 @@ EpochLoss Trainer::Pass(bool train) {
     const int B = in.rows;
     for (int l = 0; l < L; ++l) {
       for (int k = 0; k < T; ++k) {
-        in.a[l].middleRows(k * B, B) = state_.a[l].middleRows(k * S + shard.first, B);
+        in.a[l].middleCols(k * B, B) = state_.a[l].middleRows(k * S + shard.first, B).transpose();
       }
       FillNormals(posterior, l, shard.first, S, T, &in.eps[l]);
     }
@@ -204,7 +204,7 @@ EpochLoss Trainer::Pass(bool train) {
     for (const Shard& shard : shards_) {
       const int B = shard.inputs.rows;
       for (int k = 0; k < T; ++k)
-        grad.middleRows(k * S + shard.first, B) = shard.a_grad[l].middleRows(k * B, B);
+        grad.middleRows(k * S + shard.first, B) = shard.a_grad[l].middleCols(k * B, B).transpose();
     }
     a_flat_.segment(at, size) = Eigen::Map<const VecX<float>>(state_.a[l].data(), size);
     at += size;
