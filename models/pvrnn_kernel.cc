@@ -95,6 +95,7 @@ PvrnnKernel<S>::PvrnnKernel(const NetworkSpec& spec, const ParamLayout& layout, 
   row_rec_.setZero(TB);
   group_a_.resize(TB);
   group_b_.resize(TB);
+  group_c_.resize(TB);
   dd_.resize(N_, N_);
   dz_.resize(spec.max_z(), TB);
   loss_.complexity.assign(L_, 0.0);
@@ -176,36 +177,48 @@ void PvrnnKernel<S>::OutputLoss(const S* w, const ShardInputs<S>& in, int r0, in
                 d_.middleRows(r0, n).leftCols(spec_.layers[0].neurons).transpose();
   o.colwise() += WeightTensor(layout_, w, layout_.bout()).row(0).transpose();
 
-  auto gmax = group_a_.head(n);
-  auto gsum = group_b_.head(n);
-  auto fw = in.frame_weight.segment(r0, n).transpose().array();
+  // Per dim, the Q bins are Q rows of n contiguous values; every step below is a row operation.
+  auto gmax = group_a_.head(n).array();
+  auto gsum = group_b_.head(n).array();
+  auto rec = group_c_.head(n).array();
+  const auto fw = in.frame_weight.segment(r0, n).transpose().array();
+  rec.setZero();
   for (int j = 0; j < spec_.codec.raw_dims(); ++j) {
     const int c0 = spec_.codec.offset(j), Q = spec_.codec.dim(j).bins;
-    auto x = x_.block(c0, r0, Q, n);
-    auto log_ratio = lr_.block(c0, r0, Q, n);
-    auto grad = go_.block(c0, r0, Q, n);
-    const auto target = in.weighted_target.block(c0, r0, Q, n);
-    // Softmax over the Q bins of each column, with ln(target / x) = ln target - logit +
-    // logsumexp, so no logarithm of x is formed.
+    auto x = x_.block(c0, r0, Q, n).array();
+    auto log_ratio = lr_.block(c0, r0, Q, n).array();
+    auto grad = go_.block(c0, r0, Q, n).array();
+    const auto target = in.weighted_target.block(c0, r0, Q, n).array();
+    const auto log_target = in.log_target.block(c0, r0, Q, n).array();
+    // Softmax over the bins, and ln(target / x) = ln target - logit + logsumexp, so that no
+    // logarithm of x is formed.
     gmax = x.row(0);
-    for (int q = 1; q < Q; ++q) gmax = gmax.cwiseMax(x.row(q));
-    log_ratio = in.log_target.block(c0, r0, Q, n) - x;
-    x.array() = (x.array().rowwise() - gmax.array()).exp();
-    gsum = x.colwise().sum();
-    x.array().rowwise() /= gsum.array();
-    gmax.array() += gsum.array().log();
-    log_ratio.array().rowwise() += gmax.array();
+    for (int q = 1; q < Q; ++q) gmax = gmax.max(x.row(q));
+    gsum.setZero();
+    for (int q = 0; q < Q; ++q) {
+      log_ratio.row(q) = log_target.row(q) - x.row(q);
+      x.row(q) -= gmax;
+      x.row(q) = x.row(q).exp();
+      gsum += x.row(q);
+    }
+    gmax += gsum.log();  // logsumexp
+    gsum = gsum.inverse();
+    for (int q = 0; q < Q; ++q) x.row(q) *= gsum;
 
     // e = sum target * ln clip(target / x); the gradient passes only where the ratio is
     // unclipped: de/dlogit_q = -t_q [in_q] + x_q sum_q' t_q' [in_q'].
-    const auto weighted = target.array().rowwise() * fw;
-    const auto lr = log_ratio.array();
-    grad.array() = ((lr >= S(kLogClipLo)) && (lr <= S(kLogClipHi))).select(weighted, S(0));
-    row_rec_.segment(r0, n).transpose() +=
-        (weighted * lr.max(S(kLogClipLo)).min(S(kLogClipHi))).matrix().colwise().sum();
-    gsum = grad.colwise().sum();
-    grad.array() = x.array().rowwise() * gsum.array() - grad.array();
+    gsum.setZero();
+    for (int q = 0; q < Q; ++q) {
+      log_ratio.row(q) += gmax;
+      const auto lr = log_ratio.row(q);
+      const auto weighted = target.row(q) * fw;
+      grad.row(q) = ((lr >= S(kLogClipLo)) && (lr <= S(kLogClipHi))).select(weighted, S(0));
+      rec += weighted * lr.max(S(kLogClipLo)).min(S(kLogClipHi));
+      gsum += grad.row(q);
+    }
+    for (int q = 0; q < Q; ++q) grad.row(q) = x.row(q) * gsum - grad.row(q);
   }
+  row_rec_.segment(r0, n).transpose().array() += rec;
 }
 
 template <typename S>

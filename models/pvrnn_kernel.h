@@ -107,7 +107,7 @@ class PvrnnKernel {
   MatR<S> kl_;       // [L, T*B]
   VecX<S> row_rec_;  // [T*B] reconstruction per row and step
   // Scratch.
-  RowVecX<S> group_a_, group_b_;  // [T*B]
+  RowVecX<S> group_a_, group_b_, group_c_;  // [T*B]
   MatR<S> dd_;                    // [Ntot, Ntot]: d_{k-1}^T dU summed over steps
   MatR<S> dz_;                    // [max Z, T*B]
   ShardLoss<S> loss_;
