@@ -9,18 +9,20 @@ void FillNormals(const CounterRng& rng, int layer, int first_row, int total_rows
                  MatR<S>* out) {
   const int Z = static_cast<int>(out->rows());
   const int B = static_cast<int>(out->cols()) / timesteps;
-  Eigen::Array<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> u1(Z, out->cols()), u2(Z, out->cols());
+  Eigen::Array<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> u1(Z, out->cols()),
+      u2(Z, out->cols());
   for (int k = 0; k < timesteps; ++k) {
     for (int i = 0; i < B; ++i) {
       const uint64_t row = static_cast<uint64_t>(layer) * total_rows + first_row + i;
       for (int j = 0; j < Z; ++j) {
         const uint64_t index = 2 * ((row * timesteps + k) * Z + j);
         u1(j, k * B + i) = static_cast<float>((rng.Bits(index) >> 40) + 1) * 0x1.0p-24f;  // (0, 1]
-        u2(j, k * B + i) = static_cast<float>(rng.Bits(index + 1) >> 40) * 0x1.0p-24f;     // [0, 1)
+        u2(j, k * B + i) = static_cast<float>(rng.Bits(index + 1) >> 40) * 0x1.0p-24f;    // [0, 1)
       }
     }
   }
-  *out = ((-2.0f * u1.log()).sqrt() * (6.28318530717958647f * u2).cos()).template cast<S>().matrix();
+  *out =
+      ((-2.0f * u1.log()).sqrt() * (6.28318530717958647f * u2).cos()).template cast<S>().matrix();
 }
 
 double NormalAt(const CounterRng& rng, uint64_t index) {

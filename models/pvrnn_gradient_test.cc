@@ -118,11 +118,10 @@ TEST(PvrnnGradientTest, LargeLogitsMatchFiniteDifferences) {
   PvrnnKernel<double> kernel(s.spec, *s.layout, kRows);
   kernel.Forward(s.weights.data(), fused, s.inputs);
   ASSERT_TRUE(kernel.output().allFinite());
-  const MatR<double> logits =
-      (kernel.d().leftCols(s.spec.layers[0].neurons) *
-       WeightTensor(*s.layout, s.weights.data(), s.layout->Wout()))
-          .rowwise() +
-      WeightTensor(*s.layout, s.weights.data(), s.layout->bout()).row(0);
+  const MatR<double> logits = (kernel.d().leftCols(s.spec.layers[0].neurons) *
+                               WeightTensor(*s.layout, s.weights.data(), s.layout->Wout()))
+                                  .rowwise() +
+                              WeightTensor(*s.layout, s.weights.data(), s.layout->bout()).row(0);
   ASSERT_GT(logits.cwiseAbs().maxCoeff(), 60) << "the stable path must be the one tested";
   CheckAllGradients(false, 40);
 }

@@ -25,6 +25,35 @@ void ForScoredRanges(const std::vector<int>& steps, int rows_per_step, F&& f) {
   }
 }
 
+// out[rows, NP] += lhs[rows, NP] * m[NP, NP], all row-major and contiguous, with a row of out
+// held in registers across the whole product; the per-step recurrent products are too small
+// for a general GEMM's packing to pay off.
+template <int NP, typename S>
+void AddProductFixed(const S* lhs, int rows, const S* m, S* out) {
+  using Row = Eigen::Matrix<S, 1, NP>;
+  const Eigen::Map<const Eigen::Matrix<S, NP, NP, Eigen::RowMajor>> mat(m);
+  for (int i = 0; i < rows; ++i) {
+    Eigen::Map<Row> o(out + i * NP);
+    Row acc = o;
+    const S* l = lhs + i * NP;
+    for (int k = 0; k < NP; ++k) acc.noalias() += l[k] * mat.row(k);
+    o = acc;
+  }
+}
+
+// out += lhs * m for one step's rows of the stacked state.
+template <typename S, typename Out, typename Lhs>
+void AddRecurrentProduct(const Lhs& lhs, const MatR<S>& m, Out out) {
+  const int np = static_cast<int>(m.rows());
+  if (np == 32) {
+    AddProductFixed<32>(lhs.data(), static_cast<int>(lhs.rows()), m.data(), out.data());
+  } else if (np == 64) {
+    AddProductFixed<64>(lhs.data(), static_cast<int>(lhs.rows()), m.data(), out.data());
+  } else {
+    out.noalias() += lhs * m;
+  }
+}
+
 template <typename A>
 auto InClipRange(const A& v) {
   return ((v >= typename A::Scalar(kClipLo)) && (v <= typename A::Scalar(kClipHi)))
@@ -39,12 +68,17 @@ auto ClippedLog(const A& v) {
 
 }  // namespace
 
+int StackedWidth(const NetworkSpec& spec) {
+  const int n = spec.total_neurons();
+  return n <= 32 ? 32 : n <= 64 ? 64 : n;
+}
+
 template <typename S>
 void FusedWeights<S>::Compute(const NetworkSpec& spec, const ParamLayout& layout, const S* w) {
-  const int N = spec.total_neurons(), L = spec.num_layers();
+  const int N = StackedWidth(spec), L = spec.num_layers();
   forward.setZero(N, N);
-  decay.resize(N);
-  inv_tau.resize(N);
+  decay.setZero(N);  // padding units stay 0
+  inv_tau.setZero(N);
   z_to_h.resize(L);
   bias_to_h.resize(L);
   z_to_u.resize(L);
@@ -54,7 +88,8 @@ void FusedWeights<S>::Compute(const NetworkSpec& spec, const ParamLayout& layout
     const auto Wh = WeightTensor(layout, w, ix.Wh);
     const S inv_tau_l = static_cast<S>(1.0 / spec.layers[l].tau);
     forward.block(off, off, n, n).noalias() = WeightTensor(layout, w, ix.Wcl) * Wh;
-    RowVecX<S> bias = WeightTensor(layout, w, ix.bz).row(0) + WeightTensor(layout, w, ix.bcl).row(0);
+    RowVecX<S> bias =
+        WeightTensor(layout, w, ix.bz).row(0) + WeightTensor(layout, w, ix.bcl).row(0);
     if (l + 1 < L) {
       const int up = spec.neuron_offset(l + 1), nu = spec.layers[l + 1].neurons;
       forward.block(up, off, nu, n).noalias() = WeightTensor(layout, w, ix.Whl) * Wh;
@@ -77,7 +112,7 @@ PvrnnKernel<S>::PvrnnKernel(const NetworkSpec& spec, const ParamLayout& layout, 
       rows_(rows),
       T_(spec.timesteps),
       L_(spec.num_layers()),
-      N_(spec.total_neurons()),
+      N_(StackedWidth(spec)),
       C_(spec.codec.channels()) {
   const int TB = T_ * rows_;
   for (int l = 0; l < L_; ++l) {
@@ -86,8 +121,8 @@ PvrnnKernel<S>::PvrnnKernel(const NetworkSpec& spec, const ParamLayout& layout, 
     ga_kl_.emplace_back(2 * z, TB);
     gprior_.emplace_back(2 * z, TB);
   }
-  h_.resize(TB, N_);
-  d_.resize(TB, N_);
+  h_.setZero(TB, N_);
+  d_.setZero(TB, N_);
   x_.setZero(C_, TB);
   go_.setZero(C_, TB);
   lr_.setZero(C_, TB);
@@ -122,7 +157,7 @@ void PvrnnKernel<S>::Forward(const S* w, const FusedWeights<S>& fused, const Sha
   for (int k = 0; k < T_; ++k) {
     auto hk = h_.middleRows(k * B, B);
     if (k > 0) {
-      hk.noalias() += d_.middleRows((k - 1) * B, B) * fused.forward;
+      AddRecurrentProduct<S>(d_.middleRows((k - 1) * B, B), fused.forward, hk);
       hk.array() += h_.middleRows((k - 1) * B, B).array().rowwise() * fused.decay.array();
     }
     d_.middleRows(k * B, B) = hk.array().tanh();
@@ -131,7 +166,8 @@ void PvrnnKernel<S>::Forward(const S* w, const FusedWeights<S>& fused, const Sha
   // Prior: N(0, I) at k = 0, else from the same layer's d_{k-1}; the KL per step and layer.
   loss_.row_loss.setZero();
   for (int l = 0; l < L_; ++l) {
-    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l), n = spec_.layers[l].neurons;
+    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l),
+              n = spec_.layers[l].neurons;
     const auto& ix = layout_.layer(l);
     mp_[l].leftCols(B).setZero();
     sp_[l].leftCols(B).setOnes();
@@ -153,9 +189,11 @@ void PvrnnKernel<S>::Forward(const S* w, const FusedWeights<S>& fused, const Sha
                      .colwise()
                      .sum();
     // The weighted term is w (2 / Z) KL, with w_I at k = 0.
-    const S first = static_cast<S>(spec_.w_init * 2.0 / Z), rest = static_cast<S>(spec_.layers[l].w * 2.0 / Z);
+    const S first = static_cast<S>(spec_.w_init * 2.0 / Z),
+            rest = static_cast<S>(spec_.layers[l].w * 2.0 / Z);
     Eigen::Map<const MatR<S>> kl_steps(kl_.row(l).data(), T_, B);
-    const RowVecX<S> per_row = first * kl_steps.row(0) + rest * kl_steps.bottomRows(T_ - 1).colwise().sum();
+    const RowVecX<S> per_row =
+        first * kl_steps.row(0) + rest * kl_steps.bottomRows(T_ - 1).colwise().sum();
     loss_.row_loss += per_row.transpose();
     loss_.complexity[l] = -static_cast<double>(per_row.sum());
   }
@@ -240,7 +278,8 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
 
   // Complexity term: gradients on A and on the prior logits (the latter reach d_{k-1}).
   for (int l = 0; l < L_; ++l) {
-    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l), n = spec_.layers[l].neurons;
+    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l),
+              n = spec_.layers[l].neurons;
     const auto& ix = layout_.layer(l);
     const auto sq = sq_[l].array(), mq = mq_[l].array(), sp = sp_[l].array(), mp = mp_[l].array();
     const auto vq = sq.square();
@@ -273,9 +312,10 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
   // dL/dd_k also gets dH_{k+1} diag(1/tau) M^T.
   for (int k = T_ - 1; k >= 0; --k) {
     auto gk = h_.middleRows(k * B, B);
-    if (k + 1 < T_) gk.noalias() += h_.middleRows((k + 1) * B, B) * fused.backward;
+    if (k + 1 < T_) AddRecurrentProduct<S>(h_.middleRows((k + 1) * B, B), fused.backward, gk);
     gk.array() *= S(1) - d_.middleRows(k * B, B).array().square();
-    if (k + 1 < T_) gk.array() += h_.middleRows((k + 1) * B, B).array().rowwise() * fused.decay.array();
+    if (k + 1 < T_)
+      gk.array() += h_.middleRows((k + 1) * B, B).array().rowwise() * fused.decay.array();
   }
   h_.array().rowwise() *= fused.inv_tau.array();  // now dU = dL/du
 
@@ -286,14 +326,16 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
   dd_.noalias() = d_.topRows(m).transpose() * h_.bottomRows(m);  // all layers at once
   const RowVecX<S> du_sum = h_.colwise().sum();
   for (int l = 0; l < L_; ++l) {
-    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l), n = spec_.layers[l].neurons;
+    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l),
+              n = spec_.layers[l].neurons;
     const auto& ix = layout_.layer(l);
     const auto du = h_.middleCols(off, n);
     const auto Wh = WeightTensor(layout_, w, ix.Wh);
     const MatR<S> z_du = z_[l] * du;  // [Z, n]
     const auto d_du = dd_.block(off, off, n, n);
     const RowVecX<S> b_du = du_sum.segment(off, n);
-    RowVecX<S> bias = WeightTensor(layout_, w, ix.bz).row(0) + WeightTensor(layout_, w, ix.bcl).row(0);
+    RowVecX<S> bias =
+        WeightTensor(layout_, w, ix.bz).row(0) + WeightTensor(layout_, w, ix.bcl).row(0);
     auto dWh = WeightTensor(layout_, wg, ix.Wh);
     dWh.noalias() += WeightTensor(layout_, w, ix.Wz).transpose() * z_du;
     dWh.noalias() += WeightTensor(layout_, w, ix.Wcl).transpose() * d_du;
@@ -317,7 +359,8 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
     auto dz = dz_.topRows(Z);
     dz.noalias() = fused.z_to_u[l] * du.transpose();
     MatR<S>& ga = (*a_grad)[l];
-    ga.topRows(Z).array() = ga_kl_[l].topRows(Z).array() + dz.array() * in.eps[l].array() * sq_[l].array();
+    ga.topRows(Z).array() =
+        ga_kl_[l].topRows(Z).array() + dz.array() * in.eps[l].array() * sq_[l].array();
     ga.bottomRows(Z).array() =
         ga_kl_[l].bottomRows(Z).array() + dz.array() * (S(1) - mq_[l].array().square());
   }

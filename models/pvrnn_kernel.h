@@ -17,6 +17,10 @@
 
 namespace glean::models {
 
+// The width of the stacked state of all layers: the total neurons, padded to 32 or 64 where
+// that fits, so that the per-step products run on fixed-size rows. Padding units stay 0.
+int StackedWidth(const NetworkSpec& spec);
+
 // Read-only and writable views of one tensor of a flat weight vector.
 template <typename S>
 Eigen::Map<const MatR<S>> WeightTensor(const ParamLayout& layout, const S* flat, int slot) {
@@ -38,7 +42,8 @@ struct FusedWeights {
   MatR<S> backward;  // diag(1/tau) M^T, for dH_k -> dL/dd_{k-1}
   RowVecX<S> decay;  // 1 - 1/tau per stacked unit
   RowVecX<S> inv_tau;
-  // Per layer: z -> h increment, Wz Wh / tau [Z, N]; the biases' part, ((bz + bcl + bhl) Wh + bh) / tau.
+  // Per layer: z -> h increment, Wz Wh / tau [Z, N]; the biases' part, ((bz + bcl + bhl) Wh + bh) /
+  // tau.
   std::vector<MatR<S>> z_to_h;
   std::vector<RowVecX<S>> bias_to_h;
   // Per layer: Wz Wh [Z, N], for the gradient on z.
@@ -86,7 +91,7 @@ class PvrnnKernel {
   const ShardLoss<S>& loss() const { return loss_; }
   // Softmax outputs as [T*B, C]; only rows of scored steps are filled.
   Eigen::Transpose<const MatR<S>> output() const { return x_.transpose(); }
-  // Stacked d of all layers [T*B, Ntot].
+  // Stacked d of all layers [T*B, StackedWidth] (padding columns are 0).
   const MatR<S>& d() const { return d_; }
   // Unweighted KL(q||p) summed over the units of each layer, as [T*B, L].
   Eigen::Transpose<const MatR<S>> kl() const { return kl_.transpose(); }
@@ -108,8 +113,8 @@ class PvrnnKernel {
   VecX<S> row_rec_;  // [T*B] reconstruction per row and step
   // Scratch.
   RowVecX<S> group_a_, group_b_, group_c_;  // [T*B]
-  MatR<S> dd_;                    // [Ntot, Ntot]: d_{k-1}^T dU summed over steps
-  MatR<S> dz_;                    // [max Z, T*B]
+  MatR<S> dd_;                              // [Ntot, Ntot]: d_{k-1}^T dU summed over steps
+  MatR<S> dz_;                              // [max Z, T*B]
   ShardLoss<S> loss_;
   // Complexity-term gradients per layer, [2Z, T*B]: on A, and on the prior logits.
   std::vector<MatR<S>> ga_kl_, gprior_;
