@@ -27,19 +27,27 @@ class Adam {
       : options_(options), m_(VecX<S>::Zero(size)), v_(VecX<S>::Zero(size)) {}
 
   // One update of `params` (size()) by `grad`.
-  void Step(S* params, const S* grad) {
+  void Step(S* params, const S* grad) { Update(params, grad, 0, size(), BeginStep()); }
+
+  // A step in parts, for callers that update disjoint ranges on several threads: BeginStep once,
+  // then Update each range with the step size it returned.
+  S BeginStep() {
     ++step_;
     const double t = static_cast<double>(step_);
-    const S lr_t =
-        static_cast<S>(options_.learning_rate * std::sqrt(1 - std::pow(options_.beta2, t)) /
-                       (1 - std::pow(options_.beta1, t)));
+    return static_cast<S>(options_.learning_rate * std::sqrt(1 - std::pow(options_.beta2, t)) /
+                          (1 - std::pow(options_.beta1, t)));
+  }
+  // Updates params[0, count) with grad[0, count), using this state's elements [offset, offset + count).
+  void Update(S* params, const S* grad, int offset, int count, S lr_t) {
     const S b1 = static_cast<S>(options_.beta1), b2 = static_cast<S>(options_.beta2);
     const S eps = static_cast<S>(options_.epsilon);
-    Eigen::Map<VecX<S>> p(params, size());
-    Eigen::Map<const VecX<S>> g(grad, size());
-    m_ = b1 * m_ + (S(1) - b1) * g;
-    v_ = b2 * v_ + (S(1) - b2) * g.cwiseAbs2();
-    p.array() -= lr_t * m_.array() / (v_.array().sqrt() + eps);
+    Eigen::Map<VecX<S>> p(params, count);
+    Eigen::Map<const VecX<S>> g(grad, count);
+    auto m = m_.segment(offset, count);
+    auto v = v_.segment(offset, count);
+    m = b1 * m + (S(1) - b1) * g;
+    v = b2 * v + (S(1) - b2) * g.cwiseAbs2();
+    p.array() -= lr_t * m.array() / (v.array().sqrt() + eps);
   }
 
   int size() const { return static_cast<int>(m_.size()); }

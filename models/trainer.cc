@@ -111,8 +111,6 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec
   const int threads = options.threads > 0 ? options.threads : ThreadPool::HardwareThreads();
   t->pool_ = std::make_unique<ThreadPool>(std::min(threads, options.batch_shards));
   t->weight_grad_.resize(t->layout_.total());
-  t->a_flat_.resize(AdaptationSize(spec, S));
-  t->a_grad_flat_.resize(t->a_flat_.size());
   for (int s = 0; s < options.batch_shards; ++s) {
     Shard shard;
     shard.first = s * S / options.batch_shards;
@@ -137,6 +135,7 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec
       in.a.emplace_back(2 * l.z_units, T * B);
       in.eps.emplace_back(l.z_units, T * B);
       shard.a_grad.emplace_back(2 * l.z_units, T * B);
+      shard.a_rows.emplace_back(B, 2 * l.z_units);
     }
     shard.kernel = std::make_unique<PvrnnKernel<float>>(t->spec_, t->layout_, B);
     shard.weight_grad.resize(t->layout_.total());
@@ -156,6 +155,8 @@ EpochLoss Trainer::Pass(bool train) {
   const CounterRng posterior = NoiseStream(options_.seed, NoisePurpose::kPosterior, epoch);
   const CounterRng dropout = NoiseStream(options_.seed, NoisePurpose::kDropout, epoch);
   fused_.Compute(spec_, layout_, state_.weights.data());
+  // Each shard owns its sequences' rows of A, so it applies their Adam update itself.
+  const float a_step = train ? state_.a_adam.BeginStep() : 0.0f;
 
   pool_->ParallelFor(static_cast<int>(shards_.size()), [&](int s) {
     Shard& shard = shards_[s];
@@ -181,6 +182,17 @@ EpochLoss Trainer::Pass(bool train) {
     shard.weight_grad.setZero();
     shard.kernel->Backward(state_.weights.data(), fused_, in, shard.weight_grad.data(),
                            &shard.a_grad);
+    int a_offset = 0;
+    for (int l = 0; l < L; ++l) {
+      const int cols = static_cast<int>(state_.a[l].cols());
+      for (int k = 0; k < T; ++k) {
+        const int row = k * S + shard.first;
+        shard.a_rows[l] = shard.a_grad[l].middleCols(k * B, B).transpose();
+        state_.a_adam.Update(state_.a[l].data() + static_cast<Eigen::Index>(row) * cols,
+                             shard.a_rows[l].data(), a_offset + row * cols, B * cols, a_step);
+      }
+      a_offset += static_cast<int>(state_.a[l].size());
+    }
   });
 
   EpochLoss loss;
@@ -196,27 +208,7 @@ EpochLoss Trainer::Pass(bool train) {
   for (const Shard& shard : shards_) {
     weight_grad_ += shard.weight_grad;
   }
-  // A and its gradient, flattened layer by layer.
-  Eigen::Index at = 0;
-  for (int l = 0; l < L; ++l) {
-    const Eigen::Index size = state_.a[l].size();
-    Eigen::Map<MatR<float>> grad(a_grad_flat_.data() + at, state_.a[l].rows(), state_.a[l].cols());
-    for (const Shard& shard : shards_) {
-      const int B = shard.inputs.rows;
-      for (int k = 0; k < T; ++k)
-        grad.middleRows(k * S + shard.first, B) = shard.a_grad[l].middleCols(k * B, B).transpose();
-    }
-    a_flat_.segment(at, size) = Eigen::Map<const VecX<float>>(state_.a[l].data(), size);
-    at += size;
-  }
   state_.weights_adam.Step(state_.weights.data(), weight_grad_.data());
-  state_.a_adam.Step(a_flat_.data(), a_grad_flat_.data());
-  at = 0;
-  for (int l = 0; l < L; ++l) {
-    const Eigen::Index size = state_.a[l].size();
-    Eigen::Map<VecX<float>>(state_.a[l].data(), size) = a_flat_.segment(at, size);
-    at += size;
-  }
   ++state_.epoch;
   return loss;
 }

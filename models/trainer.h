@@ -77,6 +77,7 @@ class Trainer {
     // same way in every run.
     VecX<float> weight_grad;
     std::vector<MatR<float>> a_grad;
+    std::vector<MatR<float>> a_rows;  // one step's A gradient as [B, 2Z] rows
   };
 
   NetworkSpec spec_;
@@ -88,7 +89,6 @@ class Trainer {
   FusedWeights<float> fused_;
   std::unique_ptr<ThreadPool> pool_;
   VecX<float> weight_grad_;
-  VecX<float> a_flat_, a_grad_flat_;
 };
 
 }  // namespace glean::models
