@@ -8,6 +8,7 @@ add_library(glean_models
   network_spec.cc
   noise.cc
   npy.cc
+  planner.cc
   pvrnn_kernel.cc
   trainer.cc
 )

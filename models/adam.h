@@ -37,7 +37,8 @@ class Adam {
     return static_cast<S>(options_.learning_rate * std::sqrt(1 - std::pow(options_.beta2, t)) /
                           (1 - std::pow(options_.beta1, t)));
   }
-  // Updates params[0, count) with grad[0, count), using this state's elements [offset, offset + count).
+  // Updates params[0, count) with grad[0, count), using this state's elements [offset, offset +
+  // count).
   void Update(S* params, const S* grad, int offset, int count, S lr_t) {
     const S b1 = static_cast<S>(options_.beta1), b2 = static_cast<S>(options_.beta2);
     const S eps = static_cast<S>(options_.epsilon);

@@ -83,6 +83,15 @@ void CheckAllGradients(bool plan_form, double logit_scale = 1) {
   std::vector<MatR<double>> ag = s.inputs.a;
   kernel.Backward(s.weights.data(), fused, s.inputs, wg.data(), &ag);
 
+  // Skipping the weight gradients, as planning does, leaves the A gradients as they are.
+  {
+    PvrnnKernel<double> lean(s.spec, *s.layout, kRows);
+    lean.Forward(s.weights.data(), fused, s.inputs);
+    std::vector<MatR<double>> ag_lean = s.inputs.a;
+    lean.Backward(s.weights.data(), fused, s.inputs, nullptr, &ag_lean);
+    for (size_t l = 0; l < ag.size(); ++l) EXPECT_EQ(ag_lean[l], ag[l]) << "layer " << l + 1;
+  }
+
   const double h = 1e-6;
   auto check = [&](double* value, double analytic, const std::string& what) {
     const double old = *value;

@@ -272,6 +272,7 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
     const auto d1 = d_.middleRows(r0, n).leftCols(N1);
     h_.middleRows(r0, n).leftCols(N1).noalias() +=
         go.transpose() * WeightTensor(layout_, w, layout_.Wout()).transpose();
+    if (wg == nullptr) return;
     WeightTensor(layout_, wg, layout_.Wout()).noalias() += d1.transpose() * go.transpose();
     WeightTensor(layout_, wg, layout_.bout()) += go.rowwise().sum().transpose();
   });
@@ -302,6 +303,7 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
     auto dd_prev = h_.topRows(m).middleCols(off, n);
     dd_prev.noalias() += g_mu.transpose() * WeightTensor(layout_, w, ix.Wpm).transpose();
     dd_prev.noalias() += g_sigma.transpose() * WeightTensor(layout_, w, ix.Wps).transpose();
+    if (wg == nullptr) continue;
     WeightTensor(layout_, wg, ix.Wpm).noalias() += dprev.transpose() * g_mu.transpose();
     WeightTensor(layout_, wg, ix.bpm) += g_mu.rowwise().sum().transpose();
     WeightTensor(layout_, wg, ix.Wps).noalias() += dprev.transpose() * g_sigma.transpose();
@@ -319,6 +321,24 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
   }
   h_.array().rowwise() *= fused.inv_tau.array();  // now dU = dL/du
 
+  if (wg != nullptr) AddWeightGradients(w, wg);
+
+  // dL/dz = dU (Wz Wh)^T, then through z = mu_q + sigma_q eps to A.
+  for (int l = 0; l < L_; ++l) {
+    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l);
+    auto dz = dz_.topRows(Z);
+    dz.noalias() = fused.z_to_u[l] * h_.middleCols(off, spec_.layers[l].neurons).transpose();
+    MatR<S>& ga = (*a_grad)[l];
+    ga.topRows(Z).array() =
+        ga_kl_[l].topRows(Z).array() + dz.array() * in.eps[l].array() * sq_[l].array();
+    ga.bottomRows(Z).array() =
+        ga_kl_[l].bottomRows(Z).array() + dz.array() * (S(1) - mq_[l].array().square());
+  }
+}
+
+template <typename S>
+void PvrnnKernel<S>::AddWeightGradients(const S* w, S* wg) {
+  const int m = (T_ - 1) * rows_;
   // u = s Wh + bh with s = z Wz + d_{k-1} Wcl + d^{l+1}_{k-1} Whl + (bz + bcl + bhl). Every
   // weight gradient follows from the products of the inputs with dU, summed over steps:
   //   dWh = Wz^T (z^T dU) + Wcl^T (d^T dU) + Whl^T (d'^T dU) + b^T (1^T dU),
@@ -326,8 +346,7 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
   dd_.noalias() = d_.topRows(m).transpose() * h_.bottomRows(m);  // all layers at once
   const RowVecX<S> du_sum = h_.colwise().sum();
   for (int l = 0; l < L_; ++l) {
-    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l),
-              n = spec_.layers[l].neurons;
+    const int off = spec_.neuron_offset(l), n = spec_.layers[l].neurons;
     const auto& ix = layout_.layer(l);
     const auto du = h_.middleCols(off, n);
     const auto Wh = WeightTensor(layout_, w, ix.Wh);
@@ -354,15 +373,6 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
     }
     dWh.noalias() += bias.transpose() * b_du;
     WeightTensor(layout_, wg, ix.bh) += b_du;
-
-    // dL/dz = dU (Wz Wh)^T, then through z = mu_q + sigma_q eps to A.
-    auto dz = dz_.topRows(Z);
-    dz.noalias() = fused.z_to_u[l] * du.transpose();
-    MatR<S>& ga = (*a_grad)[l];
-    ga.topRows(Z).array() =
-        ga_kl_[l].topRows(Z).array() + dz.array() * in.eps[l].array() * sq_[l].array();
-    ga.bottomRows(Z).array() =
-        ga_kl_[l].bottomRows(Z).array() + dz.array() * (S(1) - mq_[l].array().square());
   }
 }
 

@@ -82,8 +82,8 @@ class PvrnnKernel {
   void Forward(const S* weights, const FusedWeights<S>& fused, const ShardInputs<S>& inputs);
 
   // BPTT of the loss of the last Forward (once per Forward). Adds weight gradients to
-  // `weight_grad` (flat, the layout's size) and writes the A gradients (per layer, the shape of
-  // inputs.a).
+  // `weight_grad` (flat, the layout's size; nullptr skips them, as planning does) and writes the A
+  // gradients (per layer, the shape of inputs.a).
   void Backward(const S* weights, const FusedWeights<S>& fused, const ShardInputs<S>& inputs,
                 S* weight_grad, std::vector<MatR<S>>* a_grad);
 
@@ -98,6 +98,8 @@ class PvrnnKernel {
 
  private:
   void OutputLoss(const S* weights, const ShardInputs<S>& inputs, int r0, int n);
+  // The weight gradients from dU (in h_) and the stored activations.
+  void AddWeightGradients(const S* weights, S* weight_grad);
 
   const NetworkSpec& spec_;
   const ParamLayout& layout_;

@@ -6,3 +6,9 @@ target_compile_definitions(train_cli_test PRIVATE
   GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(train_cli_test glean)
 gtest_discover_tests(train_cli_test PROPERTIES TIMEOUT 300)
+
+# GLean planning with the shipped 2D models.
+add_executable(planner_test planner_test.cc)
+target_link_libraries(planner_test PRIVATE glean::model_io glean::warnings GTest::gtest_main)
+target_compile_definitions(planner_test PRIVATE GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(planner_test PROPERTIES TIMEOUT 300)

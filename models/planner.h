@@ -1,0 +1,66 @@
+// GLean plan generation (pvrnn-reference.md sec. 5): with every weight frozen, infer the
+// adaptation variables A of K candidate plans that maximise the estimated lower bound on the
+// initial frame and the goal, then decode the best candidate's whole sequence.
+#ifndef GLEAN_MODELS_PLANNER_H_
+#define GLEAN_MODELS_PLANNER_H_
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "models/eigen_types.h"
+#include "models/model.h"
+
+namespace glean::models {
+
+struct PlanOptions {
+  int iterations = 500;
+  double rate = 0.05;  // Adam learning rate for A; epsilon is rate / 10
+  int candidates = 60;
+  uint64_t seed = 0;
+  int progress_interval = 10;   // iterations between progress reports (and cancellation checks)
+  bool all_candidates = false;  // also decode every candidate
+  int batch_shards = 2;         // fixed split of the candidates; results do not depend on threads
+  int threads = 0;              // 0: the hardware threads
+};
+
+// The options a model carries (PlanDefaults) as PlanOptions.
+PlanOptions DefaultPlanOptions(const Model& model);
+
+struct PlanProgress {
+  int iteration = 0;     // iterations done
+  double best_loss = 0;  // lowest candidate loss (negative estimated lower bound)
+  double mean_loss = 0;
+  double goal_error = 0;  // squared error of the best candidate's last frame on the goal dims
+  double kld = 0;         // the best candidate's KL(q||p), summed over units, layers and steps
+};
+
+// Returns false to stop the plan (it then ends CANCELLED).
+using PlanProgressCallback = std::function<bool(const PlanProgress&)>;
+
+struct PlanResult {
+  Trajectory plan;  // [T, D] raw units (expectation decoding, as the reference)
+  int best_candidate = 0;
+  double loss = 0;                 // the best candidate's loss: reconstruction - sum of REG
+  double reconstruction = 0;       // its weighted reconstruction term at the two frames
+  std::vector<double> complexity;  // per layer, its weighted complexity term (>= 0)
+  double kld_sum = 0;              // KLD_pq: unweighted KL(q||p) over units, layers and steps
+  double kld_mean = 0;             // the same averaged over steps
+  MatR<double> kld_per_step;       // [T, L] unweighted KL per step and layer
+  double goal_error = 0;           // squared Euclidean error at the last step, goal dims
+  int iterations = 0;
+  std::vector<double> candidate_loss;  // per candidate
+  std::vector<Trajectory> candidates;  // every candidate's plan, if asked
+};
+
+// `initial`: the first frame, all D dims, raw. `goal`: the goal's raw values for the model's goal
+// dims (all D when it has none), in that order. Errors name the field and the value; a plan that
+// misses its goal is a result, not an error.
+absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
+                                const VecX<double>& goal, const PlanOptions& options,
+                                const PlanProgressCallback& progress = nullptr);
+
+}  // namespace glean::models
+
+#endif  // GLEAN_MODELS_PLANNER_H_

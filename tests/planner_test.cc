@@ -1,0 +1,135 @@
+#include "models/planner.h"
+
+#include <cmath>
+
+#include "gtest/gtest.h"
+#include "models/dataset.h"
+#include "models/io/model_file.h"
+
+namespace glean::models {
+namespace {
+
+Model ShippedModel(const std::string& name) {
+  auto m = ReadModelFile(std::string(GLEAN_SOURCE_DIR "/model_repository/") + name + "/1/model.pb");
+  EXPECT_TRUE(m.ok()) << m.status();
+  return *std::move(m);
+}
+
+Trajectory TestSequence(const Model& model, int index) {
+  auto data = LoadDataset(std::string(GLEAN_SOURCE_DIR "/data/branching_path/test/path_2g_test_") +
+                              std::to_string(index) + "_softmax10.csv",
+                          model.spec.codec, model.spec.timesteps);
+  EXPECT_TRUE(data.ok()) << data.status();
+  return data->raw[0];
+}
+
+PlanOptions Quick(const Model& model) {
+  PlanOptions o = DefaultPlanOptions(model);
+  o.iterations = 200;
+  return o;
+}
+
+TEST(PlannerTest, ReachesTheGoalsOfLeftAndRightTestSequences) {
+  const Model model = ShippedModel("branching_intermediate");
+  for (int index : {0, 10}) {
+    const Trajectory truth = TestSequence(model, index);
+    const VecX<double> init = truth.row(0).transpose(), goal = truth.row(29).transpose();
+    auto plan = Plan(model, init, goal, DefaultPlanOptions(model));
+    ASSERT_TRUE(plan.ok()) << plan.status();
+    ASSERT_EQ(plan->plan.rows(), 30);
+    // Measured with seed 0: goal errors 5.5e-5 and 3.6e-5, RMSE 0.015 and 0.080 (test 10's
+    // plan takes the right branch along a path of its own).
+    EXPECT_LT(plan->goal_error, 1e-3) << "test " << index;
+    const double rmse = std::sqrt((plan->plan - truth).array().square().mean());
+    EXPECT_LT(rmse, 0.1) << "test " << index;
+    EXPECT_NEAR(plan->plan(0, 0), truth(0, 0), 0.03);
+    EXPECT_GT(plan->kld_sum, 0);
+    EXPECT_NEAR(plan->kld_mean * 30, plan->kld_sum, 1e-9);
+  }
+}
+
+TEST(PlannerTest, SameSeedSamePlanAnotherSeedAnother) {
+  const Model model = ShippedModel("branching_intermediate");
+  const Trajectory truth = TestSequence(model, 1);
+  const VecX<double> init = truth.row(0).transpose(), goal = truth.row(29).transpose();
+  PlanOptions a = Quick(model), b = Quick(model), c = Quick(model);
+  a.threads = 1;
+  b.threads = 2;
+  c.seed = 1;
+  auto pa = Plan(model, init, goal, a), pb = Plan(model, init, goal, b),
+       pc = Plan(model, init, goal, c);
+  ASSERT_TRUE(pa.ok() && pb.ok() && pc.ok());
+  EXPECT_EQ(pa->plan, pb->plan) << "thread count must not matter";
+  EXPECT_EQ(pa->candidate_loss, pb->candidate_loss);
+  EXPECT_NE(pa->plan, pc->plan);
+}
+
+TEST(PlannerTest, ProgressIsReportedAndCanStopThePlan) {
+  const Model model = ShippedModel("branching_intermediate");
+  const Trajectory truth = TestSequence(model, 2);
+  PlanOptions o = Quick(model);
+  o.progress_interval = 25;
+  std::vector<PlanProgress> seen;
+  auto plan = Plan(model, truth.row(0).transpose(), truth.row(29).transpose(), o,
+                   [&](const PlanProgress& p) {
+                     seen.push_back(p);
+                     return true;
+                   });
+  ASSERT_TRUE(plan.ok());
+  ASSERT_EQ(seen.size(), 8u);
+  EXPECT_EQ(seen.back().iteration, 200);
+  EXPECT_LT(seen.back().best_loss, seen.front().best_loss) << "optimisation lowers the loss";
+  for (const PlanProgress& p : seen) EXPECT_LE(p.best_loss, p.mean_loss);
+
+  int calls = 0;
+  auto stopped = Plan(model, truth.row(0).transpose(), truth.row(29).transpose(), o,
+                      [&](const PlanProgress&) { return ++calls < 3; });
+  EXPECT_EQ(stopped.status().code(), absl::StatusCode::kCancelled);
+  EXPECT_EQ(calls, 3);
+  EXPECT_NE(stopped.status().message().find("iteration 75"), std::string::npos) << stopped.status();
+}
+
+TEST(PlannerTest, AllCandidatesOnRequest) {
+  const Model model = ShippedModel("branching_intermediate");
+  const Trajectory truth = TestSequence(model, 3);
+  PlanOptions o = Quick(model);
+  o.iterations = 20;
+  o.candidates = 7;
+  o.all_candidates = true;
+  auto plan = Plan(model, truth.row(0).transpose(), truth.row(29).transpose(), o);
+  ASSERT_TRUE(plan.ok());
+  ASSERT_EQ(plan->candidates.size(), 7u);
+  ASSERT_EQ(plan->candidate_loss.size(), 7u);
+  EXPECT_EQ(plan->candidates[plan->best_candidate], plan->plan);
+  for (double l : plan->candidate_loss) EXPECT_GE(l, plan->loss);
+}
+
+TEST(PlannerTest, RejectsBadRequestsNamingTheField) {
+  const Model model = ShippedModel("branching_intermediate");
+  const VecX<double> ok = VecX<double>::Constant(2, 0.2);
+  auto expect = [&](const VecX<double>& init, const VecX<double>& goal, PlanOptions o,
+                    const std::string& needle) {
+    auto p = Plan(model, init, goal, o);
+    ASSERT_EQ(p.status().code(), absl::StatusCode::kInvalidArgument) << needle;
+    EXPECT_NE(p.status().message().find(needle), std::string::npos) << p.status();
+  };
+  PlanOptions o = Quick(model);
+  expect(VecX<double>::Constant(3, 0.2), ok, o, "initial has 3 values");
+  expect(ok, VecX<double>::Constant(1, 0.2), o, "goal has 1 values");
+  VecX<double> nan = ok;
+  nan[1] = std::nan("");
+  expect(nan, ok, o, "initial[1] = nan");
+  expect(ok, VecX<double>::Constant(2, 1.5), o, "goal: step 0 dim 0 ('x'): value 1.5 outside");
+  PlanOptions bad = o;
+  bad.iterations = 0;
+  expect(ok, ok, bad, "iterations = 0");
+  bad = o;
+  bad.candidates = 100000;
+  expect(ok, ok, bad, "candidates = 100000");
+  bad = o;
+  bad.rate = -1;
+  expect(ok, ok, bad, "rate = -1");
+}
+
+}  // namespace
+}  // namespace glean::models
