@@ -4,6 +4,7 @@
 //        demonstrations' shape; the numbers do not depend on the values)
 #include <cmath>
 
+#include "bench/bench_models.h"
 #include "benchmark/benchmark.h"
 #include "models/dataset.h"
 #include "models/reference_specs.h"
@@ -11,17 +12,6 @@
 
 namespace glean::models {
 namespace {
-
-NetworkSpec ArmSpec() {
-  NetworkSpec spec;
-  spec.layers = {{30, 3, 2.0, 0.0008}, {20, 2, 4.0, 0.0004}, {10, 1, 8.0, 0.0002}};
-  spec.w_init = 0.001;
-  spec.timesteps = 80;
-  std::vector<DimCodec> dims;
-  for (int j = 0; j < 17; ++j) dims.push_back({"d" + std::to_string(j), "", -30, 120, 220, 10});
-  spec.codec = Codec(dims);
-  return spec;
-}
 
 std::vector<MatR<double>> ArmTargets(const NetworkSpec& spec) {
   std::vector<MatR<double>> out;
@@ -71,10 +61,11 @@ void BM_TrainEpoch2D(benchmark::State& st) {
 }
 
 void BM_TrainEpochArm(benchmark::State& st) {
-  const NetworkSpec spec = ArmSpec();
+  const NetworkSpec spec = ArmBenchSpec();
   RunEpochs(st, spec, ArmTargets(spec));
 }
 
+// clang-format off
 BENCHMARK(BM_TrainEpoch2D)
     ->Arg(1)
     ->Arg(2)
@@ -87,6 +78,8 @@ BENCHMARK(BM_TrainEpochArm)
     ->ArgName("threads")
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+// clang-format on
 
 }  // namespace
 }  // namespace glean::models

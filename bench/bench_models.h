@@ -1,0 +1,28 @@
+// Network shapes the benchmarks share.
+#ifndef GLEAN_BENCH_BENCH_MODELS_H_
+#define GLEAN_BENCH_BENCH_MODELS_H_
+
+#include <string>
+#include <vector>
+
+#include "models/network_spec.h"
+
+namespace glean::models {
+
+// The paper's arm network (Table exp2rnn): 30/20/10 neurons, 3/2/1 z-units, tau 2/4/8, 17 dims x
+// 10 bins on [-30, 120], T = 80; the goal gives dims 8-16.
+inline NetworkSpec ArmBenchSpec() {
+  NetworkSpec spec;
+  spec.layers = {{30, 3, 2.0, 0.0008}, {20, 2, 4.0, 0.0004}, {10, 1, 8.0, 0.0002}};
+  spec.w_init = 0.001;
+  spec.timesteps = 80;
+  std::vector<DimCodec> dims;
+  for (int j = 0; j < 17; ++j) dims.push_back({"d" + std::to_string(j), "", -30, 120, 220, 10});
+  spec.codec = Codec(dims);
+  for (int j = 8; j < 17; ++j) spec.goal_dims.push_back(j);
+  return spec;
+}
+
+}  // namespace glean::models
+
+#endif  // GLEAN_BENCH_BENCH_MODELS_H_
