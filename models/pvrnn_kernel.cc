@@ -32,7 +32,24 @@ template <int NP, typename S>
 void AddProductFixed(const S* lhs, int rows, const S* m, S* out) {
   using Row = Eigen::Matrix<S, 1, NP>;
   const Eigen::Map<const Eigen::Matrix<S, NP, NP, Eigen::RowMajor>> mat(m);
-  for (int i = 0; i < rows; ++i) {
+  int i = 0;
+  // Four rows at a time: independent accumulators hide the FMA latency. Every element is still
+  // summed over k in the same order, so the result does not depend on the blocking.
+  for (; i + 4 <= rows; i += 4) {
+    Eigen::Map<Row> o0(out + i * NP), o1(out + (i + 1) * NP), o2(out + (i + 2) * NP),
+        o3(out + (i + 3) * NP);
+    Row a0 = o0, a1 = o1, a2 = o2, a3 = o3;
+    const S* l = lhs + i * NP;
+    for (int k = 0; k < NP; ++k) {
+      const auto mk = mat.row(k);
+      a0.noalias() += l[k] * mk;
+      a1.noalias() += l[NP + k] * mk;
+      a2.noalias() += l[2 * NP + k] * mk;
+      a3.noalias() += l[3 * NP + k] * mk;
+    }
+    o0 = a0, o1 = a1, o2 = a2, o3 = a3;
+  }
+  for (; i < rows; ++i) {
     Eigen::Map<Row> o(out + i * NP);
     Row acc = o;
     const S* l = lhs + i * NP;
