@@ -2,9 +2,12 @@
 find_package(absl REQUIRED COMPONENTS flags flags_parse)
 
 add_library(glean_cli
+  branching_experiment.cc
   branching_task.cc
   generate_command.cc
+  plan_command.cc
   progress.cc
+  svg_plot.cc
   train_command.cc
 )
 target_include_directories(glean_cli PUBLIC ${PROJECT_SOURCE_DIR})

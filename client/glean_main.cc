@@ -7,7 +7,10 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/strings/str_split.h"
+#include "client/branching_experiment.h"
 #include "client/generate_command.h"
+#include "client/plan_command.h"
 #include "client/train_command.h"
 
 ABSL_FLAG(std::string, config, "", "train: the training config (protobuf text format)");
@@ -20,7 +23,17 @@ ABSL_FLAG(std::string, mode, "prior", "generate: prior, posterior or target");
 ABSL_FLAG(int, sequence, 0,
           "generate --mode target: the trained sequence whose A_1 starts every sample");
 ABSL_FLAG(int, samples, 60, "generate: number of samples (prior and target modes)");
-ABSL_FLAG(uint64_t, seed, 0, "generate: noise seed");
+ABSL_FLAG(uint64_t, seed, 0, "generate, plan: noise seed");
+ABSL_FLAG(std::string, init, "", "plan: CSV whose first row is the initial frame");
+ABSL_FLAG(std::string, goal, "", "plan: CSV whose last row gives the goal");
+ABSL_FLAG(int, iterations, 0, "plan: optimiser iterations (0: the model's default)");
+ABSL_FLAG(double, rate, 0, "plan: plan adaptation rate (0: the model's default)");
+ABSL_FLAG(int, candidates, 0, "plan: candidate plans (0: the model's default)");
+ABSL_FLAG(std::string, models, "", "experiment branching: comma-separated model files");
+ABSL_FLAG(std::string, test, "", "experiment: directory of test sequences (*.csv)");
+ABSL_FLAG(std::string, center, "", "experiment branching: directory of centre-goal sequences");
+ABSL_FLAG(std::string, train_data, "", "experiment branching: training data, for its plot");
+ABSL_FLAG(int, runs, 10, "experiment: runs (seeds 0..runs-1) per test sequence");
 
 namespace {
 
@@ -42,6 +55,27 @@ int main(int argc, char** argv) {
       "  generate  --model FILE --mode prior|posterior|target [--sequence N] [--samples 60] [--out "
       "CSV]");
   std::vector<char*> args = absl::ParseCommandLine(argc, argv);
+  if (args.size() == 3 && std::string(args[1]) == "experiment") {
+    if (std::string(args[2]) != "branching") {
+      std::fprintf(stderr, "glean experiment: unknown experiment '%s' (have: branching)\n", args[2]);
+      return 2;
+    }
+    glean::cli::BranchingExperiment e;
+    for (absl::string_view m : absl::StrSplit(absl::GetFlag(FLAGS_models), ',', absl::SkipEmpty())) {
+      e.model_paths.emplace_back(m);
+    }
+    e.test_dir = absl::GetFlag(FLAGS_test);
+    e.center_dir = absl::GetFlag(FLAGS_center);
+    e.train_data = absl::GetFlag(FLAGS_train_data);
+    e.out_dir = absl::GetFlag(FLAGS_out);
+    e.runs = absl::GetFlag(FLAGS_runs);
+    e.threads = absl::GetFlag(FLAGS_threads);
+    if (e.model_paths.empty() || e.test_dir.empty() || e.out_dir.empty()) {
+      std::fprintf(stderr, "glean experiment branching: --models, --test and --out are required\n");
+      return 2;
+    }
+    return Report(glean::cli::RunBranchingExperiment(e));
+  }
   if (args.size() != 2) {
     std::fprintf(stderr, "%s\n", absl::ProgramUsageMessage().data());
     return 2;
@@ -76,6 +110,23 @@ int main(int argc, char** argv) {
       return 2;
     }
     return Report(glean::cli::RunGenerate(c));
+  }
+  if (command == "plan") {
+    glean::cli::PlanCommand c;
+    c.model_path = absl::GetFlag(FLAGS_model);
+    c.init_csv = absl::GetFlag(FLAGS_init);
+    c.goal_csv = absl::GetFlag(FLAGS_goal);
+    c.seed = absl::GetFlag(FLAGS_seed);
+    c.iterations = absl::GetFlag(FLAGS_iterations);
+    c.rate = absl::GetFlag(FLAGS_rate);
+    c.candidates = absl::GetFlag(FLAGS_candidates);
+    c.threads = absl::GetFlag(FLAGS_threads);
+    c.out_csv = absl::GetFlag(FLAGS_out);
+    if (c.model_path.empty() || c.init_csv.empty() || c.goal_csv.empty()) {
+      std::fprintf(stderr, "glean plan: --model, --init and --goal are required\n");
+      return 2;
+    }
+    return Report(glean::cli::RunPlan(c));
   }
   std::fprintf(stderr, "glean: unknown command '%s'\n%s\n", command.c_str(),
                absl::ProgramUsageMessage().data());
