@@ -1,8 +1,8 @@
 // GLean plan generation: a 2D plan (the shipped intermediate model, 60 candidates x 500
 // iterations) and an arm-sized plan (an untrained 30/20/10 network, 17 dims x 10 bins,
 // 120 candidates x 1000 iterations), on 1 and 2 threads.
-#include "benchmark/benchmark.h"
 #include "bench/bench_models.h"
+#include "benchmark/benchmark.h"
 #include "models/io/model_file.h"
 #include "models/planner.h"
 #include "models/trainer.h"
@@ -10,7 +10,8 @@
 namespace glean::models {
 namespace {
 
-void RunPlan(benchmark::State& st, const Model& model, const VecX<double>& init, const VecX<double>& goal) {
+void RunPlan(benchmark::State& st, const Model& model, const VecX<double>& init,
+             const VecX<double>& goal) {
   PlanOptions options = DefaultPlanOptions(model);
   options.threads = static_cast<int>(st.range(0));
   for (auto _ : st) {
@@ -18,12 +19,14 @@ void RunPlan(benchmark::State& st, const Model& model, const VecX<double>& init,
     if (!plan.ok()) st.SkipWithError(std::string(plan.status().message()).c_str());
     benchmark::DoNotOptimize(plan->loss);
   }
-  st.counters["candidate_iterations_per_s"] = benchmark::Counter(
-      static_cast<double>(options.candidates) * options.iterations, benchmark::Counter::kIsIterationInvariantRate);
+  st.counters["candidate_iterations_per_s"] =
+      benchmark::Counter(static_cast<double>(options.candidates) * options.iterations,
+                         benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_Plan2D(benchmark::State& st) {
-  auto model = ReadModelFile(GLEAN_SOURCE_DIR "/model_repository/branching_intermediate/1/model.pb");
+  auto model =
+      ReadModelFile(GLEAN_SOURCE_DIR "/model_repository/branching_intermediate/1/model.pb");
   if (!model.ok()) {
     st.SkipWithError("no shipped model");
     return;
@@ -48,8 +51,15 @@ void BM_PlanArm(benchmark::State& st) {
   RunPlan(st, model, init, goal);
 }
 
-BENCHMARK(BM_Plan2D)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PlanArm)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_Plan2D)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(
+    benchmark::kMillisecond);
+BENCHMARK(BM_PlanArm)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
 }  // namespace
 }  // namespace glean::models

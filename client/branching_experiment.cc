@@ -49,8 +49,8 @@ struct ModelResults {
   uint64_t train_seed = 0;
   std::string digest;
   std::vector<double> prior_left, prior_right, target_left, target_right;  // per run, %
-  std::vector<Trajectory> prior_plot, target_plot;                          // run 0
-  models::MatR<double> target_kld_mean, target_kld_sd;                      // [T, L], run 0
+  std::vector<Trajectory> prior_plot, target_plot;                         // run 0
+  models::MatR<double> target_kld_mean, target_kld_sd;                     // [T, L], run 0
   // Per run, averaged over the test sequences.
   std::vector<double> rmse, gd_raw, gd_decoded, kld_sum, kld_mean;
   std::vector<Trajectory> plans;         // run 0, per test sequence
@@ -78,13 +78,16 @@ absl::StatusOr<std::vector<Trajectory>> LoadSequences(const std::vector<std::str
                                                       const models::Model& model) {
   std::vector<Trajectory> out;
   for (const std::string& f : files) {
-    ASSIGN_OR_RETURN(models::Dataset d, models::LoadDataset(f, model.spec.codec, model.spec.timesteps));
+    ASSIGN_OR_RETURN(models::Dataset d,
+                     models::LoadDataset(f, model.spec.codec, model.spec.timesteps));
     for (auto& t : d.raw) out.push_back(std::move(t));
   }
   return out;
 }
 
-double Rmse(const Trajectory& a, const Trajectory& b) { return std::sqrt((a - b).array().square().mean()); }
+double Rmse(const Trajectory& a, const Trajectory& b) {
+  return std::sqrt((a - b).array().square().mean());
+}
 
 double LastStepSquaredError(const Trajectory& a, const Trajectory& b) {
   return (a.row(a.rows() - 1) - b.row(b.rows() - 1)).squaredNorm();
@@ -108,8 +111,8 @@ Plot XyPlot(const std::string& title, const std::vector<Trajectory>& ts, const s
   return p;
 }
 
-Plot OverTime(const std::string& title, const std::vector<Trajectory>& ts, int dim, const std::string& color,
-              double opacity) {
+Plot OverTime(const std::string& title, const std::vector<Trajectory>& ts, int dim,
+              const std::string& color, double opacity) {
   Plot p;
   p.title = title;
   p.x_label = "t";
@@ -131,7 +134,8 @@ std::string Sci(double v) { return absl::StrFormat("%.2e", v); }
 
 absl::Status RunBranchingExperiment(const BranchingExperiment& ex) {
   if (ex.model_paths.empty()) return absl::InvalidArgumentError("--models: no model given");
-  if (ex.runs < 1 || ex.runs > 1000) return absl::InvalidArgumentError(absl::StrCat("--runs = ", ex.runs, "; need 1..1000"));
+  if (ex.runs < 1 || ex.runs > 1000)
+    return absl::InvalidArgumentError(absl::StrCat("--runs = ", ex.runs, "; need 1..1000"));
   RETURN_IF_ERROR(MakeDirectories(ex.out_dir));
   ASSIGN_OR_RETURN(std::vector<std::string> test_files, CsvFiles(ex.test_dir));
   std::vector<std::string> center_files;
@@ -153,7 +157,8 @@ absl::Status RunBranchingExperiment(const BranchingExperiment& ex) {
     ASSIGN_OR_RETURN(centers, LoadSequences(center_files, models[0]));
   }
 
-  const int64_t total = static_cast<int64_t>(models.size()) * ex.runs * (tests.size() + centers.size() + 2);
+  const int64_t total =
+      static_cast<int64_t>(models.size()) * ex.runs * (tests.size() + centers.size() + 2);
   ProgressLine progress(0, total, "task");
   int64_t done = 0;
   std::vector<ModelResults> results;
@@ -172,8 +177,8 @@ absl::Status RunBranchingExperiment(const BranchingExperiment& ex) {
         req.samples = 60;
         req.target_sequence = ex.target_sequence;
         req.seed = run;
-        ASSIGN_OR_RETURN(models::Generation gen,
-                         models::Generate(model.spec, model.weights, model.a, model.sequences, req));
+        ASSIGN_OR_RETURN(models::Generation gen, models::Generate(model.spec, model.weights,
+                                                                  model.a, model.sequences, req));
         const GoalSplit split = CountGoals(gen.trajectories);
         const bool prior = mode == models::GenerationMode::kPrior;
         (prior ? r.prior_left : r.target_left).push_back(split.left_percent());
@@ -202,7 +207,8 @@ absl::Status RunBranchingExperiment(const BranchingExperiment& ex) {
         o.seed = run;
         o.threads = ex.threads;
         ASSIGN_OR_RETURN(models::PlanResult plan,
-                         models::Plan(model, truth.row(0).transpose(), truth.row(truth.rows() - 1).transpose(), o));
+                         models::Plan(model, truth.row(0).transpose(),
+                                      truth.row(truth.rows() - 1).transpose(), o));
         // The ground truth decoded the way plans are: encoded, then the expectation.
         ASSIGN_OR_RETURN(models::MatR<double> enc, model.spec.codec.Encode(truth));
         const Trajectory truth_decoded = model.spec.codec.DecodeExpectation(enc);
@@ -215,14 +221,16 @@ absl::Status RunBranchingExperiment(const BranchingExperiment& ex) {
         progress.Update(++done, r.name);
       }
       const double n = tests.size();
-      r.rmse.push_back(rmse / n), r.gd_raw.push_back(gd_raw / n), r.gd_decoded.push_back(gd_dec / n);
+      r.rmse.push_back(rmse / n), r.gd_raw.push_back(gd_raw / n),
+          r.gd_decoded.push_back(gd_dec / n);
       r.kld_sum.push_back(kld_sum / n), r.kld_mean.push_back(kld_mean / n);
       for (const Trajectory& truth : centers) {
         models::PlanOptions o = models::DefaultPlanOptions(model);
         o.seed = run;
         o.threads = ex.threads;
         ASSIGN_OR_RETURN(models::PlanResult plan,
-                         models::Plan(model, truth.row(0).transpose(), truth.row(truth.rows() - 1).transpose(), o));
+                         models::Plan(model, truth.row(0).transpose(),
+                                      truth.row(truth.rows() - 1).transpose(), o));
         r.center_rmse.push_back(Rmse(plan.plan, truth));
         r.center_gd.push_back(LastStepSquaredError(plan.plan, truth));
         if (run == 0) r.center_plans.push_back(plan.plan);
@@ -253,67 +261,98 @@ absl::Status RunBranchingExperiment(const BranchingExperiment& ex) {
     return it == table.end() ? std::string("-") : it->second;
   };
   std::string md, csv;
-  absl::StrAppendFormat(&md, "## Prior generation: %% of 60 samples in the left / right goal area (Table unddist)\n\n"
-                             "| model | left %% (mean +- sd over %d runs) | right %% | paper left / right %% |\n|---|---|---|---|\n", ex.runs);
+  absl::StrAppendFormat(
+      &md,
+      "## Prior generation: %% of 60 samples in the left / right goal area (Table unddist)\n\n"
+      "| model | left %% (mean +- sd over %d runs) | right %% | paper left / right %% "
+      "|\n|---|---|---|---|\n",
+      ex.runs);
   csv += "table,model,metric,mean,sd\n";
   for (const ModelResults& r : results) {
     const MeanSd l = Stats(r.prior_left), rt = Stats(r.prior_right);
-    absl::StrAppendFormat(&md, "| %s | %.1f +- %.1f | %.1f +- %.1f | %s |\n", r.name, l.mean, l.sd, rt.mean, rt.sd,
-                          paper(paper_prior, r.name));
-    absl::StrAppendFormat(&csv, "unddist,%s,left_percent,%.4f,%.4f\nunddist,%s,right_percent,%.4f,%.4f\n", r.name,
-                          l.mean, l.sd, r.name, rt.mean, rt.sd);
+    absl::StrAppendFormat(&md, "| %s | %.1f +- %.1f | %.1f +- %.1f | %s |\n", r.name, l.mean, l.sd,
+                          rt.mean, rt.sd, paper(paper_prior, r.name));
+    absl::StrAppendFormat(&csv,
+                          "unddist,%s,left_percent,%.4f,%.4f\nunddist,%s,right_percent,%.4f,%.4f\n",
+                          r.name, l.mean, l.sd, r.name, rt.mean, rt.sd);
   }
-  absl::StrAppendFormat(&md, "\n## Target regeneration from training sequence %d: %% left / right (Table tgtdist)\n\n"
-                             "| model | left %% | right %% | paper left / right %% |\n|---|---|---|---|\n", ex.target_sequence);
+  absl::StrAppendFormat(
+      &md,
+      "\n## Target regeneration from training sequence %d: %% left / right (Table tgtdist)\n\n"
+      "| model | left %% | right %% | paper left / right %% |\n|---|---|---|---|\n",
+      ex.target_sequence);
   for (const ModelResults& r : results) {
     const MeanSd l = Stats(r.target_left), rt = Stats(r.target_right);
-    absl::StrAppendFormat(&md, "| %s | %.1f +- %.1f | %.1f +- %.1f | %s |\n", r.name, l.mean, l.sd, rt.mean, rt.sd,
-                          paper(paper_target, r.name));
-    absl::StrAppendFormat(&csv, "tgtdist,%s,left_percent,%.4f,%.4f\ntgtdist,%s,right_percent,%.4f,%.4f\n", r.name,
-                          l.mean, l.sd, r.name, rt.mean, rt.sd);
+    absl::StrAppendFormat(&md, "| %s | %.1f +- %.1f | %.1f +- %.1f | %s |\n", r.name, l.mean, l.sd,
+                          rt.mean, rt.sd, paper(paper_target, r.name));
+    absl::StrAppendFormat(&csv,
+                          "tgtdist,%s,left_percent,%.4f,%.4f\ntgtdist,%s,right_percent,%.4f,%.4f\n",
+                          r.name, l.mean, l.sd, r.name, rt.mean, rt.sd);
   }
-  absl::StrAppendFormat(&md, "\n## Plan generation on %zu test sequences, %d runs (Table plan1)\n\n"
-                             "| model | KLD_pq sum over steps | KLD_pq per step | RMSE +- sd | GD (raw) +- sd | GD (decoded GT) +- sd | paper: KLD_pq, RMSE, GD |\n"
-                             "|---|---|---|---|---|---|---|\n", tests.size(), ex.runs);
+  absl::StrAppendFormat(&md,
+                        "\n## Plan generation on %zu test sequences, %d runs (Table plan1)\n\n"
+                        "| model | KLD_pq sum over steps | KLD_pq per step | RMSE +- sd | GD (raw) "
+                        "+- sd | GD (decoded GT) +- sd | paper: KLD_pq, RMSE, GD |\n"
+                        "|---|---|---|---|---|---|---|\n",
+                        tests.size(), ex.runs);
   for (const ModelResults& r : results) {
-    const MeanSd ks = Stats(r.kld_sum), km = Stats(r.kld_mean), rm = Stats(r.rmse), gr = Stats(r.gd_raw),
-                 gd = Stats(r.gd_decoded);
-    absl::StrAppendFormat(&md, "| %s | %.2f | %.3f | %.4f +- %.4f | %s +- %s | %s +- %s | %s |\n", r.name, ks.mean, km.mean,
-                          rm.mean, rm.sd, Sci(gr.mean), Sci(gr.sd), Sci(gd.mean), Sci(gd.sd), paper(paper_plan, r.name));
-    for (const auto& [metric, s] : std::vector<std::pair<std::string, MeanSd>>{
-             {"kld_pq_sum", ks}, {"kld_pq_per_step", km}, {"rmse", rm}, {"gd_raw", gr}, {"gd_decoded", gd}}) {
+    const MeanSd ks = Stats(r.kld_sum), km = Stats(r.kld_mean), rm = Stats(r.rmse),
+                 gr = Stats(r.gd_raw), gd = Stats(r.gd_decoded);
+    absl::StrAppendFormat(&md, "| %s | %.2f | %.3f | %.4f +- %.4f | %s +- %s | %s +- %s | %s |\n",
+                          r.name, ks.mean, km.mean, rm.mean, rm.sd, Sci(gr.mean), Sci(gr.sd),
+                          Sci(gd.mean), Sci(gd.sd), paper(paper_plan, r.name));
+    for (const auto& [metric, s] :
+         std::vector<std::pair<std::string, MeanSd>>{{"kld_pq_sum", ks},
+                                                     {"kld_pq_per_step", km},
+                                                     {"rmse", rm},
+                                                     {"gd_raw", gr},
+                                                     {"gd_decoded", gd}}) {
       absl::StrAppendFormat(&csv, "plan1,%s,%s,%.6g,%.6g\n", r.name, metric, s.mean, s.sd);
     }
   }
   if (!centers.empty()) {
-    absl::StrAppendFormat(&md, "\n## Centre goals (untrained region), %zu sequences, %d runs (Fig. center1)\n\n"
-                               "| model | RMSE to the straight ground truth | GD (raw) |\n|---|---|---|\n", centers.size(), ex.runs);
+    absl::StrAppendFormat(
+        &md,
+        "\n## Centre goals (untrained region), %zu sequences, %d runs (Fig. center1)\n\n"
+        "| model | RMSE to the straight ground truth | GD (raw) |\n|---|---|---|\n",
+        centers.size(), ex.runs);
     for (const ModelResults& r : results) {
       const MeanSd rm = Stats(r.center_rmse), g = Stats(r.center_gd);
-      absl::StrAppendFormat(&md, "| %s | %.4f +- %.4f | %s +- %s |\n", r.name, rm.mean, rm.sd, Sci(g.mean), Sci(g.sd));
-      absl::StrAppendFormat(&csv, "center1,%s,rmse,%.6g,%.6g\ncenter1,%s,gd_raw,%.6g,%.6g\n", r.name, rm.mean, rm.sd,
-                            r.name, g.mean, g.sd);
+      absl::StrAppendFormat(&md, "| %s | %.4f +- %.4f | %s +- %s |\n", r.name, rm.mean, rm.sd,
+                            Sci(g.mean), Sci(g.sd));
+      absl::StrAppendFormat(&csv, "center1,%s,rmse,%.6g,%.6g\ncenter1,%s,gd_raw,%.6g,%.6g\n",
+                            r.name, rm.mean, rm.sd, r.name, g.mean, g.sd);
     }
   }
-  md += "\nRMSE: per plan over all steps and dims, averaged over the test sequences; sd over runs. GD: squared "
-        "Euclidean error at the last step. KLD_pq: unweighted KL(q||p) summed over z units and layers.\n";
+  md +=
+      "\nRMSE: per plan over all steps and dims, averaged over the test sequences; sd over runs. "
+      "GD: squared "
+      "Euclidean error at the last step. KLD_pq: unweighted KL(q||p) summed over z units and "
+      "layers.\n";
 
   // results.json
-  std::string json = absl::StrFormat("{\n  \"experiment\": \"branching\",\n  \"runs\": %d,\n  \"test_dir\": \"%s\",\n  \"models\": [\n",
-                                     ex.runs, ex.test_dir);
-  auto arr = [](const std::vector<double>& v) { return absl::StrCat("[", absl::StrJoin(v, ", "), "]"); };
+  std::string json = absl::StrFormat(
+      "{\n  \"experiment\": \"branching\",\n  \"runs\": %d,\n  \"test_dir\": \"%s\",\n  "
+      "\"models\": [\n",
+      ex.runs, ex.test_dir);
+  auto arr = [](const std::vector<double>& v) {
+    return absl::StrCat("[", absl::StrJoin(v, ", "), "]");
+  };
   for (size_t i = 0; i < results.size(); ++i) {
     const ModelResults& r = results[i];
-    absl::StrAppendFormat(&json,
-                          "    {\"name\": \"%s\", \"path\": \"%s\", \"epochs\": %d, \"train_seed\": %d, \"dataset_digest\": \"%s\",\n"
-                          "     \"run_seeds\": \"0..%d\", \"prior_left_percent\": %s, \"prior_right_percent\": %s,\n"
-                          "     \"target_left_percent\": %s, \"target_right_percent\": %s,\n"
-                          "     \"rmse\": %s, \"gd_raw\": %s, \"gd_decoded\": %s, \"kld_pq_sum\": %s, \"kld_pq_per_step\": %s,\n"
-                          "     \"center_rmse\": %s, \"center_gd\": %s}%s\n",
-                          r.name, r.path, r.epochs, r.train_seed, r.digest, ex.runs - 1, arr(r.prior_left), arr(r.prior_right),
-                          arr(r.target_left), arr(r.target_right), arr(r.rmse), arr(r.gd_raw), arr(r.gd_decoded),
-                          arr(r.kld_sum), arr(r.kld_mean), arr(r.center_rmse), arr(r.center_gd),
-                          i + 1 < results.size() ? "," : "");
+    absl::StrAppendFormat(
+        &json,
+        "    {\"name\": \"%s\", \"path\": \"%s\", \"epochs\": %d, \"train_seed\": %d, "
+        "\"dataset_digest\": \"%s\",\n"
+        "     \"run_seeds\": \"0..%d\", \"prior_left_percent\": %s, \"prior_right_percent\": %s,\n"
+        "     \"target_left_percent\": %s, \"target_right_percent\": %s,\n"
+        "     \"rmse\": %s, \"gd_raw\": %s, \"gd_decoded\": %s, \"kld_pq_sum\": %s, "
+        "\"kld_pq_per_step\": %s,\n"
+        "     \"center_rmse\": %s, \"center_gd\": %s}%s\n",
+        r.name, r.path, r.epochs, r.train_seed, r.digest, ex.runs - 1, arr(r.prior_left),
+        arr(r.prior_right), arr(r.target_left), arr(r.target_right), arr(r.rmse), arr(r.gd_raw),
+        arr(r.gd_decoded), arr(r.kld_sum), arr(r.kld_mean), arr(r.center_rmse), arr(r.center_gd),
+        i + 1 < results.size() ? "," : "");
   }
   json += "  ]\n}\n";
   RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/tables.md", md));
@@ -328,11 +367,13 @@ absl::Status RunBranchingExperiment(const BranchingExperiment& ex) {
     target.push_back(XyPlot("target regeneration: " + r.name, r.target_plot, kColors[i % 5], 0.5));
     plans.push_back(XyPlot("plans: " + r.name, r.plans, kColors[i % 5], 0.8));
     plans_x.push_back(OverTime("plans, x over time: " + r.name, r.plans, 0, kColors[i % 5], 0.8));
-    if (!centers.empty()) center.push_back(XyPlot("centre-goal plans: " + r.name, r.center_plans, kColors[i % 5], 0.8));
+    if (!centers.empty())
+      center.push_back(XyPlot("centre-goal plans: " + r.name, r.center_plans, kColors[i % 5], 0.8));
   }
   plans.insert(plans.begin(), XyPlot("test sequences (ground truth)", tests, "#555555", 0.8));
   plans_x.insert(plans_x.begin(), OverTime("ground truth, x over time", tests, 0, "#555555", 0.8));
-  if (!centers.empty()) center.insert(center.begin(), XyPlot("centre goals (ground truth)", centers, "#555555", 0.8));
+  if (!centers.empty())
+    center.insert(center.begin(), XyPlot("centre goals (ground truth)", centers, "#555555", 0.8));
   for (int l = 0; l < models[0].spec.num_layers(); ++l) {
     Plot p;
     p.title = absl::StrCat("KLD during target regeneration, layer ", l + 1);
@@ -356,19 +397,23 @@ absl::Status RunBranchingExperiment(const BranchingExperiment& ex) {
     kld.push_back(std::move(p));
   }
   if (!ex.train_data.empty()) {
-    ASSIGN_OR_RETURN(models::Dataset train, models::LoadDataset(ex.train_data, models[0].spec.codec, models[0].spec.timesteps));
+    ASSIGN_OR_RETURN(models::Dataset train, models::LoadDataset(ex.train_data, models[0].spec.codec,
+                                                                models[0].spec.timesteps));
     std::vector<Plot> data = {XyPlot("training data", train.raw, "#555555", 0.5),
                               OverTime("training data: x", train.raw, 0, "#555555", 0.5),
                               OverTime("training data: y", train.raw, 1, "#555555", 0.5)};
     RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/training_data.svg", RenderSvg(data, 3)));
   }
   RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/prior_generation.svg", RenderSvg(prior, 3)));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/target_regeneration.svg", RenderSvg(target, 3)));
+  RETURN_IF_ERROR(
+      WriteFileAtomically(ex.out_dir + "/target_regeneration.svg", RenderSvg(target, 3)));
   RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/plans_xy.svg", RenderSvg(plans, 4)));
   RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/plans_x.svg", RenderSvg(plans_x, 4)));
   RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/target_kld.svg", RenderSvg(kld, 2, 480, 320)));
-  if (!center.empty()) RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/center_plans.svg", RenderSvg(center, 4)));
-  std::printf("%s\nwritten to %s: tables.md, tables.csv, results.json, *.svg\n", md.c_str(), ex.out_dir.c_str());
+  if (!center.empty())
+    RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/center_plans.svg", RenderSvg(center, 4)));
+  std::printf("%s\nwritten to %s: tables.md, tables.csv, results.json, *.svg\n", md.c_str(),
+              ex.out_dir.c_str());
   return absl::OkStatus();
 }
 

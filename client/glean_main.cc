@@ -57,11 +57,13 @@ int main(int argc, char** argv) {
   std::vector<char*> args = absl::ParseCommandLine(argc, argv);
   if (args.size() == 3 && std::string(args[1]) == "experiment") {
     if (std::string(args[2]) != "branching") {
-      std::fprintf(stderr, "glean experiment: unknown experiment '%s' (have: branching)\n", args[2]);
+      std::fprintf(stderr, "glean experiment: unknown experiment '%s' (have: branching)\n",
+                   args[2]);
       return 2;
     }
     glean::cli::BranchingExperiment e;
-    for (absl::string_view m : absl::StrSplit(absl::GetFlag(FLAGS_models), ',', absl::SkipEmpty())) {
+    for (absl::string_view m :
+         absl::StrSplit(absl::GetFlag(FLAGS_models), ',', absl::SkipEmpty())) {
       e.model_paths.emplace_back(m);
     }
     e.test_dir = absl::GetFlag(FLAGS_test);

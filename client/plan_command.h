@@ -14,11 +14,11 @@ struct PlanCommand {
   std::string init_csv;  // a trajectory CSV; its first row is the initial frame
   std::string goal_csv;  // a trajectory CSV; its last row gives the goal (the model's goal dims)
   uint64_t seed = 0;
-  int iterations = 0;    // 0: the model's default
+  int iterations = 0;  // 0: the model's default
   double rate = 0;
   int candidates = 0;
   int threads = 0;
-  std::string out_csv;   // the plan, T rows of the model's dims
+  std::string out_csv;  // the plan, T rows of the model's dims
 };
 
 absl::Status RunPlan(const PlanCommand& command);

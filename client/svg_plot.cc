@@ -14,10 +14,17 @@ std::string Escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -58,49 +65,76 @@ std::string Panel(const Plot& p, double ox, double oy, int w, int h) {
   auto Y = [&](double y) { return oy + top + (1 - (y - yl) / (yh - yl)) * ph; };
   std::string s;
   absl::StrAppendFormat(&s, "<g font-family=\"sans-serif\" font-size=\"11\">\n");
-  absl::StrAppendFormat(&s, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" font-size=\"13\">%s</text>\n",
-                        ox + left + pw / 2, oy + 17, Escape(p.title));
+  absl::StrAppendFormat(
+      &s, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" font-size=\"13\">%s</text>\n",
+      ox + left + pw / 2, oy + 17, Escape(p.title));
   for (const PlotRect& r : p.rects) {
-    absl::StrAppendFormat(&s, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\" opacity=\"0.5\"/>\n",
+    absl::StrAppendFormat(&s,
+                          "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\" "
+                          "opacity=\"0.5\"/>\n",
                           X(r.x0), Y(r.y1), X(r.x1) - X(r.x0), Y(r.y0) - Y(r.y1), r.color);
   }
-  absl::StrAppendFormat(&s, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" stroke=\"#333\"/>\n",
+  absl::StrAppendFormat(&s,
+                        "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+                        "stroke=\"#333\"/>\n",
                         ox + left, oy + top, pw, ph);
   const double xs = TickStep(xh - xl), ys = TickStep(yh - yl);
   for (double t = std::ceil(xl / xs) * xs; t <= xh + 1e-12; t += xs) {
-    absl::StrAppendFormat(&s, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>", X(t), oy + top + ph, X(t), oy + top + ph + 4);
-    absl::StrAppendFormat(&s, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%g</text>\n", X(t), oy + top + ph + 15, std::abs(t) < 1e-12 ? 0.0 : t);
+    absl::StrAppendFormat(&s,
+                          "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>",
+                          X(t), oy + top + ph, X(t), oy + top + ph + 4);
+    absl::StrAppendFormat(&s, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%g</text>\n",
+                          X(t), oy + top + ph + 15, std::abs(t) < 1e-12 ? 0.0 : t);
   }
   for (double t = std::ceil(yl / ys) * ys; t <= yh + 1e-12; t += ys) {
-    absl::StrAppendFormat(&s, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>", ox + left - 4, Y(t), ox + left, Y(t));
-    absl::StrAppendFormat(&s, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%g</text>\n", ox + left - 6, Y(t) + 4, std::abs(t) < 1e-12 ? 0.0 : t);
+    absl::StrAppendFormat(&s,
+                          "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>",
+                          ox + left - 4, Y(t), ox + left, Y(t));
+    absl::StrAppendFormat(&s, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%g</text>\n",
+                          ox + left - 6, Y(t) + 4, std::abs(t) < 1e-12 ? 0.0 : t);
   }
-  absl::StrAppendFormat(&s, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%s</text>\n", ox + left + pw / 2, oy + h - 8, Escape(p.x_label));
-  absl::StrAppendFormat(&s, "<text transform=\"translate(%.1f,%.1f) rotate(-90)\" text-anchor=\"middle\">%s</text>\n", ox + 13, oy + top + ph / 2, Escape(p.y_label));
-  absl::StrAppendFormat(&s, "<clipPath id=\"c%d_%d\"><rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\"/></clipPath>\n",
+  absl::StrAppendFormat(&s, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%s</text>\n",
+                        ox + left + pw / 2, oy + h - 8, Escape(p.x_label));
+  absl::StrAppendFormat(
+      &s, "<text transform=\"translate(%.1f,%.1f) rotate(-90)\" text-anchor=\"middle\">%s</text>\n",
+      ox + 13, oy + top + ph / 2, Escape(p.y_label));
+  absl::StrAppendFormat(&s,
+                        "<clipPath id=\"c%d_%d\"><rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" "
+                        "height=\"%.1f\"/></clipPath>\n",
                         static_cast<int>(ox), static_cast<int>(oy), ox + left, oy + top, pw, ph);
-  absl::StrAppendFormat(&s, "<g clip-path=\"url(#c%d_%d)\">\n", static_cast<int>(ox), static_cast<int>(oy));
+  absl::StrAppendFormat(&s, "<g clip-path=\"url(#c%d_%d)\">\n", static_cast<int>(ox),
+                        static_cast<int>(oy));
   for (const PlotBand& b : p.bands) {
     std::string pts;
-    for (size_t i = 0; i < b.x.size(); ++i) absl::StrAppendFormat(&pts, "%.1f,%.1f ", X(b.x[i]), Y(b.hi[i]));
-    for (size_t i = b.x.size(); i-- > 0;) absl::StrAppendFormat(&pts, "%.1f,%.1f ", X(b.x[i]), Y(b.lo[i]));
-    absl::StrAppendFormat(&s, "<polygon points=\"%s\" fill=\"%s\" opacity=\"%.2f\"/>\n", pts, b.color, b.opacity);
+    for (size_t i = 0; i < b.x.size(); ++i)
+      absl::StrAppendFormat(&pts, "%.1f,%.1f ", X(b.x[i]), Y(b.hi[i]));
+    for (size_t i = b.x.size(); i-- > 0;)
+      absl::StrAppendFormat(&pts, "%.1f,%.1f ", X(b.x[i]), Y(b.lo[i]));
+    absl::StrAppendFormat(&s, "<polygon points=\"%s\" fill=\"%s\" opacity=\"%.2f\"/>\n", pts,
+                          b.color, b.opacity);
   }
   for (const PlotSeries& ser : p.series) {
     std::string pts;
     for (size_t i = 0; i < ser.x.size() && i < ser.y.size(); ++i) {
-      if (std::isfinite(ser.x[i]) && std::isfinite(ser.y[i])) absl::StrAppendFormat(&pts, "%.1f,%.1f ", X(ser.x[i]), Y(ser.y[i]));
+      if (std::isfinite(ser.x[i]) && std::isfinite(ser.y[i]))
+        absl::StrAppendFormat(&pts, "%.1f,%.1f ", X(ser.x[i]), Y(ser.y[i]));
     }
-    absl::StrAppendFormat(&s, "<polyline points=\"%s\" fill=\"none\" stroke=\"%s\" stroke-width=\"%.2f\" opacity=\"%.2f\"%s/>\n",
-                          pts, ser.color, ser.width, ser.opacity, ser.dashed ? " stroke-dasharray=\"4 3\"" : "");
+    absl::StrAppendFormat(&s,
+                          "<polyline points=\"%s\" fill=\"none\" stroke=\"%s\" "
+                          "stroke-width=\"%.2f\" opacity=\"%.2f\"%s/>\n",
+                          pts, ser.color, ser.width, ser.opacity,
+                          ser.dashed ? " stroke-dasharray=\"4 3\"" : "");
   }
   s += "</g>\n";
   double ly = oy + top + 14;
   for (const PlotSeries& ser : p.series) {
     if (ser.label.empty()) continue;
-    absl::StrAppendFormat(&s, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" stroke-width=\"2\"/>",
-                          ox + left + pw - 110, ly - 4, ox + left + pw - 92, ly - 4, ser.color);
-    absl::StrAppendFormat(&s, "<text x=\"%.1f\" y=\"%.1f\">%s</text>\n", ox + left + pw - 88, ly, Escape(ser.label));
+    absl::StrAppendFormat(
+        &s,
+        "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" stroke-width=\"2\"/>",
+        ox + left + pw - 150, ly - 4, ox + left + pw - 132, ly - 4, ser.color);
+    absl::StrAppendFormat(&s, "<text x=\"%.1f\" y=\"%.1f\">%s</text>\n", ox + left + pw - 128, ly,
+                          Escape(ser.label));
     ly += 14;
   }
   s += "</g>\n";
@@ -113,11 +147,13 @@ std::string RenderSvg(const std::vector<Plot>& plots, int columns, int width, in
   columns = std::max(1, std::min(columns, static_cast<int>(plots.size())));
   const int rows = (static_cast<int>(plots.size()) + columns - 1) / columns;
   std::string s = absl::StrFormat(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n"
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d "
+      "%d\">\n"
       "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
       columns * width, rows * height, columns * width, rows * height);
   for (size_t i = 0; i < plots.size(); ++i) {
-    s += Panel(plots[i], static_cast<double>(i % columns) * width, static_cast<double>(i / columns) * height, width, height);
+    s += Panel(plots[i], static_cast<double>(i % columns) * width,
+               static_cast<double>(i / columns) * height, width, height);
   }
   return s + "</svg>\n";
 }

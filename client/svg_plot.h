@@ -38,7 +38,8 @@ struct Plot {
 };
 
 // One SVG holding the plots in a grid of `columns`, each panel width x height pixels.
-std::string RenderSvg(const std::vector<Plot>& plots, int columns, int width = 360, int height = 320);
+std::string RenderSvg(const std::vector<Plot>& plots, int columns, int width = 360,
+                      int height = 320);
 
 }  // namespace glean::cli
 

@@ -1,22 +1,15 @@
 #!/usr/bin/env bash
-# Sets up the machine, builds, and runs the main job with the shipped models: prior generation
-# (60 samples) with each 2D network, printing the left/right goal split beside the paper's
-# Table unddist.
+# Sets up the machine, builds, and runs the main job with the shipped models: a short run of the
+# paper's 2D experiment (prior generation, target regeneration, plan generation on the test
+# sequences and on the centre goals) with the weak, intermediate and strong networks, printing
+# the tables beside the paper's. RUNS=10 gives the full experiment.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh > build.log 2>&1 || { tail -50 build.log; exit 1; }
-seed=${SEED:-0}
-printf '\nPrior generation, 60 samples, seed %s (paper: Table unddist)\n' "$seed"
-printf '%-14s %8s %8s %8s   %s\n' "meta-prior" "left %" "right %" "neither" "paper left/right %"
-declare -A paper=([weak]="38.3 / 61.7" [intermediate]="46.7 / 53.3" [strong]="55.0 / 45.0")
-for prior in weak intermediate strong; do
-  model=$(ls -d model_repository/branching_$prior/*/ | sort -V | tail -1)model.pb
-  line=$(./build/bin/glean generate --model "$model" --mode prior --samples 60 --seed "$seed" \
-           --out "build/prior_$prior.csv")
-  left=$(sed -E 's/.*left ([0-9.]+) %.*/\1/' <<<"$line")
-  right=$(sed -E 's/.*right ([0-9.]+) %.*/\1/' <<<"$line")
-  neither=$(sed -E 's/.*neither ([0-9]+).*/\1/' <<<"$line")
-  printf '%-14s %8s %8s %8s   %s\n' "$prior" "$left" "$right" "$neither" "${paper[$prior]}"
-done
-printf '\nGenerated trajectories: build/prior_{weak,intermediate,strong}.csv\n'
+latest() { echo "$(ls -d model_repository/"$1"/*/ | sort -V | tail -1)model.pb"; }
+models="$(latest branching_weak),$(latest branching_intermediate),$(latest branching_strong)"
+./build/bin/glean experiment branching --models "$models" \
+  --test data/branching_path/test --center data/branching_path/test_center \
+  --train_data data/branching_path/train/path_2g_60_softmax10.npy \
+  --runs "${RUNS:-2}" --out build/experiment_branching

@@ -1,11 +1,11 @@
 # Integration tests: they run the real binaries from build/bin.
-add_executable(train_cli_test train_cli_test.cc)
-target_link_libraries(train_cli_test PRIVATE glean::model_io glean::base glean::warnings GTest::gtest_main)
-target_compile_definitions(train_cli_test PRIVATE
+add_executable(cli_test cli_test.cc)
+target_link_libraries(cli_test PRIVATE glean::model_io glean::base glean::warnings GTest::gtest_main)
+target_compile_definitions(cli_test PRIVATE
   GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(train_cli_test glean)
-gtest_discover_tests(train_cli_test PROPERTIES TIMEOUT 300)
+add_dependencies(cli_test glean)
+gtest_discover_tests(cli_test PROPERTIES TIMEOUT 300)
 
 # GLean planning with the shipped 2D models.
 add_executable(planner_test planner_test.cc)

@@ -1,5 +1,5 @@
-// `glean train` and `glean generate` as a user runs them: a real process, stopped by SIGTERM and
-// resumed, must end bit-identical to an uninterrupted run.
+// The glean CLI as a user runs it, as real processes: train (stopped by SIGTERM and resumed, it
+// must end bit-identical to an uninterrupted run), generate, plan and the 2D experiment.
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -13,6 +13,7 @@
 
 #include "base/atomic_file.h"
 #include "gtest/gtest.h"
+#include "models/csv.h"
 #include "models/io/model_file.h"
 
 namespace glean {
@@ -149,6 +150,78 @@ TEST(TrainCliTest, GeneratesFromATrainedModel) {
                        "--sequence", "60"}),
             1)
       << "the model has sequences 0..59";
+}
+
+const std::string kIntermediate =
+    GLEAN_SOURCE_DIR "/model_repository/branching_intermediate/1/model.pb";
+const std::string kTest0 =
+    GLEAN_SOURCE_DIR "/data/branching_path/test/path_2g_test_0_softmax10.csv";
+
+TEST(PlanCliTest, WritesAPlanThatReachesTheGoal) {
+  const std::string dir = TempDir();
+  ASSERT_EQ(RunToExit({kGlean, "plan", "--model", kIntermediate, "--init", kTest0, "--goal", kTest0,
+                       "--out", dir + "/plan.csv"}),
+            0);
+  auto plan = models::ParseCsv(*ReadFile(dir + "/plan.csv"));
+  auto truth = models::ParseCsv(*ReadFile(kTest0));
+  ASSERT_TRUE(plan.ok() && truth.ok());
+  ASSERT_EQ(plan->rows.rows(), 30);
+  EXPECT_EQ(plan->header, (std::vector<std::string>{"t", "x", "y"}));
+  // Columns: t, x, y in both files.
+  const double dx = plan->rows(29, 1) - truth->rows(29, 1),
+               dy = plan->rows(29, 2) - truth->rows(29, 2);
+  EXPECT_LT(dx * dx + dy * dy, 1e-3) << "the plan ends at the goal";
+}
+
+TEST(PlanCliTest, RejectsBadInput) {
+  const std::string dir = TempDir();
+  ASSERT_TRUE(WriteFileAtomically(dir + "/three.csv", "a,b,c\n0.1,0.2,0.3\n").ok());
+  EXPECT_EQ(RunToExit({kGlean, "plan", "--model", kIntermediate, "--init", dir + "/three.csv",
+                       "--goal", kTest0}),
+            1);
+  ASSERT_TRUE(WriteFileAtomically(dir + "/far.csv", "x,y\n0.1,7\n").ok());
+  EXPECT_EQ(RunToExit({kGlean, "plan", "--model", kIntermediate, "--init", kTest0, "--goal",
+                       dir + "/far.csv"}),
+            1);
+  EXPECT_EQ(RunToExit({kGlean, "plan", "--model", kIntermediate, "--init", kTest0, "--goal", kTest0,
+                       "--iterations", "1000000"}),
+            1);
+  EXPECT_EQ(
+      RunToExit({kGlean, "plan", "--model", dir + "/none.pb", "--init", kTest0, "--goal", kTest0}),
+      1);
+}
+
+TEST(ExperimentCliTest, WritesTablesResultsAndPlots) {
+  const std::string dir = TempDir();
+  ASSERT_TRUE(MakeDirectories(dir + "/tests").ok());
+  for (const char* name : {"path_2g_test_1_softmax10.csv", "path_2g_test_12_softmax10.csv"}) {
+    auto text = ReadFile(std::string(GLEAN_SOURCE_DIR "/data/branching_path/test/") + name);
+    ASSERT_TRUE(text.ok());
+    ASSERT_TRUE(WriteFileAtomically(dir + "/tests/" + name, *text).ok());
+  }
+  ASSERT_EQ(RunToExit({kGlean, "experiment", "branching", "--models", kIntermediate, "--test",
+                       dir + "/tests", "--out", dir + "/out", "--runs", "2"}),
+            0);
+  auto md = ReadFile(dir + "/out/tables.md");
+  ASSERT_TRUE(md.ok());
+  for (const char* needle : {"Table unddist", "Table tgtdist", "Table plan1",
+                             "| branching_intermediate |", "2 test sequences, 2 runs"}) {
+    EXPECT_NE(md->find(needle), std::string::npos) << needle;
+  }
+  auto json = ReadFile(dir + "/out/results.json");
+  ASSERT_TRUE(json.ok());
+  EXPECT_NE(json->find("\"rmse\": ["), std::string::npos);
+  EXPECT_NE(json->find("\"epochs\": 50000"), std::string::npos) << "model provenance is recorded";
+  for (const char* svg : {"prior_generation.svg", "target_regeneration.svg", "plans_xy.svg",
+                          "plans_x.svg", "target_kld.svg"}) {
+    auto text = ReadFile(dir + "/out/" + svg);
+    ASSERT_TRUE(text.ok()) << svg;
+    EXPECT_EQ(text->rfind("<svg", 0), 0u) << svg;
+    EXPECT_NE(text->find("</svg>"), std::string::npos) << svg;
+  }
+  EXPECT_EQ(RunToExit({kGlean, "experiment", "branching", "--models", kIntermediate, "--test",
+                       dir + "/nowhere", "--out", dir + "/out2"}),
+            1);
 }
 
 }  // namespace
