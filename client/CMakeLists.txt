@@ -3,6 +3,7 @@ find_package(absl REQUIRED COMPONENTS flags flags_parse)
 
 add_library(glean_cli
   branching_experiment.cc
+  branching_report.cc
   branching_task.cc
   generate_command.cc
   plan_command.cc

@@ -4,18 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <map>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_format.h"
-#include "absl/strings/str_join.h"
 #include "base/atomic_file.h"
 #include "base/status_macros.h"
+#include "client/branching_report.h"
+#include "client/branching_results.h"
 #include "client/branching_task.h"
 #include "client/progress.h"
-#include "client/svg_plot.h"
 #include "models/dataset.h"
 #include "models/generator.h"
 #include "models/io/model_file.h"
@@ -25,38 +22,6 @@ namespace glean::cli {
 namespace {
 
 using models::Trajectory;
-
-const char* kColors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e"};
-
-struct MeanSd {
-  double mean = 0, sd = 0;
-};
-
-MeanSd Stats(const std::vector<double>& v) {
-  MeanSd s;
-  if (v.empty()) return s;
-  for (double x : v) s.mean += x;
-  s.mean /= v.size();
-  for (double x : v) s.sd += (x - s.mean) * (x - s.mean);
-  s.sd = std::sqrt(s.sd / v.size());
-  return s;
-}
-
-// Per model, everything the tables and plots need.
-struct ModelResults {
-  std::string name, path;
-  int64_t epochs = 0;
-  uint64_t train_seed = 0;
-  std::string digest;
-  std::vector<double> prior_left, prior_right, target_left, target_right;  // per run, %
-  std::vector<Trajectory> prior_plot, target_plot;                         // run 0
-  models::MatR<double> target_kld_mean, target_kld_sd;                     // [T, L], run 0
-  // Per run, averaged over the test sequences.
-  std::vector<double> rmse, gd_raw, gd_decoded, kld_sum, kld_mean;
-  std::vector<Trajectory> plans;         // run 0, per test sequence
-  std::vector<Trajectory> center_plans;  // run 0, per centre sequence
-  std::vector<double> center_rmse, center_gd;
-};
 
 absl::StatusOr<std::vector<std::string>> CsvFiles(const std::string& dir) {
   DIR* d = ::opendir(dir.c_str());
@@ -92,43 +57,6 @@ double Rmse(const Trajectory& a, const Trajectory& b) {
 double LastStepSquaredError(const Trajectory& a, const Trajectory& b) {
   return (a.row(a.rows() - 1) - b.row(b.rows() - 1)).squaredNorm();
 }
-
-Plot XyPlot(const std::string& title, const std::vector<Trajectory>& ts, const std::string& color,
-            double opacity) {
-  Plot p;
-  p.title = title;
-  p.x_label = "x";
-  p.y_label = "y";
-  p.x_lo = 0, p.x_hi = 1, p.y_lo = 0, p.y_hi = 1;
-  p.rects = {{0.0, 0.5, 0.5, 1.0, "#f2e6e6"}, {0.5, 0.0, 1.0, 0.5, "#e6ecf2"}};
-  for (const Trajectory& t : ts) {
-    PlotSeries s;
-    s.color = color;
-    s.opacity = opacity;
-    for (int k = 0; k < t.rows(); ++k) s.x.push_back(t(k, 0)), s.y.push_back(t(k, 1));
-    p.series.push_back(std::move(s));
-  }
-  return p;
-}
-
-Plot OverTime(const std::string& title, const std::vector<Trajectory>& ts, int dim,
-              const std::string& color, double opacity) {
-  Plot p;
-  p.title = title;
-  p.x_label = "t";
-  p.y_label = dim == 0 ? "x" : "y";
-  p.y_lo = 0, p.y_hi = 1;
-  for (const Trajectory& t : ts) {
-    PlotSeries s;
-    s.color = color;
-    s.opacity = opacity;
-    for (int k = 0; k < t.rows(); ++k) s.x.push_back(k + 1), s.y.push_back(t(k, dim));
-    p.series.push_back(std::move(s));
-  }
-  return p;
-}
-
-std::string Sci(double v) { return absl::StrFormat("%.2e", v); }
 
 }  // namespace
 
@@ -170,6 +98,14 @@ absl::Status RunBranchingExperiment(const BranchingExperiment& ex) {
     r.epochs = model.provenance.epochs;
     r.train_seed = model.provenance.seed;
     r.digest = model.provenance.dataset_digest;
+    // A plan from a sequence's first frame to its last, with the model's default options.
+    auto plan_for = [&](const Trajectory& truth, int run) {
+      models::PlanOptions o = models::DefaultPlanOptions(model);
+      o.seed = run;
+      o.threads = ex.threads;
+      return models::Plan(model, truth.row(0).transpose(), truth.row(truth.rows() - 1).transpose(),
+                          o);
+    };
     for (int run = 0; run < ex.runs; ++run) {
       for (const auto mode : {models::GenerationMode::kPrior, models::GenerationMode::kTarget}) {
         models::GenerationRequest req;
@@ -203,12 +139,7 @@ absl::Status RunBranchingExperiment(const BranchingExperiment& ex) {
       }
       double rmse = 0, gd_raw = 0, gd_dec = 0, kld_sum = 0, kld_mean = 0;
       for (const Trajectory& truth : tests) {
-        models::PlanOptions o = models::DefaultPlanOptions(model);
-        o.seed = run;
-        o.threads = ex.threads;
-        ASSIGN_OR_RETURN(models::PlanResult plan,
-                         models::Plan(model, truth.row(0).transpose(),
-                                      truth.row(truth.rows() - 1).transpose(), o));
+        ASSIGN_OR_RETURN(models::PlanResult plan, plan_for(truth, run));
         // The ground truth decoded the way plans are: encoded, then the expectation.
         ASSIGN_OR_RETURN(models::MatR<double> enc, model.spec.codec.Encode(truth));
         const Trajectory truth_decoded = model.spec.codec.DecodeExpectation(enc);
@@ -225,12 +156,7 @@ absl::Status RunBranchingExperiment(const BranchingExperiment& ex) {
           r.gd_decoded.push_back(gd_dec / n);
       r.kld_sum.push_back(kld_sum / n), r.kld_mean.push_back(kld_mean / n);
       for (const Trajectory& truth : centers) {
-        models::PlanOptions o = models::DefaultPlanOptions(model);
-        o.seed = run;
-        o.threads = ex.threads;
-        ASSIGN_OR_RETURN(models::PlanResult plan,
-                         models::Plan(model, truth.row(0).transpose(),
-                                      truth.row(truth.rows() - 1).transpose(), o));
+        ASSIGN_OR_RETURN(models::PlanResult plan, plan_for(truth, run));
         r.center_rmse.push_back(Rmse(plan.plan, truth));
         r.center_gd.push_back(LastStepSquaredError(plan.plan, truth));
         if (run == 0) r.center_plans.push_back(plan.plan);
@@ -240,181 +166,7 @@ absl::Status RunBranchingExperiment(const BranchingExperiment& ex) {
     results.push_back(std::move(r));
   }
   progress.Finish();
-
-  // Tables: ours beside the paper's.
-  const std::map<std::string, std::string> paper_prior = {
-      {"weak", "38.3 / 61.7"}, {"intermediate", "46.7 / 53.3"}, {"strong", "55.0 / 45.0"}};
-  const std::map<std::string, std::string> paper_target = {
-      {"weak", "56.7 / 43.3"}, {"intermediate", "70.0 / 30.0"}, {"strong", "100.0 / 0.0"}};
-  const std::map<std::string, std::string> paper_plan = {
-      {"weak", "159.1 | 0.0615 +- 0.0042 | 5.2e-06 +- 2.1e-06"},
-      {"intermediate", "3.36 | 0.0344 +- 0.0021 | 7.8e-05 +- 1.9e-05"},
-      {"strong", "0.17 | 0.0375 +- 0.0015 | 6.7e-04 +- 8.8e-05"}};
-  auto prior_name = [](const std::string& model_name) {
-    for (const char* p : {"weak", "intermediate", "strong"}) {
-      if (absl::StrContains(model_name, p)) return std::string(p);
-    }
-    return model_name;
-  };
-  auto paper = [&](const std::map<std::string, std::string>& table, const std::string& name) {
-    auto it = table.find(prior_name(name));
-    return it == table.end() ? std::string("-") : it->second;
-  };
-  std::string md, csv;
-  absl::StrAppendFormat(
-      &md,
-      "## Prior generation: %% of 60 samples in the left / right goal area (Table unddist)\n\n"
-      "| model | left %% (mean +- sd over %d runs) | right %% | paper left / right %% "
-      "|\n|---|---|---|---|\n",
-      ex.runs);
-  csv += "table,model,metric,mean,sd\n";
-  for (const ModelResults& r : results) {
-    const MeanSd l = Stats(r.prior_left), rt = Stats(r.prior_right);
-    absl::StrAppendFormat(&md, "| %s | %.1f +- %.1f | %.1f +- %.1f | %s |\n", r.name, l.mean, l.sd,
-                          rt.mean, rt.sd, paper(paper_prior, r.name));
-    absl::StrAppendFormat(&csv,
-                          "unddist,%s,left_percent,%.4f,%.4f\nunddist,%s,right_percent,%.4f,%.4f\n",
-                          r.name, l.mean, l.sd, r.name, rt.mean, rt.sd);
-  }
-  absl::StrAppendFormat(
-      &md,
-      "\n## Target regeneration from training sequence %d: %% left / right (Table tgtdist)\n\n"
-      "| model | left %% | right %% | paper left / right %% |\n|---|---|---|---|\n",
-      ex.target_sequence);
-  for (const ModelResults& r : results) {
-    const MeanSd l = Stats(r.target_left), rt = Stats(r.target_right);
-    absl::StrAppendFormat(&md, "| %s | %.1f +- %.1f | %.1f +- %.1f | %s |\n", r.name, l.mean, l.sd,
-                          rt.mean, rt.sd, paper(paper_target, r.name));
-    absl::StrAppendFormat(&csv,
-                          "tgtdist,%s,left_percent,%.4f,%.4f\ntgtdist,%s,right_percent,%.4f,%.4f\n",
-                          r.name, l.mean, l.sd, r.name, rt.mean, rt.sd);
-  }
-  absl::StrAppendFormat(&md,
-                        "\n## Plan generation on %zu test sequences, %d runs (Table plan1)\n\n"
-                        "| model | KLD_pq sum over steps | KLD_pq per step | RMSE +- sd | GD (raw) "
-                        "+- sd | GD (decoded GT) +- sd | paper: KLD_pq, RMSE, GD |\n"
-                        "|---|---|---|---|---|---|---|\n",
-                        tests.size(), ex.runs);
-  for (const ModelResults& r : results) {
-    const MeanSd ks = Stats(r.kld_sum), km = Stats(r.kld_mean), rm = Stats(r.rmse),
-                 gr = Stats(r.gd_raw), gd = Stats(r.gd_decoded);
-    absl::StrAppendFormat(&md, "| %s | %.2f | %.3f | %.4f +- %.4f | %s +- %s | %s +- %s | %s |\n",
-                          r.name, ks.mean, km.mean, rm.mean, rm.sd, Sci(gr.mean), Sci(gr.sd),
-                          Sci(gd.mean), Sci(gd.sd), paper(paper_plan, r.name));
-    for (const auto& [metric, s] :
-         std::vector<std::pair<std::string, MeanSd>>{{"kld_pq_sum", ks},
-                                                     {"kld_pq_per_step", km},
-                                                     {"rmse", rm},
-                                                     {"gd_raw", gr},
-                                                     {"gd_decoded", gd}}) {
-      absl::StrAppendFormat(&csv, "plan1,%s,%s,%.6g,%.6g\n", r.name, metric, s.mean, s.sd);
-    }
-  }
-  if (!centers.empty()) {
-    absl::StrAppendFormat(
-        &md,
-        "\n## Centre goals (untrained region), %zu sequences, %d runs (Fig. center1)\n\n"
-        "| model | RMSE to the straight ground truth | GD (raw) |\n|---|---|---|\n",
-        centers.size(), ex.runs);
-    for (const ModelResults& r : results) {
-      const MeanSd rm = Stats(r.center_rmse), g = Stats(r.center_gd);
-      absl::StrAppendFormat(&md, "| %s | %.4f +- %.4f | %s +- %s |\n", r.name, rm.mean, rm.sd,
-                            Sci(g.mean), Sci(g.sd));
-      absl::StrAppendFormat(&csv, "center1,%s,rmse,%.6g,%.6g\ncenter1,%s,gd_raw,%.6g,%.6g\n",
-                            r.name, rm.mean, rm.sd, r.name, g.mean, g.sd);
-    }
-  }
-  md +=
-      "\nRMSE: per plan over all steps and dims, averaged over the test sequences; sd over runs. "
-      "GD: squared "
-      "Euclidean error at the last step. KLD_pq: unweighted KL(q||p) summed over z units and "
-      "layers.\n";
-
-  // results.json
-  std::string json = absl::StrFormat(
-      "{\n  \"experiment\": \"branching\",\n  \"runs\": %d,\n  \"test_dir\": \"%s\",\n  "
-      "\"models\": [\n",
-      ex.runs, ex.test_dir);
-  auto arr = [](const std::vector<double>& v) {
-    return absl::StrCat("[", absl::StrJoin(v, ", "), "]");
-  };
-  for (size_t i = 0; i < results.size(); ++i) {
-    const ModelResults& r = results[i];
-    absl::StrAppendFormat(
-        &json,
-        "    {\"name\": \"%s\", \"path\": \"%s\", \"epochs\": %d, \"train_seed\": %d, "
-        "\"dataset_digest\": \"%s\",\n"
-        "     \"run_seeds\": \"0..%d\", \"prior_left_percent\": %s, \"prior_right_percent\": %s,\n"
-        "     \"target_left_percent\": %s, \"target_right_percent\": %s,\n"
-        "     \"rmse\": %s, \"gd_raw\": %s, \"gd_decoded\": %s, \"kld_pq_sum\": %s, "
-        "\"kld_pq_per_step\": %s,\n"
-        "     \"center_rmse\": %s, \"center_gd\": %s}%s\n",
-        r.name, r.path, r.epochs, r.train_seed, r.digest, ex.runs - 1, arr(r.prior_left),
-        arr(r.prior_right), arr(r.target_left), arr(r.target_right), arr(r.rmse), arr(r.gd_raw),
-        arr(r.gd_decoded), arr(r.kld_sum), arr(r.kld_mean), arr(r.center_rmse), arr(r.center_gd),
-        i + 1 < results.size() ? "," : "");
-  }
-  json += "  ]\n}\n";
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/tables.md", md));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/tables.csv", csv));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/results.json", json));
-
-  // Plots.
-  std::vector<Plot> prior, target, plans, plans_x, center, kld;
-  for (size_t i = 0; i < results.size(); ++i) {
-    const ModelResults& r = results[i];
-    prior.push_back(XyPlot("prior generation: " + r.name, r.prior_plot, kColors[i % 5], 0.5));
-    target.push_back(XyPlot("target regeneration: " + r.name, r.target_plot, kColors[i % 5], 0.5));
-    plans.push_back(XyPlot("plans: " + r.name, r.plans, kColors[i % 5], 0.8));
-    plans_x.push_back(OverTime("plans, x over time: " + r.name, r.plans, 0, kColors[i % 5], 0.8));
-    if (!centers.empty())
-      center.push_back(XyPlot("centre-goal plans: " + r.name, r.center_plans, kColors[i % 5], 0.8));
-  }
-  plans.insert(plans.begin(), XyPlot("test sequences (ground truth)", tests, "#555555", 0.8));
-  plans_x.insert(plans_x.begin(), OverTime("ground truth, x over time", tests, 0, "#555555", 0.8));
-  if (!centers.empty())
-    center.insert(center.begin(), XyPlot("centre goals (ground truth)", centers, "#555555", 0.8));
-  for (int l = 0; l < models[0].spec.num_layers(); ++l) {
-    Plot p;
-    p.title = absl::StrCat("KLD during target regeneration, layer ", l + 1);
-    p.x_label = "t";
-    p.y_label = "KL(q||p)";
-    for (size_t i = 0; i < results.size(); ++i) {
-      const ModelResults& r = results[i];
-      PlotSeries s;
-      PlotBand b;
-      s.color = b.color = kColors[i % 5];
-      s.width = 2;
-      s.label = r.name;
-      for (int k = 0; k < r.target_kld_mean.rows(); ++k) {
-        s.x.push_back(k + 1), s.y.push_back(r.target_kld_mean(k, l));
-        b.x.push_back(k + 1), b.lo.push_back(r.target_kld_mean(k, l) - r.target_kld_sd(k, l));
-        b.hi.push_back(r.target_kld_mean(k, l) + r.target_kld_sd(k, l));
-      }
-      p.series.push_back(s);
-      p.bands.push_back(b);
-    }
-    kld.push_back(std::move(p));
-  }
-  if (!ex.train_data.empty()) {
-    ASSIGN_OR_RETURN(models::Dataset train, models::LoadDataset(ex.train_data, models[0].spec.codec,
-                                                                models[0].spec.timesteps));
-    std::vector<Plot> data = {XyPlot("training data", train.raw, "#555555", 0.5),
-                              OverTime("training data: x", train.raw, 0, "#555555", 0.5),
-                              OverTime("training data: y", train.raw, 1, "#555555", 0.5)};
-    RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/training_data.svg", RenderSvg(data, 3)));
-  }
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/prior_generation.svg", RenderSvg(prior, 3)));
-  RETURN_IF_ERROR(
-      WriteFileAtomically(ex.out_dir + "/target_regeneration.svg", RenderSvg(target, 3)));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/plans_xy.svg", RenderSvg(plans, 4)));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/plans_x.svg", RenderSvg(plans_x, 4)));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/target_kld.svg", RenderSvg(kld, 2, 480, 320)));
-  if (!center.empty())
-    RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/center_plans.svg", RenderSvg(center, 4)));
-  std::printf("%s\nwritten to %s: tables.md, tables.csv, results.json, *.svg\n", md.c_str(),
-              ex.out_dir.c_str());
-  return absl::OkStatus();
+  return WriteBranchingReport(ex, models[0].spec, results, tests, centers);
 }
 
 }  // namespace glean::cli

@@ -12,6 +12,7 @@
 #include "absl/strings/string_view.h"
 #include "gtest/gtest.h"
 #include "models/eigen_types.h"
+#include "tests/testing/status_testing.h"
 
 namespace glean::models {
 namespace {
@@ -19,22 +20,7 @@ namespace {
 // The codec of the 2D branching-path task: x and y in [0, 1], sigma 0.005, 10 bins each.
 Codec Reference2dCodec() { return Codec({{"x", "", 0, 1, 0.005, 10}, {"y", "", 0, 1, 0.005, 10}}); }
 
-// Succeeds when `status` has `code` and its message contains every one of `parts`.
-::testing::AssertionResult HasError(const absl::Status& status, absl::StatusCode code,
-                                    std::initializer_list<absl::string_view> parts) {
-  if (status.code() != code) {
-    return ::testing::AssertionFailure()
-           << "code is " << absl::StatusCodeToString(status.code()) << ", want "
-           << absl::StatusCodeToString(code) << " (status: " << status << ")";
-  }
-  for (absl::string_view part : parts) {
-    if (status.message().find(part) == absl::string_view::npos) {
-      return ::testing::AssertionFailure()
-             << "message '" << status.message() << "' does not contain '" << part << "'";
-    }
-  }
-  return ::testing::AssertionSuccess();
-}
+using ::glean::testing::HasError;
 
 Trajectory OneStep(double x, double y) {
   Trajectory raw(1, 2);

@@ -12,26 +12,12 @@
 #include "base/atomic_file.h"
 #include "gtest/gtest.h"
 #include "models/eigen_types.h"
+#include "tests/testing/status_testing.h"
 
 namespace glean::models {
 namespace {
 
-// Succeeds when `status` has `code` and its message contains every one of `parts`.
-::testing::AssertionResult HasError(const absl::Status& status, absl::StatusCode code,
-                                    std::initializer_list<absl::string_view> parts) {
-  if (status.code() != code) {
-    return ::testing::AssertionFailure()
-           << "code is " << absl::StatusCodeToString(status.code()) << ", want "
-           << absl::StatusCodeToString(code) << " (status: " << status << ")";
-  }
-  for (absl::string_view part : parts) {
-    if (status.message().find(part) == absl::string_view::npos) {
-      return ::testing::AssertionFailure()
-             << "message '" << status.message() << "' does not contain '" << part << "'";
-    }
-  }
-  return ::testing::AssertionSuccess();
-}
+using ::glean::testing::HasError;
 
 // Parses `text` and splits it into sequences, failing the test on an error.
 std::vector<Trajectory> Sequences(absl::string_view text) {

@@ -18,6 +18,7 @@
 #include "models/eigen_types.h"
 #include "models/npy.h"
 #include "models/reference_specs.h"
+#include "tests/testing/status_testing.h"
 
 namespace glean::models {
 namespace {
@@ -29,22 +30,7 @@ constexpr int kTimesteps = 30;
 
 Codec Codec2d() { return Branching2dSpec(0.01, 0.005, 0.01).codec; }
 
-// Succeeds when `status` has `code` and its message contains every one of `parts`.
-::testing::AssertionResult HasError(const absl::Status& status, absl::StatusCode code,
-                                    std::initializer_list<absl::string_view> parts) {
-  if (status.code() != code) {
-    return ::testing::AssertionFailure()
-           << "code is " << absl::StatusCodeToString(status.code()) << ", want "
-           << absl::StatusCodeToString(code) << " (status: " << status << ")";
-  }
-  for (absl::string_view part : parts) {
-    if (status.message().find(part) == absl::string_view::npos) {
-      return ::testing::AssertionFailure()
-             << "message '" << status.message() << "' does not contain '" << part << "'";
-    }
-  }
-  return ::testing::AssertionSuccess();
-}
+using ::glean::testing::HasError;
 
 // `steps` raw steps of a 2-D path from (0, 0) toward (1, 1).
 Trajectory RawPath(int steps) {
