@@ -100,6 +100,8 @@ void FusedWeights<S>::Compute(const NetworkSpec& spec, const ParamLayout& layout
   z_to_h.resize(L);
   bias_to_h.resize(L);
   z_to_u.resize(L);
+  prior.resize(L);
+  prior_bias.resize(L);
   for (int l = 0; l < L; ++l) {
     const int off = spec.neuron_offset(l), n = spec.layers[l].neurons;
     const auto& ix = layout.layer(l);
@@ -114,6 +116,11 @@ void FusedWeights<S>::Compute(const NetworkSpec& spec, const ParamLayout& layout
       bias += WeightTensor(layout, w, ix.bhl).row(0);
     }
     z_to_u[l].noalias() = WeightTensor(layout, w, ix.Wz) * Wh;
+    const int z = spec.layers[l].z_units;
+    prior[l].resize(n, 2 * z);
+    prior[l] << WeightTensor(layout, w, ix.Wpm), WeightTensor(layout, w, ix.Wps);
+    prior_bias[l].resize(2 * z);
+    prior_bias[l] << WeightTensor(layout, w, ix.bpm).row(0), WeightTensor(layout, w, ix.bps).row(0);
     z_to_h[l] = z_to_u[l] * inv_tau_l;
     bias_to_h[l] = (bias * Wh + WeightTensor(layout, w, ix.bh).row(0)) * inv_tau_l;
     inv_tau.segment(off, n).setConstant(inv_tau_l);
@@ -135,7 +142,8 @@ PvrnnKernel<S>::PvrnnKernel(const NetworkSpec& spec, const ParamLayout& layout, 
   const int TB = T_ * rows_;
   for (int l = 0; l < L_; ++l) {
     const int z = spec.layers[l].z_units;
-    for (auto* v : {&sq_, &mq_, &z_, &mp_, &sp_}) v->emplace_back(z, TB);
+    for (auto* v : {&sq_, &mq_, &z_}) v->emplace_back(z, TB);
+    prior_.emplace_back(2 * z, TB);
     ga_kl_.emplace_back(2 * z, TB);
     gprior_.emplace_back(2 * z, TB);
   }
@@ -150,6 +158,9 @@ PvrnnKernel<S>::PvrnnKernel(const NetworkSpec& spec, const ParamLayout& layout, 
   group_b_.resize(TB);
   group_c_.resize(TB);
   dd_.resize(N_, N_);
+  int max_n = 0;
+  for (const LayerSpec& l : spec.layers) max_n = std::max(max_n, l.neurons);
+  prior_grad_.resize(max_n, 2 * spec.max_z());
   dz_.resize(spec.max_z(), TB);
   loss_.complexity.assign(L_, 0.0);
   loss_.row_loss.resize(rows_);
@@ -186,23 +197,21 @@ void PvrnnKernel<S>::Forward(const S* w, const FusedWeights<S>& fused, const Sha
   for (int l = 0; l < L_; ++l) {
     const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l),
               n = spec_.layers[l].neurons;
-    const auto& ix = layout_.layer(l);
-    mp_[l].leftCols(B).setZero();
-    sp_[l].leftCols(B).setOnes();
-    const auto dprev = d_.topRows(m).middleCols(off, n);
-    auto mp = mp_[l].rightCols(m);
-    auto sp = sp_[l].rightCols(m);
-    mp.noalias() = WeightTensor(layout_, w, ix.Wpm).transpose() * dprev.transpose();
-    mp.colwise() += WeightTensor(layout_, w, ix.bpm).row(0).transpose();
-    mp = mp.array().tanh();
-    sp.noalias() = WeightTensor(layout_, w, ix.Wps).transpose() * dprev.transpose();
-    sp.colwise() += WeightTensor(layout_, w, ix.bps).row(0).transpose();
-    sp = sp.array().exp();
+    MatR<S>& prior = prior_[l];  // mu_p in the top Z rows, sigma_p in the bottom Z rows
+    prior.topRows(Z).leftCols(B).setZero();
+    prior.bottomRows(Z).leftCols(B).setOnes();
+    auto logits = prior.rightCols(m);
+    logits.noalias() = fused.prior[l].transpose() * d_.topRows(m).middleCols(off, n).transpose();
+    logits.colwise() += fused.prior_bias[l].transpose();
+    logits.topRows(Z) = logits.topRows(Z).array().tanh();
+    logits.bottomRows(Z) = logits.bottomRows(Z).array().exp();
+    const auto mp = prior.topRows(Z);
+    const auto sp = prior.bottomRows(Z);
 
     // kappa = 1 + llog(vq) - llog(vp) - ((mq - mp)^2 + vq) / vp = -2 KL(q||p) per unit.
     const auto vq = sq_[l].array().square();
-    const auto vp = sp_[l].array().square();
-    const auto diff = mq_[l].array() - mp_[l].array();
+    const auto vp = sp.array().square();
+    const auto diff = mq_[l].array() - mp.array();
     kl_.row(l) = (S(-0.5) * (S(1) + ClippedLog(vq) - ClippedLog(vp) - (diff.square() + vq) / vp))
                      .colwise()
                      .sum();
@@ -310,7 +319,8 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
     const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l),
               n = spec_.layers[l].neurons;
     const auto& ix = layout_.layer(l);
-    const auto sq = sq_[l].array(), mq = mq_[l].array(), sp = sp_[l].array(), mp = mp_[l].array();
+    const auto sq = sq_[l].array(), mq = mq_[l].array();
+    const auto mp = prior_[l].topRows(Z).array(), sp = prior_[l].bottomRows(Z).array();
     const auto vq = sq.square();
     const auto vp = sp.square();
     const auto diff = mq - mp;
@@ -325,17 +335,17 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
     ga.rightCols(m) *= static_cast<S>(-spec_.layers[l].w / Z);
     gp.rightCols(m) *= static_cast<S>(-spec_.layers[l].w / Z);
 
-    const auto g_mu = gp.topRows(Z).rightCols(m);
-    const auto g_sigma = gp.bottomRows(Z).rightCols(m);
+    // The prior logits [mu; sigma] = [Wpm | Wps]^T d_{k-1} + b, for steps k >= 1.
+    const auto g_logits = gp.rightCols(m);
     const auto dprev = d_.topRows(m).middleCols(off, n);
-    auto dd_prev = h_.topRows(m).middleCols(off, n);
-    dd_prev.noalias() += g_mu.transpose() * WeightTensor(layout_, w, ix.Wpm).transpose();
-    dd_prev.noalias() += g_sigma.transpose() * WeightTensor(layout_, w, ix.Wps).transpose();
+    h_.topRows(m).middleCols(off, n).noalias() += g_logits.transpose() * fused.prior[l].transpose();
     if (wg == nullptr) continue;
-    WeightTensor(layout_, wg, ix.Wpm).noalias() += dprev.transpose() * g_mu.transpose();
-    WeightTensor(layout_, wg, ix.bpm) += g_mu.rowwise().sum().transpose();
-    WeightTensor(layout_, wg, ix.Wps).noalias() += dprev.transpose() * g_sigma.transpose();
-    WeightTensor(layout_, wg, ix.bps) += g_sigma.rowwise().sum().transpose();
+    auto dw = prior_grad_.topRows(n).leftCols(2 * Z);
+    dw.noalias() = dprev.transpose() * g_logits.transpose();
+    WeightTensor(layout_, wg, ix.Wpm) += dw.leftCols(Z);
+    WeightTensor(layout_, wg, ix.Wps) += dw.rightCols(Z);
+    WeightTensor(layout_, wg, ix.bpm) += g_logits.topRows(Z).rowwise().sum().transpose();
+    WeightTensor(layout_, wg, ix.bps) += g_logits.bottomRows(Z).rowwise().sum().transpose();
   }
 
   // BPTT through the recurrence: dH_k = (dL/dd_k) (1 - d_k^2) + (1 - 1/tau) dH_{k+1}, where

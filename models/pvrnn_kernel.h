@@ -48,6 +48,9 @@ struct FusedWeights {
   std::vector<RowVecX<S>> bias_to_h;
   // Per layer: Wz Wh [Z, N], for the gradient on z.
   std::vector<MatR<S>> z_to_u;
+  // Per layer: the prior's maps side by side, [Wpm | Wps] [N, 2Z] and [bpm | bps].
+  std::vector<MatR<S>> prior;
+  std::vector<RowVecX<S>> prior_bias;
 
   void Compute(const NetworkSpec& spec, const ParamLayout& layout, const S* weights);
 };
@@ -104,8 +107,10 @@ class PvrnnKernel {
   const NetworkSpec& spec_;
   const ParamLayout& layout_;
   int rows_, T_, L_, N_, C_;
-  // Per layer, [Z_l, T*B]: posterior sigma, mu, z; prior mu, sigma.
-  std::vector<MatR<S>> sq_, mq_, z_, mp_, sp_;
+  // Per layer, [Z_l, T*B]: posterior sigma, mu, z.
+  std::vector<MatR<S>> sq_, mq_, z_;
+  // Per layer, [2 Z_l, T*B]: prior mu (top rows) and sigma (bottom rows).
+  std::vector<MatR<S>> prior_;
   MatR<S> h_;        // [T*B, Ntot]; reused as dL/dh, then dL/du, in Backward
   MatR<S> d_;        // [T*B, Ntot]
   MatR<S> x_;        // [C, T*B] softmax outputs
@@ -117,6 +122,7 @@ class PvrnnKernel {
   RowVecX<S> group_a_, group_b_, group_c_;  // [T*B]
   MatR<S> dd_;                              // [Ntot, Ntot]: d_{k-1}^T dU summed over steps
   MatR<S> dz_;                              // [max Z, T*B]
+  MatR<S> prior_grad_;                      // [max N, 2 max Z]
   ShardLoss<S> loss_;
   // Complexity-term gradients per layer, [2Z, T*B]: on A, and on the prior logits.
   std::vector<MatR<S>> ga_kl_, gprior_;
