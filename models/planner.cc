@@ -72,7 +72,8 @@ PlanOptions DefaultPlanOptions(const Model& model) {
 
 absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
                                 const VecX<double>& goal, const PlanOptions& options,
-                                const PlanProgressCallback& progress) {
+                                const PlanProgressCallback& progress,
+                                const PlanCancelled& cancelled) {
   const NetworkSpec& spec = model.spec;
   const int T = spec.timesteps, D = spec.codec.raw_dims(), C = spec.codec.channels(),
             L = spec.num_layers();
@@ -189,6 +190,9 @@ absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
   };
 
   for (int it = 0; it < options.iterations; ++it) {
+    if (cancelled && cancelled()) {
+      return absl::CancelledError(absl::StrCat("plan cancelled before iteration ", it + 1));
+    }
     pool.ParallelFor(static_cast<int>(shards.size()), [&](int s) {
       PlanShard& shard = shards[s];
       draw_noise(shard, it);

@@ -38,6 +38,8 @@ struct PlanProgress {
 
 // Returns false to stop the plan (it then ends CANCELLED).
 using PlanProgressCallback = std::function<bool(const PlanProgress&)>;
+// Asked before every iteration (a deadline, a client gone); true ends the plan CANCELLED.
+using PlanCancelled = std::function<bool()>;
 
 struct PlanResult {
   Trajectory plan;  // [T, D] raw units (expectation decoding, as the reference)
@@ -59,7 +61,8 @@ struct PlanResult {
 // misses its goal is a result, not an error.
 absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
                                 const VecX<double>& goal, const PlanOptions& options,
-                                const PlanProgressCallback& progress = nullptr);
+                                const PlanProgressCallback& progress = nullptr,
+                                const PlanCancelled& cancelled = nullptr);
 
 }  // namespace glean::models
 

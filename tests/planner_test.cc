@@ -89,6 +89,20 @@ TEST(PlannerTest, ProgressIsReportedAndCanStopThePlan) {
   EXPECT_NE(stopped.status().message().find("iteration 75"), std::string::npos) << stopped.status();
 }
 
+TEST(PlannerTest, ACancellationCheckStopsBetweenIterations) {
+  const Model model = ShippedModel("branching_intermediate");
+  const Trajectory truth = TestSequence(model, 2);
+  PlanOptions o = Quick(model);
+  o.progress_interval = 1000;  // no progress report before the end
+  int asked = 0;
+  auto stopped = Plan(model, truth.row(0).transpose(), truth.row(29).transpose(), o, nullptr,
+                      [&] { return ++asked > 7; });
+  EXPECT_EQ(stopped.status().code(), absl::StatusCode::kCancelled);
+  EXPECT_EQ(asked, 8);
+  EXPECT_NE(stopped.status().message().find("before iteration 8"), std::string::npos)
+      << stopped.status();
+}
+
 TEST(PlannerTest, AllCandidatesOnRequest) {
   const Model model = ShippedModel("branching_intermediate");
   const Trajectory truth = TestSequence(model, 3);
