@@ -169,7 +169,7 @@ PvrnnKernel<S>::PvrnnKernel(const NetworkSpec& spec, const ParamLayout& layout, 
 template <typename S>
 void PvrnnKernel<S>::Forward(const S* w, const FusedWeights<S>& fused, const ShardInputs<S>& in) {
   assert(in.rows == rows_);
-  const int B = rows_, TB = T_ * B, m = (T_ - 1) * B;
+  const int B = rows_, m = (T_ - 1) * B;
 
   // Posterior and z for all steps; their part of h (with the biases) for all steps.
   for (int l = 0; l < L_; ++l) {
@@ -232,7 +232,6 @@ void PvrnnKernel<S>::Forward(const S* w, const FusedWeights<S>& fused, const Sha
   const RowVecX<S> rec_rows = rec_steps.colwise().sum();
   loss_.row_loss += rec_rows.transpose();
   loss_.reconstruction = static_cast<double>(rec_rows.sum());
-  (void)TB;
 }
 
 template <typename S>
