@@ -1,6 +1,5 @@
 #include "models/pvrnn_kernel.h"
 
-#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -245,12 +244,14 @@ void PvrnnKernel<S>::OutputLoss(const S* w, const ShardInputs<S>& in, int r0, in
   auto gmax = group_a_.head(n).array();
   auto gsum = group_b_.head(n).array();
   auto rec = group_c_.head(n).array();
+  const auto fw = in.frame_weight.segment(r0, n).transpose().array();
   rec.setZero();
   for (int j = 0; j < spec_.codec.raw_dims(); ++j) {
     const int c0 = spec_.codec.offset(j), Q = spec_.codec.dim(j).bins;
     auto x = x_.block(c0, r0, Q, n).array();
     auto log_ratio = lr_.block(c0, r0, Q, n).array();
     auto grad = go_.block(c0, r0, Q, n).array();
+    const auto target = in.weighted_target.block(c0, r0, Q, n).array();
     const auto log_target = in.log_target.block(c0, r0, Q, n).array();
     // Softmax over the bins, and ln(target / x) = ln target - logit + logsumexp, so that no
     // logarithm of x is formed.
@@ -270,25 +271,13 @@ void PvrnnKernel<S>::OutputLoss(const S* w, const ShardInputs<S>& in, int r0, in
     // e = sum target * ln clip(target / x); the gradient passes only where the ratio is
     // unclipped: de/dlogit_q = -t_q [in_q] + x_q sum_q' t_q' [in_q'].
     gsum.setZero();
-    S* const rec_data = rec.data();
-    S* const gsum_data = gsum.data();
-    const S* const fw_data = in.frame_weight.data() + r0;
-    const S* const lse = gmax.data();
     for (int q = 0; q < Q; ++q) {
-      // Plain loops: GCC vectorises the compare-and-select, Eigen 3.4's select does not.
-      S* lr = &lr_(c0 + q, r0);
-      S* g = &go_(c0 + q, r0);
-      const S* t = &in.weighted_target(c0 + q, r0);
-      for (int i = 0; i < n; ++i) {
-        const S l = lr[i] + lse[i];
-        const S w = t[i] * fw_data[i];
-        const bool inside = l >= S(kLogClipLo) && l <= S(kLogClipHi);
-        const S clipped = std::min(std::max(l, S(kLogClipLo)), S(kLogClipHi));
-        lr[i] = l;
-        g[i] = inside ? w : S(0);
-        rec_data[i] += w * clipped;
-        gsum_data[i] += g[i];
-      }
+      log_ratio.row(q) += gmax;
+      const auto lr = log_ratio.row(q);
+      const auto weighted = target.row(q) * fw;
+      grad.row(q) = ((lr >= S(kLogClipLo)) && (lr <= S(kLogClipHi))).select(weighted, S(0));
+      rec += weighted * lr.max(S(kLogClipLo)).min(S(kLogClipHi));
+      gsum += grad.row(q);
     }
     for (int q = 0; q < Q; ++q) grad.row(q) = x.row(q) * gsum - grad.row(q);
   }
