@@ -30,20 +30,21 @@ absl::Status RunGenerate(const GenerateCommand& command) {
   ASSIGN_OR_RETURN(models::Model model, models::ReadModelFile(command.model_path));
   ASSIGN_OR_RETURN(models::Generation gen,
                    models::Generate(model.spec, model.weights, model.a, model.sequences, request));
-  if (!command.out_path.empty()) {
-    RETURN_IF_ERROR(
-        WriteFileAtomically(command.out_path, models::SequencesToCsv(gen.trajectories)));
-  }
+  const std::string out = command.out_path.empty()
+                              ? absl::StrCat("generated_", command.mode, ".csv")
+                              : command.out_path;
+  RETURN_IF_ERROR(WriteFileAtomically(out, models::SequencesToCsv(gen.trajectories)));
   const auto& dims = model.spec.codec.dims();
   if (dims.size() == 2 && dims[0].name == "x" && dims[1].name == "y") {
     const GoalSplit split = CountGoals(gen.trajectories);
     std::printf(
-        "%s generation with %s (seed %llu): %d samples, left %.1f %%, right %.1f %%, neither %d\n",
+        "%s generation with %s (seed %llu): %d samples, left %.1f %%, right %.1f %%, neither %d; "
+        "trajectories in %s\n",
         command.mode.c_str(), model.name.c_str(), static_cast<unsigned long long>(command.seed),
-        split.total(), split.left_percent(), split.right_percent(), split.neither);
+        split.total(), split.left_percent(), split.right_percent(), split.neither, out.c_str());
   } else {
-    std::printf("%s generation with %s: %zu trajectories\n", command.mode.c_str(),
-                model.name.c_str(), gen.trajectories.size());
+    std::printf("%s generation with %s: %zu trajectories in %s\n", command.mode.c_str(),
+                model.name.c_str(), gen.trajectories.size(), out.c_str());
   }
   return absl::OkStatus();
 }

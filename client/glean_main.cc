@@ -14,7 +14,9 @@
 #include "client/train_command.h"
 
 ABSL_FLAG(std::string, config, "", "train: the training config (protobuf text format)");
-ABSL_FLAG(std::string, out, "", "train: the output directory; generate: the CSV to write");
+ABSL_FLAG(std::string, out, "",
+          "train: the output directory; generate, plan: the CSV to write (generate: "
+          "generated_<mode>.csv)");
 ABSL_FLAG(bool, resume, false, "train: continue from <out>/checkpoint.pb");
 ABSL_FLAG(int, threads, 0, "train: worker threads (0: all cores); results do not depend on it");
 ABSL_FLAG(int64_t, stop_after_epoch, 0, "train: stop with a checkpoint at this epoch (0: never)");
