@@ -30,8 +30,8 @@ struct RandomSetup {
     std::uniform_real_distribution<double> unit(0, 1);
     weights.resize(layout->total());
     for (double& w : weights) w = normal(rng);
-    // Large output weights push logits past the range of the whole-row softmax, onto the
-    // per-group stable path.
+    // Large output weights give logits whose exp() would overflow float without the softmax's
+    // max subtraction.
     const TensorSlot& wout = layout->slots()[layout->Wout()];
     for (int i = 0; i < wout.size(); ++i) weights[wout.offset + i] *= logit_scale;
     const int T = spec.timesteps;
@@ -131,7 +131,7 @@ TEST(PvrnnGradientTest, LargeLogitsMatchFiniteDifferences) {
                                WeightTensor(*s.layout, s.weights.data(), s.layout->Wout()))
                                   .rowwise() +
                               WeightTensor(*s.layout, s.weights.data(), s.layout->bout()).row(0);
-  ASSERT_GT(logits.cwiseAbs().maxCoeff(), 60) << "the stable path must be the one tested";
+  ASSERT_GT(logits.cwiseAbs().maxCoeff(), 60) << "the logits must be large enough to matter";
   CheckAllGradients(false, 40);
 }
 
