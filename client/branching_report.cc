@@ -81,35 +81,30 @@ absl::Status WriteBranchingReport(const BranchingExperiment& ex, const models::N
     auto it = table.find(prior_name(name));
     return it == table.end() ? std::string("-") : it->second;
   };
-  std::string md, csv;
-  absl::StrAppendFormat(
-      &md,
-      "## Prior generation: %% of 60 samples in the left / right goal area (Table unddist)\n\n"
-      "| model | left %% (mean +- sd over %d runs) | right %% | paper left / right %% "
-      "|\n|---|---|---|---|\n",
-      ex.runs);
-  csv += "table,model,metric,mean,sd\n";
-  for (const ModelResults& r : results) {
-    const MeanSd l = Stats(r.prior_left), rt = Stats(r.prior_right);
-    absl::StrAppendFormat(&md, "| %s | %.1f +- %.1f | %.1f +- %.1f | %s |\n", r.name, l.mean, l.sd,
-                          rt.mean, rt.sd, paper(paper_prior, r.name));
-    absl::StrAppendFormat(&csv,
-                          "unddist,%s,left_percent,%.4f,%.4f\nunddist,%s,right_percent,%.4f,%.4f\n",
-                          r.name, l.mean, l.sd, r.name, rt.mean, rt.sd);
-  }
-  absl::StrAppendFormat(
-      &md,
-      "\n## Target regeneration from training sequence %d: %% left / right (Table tgtdist)\n\n"
-      "| model | left %% | right %% | paper left / right %% |\n|---|---|---|---|\n",
-      ex.target_sequence);
-  for (const ModelResults& r : results) {
-    const MeanSd l = Stats(r.target_left), rt = Stats(r.target_right);
-    absl::StrAppendFormat(&md, "| %s | %.1f +- %.1f | %.1f +- %.1f | %s |\n", r.name, l.mean, l.sd,
-                          rt.mean, rt.sd, paper(paper_target, r.name));
-    absl::StrAppendFormat(&csv,
-                          "tgtdist,%s,left_percent,%.4f,%.4f\ntgtdist,%s,right_percent,%.4f,%.4f\n",
-                          r.name, l.mean, l.sd, r.name, rt.mean, rt.sd);
-  }
+  std::string md, csv = "table,model,metric,mean,sd\n";
+  // A table of the left / right goal split per model, beside the paper's.
+  auto split_table = [&](const std::string& heading, const std::string& tag,
+                         const std::map<std::string, std::string>& paper_table,
+                         std::vector<double> ModelResults::*left,
+                         std::vector<double> ModelResults::*right) {
+    absl::StrAppendFormat(&md,
+                          "%s\n\n| model | left %% (mean +- sd over %d runs) | right %% | paper "
+                          "left / right %% |\n|---|---|---|---|\n",
+                          heading, ex.runs);
+    for (const ModelResults& r : results) {
+      const MeanSd l = Stats(r.*left), rt = Stats(r.*right);
+      absl::StrAppendFormat(&md, "| %s | %.1f +- %.1f | %.1f +- %.1f | %s |\n", r.name, l.mean,
+                            l.sd, rt.mean, rt.sd, paper(paper_table, r.name));
+      absl::StrAppendFormat(&csv, "%s,%s,left_percent,%.4f,%.4f\n%s,%s,right_percent,%.4f,%.4f\n",
+                            tag, r.name, l.mean, l.sd, tag, r.name, rt.mean, rt.sd);
+    }
+  };
+  split_table("## Prior generation: % of 60 samples in the left / right goal area (Table unddist)",
+              "unddist", paper_prior, &ModelResults::prior_left, &ModelResults::prior_right);
+  split_table(absl::StrFormat("\n## Target regeneration from training sequence %d: %% left / right "
+                              "(Table tgtdist)",
+                              ex.target_sequence),
+              "tgtdist", paper_target, &ModelResults::target_left, &ModelResults::target_right);
   absl::StrAppendFormat(&md,
                         "\n## Plan generation on %zu test sequences, %d runs (Table plan1)\n\n"
                         "| model | KLD_pq sum over steps | KLD_pq per step | RMSE +- sd | GD (raw) "

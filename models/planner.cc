@@ -113,20 +113,17 @@ absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
   std::vector<PlanShard> shards(options.batch_shards);
   for (int s = 0; s < options.batch_shards; ++s) {
     PlanShard& shard = shards[s];
-    shard.first = s * K / options.batch_shards;
-    const int B = (s + 1) * K / options.batch_shards - shard.first;
+    const ShardRange range = ShardOf(s, options.batch_shards, K);
+    shard.first = range.first;
+    const int B = range.rows;
     ShardInputs<float>& in = shard.inputs;
     in.rows = B;
     in.weighted_target.setZero(C, T * B);
     in.log_target.setZero(C, T * B);
     for (int i = 0; i < B; ++i) {
       for (int c = 0; c < C; ++c) {
-        const float v0 = static_cast<float>((*init_enc)(0, c));
-        const float v1 = static_cast<float>((*goal_enc)(0, c)) * goal_mask[c];
-        in.weighted_target(c, i) = v0;
-        in.log_target(c, i) = v0 > 0 ? std::log(v0) : 0.0f;
-        in.weighted_target(c, (T - 1) * B + i) = v1;
-        in.log_target(c, (T - 1) * B + i) = v1 > 0 ? std::log(v1) : 0.0f;
+        SetTarget(&in, c, i, static_cast<float>((*init_enc)(0, c)));
+        SetTarget(&in, c, (T - 1) * B + i, static_cast<float>((*goal_enc)(0, c)) * goal_mask[c]);
       }
     }
     in.frame_weight.setZero(T * B);

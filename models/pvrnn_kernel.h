@@ -10,6 +10,7 @@
 #ifndef GLEAN_MODELS_PVRNN_KERNEL_H_
 #define GLEAN_MODELS_PVRNN_KERNEL_H_
 
+#include <cmath>
 #include <vector>
 
 #include "models/eigen_types.h"
@@ -66,6 +67,22 @@ struct ShardInputs {
   VecX<S> frame_weight;           // [T*B]: the weight of e_{n,k}; steps never scored are 0
   std::vector<int> scored_steps;  // steps whose output the loss reads, ascending
 };
+
+// Sets one target value (channel c, column r) and its logarithm; a zero target has no log.
+template <typename S>
+void SetTarget(ShardInputs<S>* in, int c, int r, S value) {
+  in->weighted_target(c, r) = value;
+  in->log_target(c, r) = value > 0 ? std::log(value) : S(0);
+}
+
+// The fixed split of `total` batch rows into `shards`: shard s holds [first, first + rows).
+struct ShardRange {
+  int first, rows;
+};
+inline ShardRange ShardOf(int s, int shards, int total) {
+  const int first = s * total / shards;
+  return {first, (s + 1) * total / shards - first};
+}
 
 // Loss terms of one pass over a shard.
 template <typename S>

@@ -113,8 +113,9 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec
   t->weight_grad_.resize(t->layout_.total());
   for (int s = 0; s < options.batch_shards; ++s) {
     Shard shard;
-    shard.first = s * S / options.batch_shards;
-    const int B = (s + 1) * S / options.batch_shards - shard.first;
+    const ShardRange range = ShardOf(s, options.batch_shards, S);
+    shard.first = range.first;
+    const int B = range.rows;
     ShardInputs<float>& in = shard.inputs;
     in.rows = B;
     in.weighted_target.resize(C, T * B);
@@ -123,9 +124,7 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec
       for (int i = 0; i < B; ++i) {
         for (int c = 0; c < C; ++c) {
           // The reference feeds float32 data; tiny probabilities underflow to 0 there too.
-          const float v = static_cast<float>(targets[shard.first + i](k, c));
-          in.weighted_target(c, k * B + i) = v;
-          in.log_target(c, k * B + i) = v > 0 ? std::log(v) : 0.0f;
+          SetTarget(&in, c, k * B + i, static_cast<float>(targets[shard.first + i](k, c)));
         }
       }
     }

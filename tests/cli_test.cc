@@ -15,6 +15,7 @@
 #include "gtest/gtest.h"
 #include "models/csv.h"
 #include "models/io/model_file.h"
+#include "tests/testing/branching_config.h"
 
 namespace glean {
 namespace {
@@ -28,25 +29,14 @@ std::string TempDir() {
 
 std::string WriteConfig(const std::string& dir, int epochs) {
   const std::string path = dir + "/tiny.textproto";
-  const std::string text = std::string(R"pb(
-                             name: "tiny"
-                             architecture {
-                               layers { neurons: 20 z_units: 2 tau: 4 meta_prior: 0.01 }
-                               layers { neurons: 10 z_units: 1 tau: 8 meta_prior: 0.005 }
-                               w_init: 0.01
-                               timesteps: 30
-                               dims { name: "x" min: 0 max: 1 sigma: 0.005 bins: 10 }
-                               dims { name: "y" min: 0 max: 1 sigma: 0.005 bins: 10 }
-                             }
-                             learning_rate: 0.001
-                             dropout: 0.5
-                             seed: 11
-                             checkpoint_interval: 200
-                             progress_interval: 200
-                             train_data: ")pb") +
-                           GLEAN_SOURCE_DIR
-                           "/data/branching_path/train/path_2g_60_softmax10.npy\"\n" +
-                           "epochs: " + std::to_string(epochs) + "\n";
+  const std::string text = std::string(::glean::testing::kBranchingConfigHead) +
+                           "seed: 11\n"
+                           "checkpoint_interval: 200\n"
+                           "progress_interval: 200\n"
+                           "train_data: \"" GLEAN_SOURCE_DIR
+                           "/data/branching_path/train/path_2g_60_softmax10.npy\"\n"
+                           "epochs: " +
+                           std::to_string(epochs) + "\n";
   EXPECT_TRUE(WriteFileAtomically(path, text).ok());
   return path;
 }

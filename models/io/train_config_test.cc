@@ -4,25 +4,14 @@
 
 #include "base/atomic_file.h"
 #include "gtest/gtest.h"
+#include "tests/testing/branching_config.h"
 
 namespace glean::models {
 namespace {
 
-constexpr char kValid[] = R"pb(
-  name: "tiny"
-  architecture {
-    layers { neurons: 20 z_units: 2 tau: 4 meta_prior: 0.01 }
-    layers { neurons: 10 z_units: 1 tau: 8 meta_prior: 0.005 }
-    w_init: 0.01
-    timesteps: 30
-    dims { name: "x" min: 0 max: 1 sigma: 0.005 bins: 10 }
-    dims { name: "y" min: 0 max: 1 sigma: 0.005 bins: 10 }
-  }
-  learning_rate: 0.001
-  epochs: 100
-  dropout: 0.5
-  train_data: "data.npy"
-)pb";
+const std::string kValid = std::string(::glean::testing::kBranchingConfigHead) +
+                           "epochs: 100\n"
+                           "train_data: \"data.npy\"\n";
 
 std::string With(const std::string& from, const std::string& to) {
   std::string text = kValid;
@@ -50,18 +39,18 @@ TEST(TrainConfigTest, ParsesAndAppliesDefaults) {
 }
 
 TEST(TrainConfigTest, RejectsBadFieldsNamingThem) {
-  ExpectInvalid(With("layers { neurons: 20 z_units: 2 tau: 4 meta_prior: 0.01 }\n    layers { "
+  ExpectInvalid(With("layers { neurons: 20 z_units: 2 tau: 4 meta_prior: 0.01 }\n  layers { "
                      "neurons: 10 z_units: 1 tau: 8 meta_prior: 0.005 }",
                      ""),
                 "layers is empty");
   ExpectInvalid(With("tau: 8", "tau: -2"), "layer 2 tau = -2");
   ExpectInvalid(With("neurons: 20", "neurons: 0"), "layer 1 neurons = 0");
-  ExpectInvalid(With("sigma: 0.005 bins: 10 }\n    dims { name: \"y\"",
-                     "sigma: -1 bins: 10 }\n    dims { name: \"y\""),
+  ExpectInvalid(With("sigma: 0.005 bins: 10 }\n  dims { name: \"y\"",
+                     "sigma: -1 bins: 10 }\n  dims { name: \"y\""),
                 "sigma = -1");
-  ExpectInvalid(With("min: 0 max: 1 sigma: 0.005 bins: 10 }\n  }",
-                     "min: 2 max: 1 sigma: 0.005 bins: 10 }\n  }"),
-                "'y'");
+  ExpectInvalid(
+      With("min: 0 max: 1 sigma: 0.005 bins: 10 }\n}", "min: 2 max: 1 sigma: 0.005 bins: 10 }\n}"),
+      "'y'");
   ExpectInvalid(With("learning_rate: 0.001", "learning_rate: 0"), "learning_rate = 0");
   ExpectInvalid(With("epochs: 100", "epochs: -5"), "epochs = -5");
   ExpectInvalid(With("dropout: 0.5", "dropout: 1"), "dropout = 1");
@@ -71,7 +60,7 @@ TEST(TrainConfigTest, RejectsBadFieldsNamingThem) {
 }
 
 TEST(TrainConfigTest, ReportsTextFormatErrorsWithTheirPosition) {
-  ExpectInvalid(With("epochs: 100", "epochs: lots"), "line 12 column 11");
+  ExpectInvalid(With("epochs: 100", "epochs: lots"), "line 12 column 9");
   ExpectInvalid(With("epochs: 100", "epoch_count: 100"), "epoch_count");
 }
 
