@@ -1,5 +1,12 @@
-# The glean CLI (and, later, the C++ client library).
+# The C++ client library of glean-server (glean::client) and the glean CLI.
 find_package(absl REQUIRED COMPONENTS flags flags_parse)
+
+add_library(glean_client planner_client.cc)
+add_library(glean::client ALIAS glean_client)
+target_include_directories(glean_client PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(glean_client
+  PUBLIC absl::status absl::statusor absl::time
+  PRIVATE glean::grpc_services gRPC::grpc++ absl::strings glean::warnings)
 
 add_library(glean_cli
   branching_experiment.cc

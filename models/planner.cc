@@ -205,6 +205,18 @@ absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
       const auto [s, i] = best_of(&p.best_loss, &p.mean_loss);
       p.goal_error = goal_error(decode(s, i, T - 1));
       p.kld = kld_of(s, i).sum();
+      if (options.progress_plan) {
+        // A forward pass of the best candidate's shard at every step, with the noise the next
+        // iteration draws anyway; the next iteration recomputes everything, so the plan's
+        // course does not depend on whether progress carries plans.
+        PlanShard& shard = shards[s];
+        draw_noise(shard, it + 1);
+        shard.inputs.scored_steps.resize(T);
+        for (int k = 0; k < T; ++k) shard.inputs.scored_steps[k] = k;
+        shard.kernel->Forward(model.weights.data(), fused, shard.inputs);
+        p.best_plan = decode(s, i, 0);
+        shard.inputs.scored_steps = {0, T - 1};
+      }
       if (!progress(p))
         return absl::CancelledError(absl::StrCat("plan cancelled after iteration ", it + 1));
     }

@@ -21,6 +21,7 @@ struct PlanOptions {
   uint64_t seed = 0;
   int progress_interval = 10;   // iterations between progress reports (and cancellation checks)
   bool all_candidates = false;  // also decode every candidate
+  bool progress_plan = false;   // progress reports carry the best candidate's decoded plan
   int batch_shards = 2;         // fixed split of the candidates; results do not depend on threads
   int threads = 0;              // 0: the hardware threads
 };
@@ -34,6 +35,7 @@ struct PlanProgress {
   double mean_loss = 0;
   double goal_error = 0;  // squared error of the best candidate's last frame on the goal dims
   double kld = 0;         // the best candidate's KL(q||p), summed over units, layers and steps
+  Trajectory best_plan;   // [T, D] raw, after this iteration's update; only with progress_plan
 };
 
 // Returns false to stop the plan (it then ends CANCELLED).

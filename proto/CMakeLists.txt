@@ -1,4 +1,5 @@
-# Generated protobuf code for the model file, training configs and (later) the services.
+# Generated protobuf code: the model file and training configs (glean::proto), and the gRPC
+# services with their messages (glean::grpc_services).
 add_library(glean_proto
   glean/v1/model.proto
 )
@@ -8,5 +9,23 @@ target_link_libraries(glean_proto PUBLIC protobuf::libprotobuf)
 protobuf_generate(
   TARGET glean_proto
   LANGUAGE cpp
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+
+set(GLEAN_SERVICE_PROTOS glean/v1/planner.proto)
+add_library(glean_grpc_services ${GLEAN_SERVICE_PROTOS})
+add_library(glean::grpc_services ALIAS glean_grpc_services)
+target_include_directories(glean_grpc_services PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(glean_grpc_services PUBLIC glean::proto gRPC::grpc++)
+protobuf_generate(
+  TARGET glean_grpc_services
+  LANGUAGE cpp
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(
+  TARGET glean_grpc_services
+  LANGUAGE grpc
+  GENERATE_EXTENSIONS .grpc.pb.h .grpc.pb.cc
+  PLUGIN "protoc-gen-grpc=\$<TARGET_FILE:gRPC::grpc_cpp_plugin>"
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})

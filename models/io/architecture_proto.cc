@@ -57,4 +57,17 @@ void PlanDefaultsToProto(const PlanDefaults& d, glean::v1::PlanDefaults* proto) 
   proto->set_candidates(d.candidates);
 }
 
+void ProvenanceToProto(const Model& m, glean::v1::TrainingProvenance* pv) {
+  pv->set_epochs(m.provenance.epochs);
+  pv->set_seed(m.provenance.seed);
+  pv->set_final_reconstruction(m.provenance.final_reconstruction);
+  for (double k : m.provenance.final_kld) pv->add_final_kld(k);
+  pv->set_dataset_path(m.provenance.dataset_path);
+  pv->set_dataset_digest(m.provenance.dataset_digest);
+  pv->set_sequences(m.sequences);
+  pv->set_config_text(m.provenance.config_text);
+  pv->set_wall_time_s(m.provenance.wall_time_s);
+  pv->set_glean_version(m.provenance.glean_version);
+}
+
 }  // namespace glean::models

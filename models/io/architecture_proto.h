@@ -16,6 +16,9 @@ void SpecToProto(const NetworkSpec& spec, glean::v1::Architecture* proto);
 PlanDefaults PlanDefaultsFromProto(const glean::v1::PlanDefaults& proto);
 void PlanDefaultsToProto(const PlanDefaults& defaults, glean::v1::PlanDefaults* proto);
 
+// The model's training provenance, with its trained sequence count.
+void ProvenanceToProto(const Model& model, glean::v1::TrainingProvenance* proto);
+
 }  // namespace glean::models
 
 #endif  // GLEAN_MODELS_IO_ARCHITECTURE_PROTO_H_

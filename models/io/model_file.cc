@@ -63,17 +63,7 @@ void ModelToProto(const Model& m, glean::v1::Model* p) {
     TensorToProto(absl::StrCat("A", l + 1), {m.spec.timesteps, m.sequences, m.a[l].cols()},
                   m.a[l].data(), m.a[l].size(), p->add_adaptation());
   }
-  auto* pv = p->mutable_provenance();
-  pv->set_epochs(m.provenance.epochs);
-  pv->set_seed(m.provenance.seed);
-  pv->set_final_reconstruction(m.provenance.final_reconstruction);
-  for (double k : m.provenance.final_kld) pv->add_final_kld(k);
-  pv->set_dataset_path(m.provenance.dataset_path);
-  pv->set_dataset_digest(m.provenance.dataset_digest);
-  pv->set_sequences(m.sequences);
-  pv->set_config_text(m.provenance.config_text);
-  pv->set_wall_time_s(m.provenance.wall_time_s);
-  pv->set_glean_version(m.provenance.glean_version);
+  ProvenanceToProto(m, p->mutable_provenance());
   PlanDefaultsToProto(m.plan_defaults, p->mutable_plan_defaults());
 }
 

@@ -1,0 +1,236 @@
+#include "client/planner_client.h"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+#include <thread>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "glean/v1/planner.grpc.pb.h"
+#include "grpcpp/channel.h"
+#include "grpcpp/client_context.h"
+#include "grpcpp/create_channel.h"
+#include "grpcpp/security/credentials.h"
+#include "grpcpp/support/channel_arguments.h"
+
+namespace glean::client {
+namespace {
+
+namespace v1 = glean::v1;
+
+absl::Status FromGrpc(const grpc::Status& status) {
+  if (status.ok()) return absl::OkStatus();
+  return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
+}
+
+Trajectory FromProto(const v1::Trajectory& p) {
+  Trajectory t;
+  t.steps = p.steps();
+  t.names.assign(p.names().begin(), p.names().end());
+  t.units.assign(p.units().begin(), p.units().end());
+  t.values.assign(p.values().begin(), p.values().end());
+  return t;
+}
+
+std::string KindName(v1::ModelKind kind) {
+  switch (kind) {
+    case v1::MODEL_KIND_GLEAN:
+      return "glean";
+    case v1::MODEL_KIND_FM:
+      return "fm";
+    case v1::MODEL_KIND_SI:
+      return "si";
+    default:
+      return "unknown";
+  }
+}
+
+ModelInfo FromProto(const v1::ModelInfo& p) {
+  ModelInfo m;
+  m.name = p.name();
+  m.version = p.version();
+  m.versions.assign(p.versions().begin(), p.versions().end());
+  m.kind = KindName(p.kind());
+  m.timesteps = p.architecture().timesteps();
+  for (const v1::LayerConfig& l : p.architecture().layers()) m.layer_neurons.push_back(l.neurons());
+  for (const v1::DimensionCodec& d : p.architecture().dims()) {
+    m.dims.push_back({d.name(), d.unit(), d.min(), d.max()});
+  }
+  m.goal_dims.assign(p.goal_dims().begin(), p.goal_dims().end());
+  m.default_iterations = p.plan_defaults().iterations();
+  m.default_rate = p.plan_defaults().rate();
+  m.default_candidates = p.plan_defaults().candidates();
+  m.trained_epochs = p.provenance().epochs();
+  m.trained_seed = p.provenance().seed();
+  m.dataset_digest = p.provenance().dataset_digest();
+  return m;
+}
+
+v1::PlanRequest ToProto(const PlanRequest& r) {
+  v1::PlanRequest p;
+  p.set_model(r.model);
+  p.set_version(r.version);
+  for (double v : r.initial) p.add_initial(v);
+  for (double v : r.goal) p.add_goal(v);
+  v1::PlanOptions* o = p.mutable_options();
+  o->set_iterations(r.iterations);
+  o->set_rate(r.rate);
+  o->set_candidates(r.candidates);
+  o->set_seed(r.seed);
+  o->set_progress_interval(r.progress_interval);
+  o->set_include_best_plan(r.include_best_plan);
+  o->set_return_all_candidates(r.return_all_candidates);
+  return p;
+}
+
+PlanResult FromProto(const v1::PlanResult& p) {
+  PlanResult r;
+  r.plan_id = p.plan_id();
+  r.plan = FromProto(p.plan());
+  r.loss = p.loss();
+  r.reconstruction = p.reconstruction();
+  r.complexity.assign(p.complexity().begin(), p.complexity().end());
+  r.kld_pq_sum = p.kld_pq_sum();
+  r.kld_pq_mean = p.kld_pq_mean();
+  r.goal_deviation = p.goal_deviation();
+  r.iterations = p.iterations();
+  r.wall_time_s = p.wall_time_s();
+  r.queue_time_s = p.queue_time_s();
+  r.model = p.model();
+  r.version = p.version();
+  r.seed = p.seed();
+  r.best_candidate = p.best_candidate();
+  for (const v1::PlanCandidate& c : p.candidates()) {
+    r.candidate_loss.push_back(c.loss());
+    if (c.has_plan()) r.candidates.push_back(FromProto(c.plan()));
+  }
+  return r;
+}
+
+}  // namespace
+
+struct Planner::Impl {
+  ConnectionOptions options;
+  std::shared_ptr<grpc::Channel> channel;
+  std::unique_ptr<v1::Planner::Stub> stub;
+
+  void SetDeadline(grpc::ClientContext* context, absl::Duration deadline) const {
+    const absl::Duration d = deadline > absl::ZeroDuration() ? deadline : options.deadline;
+    context->set_deadline(absl::ToChronoTime(absl::Now() + d));
+  }
+
+  // Runs `attempt` until it returns something other than UNAVAILABLE, at most max_attempts times.
+  template <typename T>
+  absl::StatusOr<T> WithRetry(const std::function<absl::StatusOr<T>()>& attempt) const {
+    absl::Duration backoff = options.initial_backoff;
+    absl::StatusOr<T> result = attempt();
+    for (int i = 1;
+         i < options.max_attempts && result.status().code() == absl::StatusCode::kUnavailable;
+         ++i) {
+      std::this_thread::sleep_for(absl::ToChronoNanoseconds(backoff));
+      backoff = std::min(backoff * 2, options.max_backoff);
+      result = attempt();
+    }
+    return result;
+  }
+};
+
+Planner::Planner(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Planner::~Planner() = default;
+
+absl::StatusOr<std::unique_ptr<Planner>> Planner::Connect(const std::string& target,
+                                                          const ConnectionOptions& options) {
+  if (target.empty()) return absl::InvalidArgumentError("server: the address is empty");
+  if (options.max_attempts < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_attempts = ", options.max_attempts, "; need >= 1"));
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(256 << 20);
+  args.SetLoadBalancingPolicyName("round_robin");
+  impl->channel = grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
+  impl->stub = v1::Planner::NewStub(impl->channel);
+  return std::unique_ptr<Planner>(new Planner(std::move(impl)));
+}
+
+absl::StatusOr<std::vector<ModelInfo>> Planner::ListModels() {
+  return impl_->WithRetry<std::vector<ModelInfo>>([&]() -> absl::StatusOr<std::vector<ModelInfo>> {
+    grpc::ClientContext context;
+    impl_->SetDeadline(&context, absl::ZeroDuration());
+    v1::ListModelsResponse response;
+    grpc::Status status = impl_->stub->ListModels(&context, v1::ListModelsRequest(), &response);
+    if (!status.ok()) return FromGrpc(status);
+    std::vector<ModelInfo> models;
+    for (const v1::ModelInfo& m : response.models()) models.push_back(FromProto(m));
+    return models;
+  });
+}
+
+absl::StatusOr<ModelInfo> Planner::GetModel(const std::string& name, int64_t version) {
+  return impl_->WithRetry<ModelInfo>([&]() -> absl::StatusOr<ModelInfo> {
+    grpc::ClientContext context;
+    impl_->SetDeadline(&context, absl::ZeroDuration());
+    v1::GetModelRequest request;
+    request.set_name(name);
+    request.set_version(version);
+    v1::ModelInfo response;
+    grpc::Status status = impl_->stub->GetModel(&context, request, &response);
+    if (!status.ok()) return FromGrpc(status);
+    return FromProto(response);
+  });
+}
+
+absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
+                                         const ProgressCallback& progress,
+                                         const AcceptedCallback& accepted) {
+  const v1::PlanRequest proto = ToProto(request);
+  return impl_->WithRetry<PlanResult>([&]() -> absl::StatusOr<PlanResult> {
+    grpc::ClientContext context;
+    impl_->SetDeadline(&context, request.deadline);
+    std::unique_ptr<grpc::ClientReader<v1::PlanEvent>> reader = impl_->stub->Plan(&context, proto);
+    v1::PlanEvent event;
+    bool stopped = false;
+    std::optional<PlanResult> result;
+    while (reader->Read(&event)) {
+      if (event.has_accepted() && accepted) {
+        const v1::PlanAccepted& a = event.accepted();
+        accepted({a.plan_id(), a.queue_position(), a.model(), a.version()});
+      } else if (event.has_progress() && progress && !stopped) {
+        const v1::PlanProgress& p = event.progress();
+        PlanProgress pp{p.iteration(),  p.best_loss(), p.mean_loss(),
+                        p.goal_error(), p.kld(),       FromProto(p.best_plan())};
+        if (!progress(pp)) {
+          stopped = true;
+          context.TryCancel();
+        }
+      } else if (event.has_result()) {
+        result = FromProto(event.result());
+      }
+    }
+    grpc::Status status = reader->Finish();
+    if (stopped) return absl::CancelledError("the progress callback stopped the plan");
+    if (!status.ok()) return FromGrpc(status);
+    if (!result.has_value()) return absl::InternalError("the plan stream ended without a result");
+    return *std::move(result);
+  });
+}
+
+absl::Status Planner::CancelPlan(const std::string& plan_id) {
+  return impl_
+      ->WithRetry<bool>([&]() -> absl::StatusOr<bool> {
+        grpc::ClientContext context;
+        impl_->SetDeadline(&context, absl::ZeroDuration());
+        v1::CancelPlanRequest request;
+        request.set_plan_id(plan_id);
+        v1::CancelPlanResponse response;
+        grpc::Status status = impl_->stub->CancelPlan(&context, request, &response);
+        if (!status.ok()) return FromGrpc(status);
+        return true;
+      })
+      .status();
+}
+
+}  // namespace glean::client

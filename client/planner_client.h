@@ -1,0 +1,144 @@
+// The C++ client of glean-server: model listing and streamed GLean plans, with deadlines and
+// retries. No gRPC or protobuf types appear here.
+#ifndef GLEAN_CLIENT_PLANNER_CLIENT_H_
+#define GLEAN_CLIENT_PLANNER_CLIENT_H_
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+
+namespace glean::client {
+
+struct ConnectionOptions {
+  absl::Duration deadline = absl::Minutes(10);  // per call, unless the call sets its own
+  // UNAVAILABLE (no server yet, or one shutting down) is retried with exponential backoff.
+  int max_attempts = 5;
+  absl::Duration initial_backoff = absl::Milliseconds(100);
+  absl::Duration max_backoff = absl::Seconds(5);
+};
+
+// A T x D trajectory in raw units, row-major.
+struct Trajectory {
+  int steps = 0;
+  std::vector<std::string> names;
+  std::vector<std::string> units;
+  std::vector<double> values;
+
+  int dims() const { return static_cast<int>(names.size()); }
+  double at(int step, int dim) const { return values[static_cast<size_t>(step) * dims() + dim]; }
+};
+
+struct DimensionInfo {
+  std::string name;
+  std::string unit;
+  double min = 0;  // the codec range: requests must stay inside it
+  double max = 0;
+};
+
+struct ModelInfo {
+  std::string name;
+  int64_t version = 0;
+  std::vector<int64_t> versions;
+  std::string kind;  // "glean", "fm", "si"
+  int timesteps = 0;
+  std::vector<int> layer_neurons;
+  std::vector<DimensionInfo> dims;
+  std::vector<int> goal_dims;  // the dims a goal gives, in request order
+  int default_iterations = 0;
+  double default_rate = 0;
+  int default_candidates = 0;
+  int64_t trained_epochs = 0;
+  uint64_t trained_seed = 0;
+  std::string dataset_digest;
+};
+
+// Options left at 0 take the model's defaults.
+struct PlanRequest {
+  std::string model;
+  int64_t version = 0;          // 0: the highest
+  std::vector<double> initial;  // every dim, raw
+  std::vector<double> goal;     // the model's goal dims, raw
+  int iterations = 0;
+  double rate = 0;
+  int candidates = 0;
+  uint64_t seed = 0;
+  int progress_interval = 0;
+  bool include_best_plan = false;
+  bool return_all_candidates = false;
+  absl::Duration deadline = absl::ZeroDuration();  // 0: the connection's deadline
+};
+
+struct PlanAccepted {
+  std::string plan_id;
+  int queue_position = 0;
+  std::string model;
+  int64_t version = 0;
+};
+
+struct PlanProgress {
+  int iteration = 0;
+  double best_loss = 0;
+  double mean_loss = 0;
+  double goal_error = 0;
+  double kld = 0;
+  Trajectory best_plan;  // only with include_best_plan
+};
+
+struct PlanResult {
+  std::string plan_id;
+  Trajectory plan;
+  double loss = 0;
+  double reconstruction = 0;
+  std::vector<double> complexity;
+  double kld_pq_sum = 0;
+  double kld_pq_mean = 0;
+  double goal_deviation = 0;
+  int iterations = 0;
+  double wall_time_s = 0;
+  double queue_time_s = 0;
+  std::string model;
+  int64_t version = 0;
+  uint64_t seed = 0;
+  int best_candidate = 0;
+  std::vector<double> candidate_loss;
+  std::vector<Trajectory> candidates;  // only with return_all_candidates
+};
+
+// Return false to stop the plan; Plan then returns CANCELLED.
+using ProgressCallback = std::function<bool(const PlanProgress&)>;
+using AcceptedCallback = std::function<void(const PlanAccepted&)>;
+
+// A connection to one glean-server (or, with "ipv4:a:1,b:2" style targets, several, spread by
+// round robin). Thread-safe: calls may run concurrently from many threads.
+class Planner {
+ public:
+  static absl::StatusOr<std::unique_ptr<Planner>> Connect(const std::string& target,
+                                                          const ConnectionOptions& options = {});
+  ~Planner();
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+
+  absl::StatusOr<std::vector<ModelInfo>> ListModels();
+  absl::StatusOr<ModelInfo> GetModel(const std::string& name, int64_t version = 0);
+  // Streams one plan. A retry after UNAVAILABLE starts the plan afresh (same seed, same plan), so
+  // `accepted` and `progress` may be called again from the start.
+  absl::StatusOr<PlanResult> Plan(const PlanRequest& request,
+                                  const ProgressCallback& progress = nullptr,
+                                  const AcceptedCallback& accepted = nullptr);
+  absl::Status CancelPlan(const std::string& plan_id);
+
+ private:
+  struct Impl;
+  explicit Planner(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace glean::client
+
+#endif  // GLEAN_CLIENT_PLANNER_CLIENT_H_

@@ -1,0 +1,71 @@
+#include "server/admin_service.h"
+
+#include <utility>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "server/planner_proto.h"
+
+namespace glean::server {
+namespace {
+
+grpc::ServerUnaryReactor* FinishUnary(grpc::CallbackServerContext* context,
+                                      const absl::Status& status) {
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  reactor->Finish(ToGrpcStatus(status));
+  return reactor;
+}
+
+// Admin calls change what every client sees, so they are refused from other hosts.
+absl::Status CheckLoopback(const grpc::CallbackServerContext& context) {
+  const std::string peer = context.peer();
+  if (IsLoopbackPeer(peer)) return absl::OkStatus();
+  return absl::PermissionDeniedError(
+      absl::StrCat("admin calls are allowed from loopback only; the caller is ", peer));
+}
+
+}  // namespace
+
+bool IsLoopbackPeer(const std::string& peer) {
+  return absl::StartsWith(peer, "ipv4:127.") || absl::StartsWith(peer, "ipv6:[::1]") ||
+         absl::StartsWith(peer, "ipv6:[::ffff:127.") || absl::StartsWith(peer, "unix:");
+}
+
+AdminService::AdminService(ModelRepository* repository,
+                           std::function<void(const ScanReport&)> on_scan)
+    : repository_(repository), on_scan_(std::move(on_scan)) {}
+
+grpc::ServerUnaryReactor* AdminService::LoadModel(grpc::CallbackServerContext* context,
+                                                  const glean::v1::LoadModelRequest* request,
+                                                  glean::v1::LoadModelResponse* response) {
+  if (absl::Status s = CheckLoopback(*context); !s.ok()) return FinishUnary(context, s);
+  ScanReport report;
+  absl::StatusOr<std::vector<int64_t>> versions = repository_->Load(request->name(), &report);
+  on_scan_(report);
+  if (!versions.ok()) return FinishUnary(context, versions.status());
+  for (int64_t v : *versions) response->add_versions(v);
+  return FinishUnary(context, absl::OkStatus());
+}
+
+grpc::ServerUnaryReactor* AdminService::UnloadModel(grpc::CallbackServerContext* context,
+                                                    const glean::v1::UnloadModelRequest* request,
+                                                    glean::v1::UnloadModelResponse*) {
+  if (absl::Status s = CheckLoopback(*context); !s.ok()) return FinishUnary(context, s);
+  absl::Status status = repository_->Unload(request->name());
+  if (status.ok()) on_scan_(ScanReport{});
+  return FinishUnary(context, status);
+}
+
+grpc::ServerUnaryReactor* AdminService::ReloadModels(grpc::CallbackServerContext* context,
+                                                     const glean::v1::ReloadModelsRequest*,
+                                                     glean::v1::ReloadModelsResponse* response) {
+  if (absl::Status s = CheckLoopback(*context); !s.ok()) return FinishUnary(context, s);
+  const ScanReport report = repository_->Scan();
+  on_scan_(report);
+  for (const std::string& s : report.loaded) response->add_loaded(s);
+  for (const std::string& s : report.removed) response->add_removed(s);
+  for (const std::string& s : report.failed) response->add_failed(s);
+  return FinishUnary(context, absl::OkStatus());
+}
+
+}  // namespace glean::server

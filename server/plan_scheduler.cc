@@ -1,0 +1,76 @@
+#include "server/plan_scheduler.h"
+
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+
+namespace glean::server {
+
+PlanScheduler::PlanScheduler(int workers, int queue_capacity) : queue_capacity_(queue_capacity) {
+  for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { WorkerLoop(); });
+}
+
+PlanScheduler::~PlanScheduler() {
+  {
+    absl::MutexLock lock(&mu_);
+    accepting_ = false;
+    stopping_ = true;
+  }
+  for (std::thread& t : threads_) t.join();
+}
+
+absl::StatusOr<int> PlanScheduler::Submit(Job job) {
+  absl::MutexLock lock(&mu_);
+  if (!accepting_) return absl::UnavailableError("the server is shutting down");
+  const int waiting = static_cast<int>(queue_.size());
+  if (waiting >= queue_capacity_) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("the plan queue is full (", waiting, " waiting, ", running_, " running)"));
+  }
+  const int idle = static_cast<int>(threads_.size()) - running_ - waiting;
+  queue_.push_back(std::move(job));
+  return idle > 0 ? 0 : waiting + 1;
+}
+
+void PlanScheduler::StopAccepting() {
+  absl::MutexLock lock(&mu_);
+  accepting_ = false;
+}
+
+bool PlanScheduler::WaitIdle(absl::Duration timeout) {
+  absl::MutexLock lock(&mu_);
+  auto idle = [this]()
+                  ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) { return queue_.empty() && running_ == 0; };
+  return mu_.AwaitWithTimeout(absl::Condition(&idle), timeout);
+}
+
+int PlanScheduler::queued() const {
+  absl::MutexLock lock(&mu_);
+  return static_cast<int>(queue_.size());
+}
+
+int PlanScheduler::running() const {
+  absl::MutexLock lock(&mu_);
+  return running_;
+}
+
+void PlanScheduler::WorkerLoop() {
+  for (;;) {
+    Job job;
+    {
+      absl::MutexLock lock(&mu_);
+      auto ready = [this]()
+                       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) { return !queue_.empty() || stopping_; };
+      mu_.Await(absl::Condition(&ready));
+      if (queue_.empty()) return;
+      job = std::move(queue_.front());
+      queue_.pop_front();
+      ++running_;
+    }
+    job();
+    absl::MutexLock lock(&mu_);
+    --running_;
+  }
+}
+
+}  // namespace glean::server

@@ -1,0 +1,58 @@
+// The planner threads of glean-server and the bounded queue in front of them.
+#ifndef GLEAN_SERVER_PLAN_SCHEDULER_H_
+#define GLEAN_SERVER_PLAN_SCHEDULER_H_
+
+#include <deque>
+#include <functional>
+#include <thread>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+
+namespace glean::server {
+
+// A fixed set of worker threads that run submitted jobs in FIFO order, with at most
+// `queue_capacity` jobs waiting. A job that should no longer run (its client left) still runs,
+// and is expected to notice and return at once. Thread-safe; owned by the server's main;
+// destruction stops accepting, runs what is queued and joins the workers.
+class PlanScheduler {
+ public:
+  using Job = std::function<void()>;
+
+  PlanScheduler(int workers, int queue_capacity);
+  ~PlanScheduler();
+  PlanScheduler(const PlanScheduler&) = delete;
+  PlanScheduler& operator=(const PlanScheduler&) = delete;
+
+  // Queues `job`; returns how many jobs will start before it (0: a worker takes it at once).
+  // RESOURCE_EXHAUSTED when the queue is full, UNAVAILABLE once StopAccepting was called.
+  absl::StatusOr<int> Submit(Job job) ABSL_LOCKS_EXCLUDED(mu_);
+
+  // Refuses new jobs from now on; queued and running ones continue.
+  void StopAccepting() ABSL_LOCKS_EXCLUDED(mu_);
+  // Waits until no job is queued or running; false on timeout.
+  bool WaitIdle(absl::Duration timeout) ABSL_LOCKS_EXCLUDED(mu_);
+
+  int workers() const { return static_cast<int>(threads_.size()); }
+  int queue_capacity() const { return queue_capacity_; }
+  int queued() const ABSL_LOCKS_EXCLUDED(mu_);
+  int running() const ABSL_LOCKS_EXCLUDED(mu_);
+
+ private:
+  void WorkerLoop() ABSL_LOCKS_EXCLUDED(mu_);
+
+  const int queue_capacity_;
+  mutable absl::Mutex mu_;
+  std::deque<Job> queue_ ABSL_GUARDED_BY(mu_);
+  int running_ ABSL_GUARDED_BY(mu_) = 0;
+  bool accepting_ ABSL_GUARDED_BY(mu_) = true;
+  bool stopping_ ABSL_GUARDED_BY(mu_) = false;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace glean::server
+
+#endif  // GLEAN_SERVER_PLAN_SCHEDULER_H_

@@ -1,0 +1,109 @@
+#include "server/planner_daemon.h"
+
+#include <chrono>
+#include <cstdio>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "base/thread_pool.h"
+#include "grpcpp/ext/proto_server_reflection_plugin.h"
+#include "grpcpp/health_check_service_interface.h"
+#include "grpcpp/security/server_credentials.h"
+#include "grpcpp/server_builder.h"
+
+namespace glean::server {
+
+PlannerDaemon::PlannerDaemon(const DaemonOptions& options)
+    : options_(options), metrics_(options.version), repository_(options.model_repository) {}
+
+absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const DaemonOptions& options) {
+  if (options.queue_capacity < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("queue_capacity = ", options.queue_capacity, "; need >= 0"));
+  }
+  if (options.planner_threads < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("planner_threads = ", options.planner_threads, "; need >= 0"));
+  }
+  std::unique_ptr<PlannerDaemon> d(new PlannerDaemon(options));
+  d->OnScan(d->repository_.Scan());
+
+  const int threads =
+      options.planner_threads > 0 ? options.planner_threads : ThreadPool::HardwareThreads();
+  d->scheduler_ = std::make_unique<PlanScheduler>(threads, options.queue_capacity);
+  d->planner_ = std::make_unique<PlannerService>(&d->repository_, d->scheduler_.get(), &d->metrics_,
+                                                 options.limits);
+  PlannerDaemon* raw = d.get();
+  d->admin_ = std::make_unique<AdminService>(
+      &d->repository_, [raw](const ScanReport& report) { raw->OnScan(report); });
+
+  absl::StatusOr<std::unique_ptr<prometheus::Exposer>> exposer =
+      StartMetricsEndpoint(options.metrics_address, d->metrics_.shared_registry());
+  if (!exposer.ok()) return exposer.status();
+  d->exposer_ = *std::move(exposer);
+  const std::vector<int> metrics_ports = d->exposer_->GetListeningPorts();
+  d->metrics_port_ = metrics_ports.empty() ? 0 : metrics_ports.front();
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  const std::string address = absl::StrCat(options.host, ":", options.port);
+  builder.AddListeningPort(address, grpc::InsecureServerCredentials(), &d->grpc_port_);
+  builder.RegisterService(d->planner_.get());
+  builder.RegisterService(d->admin_.get());
+  d->server_ = builder.BuildAndStart();
+  if (d->server_ == nullptr || d->grpc_port_ == 0) {
+    return absl::UnavailableError(absl::StrCat("port: cannot listen on ", address));
+  }
+  d->server_->GetHealthCheckService()->SetServingStatus(true);
+  if (options.poll_interval > absl::ZeroDuration()) {
+    d->poll_thread_ = std::thread([raw] { raw->PollLoop(); });
+  }
+  return d;
+}
+
+PlannerDaemon::~PlannerDaemon() {
+  Shutdown();
+  stop_polling_.Notify();
+  if (poll_thread_.joinable()) poll_thread_.join();
+}
+
+void PlannerDaemon::OnScan(const ScanReport& report) {
+  for (const std::string& s : report.loaded) std::fprintf(stderr, "model loaded: %s\n", s.c_str());
+  for (const std::string& s : report.removed) {
+    std::fprintf(stderr, "model removed: %s\n", s.c_str());
+  }
+  for (const std::string& s : report.failed) {
+    std::fprintf(stderr, "model load failed: %s\n", s.c_str());
+  }
+  metrics_.AddModelLoadFailures(static_cast<int>(report.failed.size()));
+  metrics_.SetModelsLoaded(repository_.loaded_models());
+}
+
+void PlannerDaemon::Reload() { OnScan(repository_.Scan()); }
+
+void PlannerDaemon::PollLoop() {
+  while (!stop_polling_.WaitForNotificationWithTimeout(options_.poll_interval)) Reload();
+}
+
+void PlannerDaemon::Shutdown() {
+  absl::MutexLock lock(&shutdown_mu_);
+  if (shut_down_ || server_ == nullptr) return;
+  shut_down_ = true;
+  std::fprintf(stderr, "glean-server: shutting down, %d plans in flight\n", planner_->in_flight());
+  server_->GetHealthCheckService()->SetServingStatus(false);
+  planner_->BeginShutdown();
+  scheduler_->StopAccepting();
+  if (!scheduler_->WaitIdle(options_.drain_timeout)) {
+    std::fprintf(stderr, "glean-server: drain timeout; stopping %d plans\n", planner_->in_flight());
+    planner_->StopAll();
+    // Plans stop within one iteration.
+    scheduler_->WaitIdle(absl::Seconds(30));
+  }
+  // Streams have all been finished; give their last writes a moment to reach the clients.
+  server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  std::fprintf(stderr, "glean-server: stopped\n");
+}
+
+}  // namespace glean::server

@@ -1,0 +1,77 @@
+// glean-server wired together: the model repository and its poll, the planner threads, the gRPC
+// services (Planner, PlannerAdmin, health, reflection) and the metrics endpoint.
+#ifndef GLEAN_SERVER_PLANNER_DAEMON_H_
+#define GLEAN_SERVER_PLANNER_DAEMON_H_
+
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/synchronization/notification.h"
+#include "absl/time/time.h"
+#include "grpcpp/server.h"
+#include "server/admin_service.h"
+#include "server/model_repository.h"
+#include "server/plan_scheduler.h"
+#include "server/planner_proto.h"
+#include "server/planner_service.h"
+#include "server/server_metrics.h"
+
+namespace glean::server {
+
+struct DaemonOptions {
+  std::string model_repository;
+  std::string host = "0.0.0.0";
+  int port = 50051;                                // 0: any free port
+  std::string metrics_address = "127.0.0.1:9464";  // port 0: any free port
+  int planner_threads = 0;                         // 0: the hardware threads
+  int queue_capacity = 64;
+  absl::Duration poll_interval = absl::Seconds(10);  // 0: no polling
+  absl::Duration drain_timeout = absl::Seconds(30);
+  PlanLimits limits;
+  std::string version;
+};
+
+// The running daemon. Start returns once every service answers; Shutdown drains and stops.
+// Thread-safe: Reload and Shutdown may be called from any thread (a signal-waiting main).
+class PlannerDaemon {
+ public:
+  static absl::StatusOr<std::unique_ptr<PlannerDaemon>> Start(const DaemonOptions& options);
+  ~PlannerDaemon();
+
+  int grpc_port() const { return grpc_port_; }
+  int metrics_port() const { return metrics_port_; }
+
+  // Rescans the repository now (SIGHUP).
+  void Reload();
+  // Health turns NOT_SERVING and new plans get UNAVAILABLE; accepted plans run until
+  // `drain_timeout`, then are stopped; then the server stops. Idempotent.
+  void Shutdown();
+
+ private:
+  explicit PlannerDaemon(const DaemonOptions& options);
+  void OnScan(const ScanReport& report);
+  void PollLoop();
+
+  const DaemonOptions options_;
+  ServerMetrics metrics_;
+  ModelRepository repository_;
+  std::unique_ptr<PlanScheduler> scheduler_;
+  std::unique_ptr<PlannerService> planner_;
+  std::unique_ptr<AdminService> admin_;
+  std::unique_ptr<prometheus::Exposer> exposer_;
+  std::unique_ptr<grpc::Server> server_;
+  int grpc_port_ = 0;
+  int metrics_port_ = 0;
+  absl::Notification stop_polling_;
+  std::thread poll_thread_;
+  absl::Mutex shutdown_mu_;
+  bool shut_down_ ABSL_GUARDED_BY(shutdown_mu_) = false;
+};
+
+}  // namespace glean::server
+
+#endif  // GLEAN_SERVER_PLANNER_DAEMON_H_

@@ -1,0 +1,172 @@
+#include "server/planner_service.h"
+
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <utility>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/time/clock.h"
+
+namespace glean::server {
+namespace {
+
+std::string RandomPrefix() {
+  std::random_device device;
+  return absl::StrFormat("%08x", device());
+}
+
+absl::Time DeadlineOf(const grpc::CallbackServerContext& context) {
+  const auto deadline = context.deadline();
+  if (deadline == std::chrono::system_clock::time_point::max()) return absl::InfiniteFuture();
+  return absl::FromChrono(deadline);
+}
+
+grpc::ServerUnaryReactor* FinishUnary(grpc::CallbackServerContext* context,
+                                      const absl::Status& status) {
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  reactor->Finish(ToGrpcStatus(status));
+  return reactor;
+}
+
+}  // namespace
+
+void LogPlan(const std::string& plan_id, const std::string& model, int64_t version,
+             const absl::Status& status, double queue_s, double planning_s, int iterations) {
+  std::string line = absl::StrFormat(
+      "plan id=%s model=%s version=%d outcome=%s queue_s=%.3f duration_s=%.3f iterations=%d",
+      plan_id.empty() ? "-" : plan_id, model.empty() ? "-" : model, version,
+      OutcomeLabel(status.code()), queue_s, planning_s, iterations);
+  if (!status.ok()) absl::StrAppend(&line, " error=\"", status.message(), "\"");
+  std::fprintf(stderr, "%s\n", line.c_str());
+}
+
+PlannerService::PlannerService(ModelRepository* repository, PlanScheduler* scheduler,
+                               ServerMetrics* metrics, PlanLimits limits)
+    : repository_(repository),
+      scheduler_(scheduler),
+      metrics_(metrics),
+      limits_(limits),
+      id_prefix_(RandomPrefix()) {}
+
+grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext* context,
+                                                     const glean::v1::ListModelsRequest*,
+                                                     glean::v1::ListModelsResponse* response) {
+  for (const auto& [name, versions] : repository_->List()) {
+    absl::StatusOr<ServedModel> served = repository_->Get(name, 0);
+    if (!served.ok()) continue;  // unloaded between the two calls
+    ModelInfoToProto(*served, versions, response->add_models());
+  }
+  return FinishUnary(context, absl::OkStatus());
+}
+
+grpc::ServerUnaryReactor* PlannerService::GetModel(grpc::CallbackServerContext* context,
+                                                   const glean::v1::GetModelRequest* request,
+                                                   glean::v1::ModelInfo* response) {
+  absl::StatusOr<ServedModel> served = repository_->Get(request->name(), request->version());
+  if (!served.ok()) return FinishUnary(context, served.status());
+  const auto listed = repository_->List();
+  auto it = listed.find(request->name());
+  ModelInfoToProto(*served, it == listed.end() ? std::vector<int64_t>{} : it->second, response);
+  return FinishUnary(context, absl::OkStatus());
+}
+
+grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Reject(const std::string& model,
+                                                                       const absl::Status& status) {
+  metrics_->PlanEnded(model, OutcomeLabel(status.code()));
+  LogPlan("", model, 0, status, 0, 0, 0);
+  return PlanStreamReactor::Rejected(ToGrpcStatus(status));
+}
+
+grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
+    grpc::CallbackServerContext* context, const glean::v1::PlanRequest* request) {
+  if (shutting_down_.load()) {
+    return Reject("", absl::UnavailableError("the server is shutting down"));
+  }
+  absl::StatusOr<ServedModel> served = repository_->Get(request->model(), request->version());
+  if (!served.ok()) return Reject("", served.status());
+  PlanInputs inputs;
+  if (absl::Status s = ValidatePlanRequest(*request, *served->model, limits_, &inputs); !s.ok()) {
+    return Reject(served->name, s);
+  }
+  // One plan runs on one planner thread; the pool gives the parallelism across plans.
+  inputs.options.threads = 1;
+  const std::string id = absl::StrCat(id_prefix_, "-", next_id_.fetch_add(1));
+  auto call = std::make_shared<PlanCall>(id, *served, std::move(inputs), DeadlineOf(*context));
+  {
+    absl::MutexLock lock(&mu_);
+    calls_[id] = call;
+  }
+  auto* reactor = new PlanStreamReactor(call);
+  absl::StatusOr<int> position = scheduler_->Submit([this, call] {
+    call->Run([this](double queue_s) { metrics_->PlanStarted(queue_s); },
+              [this, &call](const PlanCall::Outcome& outcome) { Ended(*call, outcome); });
+  });
+  if (!position.ok()) {
+    {
+      absl::MutexLock lock(&mu_);
+      calls_.erase(id);
+    }
+    metrics_->PlanEnded(served->name, OutcomeLabel(position.status().code()));
+    LogPlan(id, served->name, served->version, position.status(), 0, 0, 0);
+    call->Finish(position.status());
+    return reactor;
+  }
+  {
+    absl::MutexLock lock(&mu_);
+    metrics_->SetInFlight(static_cast<int>(calls_.size()));
+  }
+  metrics_->SetQueueLength(scheduler_->queued());
+  call->Accept(*position);
+  return reactor;
+}
+
+void PlannerService::Ended(const PlanCall& call, const PlanCall::Outcome& outcome) {
+  const std::string& model = call.model().name;
+  metrics_->PlanEnded(model, OutcomeLabel(outcome.status.code()));
+  if (outcome.planning_s > 0) metrics_->PlanRan(model, outcome.planning_s, outcome.iterations);
+  LogPlan(call.id(), model, call.model().version, outcome.status, outcome.queue_s,
+          outcome.planning_s, outcome.iterations);
+  {
+    absl::MutexLock lock(&mu_);
+    calls_.erase(call.id());
+    metrics_->SetInFlight(static_cast<int>(calls_.size()));
+  }
+  metrics_->SetQueueLength(scheduler_->queued());
+}
+
+grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext* context,
+                                                     const glean::v1::CancelPlanRequest* request,
+                                                     glean::v1::CancelPlanResponse*) {
+  std::shared_ptr<PlanCall> call;
+  {
+    absl::MutexLock lock(&mu_);
+    auto it = calls_.find(request->plan_id());
+    if (it != calls_.end()) call = it->second.lock();
+  }
+  if (!call) {
+    return FinishUnary(context,
+                       absl::NotFoundError(absl::StrCat("plan_id: no queued or running plan '",
+                                                        request->plan_id(), "'")));
+  }
+  call->RequestStop(StopReason::kCancelPlan);
+  return FinishUnary(context, absl::OkStatus());
+}
+
+void PlannerService::BeginShutdown() { shutting_down_.store(true); }
+
+void PlannerService::StopAll() {
+  absl::MutexLock lock(&mu_);
+  for (auto& [id, weak] : calls_) {
+    if (std::shared_ptr<PlanCall> call = weak.lock()) call->RequestStop(StopReason::kShutdown);
+  }
+}
+
+int PlannerService::in_flight() const {
+  absl::MutexLock lock(&mu_);
+  return static_cast<int>(calls_.size());
+}
+
+}  // namespace glean::server
