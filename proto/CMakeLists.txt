@@ -1,5 +1,6 @@
 # Generated protobuf code: the model file and training configs (glean::proto), and the gRPC
-# services with their messages (glean::grpc_services).
+# services with their messages (glean::grpc_services), with a copy of gRPC's health service for
+# clients (the daemons serve gRPC's own implementation).
 add_library(glean_proto
   glean/v1/model.proto
 )
@@ -12,7 +13,7 @@ protobuf_generate(
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 
-set(GLEAN_SERVICE_PROTOS glean/v1/planner.proto)
+set(GLEAN_SERVICE_PROTOS glean/v1/planner.proto grpc/health/v1/health.proto)
 add_library(glean_grpc_services ${GLEAN_SERVICE_PROTOS})
 add_library(glean::grpc_services ALIAS glean_grpc_services)
 target_include_directories(glean_grpc_services PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

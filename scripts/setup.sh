@@ -8,7 +8,8 @@ packages=(
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libeigen3-dev libode-dev libabsl-dev prometheus-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3-numpy python3-grpcio
+  python3-numpy python3-grpcio python3-protobuf python3-prometheus-client
+  prometheus docker-compose
   clang-format
 )
 

@@ -101,8 +101,9 @@ void PlannerDaemon::Shutdown() {
     // Plans stop within one iteration.
     scheduler_->WaitIdle(absl::Seconds(30));
   }
-  // Streams have all been finished; give their last writes a moment to reach the clients.
-  server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  // Every plan stream has finished; what is left are idle connections, which would otherwise
+  // hold Shutdown until its deadline.
+  server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(1));
   std::fprintf(stderr, "glean-server: stopped\n");
 }
 

@@ -12,3 +12,23 @@ add_executable(planner_test planner_test.cc)
 target_link_libraries(planner_test PRIVATE glean::model_io glean::warnings GTest::gtest_main)
 target_compile_definitions(planner_test PRIVATE GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(planner_test PROPERTIES TIMEOUT 300)
+
+# glean-server on loopback, through the generated stubs and the client library.
+add_executable(server_test server_test.cc)
+target_link_libraries(server_test PRIVATE glean::client glean::grpc_services glean::model_io
+                      glean::base glean::warnings GTest::gtest_main)
+target_compile_definitions(server_test PRIVATE
+  GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(server_test glean-server)
+gtest_discover_tests(server_test PROPERTIES TIMEOUT 300)
+
+# The same API from outside: a Python grpcio client, health, reflection, and the metrics through
+# prometheus_client's parser and promtool.
+add_test(NAME planner_api_python
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/planner_api_test.py
+    --server $<TARGET_FILE:glean-server>
+    --model ${PROJECT_SOURCE_DIR}/model_repository/branching_strong/1/model.pb
+    --proto_dir ${PROJECT_SOURCE_DIR}/proto
+    --version ${PROJECT_VERSION})
+set_tests_properties(planner_api_python PROPERTIES TIMEOUT 300)

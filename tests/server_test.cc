@@ -1,0 +1,561 @@
+// glean-server as an operator runs it: the real daemon on 127.0.0.1, driven over gRPC by the
+// generated stubs and by the client library.
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "base/atomic_file.h"
+#include "client/planner_client.h"
+#include "glean/v1/planner.grpc.pb.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "grpcpp/channel.h"
+#include "grpcpp/client_context.h"
+#include "grpcpp/create_channel.h"
+#include "grpcpp/security/credentials.h"
+#include "gtest/gtest.h"
+#include "models/dataset.h"
+#include "models/io/model_file.h"
+#include "models/planner.h"
+#include "tests/testing/daemon_process.h"
+
+namespace glean {
+namespace {
+
+namespace v1 = glean::v1;
+using ::glean::testing::DaemonProcess;
+using std::chrono::milliseconds;
+
+const std::string kServer = GLEAN_BIN_DIR "/glean-server";
+const std::string kStrong = GLEAN_SOURCE_DIR "/model_repository/branching_strong/1/model.pb";
+const std::string kWeak = GLEAN_SOURCE_DIR "/model_repository/branching_weak/1/model.pb";
+const std::string kTest = GLEAN_SOURCE_DIR "/data/branching_path/test/path_2g_test_0_softmax10.csv";
+
+std::string TempDir() {
+  std::string templ = std::string(::testing::TempDir()) + "/server_test_XXXXXX";
+  return ::mkdtemp(templ.data());
+}
+
+void CopyFile(const std::string& from, const std::string& to) {
+  const size_t slash = to.rfind('/');
+  ASSERT_TRUE(MakeDirectories(to.substr(0, slash)).ok());
+  absl::StatusOr<std::string> bytes = ReadFile(from);
+  ASSERT_TRUE(bytes.ok()) << bytes.status();
+  ASSERT_TRUE(WriteFileAtomically(to, *bytes).ok());
+}
+
+struct PlanStream {
+  std::vector<v1::PlanEvent> events;
+  grpc::Status status;
+  int progress() const {
+    int n = 0;
+    for (const auto& e : events) n += e.has_progress();
+    return n;
+  }
+};
+
+class ServerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = TempDir();
+    CopyFile(kStrong, dir_ + "/repo/branching/1/model.pb");
+    absl::StatusOr<models::Model> model = models::ReadModelFile(kStrong);
+    ASSERT_TRUE(model.ok()) << model.status();
+    model_ = *std::move(model);
+    absl::StatusOr<models::Dataset> test =
+        models::LoadDataset(kTest, model_.spec.codec, model_.spec.timesteps);
+    ASSERT_TRUE(test.ok()) << test.status();
+    const models::Trajectory& t = test->raw[0];
+    initial_ = {t(0, 0), t(0, 1)};
+    goal_ = {t(t.rows() - 1, 0), t(t.rows() - 1, 1)};
+  }
+
+  void Start(std::vector<std::string> flags = {}) {
+    flags.push_back("--model_repository=" + dir_ + "/repo");
+    flags.push_back("--poll_interval=0");
+    daemon_ = std::make_unique<DaemonProcess>(kServer, flags, dir_);
+    ASSERT_TRUE(daemon_->ok()) << daemon_->log();
+    channel_ = grpc::CreateChannel(daemon_->address(), grpc::InsecureChannelCredentials());
+    stub_ = v1::Planner::NewStub(channel_);
+    admin_ = v1::PlannerAdmin::NewStub(channel_);
+  }
+
+  v1::PlanRequest Request(int iterations, int candidates, uint64_t seed = 0) const {
+    v1::PlanRequest r;
+    r.set_model("branching");
+    for (double v : initial_) r.add_initial(v);
+    for (double v : goal_) r.add_goal(v);
+    r.mutable_options()->set_iterations(iterations);
+    r.mutable_options()->set_candidates(candidates);
+    r.mutable_options()->set_seed(seed);
+    return r;
+  }
+
+  PlanStream RunPlan(const v1::PlanRequest& request, milliseconds deadline = milliseconds(60000)) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + deadline);
+    PlanStream out;
+    auto reader = stub_->Plan(&context, request);
+    v1::PlanEvent event;
+    while (reader->Read(&event)) out.events.push_back(event);
+    out.status = reader->Finish();
+    return out;
+  }
+
+  grpc::StatusCode PlanStatus(const v1::PlanRequest& request) {
+    return RunPlan(request).status.error_code();
+  }
+
+  std::string PlanError(const v1::PlanRequest& request) {
+    return RunPlan(request).status.error_message();
+  }
+
+  grpc::health::v1::HealthCheckResponse::ServingStatus Health() {
+    auto health = grpc::health::v1::Health::NewStub(channel_);
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + milliseconds(5000));
+    grpc::health::v1::HealthCheckResponse response;
+    grpc::Status s = health->Check(&context, grpc::health::v1::HealthCheckRequest(), &response);
+    if (!s.ok()) return grpc::health::v1::HealthCheckResponse::UNKNOWN;
+    return response.status();
+  }
+
+  std::string dir_;
+  models::Model model_;
+  std::vector<double> initial_, goal_;
+  std::unique_ptr<DaemonProcess> daemon_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::Planner::Stub> stub_;
+  std::unique_ptr<v1::PlannerAdmin::Stub> admin_;
+};
+
+// A long-running plan on its own thread, started and stopped by the test.
+class BackgroundPlan {
+ public:
+  BackgroundPlan(v1::Planner::Stub* stub, const v1::PlanRequest& request) {
+    thread_ = std::thread([this, stub, request] {
+      auto reader = stub->Plan(&context_, request);
+      v1::PlanEvent event;
+      while (reader->Read(&event)) {
+        if (event.has_accepted()) {
+          absl::MutexLock lock(&mu_);
+          accepted_ = event.accepted();
+        }
+        if (event.has_progress()) progress_.fetch_add(1);
+        if (event.has_result()) {
+          absl::MutexLock lock(&mu_);
+          result_ = event.result();
+        }
+      }
+      grpc::Status status = reader->Finish();
+      absl::MutexLock lock(&mu_);
+      status_ = status;
+      done_ = true;
+    });
+  }
+  ~BackgroundPlan() {
+    context_.TryCancel();
+    thread_.join();
+  }
+  // Waits (at most 30 s) for the first progress message.
+  bool WaitRunning() {
+    for (int i = 0; i < 3000 && progress_.load() == 0 && !done(); ++i) {
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+    return progress_.load() > 0;
+  }
+  bool WaitAccepted() {
+    for (int i = 0; i < 3000 && accepted().plan_id().empty() && !done(); ++i) {
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+    return !accepted().plan_id().empty();
+  }
+  grpc::Status Wait() {
+    thread_.join();
+    thread_ = std::thread([] {});
+    absl::MutexLock lock(&mu_);
+    return status_;
+  }
+  void Cancel() { context_.TryCancel(); }
+  bool done() {
+    absl::MutexLock lock(&mu_);
+    return done_;
+  }
+  v1::PlanAccepted accepted() {
+    absl::MutexLock lock(&mu_);
+    return accepted_;
+  }
+  v1::PlanResult result() {
+    absl::MutexLock lock(&mu_);
+    return result_;
+  }
+
+ private:
+  grpc::ClientContext context_;
+  std::thread thread_;
+  std::atomic<int> progress_{0};
+  absl::Mutex mu_;
+  v1::PlanAccepted accepted_ ABSL_GUARDED_BY(mu_);
+  v1::PlanResult result_ ABSL_GUARDED_BY(mu_);
+  grpc::Status status_ ABSL_GUARDED_BY(mu_);
+  bool done_ ABSL_GUARDED_BY(mu_) = false;
+};
+
+TEST_F(ServerTest, PlanOverGrpcEqualsTheLibraryPlanner) {
+  Start();
+  const PlanStream stream = RunPlan(Request(200, 16, 7));
+  ASSERT_TRUE(stream.status.ok()) << stream.status.error_message();
+  ASSERT_TRUE(stream.events.back().has_result());
+  const v1::PlanResult& r = stream.events.back().result();
+
+  models::PlanOptions options = models::DefaultPlanOptions(model_);
+  options.iterations = 200;
+  options.candidates = 16;
+  options.seed = 7;
+  options.threads = 2;  // the server plans on one thread; the result must not depend on it
+  absl::StatusOr<models::PlanResult> local =
+      models::Plan(model_, Eigen::Map<const models::VecX<double>>(initial_.data(), 2),
+                   Eigen::Map<const models::VecX<double>>(goal_.data(), 2), options);
+  ASSERT_TRUE(local.ok()) << local.status();
+  ASSERT_EQ(r.plan().steps(), local->plan.rows());
+  ASSERT_EQ(r.plan().values_size(), local->plan.size());
+  for (int k = 0; k < local->plan.rows(); ++k) {
+    for (int d = 0; d < 2; ++d) EXPECT_EQ(r.plan().values(k * 2 + d), local->plan(k, d));
+  }
+  EXPECT_EQ(r.loss(), local->loss);
+  EXPECT_EQ(r.goal_deviation(), local->goal_error);
+  EXPECT_EQ(r.kld_pq_sum(), local->kld_sum);
+  EXPECT_EQ(r.best_candidate(), local->best_candidate);
+  EXPECT_EQ(r.iterations(), 200);
+  EXPECT_EQ(r.model(), "branching");
+  EXPECT_EQ(r.version(), 1);
+  EXPECT_EQ(r.seed(), 7u);
+  EXPECT_EQ(r.candidates_size(), 16);
+  EXPECT_EQ(r.plan().names(0), "x");
+  EXPECT_GT(r.wall_time_s(), 0);
+}
+
+TEST_F(ServerTest, StreamIsAcceptedThenProgressThenResult) {
+  Start();
+  v1::PlanRequest request = Request(100, 8, 1);
+  request.mutable_options()->set_progress_interval(25);
+  request.mutable_options()->set_include_best_plan(true);
+  const PlanStream stream = RunPlan(request);
+  ASSERT_TRUE(stream.status.ok()) << stream.status.error_message();
+  ASSERT_EQ(stream.events.size(), 6u);  // accepted, 4 progress, result
+  ASSERT_TRUE(stream.events[0].has_accepted());
+  EXPECT_FALSE(stream.events[0].accepted().plan_id().empty());
+  EXPECT_EQ(stream.events[0].accepted().queue_position(), 0);
+  for (int i = 1; i <= 4; ++i) {
+    ASSERT_TRUE(stream.events[i].has_progress());
+    EXPECT_EQ(stream.events[i].progress().iteration(), 25 * i);
+    EXPECT_EQ(stream.events[i].progress().best_plan().values_size(), 30 * 2);
+    EXPECT_LE(stream.events[i].progress().best_loss(), stream.events[i].progress().mean_loss());
+  }
+  ASSERT_TRUE(stream.events[5].has_result());
+  EXPECT_EQ(stream.events[5].result().plan_id(), stream.events[0].accepted().plan_id());
+
+  // Carrying plans in progress does not change the plan.
+  request.mutable_options()->set_include_best_plan(false);
+  const PlanStream plain = RunPlan(request);
+  ASSERT_TRUE(plain.status.ok());
+  const auto& a = plain.events.back().result().plan().values();
+  const auto& b = stream.events.back().result().plan().values();
+  EXPECT_EQ(std::vector<double>(a.begin(), a.end()), std::vector<double>(b.begin(), b.end()));
+  EXPECT_FALSE(plain.events[1].progress().has_best_plan());
+}
+
+TEST_F(ServerTest, ListAndGetModels) {
+  CopyFile(kWeak, dir_ + "/repo/branching/2/model.pb");
+  Start();
+  grpc::ClientContext c1;
+  v1::ListModelsResponse list;
+  ASSERT_TRUE(stub_->ListModels(&c1, v1::ListModelsRequest(), &list).ok());
+  ASSERT_EQ(list.models_size(), 1);
+  const v1::ModelInfo& m = list.models(0);
+  EXPECT_EQ(m.name(), "branching");
+  EXPECT_EQ(m.version(), 2);
+  EXPECT_EQ(std::vector<int64_t>(m.versions().begin(), m.versions().end()),
+            (std::vector<int64_t>{1, 2}));
+  EXPECT_EQ(m.kind(), v1::MODEL_KIND_GLEAN);
+  EXPECT_EQ(m.architecture().timesteps(), 30);
+  ASSERT_EQ(m.architecture().dims_size(), 2);
+  EXPECT_EQ(m.architecture().dims(1).name(), "y");
+  EXPECT_EQ(m.goal_dims_size(), 2);
+  EXPECT_EQ(m.plan_defaults().iterations(), 500);
+  EXPECT_EQ(m.provenance().epochs(), 50000);
+
+  grpc::ClientContext c2;
+  v1::GetModelRequest get;
+  get.set_name("branching");
+  get.set_version(1);
+  v1::ModelInfo one;
+  ASSERT_TRUE(stub_->GetModel(&c2, get, &one).ok());
+  EXPECT_EQ(one.version(), 1);
+  EXPECT_NE(one.provenance().dataset_digest(), "");
+
+  grpc::ClientContext c3;
+  get.set_version(9);
+  grpc::Status missing = stub_->GetModel(&c3, get, &one);
+  EXPECT_EQ(missing.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_TRUE(absl::StrContains(missing.error_message(), "no version 9"));
+  grpc::ClientContext c4;
+  get.set_name("nope");
+  EXPECT_EQ(stub_->GetModel(&c4, get, &one).error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST_F(ServerTest, EveryBadRequestIsRefusedNamingTheField) {
+  Start({"--max_iterations=1000", "--max_candidates=100"});
+  v1::PlanRequest r = Request(10, 4);
+  r.set_model("missing");
+  EXPECT_EQ(PlanStatus(r), grpc::StatusCode::NOT_FOUND);
+  r = Request(10, 4);
+  r.set_version(3);
+  EXPECT_EQ(PlanStatus(r), grpc::StatusCode::NOT_FOUND);
+
+  struct Case {
+    std::function<void(v1::PlanRequest*)> edit;
+    std::string message;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<Case> cases = {
+      {[](v1::PlanRequest* q) { q->add_initial(0.5); }, "initial: 3 values given"},
+      {[](v1::PlanRequest* q) { q->clear_goal(); }, "goal: 0 values given"},
+      {[&](v1::PlanRequest* q) { q->set_initial(1, nan); }, "initial[1] (y) = nan is not finite"},
+      {[&](v1::PlanRequest* q) { q->set_goal(0, inf); }, "goal[0] (x) = inf is not finite"},
+      {[](v1::PlanRequest* q) { q->set_goal(1, 1.5); },
+       "goal[1] (y) = 1.5 is outside the codec range [0, 1]"},
+      {[](v1::PlanRequest* q) { q->set_initial(0, -0.1); }, "initial[0] (x) = -0.1 is outside"},
+      {[](v1::PlanRequest* q) { q->mutable_options()->set_iterations(1001); },
+       "options.iterations = 1001; need 1..1000"},
+      {[](v1::PlanRequest* q) { q->mutable_options()->set_iterations(-5); },
+       "options.iterations = -5"},
+      {[](v1::PlanRequest* q) { q->mutable_options()->set_candidates(101); },
+       "options.candidates = 101; need 1..100"},
+      {[](v1::PlanRequest* q) { q->mutable_options()->set_rate(5); },
+       "options.rate = 5; need (0, 1]"},
+      {[&](v1::PlanRequest* q) { q->mutable_options()->set_rate(nan); }, "options.rate = nan"},
+      {[](v1::PlanRequest* q) { q->mutable_options()->set_progress_interval(11); },
+       "options.progress_interval = 11; need 0..10"},
+  };
+  for (const Case& c : cases) {
+    v1::PlanRequest q = Request(10, 4);
+    c.edit(&q);
+    const PlanStream s = RunPlan(q);
+    EXPECT_EQ(s.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << c.message;
+    EXPECT_TRUE(absl::StrContains(s.status.error_message(), c.message))
+        << s.status.error_message() << " vs " << c.message;
+    EXPECT_TRUE(s.events.empty());
+  }
+}
+
+TEST_F(ServerTest, ClientCancellationFreesTheWorker) {
+  Start({"--planner_threads=1"});
+  {
+    BackgroundPlan long_plan(stub_.get(), Request(20000, 60));
+    ASSERT_TRUE(long_plan.WaitRunning());
+    long_plan.Cancel();
+    EXPECT_EQ(long_plan.Wait().error_code(), grpc::StatusCode::CANCELLED);
+  }
+  // The only planner thread is free again: the next plan waits at most for the cancelled one's
+  // current iteration, not for its remaining 20000.
+  const PlanStream next = RunPlan(Request(50, 8));
+  ASSERT_TRUE(next.status.ok()) << next.status.error_message();
+  EXPECT_LT(next.events.back().result().queue_time_s(), 1.0);
+}
+
+TEST_F(ServerTest, CancelPlanStopsAPlanById) {
+  Start();
+  BackgroundPlan plan(stub_.get(), Request(20000, 60));
+  ASSERT_TRUE(plan.WaitRunning());
+  grpc::ClientContext c1;
+  v1::CancelPlanRequest cancel;
+  cancel.set_plan_id(plan.accepted().plan_id());
+  v1::CancelPlanResponse response;
+  ASSERT_TRUE(stub_->CancelPlan(&c1, cancel, &response).ok());
+  const grpc::Status status = plan.Wait();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED);
+  EXPECT_TRUE(absl::StrContains(status.error_message(), "cancelled by CancelPlan"));
+
+  grpc::ClientContext c2;
+  cancel.set_plan_id("no-such-plan");
+  EXPECT_EQ(stub_->CancelPlan(&c2, cancel, &response).error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST_F(ServerTest, DeadlineEndsThePlanAndFreesTheWorker) {
+  Start({"--planner_threads=1"});
+  const PlanStream s = RunPlan(Request(20000, 60), milliseconds(300));
+  EXPECT_EQ(s.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  const PlanStream next = RunPlan(Request(50, 8));
+  ASSERT_TRUE(next.status.ok()) << next.status.error_message();
+  EXPECT_LT(next.events.back().result().queue_time_s(), 1.0);
+}
+
+TEST_F(ServerTest, FullQueueIsResourceExhausted) {
+  Start({"--planner_threads=1", "--queue_capacity=1"});
+  BackgroundPlan running(stub_.get(), Request(20000, 60));
+  ASSERT_TRUE(running.WaitRunning());
+  BackgroundPlan queued(stub_.get(), Request(20000, 60));
+  ASSERT_TRUE(queued.WaitAccepted());
+  EXPECT_EQ(queued.accepted().queue_position(), 1);
+  const PlanStream refused = RunPlan(Request(10, 4));
+  EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_TRUE(absl::StrContains(refused.status.error_message(), "queue is full"));
+}
+
+TEST_F(ServerTest, SigtermDrainsRunningPlansAndExitsZero) {
+  Start({"--planner_threads=1"});
+  ASSERT_EQ(Health(), grpc::health::v1::HealthCheckResponse::SERVING);
+  BackgroundPlan plan(stub_.get(), Request(4000, 60));
+  ASSERT_TRUE(plan.WaitRunning());
+  daemon_->Signal(SIGTERM);
+  // While it drains: health says NOT_SERVING and new plans are turned away.
+  grpc::health::v1::HealthCheckResponse::ServingStatus health = Health();
+  for (int i = 0; i < 200 && health == grpc::health::v1::HealthCheckResponse::SERVING; ++i) {
+    std::this_thread::sleep_for(milliseconds(5));
+    health = Health();
+  }
+  EXPECT_EQ(health, grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  EXPECT_EQ(PlanStatus(Request(10, 4)), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_TRUE(plan.Wait().ok());
+  EXPECT_EQ(plan.result().iterations(), 4000);
+  EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
+}
+
+TEST_F(ServerTest, SigtermStopsPlansAtTheDrainTimeout) {
+  Start({"--drain_timeout=300ms"});
+  BackgroundPlan plan(stub_.get(), Request(20000, 60));
+  ASSERT_TRUE(plan.WaitRunning());
+  daemon_->Signal(SIGTERM);
+  const grpc::Status status = plan.Wait();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAVAILABLE) << status.error_message();
+  EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
+  EXPECT_TRUE(absl::StrContains(daemon_->log(), "outcome=unavailable"));
+}
+
+TEST_F(ServerTest, NewVersionServesNewPlansWhileOldOnesFinish) {
+  Start();
+  BackgroundPlan old_plan(stub_.get(), Request(3000, 60));
+  ASSERT_TRUE(old_plan.WaitRunning());
+  CopyFile(kWeak, dir_ + "/repo/branching/2/model.pb");
+  daemon_->Signal(SIGHUP);
+  int version = 0;
+  for (int i = 0; i < 500 && version != 2; ++i) {
+    grpc::ClientContext c;
+    v1::GetModelRequest get;
+    get.set_name("branching");
+    v1::ModelInfo info;
+    if (stub_->GetModel(&c, get, &info).ok()) version = static_cast<int>(info.version());
+    if (version != 2) std::this_thread::sleep_for(milliseconds(10));
+  }
+  ASSERT_EQ(version, 2);
+  const PlanStream fresh = RunPlan(Request(20, 4));
+  ASSERT_TRUE(fresh.status.ok());
+  EXPECT_EQ(fresh.events[0].accepted().version(), 2);
+  EXPECT_EQ(fresh.events.back().result().version(), 2);
+  EXPECT_TRUE(old_plan.Wait().ok());
+  EXPECT_EQ(old_plan.result().version(), 1);
+
+  // A corrupt version 3 is refused and version 2 keeps serving.
+  ASSERT_TRUE(MakeDirectories(dir_ + "/repo/branching/3").ok());
+  ASSERT_TRUE(WriteFileAtomically(dir_ + "/repo/branching/3/model.pb", "not a model").ok());
+  grpc::ClientContext c;
+  v1::ReloadModelsResponse reload;
+  ASSERT_TRUE(admin_->ReloadModels(&c, v1::ReloadModelsRequest(), &reload).ok());
+  ASSERT_EQ(reload.failed_size(), 1);
+  EXPECT_TRUE(absl::StartsWith(reload.failed(0), "branching/3: ")) << reload.failed(0);
+  const PlanStream after = RunPlan(Request(20, 4));
+  ASSERT_TRUE(after.status.ok());
+  EXPECT_EQ(after.events.back().result().version(), 2);
+}
+
+TEST_F(ServerTest, AdminUnloadsAndLoadsModels) {
+  Start();
+  grpc::ClientContext c1;
+  v1::UnloadModelRequest unload;
+  unload.set_name("branching");
+  v1::UnloadModelResponse unloaded;
+  ASSERT_TRUE(admin_->UnloadModel(&c1, unload, &unloaded).ok());
+  EXPECT_EQ(PlanStatus(Request(10, 4)), grpc::StatusCode::NOT_FOUND);
+  // A rescan does not bring back what an admin unloaded.
+  grpc::ClientContext c2;
+  v1::ReloadModelsResponse reload;
+  ASSERT_TRUE(admin_->ReloadModels(&c2, v1::ReloadModelsRequest(), &reload).ok());
+  EXPECT_EQ(PlanStatus(Request(10, 4)), grpc::StatusCode::NOT_FOUND);
+
+  grpc::ClientContext c3;
+  v1::LoadModelRequest load;
+  load.set_name("branching");
+  v1::LoadModelResponse loaded;
+  ASSERT_TRUE(admin_->LoadModel(&c3, load, &loaded).ok());
+  EXPECT_EQ(loaded.versions_size(), 1);
+  EXPECT_EQ(PlanStatus(Request(10, 4)), grpc::StatusCode::OK);
+
+  grpc::ClientContext c4;
+  load.set_name("../etc");
+  EXPECT_EQ(admin_->LoadModel(&c4, load, &loaded).error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST_F(ServerTest, ClientLibraryPlansWithProgressAndStops) {
+  Start();
+  absl::StatusOr<std::unique_ptr<client::Planner>> planner =
+      client::Planner::Connect(daemon_->address());
+  ASSERT_TRUE(planner.ok());
+  absl::StatusOr<std::vector<client::ModelInfo>> models = (*planner)->ListModels();
+  ASSERT_TRUE(models.ok()) << models.status();
+  ASSERT_EQ(models->size(), 1u);
+  EXPECT_EQ((*models)[0].dims[0].name, "x");
+
+  client::PlanRequest request;
+  request.model = "branching";
+  request.initial = initial_;
+  request.goal = goal_;
+  request.iterations = 100;
+  request.candidates = 8;
+  request.seed = 3;
+  int progress = 0;
+  std::string plan_id;
+  absl::StatusOr<client::PlanResult> result = (*planner)->Plan(
+      request, [&](const client::PlanProgress&) { return ++progress > 0; },
+      [&](const client::PlanAccepted& a) { plan_id = a.plan_id; });
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(progress, 10);
+  EXPECT_EQ(result->plan_id, plan_id);
+  EXPECT_EQ(result->plan.steps, 30);
+  EXPECT_EQ(result->plan.dims(), 2);
+
+  // A callback that says stop cancels the plan.
+  request.iterations = 20000;
+  request.candidates = 60;
+  absl::StatusOr<client::PlanResult> stopped =
+      (*planner)->Plan(request, [](const client::PlanProgress& p) { return p.iteration < 30; });
+  EXPECT_EQ(stopped.status().code(), absl::StatusCode::kCancelled);
+
+  // A per-call deadline.
+  request.deadline = absl::Milliseconds(200);
+  EXPECT_EQ((*planner)->Plan(request).status().code(), absl::StatusCode::kDeadlineExceeded);
+}
+
+TEST(ClientLibraryTest, RetriesUnavailableThenGivesUp) {
+  client::ConnectionOptions options;
+  options.max_attempts = 3;
+  options.initial_backoff = absl::Milliseconds(20);
+  options.deadline = absl::Seconds(2);
+  // Port 1 on loopback: nothing listens there.
+  absl::StatusOr<std::unique_ptr<client::Planner>> planner =
+      client::Planner::Connect("127.0.0.1:1", options);
+  ASSERT_TRUE(planner.ok());
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ((*planner)->ListModels().status().code(), absl::StatusCode::kUnavailable);
+  // Two backoffs (20 ms, 40 ms) passed between the three attempts.
+  EXPECT_GE(std::chrono::steady_clock::now() - start, milliseconds(60));
+}
+
+}  // namespace
+}  // namespace glean
