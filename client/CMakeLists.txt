@@ -15,12 +15,13 @@ add_library(glean_cli
   generate_command.cc
   plan_command.cc
   progress.cc
+  remote_plan_command.cc
   svg_plot.cc
   train_command.cc
 )
 target_include_directories(glean_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(glean_cli
-  PUBLIC glean::models glean::model_io glean::base absl::status absl::statusor absl::strings
+  PUBLIC glean::client glean::models glean::model_io glean::base absl::status absl::statusor absl::strings
          absl::str_format absl::time
   PRIVATE glean::warnings)
 target_compile_definitions(glean_cli PRIVATE GLEAN_VERSION="${PROJECT_VERSION}")

@@ -11,6 +11,7 @@
 #include "client/branching_experiment.h"
 #include "client/generate_command.h"
 #include "client/plan_command.h"
+#include "client/remote_plan_command.h"
 #include "client/train_command.h"
 
 ABSL_FLAG(std::string, config, "", "train: the training config (protobuf text format)");
@@ -20,7 +21,12 @@ ABSL_FLAG(std::string, out, "",
 ABSL_FLAG(bool, resume, false, "train: continue from <out>/checkpoint.pb");
 ABSL_FLAG(int, threads, 0, "train: worker threads (0: all cores); results do not depend on it");
 ABSL_FLAG(int64_t, stop_after_epoch, 0, "train: stop with a checkpoint at this epoch (0: never)");
-ABSL_FLAG(std::string, model, "", "generate: the model file");
+ABSL_FLAG(std::string, model, "",
+          "generate, plan: the model file; plan --server: the served model's name");
+ABSL_FLAG(std::string, server, "",
+          "plan: plan on this glean-server (host:port) instead of locally");
+ABSL_FLAG(int64_t, version, 0, "plan --server: the model version (0: the highest)");
+ABSL_FLAG(absl::Duration, deadline, absl::Minutes(10), "plan --server: the deadline of the plan");
 ABSL_FLAG(std::string, mode, "prior", "generate: prior, posterior or target");
 ABSL_FLAG(int, sequence, 0,
           "generate --mode target: the trained sequence whose A_1 starts every sample");
@@ -55,7 +61,10 @@ int main(int argc, char** argv) {
       "glean <command> [flags]\n"
       "  train     --config FILE --out DIR [--resume]\n"
       "  generate  --model FILE --mode prior|posterior|target [--sequence N] [--samples 60] [--out "
-      "CSV]");
+      "CSV]\n"
+      "  plan      --model FILE --init CSV --goal CSV [--seed S] [--out CSV]\n"
+      "  plan      --server HOST:PORT --model NAME --init CSV --goal CSV [--seed S] [--out CSV]\n"
+      "  experiment branching --models A,B,C --test DIR --out DIR [--runs 10]");
   std::vector<char*> args = absl::ParseCommandLine(argc, argv);
   if (args.size() == 3 && std::string(args[1]) == "experiment") {
     if (std::string(args[2]) != "branching") {
@@ -114,6 +123,27 @@ int main(int argc, char** argv) {
       return 2;
     }
     return Report(glean::cli::RunGenerate(c));
+  }
+  if (command == "plan" && !absl::GetFlag(FLAGS_server).empty()) {
+    std::signal(SIGINT, OnSignal);
+    glean::cli::RemotePlanCommand c;
+    c.server = absl::GetFlag(FLAGS_server);
+    c.model = absl::GetFlag(FLAGS_model);
+    c.version = absl::GetFlag(FLAGS_version);
+    c.init_csv = absl::GetFlag(FLAGS_init);
+    c.goal_csv = absl::GetFlag(FLAGS_goal);
+    c.seed = absl::GetFlag(FLAGS_seed);
+    c.iterations = absl::GetFlag(FLAGS_iterations);
+    c.rate = absl::GetFlag(FLAGS_rate);
+    c.candidates = absl::GetFlag(FLAGS_candidates);
+    c.deadline = absl::GetFlag(FLAGS_deadline);
+    if (!absl::GetFlag(FLAGS_out).empty()) c.out_csv = absl::GetFlag(FLAGS_out);
+    c.stop_requested = &g_stop;
+    if (c.model.empty() || c.init_csv.empty() || c.goal_csv.empty()) {
+      std::fprintf(stderr, "glean plan --server: --model, --init and --goal are required\n");
+      return 2;
+    }
+    return Report(glean::cli::RunRemotePlan(c));
   }
   if (command == "plan") {
     glean::cli::PlanCommand c;

@@ -22,6 +22,10 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
     return absl::InvalidArgumentError(
         absl::StrCat("queue_capacity = ", options.queue_capacity, "; need >= 0"));
   }
+  if (options.threads_per_plan < 1 || options.threads_per_plan > 2) {
+    return absl::InvalidArgumentError(absl::StrCat("threads_per_plan = ", options.threads_per_plan,
+                                                   "; need 1 or 2 (a plan has 2 shards)"));
+  }
   if (options.planner_threads < 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("planner_threads = ", options.planner_threads, "; need >= 0"));
@@ -33,7 +37,7 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
       options.planner_threads > 0 ? options.planner_threads : ThreadPool::HardwareThreads();
   d->scheduler_ = std::make_unique<PlanScheduler>(threads, options.queue_capacity);
   d->planner_ = std::make_unique<PlannerService>(&d->repository_, d->scheduler_.get(), &d->metrics_,
-                                                 options.limits);
+                                                 options.limits, options.threads_per_plan);
   PlannerDaemon* raw = d.get();
   d->admin_ = std::make_unique<AdminService>(
       &d->repository_, [raw](const ScanReport& report) { raw->OnScan(report); });

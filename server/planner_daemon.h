@@ -27,7 +27,8 @@ struct DaemonOptions {
   std::string host = "0.0.0.0";
   int port = 50051;                                // 0: any free port
   std::string metrics_address = "127.0.0.1:9464";  // port 0: any free port
-  int planner_threads = 0;                         // 0: the hardware threads
+  int planner_threads = 0;                         // plans at once; 0: the hardware threads
+  int threads_per_plan = 1;  // threads inside one plan (its candidates are split in two shards)
   int queue_capacity = 64;
   absl::Duration poll_interval = absl::Seconds(10);  // 0: no polling
   absl::Duration drain_timeout = absl::Seconds(30);

@@ -44,11 +44,12 @@ void LogPlan(const std::string& plan_id, const std::string& model, int64_t versi
 }
 
 PlannerService::PlannerService(ModelRepository* repository, PlanScheduler* scheduler,
-                               ServerMetrics* metrics, PlanLimits limits)
+                               ServerMetrics* metrics, PlanLimits limits, int threads_per_plan)
     : repository_(repository),
       scheduler_(scheduler),
       metrics_(metrics),
       limits_(limits),
+      threads_per_plan_(threads_per_plan),
       id_prefix_(RandomPrefix()) {}
 
 grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext* context,
@@ -91,8 +92,7 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
   if (absl::Status s = ValidatePlanRequest(*request, *served->model, limits_, &inputs); !s.ok()) {
     return Reject(served->name, s);
   }
-  // One plan runs on one planner thread; the pool gives the parallelism across plans.
-  inputs.options.threads = 1;
+  inputs.options.threads = threads_per_plan_;
   const std::string id = absl::StrCat(id_prefix_, "-", next_id_.fetch_add(1));
   auto call = std::make_shared<PlanCall>(id, *served, std::move(inputs), DeadlineOf(*context));
   {

@@ -23,8 +23,9 @@ namespace glean::server {
 // Thread-safe. Owned by the server's main; the repository, scheduler and metrics must outlive it.
 class PlannerService final : public glean::v1::Planner::CallbackService {
  public:
+  // Each plan runs on `threads_per_plan` threads; results do not depend on it.
   PlannerService(ModelRepository* repository, PlanScheduler* scheduler, ServerMetrics* metrics,
-                 PlanLimits limits);
+                 PlanLimits limits, int threads_per_plan);
 
   grpc::ServerUnaryReactor* ListModels(grpc::CallbackServerContext* context,
                                        const glean::v1::ListModelsRequest* request,
@@ -53,6 +54,7 @@ class PlannerService final : public glean::v1::Planner::CallbackService {
   PlanScheduler* const scheduler_;
   ServerMetrics* const metrics_;
   const PlanLimits limits_;
+  const int threads_per_plan_;
   const std::string id_prefix_;  // differs between server starts
   std::atomic<bool> shutting_down_{false};
   std::atomic<uint64_t> next_id_{1};

@@ -20,6 +20,9 @@ ABSL_FLAG(int, port, 50051, "gRPC port (0: any free port)");
 ABSL_FLAG(std::string, metrics_address, "127.0.0.1:9464",
           "host:port of the Prometheus /metrics endpoint (port 0: any free port)");
 ABSL_FLAG(int, planner_threads, 0, "plans run at once, one thread each (0: the cores)");
+ABSL_FLAG(int, threads_per_plan, 1,
+          "threads inside one plan, 1 or 2: 2 halves an idle server's latency, 1 gives the most "
+          "plans per second under load; plans do not depend on it");
 ABSL_FLAG(int, queue_capacity, 64, "plans that may wait for a planner thread");
 ABSL_FLAG(absl::Duration, poll_interval, absl::Seconds(10),
           "how often the repository is rescanned for new and removed versions (0: never)");
@@ -50,6 +53,7 @@ int main(int argc, char** argv) {
   options.port = absl::GetFlag(FLAGS_port);
   options.metrics_address = absl::GetFlag(FLAGS_metrics_address);
   options.planner_threads = absl::GetFlag(FLAGS_planner_threads);
+  options.threads_per_plan = absl::GetFlag(FLAGS_threads_per_plan);
   options.queue_capacity = absl::GetFlag(FLAGS_queue_capacity);
   options.poll_interval = absl::GetFlag(FLAGS_poll_interval);
   options.drain_timeout = absl::GetFlag(FLAGS_drain_timeout);

@@ -1,6 +1,8 @@
 // glean-server as an operator runs it: the real daemon on 127.0.0.1, driven over gRPC by the
 // generated stubs and by the client library.
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -540,6 +542,102 @@ TEST_F(ServerTest, ClientLibraryPlansWithProgressAndStops) {
   // A per-call deadline.
   request.deadline = absl::Milliseconds(200);
   EXPECT_EQ((*planner)->Plan(request).status().code(), absl::StatusCode::kDeadlineExceeded);
+}
+
+int RunGlean(std::vector<std::string> args, const std::string& log) {
+  args.insert(args.begin(), GLEAN_BIN_DIR "/glean");
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+TEST_F(ServerTest, CliPlansOnTheServerAndWritesCsvJsonAndSvg) {
+  Start();
+  const std::string out = dir_ + "/out/plan.csv";
+  const std::string log = dir_ + "/glean.log";
+  ASSERT_EQ(RunGlean({"plan", "--server", daemon_->address(), "--model", "branching", "--init",
+                      kTest, "--goal", kTest, "--iterations", "60", "--candidates", "8", "--seed",
+                      "2", "--out", out},
+                     log),
+            0)
+      << ReadFile(log).value_or("");
+  absl::StatusOr<models::Dataset> plan =
+      models::LoadDataset(out, model_.spec.codec, model_.spec.timesteps);
+  ASSERT_TRUE(plan.ok()) << plan.status();
+  EXPECT_EQ(plan->raw[0].rows(), 30);
+  const std::string json = ReadFile(dir_ + "/out/plan.json").value_or("");
+  EXPECT_TRUE(absl::StrContains(json, "\"model\": \"branching\""));
+  EXPECT_TRUE(absl::StrContains(json, "\"iterations\": 60"));
+  EXPECT_TRUE(absl::StartsWith(ReadFile(dir_ + "/out/plan.svg").value_or(""), "<svg"));
+  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "accepted by"));
+
+  // An unknown model is a clear error and exit code 1.
+  EXPECT_EQ(RunGlean({"plan", "--server", daemon_->address(), "--model", "nope", "--init", kTest,
+                      "--goal", kTest},
+                     log),
+            1);
+  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "no model named 'nope'"));
+}
+
+TEST_F(ServerTest, BoundedLoadHasNoErrorsButTheProvokedOnes) {
+  Start({"--queue_capacity=4"});
+  absl::StatusOr<std::unique_ptr<client::Planner>> planner =
+      client::Planner::Connect(daemon_->address());
+  ASSERT_TRUE(planner.ok());
+  client::PlanRequest request;
+  request.model = "branching";
+  request.initial = initial_;
+  request.goal = goal_;
+  request.iterations = 20;
+  request.candidates = 8;
+  // 8 clients x 50 plans, each client with one plan in flight: the queue never overflows.
+  std::atomic<int> ok{0}, exhausted{0}, other{0};
+  auto run = [&](int plans, int client) {
+    client::PlanRequest r = request;
+    for (int i = 0; i < plans; ++i) {
+      r.seed = client * 1000 + i;
+      absl::StatusOr<client::PlanResult> result = (*planner)->Plan(r);
+      if (result.ok()) {
+        ++ok;
+      } else if (result.status().code() == absl::StatusCode::kResourceExhausted) {
+        ++exhausted;
+      } else {
+        ++other;
+      }
+    }
+  };
+  {
+    std::vector<std::thread> clients;
+    for (int c = 0; c < 4; ++c) clients.emplace_back(run, 50, c);
+    for (std::thread& t : clients) t.join();
+  }
+  EXPECT_EQ(ok.load(), 200);
+  EXPECT_EQ(exhausted.load(), 0);
+  EXPECT_EQ(other.load(), 0);
+
+  // 32 clients at once on 2 planner threads and 4 queue slots: some are refused, nothing fails.
+  ok = exhausted = other = 0;
+  request.iterations = 400;
+  {
+    std::vector<std::thread> clients;
+    for (int c = 0; c < 32; ++c) clients.emplace_back(run, 1, c);
+    for (std::thread& t : clients) t.join();
+  }
+  EXPECT_GT(exhausted.load(), 0);
+  EXPECT_GE(ok.load(), 6);
+  EXPECT_EQ(other.load(), 0);
+  EXPECT_EQ(ok.load() + exhausted.load(), 32);
 }
 
 TEST(ClientLibraryTest, RetriesUnavailableThenGivesUp) {
