@@ -32,3 +32,6 @@ add_test(NAME planner_api_python
     --proto_dir ${PROJECT_SOURCE_DIR}/proto
     --version ${PROJECT_VERSION})
 set_tests_properties(planner_api_python PROPERTIES TIMEOUT 300)
+
+# docker/: compose and Prometheus configs validated by docker-compose and promtool.
+add_test(NAME docker_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_config_test.sh)

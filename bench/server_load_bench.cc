@@ -1,0 +1,138 @@
+// glean-load-bench: a bounded load run against the real glean-server binary on loopback.
+// C clients each send N plans back to back; the figures are end-to-end latency percentiles,
+// queue time and throughput, with the library planner's time for the same plan, measured in
+// this process on one thread, as the baseline.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "client/planner_client.h"
+#include "models/io/model_file.h"
+#include "models/planner.h"
+#include "tests/testing/daemon_process.h"
+
+ABSL_FLAG(int, clients, 8, "concurrent clients");
+ABSL_FLAG(int, plans, 50, "plans per client");
+ABSL_FLAG(int, iterations, 100, "optimiser iterations per plan");
+ABSL_FLAG(int, candidates, 60, "candidates per plan");
+ABSL_FLAG(std::string, model, "branching_intermediate", "a model of model_repository/");
+
+namespace {
+
+double Percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::ParseCommandLine(argc, argv);
+  const std::string name = absl::GetFlag(FLAGS_model);
+  const std::string repo = GLEAN_SOURCE_DIR "/model_repository";
+  const int clients = absl::GetFlag(FLAGS_clients);
+  const int plans = absl::GetFlag(FLAGS_plans);
+
+  absl::StatusOr<glean::models::Model> model =
+      glean::models::ReadModelFile(absl::StrCat(repo, "/", name, "/1/model.pb"));
+  if (!model.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(model.status().message()).c_str());
+    return 1;
+  }
+  const int D = model->spec.codec.raw_dims();
+  glean::models::VecX<double> initial(D), goal(D);
+  for (int d = 0; d < D; ++d) {
+    const auto& dim = model->spec.codec.dim(d);
+    initial[d] = dim.min + 0.5 * (dim.max - dim.min);
+    goal[d] = dim.min + (d == 0 ? 0.2 : 0.8) * (dim.max - dim.min);
+  }
+  initial[D - 1] = model->spec.codec.dim(D - 1).min + 0.05;
+
+  glean::models::PlanOptions options = glean::models::DefaultPlanOptions(*model);
+  options.iterations = absl::GetFlag(FLAGS_iterations);
+  options.candidates = absl::GetFlag(FLAGS_candidates);
+  options.threads = 1;
+  std::vector<double> library_s;
+  for (int i = 0; i < 5; ++i) {
+    const absl::Time t0 = absl::Now();
+    options.seed = i;
+    if (!glean::models::Plan(*model, initial, goal, options).ok()) return 1;
+    library_s.push_back(absl::ToDoubleSeconds(absl::Now() - t0));
+  }
+  const double library_median = Percentile(library_s, 0.5);
+
+  std::string dir_template = "/tmp/glean_load_XXXXXX";
+  const std::string dir = ::mkdtemp(dir_template.data());
+  glean::testing::DaemonProcess daemon(GLEAN_BIN_DIR "/glean-server",
+                                       {"--model_repository=" + repo, "--poll_interval=0",
+                                        absl::StrCat("--queue_capacity=", clients)},
+                                       dir);
+  if (!daemon.ok()) {
+    std::fprintf(stderr, "glean-server did not start:\n%s\n", daemon.log().c_str());
+    return 1;
+  }
+  absl::StatusOr<std::unique_ptr<glean::client::Planner>> planner =
+      glean::client::Planner::Connect(daemon.address());
+  if (!planner.ok()) return 1;
+
+  std::vector<std::vector<double>> latency(clients), queue(clients);
+  std::atomic<int> errors{0};
+  const absl::Time start = absl::Now();
+  std::vector<std::thread> threads;
+  for (int c = 0; c < clients; ++c) {
+    threads.emplace_back([&, c] {
+      glean::client::PlanRequest r;
+      r.model = name;
+      r.initial.assign(initial.data(), initial.data() + D);
+      r.goal.assign(goal.data(), goal.data() + D);
+      r.iterations = options.iterations;
+      r.candidates = options.candidates;
+      r.progress_interval = options.iterations;
+      for (int i = 0; i < plans; ++i) {
+        r.seed = c * 100000 + i;
+        const absl::Time t0 = absl::Now();
+        absl::StatusOr<glean::client::PlanResult> result = (*planner)->Plan(r);
+        if (!result.ok()) {
+          ++errors;
+          continue;
+        }
+        latency[c].push_back(absl::ToDoubleSeconds(absl::Now() - t0));
+        queue[c].push_back(result->queue_time_s);
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  const double wall_s = absl::ToDoubleSeconds(absl::Now() - start);
+  std::vector<double> all_latency, all_queue;
+  for (int c = 0; c < clients; ++c) {
+    all_latency.insert(all_latency.end(), latency[c].begin(), latency[c].end());
+    all_queue.insert(all_queue.end(), queue[c].begin(), queue[c].end());
+  }
+  if (all_latency.empty()) return 1;
+  const double p50 = Percentile(all_latency, 0.5);
+  std::printf(
+      "load: %d clients x %d plans (%s, %d candidates x %d iterations) on %d planner threads\n"
+      "  plans ok %zu, errors %d, wall %.2f s, %.1f plans/s\n"
+      "  latency p50 %.1f ms, p90 %.1f ms, p99 %.1f ms, max %.1f ms\n"
+      "  queue   p50 %.1f ms, p99 %.1f ms\n"
+      "  library planner, same plan, one thread, this process: %.1f ms (median of 5)\n"
+      "  p50 latency / library time: %.2f\n",
+      clients, plans, name.c_str(), options.candidates, options.iterations,
+      static_cast<int>(std::thread::hardware_concurrency()), all_latency.size(), errors.load(),
+      wall_s, all_latency.size() / wall_s, p50 * 1e3, Percentile(all_latency, 0.9) * 1e3,
+      Percentile(all_latency, 0.99) * 1e3, Percentile(all_latency, 1.0) * 1e3,
+      Percentile(all_queue, 0.5) * 1e3, Percentile(all_queue, 0.99) * 1e3, library_median * 1e3,
+      p50 / library_median);
+  daemon.Signal(SIGTERM);
+  daemon.Wait(std::chrono::milliseconds(60000));
+  return errors.load() == 0 ? 0 : 1;
+}

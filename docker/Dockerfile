@@ -1,0 +1,40 @@
+# glean-server and glean-sim images. Build from the repository root:
+#   docker build -f docker/Dockerfile --target glean-server -t glean-server .
+#   docker build -f docker/Dockerfile --target glean-sim -t glean-sim .
+# or run everything with docker/compose.yaml.
+
+# The build stage installs exactly what the README's setup installs.
+FROM debian:12 AS build
+WORKDIR /src
+COPY scripts/setup.sh scripts/setup.sh
+RUN bash scripts/setup.sh && rm -rf /var/lib/apt/lists/*
+COPY . .
+# Portable code (no -march=native): the image may run on another CPU than the one that built it.
+RUN cmake -S . -B build -G Ninja -DGLEAN_NATIVE=OFF -DGLEAN_BUILD_TESTS=OFF \
+      -DGLEAN_BUILD_BENCHMARKS=OFF \
+ && cmake --build build --target glean-server glean-sim glean
+
+# Only the shared libraries the binaries link.
+FROM debian:12-slim AS runtime
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends \
+      libabsl20220623 libc-ares2 libcivetweb1 libgrpc++1.51 libgrpc29 libode8 \
+      libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 libprotobuf32 libre2-9 libssl3 \
+ && rm -rf /var/lib/apt/lists/* \
+ && useradd --system --uid 10001 --no-create-home glean
+COPY --from=build /src/build/bin/glean-server /src/build/bin/glean-sim /src/build/bin/glean \
+     /usr/local/bin/
+USER glean
+
+FROM runtime AS glean-server
+COPY --chown=glean model_repository /srv/glean/model_repository
+EXPOSE 50051 9464
+# SIGTERM drains running plans (up to --drain_timeout) and exits 0.
+STOPSIGNAL SIGTERM
+ENTRYPOINT ["glean-server", "--model_repository=/srv/glean/model_repository", "--port=50051", \
+            "--metrics_address=0.0.0.0:9464"]
+
+FROM runtime AS glean-sim
+EXPOSE 50052 9465
+STOPSIGNAL SIGTERM
+ENTRYPOINT ["glean-sim", "serve", "--port=50052", "--metrics_address=0.0.0.0:9465"]
