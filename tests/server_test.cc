@@ -79,7 +79,7 @@ class ServerTest : public ::testing::Test {
 
   void Start(std::vector<std::string> flags = {}) {
     flags.push_back("--model_repository=" + dir_ + "/repo");
-    flags.push_back("--poll_interval=0");
+    if (!own_poll_interval_) flags.push_back("--poll_interval=0");
     daemon_ = std::make_unique<DaemonProcess>(kServer, flags, dir_);
     ASSERT_TRUE(daemon_->ok()) << daemon_->log();
     channel_ = grpc::CreateChannel(daemon_->address(), grpc::InsecureChannelCredentials());
@@ -128,6 +128,7 @@ class ServerTest : public ::testing::Test {
   }
 
   std::string dir_;
+  bool own_poll_interval_ = false;  // the test sets its own --poll_interval
   models::Model model_;
   std::vector<double> initial_, goal_;
   std::unique_ptr<DaemonProcess> daemon_;
@@ -475,6 +476,29 @@ TEST_F(ServerTest, NewVersionServesNewPlansWhileOldOnesFinish) {
   const PlanStream after = RunPlan(Request(20, 4));
   ASSERT_TRUE(after.status.ok());
   EXPECT_EQ(after.events.back().result().version(), 2);
+}
+
+TEST_F(ServerTest, PollFindsNewAndRemovedVersions) {
+  own_poll_interval_ = true;
+  Start({"--poll_interval=50ms"});
+  auto served_version = [&] {
+    grpc::ClientContext c;
+    v1::GetModelRequest get;
+    get.set_name("branching");
+    v1::ModelInfo info;
+    return stub_->GetModel(&c, get, &info).ok() ? info.version() : int64_t{0};
+  };
+  auto wait_for = [&](int64_t version) {
+    for (int i = 0; i < 1000 && served_version() != version; ++i) {
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+    return served_version();
+  };
+  CopyFile(kWeak, dir_ + "/repo/branching/2/model.pb");
+  EXPECT_EQ(wait_for(2), 2);
+  ASSERT_EQ(::unlink((dir_ + "/repo/branching/2/model.pb").c_str()), 0);
+  EXPECT_EQ(wait_for(1), 1);
+  EXPECT_TRUE(absl::StrContains(daemon_->log(), "model removed: branching/2"));
 }
 
 TEST_F(ServerTest, AdminUnloadsAndLoadsModels) {

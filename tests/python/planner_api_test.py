@@ -154,6 +154,26 @@ class PlannerApiTest(unittest.TestCase):
         self.assertEqual(caught.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
         self.assertIn('initial: 3 values given', caught.exception.details())
 
+    def test_corrupt_version_counts_a_load_failure_and_keeps_serving(self):
+        from glean.v1 import planner_pb2
+        version_dir = os.path.join(self.work, 'repo', 'branching', '7')
+        os.makedirs(version_dir)
+        with open(os.path.join(version_dir, 'model.pb'), 'wb') as f:
+            f.write(b'\x00garbage')
+        before = self.samples()
+        reload = self.unary('/glean.v1.PlannerAdmin/ReloadModels',
+                            planner_pb2.ReloadModelsRequest(), planner_pb2.ReloadModelsResponse)
+        shutil.rmtree(version_dir)
+        after = self.samples()
+        self.assertEqual(len(reload.failed), 1)
+        self.assertTrue(reload.failed[0].startswith('branching/7: '), reload.failed[0])
+        self.assertEqual(after[('glean_model_load_failures_total', ())] -
+                         before[('glean_model_load_failures_total', ())], 1)
+        self.assertEqual(after[('glean_models_loaded', ())], 1)
+        info = self.unary('/glean.v1.Planner/GetModel', planner_pb2.GetModelRequest(name='branching'),
+                          planner_pb2.ModelInfo)
+        self.assertEqual(info.version, 1)
+
     def test_metrics_move_and_pass_promtool(self):
         import grpc
         before = self.samples()
@@ -178,7 +198,6 @@ class PlannerApiTest(unittest.TestCase):
         self.assertEqual(after[('glean_models_loaded', ())], 1)
         self.assertEqual(after[('glean_plans_in_flight', ())], 0)
         self.assertEqual(after[('glean_plan_queue_length', ())], 0)
-        self.assertEqual(after[('glean_model_load_failures_total', ())], 0)
         self.assertEqual(after[('glean_build_info', (('version', ARGS.version),))], 1)
 
         lint = subprocess.run(['promtool', 'check', 'metrics'], input=self.scrape().encode(),
