@@ -568,7 +568,7 @@ TEST_F(ServerTest, ClientLibraryPlansWithProgressAndStops) {
   EXPECT_EQ((*planner)->Plan(request).status().code(), absl::StatusCode::kDeadlineExceeded);
 }
 
-int RunGlean(std::vector<std::string> args, const std::string& log) {
+pid_t SpawnGlean(std::vector<std::string> args, const std::string& log) {
   args.insert(args.begin(), GLEAN_BIN_DIR "/glean");
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -581,9 +581,40 @@ int RunGlean(std::vector<std::string> args, const std::string& log) {
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
+  return pid;
+}
+
+int WaitExit(pid_t pid) {
   int status = 0;
   ::waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int RunGlean(std::vector<std::string> args, const std::string& log) {
+  return WaitExit(SpawnGlean(std::move(args), log));
+}
+
+TEST_F(ServerTest, AKilledClientFreesItsWorker) {
+  Start({"--planner_threads=1"});
+  const std::string log = dir_ + "/glean.log";
+  const pid_t client = SpawnGlean({"plan", "--server", daemon_->address(), "--model", "branching",
+                                   "--init", kTest, "--goal", kTest, "--iterations", "20000"},
+                                  log);
+  for (int i = 0; i < 3000 && !absl::StrContains(ReadFile(log).value_or(""), "iteration "); ++i) {
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  ASSERT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "iteration "));
+  ::kill(client, SIGKILL);
+  EXPECT_EQ(WaitExit(client), 128 + SIGKILL);
+  // The dead client's plan stops at its next iteration; the next plan does not wait for the
+  // remaining thousands.
+  const PlanStream next = RunPlan(Request(50, 8));
+  ASSERT_TRUE(next.status.ok()) << next.status.error_message();
+  EXPECT_LT(next.events.back().result().queue_time_s(), 1.0);
+  for (int i = 0; i < 500 && !absl::StrContains(daemon_->log(), "outcome=cancelled"); ++i) {
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  EXPECT_TRUE(absl::StrContains(daemon_->log(), "outcome=cancelled")) << daemon_->log();
 }
 
 TEST_F(ServerTest, CliPlansOnTheServerAndWritesCsvJsonAndSvg) {
