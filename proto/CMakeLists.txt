@@ -13,7 +13,7 @@ protobuf_generate(
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 
-set(GLEAN_SERVICE_PROTOS glean/v1/planner.proto grpc/health/v1/health.proto)
+set(GLEAN_SERVICE_PROTOS glean/v1/planner.proto glean/v1/simulator.proto grpc/health/v1/health.proto)
 add_library(glean_grpc_services ${GLEAN_SERVICE_PROTOS})
 add_library(glean::grpc_services ALIAS glean_grpc_services)
 target_include_directories(glean_grpc_services PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

@@ -4,7 +4,6 @@ add_library(glean_server
   admin_service.cc
   model_repository.cc
   plan_call.cc
-  plan_scheduler.cc
   planner_daemon.cc
   planner_proto.cc
   planner_service.cc

@@ -35,7 +35,7 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
 
   const int threads =
       options.planner_threads > 0 ? options.planner_threads : ThreadPool::HardwareThreads();
-  d->scheduler_ = std::make_unique<PlanScheduler>(threads, options.queue_capacity);
+  d->scheduler_ = std::make_unique<WorkQueue>(threads, options.queue_capacity);
   d->planner_ = std::make_unique<PlannerService>(&d->repository_, d->scheduler_.get(), &d->metrics_,
                                                  options.limits, options.threads_per_plan);
   PlannerDaemon* raw = d.get();

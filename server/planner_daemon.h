@@ -12,10 +12,10 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/synchronization/notification.h"
 #include "absl/time/time.h"
+#include "base/work_queue.h"
 #include "grpcpp/server.h"
 #include "server/admin_service.h"
 #include "server/model_repository.h"
-#include "server/plan_scheduler.h"
 #include "server/planner_proto.h"
 #include "server/planner_service.h"
 #include "server/server_metrics.h"
@@ -60,7 +60,7 @@ class PlannerDaemon {
   const DaemonOptions options_;
   ServerMetrics metrics_;
   ModelRepository repository_;
-  std::unique_ptr<PlanScheduler> scheduler_;
+  std::unique_ptr<WorkQueue> scheduler_;
   std::unique_ptr<PlannerService> planner_;
   std::unique_ptr<AdminService> admin_;
   std::unique_ptr<prometheus::Exposer> exposer_;

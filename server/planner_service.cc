@@ -43,7 +43,7 @@ void LogPlan(const std::string& plan_id, const std::string& model, int64_t versi
   std::fprintf(stderr, "%s\n", line.c_str());
 }
 
-PlannerService::PlannerService(ModelRepository* repository, PlanScheduler* scheduler,
+PlannerService::PlannerService(ModelRepository* repository, WorkQueue* scheduler,
                                ServerMetrics* metrics, PlanLimits limits, int threads_per_plan)
     : repository_(repository),
       scheduler_(scheduler),

@@ -10,21 +10,21 @@
 
 #include "absl/base/thread_annotations.h"
 #include "absl/synchronization/mutex.h"
+#include "base/work_queue.h"
 #include "glean/v1/planner.grpc.pb.h"
 #include "server/model_repository.h"
 #include "server/plan_call.h"
-#include "server/plan_scheduler.h"
 #include "server/planner_proto.h"
 #include "server/server_metrics.h"
 
 namespace glean::server {
 
-// The Planner service. Reactors only validate and schedule; plans run on the PlanScheduler.
+// The Planner service. Reactors only validate and schedule; plans run on the WorkQueue.
 // Thread-safe. Owned by the server's main; the repository, scheduler and metrics must outlive it.
 class PlannerService final : public glean::v1::Planner::CallbackService {
  public:
   // Each plan runs on `threads_per_plan` threads; results do not depend on it.
-  PlannerService(ModelRepository* repository, PlanScheduler* scheduler, ServerMetrics* metrics,
+  PlannerService(ModelRepository* repository, WorkQueue* scheduler, ServerMetrics* metrics,
                  PlanLimits limits, int threads_per_plan);
 
   grpc::ServerUnaryReactor* ListModels(grpc::CallbackServerContext* context,
@@ -51,7 +51,7 @@ class PlannerService final : public glean::v1::Planner::CallbackService {
   void Ended(const PlanCall& call, const PlanCall::Outcome& outcome) ABSL_LOCKS_EXCLUDED(mu_);
 
   ModelRepository* const repository_;
-  PlanScheduler* const scheduler_;
+  WorkQueue* const scheduler_;
   ServerMetrics* const metrics_;
   const PlanLimits limits_;
   const int threads_per_plan_;

@@ -1,6 +1,7 @@
-// The planner threads of glean-server and the bounded queue in front of them.
-#ifndef GLEAN_SERVER_PLAN_SCHEDULER_H_
-#define GLEAN_SERVER_PLAN_SCHEDULER_H_
+// A fixed set of worker threads with a bounded queue in front of them: the planner threads of
+// glean-server and the episode threads of glean-sim.
+#ifndef GLEAN_BASE_WORK_QUEUE_H_
+#define GLEAN_BASE_WORK_QUEUE_H_
 
 #include <deque>
 #include <functional>
@@ -12,20 +13,20 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 
-namespace glean::server {
+namespace glean {
 
 // A fixed set of worker threads that run submitted jobs in FIFO order, with at most
 // `queue_capacity` jobs waiting. A job that should no longer run (its client left) still runs,
-// and is expected to notice and return at once. Thread-safe; owned by the server's main;
+// and is expected to notice and return at once. Thread-safe; owned by a daemon's main;
 // destruction stops accepting, runs what is queued and joins the workers.
-class PlanScheduler {
+class WorkQueue {
  public:
   using Job = std::function<void()>;
 
-  PlanScheduler(int workers, int queue_capacity);
-  ~PlanScheduler();
-  PlanScheduler(const PlanScheduler&) = delete;
-  PlanScheduler& operator=(const PlanScheduler&) = delete;
+  WorkQueue(int workers, int queue_capacity);
+  ~WorkQueue();
+  WorkQueue(const WorkQueue&) = delete;
+  WorkQueue& operator=(const WorkQueue&) = delete;
 
   // Queues `job`; returns how many jobs will start before it (0: a worker takes it at once).
   // RESOURCE_EXHAUSTED when the queue is full, UNAVAILABLE once StopAccepting was called.
@@ -53,6 +54,6 @@ class PlanScheduler {
   std::vector<std::thread> threads_;
 };
 
-}  // namespace glean::server
+}  // namespace glean
 
-#endif  // GLEAN_SERVER_PLAN_SCHEDULER_H_
+#endif  // GLEAN_BASE_WORK_QUEUE_H_

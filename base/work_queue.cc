@@ -1,16 +1,16 @@
-#include "server/plan_scheduler.h"
+#include "base/work_queue.h"
 
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 
-namespace glean::server {
+namespace glean {
 
-PlanScheduler::PlanScheduler(int workers, int queue_capacity) : queue_capacity_(queue_capacity) {
+WorkQueue::WorkQueue(int workers, int queue_capacity) : queue_capacity_(queue_capacity) {
   for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { WorkerLoop(); });
 }
 
-PlanScheduler::~PlanScheduler() {
+WorkQueue::~WorkQueue() {
   {
     absl::MutexLock lock(&mu_);
     accepting_ = false;
@@ -19,7 +19,7 @@ PlanScheduler::~PlanScheduler() {
   for (std::thread& t : threads_) t.join();
 }
 
-absl::StatusOr<int> PlanScheduler::Submit(Job job) {
+absl::StatusOr<int> WorkQueue::Submit(Job job) {
   absl::MutexLock lock(&mu_);
   if (!accepting_) return absl::UnavailableError("the server is shutting down");
   const int waiting = static_cast<int>(queue_.size());
@@ -32,29 +32,29 @@ absl::StatusOr<int> PlanScheduler::Submit(Job job) {
   return idle > 0 ? 0 : waiting + 1;
 }
 
-void PlanScheduler::StopAccepting() {
+void WorkQueue::StopAccepting() {
   absl::MutexLock lock(&mu_);
   accepting_ = false;
 }
 
-bool PlanScheduler::WaitIdle(absl::Duration timeout) {
+bool WorkQueue::WaitIdle(absl::Duration timeout) {
   absl::MutexLock lock(&mu_);
   auto idle = [this]()
                   ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) { return queue_.empty() && running_ == 0; };
   return mu_.AwaitWithTimeout(absl::Condition(&idle), timeout);
 }
 
-int PlanScheduler::queued() const {
+int WorkQueue::queued() const {
   absl::MutexLock lock(&mu_);
   return static_cast<int>(queue_.size());
 }
 
-int PlanScheduler::running() const {
+int WorkQueue::running() const {
   absl::MutexLock lock(&mu_);
   return running_;
 }
 
-void PlanScheduler::WorkerLoop() {
+void WorkQueue::WorkerLoop() {
   for (;;) {
     Job job;
     {
@@ -73,4 +73,4 @@ void PlanScheduler::WorkerLoop() {
   }
 }
 
-}  // namespace glean::server
+}  // namespace glean
