@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "absl/strings/match.h"
+#include "absl/synchronization/notification.h"
 #include "base/atomic_file.h"
 #include "client/planner_client.h"
 #include "glean/v1/planner.grpc.pb.h"
@@ -683,10 +684,17 @@ TEST_F(ServerTest, BoundedLoadHasNoErrorsButTheProvokedOnes) {
 
   // 32 clients at once on 2 planner threads and 4 queue slots: some are refused, nothing fails.
   ok = exhausted = other = 0;
-  request.iterations = 400;
+  request.iterations = 2000;
   {
+    absl::Notification go;
     std::vector<std::thread> clients;
-    for (int c = 0; c < 32; ++c) clients.emplace_back(run, 1, c);
+    for (int c = 0; c < 32; ++c) {
+      clients.emplace_back([&, c] {
+        go.WaitForNotification();
+        run(1, c);
+      });
+    }
+    go.Notify();
     for (std::thread& t : clients) t.join();
   }
   EXPECT_GT(exhausted.load(), 0);
