@@ -1,0 +1,83 @@
+#include "sim/arm_dataset.h"
+
+#include <filesystem>
+
+#include "gtest/gtest.h"
+#include "models/dataset.h"
+#include "sim/demonstrator.h"
+#include "sim/generate_command.h"
+#include "tests/testing/status_testing.h"
+
+namespace glean::sim {
+namespace {
+
+using ::glean::testing::HasError;
+
+std::string TempDir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/" + name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+TEST(ArmDatasetTest, GeneratedSplitsAreBalancedReproducibleAndRoundTrip) {
+  const ArmModel arm;
+  int rejected = 0;
+  absl::StatusOr<std::vector<ArmSequence>> a =
+      GenerateSplit(arm, 5, 1, 4, DemoOptions(), &rejected);
+  ASSERT_TRUE(a.ok()) << a.status();
+  ASSERT_EQ(a->size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ((*a)[i].scene.task.block, TaskByIndex(i).block);
+    EXPECT_EQ((*a)[i].scene.task.disc, TaskByIndex(i).disc);
+  }
+  const std::string dir = TempDir("arm_dataset");
+  ASSERT_TRUE(WriteArmDataset(dir, "test", *a).ok());
+  absl::StatusOr<std::vector<ArmSequence>> b = ReadArmDataset(dir, "test");
+  ASSERT_TRUE(b.ok()) << b.status();
+  ASSERT_EQ(b->size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    const ArmSequence &x = (*a)[i], &y = (*b)[i];
+    EXPECT_EQ(x.scene_seed, y.scene_seed);
+    EXPECT_EQ(x.grasp_frame, y.grasp_frame);
+    EXPECT_EQ(x.last_moving_frame, y.last_moving_frame);
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_EQ(x.scene.block_xy_cm[k], y.scene.block_xy_cm[k]);  // %.17g is exact
+      EXPECT_EQ(x.scene.disc_xy_cm[k], y.scene.disc_xy_cm[k]);
+    }
+    EXPECT_LT((x.frames - y.frames).cwiseAbs().maxCoeff(), 1e-9);
+  }
+  // The model side reads both files with the arm codec.
+  for (const char* file : {"/test.npy", "/test.csv"}) {
+    absl::StatusOr<models::Dataset> ds = models::LoadDataset(dir + file, ArmCodec(), kPlanFrames);
+    ASSERT_TRUE(ds.ok()) << file << ": " << ds.status();
+    EXPECT_EQ(ds->raw.size(), 4u);
+    EXPECT_EQ(ds->encoded[0].cols(), 170);
+  }
+  // The same seed gives the same sequences.
+  int rejected2 = 0;
+  absl::StatusOr<std::vector<ArmSequence>> c =
+      GenerateSplit(arm, 5, 1, 4, DemoOptions(), &rejected2);
+  ASSERT_TRUE(c.ok());
+  EXPECT_EQ(rejected, rejected2);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ((*a)[i].frames, (*c)[i].frames);
+}
+
+TEST(ArmDatasetTest, BadScenesFilesAreNamed) {
+  std::vector<ArmSequence> seqs(1);
+  EXPECT_TRUE(HasError(ParseScenesCsv("s.csv", "index,x\n", &seqs),
+                       absl::StatusCode::kInvalidArgument, {"s.csv", "line 1"}));
+  const std::string header =
+      "index,task_block,task_disc,block0_x_cm,block0_y_cm,block1_x_cm,block1_y_cm,disc0_x_cm,"
+      "disc0_y_cm,disc1_x_cm,disc1_y_cm,scene_seed,grasp_frame,last_moving_frame\n";
+  EXPECT_TRUE(
+      HasError(ParseScenesCsv("s.csv", header + "0,0,1,52,45,36,45,44,56,x,34,1,20,60\n", &seqs),
+               absl::StatusCode::kInvalidArgument, {"s.csv", "line 2 field 10", "'x'"}));
+  EXPECT_TRUE(
+      HasError(ParseScenesCsv("s.csv", header + "0,0,1,52,45,52,46,44,56,44,34,1,20,60\n", &seqs),
+               absl::StatusCode::kInvalidArgument, {"s.csv", "line 2", "overlaps"}));
+  EXPECT_TRUE(
+      ParseScenesCsv("s.csv", header + "0,0,1,52,45,36,45,44,56,44,34,1,20,60\n", &seqs).ok());
+}
+
+}  // namespace
+}  // namespace glean::sim

@@ -1,0 +1,53 @@
+#include "sim/demonstrator.h"
+
+#include "gtest/gtest.h"
+#include "tests/testing/status_testing.h"
+
+namespace glean::sim {
+namespace {
+
+using ::glean::testing::HasError;
+
+TEST(DemonstratorTest, EveryTaskSucceedsWithTheReferenceTiming) {
+  const ArmModel arm;
+  for (int t = 0; t < 4; ++t) {
+    absl::StatusOr<Scene> scene = SampleScene(arm, 100 + t, TaskByIndex(t));
+    ASSERT_TRUE(scene.ok()) << scene.status();
+    absl::StatusOr<Demonstration> d = Demonstrate(arm, *scene, DemoOptions());
+    ASSERT_TRUE(d.ok()) << d.status();
+    const EpisodeReport& r = d->report;
+    EXPECT_TRUE(r.success) << ReportToText(r);
+    EXPECT_LT(r.placement_error_cm, 1.0);
+    EXPECT_TRUE(r.failures.empty()) << ReportToText(r);
+    ASSERT_EQ(r.grasps.size(), 1u);
+    EXPECT_EQ(r.grasps[0].block, TaskByIndex(t).block);
+    // Grasp and end of the movement where the reference data has them (frames 19-29, 53-74).
+    EXPECT_GE(d->grasp_frame, 15);
+    EXPECT_LE(d->grasp_frame, 32);
+    EXPECT_GE(d->last_moving_frame, 45);
+    EXPECT_LE(d->last_moving_frame, 76);
+    ASSERT_EQ(d->frames.rows(), kPlanFrames);
+    ASSERT_EQ(d->frames.cols(), kFrameDims);
+    for (int k = d->last_moving_frame + 1; k < kPlanFrames; ++k) {
+      EXPECT_EQ(d->frames.row(k), d->frames.row(d->last_moving_frame)) << "padding frame " << k;
+    }
+    // Every value inside the arm models' codec range [-30, 120].
+    EXPECT_GE(d->frames.minCoeff(), -30);
+    EXPECT_LE(d->frames.maxCoeff(), 120);
+    // Executed again as a plan, it succeeds too.
+    absl::StatusOr<EpisodeReport> replay = ExecutePlan(arm, *scene, d->frames, EpisodeOptions());
+    ASSERT_TRUE(replay.ok()) << replay.status();
+    EXPECT_TRUE(replay->success) << ReportToText(*replay);
+    EXPECT_LT(replay->placement_error_cm, 1.0);
+  }
+}
+
+TEST(DemonstratorTest, NeedsATask) {
+  absl::StatusOr<Scene> scene = SampleScene(ArmModel(), 1, Task{});
+  ASSERT_TRUE(scene.ok());
+  EXPECT_TRUE(HasError(Demonstrate(ArmModel(), *scene, DemoOptions()).status(),
+                       absl::StatusCode::kInvalidArgument, {"scene.task"}));
+}
+
+}  // namespace
+}  // namespace glean::sim

@@ -1,0 +1,211 @@
+#include "sim/episode.h"
+
+#include <cmath>
+#include <limits>
+
+#include "base/counter_rng.h"
+#include "gtest/gtest.h"
+#include "sim/demonstrator.h"
+#include "tests/testing/status_testing.h"
+
+namespace glean::sim {
+namespace {
+
+using ::glean::testing::HasError;
+
+class EpisodeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    absl::StatusOr<Scene> s = SampleScene(arm_, 42, TaskByIndex(0));
+    ASSERT_TRUE(s.ok()) << s.status();
+    scene_ = *s;
+    absl::StatusOr<Demonstration> d = Demonstrate(arm_, scene_, DemoOptions());
+    ASSERT_TRUE(d.ok()) << d.status();
+    ASSERT_TRUE(d->report.success) << ReportToText(d->report);
+    demo_ = *d;
+  }
+
+  FrameMatrix HomePlan() const {
+    FrameMatrix p = FrameMatrix::Zero(kPlanFrames, kFrameDims);
+    for (int k = 0; k < kPlanFrames; ++k) {
+      p.row(k).head<kJoints>() = arm_.home_deg().transpose();
+      p(k, kGripperDim) = 100;
+    }
+    return p;
+  }
+
+  static bool Has(const EpisodeReport& r, FailureKind kind) {
+    for (const Failure& f : r.failures) {
+      if (f.kind == kind) return true;
+    }
+    return false;
+  }
+
+  static void ExpectFinite(const EpisodeReport& r) {
+    for (const BlockOutcome& b : r.blocks) {
+      EXPECT_TRUE(b.position_cm.allFinite());
+      EXPECT_TRUE(std::isfinite(b.tilt_deg) && std::isfinite(b.placement_error_cm));
+    }
+    EXPECT_TRUE(std::isfinite(r.placement_error_cm));
+    EXPECT_TRUE(r.frames.allFinite());
+  }
+
+  const ArmModel arm_;
+  Scene scene_;
+  Demonstration demo_;
+};
+
+TEST_F(EpisodeTest, SameSceneAndPlanGiveABitIdenticalReport) {
+  EpisodeOptions o;
+  o.record_frames = true;
+  absl::StatusOr<EpisodeReport> a = ExecutePlan(arm_, scene_, demo_.frames, o);
+  absl::StatusOr<EpisodeReport> b = ExecutePlan(arm_, scene_, demo_.frames, o);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(ReportToText(*a), ReportToText(*b));
+  EXPECT_TRUE(a->success);
+  EXPECT_EQ(a->frames.rows(), kPlanFrames);
+}
+
+TEST_F(EpisodeTest, ClosingBesideTheBlockGraspsNothing) {
+  // The same movement planned for the block 6 cm nearer: the fingers close on air.
+  Scene elsewhere = scene_;
+  elsewhere.block_xy_cm[0].x() -= 6;
+  ASSERT_TRUE(ValidateScene(elsewhere).ok()) << ValidateScene(elsewhere);
+  absl::StatusOr<Demonstration> d = Demonstrate(arm_, elsewhere, DemoOptions());
+  ASSERT_TRUE(d.ok()) << d.status();
+  ASSERT_EQ(d->report.grasps.size(), 1u);  // where the block is, it grasps
+  absl::StatusOr<EpisodeReport> r = ExecutePlan(arm_, scene_, d->frames, EpisodeOptions());
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_TRUE(r->grasps.empty()) << ReportToText(*r);
+  EXPECT_FALSE(r->success);
+  EXPECT_TRUE(Has(*r, FailureKind::kNoGrasp)) << ReportToText(*r);
+  EXPECT_NEAR((r->blocks[0].position_cm.head<2>() - scene_.block_xy_cm[0]).norm(), 0, 0.1);
+}
+
+TEST_F(EpisodeTest, ReleasingEarlyDropsTheBlockAndFails) {
+  FrameMatrix plan = demo_.frames;
+  ASSERT_GE(demo_.grasp_frame, 0);
+  // Open the gripper mid-carry.
+  const int open_at = demo_.grasp_frame + 15;
+  for (int k = open_at; k < kPlanFrames; ++k) plan(k, kGripperDim) = 100;
+  absl::StatusOr<EpisodeReport> r = ExecutePlan(arm_, scene_, plan, EpisodeOptions());
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_FALSE(r->success) << ReportToText(*r);
+  EXPECT_TRUE(Has(*r, FailureKind::kDropped)) << ReportToText(*r);
+  ASSERT_FALSE(r->releases.empty());
+  EXPECT_LE(r->releases[0].frame, open_at + 1);
+  ExpectFinite(*r);
+}
+
+TEST_F(EpisodeTest, DrivingIntoTheTableEndsInAReport) {
+  FrameMatrix plan = demo_.frames;
+  for (int k = 10; k < kPlanFrames; ++k) {
+    plan(k, 1) = std::min(arm_.joint(1).max_deg, plan(k, 1) + 30);  // shoulder far forward
+    plan(k, 3) = std::max(arm_.joint(3).min_deg, plan(k, 3) - 30);  // elbow straighter
+  }
+  EpisodeOptions o;
+  o.record_frames = true;
+  absl::StatusOr<EpisodeReport> r = ExecutePlan(arm_, scene_, plan, o);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_TRUE(Has(*r, FailureKind::kHitTable)) << ReportToText(*r);
+  EXPECT_FALSE(r->success);
+  ExpectFinite(*r);
+  // The gripper never went below the table top.
+  for (int k = 0; k < kPlanFrames; ++k) {
+    EXPECT_GE(r->frames(k, kGripperXyzDim + 2), Table().top_z_cm) << "frame " << k;
+  }
+}
+
+TEST_F(EpisodeTest, WildPlansNeverExplode) {
+  const CounterRng rng(5, 9);
+  for (uint64_t trial = 0; trial < 3; ++trial) {
+    FrameMatrix plan = HomePlan();
+    for (int k = 5; k < kPlanFrames; ++k) {
+      for (int j = 0; j < kJoints; ++j) {
+        const double u = rng.Uniform((trial * kPlanFrames + k) * 8 + j);
+        plan(k, j) = arm_.joint(j).min_deg + u * (arm_.joint(j).max_deg - arm_.joint(j).min_deg);
+      }
+      plan(k, kGripperDim) = 100 * rng.Uniform((trial * kPlanFrames + k) * 8 + 7);
+    }
+    EpisodeOptions o;
+    o.record_frames = true;
+    absl::StatusOr<EpisodeReport> r = ExecutePlan(arm_, scene_, plan, o);
+    ASSERT_TRUE(r.ok()) << r.status();
+    ExpectFinite(*r);
+    EXPECT_FALSE(Has(*r, FailureKind::kUnstable)) << ReportToText(*r);
+  }
+}
+
+TEST_F(EpisodeTest, HoldingStillAtHomeTouchesNothing) {
+  absl::StatusOr<EpisodeReport> r = ExecutePlan(arm_, scene_, HomePlan(), EpisodeOptions());
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_FALSE(r->success);
+  EXPECT_TRUE(r->grasps.empty());
+  for (int b = 0; b < kBlocks; ++b) {
+    EXPECT_NEAR((r->blocks[b].position_cm.head<2>() - scene_.block_xy_cm[b]).norm(), 0, 0.01);
+    EXPECT_LT(r->blocks[b].tilt_deg, 0.1);
+  }
+}
+
+TEST_F(EpisodeTest, PlansOfTheWrongShapeAreRejected) {
+  EXPECT_TRUE(HasError(ExecutePlan(arm_, scene_, HomePlan().topRows(79), EpisodeOptions()).status(),
+                       absl::StatusCode::kInvalidArgument,
+                       {"plan has shape [79, 17]", "[80, 17]"}));
+  EXPECT_TRUE(
+      HasError(ExecutePlan(arm_, scene_, HomePlan().leftCols(16), EpisodeOptions()).status(),
+               absl::StatusCode::kInvalidArgument, {"plan has shape [80, 16]"}));
+}
+
+TEST_F(EpisodeTest, NonFiniteValuesAreRejectedByField) {
+  FrameMatrix plan = HomePlan();
+  plan(12, 3) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(HasError(ExecutePlan(arm_, scene_, plan, EpisodeOptions()).status(),
+                       absl::StatusCode::kInvalidArgument,
+                       {"plan[12][3] (joint_3) = nan", "not finite"}));
+  plan = HomePlan();
+  plan(40, 13) = -std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(HasError(ExecutePlan(arm_, scene_, plan, EpisodeOptions()).status(),
+                       absl::StatusCode::kInvalidArgument,
+                       {"plan[40][13] (block1_z) = -inf", "not finite"}));
+}
+
+TEST_F(EpisodeTest, AnglesOutsideTheJointLimitsAreRejected) {
+  FrameMatrix plan = HomePlan();
+  plan(5, 1) = 116;
+  EXPECT_TRUE(HasError(ExecutePlan(arm_, scene_, plan, EpisodeOptions()).status(),
+                       absl::StatusCode::kInvalidArgument,
+                       {"plan[5][1] (joint_1) = 116", "outside joint_1's limits [-10, 115]"}));
+  plan = HomePlan();
+  plan(79, 7) = 101;
+  EXPECT_TRUE(HasError(ExecutePlan(arm_, scene_, plan, EpisodeOptions()).status(),
+                       absl::StatusCode::kInvalidArgument,
+                       {"plan[79][7] (gripper) = 101", "outside [0, 100]"}));
+}
+
+TEST_F(EpisodeTest, OverlappingScenesAreRejected) {
+  Scene s = scene_;
+  s.block_xy_cm[1] = s.block_xy_cm[0] + Eigen::Vector2d(0, 3);
+  EXPECT_TRUE(HasError(ExecutePlan(arm_, s, HomePlan(), EpisodeOptions()).status(),
+                       absl::StatusCode::kInvalidArgument, {"scene.block[1]", "overlaps"}));
+}
+
+TEST_F(EpisodeTest, BadOptionsAreRejected) {
+  EpisodeOptions o;
+  o.frame_duration_s = 0.0995;
+  o.physics_dt_s = 0.001;
+  EXPECT_TRUE(HasError(ExecutePlan(arm_, scene_, HomePlan(), o).status(),
+                       absl::StatusCode::kInvalidArgument,
+                       {"options.frame_duration_s = 0.0995", "whole number"}));
+}
+
+TEST_F(EpisodeTest, SlowerFramesStillSucceed) {
+  // The same demonstration at 0.2 s per frame (twice as slow) places the block as well.
+  EpisodeOptions o;
+  o.frame_duration_s = 0.2;
+  absl::StatusOr<EpisodeReport> r = ExecutePlan(arm_, scene_, demo_.frames, o);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_TRUE(r->success) << ReportToText(*r);
+}
+
+}  // namespace
+}  // namespace glean::sim

@@ -1,0 +1,56 @@
+// RAII owners of ODE objects, and the per-thread set-up ODE needs. Only the simulator touches
+// ODE, and only on threads where EnsureOdeThread() has run (every entry point of the simulator
+// calls it first).
+//
+// Destruction order matters: declare the world first, then the space and joint groups, then
+// bodies, joints and geoms, so members are destroyed geoms first and the world last. Spaces are
+// created with cleanup off, so a geom is destroyed only by its own handle.
+#ifndef GLEAN_SIM_ODE_HANDLES_H_
+#define GLEAN_SIM_ODE_HANDLES_H_
+
+#include <ode/ode.h>
+
+#include <memory>
+
+namespace glean::sim {
+
+// Initialises ODE once per process and allocates its data for the calling thread once per
+// thread (released when the thread exits). Thread-safe.
+void EnsureOdeThread();
+
+struct OdeWorldDeleter {
+  void operator()(dxWorld* w) const { dWorldDestroy(w); }
+};
+struct OdeSpaceDeleter {
+  void operator()(dxSpace* s) const { dSpaceDestroy(s); }
+};
+struct OdeJointGroupDeleter {
+  void operator()(dxJointGroup* g) const { dJointGroupDestroy(g); }
+};
+struct OdeBodyDeleter {
+  void operator()(dxBody* b) const { dBodyDestroy(b); }
+};
+struct OdeJointDeleter {
+  void operator()(dxJoint* j) const { dJointDestroy(j); }
+};
+struct OdeGeomDeleter {
+  void operator()(dxGeom* g) const { dGeomDestroy(g); }
+};
+
+using OdeWorld = std::unique_ptr<dxWorld, OdeWorldDeleter>;
+using OdeSpace = std::unique_ptr<dxSpace, OdeSpaceDeleter>;
+using OdeJointGroup = std::unique_ptr<dxJointGroup, OdeJointGroupDeleter>;
+using OdeBody = std::unique_ptr<dxBody, OdeBodyDeleter>;
+using OdeJoint = std::unique_ptr<dxJoint, OdeJointDeleter>;
+using OdeGeom = std::unique_ptr<dxGeom, OdeGeomDeleter>;
+
+// A simple space (deterministic pair order: the order geoms were added) with cleanup off.
+inline OdeSpace MakeSimpleSpace() {
+  OdeSpace s(dSimpleSpaceCreate(nullptr));
+  dSpaceSetCleanup(s.get(), 0);
+  return s;
+}
+
+}  // namespace glean::sim
+
+#endif  // GLEAN_SIM_ODE_HANDLES_H_

@@ -1,0 +1,93 @@
+// glean-sim: the arm task's simulator as a command-line tool. Each subcommand is one line of
+// kCommands and a function in its own file.
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "sim/generate_command.h"
+#include "sim/render_command.h"
+#include "sim/replay_command.h"
+
+ABSL_FLAG(int, train, 120, "generate: training demonstrations");
+ABSL_FLAG(int, test, 20, "generate: test demonstrations");
+ABSL_FLAG(uint64_t, seed, 0, "generate: the dataset seed (scene seeds derive from it)");
+ABSL_FLAG(std::string, out, "", "generate: the output directory; render: the SVG to write");
+ABSL_FLAG(std::string, data, "", "replay, render: the dataset directory (train.csv, ...)");
+ABSL_FLAG(std::string, split, "train", "render: train or test");
+ABSL_FLAG(int, index, 0, "render: the sequence to execute and draw");
+ABSL_FLAG(double, frame_duration_s, 0.1, "generate, replay, render: seconds per plan frame");
+
+namespace {
+
+glean::sim::EpisodeOptions EpisodeFromFlags() {
+  glean::sim::EpisodeOptions o;
+  o.frame_duration_s = absl::GetFlag(FLAGS_frame_duration_s);
+  return o;
+}
+
+struct Subcommand {
+  const char* name;
+  const char* usage;
+  std::function<absl::Status()> run;
+};
+
+const std::vector<Subcommand>& Commands() {
+  static const std::vector<Subcommand> commands = {
+      {"generate", "--train 120 --test 20 --seed S --out DIR",
+       [] {
+         glean::sim::GenerateCommand c;
+         c.train = absl::GetFlag(FLAGS_train);
+         c.test = absl::GetFlag(FLAGS_test);
+         c.seed = absl::GetFlag(FLAGS_seed);
+         c.out_dir = absl::GetFlag(FLAGS_out);
+         c.demo.episode = EpisodeFromFlags();
+         return glean::sim::RunGenerate(c);
+       }},
+      {"replay", "--data DIR",
+       [] {
+         glean::sim::ReplayCommand c;
+         c.data_dir = absl::GetFlag(FLAGS_data);
+         c.episode = EpisodeFromFlags();
+         return glean::sim::RunReplay(c);
+       }},
+      {"render", "--data DIR [--split train|test] --index N --out FILE.svg",
+       [] {
+         glean::sim::RenderCommand c;
+         c.data_dir = absl::GetFlag(FLAGS_data);
+         c.split = absl::GetFlag(FLAGS_split);
+         c.index = absl::GetFlag(FLAGS_index);
+         c.out_path = absl::GetFlag(FLAGS_out);
+         c.episode = EpisodeFromFlags();
+         return glean::sim::RunRender(c);
+       }},
+  };
+  return commands;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string usage = "glean-sim <command> [flags]";
+  for (const Subcommand& c : Commands()) absl::StrAppend(&usage, "\n  ", c.name, "  ", c.usage);
+  absl::SetProgramUsageMessage(usage);
+  std::vector<char*> args = absl::ParseCommandLine(argc, argv);
+  if (args.size() != 2) {
+    std::fprintf(stderr, "%s\n", usage.c_str());
+    return 2;
+  }
+  for (const Subcommand& c : Commands()) {
+    if (args[1] != std::string(c.name)) continue;
+    const absl::Status status = c.run();
+    if (status.ok()) return 0;
+    std::fprintf(stderr, "glean-sim %s: %s\n", c.name, std::string(status.message()).c_str());
+    return status.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+  }
+  std::fprintf(stderr, "glean-sim: unknown command '%s'\n%s\n", args[1], usage.c_str());
+  return 2;
+}
