@@ -1,7 +1,7 @@
 # The C++ client library of glean-server (glean::client) and the glean CLI.
 find_package(absl REQUIRED COMPONENTS flags flags_parse)
 
-add_library(glean_client planner_client.cc)
+add_library(glean_client planner_client.cc simulator_client.cc)
 add_library(glean::client ALIAS glean_client)
 target_include_directories(glean_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(glean_client

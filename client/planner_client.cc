@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "client/grpc_call_util.h"
 #include "glean/v1/planner.grpc.pb.h"
 #include "grpcpp/channel.h"
 #include "grpcpp/client_context.h"
@@ -19,19 +20,8 @@ namespace {
 
 namespace v1 = glean::v1;
 
-absl::Status FromGrpc(const grpc::Status& status) {
-  if (status.ok()) return absl::OkStatus();
-  return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
-}
-
-Trajectory FromProto(const v1::Trajectory& p) {
-  Trajectory t;
-  t.steps = p.steps();
-  t.names.assign(p.names().begin(), p.names().end());
-  t.units.assign(p.units().begin(), p.units().end());
-  t.values.assign(p.values().begin(), p.values().end());
-  return t;
-}
+using internal::FromGrpc;
+using internal::FromProto;
 
 std::string KindName(v1::ModelKind kind) {
   switch (kind) {
@@ -116,23 +106,11 @@ struct Planner::Impl {
   std::unique_ptr<v1::Planner::Stub> stub;
 
   void SetDeadline(grpc::ClientContext* context, absl::Duration deadline) const {
-    const absl::Duration d = deadline > absl::ZeroDuration() ? deadline : options.deadline;
-    context->set_deadline(absl::ToChronoTime(absl::Now() + d));
+    internal::SetDeadline(options, deadline, context);
   }
-
-  // Runs `attempt` until it returns something other than UNAVAILABLE, at most max_attempts times.
   template <typename T>
   absl::StatusOr<T> WithRetry(const std::function<absl::StatusOr<T>()>& attempt) const {
-    absl::Duration backoff = options.initial_backoff;
-    absl::StatusOr<T> result = attempt();
-    for (int i = 1;
-         i < options.max_attempts && result.status().code() == absl::StatusCode::kUnavailable;
-         ++i) {
-      std::this_thread::sleep_for(absl::ToChronoNanoseconds(backoff));
-      backoff = std::min(backoff * 2, options.max_backoff);
-      result = attempt();
-    }
-    return result;
+    return internal::WithRetry<T>(options, attempt);
   }
 };
 
