@@ -2,6 +2,10 @@
 add_executable(glean-bench baseline_bench.cc train_epoch_bench.cc plan_bench.cc)
 target_link_libraries(glean-bench PRIVATE glean::models glean::model_io benchmark::benchmark glean::warnings)
 target_compile_definitions(glean-bench PRIVATE GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET glean_sim)
+  target_sources(glean-bench PRIVATE sim_bench.cc)
+  target_link_libraries(glean-bench PRIVATE glean::sim)
+endif()
 
 # glean-load-bench: a bounded load run against the real glean-server on loopback.
 add_executable(glean-load-bench server_load_bench.cc)
