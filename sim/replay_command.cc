@@ -24,13 +24,25 @@ void PrintSummary(const std::string& what, const ReplaySummary& s) {
 }  // namespace
 
 absl::StatusOr<ReplaySummary> ReplaySplit(const std::string& data_dir, const std::string& split,
-                                          const EpisodeOptions& options) {
+                                          const EpisodeOptions& options, bool through_codec) {
   ASSIGN_OR_RETURN(std::vector<ArmSequence> seqs, ReadArmDataset(data_dir, split));
   const ArmModel arm;
   ReplaySummary sum;
   const absl::Time start = absl::Now();
+  const models::Codec codec = ArmCodec();
   for (size_t i = 0; i < seqs.size(); ++i) {
-    absl::StatusOr<EpisodeReport> r = ExecutePlan(arm, seqs[i].scene, seqs[i].frames, options);
+    FrameMatrix plan = seqs[i].frames;
+    if (through_codec) {
+      ASSIGN_OR_RETURN(models::MatR<double> encoded, codec.Encode(plan));
+      plan = codec.DecodeExpectation(encoded);
+      for (Eigen::Index k = 0; k < plan.rows(); ++k) {
+        for (int j = 0; j < kJoints; ++j) {
+          plan(k, j) = std::clamp(plan(k, j), arm.joint(j).min_deg, arm.joint(j).max_deg);
+        }
+        plan(k, kGripperDim) = std::clamp(plan(k, kGripperDim), 0.0, 100.0);
+      }
+    }
+    absl::StatusOr<EpisodeReport> r = ExecutePlan(arm, seqs[i].scene, plan, options);
     if (!r.ok()) {
       return absl::Status(r.status().code(),
                           absl::StrCat(split, " sequence ", i, ": ", r.status().message()));
@@ -58,7 +70,7 @@ absl::Status RunReplay(const ReplayCommand& c) {
   ReplaySummary all;
   for (const std::string& split : c.splits) {
     if (!std::filesystem::exists(c.data_dir + "/" + split + ".csv")) continue;
-    ASSIGN_OR_RETURN(ReplaySummary s, ReplaySplit(c.data_dir, split, c.episode));
+    ASSIGN_OR_RETURN(ReplaySummary s, ReplaySplit(c.data_dir, split, c.episode, c.through_codec));
     PrintSummary(split, s);
     all.mean_placement_error_cm += s.mean_placement_error_cm * s.episodes;
     all.episodes += s.episodes;

@@ -16,6 +16,9 @@ struct ReplayCommand {
   std::string data_dir;
   std::vector<std::string> splits = {"train", "test"};
   EpisodeOptions episode;
+  // Replay each plan as a model would give it back at best: softmax-encoded with ArmCodec() and
+  // decoded by expectation (which pulls values toward the middle of the range).
+  bool through_codec = false;
 };
 
 struct ReplaySummary {
@@ -29,7 +32,7 @@ struct ReplaySummary {
 
 // Replays one split; prints each failure to stdout.
 absl::StatusOr<ReplaySummary> ReplaySplit(const std::string& data_dir, const std::string& split,
-                                          const EpisodeOptions& options);
+                                          const EpisodeOptions& options, bool through_codec);
 
 // Replays every split present, printing a summary line per split and one for all.
 absl::Status RunReplay(const ReplayCommand& command);

@@ -21,6 +21,8 @@ ABSL_FLAG(std::string, out, "", "generate: the output directory; render: the SVG
 ABSL_FLAG(std::string, data, "", "replay, render: the dataset directory (train.csv, ...)");
 ABSL_FLAG(std::string, split, "train", "render: train or test");
 ABSL_FLAG(int, index, 0, "render: the sequence to execute and draw");
+ABSL_FLAG(bool, through_codec, false,
+          "replay: pass each plan through the arm codec (encode, decode by expectation) first");
 ABSL_FLAG(double, frame_duration_s, 0.1, "generate, replay, render: seconds per plan frame");
 
 namespace {
@@ -49,11 +51,12 @@ const std::vector<Subcommand>& Commands() {
          c.demo.episode = EpisodeFromFlags();
          return glean::sim::RunGenerate(c);
        }},
-      {"replay", "--data DIR",
+      {"replay", "--data DIR [--through_codec]",
        [] {
          glean::sim::ReplayCommand c;
          c.data_dir = absl::GetFlag(FLAGS_data);
          c.episode = EpisodeFromFlags();
+         c.through_codec = absl::GetFlag(FLAGS_through_codec);
          return glean::sim::RunReplay(c);
        }},
       {"render", "--data DIR [--split train|test] --index N --out FILE.svg",
