@@ -9,6 +9,9 @@ target_link_libraries(glean_client
   PRIVATE glean::grpc_services gRPC::grpc++ absl::strings glean::warnings)
 
 add_library(glean_cli
+  arm_experiment.cc
+  arm_report.cc
+  arm_runs.cc
   branching_experiment.cc
   branching_report.cc
   branching_task.cc
@@ -28,3 +31,9 @@ target_compile_definitions(glean_cli PRIVATE GLEAN_VERSION="${PROJECT_VERSION}")
 
 add_executable(glean glean_main.cc)
 target_link_libraries(glean PRIVATE glean_cli absl::flags absl::flags_parse glean::warnings)
+
+if(GLEAN_BUILD_TESTS)
+  add_executable(client_test arm_runs_test.cc)
+  target_link_libraries(client_test PRIVATE glean_cli glean::warnings GTest::gtest_main)
+  gtest_discover_tests(client_test)
+endif()

@@ -8,6 +8,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_split.h"
+#include "client/arm_experiment.h"
 #include "client/branching_experiment.h"
 #include "client/generate_command.h"
 #include "client/plan_command.h"
@@ -37,7 +38,16 @@ ABSL_FLAG(std::string, goal, "", "plan: CSV whose last row gives the goal");
 ABSL_FLAG(int, iterations, 0, "plan: optimiser iterations (0: the model's default)");
 ABSL_FLAG(double, rate, 0, "plan: plan adaptation rate (0: the model's default)");
 ABSL_FLAG(int, candidates, 0, "plan: candidate plans (0: the model's default)");
-ABSL_FLAG(std::string, models, "", "experiment branching: comma-separated model files");
+ABSL_FLAG(std::string, models, "",
+          "experiment branching: comma-separated model files; experiment arm: served model names "
+          "(empty: every 17-dim model)");
+ABSL_FLAG(std::string, planner, "",
+          "experiment arm: glean-server address(es), host:port[,host:port...]");
+ABSL_FLAG(std::string, sim, "", "experiment arm: glean-sim address, host:port");
+ABSL_FLAG(std::string, compare_glean, "",
+          "experiment arm: the GLean model set against FM and SI (empty: the intermediate one)");
+ABSL_FLAG(int, max_tests, 0, "experiment arm: use the first N test sequences (0: all)");
+ABSL_FLAG(int, in_flight, 4, "experiment arm: plans requested at once");
 ABSL_FLAG(std::string, test, "", "experiment: directory of test sequences (*.csv)");
 ABSL_FLAG(std::string, center, "", "experiment branching: directory of centre-goal sequences");
 ABSL_FLAG(std::string, train_data, "", "experiment branching: training data, for its plot");
@@ -64,11 +74,42 @@ int main(int argc, char** argv) {
       "CSV]\n"
       "  plan      --model FILE --init CSV --goal CSV [--seed S] [--out CSV]\n"
       "  plan      --server HOST:PORT --model NAME --init CSV --goal CSV [--seed S] [--out CSV]\n"
-      "  experiment branching --models A,B,C --test DIR --out DIR [--runs 10]");
+      "  experiment branching --models A,B,C --test DIR --out DIR [--runs 10]\n"
+      "  experiment arm --planner HOST:PORT[,...] --sim HOST:PORT --test DIR --out DIR [--runs 10] "
+      "[--resume]");
   std::vector<char*> args = absl::ParseCommandLine(argc, argv);
+  if (args.size() == 3 && std::string(args[1]) == "experiment" && std::string(args[2]) == "arm") {
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    glean::cli::ArmExperiment e;
+    for (absl::string_view p :
+         absl::StrSplit(absl::GetFlag(FLAGS_planner), ',', absl::SkipEmpty())) {
+      e.planners.emplace_back(p);
+    }
+    for (absl::string_view m :
+         absl::StrSplit(absl::GetFlag(FLAGS_models), ',', absl::SkipEmpty())) {
+      e.models.emplace_back(m);
+    }
+    e.sim = absl::GetFlag(FLAGS_sim);
+    e.test_dir = absl::GetFlag(FLAGS_test);
+    e.out_dir = absl::GetFlag(FLAGS_out);
+    e.compare_glean = absl::GetFlag(FLAGS_compare_glean);
+    e.runs = absl::GetFlag(FLAGS_runs);
+    e.max_tests = absl::GetFlag(FLAGS_max_tests);
+    e.iterations = absl::GetFlag(FLAGS_iterations);
+    e.in_flight = absl::GetFlag(FLAGS_in_flight);
+    e.resume = absl::GetFlag(FLAGS_resume);
+    e.stop_requested = &g_stop;
+    if (e.planners.empty() || e.sim.empty() || e.test_dir.empty() || e.out_dir.empty()) {
+      std::fprintf(stderr,
+                   "glean experiment arm: --planner, --sim, --test and --out are required\n");
+      return 2;
+    }
+    return Report(glean::cli::RunArmExperiment(e));
+  }
   if (args.size() == 3 && std::string(args[1]) == "experiment") {
     if (std::string(args[2]) != "branching") {
-      std::fprintf(stderr, "glean experiment: unknown experiment '%s' (have: branching)\n",
+      std::fprintf(stderr, "glean experiment: unknown experiment '%s' (have: branching, arm)\n",
                    args[2]);
       return 2;
     }

@@ -1,0 +1,38 @@
+// `glean experiment arm`: the paper's simulator-in-the-loop arm experiment (sec. 3.2-3.3). Plans
+// come from one or more glean-servers, are executed in glean-sim, and are scored against the
+// demonstrations; tables and plots like the paper's.
+#ifndef GLEAN_CLIENT_ARM_EXPERIMENT_H_
+#define GLEAN_CLIENT_ARM_EXPERIMENT_H_
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+
+namespace glean::cli {
+
+struct ArmExperiment {
+  std::vector<std::string> planners;  // host:port of each glean-server; plans spread round robin
+  std::string sim;                    // host:port of glean-sim
+  std::string test_dir;               // test.csv and test_scenes.csv (glean-sim generate)
+  std::vector<std::string> models;    // served model names; empty: every 17-dim model served
+  // The GLean model set against FM and SI in the comparison tables; empty: the served GLean
+  // model whose name contains "intermediate".
+  std::string compare_glean;
+  std::string out_dir;
+  int runs = 10;        // seeds 0..runs-1 per test sequence
+  int max_tests = 0;    // 0: every test sequence
+  int iterations = 0;   // 0: each model's default
+  int in_flight = 4;    // plans requested at once
+  bool resume = false;  // skip the runs already in <out>/runs.tsv
+  const std::atomic<bool>* stop_requested = nullptr;
+};
+
+// Writes <out>/runs.tsv (one line per run, as it finishes), tables.md, tables.csv, results.json
+// and SVG plots; prints the tables.
+absl::Status RunArmExperiment(const ArmExperiment& experiment);
+
+}  // namespace glean::cli
+
+#endif  // GLEAN_CLIENT_ARM_EXPERIMENT_H_
