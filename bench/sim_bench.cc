@@ -73,7 +73,8 @@ BENCHMARK(BM_ArmDemonstration)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_DynamicArmChainStep(benchmark::State& st) {
   EnsureOdeThread();
   const ArmModel arm;
-  OdeWorld world(dWorldCreate());
+  OdeThreading threading;
+  OdeWorld world = MakeWorld(&threading);
   dWorldSetGravity(world.get(), 0, 0, -9.81);
   OdeSpace space = MakeSimpleSpace();
   OdeJointGroup contacts(dJointGroupCreate(0));

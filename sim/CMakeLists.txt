@@ -43,12 +43,13 @@ target_link_libraries(glean-sim PRIVATE glean_sim_tool absl::flags absl::flags_p
 
 if(GLEAN_BUILD_TESTS)
   add_executable(sim_test
+    arm_dataset_test.cc
     arm_model_test.cc
+    concurrency_test.cc
     demonstrator_test.cc
     episode_test.cc
     render_test.cc
     scene_test.cc
-    arm_dataset_test.cc
   )
   target_link_libraries(sim_test PRIVATE glean_sim_tool glean::sim glean::warnings glean::native
                         GTest::gtest_main)

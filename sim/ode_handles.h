@@ -2,9 +2,12 @@
 // ODE, and only on threads where EnsureOdeThread() has run (every entry point of the simulator
 // calls it first).
 //
-// Destruction order matters: declare the world first, then the space and joint groups, then
-// bodies, joints and geoms, so members are destroyed geoms first and the world last. Spaces are
-// created with cleanup off, so a geom is destroyed only by its own handle.
+// ODE's default step threading is one process-wide object that is not thread-safe, so every
+// world gets its own self-threaded implementation (MakeWorld), declared before the world.
+//
+// Destruction order matters: declare the threading and the world first, then the space and joint
+// groups, then bodies, joints and geoms, so members are destroyed geoms first and the world last.
+// Spaces are created with cleanup off, so a geom is destroyed only by its own handle.
 #ifndef GLEAN_SIM_ODE_HANDLES_H_
 #define GLEAN_SIM_ODE_HANDLES_H_
 
@@ -18,6 +21,9 @@ namespace glean::sim {
 // thread (released when the thread exits). Thread-safe.
 void EnsureOdeThread();
 
+struct OdeThreadingDeleter {
+  void operator()(dxThreadingImplementation* t) const { dThreadingFreeImplementation(t); }
+};
 struct OdeWorldDeleter {
   void operator()(dxWorld* w) const { dWorldDestroy(w); }
 };
@@ -37,12 +43,23 @@ struct OdeGeomDeleter {
   void operator()(dxGeom* g) const { dGeomDestroy(g); }
 };
 
+using OdeThreading = std::unique_ptr<dxThreadingImplementation, OdeThreadingDeleter>;
 using OdeWorld = std::unique_ptr<dxWorld, OdeWorldDeleter>;
 using OdeSpace = std::unique_ptr<dxSpace, OdeSpaceDeleter>;
 using OdeJointGroup = std::unique_ptr<dxJointGroup, OdeJointGroupDeleter>;
 using OdeBody = std::unique_ptr<dxBody, OdeBodyDeleter>;
 using OdeJoint = std::unique_ptr<dxJoint, OdeJointDeleter>;
 using OdeGeom = std::unique_ptr<dxGeom, OdeGeomDeleter>;
+
+// A world stepping on its own self-threaded implementation, which `threading` receives and must
+// outlive the world.
+inline OdeWorld MakeWorld(OdeThreading* threading) {
+  threading->reset(dThreadingAllocateSelfThreadedImplementation());
+  OdeWorld w(dWorldCreate());
+  dWorldSetStepThreadingImplementation(
+      w.get(), dThreadingImplementationGetFunctions(threading->get()), threading->get());
+  return w;
+}
 
 // A simple space (deterministic pair order: the order geoms were added) with cleanup off.
 inline OdeSpace MakeSimpleSpace() {

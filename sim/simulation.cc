@@ -77,7 +77,7 @@ Simulation::Simulation(const ArmModel& arm, const Scene& scene, double dt_s)
   const TableSpec& t = Table();
   const GripperSpec& g = arm_.gripper();
 
-  world_.reset(dWorldCreate());
+  world_ = MakeWorld(&threading_);
   dWorldSetGravity(world_.get(), 0, 0, -9.81);
   dWorldSetERP(world_.get(), 0.2);
   dWorldSetCFM(world_.get(), 1e-6);

@@ -122,6 +122,7 @@ class Simulation {
   Eigen::Matrix3d held_rotation_ = Eigen::Matrix3d::Identity();  // block in the gripper frame
 
   // ODE objects; declaration order is destruction order reversed (ode_handles.h).
+  OdeThreading threading_;
   OdeWorld world_;
   OdeSpace space_;
   OdeJointGroup contact_group_;
