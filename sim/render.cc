@@ -49,8 +49,10 @@ std::string Polyline(const View& v, const FrameMatrix& f, int da, double sa, int
       width, dashed ? " stroke-dasharray=\"4 3\"" : "");
 }
 
+// The panel's box, title, axis labels and ticks every 10 cm; `a_sign` is -1 when the horizontal
+// axis shows a coordinate growing leftwards (the tick labels give the coordinate itself).
 std::string PanelFrame(const View& v, const std::string& title, const std::string& a_label,
-                       const std::string& b_label) {
+                       const std::string& b_label, double a_sign) {
   std::string s = absl::StrFormat(
       "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
       "stroke=\"#333\"/>\n",
@@ -60,10 +62,25 @@ std::string PanelFrame(const View& v, const std::string& title, const std::strin
                         "</text>\n",
                         v.ox + kPanel / 2.0, v.oy + 18, Escape(title));
   absl::StrAppendFormat(&s, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%s</text>\n",
-                        v.ox + kPanel / 2.0, v.oy + kPanel - 10, Escape(a_label));
+                        v.ox + kPanel / 2.0, v.oy + kPanel - 3, Escape(a_label));
   absl::StrAppendFormat(
       &s, "<text transform=\"translate(%.1f,%.1f) rotate(-90)\" text-anchor=\"middle\">%s</text>\n",
-      v.ox + 14, v.oy + kPanel / 2.0, Escape(b_label));
+      v.ox + 10, v.oy + kPanel / 2.0, Escape(b_label));
+  const double half_cm = kSpanCm / 2;
+  for (double a = std::ceil((v.a0 - half_cm) / 10) * 10; a <= v.a0 + half_cm; a += 10) {
+    absl::StrAppendFormat(&s,
+                          "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>"
+                          "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%g</text>\n",
+                          v.X(a), v.oy + kPanel - kMargin, v.X(a), v.oy + kPanel - kMargin + 4,
+                          v.X(a), v.oy + kPanel - kMargin + 15, a_sign * a);
+  }
+  for (double b = std::ceil((v.b0 - half_cm) / 10) * 10; b <= v.b0 + half_cm; b += 10) {
+    absl::StrAppendFormat(&s,
+                          "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#333\"/>"
+                          "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%g</text>\n",
+                          v.ox + kMargin - 4, v.Y(b), v.ox + kMargin, v.Y(b), v.ox + kMargin - 6,
+                          v.Y(b) + 4, b);
+  }
   return s;
 }
 
@@ -78,7 +95,7 @@ std::string RenderEpisodeSvg(const Scene& scene, const EpisodeReport& report,
   for (const auto& p : scene.disc_xy_cm) centre += p / 4;
   const View top{0, 30, -centre.y(), centre.x()};
   const double table_z = Table().top_z_cm;
-  const View side{kPanel, 30, centre.x(), table_z + kSpanCm / 2 - 5};
+  const View side{kPanel, 30, centre.x(), table_z + kSpanCm / 2 - 8};
   const FrameMatrix& f = report.frames;
 
   std::string s = absl::StrFormat(
@@ -100,7 +117,7 @@ std::string RenderEpisodeSvg(const Scene& scene, const EpisodeReport& report,
                         Escape(headline));
 
   // Top view.
-  s += PanelFrame(top, "top view", "-y (cm), the robot's right is to the right", "x (cm), forward");
+  s += PanelFrame(top, "top view", "y (cm), the robot's left to the left", "x (cm), forward", -1);
   const double sc = top.scale();
   for (int d = 0; d < kDiscs; ++d) {
     absl::StrAppendFormat(&s,
@@ -146,7 +163,7 @@ std::string RenderEpisodeSvg(const Scene& scene, const EpisodeReport& report,
   }
 
   // Side view: x against height.
-  s += PanelFrame(side, "side view", "x (cm), forward", "z (cm)");
+  s += PanelFrame(side, "side view", "x (cm), forward", "z (cm)", 1);
   absl::StrAppendFormat(&s,
                         "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#8c564b\" "
                         "stroke-width=\"2\"/><text x=\"%.1f\" y=\"%.1f\">table</text>\n",
