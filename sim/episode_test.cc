@@ -116,6 +116,30 @@ TEST_F(EpisodeTest, DrivingIntoTheTableEndsInAReport) {
   }
 }
 
+TEST_F(EpisodeTest, PressingAClosedGripperOntoABlockEndsInAReport) {
+  // The demonstration with the gripper closed from the start: the fingertips come down on the
+  // block's top face and press it against the table.
+  FrameMatrix plan = demo_.frames;
+  for (int k = 1; k < kPlanFrames; ++k) plan(k, kGripperDim) = 0;
+  EpisodeOptions o;
+  o.record_frames = true;
+  absl::StatusOr<EpisodeReport> r = ExecutePlan(arm_, scene_, plan, o);
+  ASSERT_TRUE(r.ok()) << r.status();
+  ExpectFinite(*r);
+  EXPECT_FALSE(r->success) << ReportToText(*r);
+  EXPECT_FALSE(Has(*r, FailureKind::kUnstable)) << ReportToText(*r);
+  EXPECT_TRUE(Has(*r, FailureKind::kHitBlock)) << ReportToText(*r);
+  EXPECT_TRUE(r->grasps.empty());
+  // The arm stopped on the block: it is neither pushed into the table nor moved.
+  EXPECT_LT(
+      (r->blocks[0].position_cm - r->frames.row(0).segment<3>(BlockXyzDim(0)).transpose()).norm(),
+      0.1);
+  for (int k = 0; k < kPlanFrames; ++k) {
+    EXPECT_NEAR(r->frames(k, BlockXyzDim(0) + 2), r->frames(0, BlockXyzDim(0) + 2), 0.1)
+        << "frame " << k;
+  }
+}
+
 TEST_F(EpisodeTest, WildPlansNeverExplode) {
   const CounterRng rng(5, 9);
   for (uint64_t trial = 0; trial < 3; ++trial) {

@@ -24,6 +24,8 @@ const char* FailureName(FailureKind kind) {
   switch (kind) {
     case FailureKind::kHitTable:
       return "hit_table";
+    case FailureKind::kHitBlock:
+      return "hit_block";
     case FailureKind::kKnockedOver:
       return "knocked_over";
     case FailureKind::kDropped:
@@ -72,6 +74,15 @@ EpisodeReport ScoreEpisode(const Scene& scene, const Simulation& sim, double fra
         FailureKind::kHitTable, frame, -1,
         absl::StrFormat("the arm was driven into the table from frame %d (%d ms of stall)", frame,
                         static_cast<int>(sim.table_stall_steps() * sim.dt_s() * 1000 + 0.5))});
+  }
+  for (int b = 0; b < kBlocks; ++b) {
+    if (sim.first_block_stall_s(b) < 0) continue;
+    const int frame = FrameOf(sim.first_block_stall_s(b), frame_duration_s, plan_frames);
+    r.failures.push_back(Failure{
+        FailureKind::kHitBlock, frame, b,
+        absl::StrFormat("the arm was driven down onto block %d from frame %d (%d ms of stall)", b,
+                        frame,
+                        static_cast<int>(sim.block_stall_steps(b) * sim.dt_s() * 1000 + 0.5))});
   }
   for (const auto& [time_s, b] : sim.unstable_events()) {
     bool seen = false;

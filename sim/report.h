@@ -18,6 +18,7 @@ namespace glean::sim {
 
 enum class FailureKind {
   kHitTable,     // the arm was driven into the table (it stalled against it)
+  kHitBlock,     // the arm was driven down onto a block (it stalled on it)
   kKnockedOver,  // a block ended tilted more than 20 deg
   kDropped,      // a held block was released more than 1.5 cm above the table
   kOffTable,     // a block fell off the table

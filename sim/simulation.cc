@@ -226,6 +226,78 @@ bool Simulation::BelowTable(const ChainFrames& f, double width_m) const {
   return false;
 }
 
+namespace {
+
+// Points on the gripper's underside: the fingertips' corners, the palm's face (a grid, since the
+// palm is wider than a block), and the corners of a held block.
+constexpr int kMaxProbes = 8 + 2 * 13 + 8;
+struct Probes {
+  std::array<Eigen::Vector3d, kMaxProbes> p;
+  int n = 0;
+};
+
+Probes GripperProbes(const GripperSpec& g, const Pose& gp, double width_m, bool holding,
+                     const Eigen::Vector3d& held_offset_m, const Eigen::Matrix3d& held_rotation) {
+  Probes out;
+  for (int s = -1; s <= 1; s += 2) {
+    for (double y : {width_m / 2, width_m / 2 + g.finger_thickness_m}) {
+      for (double x : {-g.finger_width_m / 2, g.finger_width_m / 2}) {
+        out.p[out.n++] =
+            gp.position_m + gp.rotation * Eigen::Vector3d(x, s * y, g.tip_below_centre_m);
+      }
+    }
+  }
+  for (int i = 0; i < 13; ++i) {
+    const double y = -0.06 + 0.01 * i;
+    for (double x : {-kPalmDepthM / 2, kPalmDepthM / 2}) {
+      out.p[out.n++] = gp.position_m + gp.rotation * Eigen::Vector3d(x, y, -g.palm_above_centre_m);
+    }
+  }
+  if (holding) {
+    const double h = kBlockSizeCm / 200;
+    const Eigen::Vector3d centre = gp.position_m + gp.rotation * held_offset_m;
+    const Eigen::Matrix3d r = gp.rotation * held_rotation;
+    for (int c = 0; c < 8; ++c) {
+      out.p[out.n++] = centre + r * Eigen::Vector3d(c & 1 ? h : -h, c & 2 ? h : -h, c & 4 ? h : -h);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+int Simulation::PressedBlock(const ChainFrames& next, double next_width_m) const {
+  const GripperSpec& g = arm_.gripper();
+  const bool holding = held_block_ >= 0;
+  const Probes now =
+      GripperProbes(g, frames_.gripper, width_m_, holding, held_offset_m_, held_rotation_);
+  const Probes then =
+      GripperProbes(g, next.gripper, next_width_m, holding, held_offset_m_, held_rotation_);
+  // A point over the top face may come down to clearance_m above it, and no nearer.
+  const double h = kBlockSizeCm / 200, clearance_m = 0.0005;
+  for (int b = 0; b < kBlocks; ++b) {
+    if (b == held_block_) continue;
+    const BlockState s = block(b);
+    // The block's face nearest to up, and the two axes across it.
+    int up = 0;
+    for (int k = 1; k < 3; ++k) {
+      if (std::abs(s.rotation(2, k)) > std::abs(s.rotation(2, up))) up = k;
+    }
+    const double sign = s.rotation(2, up) > 0 ? 1 : -1;
+    const int a1 = (up + 1) % 3, a2 = (up + 2) % 3;
+    for (int i = 0; i < now.n; ++i) {
+      const Eigen::Vector3d pn = s.rotation.transpose() * (now.p[i] - s.position_m);
+      const Eigen::Vector3d pt = s.rotation.transpose() * (then.p[i] - s.position_m);
+      const double z_now = sign * pn[up], z_then = sign * pt[up];
+      const bool over_top = std::abs(pn[a1]) < h && std::abs(pn[a2]) < h && z_now >= h - 1e-4;
+      const bool into_top = std::abs(pt[a1]) < h && std::abs(pt[a2]) < h &&
+                            z_then < h + clearance_m && z_then < z_now;
+      if (over_top && into_top) return b;
+    }
+  }
+  return -1;
+}
+
 void Simulation::NearCallback(void* data, dGeomID a, dGeomID b) {
   Simulation* sim = static_cast<Simulation*>(data);
   const int ia = IdOf(a), ib = IdOf(b);
@@ -243,7 +315,9 @@ void Simulation::NearCallback(void* data, dGeomID a, dGeomID b) {
   }
   for (int g : {ia, ib}) {
     const int other = g == ia ? ib : ia;
-    if (IsGripper(g) && IsBlock(other)) sim->touching_[g - kFinger0Id][other - kBlock0Id] = true;
+    if (!IsGripper(g) || !IsBlock(other)) continue;
+    const int block = other - kBlock0Id;
+    sim->touching_[g - kFinger0Id][block] = true;
   }
 }
 
@@ -324,9 +398,17 @@ void Simulation::Step(const ArmCommand& command) {
   double next_width_m =
       held_block_ >= 0 ? width_m_ : StepGripperWidth(g, width_m_, target_width_m, dt_s_);
   ChainFrames next_frames = arm_.Frames(next.q_rad);
+  bool stall = false;
   if (BelowTable(next_frames, next_width_m)) {
     if (first_table_stall_s_ < 0) first_table_stall_s_ = time_s_;
     ++table_stall_steps_;
+    stall = true;
+  } else if (const int b = PressedBlock(next_frames, next_width_m); b >= 0) {
+    if (first_block_stall_s_[b] < 0) first_block_stall_s_[b] = time_s_;
+    ++block_stall_steps_[b];
+    stall = true;
+  }
+  if (stall) {
     next = servo_;
     next.qd_rad_s.setZero();
     next_frames = frames_;

@@ -5,8 +5,10 @@
 // joint servos (sim/servo.h), and forward kinematics places the gripper bodies every physics step.
 // Only the gripper collides with the blocks; the arm cannot pass through the table (a step that
 // would put a fingertip, the wrist, the elbow or a held block below the table top is not taken:
-// the arm stalls against it, and the stall is recorded). Blocks are full rigid bodies: contacts
-// with the table, each other, the fingers and the palm, friction, gravity.
+// the arm stalls against it, and the stall is recorded), nor press down through a block (a step
+// that would take the underside of the gripper, or a held block, down into another block's top
+// face is not taken either). Sideways, the gripper pushes blocks. Blocks are full rigid bodies:
+// contacts with the table, each other, the fingers and the palm, friction, gravity.
 //
 // Grasping: while the gripper is closing, it grasps a block when both fingers touch it (ODE
 // contacts); a fixed joint then holds the block to the palm with the offset it had, and the
@@ -90,6 +92,10 @@ class Simulation {
   // The first time the arm stalled against the table (-1: never) and the number of such steps.
   double first_table_stall_s() const { return first_table_stall_s_; }
   int64_t table_stall_steps() const { return table_stall_steps_; }
+  // The first time the arm was stopped pressing down on block b (-1: never) and the number of
+  // such steps.
+  double first_block_stall_s(int b) const { return first_block_stall_s_[b]; }
+  int64_t block_stall_steps(int b) const { return block_stall_steps_[b]; }
   // (time, block) of every step where a block's state was insane and was restored.
   const std::vector<std::pair<double, int>>& unstable_events() const { return unstable_; }
 
@@ -102,6 +108,7 @@ class Simulation {
   static void NearCallback(void* data, dGeomID a, dGeomID b);
   void Collide();
   bool BelowTable(const ChainFrames& f, double width_m) const;
+  int PressedBlock(const ChainFrames& next, double next_width_m) const;
   void PlaceGripperBodies(const Pose& gripper, double width_m);
   void SetGripperVelocities(const Pose& from, double from_width_m, const Pose& to,
                             double to_width_m);
@@ -144,6 +151,8 @@ class Simulation {
   double first_table_stall_s_ = -1;
   int64_t table_stall_steps_ = 0;
   std::vector<std::pair<double, int>> unstable_;
+  std::array<double, kBlocks> first_block_stall_s_ = {-1, -1};
+  std::array<int64_t, kBlocks> block_stall_steps_ = {0, 0};
 };
 
 }  // namespace glean::sim
