@@ -13,6 +13,7 @@
 #include "models/io/model_file.h"
 #include "models/io/train_config.h"
 #include "models/trainer.h"
+#include "models/training.h"
 
 namespace glean::cli {
 namespace {
@@ -25,6 +26,7 @@ Model MakeModel(const models::TrainConfig& config, const models::Dataset& data,
                 double wall_time_s) {
   Model m;
   m.name = config.name;
+  m.kind = models::ModelKindName(config.kind);
   m.spec = config.spec;
   m.weights.assign(state.weights.data(), state.weights.data() + state.weights.size());
   m.sequences = static_cast<int>(data.encoded.size());
@@ -81,11 +83,11 @@ absl::Status RunTrain(const TrainCommand& command) {
     std::fprintf(stderr, "resuming %s at epoch %lld\n", config.name.c_str(),
                  static_cast<long long>(state.epoch));
   } else {
-    state =
-        models::InitialState(config.spec, static_cast<int>(data.encoded.size()), config.options);
+    state = models::InitialStateFor(config.kind, config.spec, static_cast<int>(data.encoded.size()),
+                                    config.options);
   }
-  ASSIGN_OR_RETURN(auto trainer, models::Trainer::Create(config.spec, config.options, data.encoded,
-                                                         std::move(state)));
+  ASSIGN_OR_RETURN(auto trainer, models::CreateTrainer(config.kind, config.spec, config.options,
+                                                       data.encoded, std::move(state)));
 
   const absl::Time start = absl::Now();
   auto wall = [&] { return previous_wall_s + absl::ToDoubleSeconds(absl::Now() - start); };

@@ -1,6 +1,9 @@
 # The numerical core: PV-RNN kernels, BPTT, Adam, training, generation, codecs and readers.
 # Eigen + abseil + base only: no gRPC, no generated proto code.
 add_library(glean_models
+  closed_loop_kernel.cc
+  closed_loop_planner.cc
+  closed_loop_trainer.cc
   codec.cc
   csv.cc
   dataset.cc
@@ -11,6 +14,7 @@ add_library(glean_models
   planner.cc
   pvrnn_kernel.cc
   trainer.cc
+  training.cc
 )
 add_library(glean::models ALIAS glean_models)
 target_include_directories(glean_models PUBLIC ${PROJECT_SOURCE_DIR})
@@ -26,6 +30,7 @@ add_subdirectory(io)
 
 if(GLEAN_BUILD_TESTS)
   add_executable(models_test
+    closed_loop_gradient_test.cc
     codec_test.cc
     csv_test.cc
     dataset_test.cc

@@ -95,6 +95,21 @@ absl::StatusOr<Generation> Generate(const NetworkSpec& spec, const std::vector<f
                                     const std::vector<MatR<float>>& trained_a, int sequences,
                                     const GenerationRequest& request) {
   const int T = spec.timesteps, L = spec.num_layers();
+  // A PV-RNN's weights and A; an fm or si model has other tensors.
+  if (static_cast<int>(weights.size()) != ParamLayout(spec).total() ||
+      static_cast<int>(trained_a.size()) != L) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("model: ", weights.size(), " weights and ", trained_a.size(),
+                     " A tensors do not make a PV-RNN of this architecture (",
+                     ParamLayout(spec).total(), " and ", L, "); generation needs a glean model"));
+  }
+  for (int l = 0; l < L; ++l) {
+    if (trained_a[l].rows() != T * sequences || trained_a[l].cols() != 2 * spec.layers[l].z_units) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "model: A of layer ", l + 1, " is ", trained_a[l].rows(), " x ", trained_a[l].cols(),
+          "; need ", T * sequences, " x ", 2 * spec.layers[l].z_units));
+    }
+  }
   if (request.mode != GenerationMode::kPosterior &&
       (request.samples < 1 || request.samples > 100000)) {
     return absl::InvalidArgumentError(

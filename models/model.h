@@ -33,11 +33,12 @@ struct Provenance {
 // Immutable once built; shared read-only between threads (e.g. as shared_ptr<const Model>).
 struct Model {
   std::string name;
-  std::string kind = "glean";
+  std::string kind = "glean";  // "glean" (PV-RNN), "fm" or "si" (closed_loop_kernel.h)
   NetworkSpec spec;
-  std::vector<float> weights;  // ParamLayout order
+  std::vector<float> weights;  // ParamLayout order (FM, SI: ClosedLoopLayout order)
   int sequences = 0;           // trained sequences
   std::vector<MatR<float>> a;  // per layer [T * sequences, 2 Z_l], row k * sequences + n
+                               // (SI: [sequences, 2 Z_l], the initial latent; FM: none)
   PlanDefaults plan_defaults;
   Provenance provenance;
 };

@@ -25,7 +25,27 @@ int NetworkSpec::max_z() const {
   return z;
 }
 
-absl::Status NetworkSpec::Validate() const {
+const char* ModelKindName(ModelKind kind) {
+  switch (kind) {
+    case ModelKind::kGlean:
+      return "glean";
+    case ModelKind::kFm:
+      return "fm";
+    case ModelKind::kSi:
+      return "si";
+  }
+  return "glean";
+}
+
+absl::StatusOr<ModelKind> ParseModelKind(absl::string_view name, absl::string_view field) {
+  if (name == "glean") return ModelKind::kGlean;
+  if (name == "fm") return ModelKind::kFm;
+  if (name == "si") return ModelKind::kSi;
+  return absl::InvalidArgumentError(
+      absl::StrCat(field, " = '", name, "'; need 'glean', 'fm' or 'si'"));
+}
+
+absl::Status NetworkSpec::Validate(ModelKind kind) const {
   if (layers.empty()) return absl::InvalidArgumentError("architecture: layers is empty; need >= 1");
   if (layers.size() > 16) {
     return absl::InvalidArgumentError(
@@ -38,9 +58,18 @@ absl::Status NetworkSpec::Validate() const {
       return absl::InvalidArgumentError(
           absl::StrCat(where, " neurons = ", l.neurons, "; need 1..4096"));
     }
-    if (l.z_units < 1 || l.z_units > 4096) {
+    if (kind == ModelKind::kGlean && (l.z_units < 1 || l.z_units > 4096)) {
       return absl::InvalidArgumentError(
           absl::StrCat(where, " z_units = ", l.z_units, "; need 1..4096"));
+    }
+    if (kind == ModelKind::kFm && l.z_units != 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, " z_units = ", l.z_units, "; an fm model has none (0)"));
+    }
+    if (kind == ModelKind::kSi && l.z_units != l.neurons) {
+      return absl::InvalidArgumentError(absl::StrCat(where, " z_units = ", l.z_units,
+                                                     "; an si model has one z per neuron (",
+                                                     l.neurons, ") at the first step"));
     }
     if (!std::isfinite(l.tau) || l.tau < 1) {
       return absl::InvalidArgumentError(
@@ -48,6 +77,11 @@ absl::Status NetworkSpec::Validate() const {
     }
     if (!std::isfinite(l.w) || l.w < 0) {
       return absl::InvalidArgumentError(absl::StrCat(where, " meta_prior = ", l.w, "; need >= 0"));
+    }
+    if (kind != ModelKind::kGlean && l.w != 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, " meta_prior = ", l.w, "; an ", ModelKindName(kind),
+                       " model has no z after the first step, so need 0"));
     }
   }
   if (!std::isfinite(w_init) || w_init < 0) {
@@ -61,10 +95,23 @@ absl::Status NetworkSpec::Validate() const {
   absl::Status codec_status = codec.Validate();
   if (!codec_status.ok())
     return absl::InvalidArgumentError(absl::StrCat("architecture: ", codec_status.message()));
+  std::vector<bool> in_goal(codec.raw_dims(), false);
   for (int g : goal_dims) {
     if (g < 0 || g >= codec.raw_dims()) {
       return absl::InvalidArgumentError(
           absl::StrCat("architecture: goal_dims has ", g, "; need 0..", codec.raw_dims() - 1));
+    }
+    in_goal[g] = true;
+  }
+  if (kind == ModelKind::kFm) {
+    if (w_init != 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("architecture: w_init = ", w_init, "; an fm model has no z, so need 0"));
+    }
+    if (goal_dims.empty() || std::count(in_goal.begin(), in_goal.end(), false) == 0) {
+      return absl::InvalidArgumentError(
+          "architecture: goal_dims must leave some dims out for an fm model: the dims a goal "
+          "does not give are the motor inputs its plans optimise");
     }
   }
   return absl::OkStatus();

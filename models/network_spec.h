@@ -6,21 +6,32 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "models/codec.h"
 
 namespace glean::models {
 
+// The three models of the paper's arm experiment (sec. 3.3): GLean's PV-RNN, the forward model
+// FM (no z; the current frame in, the next frame out) and the stochastic-initial-state model SI
+// (z only at the first step, |z^l| = |d^l|). Their files name them "glean", "fm" and "si".
+enum class ModelKind { kGlean, kFm, kSi };
+
+const char* ModelKindName(ModelKind kind);
+// "glean", "fm" or "si"; the error names `field` and the value.
+absl::StatusOr<ModelKind> ParseModelKind(absl::string_view name, absl::string_view field);
+
 // One MTRNN layer. Layer index 0 here is the paper's layer 1, the fastest.
 struct LayerSpec {
   int neurons = 0;  // |d^l|
-  int z_units = 0;  // |z^l|
+  int z_units = 0;  // |z^l|: PV-RNN >= 1 at every step; FM 0; SI |d^l| at the first step only
   double tau = 1;   // time constant
-  double w = 0;     // meta-prior for steps k >= 1
+  double w = 0;     // meta-prior for steps k >= 1 (PV-RNN only; 0 for FM and SI)
 };
 
 struct NetworkSpec {
   std::vector<LayerSpec> layers;
-  double w_init = 0;  // w_I, the meta-prior at k = 0
+  double w_init = 0;  // w_I, the meta-prior at k = 0 (PV-RNN and SI; 0 for FM)
   int timesteps = 0;  // T
   Codec codec;
   std::vector<int> goal_dims;  // raw dims a goal gives; empty means all
@@ -30,9 +41,10 @@ struct NetworkSpec {
   int neuron_offset(int l) const;
   int max_z() const;
 
-  // Every count positive and bounded, tau >= 1 and finite, w >= 0, the codec valid. The error
-  // names the field and the value.
-  absl::Status Validate() const;
+  // Every count positive and bounded, tau >= 1 and finite, w >= 0, the codec valid; for FM no
+  // z units, meta-priors or w_I and goal dims that leave some dims as motor inputs; for SI
+  // z_units = neurons and no meta-priors. The error names the field and the value.
+  absl::Status Validate(ModelKind kind = ModelKind::kGlean) const;
 };
 
 // One named weight tensor inside the flat parameter vector; [rows, cols] row-major, i.e. the

@@ -15,6 +15,7 @@ enum class NoisePurpose : uint64_t {
   kPrior = 2,      // epsilon of z^p
   kDropout = 3,    // error-signal dropout masks
   kInit = 4,       // weight initialisation
+  kPlanInit = 5,   // FM plans: the initial motor sequences of the candidates
 };
 
 // The generator of one purpose in one epoch (or one generation run).

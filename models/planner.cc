@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "base/thread_pool.h"
 #include "models/adam.h"
+#include "models/closed_loop_planner.h"
 #include "models/noise.h"
 #include "models/pvrnn_kernel.h"
 
@@ -101,6 +102,19 @@ absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
   for (int g : goal_dims) goal_mask.segment(spec.codec.offset(g), spec.codec.dim(g).bins).setOnes();
   // The reference weights both frames by T/3, plus 1 when the goal gives only some dims.
   const double frame_weight = (T / 3.0 + (static_cast<int>(goal_dims.size()) < D ? 1.0 : 0.0)) / C;
+  if (model.kind != "glean") {
+    absl::StatusOr<ModelKind> kind = ParseModelKind(model.kind, "model kind");
+    if (!kind.ok()) return kind.status();
+    PlanFrames frames;
+    frames.initial = initial;
+    frames.goal = goal;
+    frames.goal_dims = goal_dims;
+    frames.initial_enc = *init_enc;
+    frames.goal_enc = *goal_enc;
+    frames.goal_mask = goal_mask;
+    frames.frame_weight = frame_weight;
+    return PlanClosedLoop(model, *kind, frames, options, progress, cancelled);
+  }
 
   const ParamLayout layout(spec);
   FusedWeights<float> fused;

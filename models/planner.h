@@ -1,6 +1,7 @@
 // GLean plan generation (pvrnn-reference.md sec. 5): with every weight frozen, infer the
 // adaptation variables A of K candidate plans that maximise the estimated lower bound on the
-// initial frame and the goal, then decode the best candidate's whole sequence.
+// initial frame and the goal, then decode the best candidate's whole sequence. Models of the
+// baseline kinds FM and SI plan through the same entry point (closed_loop_planner.h).
 #ifndef GLEAN_MODELS_PLANNER_H_
 #define GLEAN_MODELS_PLANNER_H_
 
@@ -59,7 +60,8 @@ struct PlanResult {
 };
 
 // `initial`: the first frame, all D dims, raw. `goal`: the goal's raw values for the model's goal
-// dims (all D when it has none), in that order. Errors name the field and the value; a plan that
+// dims (all D when it has none), in that order. Dispatches on model.kind ("glean", "fm", "si");
+// for FM the KLD and complexity fields are 0. Errors name the field and the value; a plan that
 // misses its goal is a result, not an error.
 absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
                                 const VecX<double>& goal, const PlanOptions& options,

@@ -22,13 +22,19 @@ struct TrainOptions {
   uint64_t seed = 0;
   int batch_shards = 2;  // fixed split of the batch; results do not depend on `threads`
   int threads = 0;       // 0: the hardware threads
+  // FM and SI only (closed_loop_trainer.h): the weight of the network's own prediction in its
+  // next input, r in X = r predicted + (1 - r) ground truth (the paper's 0.9), and the global
+  // gradient norm above which gradients are scaled down (0: no clipping; the paper's SI: 50).
+  double closed_loop_ratio = 0.9;
+  double gradient_clip_norm = 0;
 };
 
 // Everything that a checkpoint holds: the trainable variables and Adam's state.
 struct TrainingState {
   int64_t epoch = 0;
-  VecX<float> weights;         // flat, ParamLayout order
+  VecX<float> weights;         // flat, ParamLayout order (FM, SI: ClosedLoopLayout order)
   std::vector<MatR<float>> a;  // per layer [T * sequences, 2 Z_l], row k * sequences + n
+                               // (SI: [sequences, 2 Z_l], the initial latent; FM: none)
   Adam<float> weights_adam;
   Adam<float> a_adam;  // over all layers' A, concatenated in layer order
 };
@@ -45,8 +51,20 @@ struct EpochLoss {
 // zero A, all from `seed`.
 TrainingState InitialState(const NetworkSpec& spec, int sequences, const TrainOptions& options);
 
+// What drives training epoch by epoch, whatever the model kind (the PV-RNN's Trainer below,
+// FM's and SI's ClosedLoopTrainer); training.h makes the one a config asks for.
+class EpochTrainer {
+ public:
+  virtual ~EpochTrainer() = default;
+  // One epoch: forward, BPTT and an Adam step. Returns the loss before the step.
+  virtual EpochLoss RunEpoch() = 0;
+  // The loss without dropout at the current weights.
+  virtual EpochLoss Evaluate() = 0;
+  virtual const TrainingState& state() const = 0;
+};
+
 // Owns the state and the per-shard workspaces; not thread-safe (one caller drives it).
-class Trainer {
+class Trainer : public EpochTrainer {
  public:
   // `targets`: per sequence, the encoded [T, C] training sequence. Takes `state` as the start
   // (a fresh InitialState or a restored checkpoint); checks that its shapes fit.
@@ -56,12 +74,12 @@ class Trainer {
                                                          TrainingState state);
 
   // One epoch: forward, BPTT and an Adam step. Returns the loss before the step.
-  EpochLoss RunEpoch();
+  EpochLoss RunEpoch() override;
 
   // The loss without dropout (the reference's test form) at the current weights.
-  EpochLoss Evaluate();
+  EpochLoss Evaluate() override;
 
-  const TrainingState& state() const { return state_; }
+  const TrainingState& state() const override { return state_; }
   const NetworkSpec& spec() const { return spec_; }
   int sequences() const { return sequences_; }
 

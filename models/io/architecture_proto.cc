@@ -2,7 +2,7 @@
 
 namespace glean::models {
 
-absl::StatusOr<NetworkSpec> SpecFromProto(const glean::v1::Architecture& proto) {
+absl::StatusOr<NetworkSpec> SpecFromProto(const glean::v1::Architecture& proto, ModelKind kind) {
   NetworkSpec spec;
   for (const auto& l : proto.layers())
     spec.layers.push_back({l.neurons(), l.z_units(), l.tau(), l.meta_prior()});
@@ -13,7 +13,7 @@ absl::StatusOr<NetworkSpec> SpecFromProto(const glean::v1::Architecture& proto) 
     dims.push_back({d.name(), d.unit(), d.min(), d.max(), d.sigma(), d.bins()});
   spec.codec = Codec(std::move(dims));
   spec.goal_dims.assign(proto.goal_dims().begin(), proto.goal_dims().end());
-  if (absl::Status s = spec.Validate(); !s.ok()) return s;
+  if (absl::Status s = spec.Validate(kind); !s.ok()) return s;
   if (!spec.codec.uniform_bins()) {
     return absl::InvalidArgumentError("architecture: every dim must have the same number of bins");
   }

@@ -9,8 +9,9 @@
 
 namespace glean::models {
 
-// Validates the result; errors name the field and the value.
-absl::StatusOr<NetworkSpec> SpecFromProto(const glean::v1::Architecture& proto);
+// Validates the result for a model of `kind`; errors name the field and the value.
+absl::StatusOr<NetworkSpec> SpecFromProto(const glean::v1::Architecture& proto,
+                                          ModelKind kind = ModelKind::kGlean);
 void SpecToProto(const NetworkSpec& spec, glean::v1::Architecture* proto);
 
 PlanDefaults PlanDefaultsFromProto(const glean::v1::PlanDefaults& proto);

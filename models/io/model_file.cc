@@ -7,7 +7,9 @@
 #include "base/atomic_file.h"
 #include "base/status_macros.h"
 #include "glean/v1/model.pb.h"
+#include "models/closed_loop_kernel.h"
 #include "models/io/architecture_proto.h"
+#include "models/training.h"
 
 namespace glean::models {
 namespace {
@@ -47,21 +49,35 @@ absl::Status CheckTensor(const glean::v1::Tensor& t, const std::string& name,
   return absl::OkStatus();
 }
 
+// The weight tensors of a model of `kind`, in file order.
+std::vector<TensorSlot> WeightSlots(ModelKind kind, const NetworkSpec& spec) {
+  if (kind == ModelKind::kGlean) return ParamLayout(spec).slots();
+  return ClosedLoopLayout(kind, spec).slots();
+}
+
+// The shape of one layer's A: [T, sequences, 2Z] for glean, [1, sequences, 2Z] for si (the
+// initial latent only).
+std::vector<int64_t> AdaptationShape(ModelKind kind, const NetworkSpec& spec, int sequences,
+                                     int64_t cols) {
+  return {kind == ModelKind::kSi ? 1 : spec.timesteps, sequences, cols};
+}
+
 void ModelToProto(const Model& m, glean::v1::Model* p) {
   p->set_format(kFormat);
   p->set_name(m.name);
   p->set_kind(m.kind);
   SpecToProto(m.spec, p->mutable_architecture());
-  const ParamLayout layout(m.spec);
-  for (const TensorSlot& s : layout.slots()) {
+  const ModelKind kind = ParseModelKind(m.kind, "kind").value_or(ModelKind::kGlean);
+  for (const TensorSlot& s : WeightSlots(kind, m.spec)) {
     std::vector<int64_t> shape = s.rows == 1 && s.name[0] == 'b'
                                      ? std::vector<int64_t>{s.cols}
                                      : std::vector<int64_t>{s.rows, s.cols};
     TensorToProto(s.name, shape, m.weights.data() + s.offset, s.size(), p->add_weights());
   }
   for (size_t l = 0; l < m.a.size(); ++l) {
-    TensorToProto(absl::StrCat("A", l + 1), {m.spec.timesteps, m.sequences, m.a[l].cols()},
-                  m.a[l].data(), m.a[l].size(), p->add_adaptation());
+    TensorToProto(absl::StrCat("A", l + 1),
+                  AdaptationShape(kind, m.spec, m.sequences, m.a[l].cols()), m.a[l].data(),
+                  m.a[l].size(), p->add_adaptation());
   }
   ProvenanceToProto(m, p->mutable_provenance());
   PlanDefaultsToProto(m.plan_defaults, p->mutable_plan_defaults());
@@ -75,18 +91,19 @@ absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
   Model m;
   m.name = p.name();
   m.kind = p.kind();
-  if (m.kind != "glean") return Corrupt(absl::StrCat("kind '", m.kind, "' is not supported"));
-  auto spec = SpecFromProto(p.architecture());
+  auto kind = ParseModelKind(m.kind, "kind");
+  if (!kind.ok()) return Corrupt(absl::StrCat("kind '", m.kind, "' is not supported"));
+  auto spec = SpecFromProto(p.architecture(), *kind);
   if (!spec.ok()) return Corrupt(spec.status().message());
   m.spec = *std::move(spec);
-  const ParamLayout layout(m.spec);
-  if (p.weights_size() != static_cast<int>(layout.slots().size())) {
-    return Corrupt(absl::StrCat(p.weights_size(), " weight tensors; the architecture needs ",
-                                layout.slots().size()));
+  const std::vector<TensorSlot> slots = WeightSlots(*kind, m.spec);
+  if (p.weights_size() != static_cast<int>(slots.size())) {
+    return Corrupt(
+        absl::StrCat(p.weights_size(), " weight tensors; the architecture needs ", slots.size()));
   }
-  m.weights.resize(layout.total());
-  for (size_t i = 0; i < layout.slots().size(); ++i) {
-    const TensorSlot& s = layout.slots()[i];
+  m.weights.resize(slots.back().offset + slots.back().size());
+  for (size_t i = 0; i < slots.size(); ++i) {
+    const TensorSlot& s = slots[i];
     std::vector<int64_t> shape =
         s.name[0] == 'b' ? std::vector<int64_t>{s.cols} : std::vector<int64_t>{s.rows, s.cols};
     RETURN_IF_ERROR(CheckTensor(p.weights(i), s.name, shape));
@@ -97,15 +114,17 @@ absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
   if (m.sequences < 1 || m.sequences > 1000000) {
     return Corrupt(absl::StrCat("provenance.sequences = ", m.sequences, "; need 1..1000000"));
   }
-  if (p.adaptation_size() != m.spec.num_layers()) {
+  const int a_layers = *kind == ModelKind::kFm ? 0 : m.spec.num_layers();
+  if (p.adaptation_size() != a_layers) {
     return Corrupt(absl::StrCat(p.adaptation_size(), " adaptation tensors; the architecture has ",
-                                m.spec.num_layers(), " layers"));
+                                m.spec.num_layers(), " layers",
+                                *kind == ModelKind::kFm ? " and an fm model none" : ""));
   }
-  for (int l = 0; l < m.spec.num_layers(); ++l) {
+  for (int l = 0; l < a_layers; ++l) {
     const int cols = 2 * m.spec.layers[l].z_units;
-    RETURN_IF_ERROR(CheckTensor(p.adaptation(l), absl::StrCat("A", l + 1),
-                                {m.spec.timesteps, m.sequences, cols}));
-    MatR<float> a(m.spec.timesteps * m.sequences, cols);
+    const std::vector<int64_t> shape = AdaptationShape(*kind, m.spec, m.sequences, cols);
+    RETURN_IF_ERROR(CheckTensor(p.adaptation(l), absl::StrCat("A", l + 1), shape));
+    MatR<float> a(shape[0] * m.sequences, cols);
     std::copy(p.adaptation(l).values().begin(), p.adaptation(l).values().end(), a.data());
     m.a.push_back(std::move(a));
   }
@@ -179,7 +198,8 @@ absl::StatusOr<Checkpoint> ParseCheckpoint(absl::string_view bytes) {
   Checkpoint c;
   ASSIGN_OR_RETURN(c.model, ModelFromProto(p.model()));
   TrainOptions options;  // only the shapes matter here; the Adam options come from the config
-  c.state = InitialState(c.model.spec, c.model.sequences, options);
+  c.state = InitialStateFor(ParseModelKind(c.model.kind, "kind").value_or(ModelKind::kGlean),
+                            c.model.spec, c.model.sequences, options);
   c.state.epoch = p.epoch();
   if (c.state.epoch < 0)
     return absl::DataLossError(absl::StrCat("checkpoint: epoch ", c.state.epoch));

@@ -1,5 +1,6 @@
 #include "models/io/train_config.h"
 
+#include <cmath>
 #include <string>
 
 #include "absl/strings/match.h"
@@ -44,7 +45,28 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::strin
   c.text = std::string(text);
   c.name = p.name();
   if (c.name.empty()) return Bad("name is empty");
-  auto spec = SpecFromProto(p.architecture());
+  if (!p.kind().empty()) {
+    auto kind = ParseModelKind(p.kind(), "kind");
+    if (!kind.ok()) return Bad(kind.status().message());
+    c.kind = *kind;
+  }
+  const bool closed_loop = c.kind != ModelKind::kGlean;
+  if (p.has_closed_loop_ratio()) {
+    if (!closed_loop) return Bad("closed_loop_ratio applies to kind 'fm' and 'si' only");
+    if (!(p.closed_loop_ratio() >= 0 && p.closed_loop_ratio() <= 1)) {
+      return Bad(absl::StrCat("closed_loop_ratio = ", p.closed_loop_ratio(), "; need [0, 1]"));
+    }
+    c.options.closed_loop_ratio = p.closed_loop_ratio();
+  }
+  if (p.gradient_clip_norm() != 0) {
+    if (!closed_loop) return Bad("gradient_clip_norm applies to kind 'fm' and 'si' only");
+    if (!(p.gradient_clip_norm() > 0) || !std::isfinite(p.gradient_clip_norm())) {
+      return Bad(absl::StrCat("gradient_clip_norm = ", p.gradient_clip_norm(),
+                              "; need >= 0 (0: no clipping)"));
+    }
+    c.options.gradient_clip_norm = p.gradient_clip_norm();
+  }
+  auto spec = SpecFromProto(p.architecture(), c.kind);
   if (!spec.ok()) return Bad(spec.status().message());
   c.spec = *std::move(spec);
   c.options.learning_rate = p.learning_rate();

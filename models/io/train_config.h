@@ -14,6 +14,7 @@ namespace glean::models {
 
 struct TrainConfig {
   std::string name;
+  ModelKind kind = ModelKind::kGlean;
   NetworkSpec spec;
   TrainOptions options;
   int64_t epochs = 0;

@@ -1,0 +1,386 @@
+#include "models/closed_loop_kernel.h"
+
+#include <cassert>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "models/recurrent_product.h"
+
+namespace glean::models {
+namespace {
+
+// The reference's llog(v) = ln(clip(v, 1e-4, 1e4)), on the reconstruction ratio and on the
+// variances inside the KL; TF's clip passes gradient only inside the range.
+constexpr double kClipLo = 1e-4;
+constexpr double kClipHi = 1e4;
+constexpr double kLogClipLo = -9.210340371976184;  // ln(1e-4)
+constexpr double kLogClipHi = 9.210340371976184;   // ln(1e4)
+
+template <typename A>
+auto InClipRange(const A& v) {
+  return ((v >= typename A::Scalar(kClipLo)) && (v <= typename A::Scalar(kClipHi)))
+      .template cast<typename A::Scalar>();
+}
+
+template <typename A>
+auto ClippedLog(const A& v) {
+  using S = typename A::Scalar;
+  return v.max(S(kClipLo)).min(S(kClipHi)).log();
+}
+
+template <typename S>
+Eigen::Map<const MatR<S>> Tensor(const ClosedLoopLayout& layout, const S* flat, int slot) {
+  const TensorSlot& t = layout.slots()[slot];
+  return Eigen::Map<const MatR<S>>(flat + t.offset, t.rows, t.cols);
+}
+template <typename S>
+Eigen::Map<MatR<S>> Tensor(const ClosedLoopLayout& layout, S* flat, int slot) {
+  const TensorSlot& t = layout.slots()[slot];
+  return Eigen::Map<MatR<S>>(flat + t.offset, t.rows, t.cols);
+}
+
+}  // namespace
+
+int ClosedLoopSteps(ModelKind kind, const NetworkSpec& spec) {
+  return kind == ModelKind::kFm ? spec.timesteps - 1 : spec.timesteps;
+}
+
+ClosedLoopLayout::ClosedLoopLayout(ModelKind kind, const NetworkSpec& spec) {
+  assert(kind != ModelKind::kGlean);
+  const int L = spec.num_layers();
+  w_in_ = Add("Win", spec.codec.channels(), spec.layers[0].neurons);
+  b_in_ = Add("bin", 1, spec.layers[0].neurons);
+  for (int l = 0; l < L; ++l) {
+    const int n = spec.layers[l].neurons;
+    const std::string s = absl::StrCat(l + 1);
+    Layer idx;
+    if (kind == ModelKind::kSi) {
+      idx.Wz = Add("Wz" + s, spec.layers[l].z_units, n);
+      idx.bz = Add("bz" + s, 1, n);
+    }
+    idx.Wcl = Add("Wcl" + s, n, n);
+    idx.bcl = Add("bcl" + s, 1, n);
+    if (l + 1 < L) {
+      idx.Whl = Add("Whl" + s, spec.layers[l + 1].neurons, n);
+      idx.bhl = Add("bhl" + s, 1, n);
+    }
+    idx.Wh = Add("Wh" + s, n, n);
+    idx.bh = Add("bh" + s, 1, n);
+    layers_.push_back(idx);
+  }
+  w_out_ = Add("Wout", spec.layers[0].neurons, spec.codec.channels());
+  b_out_ = Add("bout", 1, spec.codec.channels());
+}
+
+int ClosedLoopLayout::Add(std::string name, int rows, int cols) {
+  slots_.push_back({std::move(name), rows, cols, total_});
+  total_ += rows * cols;
+  return static_cast<int>(slots_.size()) - 1;
+}
+
+template <typename S>
+void ClosedLoopFused<S>::Compute(ModelKind kind, const NetworkSpec& spec,
+                                 const ClosedLoopLayout& layout, const S* w) {
+  const int N = StackedWidth(spec), L = spec.num_layers();
+  const bool si = kind == ModelKind::kSi;
+  forward.setZero(N, N);
+  decay.setZero(N);  // padding units stay 0
+  inv_tau.setZero(N);
+  bias_to_h.setZero(N);
+  z_to_h.resize(si ? L : 0);
+  z_to_u.resize(si ? L : 0);
+  bz_to_h.resize(si ? L : 0);
+  for (int l = 0; l < L; ++l) {
+    const int off = spec.neuron_offset(l), n = spec.layers[l].neurons;
+    const auto& ix = layout.layer(l);
+    const auto Wh = Tensor(layout, w, ix.Wh);
+    const S inv_tau_l = static_cast<S>(1.0 / spec.layers[l].tau);
+    forward.block(off, off, n, n).noalias() = Tensor(layout, w, ix.Wcl) * Wh;
+    RowVecX<S> bias = Tensor(layout, w, ix.bcl).row(0);
+    if (l == 0) {
+      bias += Tensor(layout, w, layout.bin()).row(0);
+      in_to_h.noalias() = Tensor(layout, w, layout.Win()) * Wh;
+      in_to_h *= inv_tau_l;
+    }
+    if (l + 1 < L) {
+      const int up = spec.neuron_offset(l + 1), nu = spec.layers[l + 1].neurons;
+      forward.block(up, off, nu, n).noalias() = Tensor(layout, w, ix.Whl) * Wh;
+      bias += Tensor(layout, w, ix.bhl).row(0);
+    }
+    bias_to_h.segment(off, n) = (bias * Wh + Tensor(layout, w, ix.bh).row(0)) * inv_tau_l;
+    if (si) {
+      z_to_u[l].noalias() = Tensor(layout, w, ix.Wz) * Wh;
+      z_to_h[l] = z_to_u[l] * inv_tau_l;
+      bz_to_h[l] = (Tensor(layout, w, ix.bz).row(0) * Wh) * inv_tau_l;
+    }
+    inv_tau.segment(off, n).setConstant(inv_tau_l);
+    decay.segment(off, n).setConstant(S(1) - inv_tau_l);
+  }
+  forward.array().rowwise() *= inv_tau.array();
+  backward = forward.transpose();
+}
+
+template <typename S>
+ClosedLoopKernel<S>::ClosedLoopKernel(ModelKind kind, const NetworkSpec& spec,
+                                      const ClosedLoopLayout& layout, int rows)
+    : kind_(kind),
+      spec_(spec),
+      layout_(layout),
+      rows_(rows),
+      steps_(ClosedLoopSteps(kind, spec)),
+      L_(spec.num_layers()),
+      N_(StackedWidth(spec)),
+      N1_(spec.layers[0].neurons),
+      C_(spec.codec.channels()) {
+  const int SB = steps_ * rows_;
+  if (kind_ == ModelKind::kSi) {
+    for (int l = 0; l < L_; ++l) {
+      const int z = spec.layers[l].z_units;
+      for (auto* v : {&sq_, &mq_, &z_}) v->emplace_back(z, rows_);
+    }
+  }
+  h_.setZero(SB, N_);
+  d_.setZero(SB, N_);
+  x_.setZero(C_, SB);
+  go_.setZero(C_, SB);
+  gx_.setZero(C_, SB);
+  xin_.setZero(C_, SB);
+  lr_.setZero(C_, rows_);
+  fb_.setZero(C_, rows_);
+  kl_.setZero(L_, rows_);
+  group_a_.setZero(rows_);
+  group_b_.setZero(rows_);
+  group_c_.setZero(rows_);
+  dd_.setZero(N_, N_);
+  loss_.complexity.assign(L_, 0.0);
+  loss_.row_loss.setZero(rows_);
+}
+
+template <typename S>
+void ClosedLoopKernel<S>::Forward(const S* w, const ClosedLoopFused<S>& fused,
+                                  const ClosedLoopInputs<S>& in) {
+  assert(in.rows == rows_);
+  assert(in.given.rows() == C_ && in.given.cols() == steps_ * rows_);
+  const int B = rows_;
+  const bool feedback = (in.feedback.array() != S(0)).any();
+  const auto Wout = Tensor(layout_, w, layout_.Wout());
+  const auto bout = Tensor(layout_, w, layout_.bout());
+
+  // The given inputs' part of h at every step, with the biases.
+  h_.leftCols(N1_).noalias() = in.given.transpose() * fused.in_to_h;
+  h_.rightCols(N_ - N1_).setZero();
+  h_.rowwise() += fused.bias_to_h;
+
+  loss_.row_loss.setZero();
+  loss_.reconstruction = 0;
+  loss_.complexity.assign(L_, 0.0);
+  if (kind_ == ModelKind::kSi) {
+    for (int l = 0; l < L_; ++l) {
+      const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l),
+                n = spec_.layers[l].neurons;
+      sq_[l] = in.a[l].topRows(Z).array().exp();
+      mq_[l] = in.a[l].bottomRows(Z).array().tanh();
+      z_[l].array() = mq_[l].array() + sq_[l].array() * in.eps[l].array();
+      auto h0 = h_.topRows(B).middleCols(off, n);
+      h0.noalias() += z_[l].transpose() * fused.z_to_h[l];
+      h0.rowwise() += fused.bz_to_h[l];
+      // KL(q || N(0, I)) = -kappa / 2 per unit, kappa = 1 + llog(vq) - mu^2 - vq; weighted
+      // w_I (2 / Z) as the PV-RNN's first step.
+      const auto vq = sq_[l].array().square();
+      kl_.row(l) =
+          (S(-0.5) * (S(1) + ClippedLog(vq) - mq_[l].array().square() - vq)).colwise().sum();
+      const RowVecX<S> per_row = static_cast<S>(spec_.w_init * 2.0 / Z) * kl_.row(l);
+      loss_.row_loss += per_row.transpose();
+      loss_.complexity[l] = -static_cast<double>(per_row.sum());
+    }
+  }
+
+  for (int s = 0; s < steps_; ++s) {
+    auto hs = h_.middleRows(s * B, B);
+    if (s > 0) {
+      if (feedback) {
+        fb_.noalias() = in.feedback.asDiagonal() * x_.middleCols((s - 1) * B, B);
+        hs.leftCols(N1_).noalias() += fb_.transpose() * fused.in_to_h;
+      }
+      AddStackedProduct<S>(d_.middleRows((s - 1) * B, B), fused.forward, hs);
+      hs.array() += h_.middleRows((s - 1) * B, B).array().rowwise() * fused.decay.array();
+    }
+    d_.middleRows(s * B, B) = hs.array().tanh();
+    auto o = x_.middleCols(s * B, B);
+    o.noalias() = Wout.transpose() * d_.middleRows(s * B, B).leftCols(N1_).transpose();
+    o.colwise() += bout.row(0).transpose();
+    OutputStep(in, s);
+  }
+}
+
+template <typename S>
+void ClosedLoopKernel<S>::OutputStep(const ClosedLoopInputs<S>& in, int s) {
+  const int B = rows_, r0 = s * B;
+  const bool scored = in.scored[s];
+  if (!scored) go_.middleCols(r0, B).setZero();
+  auto gmax = group_a_.array();
+  auto gsum = group_b_.array();
+  auto rec = group_c_.array();
+  const auto fw = in.frame_weight.segment(r0, B).transpose().array();
+  rec.setZero();
+  for (int j = 0; j < spec_.codec.raw_dims(); ++j) {
+    const int c0 = spec_.codec.offset(j), Q = spec_.codec.dim(j).bins;
+    auto x = x_.block(c0, r0, Q, B).array();
+    auto log_ratio = lr_.block(c0, 0, Q, B).array();
+    auto grad = go_.block(c0, r0, Q, B).array();
+    const auto target = in.weighted_target.block(c0, r0, Q, B).array();
+    const auto log_target = in.log_target.block(c0, r0, Q, B).array();
+    // Softmax over the bins; ln(target / x) = ln target - logit + logsumexp, so that no
+    // logarithm of x is formed.
+    gmax = x.row(0);
+    for (int q = 1; q < Q; ++q) gmax = gmax.max(x.row(q));
+    gsum.setZero();
+    for (int q = 0; q < Q; ++q) {
+      if (scored) log_ratio.row(q) = log_target.row(q) - x.row(q);
+      x.row(q) -= gmax;
+      x.row(q) = x.row(q).exp();
+      gsum += x.row(q);
+    }
+    if (scored) gmax += gsum.log();  // logsumexp
+    gsum = gsum.inverse();
+    for (int q = 0; q < Q; ++q) x.row(q) *= gsum;
+    if (!scored) continue;
+
+    // e = sum target * ln clip(target / x); de/dlogit_q = -t_q [in_q] + x_q sum_q' t_q' [in_q'].
+    gsum.setZero();
+    for (int q = 0; q < Q; ++q) {
+      log_ratio.row(q) += gmax;
+      const auto lr = log_ratio.row(q);
+      const auto weighted = target.row(q) * fw;
+      grad.row(q) = ((lr >= S(kLogClipLo)) && (lr <= S(kLogClipHi))).select(weighted, S(0));
+      rec += weighted * lr.max(S(kLogClipLo)).min(S(kLogClipHi));
+      gsum += grad.row(q);
+    }
+    for (int q = 0; q < Q; ++q) grad.row(q) = x.row(q) * gsum - grad.row(q);
+  }
+  if (!scored) return;
+  loss_.row_loss += group_c_.transpose();
+  loss_.reconstruction += static_cast<double>(group_c_.sum());
+}
+
+template <typename S>
+void ClosedLoopKernel<S>::Backward(const S* w, const ClosedLoopFused<S>& fused,
+                                   const ClosedLoopInputs<S>& in, S* wg,
+                                   std::vector<MatR<S>>* a_grad) {
+  const int B = rows_;
+  const bool feedback = (in.feedback.array() != S(0)).any();
+  const auto Wout = Tensor(layout_, w, layout_.Wout());
+  // h_ becomes dL/dh, step by step from the last: the output (with what the fed-back output
+  // contributes to the next input) and the recurrence.
+  for (int s = steps_ - 1; s >= 0; --s) {
+    auto go = go_.middleCols(s * B, B);
+    if (s + 1 < steps_ && feedback) {
+      // dL/dY_s = alpha dL/dX_{s+1}, through the softmax of each dim:
+      // dL/dlogit_q += y_q (f_q - sum_q' y_q' f_q').
+      fb_.noalias() = in.feedback.asDiagonal() * gx_.middleCols((s + 1) * B, B);
+      auto dot = group_a_.array();
+      for (int j = 0; j < spec_.codec.raw_dims(); ++j) {
+        const int c0 = spec_.codec.offset(j), Q = spec_.codec.dim(j).bins;
+        const auto y = x_.block(c0, s * B, Q, B).array();
+        const auto f = fb_.block(c0, 0, Q, B).array();
+        dot.setZero();
+        for (int q = 0; q < Q; ++q) dot += y.row(q) * f.row(q);
+        auto g = go.block(c0, 0, Q, B).array();
+        for (int q = 0; q < Q; ++q) g.row(q) += y.row(q) * (f.row(q) - dot);
+      }
+    }
+    auto gs = h_.middleRows(s * B, B);
+    gs.leftCols(N1_).noalias() = go.transpose() * Wout.transpose();
+    gs.rightCols(N_ - N1_).setZero();
+    if (s + 1 < steps_) AddStackedProduct<S>(h_.middleRows((s + 1) * B, B), fused.backward, gs);
+    gs.array() *= S(1) - d_.middleRows(s * B, B).array().square();
+    if (s + 1 < steps_)
+      gs.array() += h_.middleRows((s + 1) * B, B).array().rowwise() * fused.decay.array();
+    gx_.middleCols(s * B, B).noalias() = fused.in_to_h * gs.leftCols(N1_).transpose();
+  }
+  h_.array().rowwise() *= fused.inv_tau.array();  // now dU = dL/du
+
+  if (wg != nullptr) AddWeightGradients(w, in, wg);
+
+  if (kind_ != ModelKind::kSi || a_grad == nullptr) return;
+  // dL/dz = dU_0 (Wz Wh)^T, through z = mu + sigma eps to A, plus the KL term's gradient.
+  for (int l = 0; l < L_; ++l) {
+    const int Z = spec_.layers[l].z_units, off = spec_.neuron_offset(l),
+              n = spec_.layers[l].neurons;
+    const MatR<S> dz = fused.z_to_u[l] * h_.topRows(B).middleCols(off, n).transpose();  // [Z, B]
+    const auto sq = sq_[l].array(), mq = mq_[l].array();
+    const auto vq = sq.square();
+    const S c = static_cast<S>(-spec_.w_init / Z);
+    MatR<S>& ga = (*a_grad)[l];
+    ga.topRows(Z).array() =
+        c * (S(2) * InClipRange(vq) - S(2) * vq) + dz.array() * in.eps[l].array() * sq;
+    ga.bottomRows(Z).array() =
+        c * (S(-2) * mq * (S(1) - mq.square())) + dz.array() * (S(1) - mq.square());
+  }
+}
+
+template <typename S>
+void ClosedLoopKernel<S>::AddWeightGradients(const S* w, const ClosedLoopInputs<S>& in, S* wg) {
+  const int B = rows_, m = (steps_ - 1) * B;
+  // The output layer, over every step at once.
+  Tensor(layout_, wg, layout_.Wout()).noalias() += d_.leftCols(N1_).transpose() * go_.transpose();
+  Tensor(layout_, wg, layout_.bout()) += go_.rowwise().sum().transpose();
+  // u = s Wh + bh with s = X Win + [SI, step 0] z Wz + d_{s-1} Wcl + d^{l+1}_{s-1} Whl + biases:
+  // every weight gradient follows from the products of the inputs with dU, summed over steps.
+  xin_ = in.given;
+  if ((in.feedback.array() != S(0)).any() && m > 0)
+    xin_.rightCols(m).noalias() += in.feedback.asDiagonal() * x_.leftCols(m);
+  const MatR<S> x_du = xin_ * h_.leftCols(N1_);  // [C, N1]
+  if (m > 0) {
+    dd_.noalias() = d_.topRows(m).transpose() * h_.bottomRows(m);
+  } else {
+    dd_.setZero();
+  }
+  const RowVecX<S> du_sum = h_.colwise().sum();
+  for (int l = 0; l < L_; ++l) {
+    const int off = spec_.neuron_offset(l), n = spec_.layers[l].neurons;
+    const auto& ix = layout_.layer(l);
+    const auto du = h_.middleCols(off, n);
+    const auto Wh = Tensor(layout_, w, ix.Wh);
+    const auto d_du = dd_.block(off, off, n, n);
+    const RowVecX<S> b_du = du_sum.segment(off, n);
+    RowVecX<S> bias = Tensor(layout_, w, ix.bcl).row(0);
+    auto dWh = Tensor(layout_, wg, ix.Wh);
+    dWh.noalias() += Tensor(layout_, w, ix.Wcl).transpose() * d_du;
+    Tensor(layout_, wg, ix.Wcl).noalias() += d_du * Wh.transpose();
+    const RowVecX<S> db = b_du * Wh.transpose();
+    Tensor(layout_, wg, ix.bcl) += db;
+    if (ix.Whl >= 0) {
+      const int up = spec_.neuron_offset(l + 1), nu = spec_.layers[l + 1].neurons;
+      const auto dup_du = dd_.block(up, off, nu, n);
+      dWh.noalias() += Tensor(layout_, w, ix.Whl).transpose() * dup_du;
+      Tensor(layout_, wg, ix.Whl).noalias() += dup_du * Wh.transpose();
+      Tensor(layout_, wg, ix.bhl) += db;
+      bias += Tensor(layout_, w, ix.bhl).row(0);
+    }
+    if (l == 0) {
+      dWh.noalias() += Tensor(layout_, w, layout_.Win()).transpose() * x_du;
+      Tensor(layout_, wg, layout_.Win()).noalias() += x_du * Wh.transpose();
+      Tensor(layout_, wg, layout_.bin()) += db;
+      bias += Tensor(layout_, w, layout_.bin()).row(0);
+    }
+    if (ix.Wz >= 0) {
+      const auto du0 = du.topRows(B);
+      const MatR<S> z_du = z_[l] * du0;  // [Z, n]
+      const RowVecX<S> du0_sum = du0.colwise().sum();
+      dWh.noalias() += Tensor(layout_, w, ix.Wz).transpose() * z_du;
+      dWh.noalias() += Tensor(layout_, w, ix.bz).transpose() * du0_sum;
+      Tensor(layout_, wg, ix.Wz).noalias() += z_du * Wh.transpose();
+      Tensor(layout_, wg, ix.bz) += du0_sum * Wh.transpose();
+    }
+    dWh.noalias() += bias.transpose() * b_du;
+    Tensor(layout_, wg, ix.bh) += b_du;
+  }
+}
+
+template struct ClosedLoopFused<float>;
+template struct ClosedLoopFused<double>;
+template class ClosedLoopKernel<float>;
+template class ClosedLoopKernel<double>;
+
+}  // namespace glean::models

@@ -1,0 +1,98 @@
+// Training the baseline models FM and SI (the paper's sec. 3.3): every epoch is one full-batch
+// step over all sequences in the partially closed loop of closed_loop_kernel.h, each input
+// X = r Y + (1 - r) ground truth in the encoded space (r = TrainOptions::closed_loop_ratio, the
+// paper's 0.9), the reconstruction loss of the PV-RNN (pvrnn-reference.md sec. 3.1: KL of the
+// softmax outputs with clipping, / C, error-signal dropout when configured), for SI plus the
+// weighted KL of the initial latent, and TF1-form Adam (sec. 4) on the weights and, for SI, on
+// the per-sequence A of the initial latent. With gradient_clip_norm > 0 every gradient (weights
+// and A together) is scaled by clip / max(global norm, clip), as TF's clip_by_global_norm.
+#ifndef GLEAN_MODELS_CLOSED_LOOP_TRAINER_H_
+#define GLEAN_MODELS_CLOSED_LOOP_TRAINER_H_
+
+#include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "base/thread_pool.h"
+#include "models/closed_loop_kernel.h"
+#include "models/network_spec.h"
+#include "models/trainer.h"
+
+namespace glean::models {
+
+// Glorot-normal kernels (as the PV-RNN's InitialState), zero biases and, for SI, zero A
+// ([sequences, 2 Z_l] per layer), all from `seed`. REQUIRES: kind is kFm or kSi.
+TrainingState ClosedLoopInitialState(ModelKind kind, const NetworkSpec& spec, int sequences,
+                                     const TrainOptions& options);
+
+// The epoch-independent inputs of the sequences [first, first + rows): the targets of every step
+// (FM: frame s + 1, SI: frame s), the given parts of the inputs (FM: frame 0 whole at s = 0, then
+// (1 - r) frame s; SI: 0 at s = 0, then (1 - r) frame s - 1) and the feedback r on every channel;
+// SI's A and noise get their shapes. `targets` per sequence the encoded [T, C] sequence.
+template <typename S>
+void SetTrainingInputs(ModelKind kind, const NetworkSpec& spec, double closed_loop_ratio,
+                       const std::vector<MatR<double>>& targets, int first, int rows,
+                       ClosedLoopInputs<S>* in);
+
+// The draws of one epoch for those rows of `total`: the frame weights (1 / C, error-signal
+// dropout when training) and SI's posterior noise.
+template <typename S>
+void SetEpochDraws(ModelKind kind, const NetworkSpec& spec, const TrainOptions& options, int first,
+                   int total, uint64_t epoch, bool train, ClosedLoopInputs<S>* in);
+
+// Scales every group (pointer, size) by clip / max(norm, clip) when clip > 0; returns the global
+// L2 norm before scaling (accumulated in double, in group order).
+template <typename S>
+double ClipByGlobalNorm(double clip, const std::vector<std::pair<S*, Eigen::Index>>& groups);
+
+// Owns the state and the per-shard workspaces; not thread-safe (one caller drives it).
+class ClosedLoopTrainer : public EpochTrainer {
+ public:
+  // `targets`: per sequence, the encoded [T, C] training sequence. Takes `state` as the start (a
+  // fresh ClosedLoopInitialState or a restored checkpoint); checks that its shapes fit.
+  static absl::StatusOr<std::unique_ptr<ClosedLoopTrainer>> Create(
+      ModelKind kind, const NetworkSpec& spec, const TrainOptions& options,
+      const std::vector<MatR<double>>& targets, TrainingState state);
+
+  EpochLoss RunEpoch() override;
+  EpochLoss Evaluate() override;
+  const TrainingState& state() const override { return state_; }
+
+  // Of the last RunEpoch: the global gradient norm before clipping, and the gradients Adam got
+  // (after clipping): the weights (flat) and, for SI, A per layer [sequences, 2 Z_l].
+  double last_gradient_norm() const { return last_norm_; }
+  const VecX<float>& weight_gradient() const { return weight_grad_; }
+  const std::vector<MatR<float>>& a_gradient() const { return a_grad_; }
+
+ private:
+  ClosedLoopTrainer(ModelKind kind, const NetworkSpec& spec, const TrainOptions& options,
+                    TrainingState state, int sequences);
+  EpochLoss Pass(bool train);
+
+  struct Shard {
+    int first = 0;
+    ClosedLoopInputs<float> inputs;
+    std::unique_ptr<ClosedLoopKernel<float>> kernel;
+    VecX<float> weight_grad;
+    std::vector<MatR<float>> a_grad;  // SI, per layer [2Z, B]
+  };
+
+  ModelKind kind_;
+  NetworkSpec spec_;
+  ClosedLoopLayout layout_;
+  TrainOptions options_;
+  TrainingState state_;
+  int sequences_;
+  std::vector<Shard> shards_;
+  ClosedLoopFused<float> fused_;
+  std::unique_ptr<ThreadPool> pool_;
+  VecX<float> weight_grad_;
+  std::vector<MatR<float>> a_grad_;
+  double last_norm_ = 0;
+};
+
+}  // namespace glean::models
+
+#endif  // GLEAN_MODELS_CLOSED_LOOP_TRAINER_H_
