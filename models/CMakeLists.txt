@@ -31,6 +31,8 @@ add_subdirectory(io)
 if(GLEAN_BUILD_TESTS)
   add_executable(models_test
     closed_loop_gradient_test.cc
+    closed_loop_planner_test.cc
+    closed_loop_trainer_test.cc
     codec_test.cc
     csv_test.cc
     dataset_test.cc

@@ -4,6 +4,8 @@
 
 #include "glean/v1/model.pb.h"
 #include "gtest/gtest.h"
+#include "models/closed_loop_test_data.h"
+#include "models/closed_loop_trainer.h"
 #include "models/reference_specs.h"
 #include "models/trainer.h"
 
@@ -97,6 +99,95 @@ TEST(ModelFileTest, RejectsInconsistentFiles) {
   glean::v1::Model no_layers = p;
   no_layers.mutable_architecture()->clear_layers();
   ExpectDataLoss(ParseModel(no_layers.SerializeAsString()), "layers is empty");
+}
+
+Model SmallClosedLoopModel(ModelKind kind) {
+  Model m;
+  m.name = std::string("small_") + ModelKindName(kind);
+  m.kind = ModelKindName(kind);
+  m.spec = SmallClosedLoopSpec(kind);
+  m.sequences = 5;
+  TrainOptions options;
+  options.seed = 2;
+  TrainingState s = ClosedLoopInitialState(kind, m.spec, m.sequences, options);
+  m.weights.assign(s.weights.data(), s.weights.data() + s.weights.size());
+  for (MatR<float>& a : s.a) a.setRandom();
+  m.a = s.a;
+  m.provenance.final_kld = {0.1, 0.2, 0.3};
+  return m;
+}
+
+TEST(ModelFileTest, RoundTripsFmAndSiModels) {
+  for (ModelKind kind : {ModelKind::kFm, ModelKind::kSi}) {
+    const Model m = SmallClosedLoopModel(kind);
+    auto back = ParseModel(SerializeModel(m));
+    ASSERT_TRUE(back.ok()) << back.status();
+    EXPECT_EQ(back->kind, m.kind);
+    EXPECT_EQ(back->weights, m.weights);
+    EXPECT_EQ(back->sequences, 5);
+    EXPECT_EQ(back->spec.goal_dims, m.spec.goal_dims);
+    EXPECT_EQ(back->spec.layers[0].z_units, kind == ModelKind::kSi ? 12 : 0);
+    ASSERT_EQ(back->a.size(), kind == ModelKind::kSi ? 3u : 0u);
+    for (size_t l = 0; l < m.a.size(); ++l) EXPECT_EQ(back->a[l], m.a[l]);
+    EXPECT_EQ(SerializeModel(*back), SerializeModel(m));
+  }
+  glean::v1::Model p;
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallClosedLoopModel(ModelKind::kSi))));
+  EXPECT_EQ(p.weights(0).name(), "Win");
+  EXPECT_EQ(p.weights(2).name(), "Wz1");
+  EXPECT_EQ(p.adaptation(0).shape(0), 1);  // the initial latent only
+  EXPECT_EQ(p.adaptation(0).shape(2), 24);
+}
+
+TEST(ModelFileTest, RejectsInconsistentFmAndSiFiles) {
+  glean::v1::Model si;
+  ASSERT_TRUE(si.ParseFromString(SerializeModel(SmallClosedLoopModel(ModelKind::kSi))));
+  glean::v1::Model fm;
+  ASSERT_TRUE(fm.ParseFromString(SerializeModel(SmallClosedLoopModel(ModelKind::kFm))));
+
+  glean::v1::Model unknown = fm;
+  unknown.set_kind("lstm");
+  ExpectDataLoss(ParseModel(unknown.SerializeAsString()), "kind 'lstm'");
+
+  // The same weights read as another kind do not fit.
+  glean::v1::Model as_si = fm;
+  as_si.set_kind("si");
+  ExpectDataLoss(ParseModel(as_si.SerializeAsString()), "z_units = 0");
+  glean::v1::Model as_glean = si;
+  as_glean.set_kind("glean");
+  ExpectDataLoss(ParseModel(as_glean.SerializeAsString()), "weight tensors");
+
+  glean::v1::Model fm_with_a = fm;
+  *fm_with_a.add_adaptation() = si.adaptation(0);
+  ExpectDataLoss(ParseModel(fm_with_a.SerializeAsString()), "an fm model none");
+
+  glean::v1::Model si_a_over_time = si;
+  si_a_over_time.mutable_adaptation(1)->set_shape(0, 12);
+  ExpectDataLoss(ParseModel(si_a_over_time.SerializeAsString()), "'A2' has shape");
+
+  glean::v1::Model fm_no_goal = fm;
+  fm_no_goal.mutable_architecture()->clear_goal_dims();
+  ExpectDataLoss(ParseModel(fm_no_goal.SerializeAsString()), "goal_dims");
+}
+
+TEST(CheckpointTest, RoundTripsAnSiCheckpoint) {
+  const Model m = SmallClosedLoopModel(ModelKind::kSi);
+  TrainOptions options;
+  TrainingState s = ClosedLoopInitialState(ModelKind::kSi, m.spec, m.sequences, options);
+  s.weights = Eigen::Map<const VecX<float>>(m.weights.data(), m.weights.size());
+  s.a = m.a;
+  s.epoch = 3;
+  VecX<float> g = VecX<float>::Ones(s.a_adam.size());
+  VecX<float> a_flat = VecX<float>::Zero(s.a_adam.size());
+  s.a_adam.Step(a_flat.data(), g.data());
+  auto back = ParseCheckpoint(SerializeCheckpoint(m, s));
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->model.kind, "si");
+  EXPECT_EQ(back->state.epoch, 3);
+  EXPECT_EQ(back->state.a_adam.step(), 1);
+  EXPECT_EQ(back->state.a_adam.m(), s.a_adam.m());
+  ASSERT_EQ(back->state.a.size(), 3u);
+  EXPECT_EQ(back->state.a[2], m.a[2]);
 }
 
 TEST(CheckpointTest, RoundTripsTheOptimiserState) {

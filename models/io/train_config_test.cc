@@ -64,9 +64,76 @@ TEST(TrainConfigTest, ReportsTextFormatErrorsWithTheirPosition) {
   ExpectInvalid(With("epochs: 100", "epoch_count: 100"), "epoch_count");
 }
 
+// The small FM network of the closed-loop tests as a config; each test edits it.
+const std::string kFm =
+    "name: \"tiny_fm\"\n"
+    "kind: \"fm\"\n"
+    "architecture {\n"
+    "  layers { neurons: 12 tau: 2 }\n"
+    "  layers { neurons: 8 tau: 4 }\n"
+    "  timesteps: 12\n"
+    "  dims { name: \"motor\" min: 0 max: 1 sigma: 0.01 bins: 10 }\n"
+    "  dims { name: \"follow\" min: 0 max: 1 sigma: 0.01 bins: 10 }\n"
+    "  goal_dims: [1]\n"
+    "}\n"
+    "learning_rate: 0.001\n"
+    "closed_loop_ratio: 0.8\n"
+    "epochs: 100\n"
+    "train_data: \"data.npy\"\n";
+
+std::string Edit(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(TrainConfigTest, ParsesTheModelKindAndItsOptions) {
+  auto c = ParseTrainConfig(kFm, "/cfg");
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_EQ(c->kind, ModelKind::kFm);
+  EXPECT_EQ(c->options.closed_loop_ratio, 0.8);
+  EXPECT_EQ(c->options.gradient_clip_norm, 0);
+  auto glean = ParseTrainConfig(kValid, "/cfg");
+  EXPECT_EQ(glean->kind, ModelKind::kGlean);
+  auto unset = ParseTrainConfig(Edit(kFm, "closed_loop_ratio: 0.8\n", ""), "/cfg");
+  ASSERT_TRUE(unset.ok()) << unset.status();
+  EXPECT_EQ(unset->options.closed_loop_ratio, 0.9);
+  auto teacher = ParseTrainConfig(Edit(kFm, "0.8", "0"), "/cfg");  // explicit 0 is kept
+  ASSERT_TRUE(teacher.ok()) << teacher.status();
+  EXPECT_EQ(teacher->options.closed_loop_ratio, 0);
+  auto si =
+      ParseTrainConfig(Edit(Edit(Edit(kFm, "kind: \"fm\"", "kind: \"si\" gradient_clip_norm: 50"),
+                                 "neurons: 12 tau: 2", "neurons: 12 z_units: 12 tau: 2"),
+                            "neurons: 8 tau: 4", "neurons: 8 z_units: 8 tau: 4"),
+                       "/cfg");
+  ASSERT_TRUE(si.ok()) << si.status();
+  EXPECT_EQ(si->kind, ModelKind::kSi);
+  EXPECT_EQ(si->options.gradient_clip_norm, 50);
+}
+
+TEST(TrainConfigTest, RejectsBadFmAndSiFieldsNamingThem) {
+  ExpectInvalid(Edit(kFm, "kind: \"fm\"", "kind: \"rnn\""), "kind = 'rnn'");
+  ExpectInvalid(Edit(kFm, "0.8", "1.5"), "closed_loop_ratio = 1.5");
+  ExpectInvalid(Edit(kFm, "closed_loop_ratio: 0.8", "gradient_clip_norm: -1"),
+                "gradient_clip_norm = -1");
+  ExpectInvalid(With("dropout: 0.5", "dropout: 0.5 closed_loop_ratio: 0.9"),
+                "closed_loop_ratio applies to kind 'fm' and 'si' only");
+  ExpectInvalid(With("dropout: 0.5", "dropout: 0.5 gradient_clip_norm: 50"),
+                "gradient_clip_norm applies to kind 'fm' and 'si' only");
+  ExpectInvalid(Edit(kFm, "neurons: 8 tau: 4", "neurons: 8 z_units: 2 tau: 4"),
+                "layer 2 z_units = 2; an fm model has none");
+  ExpectInvalid(Edit(kFm, "  goal_dims: [1]\n", ""), "goal_dims");
+  ExpectInvalid(Edit(kFm, "timesteps: 12", "timesteps: 12 w_init: 0.1"), "w_init = 0.1");
+  ExpectInvalid(Edit(kFm, "kind: \"fm\"", "kind: \"si\""), "layer 1 z_units = 0");
+  ExpectInvalid(Edit(Edit(Edit(kFm, "kind: \"fm\"", "kind: \"si\""), "neurons: 12 tau: 2",
+                          "neurons: 12 z_units: 12 tau: 2 meta_prior: 0.01"),
+                     "neurons: 8 tau: 4", "neurons: 8 z_units: 8 tau: 4"),
+                "layer 1 meta_prior = 0.01");
+}
+
 TEST(TrainConfigTest, ShippedConfigsParse) {
   for (const char* name : {"branching_weak", "branching_intermediate", "branching_strong",
-                           "arm_weak", "arm_intermediate", "arm_strong"}) {
+                           "arm_weak", "arm_intermediate", "arm_strong", "arm_fm", "arm_si"}) {
     auto c =
         ReadTrainConfig(std::string(GLEAN_SOURCE_DIR "/models/configs/") + name + ".textproto");
     ASSERT_TRUE(c.ok()) << name << ": " << c.status();
@@ -77,6 +144,18 @@ TEST(TrainConfigTest, ShippedConfigsParse) {
   EXPECT_EQ(arm->spec.codec.channels(), 170);
   EXPECT_EQ(arm->spec.goal_dims.size(), 9u);
   EXPECT_EQ(arm->plan_defaults.candidates, 120);
+  auto fm = ReadTrainConfig(GLEAN_SOURCE_DIR "/models/configs/arm_fm.textproto");
+  EXPECT_EQ(fm->kind, ModelKind::kFm);
+  EXPECT_EQ(fm->epochs, 100000);
+  EXPECT_EQ(fm->spec.codec.channels(), 170);
+  EXPECT_EQ(fm->options.closed_loop_ratio, 0.9);
+  EXPECT_EQ(fm->train_data, arm->train_data);
+  auto si = ReadTrainConfig(GLEAN_SOURCE_DIR "/models/configs/arm_si.textproto");
+  EXPECT_EQ(si->kind, ModelKind::kSi);
+  EXPECT_EQ(si->spec.layers[0].z_units, 30);
+  EXPECT_EQ(si->spec.layers[2].z_units, 10);
+  EXPECT_EQ(si->options.gradient_clip_norm, 50);
+  EXPECT_EQ(si->spec.goal_dims.size(), 9u);
 }
 
 }  // namespace
