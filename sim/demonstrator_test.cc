@@ -19,6 +19,7 @@ TEST(DemonstratorTest, EveryTaskSucceedsWithTheReferenceTiming) {
     EXPECT_TRUE(r.success) << ReportToText(r);
     EXPECT_LT(r.placement_error_cm, 1.0);
     EXPECT_TRUE(r.failures.empty()) << ReportToText(r);
+    EXPECT_EQ(r.solver_messages, 0);
     ASSERT_EQ(r.grasps.size(), 1u);
     EXPECT_EQ(r.grasps[0].block, TaskByIndex(t).block);
     // Grasp and end of the movement where the reference data has them (frames 19-29, 53-74).

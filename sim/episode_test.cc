@@ -6,6 +6,7 @@
 #include "base/counter_rng.h"
 #include "gtest/gtest.h"
 #include "sim/demonstrator.h"
+#include "sim/ik.h"
 #include "tests/testing/status_testing.h"
 
 namespace glean::sim {
@@ -138,6 +139,65 @@ TEST_F(EpisodeTest, PressingAClosedGripperOntoABlockEndsInAReport) {
     EXPECT_NEAR(r->frames(k, BlockXyzDim(0) + 2), r->frames(0, BlockXyzDim(0) + 2), 0.1)
         << "frame " << k;
   }
+}
+
+TEST_F(EpisodeTest, GraspingTheOtherBlockIsNamed) {
+  Scene other_task = scene_;
+  other_task.task = Task{1, 0};  // the plan grasps block 0
+  absl::StatusOr<EpisodeReport> r = ExecutePlan(arm_, other_task, demo_.frames, EpisodeOptions());
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_FALSE(r->success);
+  EXPECT_TRUE(Has(*r, FailureKind::kWrongBlock)) << ReportToText(*r);
+  EXPECT_TRUE(r->blocks[0].on_disc);  // block 0 is on disc 0 all the same
+}
+
+// A plan sweeping the closed gripper through block 1 at `height_cm` above the table, from 8 cm in
+// front of it to 8 cm behind it, solved by IK frame by frame.
+FrameMatrix SweepPlan(const ArmModel& arm, const Scene& scene, double height_cm) {
+  FrameMatrix plan(kPlanFrames, kFrameDims);
+  plan.setZero();
+  IkOptions ik;
+  ik.rest_rad = DegToRad(arm.home_deg());
+  JointVector q = ik.rest_rad;
+  const Pose home = arm.GripperPose(q);
+  const Eigen::Vector2d b = scene.block_xy_cm[1] / 100;
+  const double z = (Table().top_z_cm + height_cm) / 100;
+  const Eigen::Vector3d start(b.x() - 0.08, b.y(), z), end(b.x() + 0.08, b.y(), z);
+  for (int k = 0; k < kPlanFrames; ++k) {
+    Pose target;
+    target.rotation = home.rotation;
+    const Eigen::Vector3d above_start = start + Eigen::Vector3d(0, 0, 0.08);
+    if (k < 20) {  // over to 8 cm above the start, in front of the block
+      target.position_m = home.position_m + (k / 19.0) * (above_start - home.position_m);
+    } else if (k < 30) {  // down
+      target.position_m = above_start + ((k - 19) / 10.0) * (start - above_start);
+    } else {  // through the block
+      target.position_m = start + std::min(1.0, (k - 30) / 30.0) * (end - start);
+    }
+    q = SolveIk(arm, target, q, ik).q_rad;
+    plan.row(k).head<kJoints>() = RadToDeg(q).transpose();
+    plan(k, kGripperDim) = 0;
+  }
+  return plan;
+}
+
+TEST_F(EpisodeTest, SweepingThroughABlockPushesItAndSaysSo) {
+  // Low (fingertips 1 cm over the table): the block slides ahead of the fingers.
+  absl::StatusOr<EpisodeReport> r =
+      ExecutePlan(arm_, scene_, SweepPlan(arm_, scene_, 3.0), EpisodeOptions());
+  ASSERT_TRUE(r.ok()) << r.status();
+  ExpectFinite(*r);
+  EXPECT_TRUE(Has(*r, FailureKind::kDisturbed)) << ReportToText(*r);
+  EXPECT_GT(r->blocks[1].position_cm.x() - scene_.block_xy_cm[1].x(), 5);
+  EXPECT_FALSE(Has(*r, FailureKind::kUnstable)) << ReportToText(*r);
+  EXPECT_TRUE(r->grasps.empty());
+  // High (fingertips 1 cm under the block's top): pushed too, or tipped.
+  r = ExecutePlan(arm_, scene_, SweepPlan(arm_, scene_, 6.0), EpisodeOptions());
+  ASSERT_TRUE(r.ok()) << r.status();
+  ExpectFinite(*r);
+  EXPECT_TRUE(Has(*r, FailureKind::kKnockedOver) || Has(*r, FailureKind::kDisturbed))
+      << ReportToText(*r);
+  EXPECT_FALSE(Has(*r, FailureKind::kUnstable)) << ReportToText(*r);
 }
 
 TEST_F(EpisodeTest, WildPlansNeverExplode) {

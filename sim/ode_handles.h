@@ -13,13 +13,19 @@
 
 #include <ode/ode.h>
 
+#include <cstdint>
 #include <memory>
 
 namespace glean::sim {
 
 // Initialises ODE once per process and allocates its data for the calling thread once per
-// thread (released when the thread exits). Thread-safe.
+// thread (released when the thread exits). Thread-safe. It also routes ODE's informational
+// messages (e.g. "LCP internal error" on a degenerate contact set, after which ODE carries on)
+// away from stderr into a per-thread count.
 void EnsureOdeThread();
+
+// ODE messages seen on this thread so far.
+int64_t OdeMessageCount();
 
 struct OdeThreadingDeleter {
   void operator()(dxThreadingImplementation* t) const { dThreadingFreeImplementation(t); }

@@ -50,6 +50,7 @@ EpisodeReport ScoreEpisode(const Scene& scene, const Simulation& sim, double fra
   r.task = scene.task;
   r.simulated_time_s = static_cast<double>(sim.steps()) * sim.dt_s();
   r.physics_steps = sim.steps();
+  r.solver_messages = sim.solver_messages();
   const TableSpec& t = Table();
   std::array<bool, kBlocks> grasped{};
   for (const GraspEvent& g : sim.grasps()) {
@@ -161,9 +162,9 @@ EpisodeReport ScoreEpisode(const Scene& scene, const Simulation& sim, double fra
 std::string ReportToText(const EpisodeReport& r) {
   std::string s = absl::StrFormat(
       "task block %d disc %d\nsuccess %d\nplacement_error_cm %.17g\nsimulated_time_s %.17g\n"
-      "physics_steps %d\n",
+      "physics_steps %d\nsolver_messages %d\n",
       r.task.block, r.task.disc, r.success ? 1 : 0, r.placement_error_cm, r.simulated_time_s,
-      r.physics_steps);
+      r.physics_steps, r.solver_messages);
   for (int b = 0; b < kBlocks; ++b) {
     const BlockOutcome& o = r.blocks[b];
     absl::StrAppendFormat(&s,

@@ -72,6 +72,7 @@ struct EpisodeReport {
   FrameMatrix frames;  // every executed frame (17 dims) when asked for, else empty
   double simulated_time_s = 0;
   int64_t physics_steps = 0;
+  int64_t solver_messages = 0;  // ODE's "LCP internal error" and the like; not failures
 };
 
 // Scores the simulation's present state against the scene. `frame_duration_s` and

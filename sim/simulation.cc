@@ -72,6 +72,7 @@ absl::StatusOr<std::unique_ptr<Simulation>> Simulation::Create(const ArmModel& a
 
 Simulation::Simulation(const ArmModel& arm, const Scene& scene, double dt_s)
     : arm_(arm), dt_s_(dt_s), width_m_(arm.gripper().open_width_m) {
+  ode_messages_at_start_ = OdeMessageCount();
   servo_.q_rad = DegToRad(arm_.home_deg());
   frames_ = arm_.Frames(servo_.q_rad);
   const TableSpec& t = Table();

@@ -96,6 +96,8 @@ class Simulation {
   // such steps.
   double first_block_stall_s(int b) const { return first_block_stall_s_[b]; }
   int64_t block_stall_steps(int b) const { return block_stall_steps_[b]; }
+  // ODE solver messages during this simulation (a degenerate contact set; ODE carries on).
+  int64_t solver_messages() const { return OdeMessageCount() - ode_messages_at_start_; }
   // (time, block) of every step where a block's state was insane and was restored.
   const std::vector<std::pair<double, int>>& unstable_events() const { return unstable_; }
 
@@ -151,6 +153,7 @@ class Simulation {
   double first_table_stall_s_ = -1;
   int64_t table_stall_steps_ = 0;
   std::vector<std::pair<double, int>> unstable_;
+  int64_t ode_messages_at_start_ = 0;
   std::array<double, kBlocks> first_block_stall_s_ = {-1, -1};
   std::array<int64_t, kBlocks> block_stall_steps_ = {0, 0};
 };
