@@ -200,6 +200,30 @@ TEST_F(EpisodeTest, SweepingThroughABlockPushesItAndSaysSo) {
   EXPECT_FALSE(Has(*r, FailureKind::kUnstable)) << ReportToText(*r);
 }
 
+TEST_F(EpisodeTest, PlansOffByACentimetreAndAHalfStillPlaceTheBlock) {
+  // Planned for the block 1.5 cm off: along the fingers the block is carried with that offset;
+  // across them the closing fingers centre it.
+  for (int axis = 0; axis < 2; ++axis) {
+    Scene planned = scene_;
+    planned.block_xy_cm[0][axis] -= 1.5;
+    absl::StatusOr<Demonstration> d = Demonstrate(arm_, planned, DemoOptions());
+    ASSERT_TRUE(d.ok()) << d.status();
+    absl::StatusOr<EpisodeReport> r = ExecutePlan(arm_, scene_, d->frames, EpisodeOptions());
+    ASSERT_TRUE(r.ok()) << r.status();
+    EXPECT_TRUE(r->success) << "axis " << axis << "\n" << ReportToText(*r);
+    EXPECT_NEAR(r->placement_error_cm, axis == 0 ? 1.5 : 0, 0.3) << "axis " << axis;
+  }
+  // 2.5 cm off across the fingers, a fingertip comes down on the block's top.
+  Scene planned = scene_;
+  planned.block_xy_cm[0].y() -= 2.5;
+  absl::StatusOr<Demonstration> d = Demonstrate(arm_, planned, DemoOptions());
+  ASSERT_TRUE(d.ok()) << d.status();
+  absl::StatusOr<EpisodeReport> r = ExecutePlan(arm_, scene_, d->frames, EpisodeOptions());
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_FALSE(r->success);
+  EXPECT_TRUE(Has(*r, FailureKind::kHitBlock)) << ReportToText(*r);
+}
+
 TEST_F(EpisodeTest, WildPlansNeverExplode) {
   const CounterRng rng(5, 9);
   for (uint64_t trial = 0; trial < 3; ++trial) {
