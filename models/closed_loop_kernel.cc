@@ -28,6 +28,55 @@ auto ClippedLog(const A& v) {
   return v.max(S(kClipLo)).min(S(kClipHi)).log();
 }
 
+// Bin q of every dim, rows q, Q + q, ..., of the columns [c0, c0 + n) of a [D*Q, cols] row-major
+// matrix, as a [D, n] array.
+template <typename S>
+using BinView = Eigen::Map<ArrayR<S>, 0, Eigen::OuterStride<>>;
+template <typename S>
+using ConstBinView = Eigen::Map<const ArrayR<S>, 0, Eigen::OuterStride<>>;
+template <typename S>
+BinView<S> Bins(MatR<S>& m, int q, int Q, int c0, int n) {
+  const Eigen::Index cols = m.cols();
+  return BinView<S>(m.data() + q * cols + c0, m.rows() / Q, n, Eigen::OuterStride<>(Q * cols));
+}
+template <typename S>
+ConstBinView<S> Bins(const MatR<S>& m, int q, int Q, int c0, int n) {
+  const Eigen::Index cols = m.cols();
+  return ConstBinView<S>(m.data() + q * cols + c0, m.rows() / Q, n, Eigen::OuterStride<>(Q * cols));
+}
+
+// out[i, 0:32] += sum_c lhs[c, i] m[c, 0:32] for i < rows: lhs is [C, rows] with row stride
+// `lhs_stride` (a block of a [C, S*B] matrix), m is [C, 32] contiguous, out rows have stride
+// `out_stride`. Four rows of out are held in registers across the sum over c, which runs in the
+// same order for every row. Eigen's GEMM would repack m at every step.
+template <typename S>
+void AddLhsTransposedProduct32(const S* lhs, Eigen::Index lhs_stride, int C, int rows, const S* m,
+                               S* out, Eigen::Index out_stride) {
+  using Row = Eigen::Matrix<S, 1, 32>;
+  int i = 0;
+  for (; i + 4 <= rows; i += 4) {
+    Row a0 = Row::Zero(), a1 = Row::Zero(), a2 = Row::Zero(), a3 = Row::Zero();
+    for (int c = 0; c < C; ++c) {
+      const Eigen::Map<const Row> mc(m + c * 32);
+      const S* l = lhs + c * lhs_stride + i;
+      a0.noalias() += l[0] * mc;
+      a1.noalias() += l[1] * mc;
+      a2.noalias() += l[2] * mc;
+      a3.noalias() += l[3] * mc;
+    }
+    Eigen::Map<Row>(out + i * out_stride) += a0;
+    Eigen::Map<Row>(out + (i + 1) * out_stride) += a1;
+    Eigen::Map<Row>(out + (i + 2) * out_stride) += a2;
+    Eigen::Map<Row>(out + (i + 3) * out_stride) += a3;
+  }
+  for (; i < rows; ++i) {
+    Row a = Row::Zero();
+    for (int c = 0; c < C; ++c)
+      a.noalias() += lhs[c * lhs_stride + i] * Eigen::Map<const Row>(m + c * 32);
+    Eigen::Map<Row>(out + i * out_stride) += a;
+  }
+}
+
 template <typename S>
 Eigen::Map<const MatR<S>> Tensor(const ClosedLoopLayout& layout, const S* flat, int slot) {
   const TensorSlot& t = layout.slots()[slot];
@@ -118,6 +167,13 @@ void ClosedLoopFused<S>::Compute(ModelKind kind, const NetworkSpec& spec,
   }
   forward.array().rowwise() *= inv_tau.array();
   backward = forward.transpose();
+  const int C = spec.codec.channels(), N1 = spec.layers[0].neurons;
+  if (N1 <= 32) {
+    in_to_h32.setZero(C, 32);
+    in_to_h32.leftCols(N1) = in_to_h;
+    out_t32.setZero(C, 32);
+    out_t32.leftCols(N1) = Tensor(layout, w, layout.Wout()).transpose();
+  }
 }
 
 template <typename S>
@@ -131,7 +187,10 @@ ClosedLoopKernel<S>::ClosedLoopKernel(ModelKind kind, const NetworkSpec& spec,
       L_(spec.num_layers()),
       N_(StackedWidth(spec)),
       N1_(spec.layers[0].neurons),
-      C_(spec.codec.channels()) {
+      C_(spec.codec.channels()),
+      D_(spec.codec.raw_dims()),
+      Q_(spec.codec.dim(0).bins) {
+  assert(spec.codec.uniform_bins());
   const int SB = steps_ * rows_;
   if (kind_ == ModelKind::kSi) {
     for (int l = 0; l < L_; ++l) {
@@ -145,12 +204,13 @@ ClosedLoopKernel<S>::ClosedLoopKernel(ModelKind kind, const NetworkSpec& spec,
   go_.setZero(C_, SB);
   gx_.setZero(C_, SB);
   xin_.setZero(C_, SB);
-  lr_.setZero(C_, rows_);
+  lr_.setZero(C_, SB);
+  lse_.setZero(D_, SB);
   fb_.setZero(C_, rows_);
   kl_.setZero(L_, rows_);
-  group_a_.setZero(rows_);
-  group_b_.setZero(rows_);
-  group_c_.setZero(rows_);
+  group_a_.setZero(D_, SB);
+  group_b_.setZero(D_, SB);
+  column_rec_.setZero(SB);
   dd_.setZero(N_, N_);
   loss_.complexity.assign(L_, 0.0);
   loss_.row_loss.setZero(rows_);
@@ -172,7 +232,6 @@ void ClosedLoopKernel<S>::Forward(const S* w, const ClosedLoopFused<S>& fused,
   h_.rowwise() += fused.bias_to_h;
 
   loss_.row_loss.setZero();
-  loss_.reconstruction = 0;
   loss_.complexity.assign(L_, 0.0);
   if (kind_ == ModelKind::kSi) {
     for (int l = 0; l < L_; ++l) {
@@ -200,7 +259,12 @@ void ClosedLoopKernel<S>::Forward(const S* w, const ClosedLoopFused<S>& fused,
     if (s > 0) {
       if (feedback) {
         fb_.noalias() = in.feedback.asDiagonal() * x_.middleCols((s - 1) * B, B);
-        hs.leftCols(N1_).noalias() += fb_.transpose() * fused.in_to_h;
+        if (N1_ <= 32) {  // the padding columns add 0 to layer 2's units
+          AddLhsTransposedProduct32(fb_.data(), fb_.cols(), C_, B, fused.in_to_h32.data(),
+                                    hs.data(), h_.cols());
+        } else {
+          hs.leftCols(N1_).noalias() += fb_.transpose() * fused.in_to_h;
+        }
       }
       AddStackedProduct<S>(d_.middleRows((s - 1) * B, B), fused.forward, hs);
       hs.array() += h_.middleRows((s - 1) * B, B).array().rowwise() * fused.decay.array();
@@ -211,56 +275,74 @@ void ClosedLoopKernel<S>::Forward(const S* w, const ClosedLoopFused<S>& fused,
     o.colwise() += bout.row(0).transpose();
     OutputStep(in, s);
   }
+
+  // The loss on runs of consecutive scored steps.
+  column_rec_.setZero();
+  for (int s = 0; s < steps_;) {
+    int e = s;
+    while (e < steps_ && in.scored[e] == in.scored[s]) ++e;
+    if (in.scored[s]) {
+      OutputLoss(in, s * B, (e - s) * B);
+    } else {
+      go_.middleCols(s * B, (e - s) * B).setZero();
+    }
+    s = e;
+  }
+  Eigen::Map<const MatR<S>> rec_steps(column_rec_.data(), steps_, B);
+  const RowVecX<S> rec_rows = rec_steps.colwise().sum();
+  loss_.row_loss += rec_rows.transpose();
+  loss_.reconstruction = static_cast<double>(rec_rows.sum());
 }
 
 template <typename S>
 void ClosedLoopKernel<S>::OutputStep(const ClosedLoopInputs<S>& in, int s) {
-  const int B = rows_, r0 = s * B;
-  const bool scored = in.scored[s];
-  if (!scored) go_.middleCols(r0, B).setZero();
-  auto gmax = group_a_.array();
-  auto gsum = group_b_.array();
-  auto rec = group_c_.array();
-  const auto fw = in.frame_weight.segment(r0, B).transpose().array();
-  rec.setZero();
-  for (int j = 0; j < spec_.codec.raw_dims(); ++j) {
-    const int c0 = spec_.codec.offset(j), Q = spec_.codec.dim(j).bins;
-    auto x = x_.block(c0, r0, Q, B).array();
-    auto log_ratio = lr_.block(c0, 0, Q, B).array();
-    auto grad = go_.block(c0, r0, Q, B).array();
-    const auto target = in.weighted_target.block(c0, r0, Q, B).array();
-    const auto log_target = in.log_target.block(c0, r0, Q, B).array();
-    // Softmax over the bins; ln(target / x) = ln target - logit + logsumexp, so that no
-    // logarithm of x is formed.
-    gmax = x.row(0);
-    for (int q = 1; q < Q; ++q) gmax = gmax.max(x.row(q));
-    gsum.setZero();
-    for (int q = 0; q < Q; ++q) {
-      if (scored) log_ratio.row(q) = log_target.row(q) - x.row(q);
-      x.row(q) -= gmax;
-      x.row(q) = x.row(q).exp();
-      gsum += x.row(q);
-    }
-    if (scored) gmax += gsum.log();  // logsumexp
-    gsum = gsum.inverse();
-    for (int q = 0; q < Q; ++q) x.row(q) *= gsum;
-    if (!scored) continue;
-
-    // e = sum target * ln clip(target / x); de/dlogit_q = -t_q [in_q] + x_q sum_q' t_q' [in_q'].
-    gsum.setZero();
-    for (int q = 0; q < Q; ++q) {
-      log_ratio.row(q) += gmax;
-      const auto lr = log_ratio.row(q);
-      const auto weighted = target.row(q) * fw;
-      grad.row(q) = ((lr >= S(kLogClipLo)) && (lr <= S(kLogClipHi))).select(weighted, S(0));
-      rec += weighted * lr.max(S(kLogClipLo)).min(S(kLogClipHi));
-      gsum += grad.row(q);
-    }
-    for (int q = 0; q < Q; ++q) grad.row(q) = x.row(q) * gsum - grad.row(q);
+  const int B = rows_, r0 = s * B, Q = Q_;
+  // Softmax over the bins of every dim at once; ln(target / x) = ln target - logit + logsumexp
+  // later, so that no logarithm of x is formed.
+  auto gmax = group_a_.leftCols(B);
+  auto gsum = group_b_.leftCols(B);
+  gmax = Bins(x_, 0, Q, r0, B);
+  for (int q = 1; q < Q; ++q) gmax = gmax.max(Bins(x_, q, Q, r0, B));
+  if (in.scored[s]) {
+    for (int q = 0; q < Q; ++q)
+      Bins(lr_, q, Q, r0, B) = Bins(in.log_target, q, Q, r0, B) - Bins(x_, q, Q, r0, B);
   }
-  if (!scored) return;
-  loss_.row_loss += group_c_.transpose();
-  loss_.reconstruction += static_cast<double>(group_c_.sum());
+  gsum.setZero();
+  for (int q = 0; q < Q; ++q) {
+    auto x = Bins(x_, q, Q, r0, B);
+    x = (x - gmax).exp();
+    gsum += x;
+  }
+  lse_.middleCols(r0, B) = gmax + gsum.log();
+  gsum = gsum.inverse();
+  for (int q = 0; q < Q; ++q) Bins(x_, q, Q, r0, B) *= gsum;
+}
+
+template <typename S>
+void ClosedLoopKernel<S>::OutputLoss(const ClosedLoopInputs<S>& in, int r0, int n) {
+  const int Q = Q_;
+  // e = sum target * ln clip(target / x); the gradient passes only where the ratio is unclipped:
+  // de/dlogit_q = -t_q [in_q] + x_q sum_q' t_q' [in_q'].
+  auto gsum = group_a_.leftCols(n);
+  auto rec = group_b_.leftCols(n);
+  const auto fw = in.frame_weight.segment(r0, n).transpose().array();
+  const auto lse = lse_.middleCols(r0, n);
+  gsum.setZero();
+  rec.setZero();
+  for (int q = 0; q < Q; ++q) {
+    auto lr = Bins(lr_, q, Q, r0, n);
+    lr += lse;
+    const auto weighted = Bins(in.weighted_target, q, Q, r0, n).rowwise() * fw;
+    auto grad = Bins(go_, q, Q, r0, n);
+    grad = ((lr >= S(kLogClipLo)) && (lr <= S(kLogClipHi))).select(weighted, S(0));
+    rec += weighted * lr.max(S(kLogClipLo)).min(S(kLogClipHi));
+    gsum += grad;
+  }
+  for (int q = 0; q < Q; ++q) {
+    auto grad = Bins(go_, q, Q, r0, n);
+    grad = Bins(x_, q, Q, r0, n) * gsum - grad;
+  }
+  column_rec_.segment(r0, n) = rec.colwise().sum().matrix();
 }
 
 template <typename S>
@@ -278,20 +360,21 @@ void ClosedLoopKernel<S>::Backward(const S* w, const ClosedLoopFused<S>& fused,
       // dL/dY_s = alpha dL/dX_{s+1}, through the softmax of each dim:
       // dL/dlogit_q += y_q (f_q - sum_q' y_q' f_q').
       fb_.noalias() = in.feedback.asDiagonal() * gx_.middleCols((s + 1) * B, B);
-      auto dot = group_a_.array();
-      for (int j = 0; j < spec_.codec.raw_dims(); ++j) {
-        const int c0 = spec_.codec.offset(j), Q = spec_.codec.dim(j).bins;
-        const auto y = x_.block(c0, s * B, Q, B).array();
-        const auto f = fb_.block(c0, 0, Q, B).array();
-        dot.setZero();
-        for (int q = 0; q < Q; ++q) dot += y.row(q) * f.row(q);
-        auto g = go.block(c0, 0, Q, B).array();
-        for (int q = 0; q < Q; ++q) g.row(q) += y.row(q) * (f.row(q) - dot);
+      auto dot = group_a_.leftCols(B);
+      dot.setZero();
+      for (int q = 0; q < Q_; ++q) dot += Bins(x_, q, Q_, s * B, B) * Bins(fb_, q, Q_, 0, B);
+      for (int q = 0; q < Q_; ++q) {
+        Bins(go_, q, Q_, s * B, B) += Bins(x_, q, Q_, s * B, B) * (Bins(fb_, q, Q_, 0, B) - dot);
       }
     }
     auto gs = h_.middleRows(s * B, B);
-    gs.leftCols(N1_).noalias() = go.transpose() * Wout.transpose();
-    gs.rightCols(N_ - N1_).setZero();
+    gs.setZero();
+    if (N1_ <= 32) {
+      AddLhsTransposedProduct32(go.data(), go_.cols(), C_, B, fused.out_t32.data(), gs.data(),
+                                h_.cols());
+    } else {
+      gs.leftCols(N1_).noalias() = go.transpose() * Wout.transpose();
+    }
     if (s + 1 < steps_) AddStackedProduct<S>(h_.middleRows((s + 1) * B, B), fused.backward, gs);
     gs.array() *= S(1) - d_.middleRows(s * B, B).array().square();
     if (s + 1 < steps_)

@@ -81,6 +81,9 @@ struct ClosedLoopFused {
   RowVecX<S> inv_tau;
   RowVecX<S> bias_to_h;  // [N]: ((bcl + bhl + [l = 1] bin) Wh + bh) / tau, every step
   MatR<S> in_to_h;       // [C, N1]: Win Wh1 / tau1
+  // When N1 <= 32: in_to_h and Wout^T with their columns padded to 32 with zeros, [C, 32], for
+  // the per-step products with fixed-width rows.
+  MatR<S> in_to_h32, out_t32;
   // SI, per layer: Wz Wh / tau [Z, N_l], Wz Wh [Z, N_l], bz Wh / tau [N_l] (step 0 only).
   std::vector<MatR<S>> z_to_h, z_to_u;
   std::vector<RowVecX<S>> bz_to_h;
@@ -110,7 +113,12 @@ void SetClosedLoopTarget(ClosedLoopInputs<S>* in, int c, int r, S value) {
   in->log_target(c, r) = value > 0 ? std::log(value) : S(0);
 }
 
+template <typename S>
+using ArrayR = Eigen::Array<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 // Workspace and results of one shard. Owned by one thread at a time; not thread-safe.
+// REQUIRES: every dim has the same number of bins Q, so that bin q of every dim (rows q, Q + q,
+// ...) is one strided [D, columns] view and the per-dim softmax runs on D rows at once.
 template <typename S>
 class ClosedLoopKernel {
  public:
@@ -140,26 +148,31 @@ class ClosedLoopKernel {
   const MatR<S>& kl() const { return kl_; }
 
  private:
-  // The softmax of step s's logits in x_, and its loss and logit gradient (into go_) if scored.
+  // The softmax of step s's logits in x_ (with the logsumexp and, if scored, ln(target) - logit
+  // kept for the loss).
   void OutputStep(const ClosedLoopInputs<S>& in, int s);
+  // The loss and its logit gradient (into go_) on the columns [r0, r0 + n) of scored steps.
+  void OutputLoss(const ClosedLoopInputs<S>& in, int r0, int n);
   void AddWeightGradients(const S* weights, const ClosedLoopInputs<S>& in, S* weight_grad);
 
   const ModelKind kind_;
   const NetworkSpec& spec_;
   const ClosedLoopLayout& layout_;
-  int rows_, steps_, L_, N_, N1_, C_;
-  std::vector<MatR<S>> sq_, mq_, z_;        // SI, per layer [Z, B]
-  MatR<S> h_;                               // [S*B, N]; dL/dh, then dL/du, in Backward
-  MatR<S> d_;                               // [S*B, N]
-  MatR<S> x_;                               // [C, S*B] softmax outputs Y
-  MatR<S> go_;                              // [C, S*B] dL/dlogits
-  MatR<S> gx_;                              // [C, S*B] dL/dX
-  MatR<S> lr_;                              // [C, B] scratch: ln(target / Y)
-  MatR<S> fb_;                              // [C, B] scratch: the fed-back part of an input
-  MatR<S> xin_;                             // [C, S*B] scratch: the inputs X, for dWin
-  MatR<S> kl_;                              // [L, B]
-  RowVecX<S> group_a_, group_b_, group_c_;  // [B]
-  MatR<S> dd_;                              // [N, N]
+  int rows_, steps_, L_, N_, N1_, C_, D_, Q_;
+  std::vector<MatR<S>> sq_, mq_, z_;  // SI, per layer [Z, B]
+  MatR<S> h_;                         // [S*B, N]; dL/dh, then dL/du, in Backward
+  MatR<S> d_;                         // [S*B, N]
+  MatR<S> x_;                         // [C, S*B] softmax outputs Y
+  MatR<S> go_;                        // [C, S*B] dL/dlogits
+  MatR<S> gx_;                        // [C, S*B] dL/dX
+  MatR<S> lr_;                        // [C, S*B] ln(target / Y) on scored steps
+  ArrayR<S> lse_;                     // [D, S*B] logsumexp of every dim's logits
+  MatR<S> fb_;                        // [C, B] scratch: the fed-back part of an input
+  MatR<S> xin_;                       // [C, S*B] scratch: the inputs X, for dWin
+  MatR<S> kl_;                        // [L, B]
+  ArrayR<S> group_a_, group_b_;       // [D, S*B] scratch, one value per dim and column
+  RowVecX<S> column_rec_;             // [S*B] reconstruction per column
+  MatR<S> dd_;                        // [N, N]
   ShardLoss<S> loss_;
 };
 

@@ -103,6 +103,11 @@ absl::Status NetworkSpec::Validate(ModelKind kind) const {
     }
     in_goal[g] = true;
   }
+  if (kind != ModelKind::kGlean && !codec.uniform_bins()) {
+    return absl::InvalidArgumentError(absl::StrCat("architecture: every dim of an ",
+                                                   ModelKindName(kind),
+                                                   " model must have the same number of bins"));
+  }
   if (kind == ModelKind::kFm) {
     if (w_init != 0) {
       return absl::InvalidArgumentError(
