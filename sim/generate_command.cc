@@ -10,37 +10,41 @@
 
 namespace glean::sim {
 
+absl::StatusOr<GeneratedSequence> GenerateSequence(const ArmModel& arm, uint64_t seed, int split,
+                                                   int index, const DemoOptions& demo,
+                                                   int* rejected) {
+  const Task task = TaskByIndex(index);
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const uint64_t scene_seed =
+        Mix64(Mix64(Mix64(seed) ^ static_cast<uint64_t>(split)) ^ Mix64(index * 64 + attempt));
+    ASSIGN_OR_RETURN(Scene scene, SampleScene(arm, scene_seed, task));
+    absl::StatusOr<Demonstration> d = Demonstrate(arm, scene, demo);
+    if (!d.ok() && d.status().code() != absl::StatusCode::kFailedPrecondition) return d.status();
+    if (!d.ok() || !d->report.success) {
+      ++*rejected;
+      continue;
+    }
+    GeneratedSequence g;
+    g.sequence.scene = scene;
+    g.sequence.scene_seed = scene_seed;
+    g.sequence.grasp_frame = d->grasp_frame;
+    g.sequence.last_moving_frame = d->last_moving_frame;
+    g.sequence.frames = std::move(d->frames);
+    g.report = std::move(d->report);
+    return g;
+  }
+  return absl::InternalError(
+      absl::StrCat("split ", split, " sequence ", index, ": 20 scenes in a row failed"));
+}
+
 absl::StatusOr<std::vector<ArmSequence>> GenerateSplit(const ArmModel& arm, uint64_t seed,
                                                        int split, int count,
                                                        const DemoOptions& demo, int* rejected) {
   std::vector<ArmSequence> out;
   const absl::Time start = absl::Now();
   for (int i = 0; i < count; ++i) {
-    const Task task = TaskByIndex(i);
-    bool done = false;
-    for (int attempt = 0; attempt < 20 && !done; ++attempt) {
-      const uint64_t scene_seed =
-          Mix64(Mix64(Mix64(seed) ^ static_cast<uint64_t>(split)) ^ Mix64(i * 64 + attempt));
-      ASSIGN_OR_RETURN(Scene scene, SampleScene(arm, scene_seed, task));
-      absl::StatusOr<Demonstration> d = Demonstrate(arm, scene, demo);
-      if (!d.ok() && d.status().code() != absl::StatusCode::kFailedPrecondition) return d.status();
-      if (!d.ok() || !d->report.success) {
-        ++*rejected;
-        continue;
-      }
-      ArmSequence s;
-      s.scene = scene;
-      s.scene_seed = scene_seed;
-      s.grasp_frame = d->grasp_frame;
-      s.last_moving_frame = d->last_moving_frame;
-      s.frames = std::move(d->frames);
-      out.push_back(std::move(s));
-      done = true;
-    }
-    if (!done) {
-      return absl::InternalError(
-          absl::StrCat("split ", split, " sequence ", i, ": 20 scenes in a row failed"));
-    }
+    ASSIGN_OR_RETURN(GeneratedSequence g, GenerateSequence(arm, seed, split, i, demo, rejected));
+    out.push_back(std::move(g.sequence));
     if ((i + 1) % 10 == 0 || i + 1 == count) {
       const double s = absl::ToDoubleSeconds(absl::Now() - start);
       std::fprintf(stderr, "%s: %d/%d demonstrations, %.1f/s, %d scenes redrawn\n",

@@ -22,6 +22,19 @@ struct GenerateCommand {
   DemoOptions demo;
 };
 
+// One demonstration and its own execution's report.
+struct GeneratedSequence {
+  ArmSequence sequence;
+  EpisodeReport report;
+};
+
+// Sequence `index` of split `split` (0 train, 1 test) from `seed`: the task TaskByIndex(index),
+// the scene seed a hash of (seed, split, index, attempt), redrawn with the next attempt (at most
+// 20) while the demonstration fails; `rejected` counts the redraws. Deterministic.
+absl::StatusOr<GeneratedSequence> GenerateSequence(const ArmModel& arm, uint64_t seed, int split,
+                                                   int index, const DemoOptions& demo,
+                                                   int* rejected);
+
 // `count` demonstrations of split `split` (0 train, 1 test) from `seed`, the tasks cycling
 // through TaskByIndex(0..3). Sequence i's scene seed is a hash of (seed, split, i, attempt); a
 // scene whose demonstration fails is redrawn with the next attempt (at most 20). `rejected`

@@ -10,9 +10,11 @@
 #include "absl/flags/usage.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "absl/time/time.h"
 #include "sim/generate_command.h"
 #include "sim/render_command.h"
 #include "sim/replay_command.h"
+#include "sim/service/sim_daemon.h"
 
 ABSL_FLAG(int, train, 120, "generate: training demonstrations");
 ABSL_FLAG(int, test, 20, "generate: test demonstrations");
@@ -23,7 +25,18 @@ ABSL_FLAG(std::string, split, "train", "render: train or test");
 ABSL_FLAG(int, index, 0, "render: the sequence to execute and draw");
 ABSL_FLAG(bool, through_codec, false,
           "replay: pass each plan through the arm codec (encode, decode by expectation) first");
-ABSL_FLAG(double, frame_duration_s, 0.1, "generate, replay, render: seconds per plan frame");
+ABSL_FLAG(double, frame_duration_s, 0.1,
+          "generate, replay, render, serve: seconds per plan frame (serve: the default)");
+ABSL_FLAG(std::string, host, "0.0.0.0", "serve: address the gRPC service listens on");
+ABSL_FLAG(int, port, 50052, "serve: gRPC port (0: any free port)");
+ABSL_FLAG(std::string, metrics_address, "127.0.0.1:9465",
+          "serve: host:port of the Prometheus /metrics endpoint (port 0: any free port)");
+ABSL_FLAG(int, episode_threads, 0, "serve: episodes run at once (0: the cores)");
+ABSL_FLAG(int, queue_capacity, 256, "serve: requests that may wait for an episode thread");
+ABSL_FLAG(absl::Duration, drain_timeout, absl::Seconds(20),
+          "serve: on SIGTERM/SIGINT, how long queued episodes may still run");
+ABSL_FLAG(std::string, port_file, "",
+          "serve: once serving, write 'grpc_port=N' and 'metrics_port=N' lines to this file");
 
 namespace {
 
@@ -68,6 +81,20 @@ const std::vector<Subcommand>& Commands() {
          c.out_path = absl::GetFlag(FLAGS_out);
          c.episode = EpisodeFromFlags();
          return glean::sim::RunRender(c);
+       }},
+      {"serve", "[--port 50052] [--metrics_address 127.0.0.1:9465] [--episode_threads N]",
+       [] {
+         glean::sim::SimDaemonOptions o;
+         o.host = absl::GetFlag(FLAGS_host);
+         o.port = absl::GetFlag(FLAGS_port);
+         o.metrics_address = absl::GetFlag(FLAGS_metrics_address);
+         o.episode_threads = absl::GetFlag(FLAGS_episode_threads);
+         o.queue_capacity = absl::GetFlag(FLAGS_queue_capacity);
+         o.drain_timeout = absl::GetFlag(FLAGS_drain_timeout);
+         o.port_file = absl::GetFlag(FLAGS_port_file);
+         o.service.demo.episode = EpisodeFromFlags();
+         o.version = GLEAN_VERSION;
+         return glean::sim::RunServe(o);
        }},
   };
   return commands;

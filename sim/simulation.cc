@@ -268,6 +268,20 @@ Probes GripperProbes(const GripperSpec& g, const Pose& gp, double width_m, bool 
 }  // namespace
 
 int Simulation::PressedBlock(const ChainFrames& next, double next_width_m) const {
+  // Every probe lies within 0.075 m of the gripper centre and a block within 0.045 m of its
+  // centre: blocks farther than kNear from the gripper, now and next, cannot be pressed.
+  constexpr double kNear = 0.16;
+  std::array<bool, kBlocks> near{};
+  bool any = false;
+  for (int b = 0; b < kBlocks; ++b) {
+    if (b == held_block_) continue;
+    const dReal* p = dBodyGetPosition(block_bodies_[b].get());
+    const Eigen::Vector3d c(p[0], p[1], p[2]);
+    near[b] = (frames_.gripper.position_m - c).norm() < kNear ||
+              (next.gripper.position_m - c).norm() < kNear;
+    any = any || near[b];
+  }
+  if (!any) return -1;
   const GripperSpec& g = arm_.gripper();
   const bool holding = held_block_ >= 0;
   const Probes now =
@@ -277,7 +291,7 @@ int Simulation::PressedBlock(const ChainFrames& next, double next_width_m) const
   // A point over the top face may come down to clearance_m above it, and no nearer.
   const double h = kBlockSizeCm / 200, clearance_m = 0.0005;
   for (int b = 0; b < kBlocks; ++b) {
-    if (b == held_block_) continue;
+    if (!near[b]) continue;
     const BlockState s = block(b);
     // The block's face nearest to up, and the two axes across it.
     int up = 0;
