@@ -37,9 +37,12 @@ target_link_libraries(glean_sim_tool
          absl::str_format absl::time
   PRIVATE glean::warnings)
 
+add_subdirectory(service)
+
 add_executable(glean-sim sim_main.cc)
-target_link_libraries(glean-sim PRIVATE glean_sim_tool absl::flags absl::flags_parse
-                      glean::warnings)
+target_link_libraries(glean-sim PRIVATE glean_sim_tool glean_sim_service absl::flags
+                      absl::flags_parse glean::warnings)
+target_compile_definitions(glean-sim PRIVATE GLEAN_VERSION="${PROJECT_VERSION}")
 
 if(GLEAN_BUILD_TESTS)
   add_executable(sim_test

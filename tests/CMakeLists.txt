@@ -35,3 +35,15 @@ set_tests_properties(planner_api_python PROPERTIES TIMEOUT 300)
 
 # docker/: compose and Prometheus configs validated by docker-compose and promtool.
 add_test(NAME docker_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_config_test.sh)
+
+# glean-sim serve on loopback, through the client library.
+if(GLEAN_BUILD_SIM)
+  add_executable(sim_service_test sim_service_test.cc)
+  target_link_libraries(sim_service_test PRIVATE glean::client glean::grpc_services glean::models
+                        glean::base glean::warnings GTest::gtest_main)
+  target_compile_definitions(sim_service_test PRIVATE
+    GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(sim_service_test glean-sim)
+  gtest_discover_tests(sim_service_test PROPERTIES TIMEOUT 300)
+endif()

@@ -1,0 +1,46 @@
+// glean-sim's Prometheus metrics and the HTTP endpoint that serves them.
+#ifndef GLEAN_SIM_SERVICE_SIM_METRICS_H_
+#define GLEAN_SIM_SERVICE_SIM_METRICS_H_
+
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "prometheus/counter.h"
+#include "prometheus/exposer.h"
+#include "prometheus/family.h"
+#include "prometheus/gauge.h"
+#include "prometheus/histogram.h"
+#include "prometheus/registry.h"
+
+namespace glean::sim {
+
+// Episodes by outcome ("success", "failure", "invalid_argument", "resource_exhausted", ...),
+// their duration, demonstrations generated, queue length. Thread-safe; owned by glean-sim's main.
+class SimMetrics {
+ public:
+  explicit SimMetrics(const std::string& version);
+
+  std::shared_ptr<prometheus::Registry> registry() { return registry_; }
+
+  void EpisodeEnded(const std::string& outcome);
+  void EpisodeRan(double wall_s, double simulated_s);
+  void DemonstrationsGenerated(int count);
+  void SetQueueLength(int jobs);
+
+ private:
+  std::shared_ptr<prometheus::Registry> registry_;
+  prometheus::Family<prometheus::Counter>& episodes_;
+  prometheus::Histogram& duration_;
+  prometheus::Counter& simulated_;
+  prometheus::Counter& demonstrations_;
+  prometheus::Gauge& queue_length_;
+};
+
+// Serves the registry on http://<address>/metrics; port 0 picks a free port.
+absl::StatusOr<std::unique_ptr<prometheus::Exposer>> StartSimMetricsEndpoint(
+    const std::string& address, const std::shared_ptr<prometheus::Registry>& registry);
+
+}  // namespace glean::sim
+
+#endif  // GLEAN_SIM_SERVICE_SIM_METRICS_H_

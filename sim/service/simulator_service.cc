@@ -1,0 +1,170 @@
+#include "sim/service/simulator_service.h"
+
+#include <cstdio>
+#include <utility>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/clock.h"
+#include "sim/generate_command.h"
+#include "sim/service/simulator_proto.h"
+
+namespace glean::sim {
+namespace {
+
+std::string OutcomeLabel(absl::StatusCode code) {
+  return absl::AsciiStrToLower(absl::StatusCodeToString(code));
+}
+
+// The stream of one GenerateDemonstrations call. The generating job (a queue thread) writes one
+// event at a time and waits for it to complete, so at most one write is in flight and a slow
+// reader slows the job rather than filling memory. Deletes itself in OnDone.
+class DemonstrationStream final : public grpc::ServerWriteReactor<glean::v1::DemonstrationEvent> {
+ public:
+  // Blocks until the write is done; false when the client is gone.
+  bool Write(glean::v1::DemonstrationEvent event) {
+    {
+      absl::MutexLock lock(&mu_);
+      if (cancelled_) return false;
+      event_ = std::move(event);
+      write_done_ = false;
+    }
+    StartWrite(&event_);
+    absl::MutexLock lock(&mu_);
+    mu_.Await(absl::Condition(&write_done_));
+    return write_ok_ && !cancelled_;
+  }
+  bool cancelled() {
+    absl::MutexLock lock(&mu_);
+    return cancelled_;
+  }
+
+  void OnWriteDone(bool ok) override {
+    absl::MutexLock lock(&mu_);
+    write_ok_ = ok;
+    write_done_ = true;
+  }
+  void OnCancel() override {
+    absl::MutexLock lock(&mu_);
+    cancelled_ = true;
+  }
+  void OnDone() override { delete this; }
+
+ private:
+  absl::Mutex mu_;
+  glean::v1::DemonstrationEvent event_;
+  bool write_done_ ABSL_GUARDED_BY(mu_) = true;
+  bool write_ok_ ABSL_GUARDED_BY(mu_) = true;
+  bool cancelled_ ABSL_GUARDED_BY(mu_) = false;
+};
+
+}  // namespace
+
+SimulatorService::SimulatorService(WorkQueue* queue, SimMetrics* metrics, SimServiceOptions options)
+    : queue_(queue), metrics_(metrics), options_(std::move(options)) {}
+
+grpc::ServerUnaryReactor* SimulatorService::Describe(grpc::CallbackServerContext* context,
+                                                     const glean::v1::DescribeRequest*,
+                                                     glean::v1::SimulatorDescription* response) {
+  DescribeToProto(arm_, options_.demo.episode, response);
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  reactor->Finish(grpc::Status::OK);
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* SimulatorService::ExecutePlan(
+    grpc::CallbackServerContext* context, const glean::v1::ExecutePlanRequest* request,
+    glean::v1::EpisodeReport* response) {
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  auto reject = [&](const absl::Status& status) {
+    metrics_->EpisodeEnded(OutcomeLabel(status.code()));
+    reactor->Finish(ToGrpcStatus(status));
+    return reactor;
+  };
+  if (shutting_down_.load()) return reject(absl::UnavailableError("glean-sim is shutting down"));
+  EpisodeOptions options = options_.demo.episode;
+  if (request->frame_duration_s() != 0) options.frame_duration_s = request->frame_duration_s();
+  options.record_frames = request->record_frames();
+  if (absl::Status valid = ValidateEpisodeOptions(options); !valid.ok()) {
+    return reject(absl::InvalidArgumentError(absl::StrCat("frame_duration_s: ", valid.message())));
+  }
+  absl::StatusOr<Scene> scene = SceneFromProto(request->scene());
+  if (!scene.ok()) return reject(scene.status());
+  absl::StatusOr<FrameMatrix> plan = PlanFromProto(arm_, request->plan(), options);
+  if (!plan.ok()) return reject(plan.status());
+  absl::StatusOr<int> queued = queue_->Submit(
+      [this, reactor, response, scene = *std::move(scene), plan = *std::move(plan), options] {
+        const absl::Time start = absl::Now();
+        absl::StatusOr<EpisodeReport> report = sim::ExecutePlan(arm_, scene, plan, options);
+        const double wall_s = absl::ToDoubleSeconds(absl::Now() - start);
+        if (!report.ok()) {
+          metrics_->EpisodeEnded(OutcomeLabel(report.status().code()));
+          reactor->Finish(ToGrpcStatus(report.status()));
+          return;
+        }
+        ReportToProto(*report, response);
+        response->set_wall_time_s(wall_s);
+        metrics_->EpisodeRan(wall_s, report->simulated_time_s);
+        metrics_->EpisodeEnded(report->success ? "success" : "failure");
+        metrics_->SetQueueLength(queue_->queued());
+        reactor->Finish(grpc::Status::OK);
+      });
+  if (!queued.ok()) return reject(queued.status());
+  metrics_->SetQueueLength(queue_->queued());
+  return reactor;
+}
+
+grpc::ServerWriteReactor<glean::v1::DemonstrationEvent>* SimulatorService::GenerateDemonstrations(
+    grpc::CallbackServerContext* context, const glean::v1::GenerateDemonstrationsRequest* request) {
+  auto* stream = new DemonstrationStream();
+  const int count = request->count();
+  if (count < 1 || count > options_.max_demonstrations) {
+    stream->Finish(ToGrpcStatus(absl::InvalidArgumentError(
+        absl::StrCat("count = ", count, "; need 1..", options_.max_demonstrations))));
+    return stream;
+  }
+  if (shutting_down_.load()) {
+    stream->Finish(ToGrpcStatus(absl::UnavailableError("glean-sim is shutting down")));
+    return stream;
+  }
+  const uint64_t seed = request->seed();
+  absl::StatusOr<int> queued = queue_->Submit([this, stream, count, seed] {
+    absl::Status status;
+    for (int i = 0; i < count && status.ok(); ++i) {
+      if (shutting_down_.load()) {
+        status = absl::UnavailableError(
+            absl::StrCat("glean-sim is shutting down; ", i, " of ", count, " were sent"));
+        break;
+      }
+      int rejected = 0;
+      absl::StatusOr<GeneratedSequence> generated =
+          GenerateSequence(arm_, seed, /*split=*/0, i, options_.demo, &rejected);
+      if (!generated.ok()) {
+        status = generated.status();
+        break;
+      }
+      const ArmSequence* sequence = &generated->sequence;
+      glean::v1::DemonstrationEvent event;
+      glean::v1::Demonstration* d = event.mutable_demonstration();
+      d->set_index(i);
+      SceneToProto(sequence->scene, d->mutable_scene());
+      FramesToProto(sequence->frames, d->mutable_trajectory());
+      d->set_grasp_frame(sequence->grasp_frame);
+      d->set_last_moving_frame(sequence->last_moving_frame);
+      ReportToProto(generated->report, d->mutable_report());
+      metrics_->DemonstrationsGenerated(1);
+      glean::v1::DemonstrationEvent progress;
+      progress.mutable_progress()->set_done(i + 1);
+      progress.mutable_progress()->set_total(count);
+      if (!stream->Write(std::move(event)) || !stream->Write(std::move(progress))) {
+        status = absl::CancelledError(absl::StrCat("the client left after ", i + 1, " of ", count));
+      }
+    }
+    stream->Finish(ToGrpcStatus(status));
+  });
+  if (!queued.ok()) stream->Finish(ToGrpcStatus(queued.status()));
+  return stream;
+}
+
+}  // namespace glean::sim

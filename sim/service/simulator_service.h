@@ -1,0 +1,51 @@
+// glean.v1.Simulator: the description, plan execution and streamed demonstrations. Reactors
+// only validate and schedule; episodes run on a WorkQueue whose threads the simulator owns.
+#ifndef GLEAN_SIM_SERVICE_SIMULATOR_SERVICE_H_
+#define GLEAN_SIM_SERVICE_SIMULATOR_SERVICE_H_
+
+#include <atomic>
+#include <cstdint>
+
+#include "base/work_queue.h"
+#include "glean/v1/simulator.grpc.pb.h"
+#include "sim/arm_model.h"
+#include "sim/demonstrator.h"
+#include "sim/episode.h"
+#include "sim/service/sim_metrics.h"
+
+namespace glean::sim {
+
+struct SimServiceOptions {
+  DemoOptions demo;               // demo.episode also sets how plans are executed
+  int max_demonstrations = 5000;  // per GenerateDemonstrations request
+};
+
+// Thread-safe. Owned by glean-sim's main; the queue and the metrics must outlive it.
+class SimulatorService final : public glean::v1::Simulator::CallbackService {
+ public:
+  SimulatorService(WorkQueue* queue, SimMetrics* metrics, SimServiceOptions options);
+
+  grpc::ServerUnaryReactor* Describe(grpc::CallbackServerContext* context,
+                                     const glean::v1::DescribeRequest* request,
+                                     glean::v1::SimulatorDescription* response) override;
+  grpc::ServerUnaryReactor* ExecutePlan(grpc::CallbackServerContext* context,
+                                        const glean::v1::ExecutePlanRequest* request,
+                                        glean::v1::EpisodeReport* response) override;
+  grpc::ServerWriteReactor<glean::v1::DemonstrationEvent>* GenerateDemonstrations(
+      grpc::CallbackServerContext* context,
+      const glean::v1::GenerateDemonstrationsRequest* request) override;
+
+  // From now on requests get UNAVAILABLE, and demonstration streams stop after the current one.
+  void BeginShutdown() { shutting_down_.store(true); }
+
+ private:
+  const ArmModel arm_;
+  WorkQueue* const queue_;
+  SimMetrics* const metrics_;
+  const SimServiceOptions options_;
+  std::atomic<bool> shutting_down_{false};
+};
+
+}  // namespace glean::sim
+
+#endif  // GLEAN_SIM_SERVICE_SIMULATOR_SERVICE_H_
