@@ -2,10 +2,13 @@
 
 #include <filesystem>
 
+#include "base/atomic_file.h"
 #include "gtest/gtest.h"
 #include "models/dataset.h"
 #include "sim/demonstrator.h"
 #include "sim/generate_command.h"
+#include "sim/render_command.h"
+#include "sim/replay_command.h"
 #include "tests/testing/status_testing.h"
 
 namespace glean::sim {
@@ -60,6 +63,37 @@ TEST(ArmDatasetTest, GeneratedSplitsAreBalancedReproducibleAndRoundTrip) {
   ASSERT_TRUE(c.ok());
   EXPECT_EQ(rejected, rejected2);
   for (int i = 0; i < 4; ++i) EXPECT_EQ((*a)[i].frames, (*c)[i].frames);
+}
+
+TEST(ArmDatasetTest, GenerateReplayAndRenderCommands) {
+  const std::string dir = TempDir("arm_commands");
+  GenerateCommand g;
+  g.train = 4;
+  g.test = 0;
+  g.seed = 9;
+  g.out_dir = dir;
+  ASSERT_TRUE(RunGenerate(g).ok());
+  absl::StatusOr<ReplaySummary> s = ReplaySplit(dir, "train", EpisodeOptions(), false);
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_EQ(s->episodes, 4);
+  EXPECT_EQ(s->successes, 4);
+  EXPECT_LT(s->mean_placement_error_cm, 1.0);
+  ReplayCommand r;
+  r.data_dir = dir;
+  EXPECT_TRUE(RunReplay(r).ok());
+  RenderCommand c;
+  c.data_dir = dir;
+  c.index = 3;
+  c.out_path = dir + "/episode.svg";
+  ASSERT_TRUE(RunRender(c).ok());
+  absl::StatusOr<std::string> svg = ReadFile(c.out_path);
+  ASSERT_TRUE(svg.ok());
+  EXPECT_NE(svg->find("side view"), std::string::npos);
+  c.index = 4;
+  EXPECT_TRUE(HasError(RunRender(c), absl::StatusCode::kInvalidArgument,
+                       {"--index 4", "train has 4 sequences"}));
+  r.data_dir = dir + "/missing";
+  EXPECT_TRUE(HasError(RunReplay(r), absl::StatusCode::kNotFound, {"no train.csv or test.csv"}));
 }
 
 TEST(ArmDatasetTest, BadScenesFilesAreNamed) {
