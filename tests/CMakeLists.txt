@@ -46,4 +46,11 @@ if(GLEAN_BUILD_SIM)
     GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(sim_service_test glean-sim)
   gtest_discover_tests(sim_service_test PROPERTIES TIMEOUT 300)
+
+  add_test(NAME simulator_api_python
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/simulator_api_test.py
+      --sim $<TARGET_FILE:glean-sim>
+      --proto_dir ${PROJECT_SOURCE_DIR}/proto
+      --data ${PROJECT_SOURCE_DIR}/data/arm)
+  set_tests_properties(simulator_api_python PROPERTIES TIMEOUT 300)
 endif()
