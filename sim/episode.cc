@@ -1,5 +1,6 @@
 #include "sim/episode.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 

@@ -1,5 +1,6 @@
 #include "sim/generate_command.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "absl/strings/str_cat.h"

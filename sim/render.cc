@@ -1,7 +1,7 @@
 #include "sim/render.h"
 
 #include <cmath>
-#include <functional>
+#include <string>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
