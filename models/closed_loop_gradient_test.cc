@@ -26,7 +26,7 @@ struct RandomSetup {
   std::vector<double> weights;
   ClosedLoopInputs<double> inputs;
   std::vector<int> motor_dims = {0};  // FM plan form: dim 0 is the motor input
-  MatR<double> motor_logits;          // FM plan form: [bins of the motor dims, S*B]
+  MatR<double> motor_logits;          // FM plan form: u, [motor dims, S*B]
   int S = 0;
 
   RandomSetup(ModelKind k, Form form, double logit_scale) : kind(k) {
@@ -74,7 +74,7 @@ struct RandomSetup {
         inputs.feedback.setOnes();
         inputs.feedback.head(4).setZero();
         inputs.given.leftCols(kRows) = target.leftCols(kRows);
-        motor_logits.resize(4, SB);
+        motor_logits.resize(1, SB);
         for (Eigen::Index i = 0; i < motor_logits.size(); ++i) motor_logits.data()[i] = normal(rng);
         SetMotorInputs(spec.codec, motor_dims, motor_logits, kRows, &inputs.given);
       } else {
@@ -124,7 +124,8 @@ void CheckAllGradients(ModelKind kind, Form form, double logit_scale = 1) {
   const MatR<double> gx = kernel.input_grad();
   MatR<double> logit_grad;
   if (s.motor_logits.size() > 0) {
-    MotorLogitGradient(s.spec.codec, s.motor_dims, s.inputs.given, gx, kRows, &logit_grad);
+    MotorGradient(s.spec.codec, s.motor_dims, s.motor_logits, s.inputs.given, gx, kRows,
+                  &logit_grad);
   }
 
   // Skipping the weight gradients, as planning does, leaves the other gradients as they are.
@@ -157,11 +158,12 @@ void CheckAllGradients(ModelKind kind, Form form, double logit_scale = 1) {
     }
   }
   if (s.motor_logits.size() > 0) {
-    // FM's plan variables: the motor logits of steps 1..S-1 (step 0 is the given initial frame).
+    // FM's plan variables: the motor variables u of steps 1..S-1 (step 0 is the given initial
+    // frame).
     for (int r = 0; r < s.motor_logits.rows(); ++r) {
       for (int col = kRows; col < s.motor_logits.cols(); ++col) {
         check(&s.motor_logits(r, col), logit_grad(r, col),
-              "motor logit " + std::to_string(r) + ", " + std::to_string(col));
+              "motor u " + std::to_string(r) + ", " + std::to_string(col));
       }
     }
   } else {

@@ -12,8 +12,9 @@
 //   tanh(h^l_s) Y_s = softmax per dim (d^1_s Wout + bout);  d_{-1} = h_{-1} = 0 X_s = G_s + alpha
 //   (.) Y_{s-1}   (elementwise per channel; X_0 = G_0)
 // G ("given") and alpha (per channel) say where the inputs come from:
-//   FM training, S = T - 1, Y_s predicts frame s + 1: G_0 = frame 0, G_s = (1 - r) frame s,
-//     alpha = r (the partially closed loop, r = 0.9 in the paper).
+//   FM training, S = T - 1, Y_s predicts frame s + 1: G_0 = frame 0; on the sensory channels
+//     G_s = (1 - r) frame s, alpha = r (the partially closed loop, r = 0.9 in the paper); on the
+//     motor channels G_s = frame s, alpha = 0 (the motor commands it is conditioned on).
 //   SI training, S = T, Y_s reconstructs frame s: G_0 = 0, G_s = (1 - r) frame s - 1, alpha = r.
 //   FM planning: G_0 = the initial frame; G_s = softmax(motor logits) on the motor channels;
 //     alpha = 1 on the sensory channels (their predictions run closed loop), 0 on the motor ones.

@@ -15,10 +15,10 @@
 namespace glean::models {
 namespace {
 
-// FM's initial motor logits: ln of the encoded initial value, floored here, plus this much
-// standard-normal noise.
-constexpr double kMotorLogitFloor = -10;
-constexpr double kMotorInitNoise = 1.0;
+// FM's initial motor variables: u of the initial motor value, its fraction of the codec range
+// kept this far from 0 and 1, plus this much standard-normal noise.
+constexpr double kMotorFractionMargin = 1e-3;
+constexpr double kMotorInitNoise = 0.3;
 
 // One fixed slice of the candidates with its own variables, optimiser and workspace.
 struct PlanShard {
@@ -26,47 +26,65 @@ struct PlanShard {
   ClosedLoopInputs<float> inputs;
   std::unique_ptr<ClosedLoopKernel<float>> kernel;
   std::vector<MatR<float>> a_grad;  // SI, per layer [2Z, B]
-  std::vector<Adam<float>> adam;    // SI: per layer over A; FM: one over the motor logits
-  MatR<float> logits;               // FM: [motor channels, S*B]
-  MatR<float> logit_grad;
+  std::vector<Adam<float>> adam;    // SI: per layer over A; FM: one over the motor variables
+  MatR<float> motor;                // FM: u, [motor dims, S*B]
+  MatR<float> motor_grad;
 };
 
 }  // namespace
 
 template <typename S>
-void SetMotorInputs(const Codec& codec, const std::vector<int>& motor_dims, const MatR<S>& logits,
+S MotorValue(const DimCodec& d, S u) {
+  return static_cast<S>(d.min) + static_cast<S>(d.max - d.min) / (S(1) + std::exp(-u));
+}
+
+template <typename S>
+void SetMotorInputs(const Codec& codec, const std::vector<int>& motor_dims, const MatR<S>& u,
                     int rows, MatR<S>* given) {
-  const int n = static_cast<int>(logits.cols()) - rows;
-  int m0 = 0;
-  for (int j : motor_dims) {
-    const int c0 = codec.offset(j), Q = codec.dim(j).bins;
-    const auto in = logits.block(m0, rows, Q, n).array();
-    auto out = given->block(c0, rows, Q, n).array();
-    const Eigen::Array<S, 1, Eigen::Dynamic> gmax = in.colwise().maxCoeff();
-    for (int q = 0; q < Q; ++q) out.row(q) = (in.row(q) - gmax).exp();
-    const Eigen::Array<S, 1, Eigen::Dynamic> inv = out.colwise().sum().inverse();
-    for (int q = 0; q < Q; ++q) out.row(q) *= inv;
-    m0 += Q;
+  for (size_t m = 0; m < motor_dims.size(); ++m) {
+    const DimCodec& d = codec.dim(motor_dims[m]);
+    const int c0 = codec.offset(motor_dims[m]);
+    for (Eigen::Index col = rows; col < u.cols(); ++col) {
+      // The codec's encoding (codec.h), with the largest exponent subtracted.
+      const S x = MotorValue(d, u(m, col));
+      S best = -std::numeric_limits<S>::infinity();
+      for (int q = 0; q < d.bins; ++q) {
+        const S r = static_cast<S>(d.reference(q));
+        best = std::max(best, -(r - x) * (r - x) / static_cast<S>(d.sigma));
+      }
+      S sum = 0;
+      for (int q = 0; q < d.bins; ++q) {
+        const S r = static_cast<S>(d.reference(q));
+        const S e = std::exp(-(r - x) * (r - x) / static_cast<S>(d.sigma) - best);
+        (*given)(c0 + q, col) = e;
+        sum += e;
+      }
+      for (int q = 0; q < d.bins; ++q) (*given)(c0 + q, col) /= sum;
+    }
   }
 }
 
 template <typename S>
-void MotorLogitGradient(const Codec& codec, const std::vector<int>& motor_dims,
-                        const MatR<S>& given, const MatR<S>& input_grad, int rows,
-                        MatR<S>* logit_grad) {
-  int cm = 0;
-  for (int j : motor_dims) cm += codec.dim(j).bins;
-  logit_grad->setZero(cm, given.cols());
-  const int n = static_cast<int>(given.cols()) - rows;
-  int m0 = 0;
-  for (int j : motor_dims) {
-    const int c0 = codec.offset(j), Q = codec.dim(j).bins;
-    const auto p = given.block(c0, rows, Q, n).array();
-    const auto g = input_grad.block(c0, rows, Q, n).array();
-    const Eigen::Array<S, 1, Eigen::Dynamic> dot = (p * g).colwise().sum();
-    auto out = logit_grad->block(m0, rows, Q, n).array();
-    for (int q = 0; q < Q; ++q) out.row(q) = p.row(q) * (g.row(q) - dot);
-    m0 += Q;
+void MotorGradient(const Codec& codec, const std::vector<int>& motor_dims, const MatR<S>& u,
+                   const MatR<S>& given, const MatR<S>& input_grad, int rows, MatR<S>* grad) {
+  grad->setZero(u.rows(), u.cols());
+  for (size_t m = 0; m < motor_dims.size(); ++m) {
+    const DimCodec& d = codec.dim(motor_dims[m]);
+    const int c0 = codec.offset(motor_dims[m]);
+    for (Eigen::Index col = rows; col < u.cols(); ++col) {
+      // p_q = softmax_q(a_q), a_q = -(r_q - x)^2 / sigma: dL/dx = sum_q p_q a'_q (g_q - sum p g)
+      // with a'_q = 2 (r_q - x) / sigma; x = min + (max - min) sigmoid(u).
+      const S x = MotorValue(d, u(m, col));
+      S pg = 0;
+      for (int q = 0; q < d.bins; ++q) pg += given(c0 + q, col) * input_grad(c0 + q, col);
+      S dx = 0;
+      for (int q = 0; q < d.bins; ++q) {
+        const S slope = S(2) * (static_cast<S>(d.reference(q)) - x) / static_cast<S>(d.sigma);
+        dx += given(c0 + q, col) * slope * (input_grad(c0 + q, col) - pg);
+      }
+      const S sig = (x - static_cast<S>(d.min)) / static_cast<S>(d.max - d.min);
+      (*grad)(m, col) = dx * static_cast<S>(d.max - d.min) * sig * (S(1) - sig);
+    }
   }
 }
 
@@ -74,10 +92,10 @@ template void SetMotorInputs<float>(const Codec&, const std::vector<int>&, const
                                     MatR<float>*);
 template void SetMotorInputs<double>(const Codec&, const std::vector<int>&, const MatR<double>&,
                                      int, MatR<double>*);
-template void MotorLogitGradient<float>(const Codec&, const std::vector<int>&, const MatR<float>&,
-                                        const MatR<float>&, int, MatR<float>*);
-template void MotorLogitGradient<double>(const Codec&, const std::vector<int>&, const MatR<double>&,
-                                         const MatR<double>&, int, MatR<double>*);
+template void MotorGradient<float>(const Codec&, const std::vector<int>&, const MatR<float>&,
+                                   const MatR<float>&, const MatR<float>&, int, MatR<float>*);
+template void MotorGradient<double>(const Codec&, const std::vector<int>&, const MatR<double>&,
+                                    const MatR<double>&, const MatR<double>&, int, MatR<double>*);
 
 absl::StatusOr<PlanResult> PlanClosedLoop(const Model& model, ModelKind kind,
                                           const PlanFrames& frames, const PlanOptions& options,
@@ -103,8 +121,6 @@ absl::StatusOr<PlanResult> PlanClosedLoop(const Model& model, ModelKind kind,
     return absl::InvalidArgumentError(
         "model: the goal gives every dim, so an fm model has no motor inputs to plan");
   }
-  int motor_channels = 0;
-  for (int j : motor_dims) motor_channels += spec.codec.dim(j).bins;
 
   ClosedLoopFused<float> fused;
   fused.Compute(kind, spec, layout, model.weights.data());
@@ -157,36 +173,34 @@ absl::StatusOr<PlanResult> PlanClosedLoop(const Model& model, ModelKind kind,
       for (int j : motor_dims) {
         in.feedback.segment(spec.codec.offset(j), spec.codec.dim(j).bins).setZero();
       }
-      shard.logits.setZero(motor_channels, SB);
+      const int M = static_cast<int>(motor_dims.size());
+      shard.motor.setZero(M, SB);
       for (int s = 1; s < S; ++s) {
         for (int i = 0; i < B; ++i) {
           const uint64_t row = static_cast<uint64_t>(shard.first + i) * S + s;
-          int m = 0;
-          for (int j : motor_dims) {
-            for (int q = 0; q < spec.codec.dim(j).bins; ++q, ++m) {
-              const double p0 = frames.initial_enc(0, spec.codec.offset(j) + q);
-              const double base =
-                  p0 > 0 ? std::max(std::log(p0), kMotorLogitFloor) : kMotorLogitFloor;
-              shard.logits(m, s * B + i) = static_cast<float>(
-                  base + kMotorInitNoise * NormalAt(init_rng, row * motor_channels + m));
-            }
+          for (int m = 0; m < M; ++m) {
+            const DimCodec& d = spec.codec.dim(motor_dims[m]);
+            const double f = std::clamp((frames.initial[motor_dims[m]] - d.min) / (d.max - d.min),
+                                        kMotorFractionMargin, 1 - kMotorFractionMargin);
+            shard.motor(m, s * B + i) = static_cast<float>(
+                std::log(f / (1 - f)) + kMotorInitNoise * NormalAt(init_rng, row * M + m));
           }
         }
       }
-      shard.adam.emplace_back(motor_channels * SB, adam);
+      shard.adam.emplace_back(M * SB, adam);
     }
     shard.kernel = std::make_unique<ClosedLoopKernel<float>>(kind, spec, layout, B);
   }
   const int threads = options.threads > 0 ? options.threads : ThreadPool::HardwareThreads();
   ThreadPool pool(std::min(threads, options.batch_shards));
 
-  // The inputs of an iteration: SI's noise, FM's motor inputs from the current logits.
+  // The inputs of an iteration: SI's noise, FM's motor inputs from the current variables.
   auto prepare = [&](PlanShard& shard, uint64_t iteration) {
     if (si) {
       const CounterRng noise = NoiseStream(options.seed, NoisePurpose::kPosterior, iteration);
       for (int l = 0; l < L; ++l) FillNormals(noise, l, shard.first, K, 1, &shard.inputs.eps[l]);
     } else {
-      SetMotorInputs(spec.codec, motor_dims, shard.logits, shard.inputs.rows, &shard.inputs.given);
+      SetMotorInputs(spec.codec, motor_dims, shard.motor, shard.inputs.rows, &shard.inputs.given);
     }
   };
   auto best_of = [&](double* best_loss, double* mean_loss) {
@@ -214,17 +228,17 @@ absl::StatusOr<PlanResult> PlanClosedLoop(const Model& model, ModelKind kind,
       return spec.codec.DecodeExpectation(enc);
     }
     enc.row(0) = frames.initial_enc.row(0);
-    for (int k = 1; k < T; ++k) {
-      enc.row(k) = y.col((k - 1) * B + i).transpose().cast<double>();
-      if (k >= S) continue;  // the last frame's motor dims: the prediction
-      for (int j : motor_dims) {
-        const int c0 = spec.codec.offset(j), Q = spec.codec.dim(j).bins;
-        enc.row(k).segment(c0, Q) =
-            shard.inputs.given.block(c0, k * B + i, Q, 1).transpose().cast<double>();
-      }
-    }
+    for (int k = 1; k < T; ++k) enc.row(k) = y.col((k - 1) * B + i).transpose().cast<double>();
     Trajectory plan = spec.codec.DecodeExpectation(enc);
     plan.row(0) = frames.initial.transpose();
+    // The motor dims of frames 1..T-2: the optimised inputs, exactly; the last frame's: the
+    // prediction, which no input reads.
+    for (int k = 1; k < S; ++k) {
+      for (size_t m = 0; m < motor_dims.size(); ++m) {
+        plan(k, motor_dims[m]) = MotorValue(spec.codec.dim(motor_dims[m]),
+                                            static_cast<double>(shard.motor(m, k * B + i)));
+      }
+    }
     return plan;
   };
   auto goal_error = [&](const Trajectory& plan) {
@@ -260,9 +274,9 @@ absl::StatusOr<PlanResult> PlanClosedLoop(const Model& model, ModelKind kind,
         for (int l = 0; l < L; ++l)
           shard.adam[l].Step(shard.inputs.a[l].data(), shard.a_grad[l].data());
       } else {
-        MotorLogitGradient(spec.codec, motor_dims, shard.inputs.given, shard.kernel->input_grad(),
-                           shard.inputs.rows, &shard.logit_grad);
-        shard.adam[0].Step(shard.logits.data(), shard.logit_grad.data());
+        MotorGradient(spec.codec, motor_dims, shard.motor, shard.inputs.given,
+                      shard.kernel->input_grad(), shard.inputs.rows, &shard.motor_grad);
+        shard.adam[0].Step(shard.motor.data(), shard.motor_grad.data());
       }
     });
     const bool report = (it + 1) % options.progress_interval == 0 || it + 1 == options.iterations;

@@ -2,15 +2,16 @@
 // (planner.h) calls it for models of those kinds, after its checks of the request.
 //
 // FM: the free variables are the motor (proprioceptive) inputs of steps 1..T-2, the dims a goal
-// does not give, parameterised as the logits of their softmax groups so that every input is a
-// valid encoded value. Step 0 reads the initial frame; the sensory dims run closed loop (each
-// input is the previous prediction). The loss is the reconstruction term of the goal dims at the
-// last frame, weighted as GLean's goal frame ((T/3 + 1) / C), with no prior on the motor
-// sequence. The plan: frame 0 is the initial frame; frame k >= 1 has the motor input of step k
-// (at k = T-1, which no input reads, the network's prediction) and the predicted sensory dims.
-// FM is deterministic: candidate n starts from the initial pose held throughout (the logits are
-// ln of the encoded initial motor values, floored at -10) plus standard-normal noise drawn from
-// the seed, and candidates differ only by that.
+// does not give, one variable u per dim and step with the raw value x = min + (max - min)
+// sigmoid(u), encoded by the model's codec, so that every input is a valid encoded value inside
+// the codec range. Step 0 reads the initial frame; the sensory dims run closed loop (each input
+// is the previous prediction). The loss is the reconstruction term of the goal dims at the last
+// frame, weighted as GLean's goal frame ((T/3 + 1) / C), with no prior on the motor sequence.
+// The plan: frame 0 is the initial frame; frame k >= 1 has the motor values x of step k (at
+// k = T-1, which no input reads, the network's prediction) and the predicted sensory dims. FM is
+// deterministic: candidate n starts from the initial pose held throughout (u of the initial
+// value) plus 0.3 standard-normal noise on every u, drawn from the seed, and candidates differ
+// only by that.
 //
 // SI: the free variables are the initial latent's A, one per candidate, starting at 0 (GLean's
 // A = 0); fresh posterior noise every iteration. The loss is GLean's: the reconstruction of the
@@ -49,20 +50,18 @@ absl::StatusOr<PlanResult> PlanClosedLoop(const Model& model, ModelKind kind,
                                           const PlanProgressCallback& progress,
                                           const PlanCancelled& cancelled);
 
-// FM's motor inputs: for steps s >= 1 (columns s*rows + i), writes softmax(logits) of each motor
-// dim's group into that dim's channels of `given` ([C, S*rows]). `logits` is
-// [sum of the motor dims' bins, S*rows], the motor dims' groups in order; the columns of step 0
-// are not read.
+// FM's motor inputs: for steps s >= 1 (columns s*rows + i), writes the codec's encoding of
+// x = min + (max - min) sigmoid(u) of each motor dim into that dim's channels of `given`
+// ([C, S*rows]). `u` is [motor dims, S*rows]; the columns of step 0 are not read.
 template <typename S>
-void SetMotorInputs(const Codec& codec, const std::vector<int>& motor_dims, const MatR<S>& logits,
+void SetMotorInputs(const Codec& codec, const std::vector<int>& motor_dims, const MatR<S>& u,
                     int rows, MatR<S>* given);
 
-// The gradient on those logits from dL/dX (`input_grad`, [C, S*rows]) and the inputs `given`
-// that SetMotorInputs wrote; 0 at step 0.
+// The gradient on u from dL/dX (`input_grad`, [C, S*rows]) and the inputs `given` that
+// SetMotorInputs wrote; 0 at step 0.
 template <typename S>
-void MotorLogitGradient(const Codec& codec, const std::vector<int>& motor_dims,
-                        const MatR<S>& given, const MatR<S>& input_grad, int rows,
-                        MatR<S>* logit_grad);
+void MotorGradient(const Codec& codec, const std::vector<int>& motor_dims, const MatR<S>& u,
+                   const MatR<S>& given, const MatR<S>& input_grad, int rows, MatR<S>* grad);
 
 }  // namespace glean::models
 

@@ -42,13 +42,16 @@ const Model& ModelOf(ModelKind kind) {
   return kind == ModelKind::kFm ? *fm : *si;
 }
 
-// The initial frame and the goal (dims 1 and 2 of the last frame) of a sequence near one end of
-// the trained ones, so that neither the initial pose held (FM) nor A = 0 (SI) reaches it.
+// The initial frame and the goal (dims 1 and 2 of the last frame) of a sequence away from the
+// middle of the trained ones, so that neither the initial pose held (FM) nor A = 0 (SI) reaches
+// it: level 0.62 for FM, 0.76 for SI. (FM's predictions of a goal as far as 0.76 are so
+// confidently wrong that the reference's clipped log ratio passes no gradient.)
 struct Request {
   VecX<double> initial, goal;
 };
-Request RequestOf(const NetworkSpec& spec) {
-  const Trajectory t = SmallClosedLoopData(spec, 2 * kSequences - 1)[13];
+Request RequestOf(const Model& m) {
+  const int index = m.kind == "fm" ? 9 : 13;
+  const Trajectory t = SmallClosedLoopData(m.spec, 2 * kSequences - 1)[index];
   Request r;
   r.initial = t.row(0).transpose();
   r.goal = VecX<double>(2);
@@ -70,7 +73,7 @@ class ClosedLoopPlannerTest : public ::testing::TestWithParam<ModelKind> {};
 
 TEST_P(ClosedLoopPlannerTest, PlanningReducesThePlanLoss) {
   const Model& m = ModelOf(GetParam());
-  const Request r = RequestOf(m.spec);
+  const Request r = RequestOf(m);
   std::vector<PlanProgress> reports;
   PlanOptions options = SmallOptions();
   options.progress_interval = 1;  // the first report has the losses before any update
@@ -86,11 +89,9 @@ TEST_P(ClosedLoopPlannerTest, PlanningReducesThePlanLoss) {
   std::printf("%s plan: best loss %.4f -> %.4f, mean %.4f -> %.4f, goal error %.2e -> %.2e\n",
               m.kind.c_str(), reports.front().best_loss, result->loss, reports.front().mean_loss,
               mean, reports.front().goal_error, result->goal_error);
-  // Measured: fm best 2.11 -> 1.12, mean 2.20 -> 1.41 (FM, with no prior on its motor inputs,
-  // settles there even with 400 iterations); si best 0.25 -> 0.07, mean 0.98 -> 0.09.
-  const double factor = GetParam() == ModelKind::kFm ? 0.7 : 0.5;
-  EXPECT_LT(result->loss, factor * reports.front().best_loss);
-  EXPECT_LT(mean, factor * reports.front().mean_loss);
+  // Measured: fm best 1.63 -> 0.022, mean 1.64 -> 0.21; si best 0.25 -> 0.07, mean 0.98 -> 0.09.
+  EXPECT_LT(result->loss, 0.5 * reports.front().best_loss);
+  EXPECT_LT(mean, 0.5 * reports.front().mean_loss);
   EXPECT_LT(result->goal_error, reports.front().goal_error);
   for (const PlanProgress& p : reports) EXPECT_LE(p.best_loss, p.mean_loss);
 
@@ -127,7 +128,7 @@ TEST_P(ClosedLoopPlannerTest, PlanningReducesThePlanLoss) {
 
 TEST_P(ClosedLoopPlannerTest, SameSeedSamePlanWhateverTheThreadsOrProgress) {
   const Model& m = ModelOf(GetParam());
-  const Request r = RequestOf(m.spec);
+  const Request r = RequestOf(m);
   PlanOptions a = SmallOptions(), b = a, c = a;
   a.threads = 1;
   b.threads = 2;
@@ -153,7 +154,7 @@ TEST_P(ClosedLoopPlannerTest, SameSeedSamePlanWhateverTheThreadsOrProgress) {
 
 TEST_P(ClosedLoopPlannerTest, CancellationEndsThePlan) {
   const Model& m = ModelOf(GetParam());
-  const Request r = RequestOf(m.spec);
+  const Request r = RequestOf(m);
   int asked = 0;
   auto cancelled = Plan(m, r.initial, r.goal, SmallOptions(), nullptr, [&] { return ++asked > 3; });
   EXPECT_EQ(cancelled.status().code(), absl::StatusCode::kCancelled);
@@ -166,7 +167,7 @@ TEST_P(ClosedLoopPlannerTest, CancellationEndsThePlan) {
 
 TEST_P(ClosedLoopPlannerTest, RejectsBadRequestsNamingTheField) {
   const Model& m = ModelOf(GetParam());
-  const Request r = RequestOf(m.spec);
+  const Request r = RequestOf(m);
   VecX<double> short_goal = r.goal.head(1);
   EXPECT_NE(Plan(m, r.initial, short_goal, SmallOptions()).status().message().find("goal"),
             std::string::npos);
@@ -183,7 +184,7 @@ INSTANTIATE_TEST_SUITE_P(Kinds, ClosedLoopPlannerTest,
 
 TEST(ClosedLoopPlannerTest, FmCandidatesStartFromTheHeldInitialPoseWithSeededNoise) {
   const Model& m = ModelOf(ModelKind::kFm);
-  const Request r = RequestOf(m.spec);
+  const Request r = RequestOf(m);
   PlanOptions o = SmallOptions();
   o.iterations = 1;
   o.rate = 1e-9;  // one negligible step: the plans are the initial motor sequences

@@ -64,6 +64,18 @@ void SetTrainingInputs(ModelKind kind, const NetworkSpec& spec, double closed_lo
   in->rows = rows;
   in->given.setZero(C, steps * rows);
   in->feedback.setConstant(C, static_cast<S>(r));
+  // FM's motor channels (the dims a goal does not give) read the demonstrated motor values: the
+  // forward model is conditioned on its motor commands.
+  std::vector<bool> motor(C, false);
+  if (fm) {
+    std::vector<bool> in_goal(spec.codec.raw_dims(), false);
+    for (int g : spec.goal_dims) in_goal[g] = true;
+    for (int j = 0; j < spec.codec.raw_dims(); ++j) {
+      if (in_goal[j]) continue;
+      for (int q = 0; q < spec.codec.dim(j).bins; ++q) motor[spec.codec.offset(j) + q] = true;
+      in->feedback.segment(spec.codec.offset(j), spec.codec.dim(j).bins).setZero();
+    }
+  }
   in->weighted_target.resize(C, steps * rows);
   in->log_target.resize(C, steps * rows);
   in->frame_weight.setZero(steps * rows);
@@ -76,8 +88,8 @@ void SetTrainingInputs(ModelKind kind, const NetworkSpec& spec, double closed_lo
         // The reference feeds float32 data; tiny probabilities underflow to 0 there too.
         const float t = static_cast<float>(seq(fm ? s + 1 : s, c));
         SetClosedLoopTarget(in, c, col, static_cast<S>(t));
-        if (fm && s == 0) {
-          in->given(c, col) = static_cast<S>(static_cast<float>(seq(0, c)));
+        if (fm && (s == 0 || motor[c])) {
+          in->given(c, col) = static_cast<S>(static_cast<float>(seq(s, c)));
         } else if (s > 0) {
           in->given(c, col) = static_cast<S>((1 - r) * static_cast<float>(seq(fm ? s : s - 1, c)));
         }

@@ -1,11 +1,12 @@
 // Training the baseline models FM and SI (the paper's sec. 3.3): every epoch is one full-batch
-// step over all sequences in the partially closed loop of closed_loop_kernel.h, each input
-// X = r Y + (1 - r) ground truth in the encoded space (r = TrainOptions::closed_loop_ratio, the
-// paper's 0.9), the reconstruction loss of the PV-RNN (pvrnn-reference.md sec. 3.1: KL of the
-// softmax outputs with clipping, / C, error-signal dropout when configured), for SI plus the
-// weighted KL of the initial latent, and TF1-form Adam (sec. 4) on the weights and, for SI, on
-// the per-sequence A of the initial latent. With gradient_clip_norm > 0 every gradient (weights
-// and A together) is scaled by clip / max(global norm, clip), as TF's clip_by_global_norm.
+// step over all sequences in the partially closed loop of closed_loop_kernel.h, each sensory
+// input X = r Y + (1 - r) ground truth in the encoded space (r = TrainOptions::closed_loop_ratio,
+// the paper's 0.9; FM's motor inputs are the demonstrated ones), the reconstruction loss of the
+// PV-RNN (pvrnn-reference.md sec. 3.1: KL of the softmax outputs with clipping, / C, error-signal
+// dropout when configured), for SI plus the weighted KL of the initial latent, and TF1-form Adam
+// (sec. 4) on the weights and, for SI, on the per-sequence A of the initial latent. With
+// gradient_clip_norm > 0 every gradient (weights and A together) is scaled by clip / max(global
+// norm, clip), as TF's clip_by_global_norm.
 #ifndef GLEAN_MODELS_CLOSED_LOOP_TRAINER_H_
 #define GLEAN_MODELS_CLOSED_LOOP_TRAINER_H_
 
@@ -28,8 +29,10 @@ TrainingState ClosedLoopInitialState(ModelKind kind, const NetworkSpec& spec, in
                                      const TrainOptions& options);
 
 // The epoch-independent inputs of the sequences [first, first + rows): the targets of every step
-// (FM: frame s + 1, SI: frame s), the given parts of the inputs (FM: frame 0 whole at s = 0, then
-// (1 - r) frame s; SI: 0 at s = 0, then (1 - r) frame s - 1) and the feedback r on every channel;
+// (FM: frame s + 1, SI: frame s) and the inputs. FM: frame 0 whole at s = 0; then the motor dims
+// (those a goal does not give) of frame s as they are (feedback 0: the forward model is
+// conditioned on its motor commands, as its plans set them) and the sensory dims blended,
+// (1 - r) frame s + r Y_{s-1}. SI: 0 at s = 0, then every dim (1 - r) frame s - 1 + r Y_{s-1}.
 // SI's A and noise get their shapes. `targets` per sequence the encoded [T, C] sequence.
 template <typename S>
 void SetTrainingInputs(ModelKind kind, const NetworkSpec& spec, double closed_loop_ratio,

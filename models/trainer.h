@@ -23,8 +23,9 @@ struct TrainOptions {
   int batch_shards = 2;  // fixed split of the batch; results do not depend on `threads`
   int threads = 0;       // 0: the hardware threads
   // FM and SI only (closed_loop_trainer.h): the weight of the network's own prediction in its
-  // next input, r in X = r predicted + (1 - r) ground truth (the paper's 0.9), and the global
-  // gradient norm above which gradients are scaled down (0: no clipping; the paper's SI: 50).
+  // next sensory input, r in X = r predicted + (1 - r) ground truth (the paper's 0.9), and the
+  // global gradient norm above which gradients are scaled down (0: no clipping; the paper's SI:
+  // 50).
   double closed_loop_ratio = 0.9;
   double gradient_clip_norm = 0;
 };
@@ -52,7 +53,8 @@ struct EpochLoss {
 TrainingState InitialState(const NetworkSpec& spec, int sequences, const TrainOptions& options);
 
 // What drives training epoch by epoch, whatever the model kind (the PV-RNN's Trainer below,
-// FM's and SI's ClosedLoopTrainer); training.h makes the one a config asks for.
+// FM's and SI's ClosedLoopTrainer); training.h makes the one a config asks for. Owned by its
+// caller; implementations are not thread-safe (one caller drives them).
 class EpochTrainer {
  public:
   virtual ~EpochTrainer() = default;
