@@ -41,50 +41,57 @@ S MotorValue(const DimCodec& d, S u) {
 template <typename S>
 void SetMotorInputs(const Codec& codec, const std::vector<int>& motor_dims, const MatR<S>& u,
                     int rows, MatR<S>* given) {
+  using Row = Eigen::Array<S, 1, Eigen::Dynamic>;
+  const Eigen::Index n = u.cols() - rows;
+  Row x(n), best(n), sum(n);
   for (size_t m = 0; m < motor_dims.size(); ++m) {
     const DimCodec& d = codec.dim(motor_dims[m]);
     const int c0 = codec.offset(motor_dims[m]);
-    for (Eigen::Index col = rows; col < u.cols(); ++col) {
-      // The codec's encoding (codec.h), with the largest exponent subtracted.
-      const S x = MotorValue(d, u(m, col));
-      S best = -std::numeric_limits<S>::infinity();
-      for (int q = 0; q < d.bins; ++q) {
-        const S r = static_cast<S>(d.reference(q));
-        best = std::max(best, -(r - x) * (r - x) / static_cast<S>(d.sigma));
-      }
-      S sum = 0;
-      for (int q = 0; q < d.bins; ++q) {
-        const S r = static_cast<S>(d.reference(q));
-        const S e = std::exp(-(r - x) * (r - x) / static_cast<S>(d.sigma) - best);
-        (*given)(c0 + q, col) = e;
-        sum += e;
-      }
-      for (int q = 0; q < d.bins; ++q) (*given)(c0 + q, col) /= sum;
+    const S lo = static_cast<S>(d.min), range = static_cast<S>(d.max - d.min);
+    const S inv_sigma = static_cast<S>(1 / d.sigma);
+    x = lo + range * (S(1) + (-u.row(m).tail(n).array()).exp()).inverse();
+    // The codec's encoding (codec.h), with the largest exponent subtracted.
+    best.setConstant(-std::numeric_limits<S>::infinity());
+    for (int q = 0; q < d.bins; ++q) {
+      auto a = given->row(c0 + q).tail(n).array();
+      a = -(static_cast<S>(d.reference(q)) - x).square() * inv_sigma;
+      best = best.max(a);
     }
+    sum.setZero();
+    for (int q = 0; q < d.bins; ++q) {
+      auto a = given->row(c0 + q).tail(n).array();
+      a = (a - best).exp();
+      sum += a;
+    }
+    sum = sum.inverse();
+    for (int q = 0; q < d.bins; ++q) given->row(c0 + q).tail(n).array() *= sum;
   }
 }
 
 template <typename S>
 void MotorGradient(const Codec& codec, const std::vector<int>& motor_dims, const MatR<S>& u,
                    const MatR<S>& given, const MatR<S>& input_grad, int rows, MatR<S>* grad) {
+  using Row = Eigen::Array<S, 1, Eigen::Dynamic>;
   grad->setZero(u.rows(), u.cols());
+  const Eigen::Index n = u.cols() - rows;
+  Row sig(n), pg(n), dx(n);
   for (size_t m = 0; m < motor_dims.size(); ++m) {
     const DimCodec& d = codec.dim(motor_dims[m]);
     const int c0 = codec.offset(motor_dims[m]);
-    for (Eigen::Index col = rows; col < u.cols(); ++col) {
-      // p_q = softmax_q(a_q), a_q = -(r_q - x)^2 / sigma: dL/dx = sum_q p_q a'_q (g_q - sum p g)
-      // with a'_q = 2 (r_q - x) / sigma; x = min + (max - min) sigmoid(u).
-      const S x = MotorValue(d, u(m, col));
-      S pg = 0;
-      for (int q = 0; q < d.bins; ++q) pg += given(c0 + q, col) * input_grad(c0 + q, col);
-      S dx = 0;
-      for (int q = 0; q < d.bins; ++q) {
-        const S slope = S(2) * (static_cast<S>(d.reference(q)) - x) / static_cast<S>(d.sigma);
-        dx += given(c0 + q, col) * slope * (input_grad(c0 + q, col) - pg);
-      }
-      const S sig = (x - static_cast<S>(d.min)) / static_cast<S>(d.max - d.min);
-      (*grad)(m, col) = dx * static_cast<S>(d.max - d.min) * sig * (S(1) - sig);
+    const S lo = static_cast<S>(d.min), range = static_cast<S>(d.max - d.min);
+    // p_q = softmax_q(a_q), a_q = -(r_q - x)^2 / sigma: dL/dx = sum_q p_q a'_q (g_q - sum p g)
+    // with a'_q = 2 (r_q - x) / sigma; x = min + (max - min) sigmoid(u).
+    sig = (S(1) + (-u.row(m).tail(n).array()).exp()).inverse();
+    pg.setZero();
+    for (int q = 0; q < d.bins; ++q)
+      pg += given.row(c0 + q).tail(n).array() * input_grad.row(c0 + q).tail(n).array();
+    dx.setZero();
+    for (int q = 0; q < d.bins; ++q) {
+      const S r = static_cast<S>(d.reference(q));
+      dx += given.row(c0 + q).tail(n).array() * (S(2) / static_cast<S>(d.sigma)) *
+            (r - (lo + range * sig)) * (input_grad.row(c0 + q).tail(n).array() - pg);
     }
+    grad->row(m).tail(n).array() = dx * range * sig * (S(1) - sig);
   }
 }
 
