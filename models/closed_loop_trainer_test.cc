@@ -46,7 +46,7 @@ TEST_P(ClosedLoopTrainerTest, ReconstructionFalls) {
   const EpochLoss after = trainer->Evaluate();
   std::printf("%s reconstruction/T: %.4f at epoch 0, %.4f after 300 epochs\n",
               ModelKindName(GetParam()), before, after.reconstruction);
-  // Measured: fm 1.004 -> 0.435, si 1.084 -> 0.073.
+  // Measured: fm 1.007 -> 0.019, si 1.084 -> 0.073.
   EXPECT_LT(after.reconstruction, 0.5 * before);
   EXPECT_EQ(after.complexity.size(), GetParam() == ModelKind::kSi ? 3u : 0u);
   for (double c : after.complexity) EXPECT_GT(c, 0);
