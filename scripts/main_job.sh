@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Sets up the machine, builds, and runs the main job with the shipped models: a short run of the
-# paper's 2D experiment (prior generation, target regeneration, plan generation on the test
-# sequences and on the centre goals) with the weak, intermediate and strong networks, printing
-# the tables beside the paper's. RUNS=10 gives the full experiment.
+# Sets up the machine, builds, and runs the main job with the shipped models:
+#  1. the paper's 2D experiment (prior generation, target regeneration, plan generation on the
+#     test sequences and the centre goals) with the weak, intermediate and strong networks;
+#  2. glean-server with every shipped model and glean-sim, both on loopback, and a short run of
+#     the arm experiment against them: plans from the server executed in the simulator.
+# Tables are printed beside the paper's. RUNS=10 ARM_TESTS=20 ARM_RUNS=10 gives the full
+# experiments (the arm one takes hours on 2 cores).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -13,3 +16,29 @@ models="$(latest branching_weak),$(latest branching_intermediate),$(latest branc
   --test data/branching_path/test --center data/branching_path/test_center \
   --train_data data/branching_path/train/path_2g_60_softmax10.npy \
   --runs "${RUNS:-2}" --out build/experiment_branching
+
+# The daemons, on free loopback ports; stopped (SIGTERM, drained) however this script ends.
+run=build/main_job
+mkdir -p "$run"
+rm -f "$run"/server.ports "$run"/sim.ports
+./build/bin/glean-server --model_repository model_repository --host 127.0.0.1 --port 0 \
+  --metrics_address 127.0.0.1:0 --port_file "$run/server.ports" 2> "$run/server.log" &
+server_pid=$!
+./build/bin/glean-sim serve --host 127.0.0.1 --port 0 --metrics_address 127.0.0.1:0 \
+  --port_file "$run/sim.ports" 2> "$run/sim.log" &
+sim_pid=$!
+trap 'kill -TERM $server_pid $sim_pid 2>/dev/null; wait $server_pid $sim_pid 2>/dev/null || true' EXIT
+for _ in $(seq 300); do
+  [ -f "$run/server.ports" ] && [ -f "$run/sim.ports" ] && break
+  sleep 0.1
+done
+[ -f "$run/server.ports" ] || { cat "$run/server.log"; exit 1; }
+[ -f "$run/sim.ports" ] || { cat "$run/sim.log"; exit 1; }
+port() { sed -n "s/^$1=//p" "$2"; }
+server=127.0.0.1:$(port grpc_port "$run/server.ports")
+sim=127.0.0.1:$(port grpc_port "$run/sim.ports")
+echo "glean-server on $server (metrics :$(port metrics_port "$run/server.ports")), glean-sim on $sim"
+
+./build/bin/glean experiment arm --planner "$server" --sim "$sim" --test data/arm \
+  --max_tests "${ARM_TESTS:-4}" --runs "${ARM_RUNS:-1}" --in_flight 2 \
+  --out build/experiment_arm ${ARM_MODELS:+--models "$ARM_MODELS"}

@@ -47,6 +47,14 @@ if(GLEAN_BUILD_SIM)
   add_dependencies(sim_service_test glean-sim)
   gtest_discover_tests(sim_service_test PROPERTIES TIMEOUT 300)
 
+  add_executable(arm_experiment_test arm_experiment_test.cc)
+  target_link_libraries(arm_experiment_test PRIVATE glean::base glean::warnings GTest::gtest_main)
+  target_compile_definitions(arm_experiment_test PRIVATE
+    GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(arm_experiment_test glean glean-server glean-sim)
+  gtest_discover_tests(arm_experiment_test PROPERTIES TIMEOUT 600)
+
   add_test(NAME simulator_api_python
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/simulator_api_test.py
       --sim $<TARGET_FILE:glean-sim>

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Trains the arm models (GLean with the three meta-priors of Table exp2w, 100,000 epochs each,
+# then FM and SI) on data/arm/train.npy and installs each in model_repository/<name>/<version>/.
+# Resumable: rerun after an interruption and each training continues from its last checkpoint.
+# MODELS="arm_intermediate" bash scripts/train_arm_models.sh trains only the named ones; GLEAN names
+# the glean binary (default build/bin/glean).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+version=${VERSION:-1}
+glean=${GLEAN:-./build/bin/glean}
+models=${MODELS:-arm_intermediate arm_weak arm_strong arm_fm arm_si}
+for name in $models; do
+  config=models/configs/$name.textproto
+  [ -f "$config" ] || { echo "train_arm_models: no $config" >&2; exit 1; }
+  work=build/training/$name
+  resume=()
+  [ -f "$work/checkpoint.pb" ] && resume=(--resume)
+  "$glean" train --config "$config" --out "$work" "${resume[@]}"
+  mkdir -p "model_repository/$name/$version"
+  cp "$work/model.pb" "$work/config.textproto" "model_repository/$name/$version/"
+done

@@ -1,0 +1,105 @@
+// `glean experiment arm` end to end: the real glean-server (with the shipped arm model) and the
+// real glean-sim on 127.0.0.1, a short run, its report, and --resume.
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_split.h"
+#include "base/atomic_file.h"
+#include "gtest/gtest.h"
+#include "tests/testing/daemon_process.h"
+
+namespace glean {
+namespace {
+
+using ::glean::testing::DaemonProcess;
+
+std::string TempDir() {
+  std::string templ = std::string(::testing::TempDir()) + "/arm_experiment_test_XXXXXX";
+  return ::mkdtemp(templ.data());
+}
+
+int RunGlean(std::vector<std::string> args, const std::string& log) {
+  args.insert(args.begin(), GLEAN_BIN_DIR "/glean");
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+TEST(ArmExperimentTest, ShortRunWritesTheReportAndResumes) {
+  const std::string dir = TempDir();
+  const std::string repo = dir + "/repo/arm_intermediate/1";
+  ASSERT_TRUE(MakeDirectories(repo).ok());
+  absl::StatusOr<std::string> model =
+      ReadFile(GLEAN_SOURCE_DIR "/model_repository/arm_intermediate/1/model.pb");
+  ASSERT_TRUE(model.ok()) << model.status();
+  ASSERT_TRUE(WriteFileAtomically(repo + "/model.pb", *model).ok());
+  ASSERT_TRUE(MakeDirectories(dir + "/server").ok());
+  ASSERT_TRUE(MakeDirectories(dir + "/sim").ok());
+  DaemonProcess server(GLEAN_BIN_DIR "/glean-server",
+                       {"--model_repository=" + dir + "/repo", "--poll_interval=0"},
+                       dir + "/server");
+  ASSERT_TRUE(server.ok()) << server.log();
+  DaemonProcess sim(GLEAN_BIN_DIR "/glean-sim", {"serve"}, dir + "/sim");
+  ASSERT_TRUE(sim.ok()) << sim.log();
+
+  const std::string out = dir + "/out";
+  const std::vector<std::string> args = {"experiment",   "arm",
+                                         "--planner",    server.address(),
+                                         "--sim",        sim.address(),
+                                         "--test",       GLEAN_SOURCE_DIR "/data/arm",
+                                         "--max_tests",  "2",
+                                         "--runs",       "2",
+                                         "--iterations", "10",
+                                         "--in_flight",  "2",
+                                         "--out",        out};
+  const std::string log = dir + "/glean.log";
+  ASSERT_EQ(RunGlean(args, log), 0) << ReadFile(log).value_or("");
+
+  const std::string runs = ReadFile(out + "/runs.tsv").value_or("");
+  std::vector<std::string> lines = absl::StrSplit(runs, '\n', absl::SkipEmpty());
+  EXPECT_EQ(lines.size(), 1u + 2 * 2);  // header, 2 tests x 2 runs
+  const std::string tables = ReadFile(out + "/tables.md").value_or("");
+  EXPECT_TRUE(absl::StrContains(tables, "## exp2: GLean plans by meta-prior"));
+  EXPECT_TRUE(absl::StrContains(tables, "| arm_intermediate | 2 |"));
+  EXPECT_TRUE(absl::StrContains(tables, "## exp2sim"));
+  EXPECT_TRUE(absl::StrContains(ReadFile(out + "/results.json").value_or(""),
+                                "\"name\": \"arm_intermediate\""));
+  EXPECT_TRUE(absl::StartsWith(ReadFile(out + "/plan_generation.svg").value_or(""), "<svg"));
+  EXPECT_TRUE(absl::StartsWith(ReadFile(out + "/executed_top_view.svg").value_or(""), "<svg"));
+
+  // --resume with one more run per test does only the new ones.
+  std::vector<std::string> more = args;
+  *(std::find(more.begin(), more.end(), "--runs") + 1) = "3";
+  more.push_back("--resume");
+  ASSERT_EQ(RunGlean(more, log), 0) << ReadFile(log).value_or("");
+  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "2 to do, 4 done"))
+      << ReadFile(log).value_or("");
+  lines = absl::StrSplit(ReadFile(out + "/runs.tsv").value_or(""), '\n', absl::SkipEmpty());
+  EXPECT_EQ(lines.size(), 1u + 2 * 3);
+
+  // An unknown model is a clear error.
+  std::vector<std::string> bad = args;
+  bad.push_back("--models=nope");
+  EXPECT_EQ(RunGlean(bad, log), 1);
+  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "'nope' is not served"));
+}
+
+}  // namespace
+}  // namespace glean
