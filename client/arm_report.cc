@@ -253,10 +253,10 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
   };
   const char* plan_header =
       "| model | runs | KLD_pq sum / per step | RMSE +- sd | GD +- sd | paper: KLD_pq | RMSE | GD "
-      "|\n|---|---|---|---|---|---|\n";
+      "|\n|---|---|---|---|---|---|---|---|\n";
   const char* sim_header =
       "| model | episodes | success | error at goal (cm, successes) +- sd | plans clamped | paper: "
-      "success | error (cm) |\n|---|---|---|---|---|---|\n";
+      "success | error (cm) |\n|---|---|---|---|---|---|---|\n";
 
   absl::StrAppend(&md, "## exp2: GLean plans by meta-prior, against the ground truth\n\n",
                   plan_header);
