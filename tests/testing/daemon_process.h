@@ -36,16 +36,19 @@ class DaemonProcess {
     args.push_back("--port=0");
     args.push_back("--metrics_address=127.0.0.1:0");
     args.push_back("--port_file=" + port_file);
+    // Everything the child needs is prepared before fork: the parent has other threads, so the
+    // child may only make async-signal-safe calls.
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const int fd = ::open(log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     pid_ = ::fork();
     if (pid_ == 0) {
-      const int fd = ::open(log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (fd >= 0) ::dup2(fd, 2);
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
       ::execv(argv[0], argv.data());
       ::_exit(127);
     }
+    if (fd >= 0) ::close(fd);
     for (int i = 0; i < 3000 && grpc_port_ == 0; ++i) {
       if (Exited()) return;
       absl::StatusOr<std::string> text = ReadFile(port_file);
