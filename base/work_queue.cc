@@ -1,5 +1,6 @@
 #include "base/work_queue.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -22,14 +23,16 @@ WorkQueue::~WorkQueue() {
 absl::StatusOr<int> WorkQueue::Submit(Job job) {
   absl::MutexLock lock(&mu_);
   if (!accepting_) return absl::UnavailableError("the server is shutting down");
+  // Counted against workers + capacity together, so that jobs a worker has not yet taken off
+  // the queue do not count as waiting while that worker is idle.
   const int waiting = static_cast<int>(queue_.size());
-  if (waiting >= queue_capacity_) {
+  const int workers = static_cast<int>(threads_.size());
+  if (running_ + waiting >= workers + queue_capacity_) {
     return absl::ResourceExhaustedError(
-        absl::StrCat("the plan queue is full (", waiting, " waiting, ", running_, " running)"));
+        absl::StrCat("the queue is full (", waiting, " waiting, ", running_, " running)"));
   }
-  const int idle = static_cast<int>(threads_.size()) - running_ - waiting;
   queue_.push_back(std::move(job));
-  return idle > 0 ? 0 : waiting + 1;
+  return std::max(0, running_ + waiting + 1 - workers);
 }
 
 void WorkQueue::StopAccepting() {

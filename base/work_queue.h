@@ -29,7 +29,8 @@ class WorkQueue {
   WorkQueue& operator=(const WorkQueue&) = delete;
 
   // Queues `job`; returns how many jobs will start before it (0: a worker takes it at once).
-  // RESOURCE_EXHAUSTED when the queue is full, UNAVAILABLE once StopAccepting was called.
+  // RESOURCE_EXHAUSTED when workers + queue_capacity jobs are already queued or running;
+  // UNAVAILABLE once StopAccepting was called.
   absl::StatusOr<int> Submit(Job job) ABSL_LOCKS_EXCLUDED(mu_);
 
   // Refuses new jobs from now on; queued and running ones continue.

@@ -21,8 +21,8 @@ TEST(WorkQueueTest, RunsJobsInOrderAndReportsPositions) {
       order.push_back(i);
     });
     ASSERT_TRUE(position.ok());
-    // The worker may not have taken the first job yet; once it has, i jobs wait ahead.
-    EXPECT_GE(*position, i + 1);
+    // Whether or not the worker has taken the first job yet, i + 1 jobs start before this one.
+    EXPECT_EQ(*position, i + 1);
   }
   release.Notify();
   ASSERT_TRUE(queue.WaitIdle(absl::Seconds(30)));
