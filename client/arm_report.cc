@@ -146,8 +146,8 @@ std::string PlanGenerationSvg(const std::vector<std::pair<std::string, models::T
   return RenderSvg(all, static_cast<int>(columns.size()), 320, 260);
 }
 
-// Top views of executed episodes: discs, the blocks where they started and ended, and the
-// gripper's path, one panel per model.
+// Top views of executed episodes, one panel per model: the discs (grey squares of the disc's
+// diameter), the gripper's path and the blocks where they ended, in one colour per episode.
 std::string ExecutedTopViewSvg(
     const std::vector<std::pair<std::string, std::vector<std::pair<int, models::Trajectory>>>>&
         executed,
@@ -173,16 +173,12 @@ std::string ExecutedTopViewSvg(
         gripper.x.push_back(frames(k, 8)), gripper.y.push_back(frames(k, 9));
       }
       p.series.push_back(gripper);
+      // Each block's final footprint, in the episode's colour.
+      const double half = sim.block_size_cm / 2;
       for (int b = 0; b < 2; ++b) {
-        PlotSeries block;
-        block.color = color;
-        block.width = 3;
-        block.dashed = true;
         const int dim = 11 + 3 * b;
-        for (int k = 0; k < frames.rows(); ++k) {
-          block.x.push_back(frames(k, dim)), block.y.push_back(frames(k, dim + 1));
-        }
-        p.series.push_back(block);
+        const double x = frames(frames.rows() - 1, dim), y = frames(frames.rows() - 1, dim + 1);
+        p.rects.push_back({x - half, y - half, x + half, y + half, color});
       }
     }
     plots.push_back(p);
