@@ -9,6 +9,15 @@ cd "$(dirname "$0")/.."
 version=${VERSION:-1}
 glean=${GLEAN:-./build/bin/glean}
 models=${MODELS:-arm_intermediate arm_weak arm_strong arm_fm arm_si}
+# data/arm/train.npy is not tracked (13 MB); glean-sim regenerates it bit for bit from seed 2020.
+if [ ! -f data/arm/train.npy ]; then
+  tmp=$(mktemp -d)
+  ./build/bin/glean-sim generate --train 120 --test 20 --seed 2020 --out "$tmp" > /dev/null
+  cmp -s "$tmp/train.csv" data/arm/train.csv ||
+    { echo "train_arm_models: regenerated data differ from data/arm/train.csv" >&2; exit 1; }
+  mv "$tmp/train.npy" data/arm/train.npy
+  rm -rf "$tmp"
+fi
 for name in $models; do
   config=models/configs/$name.textproto
   [ -f "$config" ] || { echo "train_arm_models: no $config" >&2; exit 1; }
