@@ -6,13 +6,20 @@
 #include <algorithm>
 #include <chrono>
 #include <functional>
+#include <memory>
+#include <string>
 #include <thread>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "client/planner_client.h"
 #include "glean/v1/planner.pb.h"
+#include "grpcpp/channel.h"
 #include "grpcpp/client_context.h"
+#include "grpcpp/create_channel.h"
+#include "grpcpp/security/credentials.h"
+#include "grpcpp/support/channel_arguments.h"
 #include "grpcpp/support/status.h"
 
 namespace glean::client::internal {
@@ -42,6 +49,23 @@ absl::StatusOr<T> WithRetry(const ConnectionOptions& options,
     result = attempt();
   }
   return result;
+}
+
+// The channel every client uses: checked options, large messages (a plan with all candidates),
+// round robin over the addresses of a multi-address target. `field` names the address in errors.
+inline absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const std::string& target,
+                                                                  const ConnectionOptions& options,
+                                                                  const char* field) {
+  if (target.empty())
+    return absl::InvalidArgumentError(absl::StrCat(field, ": the address is empty"));
+  if (options.max_attempts < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_attempts = ", options.max_attempts, "; need >= 1"));
+  }
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(256 << 20);
+  args.SetLoadBalancingPolicyName("round_robin");
+  return grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
 }
 
 inline Trajectory FromProto(const glean::v1::Trajectory& p) {

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "client/grpc_call_util.h"
 #include "glean/v1/planner.grpc.pb.h"
 #include "grpcpp/channel.h"
@@ -119,17 +120,9 @@ Planner::~Planner() = default;
 
 absl::StatusOr<std::unique_ptr<Planner>> Planner::Connect(const std::string& target,
                                                           const ConnectionOptions& options) {
-  if (target.empty()) return absl::InvalidArgumentError("server: the address is empty");
-  if (options.max_attempts < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_attempts = ", options.max_attempts, "; need >= 1"));
-  }
   auto impl = std::make_unique<Impl>();
   impl->options = options;
-  grpc::ChannelArguments args;
-  args.SetMaxReceiveMessageSize(256 << 20);
-  args.SetLoadBalancingPolicyName("round_robin");
-  impl->channel = grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
+  ASSIGN_OR_RETURN(impl->channel, internal::MakeChannel(target, options, "server"));
   impl->stub = v1::Planner::NewStub(impl->channel);
   return std::unique_ptr<Planner>(new Planner(std::move(impl)));
 }
