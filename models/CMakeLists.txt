@@ -8,6 +8,7 @@ add_library(glean_models
   csv.cc
   dataset.cc
   generator.cc
+  look_ahead.cc
   network_spec.cc
   noise.cc
   npy.cc

@@ -13,6 +13,11 @@ target_link_libraries(planner_test PRIVATE glean::model_io glean::warnings GTest
 target_compile_definitions(planner_test PRIVATE GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(planner_test PROPERTIES TIMEOUT 300)
 
+add_executable(look_ahead_test look_ahead_test.cc)
+target_link_libraries(look_ahead_test PRIVATE glean::model_io glean::warnings GTest::gtest_main)
+target_compile_definitions(look_ahead_test PRIVATE GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(look_ahead_test PROPERTIES TIMEOUT 300)
+
 # glean-server on loopback, through the generated stubs and the client library.
 add_executable(server_test server_test.cc)
 target_link_libraries(server_test PRIVATE glean::client glean::grpc_services glean::model_io
