@@ -10,6 +10,7 @@ target_link_libraries(glean_client
 
 add_library(glean_cli
   arm_experiment.cc
+  arm_look_ahead.cc
   arm_report.cc
   arm_runs.cc
   branching_experiment.cc

@@ -307,7 +307,12 @@ absl::Status RunArmExperiment(const ArmExperiment& ex) {
     return absl::CancelledError(absl::StrCat("stopped; ", results.size(), " runs are in ",
                                              runs_path, ", --resume continues"));
   }
-  return WriteArmReport(ex, models, tests, sim_info, results);
+  std::vector<LookAheadRun> look_ahead;
+  if (!ex.model_repository.empty()) {
+    ASSIGN_OR_RETURN(look_ahead, RunLookAhead(ex.model_repository, ComparisonSet(ex, models), tests,
+                                              ex.look_ahead_iterations, ex.out_dir, ex.resume));
+  }
+  return WriteArmReport(ex, models, tests, sim_info, results, look_ahead);
 }
 
 }  // namespace glean::cli

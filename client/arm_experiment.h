@@ -21,16 +21,20 @@ struct ArmExperiment {
   // model whose name contains "intermediate".
   std::string compare_glean;
   std::string out_dir;
-  int runs = 10;        // seeds 0..runs-1 per test sequence
-  int max_tests = 0;    // 0: every test sequence
-  int iterations = 0;   // 0: each model's default
-  int in_flight = 4;    // plans requested at once
-  bool resume = false;  // skip the runs already in <out>/runs.tsv
+  int runs = 10;       // seeds 0..runs-1 per test sequence
+  int max_tests = 0;   // 0: every test sequence
+  int iterations = 0;  // 0: each model's default
+  int in_flight = 4;   // plans requested at once
+  // The planners' model repository (<dir>/<name>/<version>/model.pb); given, the one-step
+  // look-ahead comparison exp2compare runs on the comparison set's model files in this process.
+  std::string model_repository;
+  int look_ahead_iterations = 0;  // error-regression iterations per window; 0: the default
+  bool resume = false;            // skip the runs already in <out>/runs.tsv
   const std::atomic<bool>* stop_requested = nullptr;
 };
 
-// Writes <out>/runs.tsv (one line per run, as it finishes), tables.md, tables.csv, results.json
-// and SVG plots; prints the tables.
+// Writes <out>/runs.tsv (one line per run, as it finishes), look_ahead.tsv (with a model
+// repository), tables.md, tables.csv, results.json and SVG plots; prints the tables.
 absl::Status RunArmExperiment(const ArmExperiment& experiment);
 
 }  // namespace glean::cli

@@ -14,6 +14,7 @@
 #include "client/branching_results.h"
 #include "client/svg_plot.h"
 #include "models/csv.h"
+#include "models/look_ahead.h"
 
 namespace glean::cli {
 namespace {
@@ -188,6 +189,21 @@ std::string ExecutedTopViewSvg(
 
 }  // namespace
 
+std::vector<client::ModelInfo> ComparisonSet(const ArmExperiment& ex,
+                                             const std::vector<client::ModelInfo>& models) {
+  std::string glean = ex.compare_glean;
+  if (glean.empty()) {
+    for (const client::ModelInfo& m : models) {
+      if (m.kind == "glean" && MetaPrior(m.name) == "intermediate") glean = m.name;
+    }
+  }
+  std::vector<client::ModelInfo> set;
+  for (const client::ModelInfo& m : models) {
+    if (m.kind == "fm" || m.kind == "si" || m.name == glean) set.push_back(m);
+  }
+  return set;
+}
+
 absl::Status SaveRunTrajectories(const std::string& out_dir, const ArmRun& run,
                                  const client::Trajectory& plan,
                                  const client::Trajectory& executed) {
@@ -203,7 +219,8 @@ absl::Status SaveRunTrajectories(const std::string& out_dir, const ArmRun& run,
 
 absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::ModelInfo>& models,
                             const std::vector<ArmTestCase>& tests, const client::SimulatorInfo& sim,
-                            const std::vector<ArmRun>& runs) {
+                            const std::vector<ArmRun>& runs,
+                            const std::vector<LookAheadRun>& look_ahead) {
   std::vector<ModelSummary> summaries;
   for (const client::ModelInfo& m : models) summaries.push_back(Summarise(m, runs));
 
@@ -268,17 +285,11 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
     csv_row("exp2sim", s);
   }
   // The comparison: one GLean model against FM and SI.
-  std::string compare = ex.compare_glean;
-  if (compare.empty()) {
-    for (const ModelSummary& s : summaries) {
-      if (s.info->kind == "glean" && MetaPrior(s.info->name) == "intermediate") {
-        compare = s.info->name;
-      }
-    }
-  }
   std::vector<const ModelSummary*> cmp;
-  for (const ModelSummary& s : summaries) {
-    if (s.info->kind == "fm" || s.info->kind == "si" || s.info->name == compare) cmp.push_back(&s);
+  for (const client::ModelInfo& m : ComparisonSet(ex, models)) {
+    for (const ModelSummary& s : summaries) {
+      if (s.info->name == m.name && s.info->version == m.version) cmp.push_back(&s);
+    }
   }
   if (cmp.size() > 1) {
     absl::StrAppend(&md, "\n## exp2cmp: GLean against FM and SI, plans\n\n", plan_header);
@@ -291,6 +302,47 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
       md += sim_row(*s, lookup(paper_cmpsim, s->info->kind));
       csv_row("exp2cmpsim", *s);
     }
+  }
+  // exp2compare: one-step look-ahead, per model over the tests.
+  const std::map<std::string, std::string> paper_compare = {
+      {"fm", "0.0119"}, {"si", "0.0107"}, {"glean", "0.0086"}};
+  std::vector<std::string> compare_json;
+  if (!look_ahead.empty()) {
+    absl::StrAppend(&md,
+                    "\n## exp2compare: one-step look-ahead prediction, given the demonstration "
+                    "so far\n\n| model | tests | RMSE +- sd over tests | s per sequence | paper: "
+                    "RMSE |\n|---|---|---|---|---|\n");
+    for (const client::ModelInfo& m : ComparisonSet(ex, models)) {
+      std::vector<double> rmse;
+      double seconds = 0;
+      for (const LookAheadRun& r : look_ahead) {
+        if (r.model == m.name && r.version == m.version) {
+          rmse.push_back(r.rmse);
+          seconds += r.seconds;
+        }
+      }
+      if (rmse.empty()) continue;
+      const MeanSd s = Stats(rmse);
+      absl::StrAppend(&md, "| ", m.name, " | ", rmse.size(), " | ", PlusMinus(rmse, "%.4f"),
+                      absl::StrFormat(" | %.2f | ", seconds / rmse.size()),
+                      lookup(paper_compare, m.kind), " |\n");
+      absl::StrAppendFormat(&csv, "exp2compare,%s,%d,%s,,%d,,,%.6g,%.6g,,,,,\n", m.name, m.version,
+                            m.kind, rmse.size(), s.mean, s.sd);
+      compare_json.push_back(absl::StrFormat(
+          "    {\"name\": \"%s\", \"version\": %d, \"kind\": \"%s\", \"tests\": %d, "
+          "\"rmse\": %.6g, \"rmse_sd\": %.6g, \"seconds_per_sequence\": %.4f}",
+          m.name, m.version, m.kind, rmse.size(), s.mean, s.sd, seconds / rmse.size()));
+    }
+    absl::StrAppend(
+        &md,
+        "\nThe prediction of frame k reads frames 0..k-1 only. FM and SI take the true frames as "
+        "their inputs as in training (the sensory channels blended with their own output, 0.9 / "
+        "0.1); GLean infers A over the frames so far by error regression (warm-started, ",
+        ex.look_ahead_iterations > 0 ? ex.look_ahead_iterations
+                                     : models::LookAheadOptions().iterations,
+        " Adam iterations per step) and predicts with the prior's mean; SI infers its initial "
+        "latent the same way. RMSE over the sensory dims 8-16 of frames 1-79, rescaled to [0, 1] "
+        "by the codec range.\n");
   }
   absl::StrAppend(&md, "\nFailures named by the simulator (episodes):\n\n");
   for (const ModelSummary& s : summaries) {
@@ -329,7 +381,8 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
         r.mean, r.sd, g.mean, g.sd, s.successes, e.mean, e.sd, s.clamped_episodes, s.plan_s,
         i + 1 < summaries.size() ? "," : "");
   }
-  json += "  ]\n}\n";
+  absl::StrAppend(&json, "  ],\n  \"look_ahead\": [\n", absl::StrJoin(compare_json, ",\n"),
+                  compare_json.empty() ? "" : "\n", "  ]\n}\n");
   RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/results.json", json));
 
   // Plots from the kept runs (run 0).

@@ -8,6 +8,7 @@
 
 #include "absl/status/status.h"
 #include "client/arm_experiment.h"
+#include "client/arm_look_ahead.h"
 #include "client/arm_runs.h"
 #include "client/planner_client.h"
 #include "client/simulator_client.h"
@@ -15,11 +16,10 @@
 
 namespace glean::cli {
 
-// A test sequence: the demonstration (ground truth, [80, 17] raw) and its scene.
-struct ArmTestCase {
-  models::Trajectory truth;
-  client::SimScene scene;
-};
+// The models compared in exp2cmp, exp2cmpsim and exp2compare: FM, SI and one GLean model
+// (ex.compare_glean, or the one named "intermediate").
+std::vector<client::ModelInfo> ComparisonSet(const ArmExperiment& ex,
+                                             const std::vector<client::ModelInfo>& models);
 
 // Keeps a run's plan and executed frames for the plots: <out>/runs/<model>_v<N>_test<K>_*.csv.
 absl::Status SaveRunTrajectories(const std::string& out_dir, const ArmRun& run,
@@ -29,7 +29,8 @@ absl::Status SaveRunTrajectories(const std::string& out_dir, const ArmRun& run,
 // Writes tables.md, tables.csv, results.json and the plots into ex.out_dir and prints the tables.
 absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::ModelInfo>& models,
                             const std::vector<ArmTestCase>& tests, const client::SimulatorInfo& sim,
-                            const std::vector<ArmRun>& runs);
+                            const std::vector<ArmRun>& runs,
+                            const std::vector<LookAheadRun>& look_ahead);
 
 }  // namespace glean::cli
 

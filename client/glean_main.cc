@@ -48,6 +48,11 @@ ABSL_FLAG(std::string, compare_glean, "",
           "experiment arm: the GLean model set against FM and SI (empty: the intermediate one)");
 ABSL_FLAG(int, max_tests, 0, "experiment arm: use the first N test sequences (0: all)");
 ABSL_FLAG(int, in_flight, 4, "experiment arm: plans requested at once");
+ABSL_FLAG(std::string, model_repository, "",
+          "experiment arm: the planners' model repository; given, the one-step look-ahead "
+          "comparison (exp2compare) runs on its model files");
+ABSL_FLAG(int, look_ahead_iterations, 0,
+          "experiment arm: error-regression iterations per step of the look-ahead; 0: 100");
 ABSL_FLAG(std::string, test, "", "experiment: directory of test sequences (*.csv)");
 ABSL_FLAG(std::string, center, "", "experiment branching: directory of centre-goal sequences");
 ABSL_FLAG(std::string, train_data, "", "experiment branching: training data, for its plot");
@@ -76,7 +81,7 @@ int main(int argc, char** argv) {
       "  plan      --server HOST:PORT --model NAME --init CSV --goal CSV [--seed S] [--out CSV]\n"
       "  experiment branching --models A,B,C --test DIR --out DIR [--runs 10]\n"
       "  experiment arm --planner HOST:PORT[,...] --sim HOST:PORT --test DIR --out DIR [--runs 10] "
-      "[--resume]");
+      "[--resume] [--model_repository DIR]");
   std::vector<char*> args = absl::ParseCommandLine(argc, argv);
   if (args.size() == 3 && std::string(args[1]) == "experiment" && std::string(args[2]) == "arm") {
     std::signal(SIGINT, OnSignal);
@@ -98,6 +103,8 @@ int main(int argc, char** argv) {
     e.max_tests = absl::GetFlag(FLAGS_max_tests);
     e.iterations = absl::GetFlag(FLAGS_iterations);
     e.in_flight = absl::GetFlag(FLAGS_in_flight);
+    e.model_repository = absl::GetFlag(FLAGS_model_repository);
+    e.look_ahead_iterations = absl::GetFlag(FLAGS_look_ahead_iterations);
     e.resume = absl::GetFlag(FLAGS_resume);
     e.stop_requested = &g_stop;
     if (e.planners.empty() || e.sim.empty() || e.test_dir.empty() || e.out_dir.empty()) {

@@ -96,6 +96,37 @@ TEST(ArmExperimentTest, ShortRunWritesTheReportAndResumes) {
   lines = absl::StrSplit(ReadFile(out + "/runs.tsv").value_or(""), '\n', absl::SkipEmpty());
   EXPECT_EQ(lines.size(), 1u + 2 * 3);
 
+  // With the model repository, exp2compare: one look-ahead per test, kept for --resume.
+  std::vector<std::string> compare = more;
+  compare.push_back("--model_repository=" + dir + "/repo");
+  compare.push_back("--look_ahead_iterations=5");
+  ASSERT_EQ(RunGlean(compare, log), 0) << ReadFile(log).value_or("");
+  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "1 models x 2 tests; 2 to do"));
+  lines = absl::StrSplit(ReadFile(out + "/look_ahead.tsv").value_or(""), '\n', absl::SkipEmpty());
+  EXPECT_EQ(lines.size(), 1u + 2);
+  const std::string with_compare = ReadFile(out + "/tables.md").value_or("");
+  const size_t at = with_compare.find("## exp2compare");
+  ASSERT_NE(at, std::string::npos) << with_compare;
+  EXPECT_NE(with_compare.find("| arm_intermediate | 2 | 0.0", at), std::string::npos)
+      << with_compare.substr(at);
+  EXPECT_TRUE(
+      absl::StrContains(ReadFile(out + "/results.json").value_or(""), "\"look_ahead\": [\n    {"));
+  ASSERT_EQ(RunGlean(compare, log), 0) << ReadFile(log).value_or("");
+  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "1 models x 2 tests; 0 to do"));
+
+  // A repository whose file is not the model served is refused, naming the file.
+  const std::string other = dir + "/other/arm_intermediate/1";
+  ASSERT_TRUE(MakeDirectories(other).ok());
+  absl::StatusOr<std::string> si = ReadFile(GLEAN_SOURCE_DIR "/model_repository/arm_si/1/model.pb");
+  ASSERT_TRUE(si.ok()) << si.status();
+  ASSERT_TRUE(WriteFileAtomically(other + "/model.pb", *si).ok());
+  std::vector<std::string> wrong = more;
+  wrong.push_back("--model_repository=" + dir + "/other");
+  EXPECT_EQ(RunGlean(wrong, log), 1);
+  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""),
+                                "is not the model served as arm_intermediate v1"))
+      << ReadFile(log).value_or("");
+
   // An unknown model is a clear error.
   std::vector<std::string> bad = args;
   bad.push_back("--models=nope");
