@@ -102,9 +102,10 @@ std::string Percent(const ModelSummary& s) {
   return s.episodes == 0 ? "--" : absl::StrFormat("%.1f %%", 100.0 * s.successes / s.episodes);
 }
 
+// The paper's meta-prior setting a model name ends in ("arm_strong"), or "" (for "arm_stronger").
 std::string MetaPrior(const std::string& name) {
   for (const char* p : {"weak", "intermediate", "strong"}) {
-    if (absl::StrContains(name, p)) return p;
+    if (name == p || absl::EndsWith(name, absl::StrCat("_", p))) return p;
   }
   return "";
 }

@@ -3,7 +3,8 @@
 #  1. the paper's 2D experiment (prior generation, target regeneration, plan generation on the
 #     test sequences and the centre goals) with the weak, intermediate and strong networks;
 #  2. glean-server with every shipped model and glean-sim, both on loopback, and a short run of
-#     the arm experiment against them: plans from the server executed in the simulator.
+#     the arm experiment against them: plans from the server executed in the simulator, and the
+#     one-step look-ahead comparison on the served model files.
 # Tables are printed beside the paper's. RUNS=10 ARM_TESTS=20 ARM_RUNS=10 gives the full
 # experiments (the arm one takes hours on 2 cores).
 set -euo pipefail
@@ -41,4 +42,5 @@ echo "glean-server on $server (metrics :$(port metrics_port "$run/server.ports")
 
 ./build/bin/glean experiment arm --planner "$server" --sim "$sim" --test data/arm \
   --max_tests "${ARM_TESTS:-4}" --runs "${ARM_RUNS:-1}" --in_flight 2 \
-  --out build/experiment_arm ${ARM_MODELS:+--models "$ARM_MODELS"}
+  --model_repository model_repository --out build/experiment_arm \
+  ${ARM_MODELS:+--models "$ARM_MODELS"}

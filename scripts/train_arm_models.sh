@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Trains the arm models (GLean with the three meta-priors of Table exp2w, 100,000 epochs each,
+# Trains the arm models (GLean with the three meta-priors of Table exp2w and one 2.5x stronger,
+# 100,000 epochs each,
 # then FM and SI) on data/arm/train.npy and installs each in model_repository/<name>/<version>/.
 # Resumable: rerun after an interruption and each training continues from its last checkpoint.
 # MODELS="arm_intermediate" bash scripts/train_arm_models.sh trains only the named ones; GLEAN names
@@ -8,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 version=${VERSION:-1}
 glean=${GLEAN:-./build/bin/glean}
-models=${MODELS:-arm_intermediate arm_weak arm_strong arm_fm arm_si}
+models=${MODELS:-arm_intermediate arm_weak arm_strong arm_stronger arm_fm arm_si}
 # data/arm/train.npy is not tracked (13 MB); glean-sim regenerates it bit for bit from seed 2020.
 if [ ! -f data/arm/train.npy ]; then
   tmp=$(mktemp -d)
