@@ -1,6 +1,7 @@
 #include "client/arm_report.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 
@@ -108,6 +109,31 @@ std::string MetaPrior(const std::string& name) {
     if (name == p || absl::EndsWith(name, absl::StrCat("_", p))) return p;
   }
   return "";
+}
+
+// Where a plan misses: the task block where the plan has it at the first frame and at the frame
+// its gripper closes, and its gripper there, each against the true block (which does not move
+// before the grasp). xy distances, cm; closing_frame -1 for a plan that never closes.
+struct PlanMiss {
+  int closing_frame = -1;
+  double block_initial_cm = 0, block_closing_cm = 0, gripper_cm = 0;
+};
+
+PlanMiss MissOf(const models::Trajectory& plan, const ArmTestCase& test) {
+  constexpr int kGripper = 7, kGripperX = 8, kFirstBlockX = 11;
+  PlanMiss m;
+  const int b = test.scene.task_block;
+  if (b < 0 || plan.rows() < 2) return m;
+  for (int k = 1; k < plan.rows() && m.closing_frame < 0; ++k) {
+    if (plan(k, kGripper) < 0.5 * plan(0, kGripper)) m.closing_frame = k;
+  }
+  if (m.closing_frame < 0) return m;
+  const int x = kFirstBlockX + 3 * b, k = m.closing_frame;
+  const double bx = test.truth(0, x), by = test.truth(0, x + 1);
+  m.block_initial_cm = std::hypot(plan(0, x) - bx, plan(0, x + 1) - by);
+  m.block_closing_cm = std::hypot(plan(k, x) - bx, plan(k, x + 1) - by);
+  m.gripper_cm = std::hypot(plan(k, kGripperX) - bx, plan(k, kGripperX + 1) - by);
+  return m;
 }
 
 // Predicted sensory (top) and motor (bottom) dims over time for one test, one column per model
@@ -344,6 +370,47 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
         " Adam iterations per step) and predicts with the prior's mean; SI infers its initial "
         "latent the same way. RMSE over the sensory dims 8-16 of frames 1-79, rescaled to [0, 1] "
         "by the codec range.\n");
+  }
+  // Where the plans miss, from the kept plans (run 0 of each test).
+  std::string miss_md;
+  for (const ModelSummary& s : summaries) {
+    std::vector<double> initial, closing, gripper;
+    int plans = 0, successes = 0;
+    for (size_t t = 0; t < tests.size(); ++t) {
+      models::Trajectory plan;
+      if (!ReadRunTrajectory(RunFile(ex.out_dir, s.info->name, s.info->version, t, "plan"),
+                             &plan)) {
+        continue;
+      }
+      ++plans;
+      for (const ArmRun& r : runs) {
+        if (r.model == s.info->name && r.version == s.info->version &&
+            r.test == static_cast<int>(t) && r.run == 0 && r.success) {
+          ++successes;
+        }
+      }
+      const PlanMiss m = MissOf(plan, tests[t]);
+      if (m.closing_frame < 0) continue;
+      initial.push_back(m.block_initial_cm);
+      closing.push_back(m.block_closing_cm);
+      gripper.push_back(m.gripper_cm);
+    }
+    if (plans == 0) continue;
+    absl::StrAppend(&miss_md, "| ", s.info->name, " | ", plans, " | ", successes, " | ",
+                    initial.size(), " | ", PlusMinus(initial, "%.2f"), " | ",
+                    PlusMinus(closing, "%.2f"), " | ", PlusMinus(gripper, "%.2f"), " |\n");
+  }
+  if (!miss_md.empty()) {
+    absl::StrAppend(
+        &md,
+        "\n## Where the plans miss (run 0 of each test)\n\n| model | plans | successes | plans "
+        "that close the gripper | task block in the plan at frame 0 (cm) | at the closing "
+        "frame | planned gripper at the closing frame |\n|---|---|---|---|---|---|---|\n",
+        miss_md,
+        "\nxy distance (mean +- sd over plans) from the true task block, which stays where it "
+        "is until it is grasped; the closing frame is the first whose gripper command is below "
+        "half the initial one. About 2 cm across the fingers is what a grasp tolerates in "
+        "glean-sim.\n");
   }
   absl::StrAppend(&md, "\nFailures named by the simulator (episodes):\n\n");
   for (const ModelSummary& s : summaries) {

@@ -81,6 +81,9 @@ TEST(ArmExperimentTest, ShortRunWritesTheReportAndResumes) {
   EXPECT_TRUE(absl::StrContains(tables, "## exp2: GLean plans by meta-prior"));
   EXPECT_TRUE(absl::StrContains(tables, "| arm_intermediate | 2 |"));
   EXPECT_TRUE(absl::StrContains(tables, "## exp2sim"));
+  // The kept plans (run 0 of both tests) are measured against the true block.
+  EXPECT_TRUE(absl::StrContains(tables, "## Where the plans miss (run 0 of each test)"));
+  EXPECT_TRUE(absl::StrContains(tables, "| arm_intermediate | 2 | ")) << tables;
   EXPECT_TRUE(absl::StrContains(ReadFile(out + "/results.json").value_or(""),
                                 "\"name\": \"arm_intermediate\""));
   EXPECT_TRUE(absl::StartsWith(ReadFile(out + "/plan_generation.svg").value_or(""), "<svg"));
