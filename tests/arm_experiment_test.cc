@@ -82,8 +82,9 @@ TEST(ArmExperimentTest, ShortRunWritesTheReportAndResumes) {
   EXPECT_TRUE(absl::StrContains(tables, "| arm_intermediate | 2 |"));
   EXPECT_TRUE(absl::StrContains(tables, "## exp2sim"));
   // The kept plans (run 0 of both tests) are measured against the true block.
-  EXPECT_TRUE(absl::StrContains(tables, "## Where the plans miss (run 0 of each test)"));
-  EXPECT_TRUE(absl::StrContains(tables, "| arm_intermediate | 2 | ")) << tables;
+  const size_t miss = tables.find("## Where the plans miss (run 0 of each test)");
+  ASSERT_NE(miss, std::string::npos) << tables;
+  EXPECT_NE(tables.find("| arm_intermediate | 2 | ", miss), std::string::npos) << tables;
   EXPECT_TRUE(absl::StrContains(ReadFile(out + "/results.json").value_or(""),
                                 "\"name\": \"arm_intermediate\""));
   EXPECT_TRUE(absl::StartsWith(ReadFile(out + "/plan_generation.svg").value_or(""), "<svg"));
