@@ -248,8 +248,18 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
                             const std::vector<ArmTestCase>& tests, const client::SimulatorInfo& sim,
                             const std::vector<ArmRun>& runs,
                             const std::vector<LookAheadRun>& look_ahead) {
+  // Tables and plots list GLean by meta-prior (weak, intermediate, strong, others), then SI, FM.
+  auto rank = [](const client::ModelInfo& m) {
+    if (m.kind != "glean") return m.kind == "si" ? 4 : 5;
+    const std::string p = MetaPrior(m.name);
+    return p == "weak" ? 0 : p == "intermediate" ? 1 : p == "strong" ? 2 : 3;
+  };
+  std::vector<client::ModelInfo> ordered = models;
+  std::stable_sort(
+      ordered.begin(), ordered.end(),
+      [&](const client::ModelInfo& a, const client::ModelInfo& b) { return rank(a) < rank(b); });
   std::vector<ModelSummary> summaries;
-  for (const client::ModelInfo& m : models) summaries.push_back(Summarise(m, runs));
+  for (const client::ModelInfo& m : ordered) summaries.push_back(Summarise(m, runs));
 
   const std::map<std::string, std::string> paper_exp2 = {
       {"weak", "12.48 | 0.0387 +- 0.00067 | 5.7e-05 +- 7.4e-06"},
@@ -313,7 +323,7 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
   }
   // The comparison: one GLean model against FM and SI.
   std::vector<const ModelSummary*> cmp;
-  for (const client::ModelInfo& m : ComparisonSet(ex, models)) {
+  for (const client::ModelInfo& m : ComparisonSet(ex, ordered)) {
     for (const ModelSummary& s : summaries) {
       if (s.info->name == m.name && s.info->version == m.version) cmp.push_back(&s);
     }
@@ -339,7 +349,7 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
                     "\n## exp2compare: one-step look-ahead prediction, given the demonstration "
                     "so far\n\n| model | tests | RMSE +- sd over tests | s per sequence | paper: "
                     "RMSE |\n|---|---|---|---|---|\n");
-    for (const client::ModelInfo& m : ComparisonSet(ex, models)) {
+    for (const client::ModelInfo& m : ComparisonSet(ex, ordered)) {
       std::vector<double> rmse;
       double seconds = 0;
       for (const LookAheadRun& r : look_ahead) {
@@ -457,7 +467,7 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
   if (!tests.empty()) {
     std::vector<std::pair<std::string, models::Trajectory>> plans;
     std::vector<std::pair<std::string, std::vector<std::pair<int, models::Trajectory>>>> executed;
-    for (const client::ModelInfo& m : models) {
+    for (const client::ModelInfo& m : ordered) {
       models::Trajectory t;
       if (ReadRunTrajectory(RunFile(ex.out_dir, m.name, m.version, 0, "plan"), &t)) {
         plans.push_back({m.name, t});
