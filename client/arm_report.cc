@@ -275,9 +275,13 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
       {"glean", "4.64 | 0.0230 +- 0.00058 | 6.9e-05 +- 8.6e-06"}};
   const std::map<std::string, std::string> paper_cmpsim = {
       {"fm", "0.0 % | --"}, {"si", "68.0 % | 2.02 +- 0.14"}, {"glean", "86.0 % | 1.52 +- 0.07"}};
+  // The paper's cells for a model, or one "--" per cell when the paper has no such model.
   auto lookup = [](const std::map<std::string, std::string>& t, const std::string& key) {
     auto it = t.find(key);
-    return it == t.end() ? std::string("--") : it->second;
+    if (it != t.end()) return it->second;
+    const size_t cells = 1 + std::count(t.begin()->second.begin(), t.begin()->second.end(), '|');
+    std::vector<std::string> none(cells, "--");
+    return absl::StrJoin(none, " | ");
   };
 
   std::string md, csv =
