@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Trains the arm models (GLean with the three meta-priors of Table exp2w and one 2.5x stronger,
-# 100,000 epochs each,
-# then FM and SI) on data/arm/train.npy and installs each in model_repository/<name>/<version>/.
+# Trains the arm models, 100,000 epochs each: GLean with the three meta-priors of Table exp2w and
+# one 2.5x stronger, then FM and SI, on data/arm/train.npy; installs each in
+# model_repository/<name>/<version>/.
 # Resumable: rerun after an interruption and each training continues from its last checkpoint.
 # MODELS="arm_intermediate" bash scripts/train_arm_models.sh trains only the named ones; GLEAN names
 # the glean binary (default build/bin/glean).
