@@ -1,8 +1,6 @@
 // `glean experiment arm` end to end: the real glean-server (with the shipped arm model) and the
 // real glean-sim on 127.0.0.1, a short run, its report, and --resume.
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
+#include <stdlib.h>
 
 #include <algorithm>
 #include <string>
@@ -13,35 +11,17 @@
 #include "base/atomic_file.h"
 #include "gtest/gtest.h"
 #include "tests/testing/daemon_process.h"
+#include "tests/testing/glean_process.h"
 
 namespace glean {
 namespace {
 
 using ::glean::testing::DaemonProcess;
+using ::glean::testing::RunGlean;
 
 std::string TempDir() {
   std::string templ = std::string(::testing::TempDir()) + "/arm_experiment_test_XXXXXX";
   return ::mkdtemp(templ.data());
-}
-
-int RunGlean(std::vector<std::string> args, const std::string& log) {
-  args.insert(args.begin(), GLEAN_BIN_DIR "/glean");
-  // Prepared before fork: the child of a threaded process may only make async-signal-safe calls.
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::dup2(fd, 1);
-    ::dup2(fd, 2);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  ::close(fd);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 TEST(ArmExperimentTest, ShortRunWritesTheReportAndResumes) {

@@ -26,12 +26,16 @@
 #include "models/io/model_file.h"
 #include "models/planner.h"
 #include "tests/testing/daemon_process.h"
+#include "tests/testing/glean_process.h"
 
 namespace glean {
 namespace {
 
 namespace v1 = glean::v1;
 using ::glean::testing::DaemonProcess;
+using ::glean::testing::RunGlean;
+using ::glean::testing::SpawnGlean;
+using ::glean::testing::WaitExit;
 using std::chrono::milliseconds;
 
 const std::string kServer = GLEAN_BIN_DIR "/glean-server";
@@ -567,34 +571,6 @@ TEST_F(ServerTest, ClientLibraryPlansWithProgressAndStops) {
   // A per-call deadline.
   request.deadline = absl::Milliseconds(200);
   EXPECT_EQ((*planner)->Plan(request).status().code(), absl::StatusCode::kDeadlineExceeded);
-}
-
-pid_t SpawnGlean(std::vector<std::string> args, const std::string& log) {
-  args.insert(args.begin(), GLEAN_BIN_DIR "/glean");
-  // Prepared before fork: the child of a threaded process may only make async-signal-safe calls.
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::dup2(fd, 1);
-    ::dup2(fd, 2);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  ::close(fd);
-  return pid;
-}
-
-int WaitExit(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-int RunGlean(std::vector<std::string> args, const std::string& log) {
-  return WaitExit(SpawnGlean(std::move(args), log));
 }
 
 TEST_F(ServerTest, AKilledClientFreesItsWorker) {
