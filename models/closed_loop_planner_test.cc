@@ -8,7 +8,6 @@
 
 #include "gtest/gtest.h"
 #include "models/closed_loop_test_data.h"
-#include "models/closed_loop_trainer.h"
 #include "models/planner.h"
 
 namespace glean::models {
@@ -17,23 +16,9 @@ namespace {
 constexpr int kSequences = 8;
 
 Model TrainedModel(ModelKind kind) {
-  Model m;
-  m.kind = ModelKindName(kind);
-  m.spec = SmallClosedLoopSpec(kind);
-  TrainOptions options;
-  options.seed = 7;
-  options.learning_rate = 0.01;
-  options.dropout = 0;
-  const auto targets = EncodeAll(m.spec, SmallClosedLoopData(m.spec, kSequences));
-  auto trainer = ClosedLoopTrainer::Create(
-      kind, m.spec, options, targets, ClosedLoopInitialState(kind, m.spec, kSequences, options));
-  EXPECT_TRUE(trainer.ok()) << trainer.status();
-  for (int e = 0; e < 300; ++e) (*trainer)->RunEpoch();
-  const TrainingState& s = (*trainer)->state();
-  m.weights.assign(s.weights.data(), s.weights.data() + s.weights.size());
-  m.a = s.a;
-  m.sequences = kSequences;
-  return m;
+  absl::StatusOr<Model> m = SmallTrainedModel(kind, kSequences);
+  EXPECT_TRUE(m.ok()) << m.status();
+  return *std::move(m);
 }
 
 const Model& ModelOf(ModelKind kind) {

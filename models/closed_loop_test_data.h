@@ -7,7 +7,10 @@
 #include <cmath>
 #include <vector>
 
+#include "absl/status/statusor.h"
+#include "models/closed_loop_trainer.h"
 #include "models/eigen_types.h"
+#include "models/model.h"
 #include "models/network_spec.h"
 
 namespace glean::models {
@@ -53,6 +56,29 @@ inline std::vector<MatR<double>> EncodeAll(const NetworkSpec& spec,
   std::vector<MatR<double>> out;
   for (const Trajectory& t : raw) out.push_back(*spec.codec.Encode(t));
   return out;
+}
+
+// An FM or SI model trained for 300 epochs on `sequences` of the task (seed 7, rate 0.01, no
+// dropout, the paper's closed-loop ratio 0.9).
+inline absl::StatusOr<Model> SmallTrainedModel(ModelKind kind, int sequences) {
+  Model m;
+  m.kind = ModelKindName(kind);
+  m.spec = SmallClosedLoopSpec(kind);
+  TrainOptions options;
+  options.seed = 7;
+  options.learning_rate = 0.01;
+  options.dropout = 0;
+  options.closed_loop_ratio = 0.9;
+  const auto targets = EncodeAll(m.spec, SmallClosedLoopData(m.spec, sequences));
+  auto trainer = ClosedLoopTrainer::Create(
+      kind, m.spec, options, targets, ClosedLoopInitialState(kind, m.spec, sequences, options));
+  if (!trainer.ok()) return trainer.status();
+  for (int e = 0; e < 300; ++e) (*trainer)->RunEpoch();
+  const TrainingState& s = (*trainer)->state();
+  m.weights.assign(s.weights.data(), s.weights.data() + s.weights.size());
+  m.a = s.a;
+  m.sequences = sequences;
+  return m;
 }
 
 }  // namespace glean::models

@@ -8,7 +8,6 @@
 
 #include "gtest/gtest.h"
 #include "models/closed_loop_test_data.h"
-#include "models/closed_loop_trainer.h"
 #include "models/dataset.h"
 #include "models/generator.h"
 #include "models/io/model_file.h"
@@ -35,24 +34,9 @@ Trajectory BranchingTest(int index) {
 }
 
 Model SmallTrained(ModelKind kind) {
-  Model m;
-  m.kind = ModelKindName(kind);
-  m.spec = SmallClosedLoopSpec(kind);
-  TrainOptions options;
-  options.seed = 7;
-  options.learning_rate = 0.01;
-  options.dropout = 0;
-  options.closed_loop_ratio = 0.9;
-  const auto targets = EncodeAll(m.spec, SmallClosedLoopData(m.spec, 8));
-  auto trainer = ClosedLoopTrainer::Create(kind, m.spec, options, targets,
-                                           ClosedLoopInitialState(kind, m.spec, 8, options));
-  EXPECT_TRUE(trainer.ok()) << trainer.status();
-  for (int e = 0; e < 300; ++e) (*trainer)->RunEpoch();
-  const TrainingState& s = (*trainer)->state();
-  m.weights.assign(s.weights.data(), s.weights.data() + s.weights.size());
-  m.a = s.a;
-  m.sequences = 8;
-  return m;
+  absl::StatusOr<Model> m = SmallTrainedModel(kind, 8);
+  EXPECT_TRUE(m.ok()) << m.status();
+  return *std::move(m);
 }
 
 double Rmse(const Trajectory& a, const Trajectory& b) {
