@@ -26,7 +26,7 @@ TEST(ArmDatasetTest, GeneratedSplitsAreBalancedReproducibleAndRoundTrip) {
   const ArmModel arm;
   int rejected = 0;
   absl::StatusOr<std::vector<ArmSequence>> a =
-      GenerateSplit(arm, 5, 1, 4, DemoOptions(), &rejected);
+      GenerateSplit(arm, 5, 1, 4, SceneSpread(), DemoOptions(), &rejected);
   ASSERT_TRUE(a.ok()) << a.status();
   ASSERT_EQ(a->size(), 4u);
   for (int i = 0; i < 4; ++i) {
@@ -59,7 +59,7 @@ TEST(ArmDatasetTest, GeneratedSplitsAreBalancedReproducibleAndRoundTrip) {
   // The same seed gives the same sequences.
   int rejected2 = 0;
   absl::StatusOr<std::vector<ArmSequence>> c =
-      GenerateSplit(arm, 5, 1, 4, DemoOptions(), &rejected2);
+      GenerateSplit(arm, 5, 1, 4, SceneSpread(), DemoOptions(), &rejected2);
   ASSERT_TRUE(c.ok());
   EXPECT_EQ(rejected, rejected2);
   for (int i = 0; i < 4; ++i) EXPECT_EQ((*a)[i].frames, (*c)[i].frames);

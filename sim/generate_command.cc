@@ -12,13 +12,13 @@
 namespace glean::sim {
 
 absl::StatusOr<GeneratedSequence> GenerateSequence(const ArmModel& arm, uint64_t seed, int split,
-                                                   int index, const DemoOptions& demo,
-                                                   int* rejected) {
+                                                   int index, const SceneSpread& spread,
+                                                   const DemoOptions& demo, int* rejected) {
   const Task task = TaskByIndex(index);
   for (int attempt = 0; attempt < 20; ++attempt) {
     const uint64_t scene_seed =
         Mix64(Mix64(Mix64(seed) ^ static_cast<uint64_t>(split)) ^ Mix64(index * 64 + attempt));
-    ASSIGN_OR_RETURN(Scene scene, SampleScene(arm, scene_seed, task));
+    ASSIGN_OR_RETURN(Scene scene, SampleScene(arm, scene_seed, task, spread));
     absl::StatusOr<Demonstration> d = Demonstrate(arm, scene, demo);
     if (!d.ok() && d.status().code() != absl::StatusCode::kFailedPrecondition) return d.status();
     if (!d.ok() || !d->report.success) {
@@ -40,11 +40,13 @@ absl::StatusOr<GeneratedSequence> GenerateSequence(const ArmModel& arm, uint64_t
 
 absl::StatusOr<std::vector<ArmSequence>> GenerateSplit(const ArmModel& arm, uint64_t seed,
                                                        int split, int count,
+                                                       const SceneSpread& spread,
                                                        const DemoOptions& demo, int* rejected) {
   std::vector<ArmSequence> out;
   const absl::Time start = absl::Now();
   for (int i = 0; i < count; ++i) {
-    ASSIGN_OR_RETURN(GeneratedSequence g, GenerateSequence(arm, seed, split, i, demo, rejected));
+    ASSIGN_OR_RETURN(GeneratedSequence g,
+                     GenerateSequence(arm, seed, split, i, spread, demo, rejected));
     out.push_back(std::move(g.sequence));
     if ((i + 1) % 10 == 0 || i + 1 == count) {
       const double s = absl::ToDoubleSeconds(absl::Now() - start);
@@ -62,13 +64,15 @@ absl::Status RunGenerate(const GenerateCommand& c) {
         absl::StrCat("--train ", c.train, " --test ", c.test, ": need counts >= 0, not both 0"));
   }
   if (c.out_dir.empty()) return absl::InvalidArgumentError("--out is required");
+  RETURN_IF_ERROR(ValidateSceneSpread(c.spread));
   const ArmModel arm;
   const std::pair<const char*, int> splits[] = {{"train", c.train}, {"test", c.test}};
   for (int split = 0; split < 2; ++split) {
     if (splits[split].second == 0) continue;
     int rejected = 0;
-    ASSIGN_OR_RETURN(std::vector<ArmSequence> seqs,
-                     GenerateSplit(arm, c.seed, split, splits[split].second, c.demo, &rejected));
+    ASSIGN_OR_RETURN(
+        std::vector<ArmSequence> seqs,
+        GenerateSplit(arm, c.seed, split, splits[split].second, c.spread, c.demo, &rejected));
     RETURN_IF_ERROR(WriteArmDataset(c.out_dir, splits[split].first, seqs));
     int grasp_lo = 1 << 30, grasp_hi = -1, end_lo = 1 << 30, end_hi = -1;
     for (const ArmSequence& s : seqs) {

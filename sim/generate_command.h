@@ -11,6 +11,7 @@
 #include "sim/arm_dataset.h"
 #include "sim/arm_model.h"
 #include "sim/demonstrator.h"
+#include "sim/scene.h"
 
 namespace glean::sim {
 
@@ -19,6 +20,7 @@ struct GenerateCommand {
   int test = 20;
   uint64_t seed = 0;
   std::string out_dir;
+  SceneSpread spread;
   DemoOptions demo;
 };
 
@@ -32,8 +34,8 @@ struct GeneratedSequence {
 // the scene seed a hash of (seed, split, index, attempt), redrawn with the next attempt (at most
 // 20) while the demonstration fails; `rejected` counts the redraws. Deterministic.
 absl::StatusOr<GeneratedSequence> GenerateSequence(const ArmModel& arm, uint64_t seed, int split,
-                                                   int index, const DemoOptions& demo,
-                                                   int* rejected);
+                                                   int index, const SceneSpread& spread,
+                                                   const DemoOptions& demo, int* rejected);
 
 // `count` demonstrations of split `split` (0 train, 1 test) from `seed`, the tasks cycling
 // through TaskByIndex(0..3). Sequence i's scene seed is a hash of (seed, split, i, attempt); a
@@ -41,6 +43,7 @@ absl::StatusOr<GeneratedSequence> GenerateSequence(const ArmModel& arm, uint64_t
 // counts the redraws. Deterministic.
 absl::StatusOr<std::vector<ArmSequence>> GenerateSplit(const ArmModel& arm, uint64_t seed,
                                                        int split, int count,
+                                                       const SceneSpread& spread,
                                                        const DemoOptions& demo, int* rejected);
 
 // Writes train and test into out_dir, printing a progress line to stderr and a summary to stdout.

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "base/counter_rng.h"
+#include "base/status_macros.h"
 
 namespace glean::sim {
 namespace {
@@ -100,8 +102,19 @@ absl::Status ValidateScene(const Scene& scene) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<Scene> SampleScene(const ArmModel& arm, uint64_t seed, Task task, double sigma_cm,
-                                  double min_gap_cm) {
+absl::Status ValidateSceneSpread(const SceneSpread& spread) {
+  const std::pair<const char*, double> fields[] = {{"spread.block_x_cm", spread.block_x_cm},
+                                                   {"spread.block_y_cm", spread.block_y_cm},
+                                                   {"spread.disc_cm", spread.disc_cm}};
+  for (const auto& [name, value] : fields) {
+    if (!(value >= 0 && value <= 10)) return Bad(name, value, "must lie in [0, 10] cm");
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Scene> SampleScene(const ArmModel& arm, uint64_t seed, Task task,
+                                  const SceneSpread& spread, double min_gap_cm) {
+  RETURN_IF_ERROR(ValidateSceneSpread(spread));
   const CounterRng rng(seed, /*stream=*/0x5ce9e);
   uint64_t index = 0;
   // A standard normal truncated at 2.5 sigma (Box-Muller, redrawn beyond the cut).
@@ -121,9 +134,13 @@ absl::StatusOr<Scene> SampleScene(const ArmModel& arm, uint64_t seed, Task task,
     s.block_xy_cm[1] = c + Eigen::Vector2d(-kBlockOffsetCm, 0);
     s.disc_xy_cm[0] = c + Eigen::Vector2d(0, kDiscOffsetCm);
     s.disc_xy_cm[1] = c + Eigen::Vector2d(0, -kDiscOffsetCm);
-    for (auto* p : {&s.block_xy_cm[0], &s.block_xy_cm[1], &s.disc_xy_cm[0], &s.disc_xy_cm[1]}) {
-      p->x() += sigma_cm * normal();
-      p->y() += sigma_cm * normal();
+    for (Eigen::Vector2d& p : s.block_xy_cm) {
+      p.x() += spread.block_x_cm * normal();
+      p.y() += spread.block_y_cm * normal();
+    }
+    for (Eigen::Vector2d& p : s.disc_xy_cm) {
+      p.x() += spread.disc_cm * normal();
+      p.y() += spread.disc_cm * normal();
     }
     if (!ValidateScene(s).ok()) continue;
     bool clear = BlockGapCm(s.block_xy_cm[0], s.block_xy_cm[1]) >= min_gap_cm &&

@@ -58,11 +58,24 @@ const TableSpec& Table();
 // footprints, disc circles, a block footprint and a disc), or the task names no such block/disc.
 absl::Status ValidateScene(const Scene& scene);
 
-// A scene from `seed` for `task`: nominal positions plus truncated Gaussian noise, redrawn (a
-// bounded number of times, reproducibly) until it is valid with at least `min_gap_cm` between
-// objects. The same arguments always give the same scene.
+// Standard deviations (cm) of the scene sampler's Gaussian scatter about the nominal positions.
+// The default is the paper's "sigma ~ 3 cm" for every coordinate.
+struct SceneSpread {
+  double block_x_cm = 3.0;
+  double block_y_cm = 3.0;
+  double disc_cm = 3.0;  // both coordinates
+};
+
+// INVALID_ARGUMENT naming the field unless every deviation is finite and in [0, 10] cm.
+absl::Status ValidateSceneSpread(const SceneSpread& spread);
+
+// A scene from `seed` for `task`: nominal positions plus Gaussian noise truncated at 2.5 sd,
+// redrawn (a bounded number of times, reproducibly) until it is valid with at least `min_gap_cm`
+// between objects. The same arguments always give the same scene, and the draws do not depend
+// on `spread`, so scaling it scales every offset.
 absl::StatusOr<Scene> SampleScene(const ArmModel& arm, uint64_t seed, Task task,
-                                  double sigma_cm = 3.0, double min_gap_cm = 2.0);
+                                  const SceneSpread& spread = SceneSpread(),
+                                  double min_gap_cm = 2.0);
 
 // Nominal offsets (cm) from the workspace centre.
 inline constexpr double kBlockOffsetCm = 8.0;  // block 0 at +x, block 1 at -x

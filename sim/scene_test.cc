@@ -42,6 +42,49 @@ TEST(SceneTest, SamplingIsReproducibleValidAndKeepsTheLayout) {
   EXPECT_NE(Sampled(1).block_xy_cm[0], Sampled(2).block_xy_cm[0]);
 }
 
+TEST(SceneTest, TheSpreadSetsEachCoordinatesScatter) {
+  const ArmModel arm;
+  const Eigen::Vector2d c = WorkspaceCentreCm(arm);
+  const SceneSpread spread{.block_x_cm = 1.2, .block_y_cm = 2.2, .disc_cm = 2.3};
+  const Eigen::Vector2d nominal_block[2] = {c + Eigen::Vector2d(kBlockOffsetCm, 0),
+                                            c - Eigen::Vector2d(kBlockOffsetCm, 0)};
+  const Eigen::Vector2d nominal_disc[2] = {c + Eigen::Vector2d(0, kDiscOffsetCm),
+                                           c - Eigen::Vector2d(0, kDiscOffsetCm)};
+  // Sums of squared offsets: block x, block y, disc x and y; 2 objects of each per scene.
+  double sq[3] = {0, 0, 0};
+  constexpr int kScenes = 300;
+  for (uint64_t seed = 0; seed < kScenes; ++seed) {
+    absl::StatusOr<Scene> s = SampleScene(arm, seed, TaskByIndex(0), spread);
+    ASSERT_TRUE(s.ok()) << s.status();
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Vector2d b = s->block_xy_cm[k] - nominal_block[k];
+      const Eigen::Vector2d d = s->disc_xy_cm[k] - nominal_disc[k];
+      sq[0] += b.x() * b.x(), sq[1] += b.y() * b.y(), sq[2] += d.squaredNorm() / 2;
+    }
+  }
+  // The truncation at 2.5 sd takes about 4 % off a deviation; 600 draws leave about 3 % noise.
+  EXPECT_NEAR(std::sqrt(sq[0] / (2 * kScenes)), 1.2, 0.15);
+  EXPECT_NEAR(std::sqrt(sq[1] / (2 * kScenes)), 2.2, 0.25);
+  EXPECT_NEAR(std::sqrt(sq[2] / (2 * kScenes)), 2.3, 0.25);
+  // With no spread every object sits at its nominal place.
+  absl::StatusOr<Scene> still = SampleScene(arm, 5, TaskByIndex(0), SceneSpread{0, 0, 0});
+  ASSERT_TRUE(still.ok()) << still.status();
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(still->block_xy_cm[k], nominal_block[k]);
+    EXPECT_EQ(still->disc_xy_cm[k], nominal_disc[k]);
+  }
+}
+
+TEST(SceneTest, BadSpreadsAreNamed) {
+  EXPECT_TRUE(
+      HasError(SampleScene(ArmModel(), 1, TaskByIndex(0), SceneSpread{.block_y_cm = -1}).status(),
+               absl::StatusCode::kInvalidArgument, {"spread.block_y_cm = -1", "[0, 10] cm"}));
+  EXPECT_TRUE(HasError(
+      ValidateSceneSpread(SceneSpread{.disc_cm = std::numeric_limits<double>::quiet_NaN()}),
+      absl::StatusCode::kInvalidArgument, {"spread.disc_cm = nan"}));
+  EXPECT_TRUE(ValidateSceneSpread(SceneSpread()).ok());
+}
+
 TEST(SceneTest, NonFiniteCoordinatesAreNamed) {
   Scene s = Sampled();
   s.block_xy_cm[1].y() = std::numeric_limits<double>::quiet_NaN();

@@ -19,6 +19,12 @@
 ABSL_FLAG(int, train, 120, "generate: training demonstrations");
 ABSL_FLAG(int, test, 20, "generate: test demonstrations");
 ABSL_FLAG(uint64_t, seed, 0, "generate: the dataset seed (scene seeds derive from it)");
+ABSL_FLAG(double, spread_block_x_cm, 3.0,
+          "generate: sd of the blocks' x about their nominal place");
+ABSL_FLAG(double, spread_block_y_cm, 3.0,
+          "generate: sd of the blocks' y about their nominal place");
+ABSL_FLAG(double, spread_disc_cm, 3.0,
+          "generate: sd of the discs' x and y about their nominal place");
 ABSL_FLAG(std::string, out, "", "generate: the output directory; render: the SVG to write");
 ABSL_FLAG(std::string, data, "", "replay, render: the dataset directory (train.csv, ...)");
 ABSL_FLAG(std::string, split, "train", "render: train or test");
@@ -54,13 +60,18 @@ struct Subcommand {
 
 const std::vector<Subcommand>& Commands() {
   static const std::vector<Subcommand> commands = {
-      {"generate", "--train 120 --test 20 --seed S --out DIR",
+      {"generate",
+       "--train 120 --test 20 --seed S --out DIR [--spread_block_x_cm 3 --spread_block_y_cm 3 "
+       "--spread_disc_cm 3]",
        [] {
          glean::sim::GenerateCommand c;
          c.train = absl::GetFlag(FLAGS_train);
          c.test = absl::GetFlag(FLAGS_test);
          c.seed = absl::GetFlag(FLAGS_seed);
          c.out_dir = absl::GetFlag(FLAGS_out);
+         c.spread.block_x_cm = absl::GetFlag(FLAGS_spread_block_x_cm);
+         c.spread.block_y_cm = absl::GetFlag(FLAGS_spread_block_y_cm);
+         c.spread.disc_cm = absl::GetFlag(FLAGS_spread_disc_cm);
          c.demo.episode = EpisodeFromFlags();
          return glean::sim::RunGenerate(c);
        }},

@@ -139,7 +139,7 @@ grpc::ServerWriteReactor<glean::v1::DemonstrationEvent>* SimulatorService::Gener
       }
       int rejected = 0;
       absl::StatusOr<GeneratedSequence> generated =
-          GenerateSequence(arm_, seed, /*split=*/0, i, options_.demo, &rejected);
+          GenerateSequence(arm_, seed, /*split=*/0, i, SceneSpread(), options_.demo, &rejected);
       if (!generated.ok()) {
         status = generated.status();
         break;
