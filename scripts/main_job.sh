@@ -3,8 +3,8 @@
 #  1. the paper's 2D experiment (prior generation, target regeneration, plan generation on the
 #     test sequences and the centre goals) with the weak, intermediate and strong networks;
 #  2. glean-server with every shipped model and glean-sim, both on loopback, and a short run of
-#     the arm experiment against them: plans from the server executed in the simulator, and the
-#     one-step look-ahead comparison on the served model files.
+#     the arm experiment against them on each arm dataset: plans from the server executed in the
+#     simulator, and the one-step look-ahead comparison on the served model files.
 # Tables are printed beside the paper's. RUNS=10 ARM_TESTS=20 ARM_RUNS=10 gives the full
 # experiments (the arm one takes hours on 2 cores).
 set -euo pipefail
@@ -40,7 +40,19 @@ server=127.0.0.1:$(port grpc_port "$run/server.ports")
 sim=127.0.0.1:$(port grpc_port "$run/sim.ports")
 echo "glean-server on $server (metrics :$(port metrics_port "$run/server.ports")), glean-sim on $sim"
 
-./build/bin/glean experiment arm --planner "$server" --sim "$sim" --test data/arm \
-  --max_tests "${ARM_TESTS:-4}" --runs "${ARM_RUNS:-1}" --in_flight 2 \
-  --model_repository model_repository --out build/experiment_arm \
-  ${ARM_MODELS:+--models "$ARM_MODELS"}
+# One experiment per dataset, each with the models trained on it: data/arm (the paper's sigma =
+# 3 cm scene spread) and data/arm_refspread (the spread of the authors' published test files).
+served_on() {  # the shipped models whose config trains on data/$1
+  grep -l "train_data: \"../../data/$1/train.npy\"" model_repository/*/*/config.textproto |
+    cut -d/ -f2 | sort -u | paste -sd, - || true
+}
+for data in arm arm_refspread; do
+  models=$(served_on "$data")
+  [ -n "$models" ] || continue
+  echo
+  echo "== arm experiment on data/$data: $models"
+  ./build/bin/glean experiment arm --planner "$server" --sim "$sim" --test "data/$data" \
+    --max_tests "${ARM_TESTS:-4}" --runs "${ARM_RUNS:-1}" --in_flight 2 \
+    --model_repository model_repository --out "build/experiment_$data" \
+    --models "$models"
+done

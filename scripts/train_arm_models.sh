@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Trains the arm models, 100,000 epochs each: GLean with the three meta-priors of Table exp2w and
-# one 2.5x stronger, then FM and SI, on data/arm/train.npy; installs each in
-# model_repository/<name>/<version>/.
+# Trains the arm models, 100,000 epochs each, and installs each in model_repository/<name>/<version>/:
+#  * on data/arm (scenes scattered with the paper's sigma = 3 cm): GLean with the three meta-priors
+#    of Table exp2w and one 2.5x stronger, then FM and SI;
+#  * on data/arm_refspread (scenes scattered as in the authors' published test files): GLean
+#    intermediate, strong and weak, SI and FM.
 # Resumable: rerun after an interruption and each training continues from its last checkpoint.
 # MODELS="arm_intermediate" bash scripts/train_arm_models.sh trains only the named ones; GLEAN names
 # the glean binary (default build/bin/glean).
@@ -9,19 +11,38 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 version=${VERSION:-1}
 glean=${GLEAN:-./build/bin/glean}
-models=${MODELS:-arm_intermediate arm_weak arm_strong arm_stronger arm_fm arm_si}
-# data/arm/train.npy is not tracked (13 MB); glean-sim regenerates it bit for bit from seed 2020.
-if [ ! -f data/arm/train.npy ]; then
+models=${MODELS:-arm_intermediate arm_weak arm_strong arm_stronger arm_fm arm_si \
+  arm_refspread_intermediate arm_refspread_strong arm_refspread_si arm_refspread_fm \
+  arm_refspread_weak}
+
+# The scene spread each dataset was generated with (glean-sim generate flags).
+spread_flags() {
+  case "$1" in
+    data/arm) echo "" ;;
+    data/arm_refspread) echo "--spread_block_x_cm 1.2 --spread_block_y_cm 2.2 --spread_disc_cm 2.3" ;;
+    *) echo "train_arm_models: no generation recipe for $1" >&2; return 1 ;;
+  esac
+}
+
+# train.npy is not tracked (13 MB); glean-sim regenerates it bit for bit from seed 2020.
+ensure_train_npy() {
+  local dir=$1 flags tmp
+  [ -f "$dir/train.npy" ] && return 0
+  flags=$(spread_flags "$dir")
   tmp=$(mktemp -d)
-  ./build/bin/glean-sim generate --train 120 --test 20 --seed 2020 --out "$tmp" > /dev/null
-  cmp -s "$tmp/train.csv" data/arm/train.csv ||
-    { echo "train_arm_models: regenerated data differ from data/arm/train.csv" >&2; exit 1; }
-  mv "$tmp/train.npy" data/arm/train.npy
+  # shellcheck disable=SC2086  # the flags are separate words
+  ./build/bin/glean-sim generate --train 120 --test 20 --seed 2020 $flags --out "$tmp" > /dev/null
+  cmp -s "$tmp/train.csv" "$dir/train.csv" ||
+    { echo "train_arm_models: regenerated data differ from $dir/train.csv" >&2; return 1; }
+  mv "$tmp/train.npy" "$dir/train.npy"
   rm -rf "$tmp"
-fi
+}
+
 for name in $models; do
   config=models/configs/$name.textproto
   [ -f "$config" ] || { echo "train_arm_models: no $config" >&2; exit 1; }
+  data_dir=$(sed -n 's#^train_data: "\.\./\.\./\(.*\)/train\.npy"#\1#p' "$config")
+  ensure_train_npy "$data_dir"
   work=build/training/$name
   resume=()
   [ -f "$work/checkpoint.pb" ] && resume=(--resume)
