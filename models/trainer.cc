@@ -79,6 +79,10 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec
   if (!(options.dropout >= 0 && options.dropout < 1)) {
     return absl::InvalidArgumentError(absl::StrCat("dropout = ", options.dropout, "; need [0, 1)"));
   }
+  if (!(options.initial_frame_weight > 0) || !std::isfinite(options.initial_frame_weight)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("initial_frame_weight = ", options.initial_frame_weight, "; need > 0"));
+  }
   if (options.batch_shards < 1 || options.batch_shards > S) {
     return absl::InvalidArgumentError(
         absl::StrCat("batch_shards = ", options.batch_shards, "; need 1..", S, " (the sequences)"));
@@ -172,8 +176,9 @@ EpochLoss Trainer::Pass(bool train) {
       for (int i = 0; i < B; ++i) {
         const uint64_t index = static_cast<uint64_t>(shard.first + i) * T + k;
         const bool kept = !train || options_.dropout == 0 || dropout.Uniform(index) <= keep;
+        const double weight = train && k == 0 ? options_.initial_frame_weight : 1.0;
         in.frame_weight[k * B + i] =
-            static_cast<float>(kept ? (train ? inv_channels / keep : inv_channels) : 0.0);
+            static_cast<float>(kept ? (train ? weight * inv_channels / keep : inv_channels) : 0.0);
       }
     }
     shard.kernel->Forward(state_.weights.data(), fused_, in);

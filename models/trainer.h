@@ -19,6 +19,9 @@ struct TrainOptions {
   double learning_rate = 0.001;
   double adam_epsilon = 0;  // 0: learning_rate / 10
   double dropout = 0.5;  // probability that a frame's error is dropped; survivors scale by 1/(1-p)
+  // GLean only: frame 0's reconstruction error counts this many times in training (the
+  // reference: 1). Evaluate() reports the reference's unweighted test form.
+  double initial_frame_weight = 1;
   uint64_t seed = 0;
   int batch_shards = 2;  // fixed split of the batch; results do not depend on `threads`
   int threads = 0;       // 0: the hardware threads

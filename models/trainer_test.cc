@@ -93,6 +93,33 @@ TEST(TrainerTest, ContinuingFromAStateIsBitIdentical) {
   EXPECT_TRUE(SameState(whole->state(), (*second)->state()));
 }
 
+TEST(TrainerTest, InitialFrameWeightScalesOnlyTheFirstFrameInTraining) {
+  const NetworkSpec spec = Branching2dSpec(0.01, 0.005, 0.01);
+  const auto targets = TrainingTargets(spec);
+  auto reconstruction = [&](double weight, bool train) {
+    TrainOptions options;
+    options.dropout = 0;  // every frame counts, so the epochs differ only by the weight
+    options.initial_frame_weight = weight;
+    auto t = MakeTrainer(spec, options, targets);
+    return train ? t->RunEpoch().reconstruction : t->Evaluate().reconstruction;
+  };
+  const double r1 = reconstruction(1, true), r2 = reconstruction(2, true),
+               r5 = reconstruction(5, true);
+  // REC(w) = REC(1) + (w - 1) E_0 with E_0 > 0, the first frame's error.
+  const double first_frame = r2 - r1;
+  EXPECT_GT(first_frame, 0.01 * r1);
+  EXPECT_LT(first_frame, r1);
+  EXPECT_NEAR(r5 - r1, 4 * first_frame, 1e-4 * r5);
+  // The test form stays the reference's unweighted loss.
+  EXPECT_EQ(reconstruction(5, false), reconstruction(1, false));
+
+  TrainOptions bad;
+  bad.initial_frame_weight = -1;
+  auto t = Trainer::Create(spec, bad, targets, InitialState(spec, 60, bad));
+  EXPECT_NE(t.status().message().find("initial_frame_weight = -1"), std::string::npos)
+      << t.status();
+}
+
 TEST(TrainerTest, RejectsAStateThatDoesNotFit) {
   const NetworkSpec spec = Branching2dSpec(0.01, 0.005, 0.01);
   const auto targets = TrainingTargets(spec);

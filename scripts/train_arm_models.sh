@@ -13,7 +13,7 @@ version=${VERSION:-1}
 glean=${GLEAN:-./build/bin/glean}
 models=${MODELS:-arm_intermediate arm_weak arm_strong arm_stronger arm_fm arm_si \
   arm_refspread_intermediate arm_refspread_strong arm_refspread_si arm_refspread_fm \
-  arm_refspread_weak}
+  arm_refspread_weak arm_refspread_intermediate_init20}
 
 # The scene spread each dataset was generated with (glean-sim generate flags).
 spread_flags() {

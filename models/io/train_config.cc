@@ -66,6 +66,13 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::strin
     }
     c.options.gradient_clip_norm = p.gradient_clip_norm();
   }
+  if (p.has_initial_frame_weight()) {
+    if (closed_loop) return Bad("initial_frame_weight applies to kind 'glean' only");
+    if (!(p.initial_frame_weight() > 0) || !std::isfinite(p.initial_frame_weight())) {
+      return Bad(absl::StrCat("initial_frame_weight = ", p.initial_frame_weight(), "; need > 0"));
+    }
+    c.options.initial_frame_weight = p.initial_frame_weight();
+  }
   auto spec = SpecFromProto(p.architecture(), c.kind);
   if (!spec.ok()) return Bad(spec.status().message());
   c.spec = *std::move(spec);

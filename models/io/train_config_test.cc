@@ -36,6 +36,11 @@ TEST(TrainConfigTest, ParsesAndAppliesDefaults) {
   EXPECT_EQ(c->progress_interval, 100);
   EXPECT_EQ(c->plan_defaults.iterations, 500);
   EXPECT_EQ(c->spec.layers[1].tau, 8);
+  EXPECT_EQ(c->options.initial_frame_weight, 1);
+  auto weighted =
+      ParseTrainConfig(With("dropout: 0.5", "dropout: 0.5 initial_frame_weight: 20"), "/cfg");
+  ASSERT_TRUE(weighted.ok()) << weighted.status();
+  EXPECT_EQ(weighted->options.initial_frame_weight, 20);
 }
 
 TEST(TrainConfigTest, RejectsBadFieldsNamingThem) {
@@ -54,6 +59,10 @@ TEST(TrainConfigTest, RejectsBadFieldsNamingThem) {
   ExpectInvalid(With("learning_rate: 0.001", "learning_rate: 0"), "learning_rate = 0");
   ExpectInvalid(With("epochs: 100", "epochs: -5"), "epochs = -5");
   ExpectInvalid(With("dropout: 0.5", "dropout: 1"), "dropout = 1");
+  ExpectInvalid(With("dropout: 0.5", "dropout: 0.5 initial_frame_weight: 0"),
+                "initial_frame_weight = 0");
+  ExpectInvalid(With("dropout: 0.5", "dropout: 0.5 initial_frame_weight: nan"),
+                "initial_frame_weight = nan");
   ExpectInvalid(With("train_data: \"data.npy\"", ""), "train_data is empty");
   ExpectInvalid(With("name: \"tiny\"", ""), "name is empty");
   ExpectInvalid(With("timesteps: 30", "timesteps: 1"), "timesteps = 1");
@@ -120,6 +129,8 @@ TEST(TrainConfigTest, RejectsBadFmAndSiFieldsNamingThem) {
                 "closed_loop_ratio applies to kind 'fm' and 'si' only");
   ExpectInvalid(With("dropout: 0.5", "dropout: 0.5 gradient_clip_norm: 50"),
                 "gradient_clip_norm applies to kind 'fm' and 'si' only");
+  ExpectInvalid(Edit(kFm, "closed_loop_ratio: 0.8", "initial_frame_weight: 5"),
+                "initial_frame_weight applies to kind 'glean' only");
   ExpectInvalid(Edit(kFm, "neurons: 8 tau: 4", "neurons: 8 z_units: 2 tau: 4"),
                 "layer 2 z_units = 2; an fm model has none");
   ExpectInvalid(Edit(kFm, "  goal_dims: [1]\n", ""), "goal_dims");
