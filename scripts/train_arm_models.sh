@@ -3,7 +3,8 @@
 #  * on data/arm (scenes scattered with the paper's sigma = 3 cm): GLean with the three meta-priors
 #    of Table exp2w and one 2.5x stronger, then FM and SI;
 #  * on data/arm_refspread (scenes scattered as in the authors' published test files): GLean
-#    intermediate, strong and weak, SI and FM.
+#    intermediate, strong and weak, SI and FM, and the intermediate one again with the first
+#    frame's reconstruction weighted 20x in training (initial_frame_weight).
 # Resumable: rerun after an interruption and each training continues from its last checkpoint.
 # MODELS="arm_intermediate" bash scripts/train_arm_models.sh trains only the named ones; GLEAN names
 # the glean binary (default build/bin/glean).
