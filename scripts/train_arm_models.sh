@@ -4,7 +4,8 @@
 #    of Table exp2w and one 2.5x stronger, then FM and SI, and the intermediate one again with the
 #    first frame's reconstruction weighted 20x in training (initial_frame_weight);
 #  * on data/arm_refspread (scenes scattered as in the authors' published test files): GLean
-#    intermediate, strong and weak, SI and FM, and the intermediate one weighted as above.
+#    intermediate, strong and weak, SI and FM, and the intermediate and strong ones weighted as
+#    above.
 # Resumable: rerun after an interruption and each training continues from its last checkpoint.
 # MODELS="arm_intermediate" bash scripts/train_arm_models.sh trains only the named ones; GLEAN names
 # the glean binary (default build/bin/glean).
@@ -14,7 +15,8 @@ version=${VERSION:-1}
 glean=${GLEAN:-./build/bin/glean}
 models=${MODELS:-arm_intermediate arm_weak arm_strong arm_stronger arm_fm arm_si \
   arm_refspread_intermediate arm_refspread_strong arm_refspread_si arm_refspread_fm \
-  arm_refspread_weak arm_refspread_intermediate_init20 arm_intermediate_init20}
+  arm_refspread_weak arm_refspread_intermediate_init20 arm_intermediate_init20 \
+  arm_refspread_strong_init20}
 
 # The scene spread each dataset was generated with (glean-sim generate flags).
 spread_flags() {
