@@ -136,6 +136,28 @@ PlanMiss MissOf(const models::Trajectory& plan, const ArmTestCase& test) {
   return m;
 }
 
+// For each test, the xy distance of its task block from that block's mean position over the
+// tests: how far off a plan would be that ignored the first frame's scene.
+std::vector<double> SceneMeanMiss(const std::vector<ArmTestCase>& tests) {
+  constexpr int kFirstBlockX = 11;
+  double sum[2][2] = {{0, 0}, {0, 0}};
+  for (const ArmTestCase& t : tests) {
+    for (int b = 0; b < 2; ++b) {
+      sum[b][0] += t.truth(0, kFirstBlockX + 3 * b);
+      sum[b][1] += t.truth(0, kFirstBlockX + 3 * b + 1);
+    }
+  }
+  std::vector<double> miss;
+  for (const ArmTestCase& t : tests) {
+    const int b = t.scene.task_block;
+    if (b < 0 || b > 1) continue;
+    const int x = kFirstBlockX + 3 * b;
+    miss.push_back(std::hypot(t.truth(0, x) - sum[b][0] / tests.size(),
+                              t.truth(0, x + 1) - sum[b][1] / tests.size()));
+  }
+  return miss;
+}
+
 // Predicted sensory (top) and motor (bottom) dims over time for one test, one column per model
 // and one for the ground truth (the paper's Fig. exp2plangen).
 std::string PlanGenerationSvg(const std::vector<std::pair<std::string, models::Trajectory>>& plans,
@@ -424,7 +446,9 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
         "\nxy distance (mean +- sd over plans) from the true task block, which stays where it "
         "is until it is grasped; the closing frame is the first whose gripper command is below "
         "half the initial one. About 2 cm across the fingers is what a grasp tolerates in "
-        "glean-sim.\n");
+        "glean-sim. A plan that ignored the first frame and put the task block at its mean "
+        "position over these tests would be ",
+        PlusMinus(SceneMeanMiss(tests), "%.2f"), " cm off.\n");
   }
   absl::StrAppend(&md, "\nFailures named by the simulator (episodes):\n\n");
   for (const ModelSummary& s : summaries) {
