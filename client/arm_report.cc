@@ -21,6 +21,9 @@ namespace glean::cli {
 namespace {
 
 constexpr int kFirstSensoryDim = 8;
+// The 17-dim frame (sim/layout.h): the gripper command, the gripper's x, block 0's x; block b's
+// xyz start at kFirstBlockX + 3 b.
+constexpr int kGripper = 7, kGripperX = 8, kFirstBlockX = 11;
 const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
                          "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 
@@ -120,7 +123,6 @@ struct PlanMiss {
 };
 
 PlanMiss MissOf(const models::Trajectory& plan, const ArmTestCase& test) {
-  constexpr int kGripper = 7, kGripperX = 8, kFirstBlockX = 11;
   PlanMiss m;
   const int b = test.scene.task_block;
   if (b < 0 || plan.rows() < 2) return m;
@@ -139,7 +141,6 @@ PlanMiss MissOf(const models::Trajectory& plan, const ArmTestCase& test) {
 // For each test, the xy distance of its task block from that block's mean position over the
 // tests: how far off a plan would be that ignored the first frame's scene.
 std::vector<double> SceneMeanMiss(const std::vector<ArmTestCase>& tests) {
-  constexpr int kFirstBlockX = 11;
   double sum[2][2] = {{0, 0}, {0, 0}};
   for (const ArmTestCase& t : tests) {
     for (int b = 0; b < 2; ++b) {
