@@ -160,6 +160,18 @@ absl::StatusOr<PlanResult> PlanClosedLoop(const Model& model, ModelKind kind,
                             static_cast<float>(frames.goal_enc(0, c)) * frames.goal_mask[c]);
       }
     }
+    // Held frames 1..H: SI's step k outputs frame k, FM's step k outputs frame k + 1.
+    for (int k = 1; k <= frames.hold_frames; ++k) {
+      const int step = si ? k : k - 1;
+      in.scored[step] = true;
+      in.frame_weight.segment(step * B, B).setConstant(fw);
+      for (int i = 0; i < B; ++i) {
+        for (int c = 0; c < C; ++c) {
+          SetClosedLoopTarget(&in, c, step * B + i,
+                              static_cast<float>(frames.initial_enc(0, c)) * frames.hold_mask[c]);
+        }
+      }
+    }
     if (si) {
       in.scored[0] = true;
       in.frame_weight.head(B).setConstant(fw);

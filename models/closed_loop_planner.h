@@ -42,6 +42,8 @@ struct PlanFrames {
   MatR<double> goal_enc;       // [1, C]; only the goal dims' channels are meaningful
   VecX<float> goal_mask;       // [C]: 1 on the goal dims' channels
   double frame_weight = 0;     // (T/3 [+ 1 when the goal gives only some dims]) / C
+  int hold_frames = 0;         // frames 1..hold_frames also score the initial frame's...
+  VecX<float> hold_mask;       // ...channels where this is 1 (PlanOptions::hold_dims)
 };
 
 // REQUIRES: kind is kFm or kSi, the model's kind.

@@ -1,6 +1,7 @@
 // Planning with FM and SI through models::Plan, on small models trained on the synthetic task.
 #include "models/closed_loop_planner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -161,6 +162,27 @@ TEST_P(ClosedLoopPlannerTest, RejectsBadRequestsNamingTheField) {
   auto p = Plan(wrong, r.initial, r.goal, SmallOptions());
   EXPECT_EQ(p.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_NE(p.status().message().find("weights"), std::string::npos) << p.status();
+}
+
+TEST_P(ClosedLoopPlannerTest, HeldFramesPullTheHeldDimsToTheInitialFrame) {
+  const Model& m = ModelOf(GetParam());
+  const Request r = RequestOf(m);
+  PlanOptions o = SmallOptions();
+  auto free = Plan(m, r.initial, r.goal, o);
+  o.hold_frames = 4;
+  o.hold_dims = {1};
+  auto held = Plan(m, r.initial, r.goal, o);
+  ASSERT_TRUE(free.ok() && held.ok()) << held.status();
+  auto drift = [&](const Trajectory& plan) {
+    double d = 0;
+    for (int k = 1; k <= 4; ++k) d = std::max(d, std::abs(plan(k, 1) - r.initial[1]));
+    return d;
+  };
+  std::printf("%s: follow's drift over frames 1-4 %.4f free, %.4f held; goal error %.2e, %.2e\n",
+              m.kind.c_str(), drift(free->plan), drift(held->plan), free->goal_error,
+              held->goal_error);
+  // Measured: fm 0.31 -> 0.06; si 0.29 -> 0.17 (its one latent also has the goal to meet).
+  EXPECT_LT(drift(held->plan), 0.75 * drift(free->plan));
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, ClosedLoopPlannerTest,

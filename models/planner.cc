@@ -61,7 +61,41 @@ absl::Status CheckOptions(const PlanOptions& o) {
   return absl::OkStatus();
 }
 
+// 1 on the channels of `dims`, 0 elsewhere.
+VecX<float> ChannelMask(const Codec& codec, const std::vector<int>& dims) {
+  VecX<float> mask = VecX<float>::Zero(codec.channels());
+  for (int d : dims) mask.segment(codec.offset(d), codec.dim(d).bins).setOnes();
+  return mask;
+}
+
 }  // namespace
+
+absl::Status CheckHoldOptions(const PlanOptions& o, int timesteps, int dims) {
+  if (o.hold_frames < 0 || o.hold_frames > timesteps - 2) {
+    return absl::InvalidArgumentError(absl::StrCat("hold_frames = ", o.hold_frames, "; need 0..",
+                                                   timesteps - 2,
+                                                   " (the frames between the first and the last)"));
+  }
+  if (o.hold_frames == 0) return absl::OkStatus();
+  if (o.hold_dims.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "hold_dims is empty; hold_frames = ", o.hold_frames, " needs the dims to hold"));
+  }
+  std::vector<bool> seen(std::max(dims, 0), false);
+  for (size_t i = 0; i < o.hold_dims.size(); ++i) {
+    const int d = o.hold_dims[i];
+    if (d < 0 || d >= dims) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("hold_dims[", i, "] = ", d, "; need 0..", dims - 1, " (the model's dims)"));
+    }
+    if (seen[d]) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("hold_dims[", i, "] = ", d, " is given twice"));
+    }
+    seen[d] = true;
+  }
+  return absl::OkStatus();
+}
 
 PlanOptions DefaultPlanOptions(const Model& model) {
   PlanOptions o;
@@ -83,6 +117,7 @@ absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
     for (int j = 0; j < D; ++j) goal_dims.push_back(j);
   }
   if (absl::Status s = CheckOptions(options); !s.ok()) return s;
+  if (absl::Status s = CheckHoldOptions(options, T, D); !s.ok()) return s;
   if (absl::Status s = CheckFrame(initial, D, "initial"); !s.ok()) return s;
   if (absl::Status s = CheckFrame(goal, static_cast<int>(goal_dims.size()), "goal"); !s.ok())
     return s;
@@ -98,8 +133,14 @@ absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
   auto goal_enc = spec.codec.Encode(goal_raw);
   if (!goal_enc.ok())
     return absl::InvalidArgumentError(absl::StrCat("goal: ", goal_enc.status().message()));
-  VecX<float> goal_mask = VecX<float>::Zero(C);
-  for (int g : goal_dims) goal_mask.segment(spec.codec.offset(g), spec.codec.dim(g).bins).setOnes();
+  const VecX<float> goal_mask = ChannelMask(spec.codec, goal_dims);
+  const int H = options.hold_frames;
+  const VecX<float> hold_mask =
+      ChannelMask(spec.codec, H > 0 ? options.hold_dims : std::vector<int>{});
+  // Frame 0, the held frames 1..H, and the goal frame, ascending.
+  std::vector<int> scored_steps = {0};
+  for (int k = 1; k <= H; ++k) scored_steps.push_back(k);
+  scored_steps.push_back(T - 1);
   // The reference weights both frames by T/3, plus 1 when the goal gives only some dims.
   const double frame_weight = (T / 3.0 + (static_cast<int>(goal_dims.size()) < D ? 1.0 : 0.0)) / C;
   if (model.kind != "glean") {
@@ -113,6 +154,8 @@ absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
     frames.goal_enc = *goal_enc;
     frames.goal_mask = goal_mask;
     frames.frame_weight = frame_weight;
+    frames.hold_frames = H;
+    frames.hold_mask = hold_mask;
     return PlanClosedLoop(model, *kind, frames, options, progress, cancelled);
   }
 
@@ -136,14 +179,16 @@ absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
     in.log_target.setZero(C, T * B);
     for (int i = 0; i < B; ++i) {
       for (int c = 0; c < C; ++c) {
-        SetTarget(&in, c, i, static_cast<float>((*init_enc)(0, c)));
+        const float initial_c = static_cast<float>((*init_enc)(0, c));
+        SetTarget(&in, c, i, initial_c);
+        for (int k = 1; k <= H; ++k) SetTarget(&in, c, k * B + i, initial_c * hold_mask[c]);
         SetTarget(&in, c, (T - 1) * B + i, static_cast<float>((*goal_enc)(0, c)) * goal_mask[c]);
       }
     }
     in.frame_weight.setZero(T * B);
-    in.frame_weight.head(B).setConstant(static_cast<float>(frame_weight));
+    in.frame_weight.head((H + 1) * B).setConstant(static_cast<float>(frame_weight));
     in.frame_weight.tail(B).setConstant(static_cast<float>(frame_weight));
-    in.scored_steps = {0, T - 1};
+    in.scored_steps = scored_steps;
     for (const LayerSpec& l : spec.layers) {
       in.a.push_back(MatR<float>::Zero(2 * l.z_units, T * B));
       in.eps.emplace_back(l.z_units, T * B);
@@ -229,7 +274,7 @@ absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
         for (int k = 0; k < T; ++k) shard.inputs.scored_steps[k] = k;
         shard.kernel->Forward(model.weights.data(), fused, shard.inputs);
         p.best_plan = decode(s, i, 0);
-        shard.inputs.scored_steps = {0, T - 1};
+        shard.inputs.scored_steps = scored_steps;
       }
       if (!progress(p))
         return absl::CancelledError(absl::StrCat("plan cancelled after iteration ", it + 1));

@@ -25,7 +25,15 @@ struct PlanOptions {
   bool progress_plan = false;   // progress reports carry the best candidate's decoded plan
   int batch_shards = 2;         // fixed split of the candidates; results do not depend on threads
   int threads = 0;              // 0: the hardware threads
+  // Beyond the paper: frames 1..hold_frames also score hold_dims at their initial values, for a
+  // scene known to stay put until the plan reaches it (0: frames 0 and T-1 only, the paper's).
+  int hold_frames = 0;
+  std::vector<int> hold_dims;
 };
+
+// hold_frames in 0..T-2 and, when it is not 0, distinct hold_dims in 0..D-1. Errors name the
+// field and the value.
+absl::Status CheckHoldOptions(const PlanOptions& options, int timesteps, int dims);
 
 // The options a model carries (PlanDefaults) as PlanOptions.
 PlanOptions DefaultPlanOptions(const Model& model);
@@ -48,7 +56,7 @@ struct PlanResult {
   Trajectory plan;  // [T, D] raw units (expectation decoding, as the reference)
   int best_candidate = 0;
   double loss = 0;                 // the best candidate's loss: reconstruction - sum of REG
-  double reconstruction = 0;       // its weighted reconstruction term at the two frames
+  double reconstruction = 0;       // its weighted reconstruction term at the scored frames
   std::vector<double> complexity;  // per layer, its weighted complexity term (>= 0)
   double kld_sum = 0;              // KLD_pq: unweighted KL(q||p) over units, layers and steps
   double kld_mean = 0;             // the same averaged over steps

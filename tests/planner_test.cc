@@ -1,8 +1,11 @@
 #include "models/planner.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include "base/atomic_file.h"
 #include "gtest/gtest.h"
+#include "models/csv.h"
 #include "models/dataset.h"
 #include "models/io/model_file.h"
 
@@ -21,6 +24,27 @@ Trajectory TestSequence(const Model& model, int index) {
                           model.spec.codec, model.spec.timesteps);
   EXPECT_TRUE(data.ok()) << data.status();
   return data->raw[0];
+}
+
+// Test sequence `index` of the arm dataset on the authors' scene spread, raw [80, 17].
+Trajectory ArmTestSequence(int index) {
+  auto text = ReadFile(GLEAN_SOURCE_DIR "/data/arm_refspread/test.csv");
+  EXPECT_TRUE(text.ok()) << text.status();
+  auto table = ParseCsv(*text);
+  EXPECT_TRUE(table.ok()) << table.status();
+  auto sequences = SequencesFromCsv(*table);
+  EXPECT_TRUE(sequences.ok()) << sequences.status();
+  return (*sequences)[index];
+}
+
+// The largest |plan - initial| over frames 1..frames of `dims`.
+double DriftFromInitial(const Trajectory& plan, const VecX<double>& initial,
+                        const std::vector<int>& dims, int frames) {
+  double drift = 0;
+  for (int k = 1; k <= frames; ++k) {
+    for (int d : dims) drift = std::max(drift, std::abs(plan(k, d) - initial[d]));
+  }
+  return drift;
 }
 
 PlanOptions Quick(const Model& model) {
@@ -118,6 +142,33 @@ TEST(PlannerTest, AllCandidatesOnRequest) {
   for (double l : plan->candidate_loss) EXPECT_GE(l, plan->loss);
 }
 
+TEST(PlannerTest, HeldFramesKeepTheSceneWhereTheInitialFrameShowsIt) {
+  const Model model = ShippedModel("arm_refspread_intermediate_init20");
+  // Test 0: without holding, this model's plan moves the task block 4.7 cm in y before the
+  // grasp (frame 20), so the gripper closes beside it.
+  const Trajectory truth = ArmTestSequence(0);
+  const VecX<double> init = truth.row(0).transpose();
+  VecX<double> goal(9);
+  for (int g = 0; g < 9; ++g) goal[g] = truth(79, 8 + g);
+  PlanOptions o = DefaultPlanOptions(model);
+  o.iterations = 300;
+  o.candidates = 24;
+  const std::vector<int> blocks = {11, 12, 13, 14, 15, 16};
+  auto free = Plan(model, init, goal, o);
+  o.hold_dims = blocks;
+  auto unheld = Plan(model, init, goal, o);  // hold_dims alone change nothing
+  o.hold_frames = 17;
+  auto held = Plan(model, init, goal, o);
+  ASSERT_TRUE(free.ok() && unheld.ok() && held.ok()) << held.status();
+  EXPECT_EQ(free->plan, unheld->plan);
+  EXPECT_EQ(free->candidate_loss, unheld->candidate_loss);
+  const double drift_free = DriftFromInitial(free->plan, init, blocks, 17);
+  const double drift_held = DriftFromInitial(held->plan, init, blocks, 17);
+  // Measured: 4.2 cm without holding, 1.4 cm held; goal errors 2.8 and 2.2 cm^2.
+  EXPECT_LT(drift_held, 0.5 * drift_free) << drift_free << " cm without holding";
+  EXPECT_LT(held->goal_error, 2 * free->goal_error) << "the goal still binds";
+}
+
 TEST(PlannerTest, RejectsBadRequestsNamingTheField) {
   const Model model = ShippedModel("branching_intermediate");
   const VecX<double> ok = VecX<double>::Constant(2, 0.2);
@@ -143,6 +194,19 @@ TEST(PlannerTest, RejectsBadRequestsNamingTheField) {
   bad = o;
   bad.rate = -1;
   expect(ok, ok, bad, "rate = -1");
+  bad = o;
+  bad.hold_frames = 29;  // T = 30: frames 1..28 lie between the first and the last
+  bad.hold_dims = {0};
+  expect(ok, ok, bad, "hold_frames = 29; need 0..28");
+  bad.hold_frames = -1;
+  expect(ok, ok, bad, "hold_frames = -1");
+  bad.hold_frames = 5;
+  bad.hold_dims = {};
+  expect(ok, ok, bad, "hold_dims is empty; hold_frames = 5");
+  bad.hold_dims = {1, 2};
+  expect(ok, ok, bad, "hold_dims[1] = 2; need 0..1");
+  bad.hold_dims = {1, 1};
+  expect(ok, ok, bad, "hold_dims[1] = 1 is given twice");
 }
 
 }  // namespace
