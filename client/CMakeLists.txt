@@ -16,6 +16,7 @@ add_library(glean_cli
   branching_experiment.cc
   branching_report.cc
   branching_task.cc
+  dim_list.cc
   generate_command.cc
   plan_command.cc
   progress.cc
@@ -34,7 +35,7 @@ add_executable(glean glean_main.cc)
 target_link_libraries(glean PRIVATE glean_cli absl::flags absl::flags_parse glean::warnings)
 
 if(GLEAN_BUILD_TESTS)
-  add_executable(client_test arm_runs_test.cc)
+  add_executable(client_test arm_runs_test.cc dim_list_test.cc)
   target_link_libraries(client_test PRIVATE glean_cli glean::warnings GTest::gtest_main)
   gtest_discover_tests(client_test)
 endif()

@@ -23,6 +23,7 @@
 #include "client/progress.h"
 #include "client/simulator_client.h"
 #include "models/csv.h"
+#include "sim/layout.h"
 
 namespace glean::cli {
 namespace {
@@ -160,7 +161,32 @@ int ClampCommands(const client::SimulatorInfo& sim, client::Trajectory* plan) {
   return clamped;
 }
 
+// The plan settings the runs in an output directory were made with: --resume must not mix runs
+// of different settings in one table.
+absl::Status CheckPlanSettings(const ArmExperiment& ex) {
+  const std::string path = absl::StrCat(ex.out_dir, "/plan_settings.txt");
+  const std::string settings =
+      absl::StrCat("iterations\t", ex.iterations, "\nhold_frames\t", ex.hold_frames, "\n");
+  if (ex.resume) {
+    absl::StatusOr<std::string> kept = ReadFile(path);
+    if (kept.ok() && *kept != settings) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "--resume: the runs in ", ex.out_dir, " were planned with\n", *kept,
+          "and this run asks for\n", settings, "give another --out or the same settings"));
+    }
+  }
+  return WriteFileAtomically(path, settings);
+}
+
 }  // namespace
+
+std::vector<int> ArmHeldDims() {
+  std::vector<int> dims;
+  for (int b = 0; b < sim::kBlocks; ++b) {
+    for (int j = 0; j < 3; ++j) dims.push_back(sim::BlockXyzDim(b) + j);
+  }
+  return dims;
+}
 
 absl::Status RunArmExperiment(const ArmExperiment& ex) {
   if (ex.runs < 1)
@@ -199,6 +225,7 @@ absl::Status RunArmExperiment(const ArmExperiment& ex) {
   if (ex.max_tests > 0 && static_cast<int>(tests.size()) > ex.max_tests) tests.resize(ex.max_tests);
 
   RETURN_IF_ERROR(MakeDirectories(absl::StrCat(ex.out_dir, "/runs")));
+  RETURN_IF_ERROR(CheckPlanSettings(ex));
   const std::string runs_path = absl::StrCat(ex.out_dir, "/runs.tsv");
   std::vector<ArmRun> done;
   if (ex.resume) {
@@ -254,6 +281,8 @@ absl::Status RunArmExperiment(const ArmExperiment& ex) {
       for (int g : m.goal_dims) request.goal.push_back(test.truth(test.truth.rows() - 1, g));
       request.iterations = ex.iterations;
       request.seed = job.run;
+      request.hold_frames = ex.hold_frames;
+      if (ex.hold_frames > 0) request.hold_dims = ArmHeldDims();
       absl::StatusOr<client::PlanResult> plan = planner->Plan(request);
       absl::StatusOr<client::EpisodeReport> episode = absl::UnknownError("not run");
       ArmRun run;

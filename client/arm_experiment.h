@@ -24,7 +24,10 @@ struct ArmExperiment {
   int runs = 10;       // seeds 0..runs-1 per test sequence
   int max_tests = 0;   // 0: every test sequence
   int iterations = 0;  // 0: each model's default
-  int in_flight = 4;   // plans requested at once
+  // Beyond the paper: plans also score the blocks' xyz (dims 11-16) at their initial values over
+  // frames 1..hold_frames, since the blocks stay put until the arm reaches them. 0: the paper's.
+  int hold_frames = 0;
+  int in_flight = 4;  // plans requested at once
   // The planners' model repository (<dir>/<name>/<version>/model.pb); given, the one-step
   // look-ahead comparison exp2compare runs on the comparison set's model files in this process.
   std::string model_repository;
@@ -32,6 +35,9 @@ struct ArmExperiment {
   bool resume = false;            // skip the runs already in <out>/runs.tsv
   const std::atomic<bool>* stop_requested = nullptr;
 };
+
+// The dims that ArmExperiment::hold_frames holds: both blocks' xyz.
+std::vector<int> ArmHeldDims();
 
 // Writes <out>/runs.tsv (one line per run, as it finishes), look_ahead.tsv (with a model
 // repository), tables.md, tables.csv, results.json and SVG plots; prints the tables.

@@ -466,13 +466,23 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
                   tests.size(),
                   " test sequences. The error at goal counts successful episodes "
                   "only, as the paper's does.\n");
+  if (ex.hold_frames > 0) {
+    absl::StrAppend(&md, "\nBeyond the paper, every plan here also scores the blocks' xyz (dims ",
+                    absl::StrJoin(ArmHeldDims(), ", "),
+                    ") at their values in the initial frame over frames 1..", ex.hold_frames,
+                    " (`--hold_frames ", ex.hold_frames,
+                    "`): the blocks stay where they are until the arm reaches them.\n");
+  }
 
   RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/tables.md", md));
   RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/tables.csv", csv));
 
   // results.json: the set-up and every summary figure.
   std::string json = absl::StrCat("{\n  \"tests\": ", tests.size(), ",\n  \"runs\": ", ex.runs,
-                                  ",\n  \"iterations\": ", ex.iterations, ",\n  \"models\": [\n");
+                                  ",\n  \"iterations\": ", ex.iterations,
+                                  ",\n  \"hold_frames\": ", ex.hold_frames, ",\n  \"hold_dims\": [",
+                                  ex.hold_frames > 0 ? absl::StrJoin(ArmHeldDims(), ", ") : "",
+                                  "],\n  \"models\": [\n");
   for (size_t i = 0; i < summaries.size(); ++i) {
     const ModelSummary& s = summaries[i];
     const MeanSd r = Stats(s.rmse), g = Stats(s.gd), e = Stats(s.error_success_cm);

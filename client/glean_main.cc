@@ -38,6 +38,11 @@ ABSL_FLAG(std::string, goal, "", "plan: CSV whose last row gives the goal");
 ABSL_FLAG(int, iterations, 0, "plan: optimiser iterations (0: the model's default)");
 ABSL_FLAG(double, rate, 0, "plan: plan adaptation rate (0: the model's default)");
 ABSL_FLAG(int, candidates, 0, "plan: candidate plans (0: the model's default)");
+ABSL_FLAG(int, hold_frames, 0,
+          "plan, experiment arm: frames 1..N also score the held dims at their initial values, for "
+          "a scene that stays put until the plan reaches it (0: the paper's plan)");
+ABSL_FLAG(std::string, hold_dims, "",
+          "plan: the dims --hold_frames holds, names or indices (experiment arm: the blocks)");
 ABSL_FLAG(std::string, models, "",
           "experiment branching: comma-separated model files; experiment arm: served model names "
           "(empty: every 17-dim model)");
@@ -102,6 +107,7 @@ int main(int argc, char** argv) {
     e.runs = absl::GetFlag(FLAGS_runs);
     e.max_tests = absl::GetFlag(FLAGS_max_tests);
     e.iterations = absl::GetFlag(FLAGS_iterations);
+    e.hold_frames = absl::GetFlag(FLAGS_hold_frames);
     e.in_flight = absl::GetFlag(FLAGS_in_flight);
     e.model_repository = absl::GetFlag(FLAGS_model_repository);
     e.look_ahead_iterations = absl::GetFlag(FLAGS_look_ahead_iterations);
@@ -184,6 +190,8 @@ int main(int argc, char** argv) {
     c.iterations = absl::GetFlag(FLAGS_iterations);
     c.rate = absl::GetFlag(FLAGS_rate);
     c.candidates = absl::GetFlag(FLAGS_candidates);
+    c.hold_frames = absl::GetFlag(FLAGS_hold_frames);
+    c.hold_dims = absl::GetFlag(FLAGS_hold_dims);
     c.deadline = absl::GetFlag(FLAGS_deadline);
     if (!absl::GetFlag(FLAGS_out).empty()) c.out_csv = absl::GetFlag(FLAGS_out);
     c.stop_requested = &g_stop;
@@ -202,6 +210,8 @@ int main(int argc, char** argv) {
     c.iterations = absl::GetFlag(FLAGS_iterations);
     c.rate = absl::GetFlag(FLAGS_rate);
     c.candidates = absl::GetFlag(FLAGS_candidates);
+    c.hold_frames = absl::GetFlag(FLAGS_hold_frames);
+    c.hold_dims = absl::GetFlag(FLAGS_hold_dims);
     c.threads = absl::GetFlag(FLAGS_threads);
     c.out_csv = absl::GetFlag(FLAGS_out);
     if (c.model_path.empty() || c.init_csv.empty() || c.goal_csv.empty()) {

@@ -7,6 +7,7 @@
 #include "absl/time/clock.h"
 #include "base/atomic_file.h"
 #include "base/status_macros.h"
+#include "client/dim_list.h"
 #include "client/progress.h"
 #include "models/csv.h"
 #include "models/io/model_file.h"
@@ -56,6 +57,10 @@ absl::Status RunPlan(const PlanCommand& command) {
   options.seed = command.seed;
   options.threads = command.threads;
   options.progress_interval = std::max(1, options.iterations / 50);
+  std::vector<std::string> names;
+  for (const auto& d : model.spec.codec.dims()) names.push_back(d.name);
+  options.hold_frames = command.hold_frames;
+  ASSIGN_OR_RETURN(options.hold_dims, ParseDimList(command.hold_dims, names, "hold_dims"));
 
   ProgressLine line(0, options.iterations, "iteration");
   const absl::Time start = absl::Now();
@@ -67,8 +72,6 @@ absl::Status RunPlan(const PlanCommand& command) {
       });
   line.Finish();
   if (!plan.ok()) return plan.status();
-  std::vector<std::string> names;
-  for (const auto& d : model.spec.codec.dims()) names.push_back(d.name);
   if (!command.out_csv.empty()) {
     RETURN_IF_ERROR(
         WriteFileAtomically(command.out_csv, models::TrajectoryToCsv(plan->plan, names)));

@@ -17,6 +17,8 @@ struct PlanCommand {
   int iterations = 0;  // 0: the model's default
   double rate = 0;
   int candidates = 0;
+  int hold_frames = 0;    // frames 1..hold_frames also score hold_dims at their initial values
+  std::string hold_dims;  // dim names or indices, comma-separated
   int threads = 0;
   std::string out_csv;  // the plan, T rows of the model's dims
 };

@@ -72,6 +72,8 @@ v1::PlanRequest ToProto(const PlanRequest& r) {
   o->set_progress_interval(r.progress_interval);
   o->set_include_best_plan(r.include_best_plan);
   o->set_return_all_candidates(r.return_all_candidates);
+  o->set_hold_frames(r.hold_frames);
+  for (int d : r.hold_dims) o->add_hold_dims(d);
   return p;
 }
 

@@ -71,6 +71,9 @@ struct PlanRequest {
   int progress_interval = 0;
   bool include_best_plan = false;
   bool return_all_candidates = false;
+  // Frames 1..hold_frames also score hold_dims at their initial values (0: the paper's plan).
+  int hold_frames = 0;
+  std::vector<int> hold_dims;
   absl::Duration deadline = absl::ZeroDuration();  // 0: the connection's deadline
 };
 

@@ -9,6 +9,7 @@
 #include "absl/strings/str_join.h"
 #include "base/atomic_file.h"
 #include "base/status_macros.h"
+#include "client/dim_list.h"
 #include "client/planner_client.h"
 #include "client/progress.h"
 #include "client/svg_plot.h"
@@ -173,6 +174,10 @@ absl::Status RunRemotePlan(const RemotePlanCommand& command) {
   request.rate = command.rate;
   request.candidates = command.candidates;
   request.seed = command.seed;
+  std::vector<std::string> names;
+  for (const client::DimensionInfo& d : info.dims) names.push_back(d.name);
+  request.hold_frames = command.hold_frames;
+  ASSIGN_OR_RETURN(request.hold_dims, ParseDimList(command.hold_dims, names, "hold_dims"));
   const int iterations = command.iterations > 0 ? command.iterations : info.default_iterations;
   request.progress_interval = std::max(1, iterations / 50);
 

@@ -22,6 +22,8 @@ struct RemotePlanCommand {
   int iterations = 0;  // 0: the model's default
   double rate = 0;
   int candidates = 0;
+  int hold_frames = 0;    // frames 1..hold_frames also score hold_dims at their initial values
+  std::string hold_dims;  // dim names or indices, comma-separated
   // The plan as CSV; the JSON and the SVG go beside it (plan.csv: plan.json, plan.svg).
   std::string out_csv = "plan.csv";
   absl::Duration deadline = absl::Minutes(10);

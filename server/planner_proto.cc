@@ -90,6 +90,11 @@ absl::Status ValidatePlanRequest(const glean::v1::PlanRequest& request, const mo
   p.all_candidates = o.return_all_candidates();
   p.progress_plan = o.include_best_plan();
   p.batch_shards = std::min(p.batch_shards, p.candidates);
+  p.hold_frames = o.hold_frames();
+  p.hold_dims.assign(o.hold_dims().begin(), o.hold_dims().end());
+  if (absl::Status s = models::CheckHoldOptions(p, spec.timesteps, D); !s.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("options.", s.message()));
+  }
   inputs->include_best_plan = o.include_best_plan();
   return absl::OkStatus();
 }

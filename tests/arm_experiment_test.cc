@@ -111,6 +111,19 @@ TEST(ArmExperimentTest, ShortRunWritesTheReportAndResumes) {
                                 "is not the model served as arm_intermediate v1"))
       << ReadFile(log).value_or("");
 
+  // Held frames: --resume refuses to mix them into runs planned without; a fresh --out takes them.
+  std::vector<std::string> held = more;
+  held.push_back("--hold_frames=5");
+  EXPECT_EQ(RunGlean(held, log), 1);
+  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "hold_frames\t0\nand this run asks"))
+      << ReadFile(log).value_or("");
+  *(std::find(held.begin(), held.end(), "--out") + 1) = dir + "/held";
+  ASSERT_EQ(RunGlean(held, log), 0) << ReadFile(log).value_or("");
+  EXPECT_TRUE(absl::StrContains(ReadFile(dir + "/held/results.json").value_or(""),
+                                "\"hold_frames\": 5,\n  \"hold_dims\": [11, 12, 13, 14, 15, 16]"));
+  EXPECT_TRUE(absl::StrContains(ReadFile(dir + "/held/tables.md").value_or(""),
+                                "over frames 1..5 (`--hold_frames 5`)"));
+
   // An unknown model is a clear error.
   std::vector<std::string> bad = args;
   bad.push_back("--models=nope");

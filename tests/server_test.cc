@@ -246,6 +246,25 @@ TEST_F(ServerTest, PlanOverGrpcEqualsTheLibraryPlanner) {
   EXPECT_EQ(r.candidates_size(), 16);
   EXPECT_EQ(r.plan().names(0), "x");
   EXPECT_GT(r.wall_time_s(), 0);
+
+  // Held frames reach the planner too.
+  v1::PlanRequest held_request = Request(200, 16, 7);
+  held_request.mutable_options()->set_hold_frames(6);
+  held_request.mutable_options()->add_hold_dims(1);
+  const PlanStream held = RunPlan(held_request);
+  ASSERT_TRUE(held.status.ok()) << held.status.error_message();
+  options.hold_frames = 6;
+  options.hold_dims = {1};
+  absl::StatusOr<models::PlanResult> held_local =
+      models::Plan(model_, Eigen::Map<const models::VecX<double>>(initial_.data(), 2),
+                   Eigen::Map<const models::VecX<double>>(goal_.data(), 2), options);
+  ASSERT_TRUE(held_local.ok()) << held_local.status();
+  const v1::PlanResult& h = held.events.back().result();
+  EXPECT_EQ(h.loss(), held_local->loss);
+  EXPECT_NE(h.loss(), r.loss());
+  for (int k = 0; k < held_local->plan.rows(); ++k) {
+    for (int d = 0; d < 2; ++d) EXPECT_EQ(h.plan().values(k * 2 + d), held_local->plan(k, d));
+  }
 }
 
 TEST_F(ServerTest, StreamIsAcceptedThenProgressThenResult) {
@@ -351,6 +370,15 @@ TEST_F(ServerTest, EveryBadRequestIsRefusedNamingTheField) {
       {[&](v1::PlanRequest* q) { q->mutable_options()->set_rate(nan); }, "options.rate = nan"},
       {[](v1::PlanRequest* q) { q->mutable_options()->set_progress_interval(11); },
        "options.progress_interval = 11; need 0..10"},
+      {[](v1::PlanRequest* q) { q->mutable_options()->set_hold_frames(29); },
+       "options.hold_frames = 29; need 0..28"},
+      {[](v1::PlanRequest* q) { q->mutable_options()->set_hold_frames(3); },
+       "options.hold_dims is empty; hold_frames = 3"},
+      {[](v1::PlanRequest* q) {
+         q->mutable_options()->set_hold_frames(3);
+         q->mutable_options()->add_hold_dims(2);
+       },
+       "options.hold_dims[0] = 2; need 0..1"},
   };
   for (const Case& c : cases) {
     v1::PlanRequest q = Request(10, 4);

@@ -144,6 +144,14 @@ class PlannerApiTest(unittest.TestCase):
         self.assertEqual(len(result.plan.values), 60)
         self.assertEqual(list(result.plan.names), ['x', 'y'])
         self.assertEqual(result.iterations, 40)
+        # Held frames change the plan; the first frame's y held over frames 1..8.
+        held_request = self.request()
+        held_request.options.hold_frames = 8
+        held_request.options.hold_dims.append(1)
+        held = self.plan(held_request)[-1].result
+        self.assertNotEqual(list(held.plan.values), list(result.plan.values))
+        drift = lambda plan: max(abs(plan.values[2 * k + 1] - 0.05) for k in range(1, 9))
+        self.assertLess(drift(held.plan), drift(result.plan))
 
     def test_bad_request_names_the_field(self):
         import grpc
@@ -153,6 +161,12 @@ class PlannerApiTest(unittest.TestCase):
             self.plan(request)
         self.assertEqual(caught.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
         self.assertIn('initial: 3 values given', caught.exception.details())
+        request = self.request()
+        request.options.hold_frames = 40
+        with self.assertRaises(grpc.RpcError) as caught:
+            self.plan(request)
+        self.assertEqual(caught.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIn('options.hold_frames = 40; need 0..28', caught.exception.details())
 
     def test_corrupt_version_counts_a_load_failure_and_keeps_serving(self):
         from glean.v1 import planner_pb2
