@@ -1,6 +1,10 @@
 // GLean plan generation: a 2D plan (the shipped intermediate model, 60 candidates x 500
 // iterations) and an arm-sized plan (an untrained 30/20/10 network, 17 dims x 10 bins,
-// 120 candidates x 1000 iterations), on 1 and 2 threads.
+// 120 candidates x 1000 iterations), on 1 and 2 threads; the arm plan also with the blocks' 6 dims
+// held over frames 1..17.
+#include <utility>
+#include <vector>
+
 #include "bench/bench_models.h"
 #include "benchmark/benchmark.h"
 #include "models/io/model_file.h"
@@ -11,9 +15,11 @@ namespace glean::models {
 namespace {
 
 void RunPlan(benchmark::State& st, const Model& model, const VecX<double>& init,
-             const VecX<double>& goal) {
+             const VecX<double>& goal, int hold_frames = 0, std::vector<int> hold_dims = {}) {
   PlanOptions options = DefaultPlanOptions(model);
   options.threads = static_cast<int>(st.range(0));
+  options.hold_frames = hold_frames;
+  options.hold_dims = std::move(hold_dims);
   for (auto _ : st) {
     auto plan = Plan(model, init, goal, options);
     if (!plan.ok()) st.SkipWithError(std::string(plan.status().message()).c_str());
@@ -48,15 +54,16 @@ void BM_PlanArm(benchmark::State& st) {
   model.a = state.a;
   model.plan_defaults = {1000, 0.1, 120};
   VecX<double> init = VecX<double>::Constant(17, 40.0), goal = VecX<double>::Constant(9, 55.0);
-  RunPlan(st, model, init, goal);
+  RunPlan(st, model, init, goal, static_cast<int>(st.range(1)), {11, 12, 13, 14, 15, 16});
 }
 
 BENCHMARK(BM_Plan2D)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(
     benchmark::kMillisecond);
 BENCHMARK(BM_PlanArm)
-    ->Arg(1)
-    ->Arg(2)
-    ->ArgName("threads")
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({2, 17})
+    ->ArgNames({"threads", "hold_frames"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2);

@@ -141,7 +141,8 @@ absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
   std::vector<int> scored_steps = {0};
   for (int k = 1; k <= H; ++k) scored_steps.push_back(k);
   scored_steps.push_back(T - 1);
-  // The reference weights both frames by T/3, plus 1 when the goal gives only some dims.
+  // The reference weights both frames by T/3, plus 1 when the goal gives only some dims; a held
+  // frame counts as much as the first.
   const double frame_weight = (T / 3.0 + (static_cast<int>(goal_dims.size()) < D ? 1.0 : 0.0)) / C;
   if (model.kind != "glean") {
     absl::StatusOr<ModelKind> kind = ParseModelKind(model.kind, "model kind");
