@@ -4,7 +4,9 @@
 #     test sequences and the centre goals) with the weak, intermediate and strong networks;
 #  2. glean-server with every shipped model and glean-sim, both on loopback, and a short run of
 #     the arm experiment against them on each arm dataset: plans from the server executed in the
-#     simulator, and the one-step look-ahead comparison on the served model files.
+#     simulator, and the one-step look-ahead comparison on the served model files;
+#  3. the arm experiment's plans again with the blocks held over the first frames (beyond the
+#     paper).
 # Tables are printed beside the paper's. RUNS=10 ARM_TESTS=20 ARM_RUNS=10 gives the full
 # experiments (the arm one takes hours on 2 cores).
 set -euo pipefail
@@ -56,3 +58,12 @@ for data in arm arm_refspread; do
     --model_repository model_repository --out "build/experiment_$data" \
     --models "$models"
 done
+
+# Beyond the paper: the same plans with the blocks held at their initial positions over frames
+# 1..17 (they do not move before the arm reaches them; README, arm experiment).
+models=arm_refspread_intermediate,arm_refspread_intermediate_init20
+echo
+echo "== arm experiment on data/arm_refspread, blocks held over frames 1..17: $models"
+./build/bin/glean experiment arm --planner "$server" --sim "$sim" --test data/arm_refspread \
+  --max_tests "${ARM_TESTS:-4}" --runs "${ARM_RUNS:-1}" --in_flight 2 --hold_frames 17 \
+  --out build/experiment_arm_refspread_hold --models "$models"
