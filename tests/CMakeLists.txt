@@ -38,6 +38,17 @@ add_test(NAME planner_api_python
     --version ${PROJECT_VERSION})
 set_tests_properties(planner_api_python PROPERTIES TIMEOUT 300)
 
+# The independent numpy statement of the reference PV-RNN that docs/experiment_branching_statement.md
+# compares glean with: golden numbers, finite differences, resume, and a model glean reads.
+add_test(NAME pvrnn_statement_python
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/pvrnn_statement_test.py
+    --statement ${PROJECT_SOURCE_DIR}/scripts/pvrnn_statement.py
+    --glean $<TARGET_FILE:glean>
+    --template ${PROJECT_SOURCE_DIR}/model_repository/branching_strong/1/model.pb
+    --train_data ${PROJECT_SOURCE_DIR}/data/branching_path/train/path_2g_60_softmax10.npy
+    --test_dir ${PROJECT_SOURCE_DIR}/data/branching_path/test)
+set_tests_properties(pvrnn_statement_python PROPERTIES TIMEOUT 300)
+
 # docker/: compose and Prometheus configs validated by docker-compose and promtool.
 add_test(NAME docker_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_config_test.sh)
 
