@@ -15,8 +15,10 @@ It answers whether a gap between glean's numbers and the reference's comes from 
 Needs python3-numpy and python3-protobuf; reads models through protoc --python_out."""
 
 import argparse
+import atexit
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -29,6 +31,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 def model_pb2():
     out = tempfile.mkdtemp(prefix="pvrnn_statement_")
+    atexit.register(shutil.rmtree, out, ignore_errors=True)
     subprocess.run(["protoc", "-I" + os.path.join(ROOT, "proto"), "--python_out=" + out,
                     "glean/v1/model.proto"], check=True)
     sys.path.insert(0, out)
@@ -248,12 +251,21 @@ def train(args):
     S, T = data.shape[0], data.shape[1]
     if T != net.T or data.shape[2] != net.C:
         sys.exit(f"{args.data}: shape {data.shape}; the template needs [S, {net.T}, {net.C}]")
+    for field in ("epochs", "checkpoint_interval"):
+        if getattr(args, field) < 1:
+            sys.exit(f"--{field} = {getattr(args, field)}; need >= 1")
+    if not args.learning_rate > 0:
+        sys.exit(f"--learning_rate = {args.learning_rate}; need > 0")
     target = np.transpose(data, (1, 0, 2))
     lr = args.learning_rate
     checkpoint = args.out + ".checkpoint.npz"
     rng = np.random.default_rng(args.seed)
     if os.path.exists(checkpoint):
         state = np.load(checkpoint, allow_pickle=False)
+        for field in ("seed", "learning_rate"):
+            if float(state[field]) != float(getattr(args, field)):
+                sys.exit(f"{checkpoint}: trained with --{field} = {state[field]}, not "
+                         f"{getattr(args, field)}; resume with the same, or another --out")
         params = {k[2:]: state[k].copy() for k in state.files if k.startswith("p_")}
         adam = Adam(lr, lr / 10, state)
         rng.bit_generator.state = json.loads(str(state["rng"]))
@@ -279,6 +291,7 @@ def train(args):
             arrays = {"p_" + k: v for k, v in params.items()}
             arrays.update(adam.state())
             arrays["epoch"] = np.array(epoch)
+            arrays["seed"], arrays["learning_rate"] = np.array(args.seed), np.array(lr)
             arrays["rng"] = np.array(json.dumps(rng.bit_generator.state))
             save_atomic_npz(checkpoint, arrays)
             rate = (epoch - first) / (time.time() - start)

@@ -101,6 +101,12 @@ class StatementTest(unittest.TestCase):
             self.assertIn("resumed at epoch 4", resumed)
             with open(whole, "rb") as a, open(parts, "rb") as b:
                 self.assertEqual(a.read(), b.read())
+            other_seed = [*common, "--epochs", "8", "--out", whole]
+            other_seed[other_seed.index("--seed") + 1] = "4"
+            refused = subprocess.run([sys.executable, ARGS.statement, *other_seed],
+                                     capture_output=True, text=True)
+            self.assertNotEqual(refused.returncode, 0)
+            self.assertIn("--seed = 3", refused.stderr)
             test_csv = os.path.join(ARGS.test_dir, "path_2g_test_0_softmax10.csv")
             out = subprocess.run([ARGS.glean, "plan", "--model", whole, "--init", test_csv,
                                   "--goal", test_csv, "--iterations", "3",
