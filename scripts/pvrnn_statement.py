@@ -58,6 +58,8 @@ class Network:
         self.w_init, self.T, self.L = arch.w_init, arch.timesteps, len(arch.layers)
         self.dims = [(d.min, d.max, d.sigma, d.bins) for d in arch.dims]
         self.bins = self.dims[0][3]
+        if any(d[3] != self.bins for d in self.dims):
+            sys.exit(f"dims have {[d[3] for d in self.dims]} bins; the statement needs equal bins")
         self.C = sum(d[3] for d in self.dims)
         self.shapes = []
         for l in range(self.L):
@@ -103,13 +105,13 @@ class Network:
     def run(self, P, A, eps, target, fw, grad=True):
         """One pass over B rows. A[l]: [T, B, 2 Z_l] (sigma pre-activations first); eps[l]:
         [T, B, Z_l]; target [T, B, C]; fw [T, B], the weight of each frame's error (0: unscored).
-        Returns (per-row loss, outputs [T, B, C], unweighted KL [T, L, B], grads or None)."""
+        Returns (per-row loss, outputs [T, B, C], (weight grads, A grads) or None)."""
         T, L, N, Z = self.T, self.L, self.N, self.Z
         B = target.shape[1]
         d = [np.zeros((B, n)) for n in N]
         h = [np.zeros((B, n)) for n in N]
         tape, X = [], np.zeros((T, B, self.C))
-        row_loss, kl = np.zeros(B), np.zeros((T, L, B))
+        row_loss = np.zeros(B)
         for k in range(T):
             steps, nd, nh = [], [None] * L, [None] * L
             for l in range(L):
@@ -131,7 +133,6 @@ class Network:
                 vq, vp = sq ** 2, sp ** 2
                 kappa = (1 + llog(vq) - llog(vp) - ((mq - mp) ** 2 + vq) / vp).sum(1) / Z[l]
                 row_loss -= om * kappa
-                kl[k, l] = -0.5 * Z[l] * kappa
                 steps.append(dict(mp=mp, sp=sp, sq=sq, mq=mq, z=z, eps=eps[l][k], pre=pre, om=om,
                                   below=d[l], above=d[l + 1] if l < L - 1 else None))
             d, h = nd, nh
@@ -145,7 +146,7 @@ class Network:
             row_loss += fw[k] * (t * np.log(np.clip(ratio, 1e-4, 1e4))).sum(1)
             tape.append(dict(layers=steps, d=d, x=x, t=t, live=in_clip(ratio) * (t > 0)))
         if not grad:
-            return row_loss, X, kl, None
+            return row_loss, X, None
         G = {name: np.zeros(shape) for name, shape in self.shapes}
         GA = [np.zeros_like(a) for a in A]
         dd_next = [np.zeros((B, n)) for n in N]  # dLoss / d d_l^k through step k+1
@@ -191,7 +192,7 @@ class Network:
                     G["bps" + s] += dps.sum(0)
                     dd_prev[l] += dpm @ P["Wpm" + s].T + dps @ P["Wps" + s].T
             dd_next = dd_prev
-        return row_loss, X, kl, (G, GA)
+        return row_loss, X, (G, GA)
 
 
 class Adam:
@@ -282,7 +283,7 @@ def train(args):
     while epoch < args.epochs:
         eps = [rng.standard_normal((T, S, z)) for z in net.Z]
         kept = rng.integers(0, 2, size=(T, S)).astype(np.float64)  # error dropout, p = 0.5
-        rows, _, _, (G, GA) = net.run(P, A, eps, target, kept * 2.0 / net.C)
+        rows, _, (G, GA) = net.run(P, A, eps, target, kept * 2.0 / net.C)
         grads = dict(G)
         grads.update({"A%d" % (l + 1): GA[l] for l in range(net.L)})
         adam.step(params, grads)
@@ -350,7 +351,7 @@ def plan(args):
             # The last pass scores and decodes the optimised A with fresh noise, as glean does.
             for it in range(iterations + 1):
                 eps = [rng.standard_normal((T, K, z)) for z in net.Z]
-                rows, X, _, grads = net.run(P, A, eps, target, fw, grad=it < iterations)
+                rows, X, grads = net.run(P, A, eps, target, fw, grad=it < iterations)
                 if grads is not None:
                     adam.step(params, {"A%d" % l: grads[1][l] for l in range(net.L)})
             best = int(np.argmin(rows))
@@ -388,7 +389,7 @@ def golden(args):
                      for j in range(net.Z[l])], 2) for l in range(2)]
     data = np.load(args.data).astype(np.float32).astype(np.float64)
     target = np.transpose(data[:S], (1, 0, 2))
-    rows, X, kl, (G, GA) = net.run(P, A, eps, target, np.full((T, S), 1.0 / net.C))
+    rows, X, (G, GA) = net.run(P, A, eps, target, np.full((T, S), 1.0 / net.C))
     print("test-form total: %.9g" % rows.sum())
     print("x[seq0][t=0][:3]: %.9g %.9g %.9g" % tuple(X[0, 0, :3]))
     print("dA[0,1,0,0]: %.9g" % GA[0][0, 0, 0])

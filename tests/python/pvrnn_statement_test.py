@@ -66,7 +66,7 @@ class StatementTest(unittest.TestCase):
         eps = [rng.standard_normal((T, B, z)) for z in net.Z]
         target = np.stack([net.encode(rng.uniform(0, 1, (T, 2))) for _ in range(B)], 1)
         fw = rng.integers(0, 2, (T, B)) * 0.1
-        _, _, _, (G, GA) = net.run(P, A, eps, target, fw)
+        _, _, (G, GA) = net.run(P, A, eps, target, fw)
 
         def loss():
             return net.run(P, A, eps, target, fw, grad=False)[0].sum()
