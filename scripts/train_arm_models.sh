@@ -5,7 +5,9 @@
 #    first frame's reconstruction weighted 20x in training (initial_frame_weight);
 #  * on data/arm_refspread (scenes scattered as in the authors' published test files): GLean
 #    intermediate, strong and weak, SI and FM, and the intermediate and strong ones weighted as
-#    above.
+#    above;
+#  * on data/arm_refspread_closed (the same scenes; the gripper stays closed to the end of each
+#    demonstration, as in the reference's): GLean intermediate, plain and weighted as above.
 # Resumable: rerun after an interruption and each training continues from its last checkpoint.
 # MODELS="arm_intermediate" bash scripts/train_arm_models.sh trains only the named ones; GLEAN names
 # the glean binary (default build/bin/glean).
@@ -16,13 +18,16 @@ glean=${GLEAN:-./build/bin/glean}
 models=${MODELS:-arm_intermediate arm_weak arm_strong arm_stronger arm_fm arm_si \
   arm_refspread_intermediate arm_refspread_strong arm_refspread_si arm_refspread_fm \
   arm_refspread_weak arm_refspread_intermediate_init20 arm_intermediate_init20 \
-  arm_refspread_strong_init20}
+  arm_refspread_strong_init20 arm_refspread_closed_intermediate \
+  arm_refspread_closed_intermediate_init20}
 
 # The scene spread each dataset was generated with (glean-sim generate flags).
 spread_flags() {
   case "$1" in
     data/arm) echo "" ;;
     data/arm_refspread) echo "--spread_block_x_cm 1.2 --spread_block_y_cm 2.2 --spread_disc_cm 2.3" ;;
+    data/arm_refspread_closed)
+      echo "--spread_block_x_cm 1.2 --spread_block_y_cm 2.2 --spread_disc_cm 2.3 --open_at_disc=false" ;;
     *) echo "train_arm_models: no generation recipe for $1" >&2; return 1 ;;
   esac
 }

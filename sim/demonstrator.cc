@@ -57,8 +57,8 @@ absl::StatusOr<Demonstration> Demonstrate(const ArmModel& arm, const Scene& scen
       {at_block, lifted, options.vertical_s, 0},
       {lifted, above_disc, horizontal_s(lifted, above_disc), 0},
       {above_disc, at_disc, options.vertical_s, 0},
-      {at_disc, at_disc, options.open_s, 100},
   };
+  if (options.open_at_disc) path.push_back({at_disc, at_disc, options.open_s, 100});
   // Fit the movement and its tail into the frames, leaving a few for padding.
   double total_s = 0;
   for (const Segment& s : path) total_s += s.duration_s;

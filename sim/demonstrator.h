@@ -1,8 +1,9 @@
 // The scripted demonstrator: for a scene and its task (block i onto disc j), a grasp-and-place
 // movement through waypoints (above the block, down, close, lift, carry above the disc, down,
-// open), each a straight line of the gripper centre with a minimum-jerk time profile, solved
-// by damped-least-squares IK every 10 ms, executed in the simulator and recorded in the 17-dim
-// layout once per frame. Frames after the movement repeat the last one (padding).
+// and open unless the gripper is to stay closed to the end), each a straight line of the gripper
+// centre with a minimum-jerk time profile, solved by damped-least-squares IK every 10 ms, executed
+// in the simulator and recorded in the 17-dim layout once per frame. Frames after the movement
+// repeat the last one (padding).
 #ifndef GLEAN_SIM_DEMONSTRATOR_H_
 #define GLEAN_SIM_DEMONSTRATOR_H_
 
@@ -25,6 +26,10 @@ struct DemoOptions {
   double open_s = 0.5;              // dwell while it opens
   double tail_s = 0.3;              // recorded after the movement, before the padding
   double ik_step_s = 0.01;          // IK knots; commands are interpolated between them
+  // false: the gripper stays closed to the end of the movement, as in the reference's
+  // demonstrations, and the episode's end opens it (the paper's control program releases the
+  // block after the plan).
+  bool open_at_disc = true;
 };
 
 struct Demonstration {

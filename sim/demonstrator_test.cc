@@ -43,6 +43,36 @@ TEST(DemonstratorTest, EveryTaskSucceedsWithTheReferenceTiming) {
   }
 }
 
+// As in the reference's demonstrations: the gripper closes once and reads closed to the last
+// frame; the episode's end releases the block onto the disc.
+TEST(DemonstratorTest, GripperClosedToTheEndLeavesTheReleaseToTheEpisode) {
+  const ArmModel arm;
+  DemoOptions closed;
+  closed.open_at_disc = false;
+  for (int t = 0; t < 4; ++t) {
+    absl::StatusOr<Scene> scene = SampleScene(arm, 100 + t, TaskByIndex(t));
+    ASSERT_TRUE(scene.ok()) << scene.status();
+    absl::StatusOr<Demonstration> d = Demonstrate(arm, *scene, closed);
+    ASSERT_TRUE(d.ok()) << d.status();
+    absl::StatusOr<Demonstration> opened = Demonstrate(arm, *scene, DemoOptions());
+    ASSERT_TRUE(opened.ok()) << opened.status();
+    EXPECT_EQ(d->frames(kPlanFrames - 1, kGripperDim), 0);
+    EXPECT_EQ(opened->frames(kPlanFrames - 1, kGripperDim), 100);
+    for (int k = d->grasp_frame + 1; k < kPlanFrames; ++k)
+      EXPECT_EQ(d->frames(k, kGripperDim), 0) << "frame " << k;
+    EXPECT_LT(d->last_moving_frame, opened->last_moving_frame);
+    const EpisodeReport& r = d->report;
+    EXPECT_TRUE(r.success) << ReportToText(r);
+    EXPECT_LT(r.placement_error_cm, 1.0);
+    EXPECT_TRUE(r.failures.empty()) << ReportToText(r);
+    ASSERT_EQ(r.releases.size(), 1u);
+    EXPECT_LT(r.releases[0].height_above_table_cm, 1.0);
+    absl::StatusOr<EpisodeReport> replay = ExecutePlan(arm, *scene, d->frames, EpisodeOptions());
+    ASSERT_TRUE(replay.ok()) << replay.status();
+    EXPECT_TRUE(replay->success) << ReportToText(*replay);
+  }
+}
+
 TEST(DemonstratorTest, NeedsATask) {
   absl::StatusOr<Scene> scene = SampleScene(ArmModel(), 1, Task{});
   ASSERT_TRUE(scene.ok());

@@ -25,6 +25,9 @@ ABSL_FLAG(double, spread_block_y_cm, 3.0,
           "generate: sd of the blocks' y about their nominal place");
 ABSL_FLAG(double, spread_disc_cm, 3.0,
           "generate: sd of the discs' x and y about their nominal place");
+ABSL_FLAG(bool, open_at_disc, true,
+          "generate: the demonstrations open the gripper at the disc; false: it stays closed to "
+          "the end, as in the reference's demonstrations, and the episode's end releases it");
 ABSL_FLAG(std::string, out, "", "generate: the output directory; render: the SVG to write");
 ABSL_FLAG(std::string, data, "", "replay, render: the dataset directory (train.csv, ...)");
 ABSL_FLAG(std::string, split, "train", "render: train or test");
@@ -62,7 +65,7 @@ const std::vector<Subcommand>& Commands() {
   static const std::vector<Subcommand> commands = {
       {"generate",
        "--train 120 --test 20 --seed S --out DIR [--spread_block_x_cm 3 --spread_block_y_cm 3 "
-       "--spread_disc_cm 3]",
+       "--spread_disc_cm 3] [--open_at_disc=false]",
        [] {
          glean::sim::GenerateCommand c;
          c.train = absl::GetFlag(FLAGS_train);
@@ -73,6 +76,7 @@ const std::vector<Subcommand>& Commands() {
          c.spread.block_y_cm = absl::GetFlag(FLAGS_spread_block_y_cm);
          c.spread.disc_cm = absl::GetFlag(FLAGS_spread_disc_cm);
          c.demo.episode = EpisodeFromFlags();
+         c.demo.open_at_disc = absl::GetFlag(FLAGS_open_at_disc);
          return glean::sim::RunGenerate(c);
        }},
       {"replay", "--data DIR [--through_codec]",
