@@ -43,12 +43,14 @@ sim=127.0.0.1:$(port grpc_port "$run/sim.ports")
 echo "glean-server on $server (metrics :$(port metrics_port "$run/server.ports")), glean-sim on $sim"
 
 # One experiment per dataset, each with the models trained on it: data/arm (the paper's sigma =
-# 3 cm scene spread) and data/arm_refspread (the spread of the authors' published test files).
+# 3 cm scene spread), data/arm_refspread (the spread of the authors' published test files) and
+# data/arm_refspread_closed (those scenes; the gripper stays closed to the end of each
+# demonstration, as in the reference's).
 served_on() {  # the shipped models whose config trains on data/$1
   grep -l "train_data: \"../../data/$1/train.npy\"" model_repository/*/*/config.textproto |
     cut -d/ -f2 | sort -u | paste -sd, - || true
 }
-for data in arm arm_refspread; do
+for data in arm arm_refspread arm_refspread_closed; do
   models=$(served_on "$data")
   [ -n "$models" ] || continue
   echo
