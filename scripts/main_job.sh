@@ -62,7 +62,7 @@ for data in arm arm_refspread arm_refspread_closed; do
 done
 
 # Beyond the paper: the same plans with the blocks held at their initial positions over frames
-# 1..17 (they do not move before the arm reaches them; README, arm experiment).
+# 1..17 (they do not move before the arm reaches them; docs/experiments/arm.md).
 models=arm_refspread_intermediate,arm_refspread_intermediate_init20
 echo
 echo "== arm experiment on data/arm_refspread, blocks held over frames 1..17: $models"
