@@ -12,10 +12,10 @@ add_library(glean_server
 add_library(glean::server ALIAS glean_server)
 target_include_directories(glean_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(glean_server
-  PUBLIC glean::models glean::model_io glean::grpc_services glean::base gRPC::grpc++
-         prometheus-cpp::core prometheus-cpp::pull absl::status absl::statusor absl::strings
-         absl::synchronization absl::time
-  PRIVATE gRPC::grpc++_reflection absl::str_format glean::warnings)
+  PUBLIC glean::models glean::model_io glean::grpc_services glean::rpc glean::base gRPC::grpc++
+         prometheus-cpp::core absl::status absl::statusor absl::strings absl::synchronization
+         absl::time
+  PRIVATE absl::str_format glean::warnings)
 
 add_executable(glean-server server_main.cc)
 target_link_libraries(glean-server PRIVATE glean_server absl::flags absl::flags_parse

@@ -4,17 +4,10 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "server/planner_proto.h"
+#include "rpc/status.h"
 
 namespace glean::server {
 namespace {
-
-grpc::ServerUnaryReactor* FinishUnary(grpc::CallbackServerContext* context,
-                                      const absl::Status& status) {
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  reactor->Finish(ToGrpcStatus(status));
-  return reactor;
-}
 
 // Admin calls change what every client sees, so they are refused from other hosts.
 absl::Status CheckLoopback(const grpc::CallbackServerContext& context) {
@@ -38,34 +31,34 @@ AdminService::AdminService(ModelRepository* repository,
 grpc::ServerUnaryReactor* AdminService::LoadModel(grpc::CallbackServerContext* context,
                                                   const glean::v1::LoadModelRequest* request,
                                                   glean::v1::LoadModelResponse* response) {
-  if (absl::Status s = CheckLoopback(*context); !s.ok()) return FinishUnary(context, s);
+  if (absl::Status s = CheckLoopback(*context); !s.ok()) return rpc::FinishUnary(context, s);
   ScanReport report;
   absl::StatusOr<std::vector<int64_t>> versions = repository_->Load(request->name(), &report);
   on_scan_(report);
-  if (!versions.ok()) return FinishUnary(context, versions.status());
+  if (!versions.ok()) return rpc::FinishUnary(context, versions.status());
   for (int64_t v : *versions) response->add_versions(v);
-  return FinishUnary(context, absl::OkStatus());
+  return rpc::FinishUnary(context, absl::OkStatus());
 }
 
 grpc::ServerUnaryReactor* AdminService::UnloadModel(grpc::CallbackServerContext* context,
                                                     const glean::v1::UnloadModelRequest* request,
                                                     glean::v1::UnloadModelResponse*) {
-  if (absl::Status s = CheckLoopback(*context); !s.ok()) return FinishUnary(context, s);
+  if (absl::Status s = CheckLoopback(*context); !s.ok()) return rpc::FinishUnary(context, s);
   absl::Status status = repository_->Unload(request->name());
   if (status.ok()) on_scan_(ScanReport{});
-  return FinishUnary(context, status);
+  return rpc::FinishUnary(context, status);
 }
 
 grpc::ServerUnaryReactor* AdminService::ReloadModels(grpc::CallbackServerContext* context,
                                                      const glean::v1::ReloadModelsRequest*,
                                                      glean::v1::ReloadModelsResponse* response) {
-  if (absl::Status s = CheckLoopback(*context); !s.ok()) return FinishUnary(context, s);
+  if (absl::Status s = CheckLoopback(*context); !s.ok()) return rpc::FinishUnary(context, s);
   const ScanReport report = repository_->Scan();
   on_scan_(report);
   for (const std::string& s : report.loaded) response->add_loaded(s);
   for (const std::string& s : report.removed) response->add_removed(s);
   for (const std::string& s : report.failed) response->add_failed(s);
-  return FinishUnary(context, absl::OkStatus());
+  return rpc::FinishUnary(context, absl::OkStatus());
 }
 
 }  // namespace glean::server

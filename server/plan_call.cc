@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "rpc/status.h"
 
 namespace glean::server {
 namespace {
@@ -127,7 +128,7 @@ void PlanCall::Finish(const absl::Status& status) {
   {
     absl::MutexLock lock(&mu_);
     if (final_status_.has_value()) return;
-    final_status_ = ToGrpcStatus(status);
+    final_status_ = rpc::ToGrpcStatus(status);
   }
   Pump();
 }

@@ -1,16 +1,11 @@
 #include "server/planner_daemon.h"
 
-#include <chrono>
 #include <cstdio>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
 #include "base/thread_pool.h"
-#include "grpcpp/ext/proto_server_reflection_plugin.h"
-#include "grpcpp/health_check_service_interface.h"
-#include "grpcpp/security/server_credentials.h"
-#include "grpcpp/server_builder.h"
+#include "rpc/drain.h"
 
 namespace glean::server {
 
@@ -42,25 +37,14 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
   d->admin_ = std::make_unique<AdminService>(
       &d->repository_, [raw](const ScanReport& report) { raw->OnScan(report); });
 
-  absl::StatusOr<std::unique_ptr<prometheus::Exposer>> exposer =
-      StartMetricsEndpoint(options.metrics_address, d->metrics_.shared_registry());
-  if (!exposer.ok()) return exposer.status();
-  d->exposer_ = *std::move(exposer);
-  const std::vector<int> metrics_ports = d->exposer_->GetListeningPorts();
-  d->metrics_port_ = metrics_ports.empty() ? 0 : metrics_ports.front();
-
-  grpc::EnableDefaultHealthCheckService(true);
-  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
-  grpc::ServerBuilder builder;
-  const std::string address = absl::StrCat(options.host, ":", options.port);
-  builder.AddListeningPort(address, grpc::InsecureServerCredentials(), &d->grpc_port_);
-  builder.RegisterService(d->planner_.get());
-  builder.RegisterService(d->admin_.get());
-  d->server_ = builder.BuildAndStart();
-  if (d->server_ == nullptr || d->grpc_port_ == 0) {
-    return absl::UnavailableError(absl::StrCat("port: cannot listen on ", address));
-  }
-  d->server_->GetHealthCheckService()->SetServingStatus(true);
+  absl::StatusOr<std::unique_ptr<rpc::MetricsEndpoint>> metrics_endpoint =
+      rpc::MetricsEndpoint::Start(options.metrics_address, d->metrics_.shared_registry());
+  if (!metrics_endpoint.ok()) return metrics_endpoint.status();
+  d->metrics_endpoint_ = *std::move(metrics_endpoint);
+  absl::StatusOr<std::unique_ptr<rpc::GrpcServer>> server =
+      rpc::GrpcServer::Start({options.host, options.port}, {d->planner_.get(), d->admin_.get()});
+  if (!server.ok()) return server.status();
+  d->server_ = *std::move(server);
   if (options.poll_interval > absl::ZeroDuration()) {
     d->poll_thread_ = std::thread([raw] { raw->PollLoop(); });
   }
@@ -96,18 +80,16 @@ void PlannerDaemon::Shutdown() {
   if (shut_down_ || server_ == nullptr) return;
   shut_down_ = true;
   std::fprintf(stderr, "glean-server: shutting down, %d plans in flight\n", planner_->in_flight());
-  server_->GetHealthCheckService()->SetServingStatus(false);
-  planner_->BeginShutdown();
-  scheduler_->StopAccepting();
-  if (!scheduler_->WaitIdle(options_.drain_timeout)) {
+  rpc::DrainOptions drain;
+  drain.timeout = options_.drain_timeout;
+  drain.refuse_new_work = [this] { planner_->BeginShutdown(); };
+  drain.on_timeout = [this] {
     std::fprintf(stderr, "glean-server: drain timeout; stopping %d plans\n", planner_->in_flight());
     planner_->StopAll();
     // Plans stop within one iteration.
     scheduler_->WaitIdle(absl::Seconds(30));
-  }
-  // Every plan stream has finished; what is left are idle connections, which would otherwise
-  // hold Shutdown until its deadline.
-  server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(1));
+  };
+  rpc::DrainAndStop(*server_, *scheduler_, drain);
   std::fprintf(stderr, "glean-server: stopped\n");
 }
 

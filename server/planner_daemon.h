@@ -13,7 +13,8 @@
 #include "absl/synchronization/notification.h"
 #include "absl/time/time.h"
 #include "base/work_queue.h"
-#include "grpcpp/server.h"
+#include "rpc/grpc_server.h"
+#include "rpc/metrics.h"
 #include "server/admin_service.h"
 #include "server/model_repository.h"
 #include "server/planner_proto.h"
@@ -43,8 +44,8 @@ class PlannerDaemon {
   static absl::StatusOr<std::unique_ptr<PlannerDaemon>> Start(const DaemonOptions& options);
   ~PlannerDaemon();
 
-  int grpc_port() const { return grpc_port_; }
-  int metrics_port() const { return metrics_port_; }
+  int grpc_port() const { return server_->port(); }
+  int metrics_port() const { return metrics_endpoint_->port(); }
 
   // Rescans the repository now (SIGHUP).
   void Reload();
@@ -63,10 +64,8 @@ class PlannerDaemon {
   std::unique_ptr<WorkQueue> scheduler_;
   std::unique_ptr<PlannerService> planner_;
   std::unique_ptr<AdminService> admin_;
-  std::unique_ptr<prometheus::Exposer> exposer_;
-  std::unique_ptr<grpc::Server> server_;
-  int grpc_port_ = 0;
-  int metrics_port_ = 0;
+  std::unique_ptr<rpc::MetricsEndpoint> metrics_endpoint_;
+  std::unique_ptr<rpc::GrpcServer> server_;
   absl::Notification stop_polling_;
   std::thread poll_thread_;
   absl::Mutex shutdown_mu_;

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "models/io/architecture_proto.h"
 
@@ -159,16 +158,6 @@ void PlanProgressToProto(const models::PlanProgress& p, const models::NetworkSpe
   proto->set_goal_error(p.goal_error);
   proto->set_kld(p.kld);
   if (p.best_plan.size() > 0) TrajectoryToProto(p.best_plan, spec, proto->mutable_best_plan());
-}
-
-grpc::Status ToGrpcStatus(const absl::Status& status) {
-  if (status.ok()) return grpc::Status::OK;
-  return grpc::Status(static_cast<grpc::StatusCode>(status.code()), std::string(status.message()));
-}
-
-std::string OutcomeLabel(absl::StatusCode code) {
-  if (code == absl::StatusCode::kOk) return "ok";
-  return absl::AsciiStrToLower(absl::StatusCodeToString(code));
 }
 
 }  // namespace glean::server

@@ -9,7 +9,6 @@
 
 #include "absl/status/status.h"
 #include "glean/v1/planner.pb.h"
-#include "grpcpp/support/status.h"
 #include "models/planner.h"
 #include "server/model_repository.h"
 
@@ -46,12 +45,6 @@ void PlanResultToProto(const models::PlanResult& result, const models::NetworkSp
 
 void PlanProgressToProto(const models::PlanProgress& progress, const models::NetworkSpec& spec,
                          glean::v1::PlanProgress* proto);
-
-// The status a gRPC caller sees for `status`; the codes are the same.
-grpc::Status ToGrpcStatus(const absl::Status& status);
-
-// The metrics label of a status code: "ok", "cancelled", "invalid_argument", ...
-std::string OutcomeLabel(absl::StatusCode code);
 
 }  // namespace glean::server
 

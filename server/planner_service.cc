@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
+#include "rpc/status.h"
 
 namespace glean::server {
 namespace {
@@ -24,13 +25,6 @@ absl::Time DeadlineOf(const grpc::CallbackServerContext& context) {
   return absl::FromChrono(deadline);
 }
 
-grpc::ServerUnaryReactor* FinishUnary(grpc::CallbackServerContext* context,
-                                      const absl::Status& status) {
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  reactor->Finish(ToGrpcStatus(status));
-  return reactor;
-}
-
 }  // namespace
 
 void LogPlan(const std::string& plan_id, const std::string& model, int64_t version,
@@ -38,7 +32,7 @@ void LogPlan(const std::string& plan_id, const std::string& model, int64_t versi
   std::string line = absl::StrFormat(
       "plan id=%s model=%s version=%d outcome=%s queue_s=%.3f duration_s=%.3f iterations=%d",
       plan_id.empty() ? "-" : plan_id, model.empty() ? "-" : model, version,
-      OutcomeLabel(status.code()), queue_s, planning_s, iterations);
+      rpc::OutcomeLabel(status.code()), queue_s, planning_s, iterations);
   if (!status.ok()) absl::StrAppend(&line, " error=\"", status.message(), "\"");
   std::fprintf(stderr, "%s\n", line.c_str());
 }
@@ -60,25 +54,25 @@ grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext
     if (!served.ok()) continue;  // unloaded between the two calls
     ModelInfoToProto(*served, versions, response->add_models());
   }
-  return FinishUnary(context, absl::OkStatus());
+  return rpc::FinishUnary(context, absl::OkStatus());
 }
 
 grpc::ServerUnaryReactor* PlannerService::GetModel(grpc::CallbackServerContext* context,
                                                    const glean::v1::GetModelRequest* request,
                                                    glean::v1::ModelInfo* response) {
   absl::StatusOr<ServedModel> served = repository_->Get(request->name(), request->version());
-  if (!served.ok()) return FinishUnary(context, served.status());
+  if (!served.ok()) return rpc::FinishUnary(context, served.status());
   const auto listed = repository_->List();
   auto it = listed.find(request->name());
   ModelInfoToProto(*served, it == listed.end() ? std::vector<int64_t>{} : it->second, response);
-  return FinishUnary(context, absl::OkStatus());
+  return rpc::FinishUnary(context, absl::OkStatus());
 }
 
 grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Reject(const std::string& model,
                                                                        const absl::Status& status) {
-  metrics_->PlanEnded(model, OutcomeLabel(status.code()));
+  metrics_->PlanEnded(model, rpc::OutcomeLabel(status.code()));
   LogPlan("", model, 0, status, 0, 0, 0);
-  return PlanStreamReactor::Rejected(ToGrpcStatus(status));
+  return PlanStreamReactor::Rejected(rpc::ToGrpcStatus(status));
 }
 
 grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
@@ -109,7 +103,7 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
       absl::MutexLock lock(&mu_);
       calls_.erase(id);
     }
-    metrics_->PlanEnded(served->name, OutcomeLabel(position.status().code()));
+    metrics_->PlanEnded(served->name, rpc::OutcomeLabel(position.status().code()));
     LogPlan(id, served->name, served->version, position.status(), 0, 0, 0);
     call->Finish(position.status());
     return reactor;
@@ -125,7 +119,7 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
 
 void PlannerService::Ended(const PlanCall& call, const PlanCall::Outcome& outcome) {
   const std::string& model = call.model().name;
-  metrics_->PlanEnded(model, OutcomeLabel(outcome.status.code()));
+  metrics_->PlanEnded(model, rpc::OutcomeLabel(outcome.status.code()));
   if (outcome.planning_s > 0) metrics_->PlanRan(model, outcome.planning_s, outcome.iterations);
   LogPlan(call.id(), model, call.model().version, outcome.status, outcome.queue_s,
           outcome.planning_s, outcome.iterations);
@@ -147,12 +141,12 @@ grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext
     if (it != calls_.end()) call = it->second.lock();
   }
   if (!call) {
-    return FinishUnary(context,
-                       absl::NotFoundError(absl::StrCat("plan_id: no queued or running plan '",
-                                                        request->plan_id(), "'")));
+    return rpc::FinishUnary(context,
+                            absl::NotFoundError(absl::StrCat("plan_id: no queued or running plan '",
+                                                             request->plan_id(), "'")));
   }
   call->RequestStop(StopReason::kCancelPlan);
-  return FinishUnary(context, absl::OkStatus());
+  return rpc::FinishUnary(context, absl::OkStatus());
 }
 
 void PlannerService::BeginShutdown() { shutting_down_.store(true); }

@@ -1,16 +1,14 @@
 // glean-server: holds trained models and streams GLean plans over gRPC.
-#include <pthread.h>
-
-#include <csignal>
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
-#include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
-#include "base/atomic_file.h"
+#include "rpc/serving_notice.h"
+#include "rpc/stop_signals.h"
 #include "server/planner_daemon.h"
 
 ABSL_FLAG(std::string, model_repository, "model_repository",
@@ -39,13 +37,12 @@ int main(int argc, char** argv) {
       "glean-server --model_repository DIR [--port 50051] [--metrics_address 127.0.0.1:9464]");
   absl::ParseCommandLine(argc, argv);
 
-  // Signals are taken by sigwait below, so every thread created from here on blocks them.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGTERM);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGHUP);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  // Before any thread starts, so that every thread leaves the signals to signals.Wait().
+  std::unique_ptr<glean::server::PlannerDaemon> daemon;
+  glean::rpc::StopSignals signals([&daemon] {
+    std::fprintf(stderr, "glean-server: SIGHUP, rescanning the repository\n");
+    daemon->Reload();
+  });
 
   glean::server::DaemonOptions options;
   options.model_repository = absl::GetFlag(FLAGS_model_repository);
@@ -62,37 +59,22 @@ int main(int argc, char** argv) {
   options.limits.max_rate = absl::GetFlag(FLAGS_max_rate);
   options.version = GLEAN_VERSION;
 
-  absl::StatusOr<std::unique_ptr<glean::server::PlannerDaemon>> daemon =
+  absl::StatusOr<std::unique_ptr<glean::server::PlannerDaemon>> started =
       glean::server::PlannerDaemon::Start(options);
-  if (!daemon.ok()) {
-    std::fprintf(stderr, "glean-server: %s\n", std::string(daemon.status().message()).c_str());
+  if (!started.ok()) {
+    std::fprintf(stderr, "glean-server: %s\n", std::string(started.status().message()).c_str());
     return 1;
   }
-  const std::string metrics_host =
-      options.metrics_address.substr(0, options.metrics_address.rfind(':'));
-  std::fprintf(stderr, "glean-server %s: serving %s:%d, metrics on http://%s:%d/metrics\n",
-               GLEAN_VERSION, options.host.c_str(), (*daemon)->grpc_port(), metrics_host.c_str(),
-               (*daemon)->metrics_port());
-  const std::string port_file = absl::GetFlag(FLAGS_port_file);
-  if (!port_file.empty()) {
-    const absl::Status written = glean::WriteFileAtomically(
-        port_file, absl::StrCat("grpc_port=", (*daemon)->grpc_port(),
-                                "\nmetrics_port=", (*daemon)->metrics_port(), "\n"));
-    if (!written.ok()) {
-      std::fprintf(stderr, "glean-server: port_file: %s\n", std::string(written.message()).c_str());
-      return 1;
-    }
+  daemon = *std::move(started);
+  const absl::Status announced = glean::rpc::AnnounceServing(
+      {"glean-server", GLEAN_VERSION, options.host, daemon->grpc_port(), options.metrics_address,
+       daemon->metrics_port(), absl::GetFlag(FLAGS_port_file)});
+  if (!announced.ok()) {
+    std::fprintf(stderr, "glean-server: %s\n", std::string(announced.message()).c_str());
+    return 1;
   }
-  for (;;) {
-    int signal = 0;
-    if (sigwait(&signals, &signal) != 0) continue;
-    if (signal == SIGHUP) {
-      std::fprintf(stderr, "glean-server: SIGHUP, rescanning the repository\n");
-      (*daemon)->Reload();
-      continue;
-    }
-    std::fprintf(stderr, "glean-server: %s\n", signal == SIGTERM ? "SIGTERM" : "SIGINT");
-    (*daemon)->Shutdown();
-    return 0;
-  }
+  const int signal = signals.Wait();
+  std::fprintf(stderr, "glean-server: %s\n", glean::rpc::StopSignals::Name(signal));
+  daemon->Shutdown();
+  return 0;
 }

@@ -1,9 +1,6 @@
 #include "server/server_metrics.h"
 
-#include <exception>
-#include <utility>
-
-#include "absl/strings/str_cat.h"
+#include "rpc/metrics.h"
 
 namespace glean::server {
 namespace {
@@ -21,49 +18,26 @@ std::string ModelLabel(const std::string& model) { return model.empty() ? "unkno
 
 ServerMetrics::ServerMetrics(const std::string& version)
     : registry_(std::make_shared<prometheus::Registry>()),
-      plan_duration_(prometheus::BuildHistogram()
-                         .Name("glean_plan_duration_seconds")
-                         .Help("Planning time of plans that ran, from start to result")
-                         .Register(*registry_)),
-      queue_seconds_(prometheus::BuildHistogram()
-                         .Name("glean_plan_queue_seconds")
-                         .Help("Time plans waited in the queue before a planner thread took them")
-                         .Register(*registry_)
-                         .Add({}, DurationBuckets())),
-      iterations_(prometheus::BuildCounter()
-                      .Name("glean_plan_iterations_total")
-                      .Help("Optimiser iterations run by plans")
-                      .Register(*registry_)),
-      plans_(prometheus::BuildCounter()
-                 .Name("glean_plans_total")
-                 .Help("Plan requests by model and outcome")
-                 .Register(*registry_)),
-      in_flight_(prometheus::BuildGauge()
-                     .Name("glean_plans_in_flight")
-                     .Help("Plans accepted and not yet ended (queued or running)")
-                     .Register(*registry_)
-                     .Add({})),
-      queue_length_(prometheus::BuildGauge()
-                        .Name("glean_plan_queue_length")
-                        .Help("Plans waiting for a planner thread")
-                        .Register(*registry_)
-                        .Add({})),
-      models_loaded_(prometheus::BuildGauge()
-                         .Name("glean_models_loaded")
-                         .Help("Models with at least one loaded version")
-                         .Register(*registry_)
-                         .Add({})),
-      load_failures_(prometheus::BuildCounter()
-                         .Name("glean_model_load_failures_total")
-                         .Help("Model versions whose file failed to load")
-                         .Register(*registry_)
-                         .Add({})) {
-  prometheus::BuildGauge()
-      .Name("glean_build_info")
-      .Help("Always 1; the labels say which glean-server runs")
-      .Register(*registry_)
-      .Add({{"version", version}})
-      .Set(1);
+      plan_duration_(
+          rpc::AddHistogramFamily(*registry_, "glean_plan_duration_seconds",
+                                  "Planning time of plans that ran, from start to result")),
+      queue_seconds_(rpc::AddHistogram(
+          *registry_, "glean_plan_queue_seconds",
+          "Time plans waited in the queue before a planner thread took them", DurationBuckets())),
+      iterations_(rpc::AddCounterFamily(*registry_, "glean_plan_iterations_total",
+                                        "Optimiser iterations run by plans")),
+      plans_(rpc::AddCounterFamily(*registry_, "glean_plans_total",
+                                   "Plan requests by model and outcome")),
+      in_flight_(rpc::AddGauge(*registry_, "glean_plans_in_flight",
+                               "Plans accepted and not yet ended (queued or running)")),
+      queue_length_(rpc::AddGauge(*registry_, "glean_plan_queue_length",
+                                  "Plans waiting for a planner thread")),
+      models_loaded_(rpc::AddGauge(*registry_, "glean_models_loaded",
+                                   "Models with at least one loaded version")),
+      load_failures_(rpc::AddCounter(*registry_, "glean_model_load_failures_total",
+                                     "Model versions whose file failed to load")) {
+  rpc::AddBuildInfo(*registry_, "glean_build_info",
+                    "Always 1; the labels say which glean-server runs", version);
 }
 
 void ServerMetrics::PlanEnded(const std::string& model, const std::string& outcome) {
@@ -80,18 +54,5 @@ void ServerMetrics::SetInFlight(int plans) { in_flight_.Set(plans); }
 void ServerMetrics::SetQueueLength(int plans) { queue_length_.Set(plans); }
 void ServerMetrics::SetModelsLoaded(int models) { models_loaded_.Set(models); }
 void ServerMetrics::AddModelLoadFailures(int failures) { load_failures_.Increment(failures); }
-
-absl::StatusOr<std::unique_ptr<prometheus::Exposer>> StartMetricsEndpoint(
-    const std::string& address, const std::shared_ptr<prometheus::Registry>& registry) {
-  // civetweb reports a failed bind by throwing; this is the one place that catches.
-  try {
-    auto exposer = std::make_unique<prometheus::Exposer>(address, 2);
-    exposer->RegisterCollectable(registry);
-    return exposer;
-  } catch (const std::exception& e) {
-    return absl::UnavailableError(
-        absl::StrCat("metrics_address: cannot serve metrics on '", address, "': ", e.what()));
-  }
-}
 
 }  // namespace glean::server

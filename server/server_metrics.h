@@ -1,13 +1,11 @@
-// glean-server's Prometheus metrics (design.md sec. 4) and the HTTP endpoint that serves them.
+// glean-server's Prometheus metrics (design.md sec. 4); rpc::MetricsEndpoint serves them.
 #ifndef GLEAN_SERVER_SERVER_METRICS_H_
 #define GLEAN_SERVER_SERVER_METRICS_H_
 
 #include <memory>
 #include <string>
 
-#include "absl/status/statusor.h"
 #include "prometheus/counter.h"
-#include "prometheus/exposer.h"
 #include "prometheus/family.h"
 #include "prometheus/gauge.h"
 #include "prometheus/histogram.h"
@@ -48,11 +46,6 @@ class ServerMetrics {
   prometheus::Gauge& models_loaded_;
   prometheus::Counter& load_failures_;
 };
-
-// Serves a registry's text exposition on http://<address>/metrics. `address` is "host:port"; port
-// 0 picks a free port. Fails with an error naming the address when it cannot bind.
-absl::StatusOr<std::unique_ptr<prometheus::Exposer>> StartMetricsEndpoint(
-    const std::string& address, const std::shared_ptr<prometheus::Registry>& registry);
 
 }  // namespace glean::server
 

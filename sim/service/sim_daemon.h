@@ -12,7 +12,8 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 #include "base/work_queue.h"
-#include "grpcpp/server.h"
+#include "rpc/grpc_server.h"
+#include "rpc/metrics.h"
 #include "sim/service/sim_metrics.h"
 #include "sim/service/simulator_service.h"
 
@@ -36,8 +37,8 @@ class SimDaemon {
   static absl::StatusOr<std::unique_ptr<SimDaemon>> Start(const SimDaemonOptions& options);
   ~SimDaemon();
 
-  int grpc_port() const { return grpc_port_; }
-  int metrics_port() const { return metrics_port_; }
+  int grpc_port() const { return server_->port(); }
+  int metrics_port() const { return metrics_endpoint_->port(); }
 
   // Health turns NOT_SERVING, new requests get UNAVAILABLE, queued episodes run for up to the
   // drain timeout; then the server stops. Idempotent.
@@ -50,10 +51,8 @@ class SimDaemon {
   SimMetrics metrics_;
   std::unique_ptr<WorkQueue> queue_;
   std::unique_ptr<SimulatorService> service_;
-  std::unique_ptr<prometheus::Exposer> exposer_;
-  std::unique_ptr<grpc::Server> server_;
-  int grpc_port_ = 0;
-  int metrics_port_ = 0;
+  std::unique_ptr<rpc::MetricsEndpoint> metrics_endpoint_;
+  std::unique_ptr<rpc::GrpcServer> server_;
   absl::Mutex shutdown_mu_;
   bool shut_down_ ABSL_GUARDED_BY(shutdown_mu_) = false;
 };

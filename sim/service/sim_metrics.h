@@ -1,13 +1,11 @@
-// glean-sim's Prometheus metrics and the HTTP endpoint that serves them.
+// glean-sim's Prometheus metrics; rpc::MetricsEndpoint serves them.
 #ifndef GLEAN_SIM_SERVICE_SIM_METRICS_H_
 #define GLEAN_SIM_SERVICE_SIM_METRICS_H_
 
 #include <memory>
 #include <string>
 
-#include "absl/status/statusor.h"
 #include "prometheus/counter.h"
-#include "prometheus/exposer.h"
 #include "prometheus/family.h"
 #include "prometheus/gauge.h"
 #include "prometheus/histogram.h"
@@ -36,10 +34,6 @@ class SimMetrics {
   prometheus::Counter& demonstrations_;
   prometheus::Gauge& queue_length_;
 };
-
-// Serves the registry on http://<address>/metrics; port 0 picks a free port.
-absl::StatusOr<std::unique_ptr<prometheus::Exposer>> StartSimMetricsEndpoint(
-    const std::string& address, const std::shared_ptr<prometheus::Registry>& registry);
 
 }  // namespace glean::sim
 

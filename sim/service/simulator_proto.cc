@@ -179,9 +179,4 @@ void DemonstrationToProto(int index, const Scene& scene, const Demonstration& de
   ReportToProto(demo.report, p->mutable_report());
 }
 
-grpc::Status ToGrpcStatus(const absl::Status& status) {
-  if (status.ok()) return grpc::Status::OK;
-  return grpc::Status(static_cast<grpc::StatusCode>(status.code()), std::string(status.message()));
-}
-
 }  // namespace glean::sim

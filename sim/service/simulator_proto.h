@@ -6,7 +6,6 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "glean/v1/simulator.pb.h"
-#include "grpcpp/support/status.h"
 #include "sim/arm_model.h"
 #include "sim/demonstrator.h"
 #include "sim/episode.h"
@@ -31,8 +30,6 @@ void DescribeToProto(const ArmModel& arm, const EpisodeOptions& options,
                      glean::v1::SimulatorDescription* proto);
 void DemonstrationToProto(int index, const Scene& scene, const Demonstration& demo,
                           glean::v1::Demonstration* proto);
-
-grpc::Status ToGrpcStatus(const absl::Status& status);
 
 }  // namespace glean::sim
 

@@ -3,19 +3,15 @@
 #include <cstdio>
 #include <utility>
 
-#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
+#include "rpc/status.h"
 #include "sim/generate_command.h"
 #include "sim/service/simulator_proto.h"
 
 namespace glean::sim {
 namespace {
-
-std::string OutcomeLabel(absl::StatusCode code) {
-  return absl::AsciiStrToLower(absl::StatusCodeToString(code));
-}
 
 // The stream of one GenerateDemonstrations call. The generating job (a queue thread) writes one
 // event at a time and waits for it to complete, so at most one write is in flight and a slow
@@ -78,8 +74,8 @@ grpc::ServerUnaryReactor* SimulatorService::ExecutePlan(
     glean::v1::EpisodeReport* response) {
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   auto reject = [&](const absl::Status& status) {
-    metrics_->EpisodeEnded(OutcomeLabel(status.code()));
-    reactor->Finish(ToGrpcStatus(status));
+    metrics_->EpisodeEnded(rpc::OutcomeLabel(status.code()));
+    reactor->Finish(rpc::ToGrpcStatus(status));
     return reactor;
   };
   if (shutting_down_.load()) return reject(absl::UnavailableError("glean-sim is shutting down"));
@@ -99,8 +95,8 @@ grpc::ServerUnaryReactor* SimulatorService::ExecutePlan(
         absl::StatusOr<EpisodeReport> report = sim::ExecutePlan(arm_, scene, plan, options);
         const double wall_s = absl::ToDoubleSeconds(absl::Now() - start);
         if (!report.ok()) {
-          metrics_->EpisodeEnded(OutcomeLabel(report.status().code()));
-          reactor->Finish(ToGrpcStatus(report.status()));
+          metrics_->EpisodeEnded(rpc::OutcomeLabel(report.status().code()));
+          reactor->Finish(rpc::ToGrpcStatus(report.status()));
           return;
         }
         ReportToProto(*report, response);
@@ -120,12 +116,12 @@ grpc::ServerWriteReactor<glean::v1::DemonstrationEvent>* SimulatorService::Gener
   auto* stream = new DemonstrationStream();
   const int count = request->count();
   if (count < 1 || count > options_.max_demonstrations) {
-    stream->Finish(ToGrpcStatus(absl::InvalidArgumentError(
+    stream->Finish(rpc::ToGrpcStatus(absl::InvalidArgumentError(
         absl::StrCat("count = ", count, "; need 1..", options_.max_demonstrations))));
     return stream;
   }
   if (shutting_down_.load()) {
-    stream->Finish(ToGrpcStatus(absl::UnavailableError("glean-sim is shutting down")));
+    stream->Finish(rpc::ToGrpcStatus(absl::UnavailableError("glean-sim is shutting down")));
     return stream;
   }
   const uint64_t seed = request->seed();
@@ -161,9 +157,9 @@ grpc::ServerWriteReactor<glean::v1::DemonstrationEvent>* SimulatorService::Gener
         status = absl::CancelledError(absl::StrCat("the client left after ", i + 1, " of ", count));
       }
     }
-    stream->Finish(ToGrpcStatus(status));
+    stream->Finish(rpc::ToGrpcStatus(status));
   });
-  if (!queued.ok()) stream->Finish(ToGrpcStatus(queued.status()));
+  if (!queued.ok()) stream->Finish(rpc::ToGrpcStatus(queued.status()));
   return stream;
 }
 

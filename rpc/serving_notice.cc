@@ -1,0 +1,28 @@
+#include "rpc/serving_notice.h"
+
+#include <cstdio>
+
+#include "absl/strings/str_cat.h"
+#include "base/atomic_file.h"
+
+namespace glean::rpc {
+
+absl::Status WritePortFile(const std::string& path, int grpc_port, int metrics_port) {
+  return WriteFileAtomically(
+      path, absl::StrCat("grpc_port=", grpc_port, "\nmetrics_port=", metrics_port, "\n"));
+}
+
+absl::Status AnnounceServing(const ServingNotice& notice) {
+  const std::string metrics_host =
+      notice.metrics_address.substr(0, notice.metrics_address.rfind(':'));
+  std::fprintf(stderr, "%s %s: serving %s:%d, metrics on http://%s:%d/metrics\n",
+               notice.program.c_str(), notice.version.c_str(), notice.host.c_str(),
+               notice.grpc_port, metrics_host.c_str(), notice.metrics_port);
+  if (notice.port_file.empty()) return absl::OkStatus();
+  const absl::Status written =
+      WritePortFile(notice.port_file, notice.grpc_port, notice.metrics_port);
+  if (written.ok()) return written;
+  return absl::Status(written.code(), absl::StrCat("port_file: ", written.message()));
+}
+
+}  // namespace glean::rpc
