@@ -19,8 +19,9 @@ struct GrpcServerOptions {
   int port = 0;  // 0: any free port; port() says which
 };
 
-// A started gRPC server whose health says SERVING for every service. Owned by a daemon; the
-// services it was started with must outlive it. Thread-safe (gRPC's server is).
+// A started gRPC server; its health says SERVING for the server as a whole (service "") until
+// SetNotServing. Owned by a daemon; the services it was started with must outlive it.
+// Thread-safe (gRPC's server is).
 class GrpcServer {
  public:
   // Listens on host:port with `services`, health and reflection. UNAVAILABLE naming the address
@@ -32,7 +33,7 @@ class GrpcServer {
   // The port it listens on (the chosen one when asked for port 0).
   int port() const { return port_; }
 
-  // Health turns NOT_SERVING for every service (shutdown has begun).
+  // Health turns NOT_SERVING (shutdown has begun).
   void SetNotServing();
   // Stops listening, waits up to `grace` for open calls, then cancels them. Idempotent.
   void Shutdown(absl::Duration grace);

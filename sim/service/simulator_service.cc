@@ -64,9 +64,7 @@ grpc::ServerUnaryReactor* SimulatorService::Describe(grpc::CallbackServerContext
                                                      const glean::v1::DescribeRequest*,
                                                      glean::v1::SimulatorDescription* response) {
   DescribeToProto(arm_, options_.demo.episode, response);
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
-  reactor->Finish(grpc::Status::OK);
-  return reactor;
+  return rpc::FinishUnary(context, absl::OkStatus());
 }
 
 grpc::ServerUnaryReactor* SimulatorService::ExecutePlan(
