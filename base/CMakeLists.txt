@@ -1,5 +1,6 @@
 add_library(glean_base
   atomic_file.cc
+  progress_line.cc
   thread_pool.cc
   work_queue.cc
 )

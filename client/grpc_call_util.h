@@ -21,6 +21,7 @@
 #include "grpcpp/security/credentials.h"
 #include "grpcpp/support/channel_arguments.h"
 #include "grpcpp/support/status.h"
+#include "grpcpp/support/sync_stream.h"
 
 namespace glean::client::internal {
 
@@ -66,6 +67,64 @@ inline absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const std::str
   args.SetMaxReceiveMessageSize(256 << 20);
   args.SetLoadBalancingPolicyName("round_robin");
   return grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
+}
+
+// What a client class holds for one service: its options, channel and stub. Owned by the client
+// object; thread-safe, as gRPC stubs are.
+template <typename Service>
+struct Connection {
+  ConnectionOptions options;
+  std::shared_ptr<grpc::Channel> channel;
+  std::unique_ptr<typename Service::Stub> stub;
+
+  // Opens the channel to `target`; `field` names the address in errors.
+  absl::Status Open(const std::string& target, const ConnectionOptions& connection_options,
+                    const char* field) {
+    absl::StatusOr<std::shared_ptr<grpc::Channel>> made =
+        MakeChannel(target, connection_options, field);
+    if (!made.ok()) return made.status();
+    options = connection_options;
+    channel = *std::move(made);
+    stub = Service::NewStub(channel);
+    return absl::OkStatus();
+  }
+
+  // One unary call with the connection's deadline, retried on UNAVAILABLE: `call` runs the RPC
+  // into a fresh response, `convert` turns the response into the result.
+  template <typename Response, typename Result>
+  absl::StatusOr<Result> Unary(
+      const std::function<grpc::Status(grpc::ClientContext*, Response*)>& call,
+      const std::function<Result(const Response&)>& convert) const {
+    return WithRetry<Result>(options, [&]() -> absl::StatusOr<Result> {
+      grpc::ClientContext context;
+      SetDeadline(options, absl::ZeroDuration(), &context);
+      Response response;
+      grpc::Status status = call(&context, &response);
+      if (!status.ok()) return FromGrpc(status);
+      return convert(response);
+    });
+  }
+};
+
+// Reads a server stream to its end, handing each event to `on_event`; once it returns false the
+// call is cancelled, the events still in flight are dropped, and the result is CANCELLED with
+// `stopped_message`.
+template <typename Event>
+absl::Status ReadStream(grpc::ClientContext* context, grpc::ClientReader<Event>* reader,
+                        const std::function<bool(const Event&)>& on_event,
+                        const char* stopped_message) {
+  Event event;
+  bool stopped = false;
+  while (reader->Read(&event)) {
+    if (stopped) continue;
+    if (!on_event(event)) {
+      stopped = true;
+      context->TryCancel();
+    }
+  }
+  grpc::Status status = reader->Finish();
+  if (stopped) return absl::CancelledError(stopped_message);
+  return FromGrpc(status);
 }
 
 inline Trajectory FromProto(const glean::v1::Trajectory& p) {

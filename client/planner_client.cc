@@ -1,27 +1,20 @@
 #include "client/planner_client.h"
 
-#include <algorithm>
-#include <chrono>
 #include <optional>
-#include <thread>
 #include <utility>
 
-#include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 #include "client/grpc_call_util.h"
 #include "glean/v1/planner.grpc.pb.h"
-#include "grpcpp/channel.h"
+#include "google/protobuf/io/tokenizer.h"
+#include "google/protobuf/text_format.h"
 #include "grpcpp/client_context.h"
-#include "grpcpp/create_channel.h"
-#include "grpcpp/security/credentials.h"
-#include "grpcpp/support/channel_arguments.h"
 
 namespace glean::client {
 namespace {
 
 namespace v1 = glean::v1;
 
-using internal::FromGrpc;
 using internal::FromProto;
 
 std::string KindName(v1::ModelKind kind) {
@@ -37,6 +30,12 @@ std::string KindName(v1::ModelKind kind) {
   }
 }
 
+// Parse errors of a model's training config are not the caller's concern here.
+class SilentErrors : public google::protobuf::io::ErrorCollector {
+ public:
+  void AddError(int, int, const std::string&) override {}
+};
+
 ModelInfo FromProto(const v1::ModelInfo& p) {
   ModelInfo m;
   m.name = p.name();
@@ -44,7 +43,21 @@ ModelInfo FromProto(const v1::ModelInfo& p) {
   m.versions.assign(p.versions().begin(), p.versions().end());
   m.kind = KindName(p.kind());
   m.timesteps = p.architecture().timesteps();
-  for (const v1::LayerConfig& l : p.architecture().layers()) m.layer_neurons.push_back(l.neurons());
+  for (const v1::LayerConfig& l : p.architecture().layers()) {
+    m.layer_neurons.push_back(l.neurons());
+    m.meta_prior.push_back(l.meta_prior());
+  }
+  // The training config travels as text in the provenance; a model trained before the field
+  // existed, or one whose text does not parse, was trained with the default weight.
+  v1::TrainConfig config;
+  google::protobuf::TextFormat::Parser parser;
+  SilentErrors silent;
+  parser.RecordErrorsTo(&silent);
+  parser.AllowUnknownField(true);
+  if (parser.ParseFromString(p.provenance().config_text(), &config) &&
+      config.has_initial_frame_weight()) {
+    m.initial_frame_weight = config.initial_frame_weight();
+  }
   for (const v1::DimensionCodec& d : p.architecture().dims()) {
     m.dims.push_back({d.name(), d.unit(), d.min(), d.max()});
   }
@@ -103,19 +116,7 @@ PlanResult FromProto(const v1::PlanResult& p) {
 
 }  // namespace
 
-struct Planner::Impl {
-  ConnectionOptions options;
-  std::shared_ptr<grpc::Channel> channel;
-  std::unique_ptr<v1::Planner::Stub> stub;
-
-  void SetDeadline(grpc::ClientContext* context, absl::Duration deadline) const {
-    internal::SetDeadline(options, deadline, context);
-  }
-  template <typename T>
-  absl::StatusOr<T> WithRetry(const std::function<absl::StatusOr<T>()>& attempt) const {
-    return internal::WithRetry<T>(options, attempt);
-  }
-};
+struct Planner::Impl : internal::Connection<v1::Planner> {};
 
 Planner::Planner(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Planner::~Planner() = default;
@@ -123,86 +124,73 @@ Planner::~Planner() = default;
 absl::StatusOr<std::unique_ptr<Planner>> Planner::Connect(const std::string& target,
                                                           const ConnectionOptions& options) {
   auto impl = std::make_unique<Impl>();
-  impl->options = options;
-  ASSIGN_OR_RETURN(impl->channel, internal::MakeChannel(target, options, "server"));
-  impl->stub = v1::Planner::NewStub(impl->channel);
+  RETURN_IF_ERROR(impl->Open(target, options, "server"));
   return std::unique_ptr<Planner>(new Planner(std::move(impl)));
 }
 
 absl::StatusOr<std::vector<ModelInfo>> Planner::ListModels() {
-  return impl_->WithRetry<std::vector<ModelInfo>>([&]() -> absl::StatusOr<std::vector<ModelInfo>> {
-    grpc::ClientContext context;
-    impl_->SetDeadline(&context, absl::ZeroDuration());
-    v1::ListModelsResponse response;
-    grpc::Status status = impl_->stub->ListModels(&context, v1::ListModelsRequest(), &response);
-    if (!status.ok()) return FromGrpc(status);
-    std::vector<ModelInfo> models;
-    for (const v1::ModelInfo& m : response.models()) models.push_back(FromProto(m));
-    return models;
-  });
+  return impl_->Unary<v1::ListModelsResponse, std::vector<ModelInfo>>(
+      [&](grpc::ClientContext* context, v1::ListModelsResponse* response) {
+        return impl_->stub->ListModels(context, v1::ListModelsRequest(), response);
+      },
+      [](const v1::ListModelsResponse& response) {
+        std::vector<ModelInfo> models;
+        for (const v1::ModelInfo& m : response.models()) models.push_back(FromProto(m));
+        return models;
+      });
 }
 
 absl::StatusOr<ModelInfo> Planner::GetModel(const std::string& name, int64_t version) {
-  return impl_->WithRetry<ModelInfo>([&]() -> absl::StatusOr<ModelInfo> {
-    grpc::ClientContext context;
-    impl_->SetDeadline(&context, absl::ZeroDuration());
-    v1::GetModelRequest request;
-    request.set_name(name);
-    request.set_version(version);
-    v1::ModelInfo response;
-    grpc::Status status = impl_->stub->GetModel(&context, request, &response);
-    if (!status.ok()) return FromGrpc(status);
-    return FromProto(response);
-  });
+  v1::GetModelRequest request;
+  request.set_name(name);
+  request.set_version(version);
+  return impl_->Unary<v1::ModelInfo, ModelInfo>(
+      [&](grpc::ClientContext* context, v1::ModelInfo* response) {
+        return impl_->stub->GetModel(context, request, response);
+      },
+      [](const v1::ModelInfo& response) { return FromProto(response); });
 }
 
 absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
                                          const ProgressCallback& progress,
                                          const AcceptedCallback& accepted) {
   const v1::PlanRequest proto = ToProto(request);
-  return impl_->WithRetry<PlanResult>([&]() -> absl::StatusOr<PlanResult> {
+  return internal::WithRetry<PlanResult>(impl_->options, [&]() -> absl::StatusOr<PlanResult> {
     grpc::ClientContext context;
-    impl_->SetDeadline(&context, request.deadline);
+    internal::SetDeadline(impl_->options, request.deadline, &context);
     std::unique_ptr<grpc::ClientReader<v1::PlanEvent>> reader = impl_->stub->Plan(&context, proto);
-    v1::PlanEvent event;
-    bool stopped = false;
     std::optional<PlanResult> result;
-    while (reader->Read(&event)) {
-      if (event.has_accepted() && accepted) {
-        const v1::PlanAccepted& a = event.accepted();
-        accepted({a.plan_id(), a.queue_position(), a.model(), a.version()});
-      } else if (event.has_progress() && progress && !stopped) {
-        const v1::PlanProgress& p = event.progress();
-        PlanProgress pp{p.iteration(),  p.best_loss(), p.mean_loss(),
-                        p.goal_error(), p.kld(),       FromProto(p.best_plan())};
-        if (!progress(pp)) {
-          stopped = true;
-          context.TryCancel();
-        }
-      } else if (event.has_result()) {
-        result = FromProto(event.result());
-      }
-    }
-    grpc::Status status = reader->Finish();
-    if (stopped) return absl::CancelledError("the progress callback stopped the plan");
-    if (!status.ok()) return FromGrpc(status);
+    const absl::Status status = internal::ReadStream<v1::PlanEvent>(
+        &context, reader.get(),
+        [&](const v1::PlanEvent& event) {
+          if (event.has_accepted() && accepted) {
+            const v1::PlanAccepted& a = event.accepted();
+            accepted({a.plan_id(), a.queue_position(), a.model(), a.version()});
+          } else if (event.has_progress() && progress) {
+            const v1::PlanProgress& p = event.progress();
+            return progress({p.iteration(), p.best_loss(), p.mean_loss(), p.goal_error(), p.kld(),
+                             FromProto(p.best_plan())});
+          } else if (event.has_result()) {
+            result = FromProto(event.result());
+          }
+          return true;
+        },
+        "the progress callback stopped the plan");
+    if (!status.ok()) return status;
     if (!result.has_value()) return absl::InternalError("the plan stream ended without a result");
     return *std::move(result);
   });
 }
 
 absl::Status Planner::CancelPlan(const std::string& plan_id) {
+  v1::CancelPlanRequest request;
+  request.set_plan_id(plan_id);
   return impl_
-      ->WithRetry<bool>([&]() -> absl::StatusOr<bool> {
-        grpc::ClientContext context;
-        impl_->SetDeadline(&context, absl::ZeroDuration());
-        v1::CancelPlanRequest request;
-        request.set_plan_id(plan_id);
-        v1::CancelPlanResponse response;
-        grpc::Status status = impl_->stub->CancelPlan(&context, request, &response);
-        if (!status.ok()) return FromGrpc(status);
-        return true;
-      })
+      ->Unary<v1::CancelPlanResponse, bool>(
+          [&](grpc::ClientContext* context, v1::CancelPlanResponse* response) {
+            return impl_->stub->CancelPlan(context, request, response);
+          },
+          [](const v1::CancelPlanResponse&) { return true; })
       .status();
 }
 

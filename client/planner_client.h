@@ -48,6 +48,9 @@ struct ModelInfo {
   std::string kind;  // "glean", "fm", "si"
   int timesteps = 0;
   std::vector<int> layer_neurons;
+  std::vector<double> meta_prior;  // w per layer (glean; 0 for fm and si)
+  // The weight of the first frame's error in training (1: as the paper trains).
+  double initial_frame_weight = 1;
   std::vector<DimensionInfo> dims;
   std::vector<int> goal_dims;  // the dims a goal gives, in request order
   int default_iterations = 0;

@@ -2,20 +2,14 @@
 
 #include <utility>
 
-#include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 #include "client/grpc_call_util.h"
 #include "glean/v1/simulator.grpc.pb.h"
-#include "grpcpp/channel.h"
-#include "grpcpp/create_channel.h"
-#include "grpcpp/security/credentials.h"
-#include "grpcpp/support/channel_arguments.h"
 
 namespace glean::client {
 namespace {
 
 namespace v1 = glean::v1;
-using internal::FromGrpc;
 using internal::FromProto;
 
 void ToProto(const SimScene& s, v1::Scene* p) {
@@ -64,13 +58,38 @@ EpisodeReport FromProto(const v1::EpisodeReport& p) {
   return r;
 }
 
+SimulatorInfo FromProto(const v1::SimulatorDescription& d) {
+  SimulatorInfo info;
+  info.frames = d.frames();
+  info.frame_duration_s = d.frame_duration_s();
+  info.physics_dt_s = d.physics_dt_s();
+  for (const v1::DimensionInfo& dim : d.dims()) {
+    info.dim_names.push_back(dim.name());
+    info.dim_units.push_back(dim.unit());
+  }
+  info.command_dims.assign(d.command_dims().begin(), d.command_dims().end());
+  info.goal_dims.assign(d.goal_dims().begin(), d.goal_dims().end());
+  for (const v1::JointInfo& j : d.joints()) {
+    info.joints.push_back(
+        {j.name(), j.min_deg(), j.max_deg(), j.max_speed_deg_s(), j.max_torque_nm()});
+  }
+  info.gripper_min = d.gripper_min();
+  info.gripper_max = d.gripper_max();
+  const v1::Geometry& g = d.geometry();
+  info.table_x_min_cm = g.table_x_min_cm();
+  info.table_x_max_cm = g.table_x_max_cm();
+  info.table_y_min_cm = g.table_y_min_cm();
+  info.table_y_max_cm = g.table_y_max_cm();
+  info.table_top_z_cm = g.table_top_z_cm();
+  info.block_size_cm = g.block_size_cm();
+  info.disc_diameter_cm = g.disc_diameter_cm();
+  info.home_frame.assign(d.home_frame().begin(), d.home_frame().end());
+  return info;
+}
+
 }  // namespace
 
-struct Simulator::Impl {
-  ConnectionOptions options;
-  std::shared_ptr<grpc::Channel> channel;
-  std::unique_ptr<v1::Simulator::Stub> stub;
-};
+struct Simulator::Impl : internal::Connection<v1::Simulator> {};
 
 Simulator::Simulator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Simulator::~Simulator() = default;
@@ -78,46 +97,16 @@ Simulator::~Simulator() = default;
 absl::StatusOr<std::unique_ptr<Simulator>> Simulator::Connect(const std::string& target,
                                                               const ConnectionOptions& options) {
   auto impl = std::make_unique<Impl>();
-  impl->options = options;
-  ASSIGN_OR_RETURN(impl->channel, internal::MakeChannel(target, options, "sim"));
-  impl->stub = v1::Simulator::NewStub(impl->channel);
+  RETURN_IF_ERROR(impl->Open(target, options, "sim"));
   return std::unique_ptr<Simulator>(new Simulator(std::move(impl)));
 }
 
 absl::StatusOr<SimulatorInfo> Simulator::Describe() {
-  return internal::WithRetry<SimulatorInfo>(impl_->options, [&]() -> absl::StatusOr<SimulatorInfo> {
-    grpc::ClientContext context;
-    internal::SetDeadline(impl_->options, absl::ZeroDuration(), &context);
-    v1::SimulatorDescription d;
-    grpc::Status status = impl_->stub->Describe(&context, v1::DescribeRequest(), &d);
-    if (!status.ok()) return FromGrpc(status);
-    SimulatorInfo info;
-    info.frames = d.frames();
-    info.frame_duration_s = d.frame_duration_s();
-    info.physics_dt_s = d.physics_dt_s();
-    for (const v1::DimensionInfo& dim : d.dims()) {
-      info.dim_names.push_back(dim.name());
-      info.dim_units.push_back(dim.unit());
-    }
-    info.command_dims.assign(d.command_dims().begin(), d.command_dims().end());
-    info.goal_dims.assign(d.goal_dims().begin(), d.goal_dims().end());
-    for (const v1::JointInfo& j : d.joints()) {
-      info.joints.push_back(
-          {j.name(), j.min_deg(), j.max_deg(), j.max_speed_deg_s(), j.max_torque_nm()});
-    }
-    info.gripper_min = d.gripper_min();
-    info.gripper_max = d.gripper_max();
-    const v1::Geometry& g = d.geometry();
-    info.table_x_min_cm = g.table_x_min_cm();
-    info.table_x_max_cm = g.table_x_max_cm();
-    info.table_y_min_cm = g.table_y_min_cm();
-    info.table_y_max_cm = g.table_y_max_cm();
-    info.table_top_z_cm = g.table_top_z_cm();
-    info.block_size_cm = g.block_size_cm();
-    info.disc_diameter_cm = g.disc_diameter_cm();
-    info.home_frame.assign(d.home_frame().begin(), d.home_frame().end());
-    return info;
-  });
+  return impl_->Unary<v1::SimulatorDescription, SimulatorInfo>(
+      [&](grpc::ClientContext* context, v1::SimulatorDescription* response) {
+        return impl_->stub->Describe(context, v1::DescribeRequest(), response);
+      },
+      [](const v1::SimulatorDescription& d) { return FromProto(d); });
 }
 
 absl::StatusOr<EpisodeReport> Simulator::ExecutePlan(const SimScene& scene, const Trajectory& plan,
@@ -126,14 +115,11 @@ absl::StatusOr<EpisodeReport> Simulator::ExecutePlan(const SimScene& scene, cons
   ToProto(scene, request.mutable_scene());
   internal::ToProto(plan, request.mutable_plan());
   request.set_record_frames(record_frames);
-  return internal::WithRetry<EpisodeReport>(impl_->options, [&]() -> absl::StatusOr<EpisodeReport> {
-    grpc::ClientContext context;
-    internal::SetDeadline(impl_->options, absl::ZeroDuration(), &context);
-    v1::EpisodeReport report;
-    grpc::Status status = impl_->stub->ExecutePlan(&context, request, &report);
-    if (!status.ok()) return FromGrpc(status);
-    return FromProto(report);
-  });
+  return impl_->Unary<v1::EpisodeReport, EpisodeReport>(
+      [&](grpc::ClientContext* context, v1::EpisodeReport* response) {
+        return impl_->stub->ExecutePlan(context, request, response);
+      },
+      [](const v1::EpisodeReport& report) { return FromProto(report); });
 }
 
 absl::Status Simulator::GenerateDemonstrations(
@@ -145,21 +131,15 @@ absl::Status Simulator::GenerateDemonstrations(
   grpc::ClientContext context;
   internal::SetDeadline(impl_->options, absl::ZeroDuration(), &context);
   auto reader = impl_->stub->GenerateDemonstrations(&context, request);
-  v1::DemonstrationEvent event;
-  bool stopped = false;
-  while (reader->Read(&event)) {
-    if (!event.has_demonstration() || stopped) continue;
-    const v1::Demonstration& d = event.demonstration();
-    SimDemonstration demo{d.index(),       FromProto(d.scene()),  FromProto(d.trajectory()),
-                          d.grasp_frame(), d.last_moving_frame(), FromProto(d.report())};
-    if (on_demonstration && !on_demonstration(demo)) {
-      stopped = true;
-      context.TryCancel();
-    }
-  }
-  grpc::Status status = reader->Finish();
-  if (stopped) return absl::CancelledError("the callback stopped the demonstrations");
-  return FromGrpc(status);
+  return internal::ReadStream<v1::DemonstrationEvent>(
+      &context, reader.get(),
+      [&](const v1::DemonstrationEvent& event) {
+        if (!event.has_demonstration() || !on_demonstration) return true;
+        const v1::Demonstration& d = event.demonstration();
+        return on_demonstration({d.index(), FromProto(d.scene()), FromProto(d.trajectory()),
+                                 d.grasp_frame(), d.last_moving_frame(), FromProto(d.report())});
+      },
+      "the callback stopped the demonstrations");
 }
 
 }  // namespace glean::client

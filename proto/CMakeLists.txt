@@ -3,6 +3,7 @@
 # clients (the daemons serve gRPC's own implementation).
 add_library(glean_proto
   glean/v1/model.proto
+  glean/v1/report.proto
 )
 add_library(glean::proto ALIAS glean_proto)
 target_include_directories(glean_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

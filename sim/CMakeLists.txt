@@ -1,3 +1,12 @@
+# The 17-dim frame of the arm task (layout.h): constants only, for whoever speaks in frames.
+add_library(glean_sim_layout INTERFACE)
+add_library(glean::sim_layout ALIAS glean_sim_layout)
+target_include_directories(glean_sim_layout INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(glean_sim_layout INTERFACE Eigen3::Eigen)
+if(NOT GLEAN_BUILD_SIM)
+  return()
+endif()
+
 # The ODE simulation of the paper's arm task (physics: ODE + Eigen + abseil + base, no gRPC, no
 # proto, no models) and the glean-sim tool.
 find_package(absl REQUIRED COMPONENTS flags flags_parse)
@@ -11,6 +20,7 @@ add_library(glean_sim
   render.cc
   report.cc
   scene.cc
+  sequence_generator.cc
   servo.cc
   simulation.cc
 )

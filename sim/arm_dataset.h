@@ -17,20 +17,13 @@
 #include "models/codec.h"
 #include "sim/layout.h"
 #include "sim/scene.h"
+#include "sim/sequence_generator.h"
 
 namespace glean::sim {
 
 // The arm models' codec: 17 dims, each 10 bins on [-30, 120] with sigma 220
 // (models/configs/arm_*.textproto).
 models::Codec ArmCodec();
-
-struct ArmSequence {
-  Scene scene;
-  uint64_t scene_seed = 0;
-  int grasp_frame = -1;
-  int last_moving_frame = -1;
-  FrameMatrix frames;  // [80, 17]
-};
 
 // Writes the three files of `name` into `dir` (created if missing), each atomically.
 absl::Status WriteArmDataset(const std::string& dir, const std::string& name,

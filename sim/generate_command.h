@@ -12,6 +12,7 @@
 #include "sim/arm_model.h"
 #include "sim/demonstrator.h"
 #include "sim/scene.h"
+#include "sim/sequence_generator.h"
 
 namespace glean::sim {
 
@@ -23,19 +24,6 @@ struct GenerateCommand {
   SceneSpread spread;
   DemoOptions demo;
 };
-
-// One demonstration and its own execution's report.
-struct GeneratedSequence {
-  ArmSequence sequence;
-  EpisodeReport report;
-};
-
-// Sequence `index` of split `split` (0 train, 1 test) from `seed`: the task TaskByIndex(index),
-// the scene seed a hash of (seed, split, index, attempt), redrawn with the next attempt (at most
-// 20) while the demonstration fails; `rejected` counts the redraws. Deterministic.
-absl::StatusOr<GeneratedSequence> GenerateSequence(const ArmModel& arm, uint64_t seed, int split,
-                                                   int index, const SceneSpread& spread,
-                                                   const DemoOptions& demo, int* rejected);
 
 // `count` demonstrations of split `split` (0 train, 1 test) from `seed`, the tasks cycling
 // through TaskByIndex(0..3). Sequence i's scene seed is a hash of (seed, split, i, attempt); a

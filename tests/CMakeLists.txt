@@ -64,7 +64,8 @@ if(GLEAN_BUILD_SIM)
   gtest_discover_tests(sim_service_test PROPERTIES TIMEOUT 300)
 
   add_executable(arm_experiment_test arm_experiment_test.cc)
-  target_link_libraries(arm_experiment_test PRIVATE glean::base glean::warnings GTest::gtest_main)
+  target_link_libraries(arm_experiment_test PRIVATE glean::base glean::proto glean::warnings
+                        GTest::gmock GTest::gtest_main)
   target_compile_definitions(arm_experiment_test PRIVATE
     GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

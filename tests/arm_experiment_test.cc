@@ -9,6 +9,9 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_split.h"
 #include "base/atomic_file.h"
+#include "glean/v1/report.pb.h"
+#include "gmock/gmock.h"
+#include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
@@ -18,6 +21,15 @@ namespace {
 
 using ::glean::testing::DaemonProcess;
 using ::glean::testing::RunGlean;
+
+// results.json as the message it prints; a file that is not that message's JSON fails the test.
+v1::ArmResults ReadResults(const std::string& path) {
+  v1::ArmResults results;
+  const auto status =
+      google::protobuf::util::JsonStringToMessage(ReadFile(path).value_or(""), &results);
+  EXPECT_TRUE(status.ok()) << path << ": " << status.ToString();
+  return results;
+}
 
 std::string TempDir() {
   std::string templ = std::string(::testing::TempDir()) + "/arm_experiment_test_XXXXXX";
@@ -93,8 +105,7 @@ TEST(ArmExperimentTest, ShortRunWritesTheReportAndResumes) {
   ASSERT_NE(at, std::string::npos) << with_compare;
   EXPECT_NE(with_compare.find("| arm_intermediate | 2 | 0.0", at), std::string::npos)
       << with_compare.substr(at);
-  EXPECT_TRUE(
-      absl::StrContains(ReadFile(out + "/results.json").value_or(""), "\"look_ahead\": [\n    {"));
+  EXPECT_GT(ReadResults(out + "/results.json").look_ahead_size(), 0);
   ASSERT_EQ(RunGlean(compare, log), 0) << ReadFile(log).value_or("");
   EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "1 models x 2 tests; 0 to do"));
 
@@ -119,8 +130,9 @@ TEST(ArmExperimentTest, ShortRunWritesTheReportAndResumes) {
       << ReadFile(log).value_or("");
   *(std::find(held.begin(), held.end(), "--out") + 1) = dir + "/held";
   ASSERT_EQ(RunGlean(held, log), 0) << ReadFile(log).value_or("");
-  EXPECT_TRUE(absl::StrContains(ReadFile(dir + "/held/results.json").value_or(""),
-                                "\"hold_frames\": 5,\n  \"hold_dims\": [11, 12, 13, 14, 15, 16]"));
+  const v1::ArmResults held_results = ReadResults(dir + "/held/results.json");
+  EXPECT_EQ(held_results.hold_frames(), 5);
+  EXPECT_THAT(held_results.hold_dims(), ::testing::ElementsAre(11, 12, 13, 14, 15, 16));
   EXPECT_TRUE(absl::StrContains(ReadFile(dir + "/held/tables.md").value_or(""),
                                 "over frames 1..5 (`--hold_frames 5`)"));
 

@@ -8,7 +8,7 @@ add_library(glean_sim_service
 )
 target_include_directories(glean_sim_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(glean_sim_service
-  PUBLIC glean_sim_tool glean::sim glean::grpc_services glean::base gRPC::grpc++
+  PUBLIC glean::sim glean::grpc_services glean::base gRPC::grpc++
          prometheus-cpp::core prometheus-cpp::pull absl::status absl::statusor absl::time
          absl::synchronization
   PRIVATE gRPC::grpc++_reflection absl::strings glean::warnings)

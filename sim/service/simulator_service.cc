@@ -7,7 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
-#include "sim/generate_command.h"
+#include "sim/sequence_generator.h"
 #include "sim/service/simulator_proto.h"
 
 namespace glean::sim {

@@ -1,0 +1,134 @@
+#include "cli/train_command.h"
+
+#include <cstdio>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/time/clock.h"
+#include "base/atomic_file.h"
+#include "base/progress_line.h"
+#include "base/status_macros.h"
+#include "models/dataset.h"
+#include "models/io/model_file.h"
+#include "models/io/train_config.h"
+#include "models/trainer.h"
+#include "models/training.h"
+
+namespace glean::cli {
+namespace {
+
+using models::Model;
+using models::TrainingState;
+
+Model MakeModel(const models::TrainConfig& config, const models::Dataset& data,
+                const TrainingState& state, const models::EpochLoss& final_loss,
+                double wall_time_s) {
+  Model m;
+  m.name = config.name;
+  m.kind = models::ModelKindName(config.kind);
+  m.spec = config.spec;
+  m.weights.assign(state.weights.data(), state.weights.data() + state.weights.size());
+  m.sequences = static_cast<int>(data.encoded.size());
+  m.a = state.a;
+  m.plan_defaults = config.plan_defaults;
+  m.provenance.epochs = state.epoch;
+  m.provenance.seed = config.options.seed;
+  m.provenance.final_reconstruction = final_loss.reconstruction;
+  m.provenance.final_kld = final_loss.complexity;
+  m.provenance.dataset_path = config.train_data;
+  m.provenance.dataset_digest = data.digest;
+  m.provenance.config_text = config.text;
+  m.provenance.wall_time_s = wall_time_s;
+  m.provenance.glean_version = GLEAN_VERSION;
+  return m;
+}
+
+std::string LossText(const models::EpochLoss& loss) {
+  std::vector<std::string> kld;
+  for (double k : loss.complexity) kld.push_back(absl::StrFormat("%.5f", k));
+  return absl::StrFormat("rec %.5f  kld [%s]", loss.reconstruction, absl::StrJoin(kld, " "));
+}
+
+}  // namespace
+
+absl::Status RunTrain(const TrainCommand& command) {
+  ASSIGN_OR_RETURN(models::TrainConfig config, models::ReadTrainConfig(command.config_path));
+  config.options.threads = command.threads;
+  ASSIGN_OR_RETURN(models::Dataset data, models::LoadDataset(config.train_data, config.spec.codec,
+                                                             config.spec.timesteps));
+  RETURN_IF_ERROR(MakeDirectories(command.out_dir));
+  const std::string checkpoint_path = command.out_dir + "/checkpoint.pb";
+
+  TrainingState state;
+  double previous_wall_s = 0;
+  if (command.resume) {
+    ASSIGN_OR_RETURN(std::string bytes, ReadFile(checkpoint_path));
+    auto checkpoint = models::ParseCheckpoint(bytes);
+    if (!checkpoint.ok()) {
+      return absl::DataLossError(
+          absl::StrCat(checkpoint_path, ": ", checkpoint.status().message()));
+    }
+    if (checkpoint->model.provenance.config_text != config.text) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          checkpoint_path, " was written by a different config than ", command.config_path));
+    }
+    if (checkpoint->model.provenance.dataset_digest != data.digest) {
+      return absl::FailedPreconditionError(
+          absl::StrCat(checkpoint_path, " was trained on other data (",
+                       checkpoint->model.provenance.dataset_digest, ", now ", data.digest, ")"));
+    }
+    state = std::move(checkpoint->state);
+    previous_wall_s = checkpoint->model.provenance.wall_time_s;
+    std::fprintf(stderr, "resuming %s at epoch %lld\n", config.name.c_str(),
+                 static_cast<long long>(state.epoch));
+  } else {
+    state = models::InitialStateFor(config.kind, config.spec, static_cast<int>(data.encoded.size()),
+                                    config.options);
+  }
+  ASSIGN_OR_RETURN(auto trainer, models::CreateTrainer(config.kind, config.spec, config.options,
+                                                       data.encoded, std::move(state)));
+
+  const absl::Time start = absl::Now();
+  auto wall = [&] { return previous_wall_s + absl::ToDoubleSeconds(absl::Now() - start); };
+  auto save_checkpoint = [&](const models::EpochLoss& loss) {
+    const Model m = MakeModel(config, data, trainer->state(), loss, wall());
+    return WriteFileAtomically(checkpoint_path, models::SerializeCheckpoint(m, trainer->state()));
+  };
+
+  ProgressLine progress(trainer->state().epoch, config.epochs, "epoch");
+  models::EpochLoss loss;
+  while (trainer->state().epoch < config.epochs) {
+    loss = trainer->RunEpoch();
+    if (!std::isfinite(loss.total())) {
+      return absl::InternalError(
+          absl::StrCat("loss is ", loss.total(), " at epoch ", loss.epoch,
+                       "; training stopped (the checkpoint before it is kept)"));
+    }
+    const int64_t epoch = trainer->state().epoch;
+    if (epoch % config.progress_interval == 0 || epoch == config.epochs)
+      progress.Update(epoch, LossText(loss));
+    const bool stop = (command.stop_requested && command.stop_requested->load()) ||
+                      (command.stop_after_epoch > 0 && epoch >= command.stop_after_epoch);
+    if ((config.checkpoint_interval > 0 && epoch % config.checkpoint_interval == 0) || stop) {
+      RETURN_IF_ERROR(save_checkpoint(loss));
+    }
+    if (stop && epoch < config.epochs) {
+      progress.Finish();
+      return absl::CancelledError(absl::StrCat("stopped at epoch ", epoch, "; checkpoint in ",
+                                               checkpoint_path, "; continue with --resume"));
+    }
+  }
+  progress.Finish();
+  const models::EpochLoss final_loss = trainer->Evaluate();
+  const Model model = MakeModel(config, data, trainer->state(), final_loss, wall());
+  RETURN_IF_ERROR(save_checkpoint(final_loss));
+  RETURN_IF_ERROR(models::WriteModelFile(command.out_dir + "/model.pb", model));
+  RETURN_IF_ERROR(WriteFileAtomically(command.out_dir + "/config.textproto", config.text));
+  std::fprintf(stderr, "trained %s: %lld epochs in %.1f s; final (no dropout) %s\n",
+               config.name.c_str(), static_cast<long long>(trainer->state().epoch), wall(),
+               LossText(final_loss).c_str());
+  return absl::OkStatus();
+}
+
+}  // namespace glean::cli

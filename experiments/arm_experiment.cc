@@ -1,0 +1,393 @@
+#include "experiments/arm_experiment.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "absl/synchronization/mutex.h"
+#include "base/atomic_file.h"
+#include "base/progress_line.h"
+#include "base/status_macros.h"
+#include "client/planner_client.h"
+#include "client/simulator_client.h"
+#include "experiments/arm_plots.h"
+#include "experiments/arm_report.h"
+#include "experiments/arm_runs.h"
+#include "models/csv.h"
+#include "sim/layout.h"
+
+namespace glean::experiments {
+namespace {
+
+using sim::kFrameDims;
+constexpr int kFirstSensoryDim = sim::kProprioDims;
+
+// "a:1,b:2" as one gRPC target that round_robin spreads over: "ipv4:a:1,b:2" for IPv4
+// addresses; a single address of any form is used as it is.
+absl::StatusOr<std::string> PlannerTarget(const std::vector<std::string>& planners) {
+  if (planners.empty()) return absl::InvalidArgumentError("planner: no address given");
+  if (planners.size() == 1) return planners[0];
+  for (const std::string& p : planners) {
+    const std::string host = p.substr(0, p.rfind(':'));
+    std::vector<absl::string_view> parts = absl::StrSplit(host, '.');
+    bool ipv4 = parts.size() == 4 && p.find(':') != std::string::npos;
+    for (absl::string_view part : parts) {
+      int v;
+      ipv4 = ipv4 && absl::SimpleAtoi(part, &v) && v >= 0 && v <= 255;
+    }
+    if (!ipv4) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "planner: '", p, "' is not an IPv4 host:port; several planners must be given so"));
+    }
+  }
+  return absl::StrCat("ipv4:", absl::StrJoin(planners, ","));
+}
+
+absl::StatusOr<std::vector<ArmTestCase>> LoadTests(const std::string& dir) {
+  const std::string csv_path = absl::StrCat(dir, "/test.csv");
+  const std::string scenes_path = absl::StrCat(dir, "/test_scenes.csv");
+  ASSIGN_OR_RETURN(std::string csv_text, ReadFile(csv_path));
+  absl::StatusOr<models::CsvTable> table = models::ParseCsv(csv_text);
+  if (!table.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(csv_path, ": ", table.status().message()));
+  }
+  absl::StatusOr<std::vector<models::Trajectory>> sequences = models::SequencesFromCsv(*table);
+  if (!sequences.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(csv_path, ": ", sequences.status().message()));
+  }
+  ASSIGN_OR_RETURN(std::string scenes_text, ReadFile(scenes_path));
+  std::vector<absl::string_view> lines = absl::StrSplit(scenes_text, '\n', absl::SkipWhitespace());
+  if (lines.size() != sequences->size() + 1) {
+    return absl::InvalidArgumentError(absl::StrCat(scenes_path, ": ", lines.size() - 1,
+                                                   " scenes for ", sequences->size(),
+                                                   " sequences in ", csv_path));
+  }
+  std::vector<absl::string_view> header = absl::StrSplit(lines[0], ',');
+  std::map<std::string, int> column;
+  for (size_t i = 0; i < header.size(); ++i) column[std::string(header[i])] = i;
+  for (const char* name : {"task_block", "task_disc", "block0_x_cm", "block0_y_cm", "block1_x_cm",
+                           "block1_y_cm", "disc0_x_cm", "disc0_y_cm", "disc1_x_cm", "disc1_y_cm"}) {
+    if (column.count(name) == 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(scenes_path, ": the header has no column '", name, "'"));
+    }
+  }
+  std::vector<ArmTestCase> tests;
+  for (size_t i = 0; i < sequences->size(); ++i) {
+    if ((*sequences)[i].cols() != kFrameDims) {
+      return absl::InvalidArgumentError(absl::StrCat(csv_path, ": sequence ", i, " has ",
+                                                     (*sequences)[i].cols(), " dims, need 17"));
+    }
+    std::vector<absl::string_view> f = absl::StrSplit(lines[i + 1], ',');
+    auto number = [&](const char* name, double* out) -> absl::Status {
+      const size_t c = column[name];
+      if (c >= f.size() || !absl::SimpleAtod(f[c], out) || !std::isfinite(*out)) {
+        return absl::InvalidArgumentError(
+            absl::StrCat(scenes_path, ": line ", i + 2, ": ", name, " is not a number"));
+      }
+      return absl::OkStatus();
+    };
+    ArmTestCase t;
+    t.truth = (*sequences)[i];
+    double v[10];
+    const char* names[10] = {"task_block",  "task_disc",   "block0_x_cm", "block0_y_cm",
+                             "block1_x_cm", "block1_y_cm", "disc0_x_cm",  "disc0_y_cm",
+                             "disc1_x_cm",  "disc1_y_cm"};
+    for (int k = 0; k < 10; ++k) RETURN_IF_ERROR(number(names[k], &v[k]));
+    t.scene.task_block = static_cast<int>(v[0]);
+    t.scene.task_disc = static_cast<int>(v[1]);
+    t.scene.blocks_cm = {{v[2], v[3]}, {v[4], v[5]}};
+    t.scene.discs_cm = {{v[6], v[7]}, {v[8], v[9]}};
+    tests.push_back(std::move(t));
+  }
+  return tests;
+}
+
+struct Job {
+  const client::ModelInfo* model;
+  int test;
+  int run;
+};
+
+// Scale of dim d to [0, 1] by the model's codec range.
+double Scaled(const client::ModelInfo& m, int d, double v) {
+  return (v - m.dims[d].min) / (m.dims[d].max - m.dims[d].min);
+}
+
+void Score(const client::ModelInfo& m, const client::Trajectory& plan,
+           const models::Trajectory& truth, ArmRun* run) {
+  double se = 0;
+  int n = 0;
+  for (int k = 0; k < plan.steps; ++k) {
+    for (int d = kFirstSensoryDim; d < kFrameDims; ++d) {
+      const double e = Scaled(m, d, plan.at(k, d)) - Scaled(m, d, truth(k, d));
+      se += e * e;
+      ++n;
+    }
+  }
+  run->rmse = std::sqrt(se / n);
+  run->gd = 0;
+  const int last = plan.steps - 1;
+  for (int d = kFirstSensoryDim; d < kFrameDims; ++d) {
+    const double e = Scaled(m, d, plan.at(last, d)) - Scaled(m, d, truth(last, d));
+    run->gd += e * e;
+  }
+}
+
+// A plan's commands clamped into the simulator's joint and gripper limits, as a controller
+// would; returns how many values moved.
+int ClampCommands(const client::SimulatorInfo& sim, client::Trajectory* plan) {
+  int clamped = 0;
+  for (int k = 0; k < plan->steps; ++k) {
+    for (int d = 0; d < static_cast<int>(sim.command_dims.size()); ++d) {
+      const int dim = sim.command_dims[d];
+      const bool joint = dim < static_cast<int>(sim.joints.size());
+      const double lo = joint ? sim.joints[dim].min_deg : sim.gripper_min;
+      const double hi = joint ? sim.joints[dim].max_deg : sim.gripper_max;
+      double& v = plan->values[static_cast<size_t>(k) * plan->dims() + dim];
+      const double c = std::clamp(v, lo, hi);
+      if (c != v) ++clamped, v = c;
+    }
+  }
+  return clamped;
+}
+
+// The plan settings the runs in an output directory were made with: --resume must not mix runs
+// of different settings in one table.
+absl::Status CheckPlanSettings(const ArmExperiment& ex) {
+  const std::string path = absl::StrCat(ex.out_dir, "/plan_settings.txt");
+  const std::string settings =
+      absl::StrCat("iterations\t", ex.iterations, "\nhold_frames\t", ex.hold_frames, "\n");
+  if (ex.resume) {
+    absl::StatusOr<std::string> kept = ReadFile(path);
+    if (kept.ok() && *kept != settings) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "--resume: the runs in ", ex.out_dir, " were planned with\n", *kept,
+          "and this run asks for\n", settings, "give another --out or the same settings"));
+    }
+  }
+  return WriteFileAtomically(path, settings);
+}
+
+// The served models the experiment plans with: ex.models, or every 17-dim model; each must fit
+// the simulator's frames.
+absl::StatusOr<std::vector<client::ModelInfo>> SelectModels(
+    const ArmExperiment& ex, const std::vector<client::ModelInfo>& served,
+    const client::SimulatorInfo& sim_info, const std::string& target) {
+  std::vector<client::ModelInfo> models;
+  for (const client::ModelInfo& m : served) {
+    const bool wanted = ex.models.empty() ? m.dims.size() == kFrameDims
+                                          : std::find(ex.models.begin(), ex.models.end(), m.name) !=
+                                                ex.models.end();
+    if (wanted) models.push_back(m);
+  }
+  for (const std::string& name : ex.models) {
+    if (std::none_of(models.begin(), models.end(),
+                     [&](const client::ModelInfo& m) { return m.name == name; })) {
+      return absl::NotFoundError(absl::StrCat("models: '", name, "' is not served by ", target));
+    }
+  }
+  if (models.empty())
+    return absl::NotFoundError(absl::StrCat("no 17-dim model is served by ", target));
+  for (const client::ModelInfo& m : models) {
+    if (m.dims.size() != kFrameDims || m.timesteps != sim_info.frames) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("models: '", m.name, "' has ", m.dims.size(), " dims and ", m.timesteps,
+                       " steps; the simulator needs 17 and ", sim_info.frames));
+    }
+  }
+  return models;
+}
+
+// runs.tsv rewritten whole (atomically) with the runs that survive from an earlier run (with
+// --resume), then opened for appending; `done` receives those runs.
+absl::StatusOr<std::FILE*> OpenRunLog(const ArmExperiment& ex, const std::string& runs_path,
+                                      std::vector<ArmRun>* done) {
+  if (ex.resume) {
+    absl::StatusOr<std::string> text = ReadFile(runs_path);
+    if (text.ok()) {
+      ASSIGN_OR_RETURN(*done, ParseArmRuns(*text));
+    }
+  }
+  std::string log_text = ArmRunsHeader() + "\n";
+  for (const ArmRun& r : *done) absl::StrAppend(&log_text, ArmRunToLine(r), "\n");
+  RETURN_IF_ERROR(WriteFileAtomically(runs_path, log_text));
+  std::FILE* log = std::fopen(runs_path.c_str(), "a");
+  if (log == nullptr) return absl::InternalError(absl::StrCat("cannot append to ", runs_path));
+  return log;
+}
+
+// Every (model, test, run) not yet in `done`.
+std::vector<Job> JobsToDo(const std::vector<client::ModelInfo>& models, size_t tests, int runs,
+                          const std::vector<ArmRun>& done) {
+  std::set<std::string> done_keys;
+  for (const ArmRun& r : done) done_keys.insert(r.Key());
+  std::vector<Job> jobs;
+  for (const client::ModelInfo& m : models) {
+    for (int t = 0; t < static_cast<int>(tests); ++t) {
+      for (int r = 0; r < runs; ++r) {
+        ArmRun key;
+        key.model = m.name, key.version = m.version, key.test = t, key.run = r;
+        if (done_keys.count(key.Key()) == 0) jobs.push_back({&m, t, r});
+      }
+    }
+  }
+  return jobs;
+}
+
+// The servers an experiment talks to, and what the simulator says of itself.
+struct Daemons {
+  std::unique_ptr<client::Planner> planner;
+  std::unique_ptr<client::Simulator> sim;
+  client::SimulatorInfo sim_info;
+};
+
+// One job: its plan from the planners, scored against the demonstration, then executed in the
+// simulator; run 0 of each test keeps its trajectories. Errors name the model, test and run.
+absl::StatusOr<ArmRun> RunJob(const ArmExperiment& ex, const Daemons& daemons,
+                              const ArmTestCase& test, const Job& job) {
+  const client::ModelInfo& m = *job.model;
+  client::PlanRequest request;
+  request.model = m.name;
+  request.version = m.version;
+  for (int d = 0; d < kFrameDims; ++d) request.initial.push_back(test.truth(0, d));
+  for (int g : m.goal_dims) request.goal.push_back(test.truth(test.truth.rows() - 1, g));
+  request.iterations = ex.iterations;
+  request.seed = job.run;
+  request.hold_frames = ex.hold_frames;
+  if (ex.hold_frames > 0) request.hold_dims = ArmHeldDims();
+  auto named = [&](const absl::Status& s) {
+    return absl::Status(
+        s.code(), absl::StrCat(m.name, " test ", job.test, " run ", job.run, ": ", s.message()));
+  };
+  absl::StatusOr<client::PlanResult> plan = daemons.planner->Plan(request);
+  if (!plan.ok()) return named(plan.status());
+  ArmRun run;
+  run.model = m.name, run.version = m.version, run.kind = m.kind;
+  run.test = job.test, run.run = job.run;
+  Score(m, plan->plan, test.truth, &run);
+  run.kld_pq_sum = plan->kld_pq_sum;
+  run.kld_pq_mean = plan->kld_pq_mean;
+  run.plan_s = plan->wall_time_s;
+  client::Trajectory commands = plan->plan;
+  run.clamped_values = ClampCommands(daemons.sim_info, &commands);
+  const bool keep = job.run == 0;
+  absl::StatusOr<client::EpisodeReport> episode =
+      daemons.sim->ExecutePlan(test.scene, commands, keep);
+  if (!episode.ok()) return named(episode.status());
+  run.success = episode->success;
+  run.placement_error_cm = episode->placement_error_cm;
+  std::vector<std::string> kinds;
+  for (const client::EpisodeFailure& f : episode->failures) kinds.push_back(f.kind);
+  run.failures = absl::StrJoin(kinds, ",");
+  if (keep) {
+    absl::Status saved = SaveRunTrajectories(ex.out_dir, run, plan->plan, episode->frames);
+    if (!saved.ok()) return named(saved);
+  }
+  return run;
+}
+
+// Runs the jobs on ex.in_flight threads, each run appended to `log` as it finishes and to
+// `results`; the first error stops the rest, as does ex.stop_requested.
+absl::Status RunJobs(const ArmExperiment& ex, const Daemons& daemons,
+                     const std::vector<ArmTestCase>& tests, const std::vector<Job>& jobs,
+                     std::FILE* log, std::vector<ArmRun>* results) {
+  absl::Mutex mu;
+  absl::Status failure;
+  std::atomic<size_t> next{0};
+  ProgressLine progress(0, static_cast<int64_t>(jobs.size()), "runs");
+  int finished = 0;
+  auto worker = [&] {
+    for (;;) {
+      const size_t i = next.fetch_add(1);
+      if (i >= jobs.size()) return;
+      if (ex.stop_requested != nullptr && ex.stop_requested->load()) return;
+      {
+        absl::MutexLock lock(&mu);
+        if (!failure.ok()) return;
+      }
+      const Job& job = jobs[i];
+      absl::StatusOr<ArmRun> run = RunJob(ex, daemons, tests[job.test], job);
+      absl::MutexLock lock(&mu);
+      if (!run.ok()) {
+        if (failure.ok()) failure = run.status();
+        return;
+      }
+      std::fprintf(log, "%s\n", ArmRunToLine(*run).c_str());
+      std::fflush(log);
+      results->push_back(*run);
+      progress.Update(
+          ++finished,
+          absl::StrFormat("%s test %d run %d: %s, %.2f cm", run->model, job.test, job.run,
+                          run->success ? "success" : "failure", run->placement_error_cm));
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int i = 0; i < ex.in_flight; ++i) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  progress.Finish();
+  return failure;
+}
+
+}  // namespace
+
+std::vector<int> ArmHeldDims() {
+  std::vector<int> dims;
+  for (int b = 0; b < sim::kBlocks; ++b) {
+    for (int j = 0; j < 3; ++j) dims.push_back(sim::BlockXyzDim(b) + j);
+  }
+  return dims;
+}
+
+absl::Status RunArmExperiment(const ArmExperiment& ex) {
+  if (ex.runs < 1)
+    return absl::InvalidArgumentError(absl::StrCat("runs = ", ex.runs, "; need >= 1"));
+  if (ex.in_flight < 1) {
+    return absl::InvalidArgumentError(absl::StrCat("in_flight = ", ex.in_flight, "; need >= 1"));
+  }
+  ASSIGN_OR_RETURN(const std::string target, PlannerTarget(ex.planners));
+  Daemons daemons;
+  ASSIGN_OR_RETURN(daemons.planner, client::Planner::Connect(target));
+  ASSIGN_OR_RETURN(daemons.sim, client::Simulator::Connect(ex.sim));
+  ASSIGN_OR_RETURN(daemons.sim_info, daemons.sim->Describe());
+  ASSIGN_OR_RETURN(std::vector<client::ModelInfo> served, daemons.planner->ListModels());
+  ASSIGN_OR_RETURN(const std::vector<client::ModelInfo> models,
+                   SelectModels(ex, served, daemons.sim_info, target));
+  ASSIGN_OR_RETURN(std::vector<ArmTestCase> tests, LoadTests(ex.test_dir));
+  if (ex.max_tests > 0 && static_cast<int>(tests.size()) > ex.max_tests) tests.resize(ex.max_tests);
+
+  RETURN_IF_ERROR(MakeDirectories(absl::StrCat(ex.out_dir, "/runs")));
+  RETURN_IF_ERROR(CheckPlanSettings(ex));
+  const std::string runs_path = absl::StrCat(ex.out_dir, "/runs.tsv");
+  std::vector<ArmRun> done;
+  ASSIGN_OR_RETURN(std::FILE * log, OpenRunLog(ex, runs_path, &done));
+  const std::vector<Job> jobs = JobsToDo(models, tests.size(), ex.runs, done);
+  std::fprintf(stderr, "arm experiment: %zu models x %zu tests x %d runs; %zu to do, %zu done\n",
+               models.size(), tests.size(), ex.runs, jobs.size(), done.size());
+  std::vector<ArmRun> results = done;
+  const absl::Status failure = RunJobs(ex, daemons, tests, jobs, log, &results);
+  std::fclose(log);
+  if (!failure.ok()) return failure;
+  if (ex.stop_requested != nullptr && ex.stop_requested->load()) {
+    return absl::CancelledError(absl::StrCat("stopped; ", results.size(), " runs are in ",
+                                             runs_path, ", --resume continues"));
+  }
+  std::vector<LookAheadRun> look_ahead;
+  if (!ex.model_repository.empty()) {
+    ASSIGN_OR_RETURN(look_ahead, RunLookAhead(ex.model_repository, ComparisonSet(ex, models), tests,
+                                              ex.look_ahead_iterations, ex.out_dir, ex.resume));
+  }
+  return WriteArmReport(ex, models, tests, daemons.sim_info, results, look_ahead);
+}
+
+}  // namespace glean::experiments

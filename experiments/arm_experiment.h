@@ -1,0 +1,48 @@
+// `glean experiment arm`: the paper's simulator-in-the-loop arm experiment (sec. 3.2-3.3). Plans
+// come from one or more glean-servers, are executed in glean-sim, and are scored against the
+// demonstrations; tables and plots like the paper's.
+#ifndef GLEAN_EXPERIMENTS_ARM_EXPERIMENT_H_
+#define GLEAN_EXPERIMENTS_ARM_EXPERIMENT_H_
+
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+
+namespace glean::experiments {
+
+struct ArmExperiment {
+  std::vector<std::string> planners;  // host:port of each glean-server; plans spread round robin
+  std::string sim;                    // host:port of glean-sim
+  std::string test_dir;               // test.csv and test_scenes.csv (glean-sim generate)
+  std::vector<std::string> models;    // served model names; empty: every 17-dim model served
+  // The GLean model set against FM and SI in the comparison tables; empty: the served GLean
+  // model with the paper's intermediate meta-prior (the last, if several).
+  std::string compare_glean;
+  std::string out_dir;
+  int runs = 10;       // seeds 0..runs-1 per test sequence
+  int max_tests = 0;   // 0: every test sequence
+  int iterations = 0;  // 0: each model's default
+  // Beyond the paper: plans also score the blocks' xyz (dims 11-16) at their initial values over
+  // frames 1..hold_frames, since the blocks stay put until the arm reaches them. 0: the paper's.
+  int hold_frames = 0;
+  int in_flight = 4;  // plans requested at once
+  // The planners' model repository (<dir>/<name>/<version>/model.pb); given, the one-step
+  // look-ahead comparison exp2compare runs on the comparison set's model files in this process.
+  std::string model_repository;
+  int look_ahead_iterations = 0;  // error-regression iterations per window; 0: the default
+  bool resume = false;            // skip the runs already in <out>/runs.tsv
+  const std::atomic<bool>* stop_requested = nullptr;
+};
+
+// The dims that ArmExperiment::hold_frames holds: both blocks' xyz.
+std::vector<int> ArmHeldDims();
+
+// Writes <out>/runs.tsv (one line per run, as it finishes), look_ahead.tsv (with a model
+// repository), tables.md, tables.csv, results.json and SVG plots; prints the tables.
+absl::Status RunArmExperiment(const ArmExperiment& experiment);
+
+}  // namespace glean::experiments
+
+#endif  // GLEAN_EXPERIMENTS_ARM_EXPERIMENT_H_
