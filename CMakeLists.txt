@@ -14,6 +14,11 @@ option(GLEAN_NATIVE "Tune the numeric code for this machine's CPU (-march=native
 option(GLEAN_BUILD_TESTS "Build the tests" ON)
 option(GLEAN_BUILD_BENCHMARKS "Build glean-bench" ON)
 option(GLEAN_BUILD_SIM "Build the arm simulator glean-sim" ON)
+set(GLEAN_SANITIZE "" CACHE STRING
+    "Sanitizers for every target, as -fsanitize takes them: address,undefined or thread")
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GleanTargets)
 
 find_package(Threads REQUIRED)
 find_package(absl REQUIRED)
@@ -24,7 +29,14 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 find_package(gRPC REQUIRED)
 find_package(prometheus-cpp REQUIRED)
 
-# Warnings as errors on our own targets only (design.md 5.9).
+if(GLEAN_SANITIZE)
+  # Every target, ours and the tests', so that a report points into our code; UB stops the run.
+  add_compile_options(-fsanitize=${GLEAN_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${GLEAN_SANITIZE})
+endif()
+
+# Warnings as errors on our own targets only (docs/architecture.md sec. 5.9).
 add_library(glean_warnings INTERFACE)
 target_compile_options(glean_warnings INTERFACE -Wall -Wextra -Werror -Wno-unused-parameter)
 if(GLEAN_NATIVE)

@@ -1,6 +1,7 @@
-# glean-bench: Google Benchmark figures for the README.
-add_executable(glean-bench baseline_bench.cc train_epoch_bench.cc plan_bench.cc baseline_models_bench.cc)
-target_link_libraries(glean-bench PRIVATE glean::models glean::model_io benchmark::benchmark glean::warnings)
+# glean-bench: Google Benchmark figures for docs/performance.md.
+glean_executable(glean-bench
+  SOURCES baseline_bench.cc train_epoch_bench.cc plan_bench.cc baseline_models_bench.cc
+  LIBS glean::models glean::model_io benchmark::benchmark)
 target_compile_definitions(glean-bench PRIVATE GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET glean_sim)
   target_sources(glean-bench PRIVATE sim_bench.cc)
@@ -8,9 +9,9 @@ if(TARGET glean_sim)
 endif()
 
 # glean-load-bench: a bounded load run against the real glean-server on loopback.
-add_executable(glean-load-bench server_load_bench.cc)
-target_link_libraries(glean-load-bench PRIVATE glean::client glean::models glean::model_io
-                      glean::base absl::flags absl::flags_parse glean::warnings)
+glean_executable(glean-load-bench
+  SOURCES server_load_bench.cc
+  LIBS glean::client glean::models glean::model_io glean::base absl::flags absl::flags_parse)
 target_compile_definitions(glean-load-bench PRIVATE
   GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

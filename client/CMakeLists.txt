@@ -1,8 +1,6 @@
 # The C++ client library of glean-server and glean-sim (glean::client): StatusOr API, progress
-# callbacks, no gRPC or protobuf types in its headers.
-add_library(glean_client planner_client.cc simulator_client.cc)
-add_library(glean::client ALIAS glean_client)
-target_include_directories(glean_client PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(glean_client
+# callbacks, no gRPC or protobuf types in its public headers (client/internal/ holds the rest).
+glean_library(client
+  SOURCES planner_client.cc simulator_client.cc
   PUBLIC absl::status absl::statusor absl::time
-  PRIVATE glean::grpc_services gRPC::grpc++ absl::strings glean::warnings)
+  PRIVATE glean::grpc_services gRPC::grpc++ absl::strings)

@@ -4,7 +4,7 @@
 #include <utility>
 
 #include "base/status_macros.h"
-#include "client/grpc_call_util.h"
+#include "client/internal/grpc_call_util.h"
 #include "glean/v1/planner.grpc.pb.h"
 #include "google/protobuf/io/tokenizer.h"
 #include "google/protobuf/text_format.h"

@@ -3,7 +3,7 @@
 #include <utility>
 
 #include "base/status_macros.h"
-#include "client/grpc_call_util.h"
+#include "client/internal/grpc_call_util.h"
 #include "glean/v1/simulator.grpc.pb.h"
 
 namespace glean::client {

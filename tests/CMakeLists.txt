@@ -1,32 +1,15 @@
 # Integration tests: they run the real binaries from build/bin.
-add_executable(cli_test cli_test.cc)
-target_link_libraries(cli_test PRIVATE glean::model_io glean::base glean::warnings GTest::gtest_main)
-target_compile_definitions(cli_test PRIVATE
-  GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(cli_test glean)
-gtest_discover_tests(cli_test PROPERTIES TIMEOUT 300)
+glean_test(cli_test SOURCES cli_test.cc LIBS glean::model_io glean::base DEPENDS glean)
 
 # GLean planning with the shipped 2D models.
-add_executable(planner_test planner_test.cc)
-target_link_libraries(planner_test PRIVATE glean::model_io glean::warnings GTest::gtest_main)
-target_compile_definitions(planner_test PRIVATE GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(planner_test PROPERTIES TIMEOUT 300)
-
-add_executable(look_ahead_test look_ahead_test.cc)
-target_link_libraries(look_ahead_test PRIVATE glean::model_io glean::warnings GTest::gtest_main)
-target_compile_definitions(look_ahead_test PRIVATE GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(look_ahead_test PROPERTIES TIMEOUT 300)
+glean_test(planner_test SOURCES planner_test.cc LIBS glean::model_io)
+glean_test(look_ahead_test SOURCES look_ahead_test.cc LIBS glean::model_io)
 
 # glean-server on loopback, through the generated stubs and the client library.
-add_executable(server_test server_test.cc)
-target_link_libraries(server_test PRIVATE glean::client glean::grpc_services glean::model_io
-                      glean::base glean::warnings GTest::gtest_main)
-target_compile_definitions(server_test PRIVATE
-  GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(server_test glean-server)
-gtest_discover_tests(server_test PROPERTIES TIMEOUT 300)
+glean_test(server_test
+  SOURCES server_test.cc
+  LIBS glean::client glean::grpc_services glean::model_io glean::base
+  DEPENDS glean-server)
 
 # The same API from outside: a Python grpcio client, health, reflection, and the metrics through
 # prometheus_client's parser and promtool.
@@ -38,7 +21,7 @@ add_test(NAME planner_api_python
     --version ${PROJECT_VERSION})
 set_tests_properties(planner_api_python PROPERTIES TIMEOUT 300)
 
-# The independent numpy statement of the reference PV-RNN that docs/experiment_branching_statement.md
+# The independent numpy statement of the reference PV-RNN that docs/experiments/branching_statement.md
 # compares glean with: golden numbers, finite differences, resume, and a model glean reads.
 add_test(NAME pvrnn_statement_python
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/pvrnn_statement_test.py
@@ -52,25 +35,23 @@ set_tests_properties(pvrnn_statement_python PROPERTIES TIMEOUT 300)
 # docker/: compose and Prometheus configs validated by docker-compose and promtool.
 add_test(NAME docker_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_config_test.sh)
 
+# The include rules of docs/architecture.md, and the checker itself on trees that break them.
+add_test(NAME include_rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_rules_test.sh)
+
+# Every relative link in README.md and docs/ points at a file and anchor that exist.
+add_test(NAME doc_links COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_links.sh)
+
 # glean-sim serve on loopback, through the client library.
 if(GLEAN_BUILD_SIM)
-  add_executable(sim_service_test sim_service_test.cc)
-  target_link_libraries(sim_service_test PRIVATE glean::client glean::grpc_services glean::models
-                        glean::base glean::warnings GTest::gtest_main)
-  target_compile_definitions(sim_service_test PRIVATE
-    GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(sim_service_test glean-sim)
-  gtest_discover_tests(sim_service_test PROPERTIES TIMEOUT 300)
-
-  add_executable(arm_experiment_test arm_experiment_test.cc)
-  target_link_libraries(arm_experiment_test PRIVATE glean::base glean::proto glean::warnings
-                        GTest::gmock GTest::gtest_main)
-  target_compile_definitions(arm_experiment_test PRIVATE
-    GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-  add_dependencies(arm_experiment_test glean glean-server glean-sim)
-  gtest_discover_tests(arm_experiment_test PROPERTIES TIMEOUT 600)
+  glean_test(sim_service_test
+    SOURCES sim_service_test.cc
+    LIBS glean::client glean::grpc_services glean::models glean::base
+    DEPENDS glean-sim)
+  glean_test(arm_experiment_test
+    SOURCES arm_experiment_test.cc
+    LIBS glean::base glean::proto GTest::gmock
+    DEPENDS glean glean-server glean-sim
+    TIMEOUT 600)
 
   add_test(NAME simulator_api_python
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/simulator_api_test.py

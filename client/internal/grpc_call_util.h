@@ -1,7 +1,7 @@
 // Internal to the client library (not a public header): the status conversion, deadline and
 // retry rules every client call shares, and the Trajectory conversion.
-#ifndef GLEAN_CLIENT_GRPC_CALL_UTIL_H_
-#define GLEAN_CLIENT_GRPC_CALL_UTIL_H_
+#ifndef GLEAN_CLIENT_INTERNAL_GRPC_CALL_UTIL_H_
+#define GLEAN_CLIENT_INTERNAL_GRPC_CALL_UTIL_H_
 
 #include <algorithm>
 #include <chrono>
@@ -145,4 +145,4 @@ inline void ToProto(const Trajectory& t, glean::v1::Trajectory* p) {
 
 }  // namespace glean::client::internal
 
-#endif  // GLEAN_CLIENT_GRPC_CALL_UTIL_H_
+#endif  // GLEAN_CLIENT_INTERNAL_GRPC_CALL_UTIL_H_
