@@ -1,4 +1,4 @@
-// The 2D branching-path task's goal areas (pvrnn-reference.md sec. 1.5): left means x < 0.5 and
+// The 2D branching-path task's goal areas (docs/numerics.md sec. 1.5): left means x < 0.5 and
 // y > 0.5 at the last step, right means x >= 0.5 and y <= 0.5.
 #ifndef GLEAN_EXPERIMENTS_BRANCHING_TASK_H_
 #define GLEAN_EXPERIMENTS_BRANCHING_TASK_H_

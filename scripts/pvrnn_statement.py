@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""A second, independent statement of the reference PV-RNN (pvrnn-reference.md sec. 2-5) in float64
+"""A second, independent statement of the reference PV-RNN (docs/numerics.md sec. 2-5) in float64
 numpy, sharing no code with models/: forward pass, BPTT, TF1 Adam, training and GLean planning.
 It answers whether a gap between glean's numbers and the reference's comes from glean's code.
 
@@ -11,7 +11,7 @@ It answers whether a gap between glean's numbers and the reference's comes from 
       plans every test sequence R times (A = 0, Adam at the model's plan rate, eps rate/10, the
       lowest-loss candidate) and prints RMSE and GD per test and their means.
   pvrnn_statement.py golden --data NPY
-      the numbers of pvrnn_golden.py sec. 9 (deterministic weights, A and noise).
+      the golden numbers of docs/numerics.md sec. 9 (deterministic weights, A and noise).
 Needs python3-numpy and python3-protobuf; reads models through protoc --python_out."""
 
 import argparse
@@ -365,7 +365,7 @@ def plan(args):
 
 
 def golden(args):
-    """pvrnn_golden.py's setup: weights 0.5 sin(0.7k + p), biases 0.1 cos(0.3k + p), A 0.3
+    """The golden set-up (docs/numerics.md sec. 9): weights 0.5 sin(0.7k + p), biases 0.1 cos(0.3k + p), A 0.3
     sin(0.13k + 0.5), noise sin(0.37t + 1.1n + 2.3l + 0.7j + 0.2), train sequences 0-2."""
     pb = model_pb2()
     arch = pb.Architecture()

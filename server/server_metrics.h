@@ -1,4 +1,5 @@
-// glean-server's Prometheus metrics (design.md sec. 4); rpc::MetricsEndpoint serves them.
+// glean-server's Prometheus metrics (docs/architecture.md sec. 4); rpc::MetricsEndpoint serves
+// them.
 #ifndef GLEAN_SERVER_SERVER_METRICS_H_
 #define GLEAN_SERVER_SERVER_METRICS_H_
 

@@ -1,7 +1,7 @@
-// The 17-dim sensory-motor frame of the arm task (design.md sec. 3), the reference layout:
-// dims 0-6 joint angles (deg), dim 7 gripper (0 closed .. 100 open), dims 8-10 gripper centre
-// xyz, 11-13 block 1 centre xyz, 14-16 block 2 centre xyz (cm, world frame). Dims 0-7 are the
-// proprioception, which a plan commands; dims 8-16 the exteroception.
+// The 17-dim sensory-motor frame of the arm task (docs/architecture.md sec. 3), the reference
+// layout: dims 0-6 joint angles (deg), dim 7 gripper (0 closed .. 100 open), dims 8-10 gripper
+// centre xyz, 11-13 block 1 centre xyz, 14-16 block 2 centre xyz (cm, world frame). Dims 0-7 are
+// the proprioception, which a plan commands; dims 8-16 the exteroception.
 #ifndef GLEAN_SIM_LAYOUT_H_
 #define GLEAN_SIM_LAYOUT_H_
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """scripts/pvrnn_statement.py, the independent numpy statement of the reference PV-RNN, checked on
-its own: the golden numbers of pvrnn-reference.md sec. 9, its gradients against central finite
+its own: the golden numbers of docs/numerics.md sec. 9, its gradients against central finite
 differences, a resumed training equal to an uninterrupted one, and a model file glean plans with."""
 
 import argparse
@@ -34,7 +34,7 @@ class StatementTest(unittest.TestCase):
                               capture_output=True, text=True).stdout
 
     def test_golden_numbers(self):
-        # pvrnn-reference.md sec. 9; the gradients there are finite differences (h = 1e-6).
+        # docs/numerics.md sec. 9; the gradients there are finite differences (h = 1e-6).
         expected = {"test-form total": [15.5676148], "dA[0,1,0,0]": [0.01155372],
                     "dA[5,1,1,2]": [-0.009171472], "dA[29,2,2,1]": [0.007153388],
                     "dWout[3,7]": [-0.0293519], "dbh1[4]": [0.8459498],
