@@ -9,7 +9,7 @@ endif()
 find_package(absl REQUIRED COMPONENTS flags flags_parse)
 
 glean_library(sim
-  SOURCES arm_model.cc demonstrator.cc episode.cc ik.cc ode_handles.cc render.cc report.cc
+  SOURCES arm_model.cc demonstrator.cc episode.cc ik.cc ode_handles.cc render.cc report.cc stepped_episode.cc
           scene.cc sequence_generator.cc servo.cc simulation.cc
   # PUBLIC: public headers hold Eigen types and ODE handles; Eigen users share the vector width.
   PUBLIC glean::base Eigen3::Eigen PkgConfig::ODE absl::status absl::statusor absl::strings
@@ -32,5 +32,6 @@ glean_executable(glean-sim
 glean_test(sim_test
   SOURCES arm_dataset_test.cc arm_model_test.cc concurrency_test.cc demonstrator_test.cc
           episode_test.cc render_test.cc scene_test.cc
+          stepped_episode_test.cc
   LIBS glean::sim_tool glean::sim glean::native
   TIMEOUT 120)

@@ -3,20 +3,23 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
+#include "sim/stepped_episode.h"
 
 namespace glean::sim {
 namespace {
 
-int StepsPerFrame(const EpisodeOptions& o) {
-  return static_cast<int>(std::lround(o.frame_duration_s / o.physics_dt_s));
-}
-
 int StepsOf(double seconds, double dt_s) { return static_cast<int>(std::lround(seconds / dt_s)); }
 
 }  // namespace
+
+int PhysicsStepsPerFrame(const EpisodeOptions& o) {
+  return static_cast<int>(std::lround(o.frame_duration_s / o.physics_dt_s));
+}
 
 absl::Status ValidateEpisodeOptions(const EpisodeOptions& o) {
   if (o.frames < 2 || o.frames > 10000) {
@@ -31,7 +34,7 @@ absl::Status ValidateEpisodeOptions(const EpisodeOptions& o) {
     return absl::InvalidArgumentError(
         absl::StrCat("options.frame_duration_s = ", o.frame_duration_s, ", need [dt, 10] s"));
   }
-  if (std::abs(StepsPerFrame(o) * o.physics_dt_s - o.frame_duration_s) > 1e-9) {
+  if (std::abs(PhysicsStepsPerFrame(o) * o.physics_dt_s - o.frame_duration_s) > 1e-9) {
     return absl::InvalidArgumentError(
         absl::StrCat("options.frame_duration_s = ", o.frame_duration_s,
                      " is not a whole number of physics steps of ", o.physics_dt_s, " s"));
@@ -43,6 +46,59 @@ absl::Status ValidateEpisodeOptions(const EpisodeOptions& o) {
       return absl::InvalidArgumentError(absl::StrCat("options.", name, " = ", v, ", need [0, 10]"));
     }
   }
+  for (size_t i = 0; i < o.perturbations.size(); ++i) {
+    const Perturbation& p = o.perturbations[i];
+    const std::string field = absl::StrCat("perturbations[", i, "].");
+    if (p.frame < 0 || p.frame >= o.frames) {
+      return absl::InvalidArgumentError(absl::StrCat(field, "frame = ", p.frame, ", need 0..",
+                                                     o.frames - 1, " (the episode's frames)"));
+    }
+    if (p.block < 0 || p.block >= kBlocks) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, "block = ", p.block, ", need 0..", kBlocks - 1));
+    }
+    for (const auto& [name, v] :
+         {std::pair<const char*, double>{"dx_cm", p.dx_cm}, {"dy_cm", p.dy_cm}}) {
+      if (!(std::abs(v) <= kMaxPerturbationCm)) {
+        return absl::InvalidArgumentError(absl::StrCat(field, name, " = ", v, ", need [-",
+                                                       kMaxPerturbationCm, ", ", kMaxPerturbationCm,
+                                                       "] cm"));
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
+namespace {
+
+// One value of a frame: finite, and for dims 0-7 within the limits a command must respect.
+absl::Status CheckFrameValue(const ArmModel& arm, int dim, double v, absl::string_view prefix) {
+  const std::string field = absl::StrCat(prefix, "[", dim, "] (", kDimNames[dim], ") = ", v);
+  if (!std::isfinite(v)) return absl::InvalidArgumentError(absl::StrCat(field, " is not finite"));
+  if (dim < kJoints) {
+    const JointSpec& js = arm.joint(dim);
+    if (v < js.min_deg || v > js.max_deg) {
+      return absl::InvalidArgumentError(absl::StrCat(field, " deg is outside ", js.name,
+                                                     "'s limits [", js.min_deg, ", ", js.max_deg,
+                                                     "] deg"));
+    }
+  } else if (dim == kGripperDim && (v < 0 || v > 100)) {
+    return absl::InvalidArgumentError(absl::StrCat(field, " is outside [0, 100]"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status ValidateCommand(const ArmModel& arm, const Eigen::Ref<const Eigen::VectorXd>& command,
+                             const std::string& field) {
+  if (command.size() != kProprioDims) {
+    return absl::InvalidArgumentError(absl::StrCat(field, " has ", command.size(), " values, need ",
+                                                   kProprioDims,
+                                                   " (dims 0-7: joint_0..joint_6 deg, gripper)"));
+  }
+  for (int j = 0; j < kProprioDims; ++j)
+    RETURN_IF_ERROR(CheckFrameValue(arm, j, command(j), field));
   return absl::OkStatus();
 }
 
@@ -54,22 +110,9 @@ absl::Status ValidatePlan(const ArmModel& arm, const FrameMatrix& plan,
                                                    kFrameDims, "] (frames, dims)"));
   }
   for (Eigen::Index k = 0; k < plan.rows(); ++k) {
-    for (int j = 0; j < kFrameDims; ++j) {
-      const double v = plan(k, j);
-      const std::string field = absl::StrCat("plan[", k, "][", j, "] (", kDimNames[j], ") = ", v);
-      if (!std::isfinite(v))
-        return absl::InvalidArgumentError(absl::StrCat(field, " is not finite"));
-      if (j < kJoints) {
-        const JointSpec& js = arm.joint(j);
-        if (v < js.min_deg || v > js.max_deg) {
-          return absl::InvalidArgumentError(absl::StrCat(field, " deg is outside ", js.name,
-                                                         "'s limits [", js.min_deg, ", ",
-                                                         js.max_deg, "] deg"));
-        }
-      } else if (j == kGripperDim && (v < 0 || v > 100)) {
-        return absl::InvalidArgumentError(absl::StrCat(field, " is outside [0, 100]"));
-      }
-    }
+    const std::string prefix = absl::StrCat("plan[", k, "]");
+    for (int j = 0; j < kFrameDims; ++j)
+      RETURN_IF_ERROR(CheckFrameValue(arm, j, plan(k, j), prefix));
   }
   return absl::OkStatus();
 }
@@ -96,33 +139,13 @@ absl::StatusOr<EpisodeReport> ExecutePlan(const ArmModel& arm, const Scene& scen
                                           const FrameMatrix& plan, const EpisodeOptions& options) {
   RETURN_IF_ERROR(ValidateEpisodeOptions(options));
   RETURN_IF_ERROR(ValidatePlan(arm, plan, options));
-  ASSIGN_OR_RETURN(std::unique_ptr<Simulation> sim,
-                   Simulation::Create(arm, scene, options.physics_dt_s));
-  const int steps = StepsPerFrame(options);
-  FrameMatrix frames;
-  if (options.record_frames) {
-    frames.resize(options.frames, kFrameDims);
-    frames.row(0) = sim->Observe().transpose();
+  ASSIGN_OR_RETURN(
+      std::unique_ptr<SteppedEpisode> episode,
+      SteppedEpisode::Start(arm, scene, options, plan.row(0).head<kProprioDims>().transpose()));
+  for (int k = 1; k < options.frames; ++k) {
+    RETURN_IF_ERROR(episode->Step(plan.row(k).head<kProprioDims>().transpose()).status());
   }
-  ArmCommand cmd;
-  for (int k = 0; k < options.frames; ++k) {
-    const int k1 = std::min(k + 1, options.frames - 1);
-    const JointVector q0 = DegToRad(plan.row(k).head<kJoints>().transpose());
-    const JointVector q1 = DegToRad(plan.row(k1).head<kJoints>().transpose());
-    const double g0 = plan(k, kGripperDim), g1 = plan(k1, kGripperDim);
-    cmd.qd_rad_s = (q1 - q0) / options.frame_duration_s;
-    for (int s = 1; s <= steps; ++s) {
-      const double a = static_cast<double>(s) / steps;
-      cmd.q_rad = q0 + a * (q1 - q0);
-      cmd.gripper = g0 + a * (g1 - g0);
-      sim->Step(cmd);
-    }
-    if (options.record_frames && k + 1 < options.frames) {
-      frames.row(k + 1) = sim->Observe().transpose();
-    }
-  }
-  const JointVector last = DegToRad(plan.row(options.frames - 1).head<kJoints>().transpose());
-  return FinishEpisode(scene, last, options, std::move(frames), sim.get());
+  return episode->Finish();
 }
 
 }  // namespace glean::sim

@@ -186,6 +186,11 @@ std::string ReportToText(const EpisodeReport& r) {
     absl::StrAppendFormat(&s, "failure %s frame %d block %d: %s\n", FailureName(f.kind), f.frame,
                           f.block, f.description);
   }
+  for (const PerturbationRecord& p : r.perturbations) {
+    absl::StrAppendFormat(&s, "perturbation frame %d block %d offset_cm %.17g %.17g applied %d%s\n",
+                          p.frame, p.block, p.dx_cm, p.dy_cm, p.applied ? 1 : 0,
+                          p.applied ? "" : absl::StrCat(": ", p.not_applied_because));
+  }
   for (Eigen::Index k = 0; k < r.frames.rows(); ++k) {
     absl::StrAppend(&s, "frame ", k);
     for (Eigen::Index j = 0; j < r.frames.cols(); ++j) {

@@ -58,6 +58,15 @@ struct ReleaseRecord {
   double height_above_table_cm = 0;
 };
 
+// What became of one scripted perturbation (EpisodeOptions::perturbations).
+struct PerturbationRecord {
+  int frame = 0;
+  int block = -1;
+  double dx_cm = 0, dy_cm = 0;
+  bool applied = false;
+  std::string not_applied_because;  // empty when applied
+};
+
 // A value type.
 struct EpisodeReport {
   Task task;
@@ -69,14 +78,16 @@ struct EpisodeReport {
   std::vector<GraspRecord> grasps;
   std::vector<ReleaseRecord> releases;
   std::vector<Failure> failures;
+  std::vector<PerturbationRecord> perturbations;  // in the order they were due
   FrameMatrix frames;  // every executed frame (17 dims) when asked for, else empty
   double simulated_time_s = 0;
   int64_t physics_steps = 0;
   int64_t solver_messages = 0;  // ODE's "LCP internal error" and the like; not failures
 };
 
-// Scores the simulation's present state against the scene. `frame_duration_s` and
-// `plan_frames` turn event times into frame numbers.
+// Scores the simulation's present state against the scene (a perturbed episode passes the scene
+// with its blocks where the applied perturbations put them, so a moved block is not "disturbed").
+// `frame_duration_s` and `plan_frames` turn event times into frame numbers.
 EpisodeReport ScoreEpisode(const Scene& scene, const Simulation& sim, double frame_duration_s,
                            int plan_frames);
 

@@ -15,13 +15,12 @@ absl::Status Bad(const std::string& field, double value, absl::string_view why) 
   return absl::InvalidArgumentError(absl::StrCat(field, " = ", value, ": ", why));
 }
 
-// The smallest gap (cm) between the footprints of two axis-aligned blocks; negative on overlap.
+}  // namespace
+
 double BlockGapCm(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d d = (a - b).cwiseAbs();
   return std::max(d.x(), d.y()) - kBlockSizeCm;
 }
-
-}  // namespace
 
 const TableSpec& Table() {
   static const TableSpec table;

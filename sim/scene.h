@@ -50,6 +50,9 @@ struct Scene {
 // The workspace centre: the gripper's home position projected on the table (cm).
 Eigen::Vector2d WorkspaceCentreCm(const ArmModel& arm);
 
+// The smallest gap (cm) between the footprints of two axis-aligned blocks; negative on overlap.
+double BlockGapCm(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+
 // The table geometry every scene uses.
 const TableSpec& Table();
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "absl/strings/str_format.h"
 #include "sim/ik.h"
 
 namespace glean::sim {
@@ -340,6 +341,37 @@ void Simulation::Collide() {
   contacts_.clear();
   for (auto& row : touching_) row.fill(false);
   dSpaceCollide(space_.get(), this, &Simulation::NearCallback);
+}
+
+bool Simulation::MoveBlock(int b, const Eigen::Vector2d& offset_m, std::string* why) {
+  for (const GraspEvent& g : grasps_) {
+    if (g.block == b) {
+      *why = absl::StrFormat("block %d was grasped at %.3f s", b, g.time_s);
+      return false;
+    }
+  }
+  const BlockState s = block(b);
+  const Eigen::Vector2d to_cm = 100 * (s.position_m.head<2>() + offset_m);
+  const TableSpec& t = Table();
+  const double half = kBlockSizeCm / 2;
+  if (to_cm.x() - half < t.x_min_cm || to_cm.x() + half > t.x_max_cm ||
+      to_cm.y() - half < t.y_min_cm || to_cm.y() + half > t.y_max_cm) {
+    *why = absl::StrFormat("block %d would be off the table at (%.2f, %.2f) cm", b, to_cm.x(),
+                           to_cm.y());
+    return false;
+  }
+  const Eigen::Vector2d other_cm = 100 * block(1 - b).position_m.head<2>();
+  if (BlockGapCm(to_cm, other_cm) < 0) {
+    *why = absl::StrFormat("block %d would overlap block %d at (%.2f, %.2f) cm", b, 1 - b,
+                           to_cm.x(), to_cm.y());
+    return false;
+  }
+  dBodyID body = block_bodies_[b].get();
+  dBodySetPosition(body, s.position_m.x() + offset_m.x(), s.position_m.y() + offset_m.y(),
+                   s.position_m.z());
+  dBodyEnable(body);
+  last_sane_[b] = block(b);
+  return true;
 }
 
 void Simulation::Grasp(int b) {

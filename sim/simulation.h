@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -72,6 +73,11 @@ class Simulation {
 
   // Advances one physics step.
   void Step(const ArmCommand& command);
+
+  // Moves block b by `offset_m` on the table (x, y; z ignored), keeping its velocity and waking
+  // it. Refused (false, with the reason in *why) for a block that is held or was ever grasped,
+  // or when the new place is off the table or overlaps the other block.
+  bool MoveBlock(int b, const Eigen::Vector2d& offset_m, std::string* why);
 
   // The 17-dim frame now (dim 7 is the gripper command last given).
   Frame Observe() const;
