@@ -4,59 +4,14 @@
 
 #include "base/status_macros.h"
 #include "client/internal/grpc_call_util.h"
-#include "glean/v1/simulator.grpc.pb.h"
+#include "client/internal/sim_convert.h"
 
 namespace glean::client {
 namespace {
 
 namespace v1 = glean::v1;
 using internal::FromProto;
-
-void ToProto(const SimScene& s, v1::Scene* p) {
-  for (const auto& [x, y] : s.blocks_cm) {
-    v1::Point2* b = p->add_blocks();
-    b->set_x_cm(x);
-    b->set_y_cm(y);
-  }
-  for (const auto& [x, y] : s.discs_cm) {
-    v1::Point2* d = p->add_discs();
-    d->set_x_cm(x);
-    d->set_y_cm(y);
-  }
-  if (s.task_block >= 0 || s.task_disc >= 0) {
-    p->mutable_task()->set_block(s.task_block);
-    p->mutable_task()->set_disc(s.task_disc);
-  }
-}
-
-SimScene FromProto(const v1::Scene& p) {
-  SimScene s;
-  for (const v1::Point2& b : p.blocks()) s.blocks_cm.emplace_back(b.x_cm(), b.y_cm());
-  for (const v1::Point2& d : p.discs()) s.discs_cm.emplace_back(d.x_cm(), d.y_cm());
-  if (p.has_task()) {
-    s.task_block = p.task().block();
-    s.task_disc = p.task().disc();
-  }
-  return s;
-}
-
-EpisodeReport FromProto(const v1::EpisodeReport& p) {
-  EpisodeReport r;
-  r.success = p.success();
-  r.placement_error_cm = p.placement_error_cm();
-  for (const v1::BlockOutcome& b : p.blocks()) {
-    r.blocks.push_back({b.x_cm(), b.y_cm(), b.z_cm(), b.tilt_deg(), b.nearest_disc(),
-                        b.placement_error_cm(), b.on_disc()});
-  }
-  for (const v1::GraspEvent& g : p.grasps()) r.grasps.push_back({g.frame(), g.block()});
-  for (const v1::Failure& f : p.failures()) {
-    r.failures.push_back({f.kind(), f.frame(), f.block(), f.description()});
-  }
-  if (p.has_frames()) r.frames = FromProto(p.frames());
-  r.simulated_time_s = p.simulated_time_s();
-  r.wall_time_s = p.wall_time_s();
-  return r;
-}
+using internal::ToProto;
 
 SimulatorInfo FromProto(const v1::SimulatorDescription& d) {
   SimulatorInfo info;
@@ -89,8 +44,6 @@ SimulatorInfo FromProto(const v1::SimulatorDescription& d) {
 
 }  // namespace
 
-struct Simulator::Impl : internal::Connection<v1::Simulator> {};
-
 Simulator::Simulator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Simulator::~Simulator() = default;
 
@@ -109,12 +62,14 @@ absl::StatusOr<SimulatorInfo> Simulator::Describe() {
       [](const v1::SimulatorDescription& d) { return FromProto(d); });
 }
 
-absl::StatusOr<EpisodeReport> Simulator::ExecutePlan(const SimScene& scene, const Trajectory& plan,
-                                                     bool record_frames) {
+absl::StatusOr<EpisodeReport> Simulator::ExecutePlan(
+    const SimScene& scene, const Trajectory& plan, bool record_frames,
+    const std::vector<Perturbation>& perturbations) {
   v1::ExecutePlanRequest request;
   ToProto(scene, request.mutable_scene());
   internal::ToProto(plan, request.mutable_plan());
   request.set_record_frames(record_frames);
+  for (const Perturbation& p : perturbations) ToProto(p, request.add_perturbations());
   return impl_->Unary<v1::EpisodeReport, EpisodeReport>(
       [&](grpc::ClientContext* context, v1::EpisodeReport* response) {
         return impl_->stub->ExecutePlan(context, request, response);

@@ -69,6 +69,20 @@ struct EpisodeFailure {
   std::string description;
 };
 
+// Move block `block` (0 or 1) by (dx_cm, dy_cm) on the table just before frame `frame` is
+// observed; only before the block is grasped (otherwise the report says it was not applied).
+struct Perturbation {
+  int frame = 0;
+  int block = 0;
+  double dx_cm = 0, dy_cm = 0;
+};
+
+struct PerturbationOutcome {
+  Perturbation perturbation;
+  bool applied = false;
+  std::string not_applied_because;
+};
+
 struct EpisodeReport {
   bool success = false;
   double placement_error_cm = 0;
@@ -76,6 +90,8 @@ struct EpisodeReport {
   std::vector<GraspEvent> grasps;
   std::vector<EpisodeFailure> failures;
   Trajectory frames;  // only when asked for
+  std::vector<PerturbationOutcome> perturbations;
+  int late_steps = 0;  // stepped episodes on a --real_time glean-sim: commands that came late
   double simulated_time_s = 0;
   double wall_time_s = 0;
 };
@@ -89,6 +105,9 @@ struct SimDemonstration {
   EpisodeReport report;
 };
 
+class EpisodeSession;  // client/episode_session.h
+struct EpisodeSettings;
+
 // A connection to one glean-sim. Thread-safe.
 class Simulator {
  public:
@@ -101,7 +120,13 @@ class Simulator {
   absl::StatusOr<SimulatorInfo> Describe();
   // `plan` is [frames, 17] in raw units. A failed task is a report; errors are bad input.
   absl::StatusOr<EpisodeReport> ExecutePlan(const SimScene& scene, const Trajectory& plan,
-                                            bool record_frames = false);
+                                            bool record_frames = false,
+                                            const std::vector<Perturbation>& perturbations = {});
+  // Opens a stepped episode in `scene` (client/episode_session.h, which defines both); frame 0
+  // is then observed. Errors: bad scene or settings, RESOURCE_EXHAUSTED (--max_episodes open),
+  // UNAVAILABLE.
+  absl::StatusOr<std::unique_ptr<EpisodeSession>> StartEpisode(const SimScene& scene,
+                                                               const EpisodeSettings& settings);
   // Streams `count` demonstrations for scenes drawn from `seed`; `on_demonstration` is called
   // for each as it arrives. Return false from it to stop (the call then returns CANCELLED).
   absl::Status GenerateDemonstrations(
@@ -109,7 +134,7 @@ class Simulator {
       const std::function<bool(const SimDemonstration&)>& on_demonstration);
 
  private:
-  struct Impl;
+  struct Impl;  // client/internal/sim_convert.h
   explicit Simulator(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };

@@ -44,6 +44,13 @@ ABSL_FLAG(int, episode_threads, 0, "serve: episodes run at once (0: the cores)")
 ABSL_FLAG(int, queue_capacity, 256, "serve: requests that may wait for an episode thread");
 ABSL_FLAG(absl::Duration, drain_timeout, absl::Seconds(20),
           "serve: on SIGTERM/SIGINT, how long queued episodes may still run");
+ABSL_FLAG(int, max_episodes, 16,
+          "serve: stepped episodes (RunEpisode streams) open at once, each on its own thread");
+ABSL_FLAG(absl::Duration, episode_idle_timeout, absl::Seconds(30),
+          "serve: a stepped episode with no message for this long ends with DEADLINE_EXCEEDED");
+ABSL_FLAG(bool, real_time, false,
+          "serve: pace stepped episodes to wall-clock time: frame k is answered no earlier than "
+          "k frame durations after frame 0; a command arriving after its frame's time is late");
 ABSL_FLAG(std::string, port_file, "",
           "serve: once serving, write 'grpc_port=N' and 'metrics_port=N' lines to this file");
 
@@ -97,7 +104,9 @@ const std::vector<Subcommand>& Commands() {
          c.episode = EpisodeFromFlags();
          return glean::sim::RunRender(c);
        }},
-      {"serve", "[--port 50052] [--metrics_address 127.0.0.1:9465] [--episode_threads N]",
+      {"serve",
+       "[--port 50052] [--metrics_address 127.0.0.1:9465] [--episode_threads N] "
+       "[--max_episodes 16] [--episode_idle_timeout 30s] [--real_time]",
        [] {
          glean::sim::SimDaemonOptions o;
          o.host = absl::GetFlag(FLAGS_host);
@@ -107,6 +116,9 @@ const std::vector<Subcommand>& Commands() {
          o.queue_capacity = absl::GetFlag(FLAGS_queue_capacity);
          o.drain_timeout = absl::GetFlag(FLAGS_drain_timeout);
          o.port_file = absl::GetFlag(FLAGS_port_file);
+         o.max_episodes = absl::GetFlag(FLAGS_max_episodes);
+         o.service.episode_idle_timeout = absl::GetFlag(FLAGS_episode_idle_timeout);
+         o.service.real_time = absl::GetFlag(FLAGS_real_time);
          o.service.demo.episode = EpisodeFromFlags();
          o.version = GLEAN_VERSION;
          return glean::sim::RunServe(o);

@@ -47,6 +47,11 @@ if(GLEAN_BUILD_SIM)
     SOURCES sim_service_test.cc
     LIBS glean::client glean::grpc_services glean::models glean::base
     DEPENDS glean-sim)
+  glean_test(sim_episode_test
+    SOURCES sim_episode_test.cc
+    LIBS glean::client glean::sim_tool glean::base
+    DEPENDS glean-sim
+    TIMEOUT 120)
   glean_test(arm_experiment_test
     SOURCES arm_experiment_test.cc
     LIBS glean::base glean::proto GTest::gmock

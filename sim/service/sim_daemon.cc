@@ -1,9 +1,11 @@
 #include "sim/service/sim_daemon.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
 #include "base/thread_pool.h"
 #include "rpc/drain.h"
 #include "rpc/serving_notice.h"
@@ -23,6 +25,15 @@ absl::StatusOr<std::unique_ptr<SimDaemon>> SimDaemon::Start(const SimDaemonOptio
     return absl::InvalidArgumentError(
         absl::StrCat("queue_capacity = ", options.queue_capacity, "; need >= 0"));
   }
+  if (options.max_episodes < 1 || options.max_episodes > 1000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_episodes = ", options.max_episodes, "; need 1..1000"));
+  }
+  if (options.service.episode_idle_timeout <= absl::ZeroDuration()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "episode_idle_timeout = ", absl::FormatDuration(options.service.episode_idle_timeout),
+        "; need > 0"));
+  }
   if (absl::Status valid = ValidateEpisodeOptions(options.service.demo.episode); !valid.ok()) {
     return valid;
   }
@@ -30,7 +41,9 @@ absl::StatusOr<std::unique_ptr<SimDaemon>> SimDaemon::Start(const SimDaemonOptio
   const int threads =
       options.episode_threads > 0 ? options.episode_threads : ThreadPool::HardwareThreads();
   d->queue_ = std::make_unique<WorkQueue>(threads, options.queue_capacity);
-  d->service_ = std::make_unique<SimulatorService>(d->queue_.get(), &d->metrics_, options.service);
+  d->episodes_ = std::make_unique<WorkQueue>(options.max_episodes, /*queue_capacity=*/0);
+  d->service_ = std::make_unique<SimulatorService>(d->queue_.get(), d->episodes_.get(),
+                                                   &d->metrics_, options.service);
 
   absl::StatusOr<std::unique_ptr<rpc::MetricsEndpoint>> metrics_endpoint =
       rpc::MetricsEndpoint::Start(options.metrics_address, d->metrics_.registry());
@@ -49,8 +62,18 @@ void SimDaemon::Shutdown() {
   absl::MutexLock lock(&shutdown_mu_);
   if (shut_down_ || server_ == nullptr) return;
   shut_down_ = true;
+  // Stepped episodes first: they may run to the drain timeout, then end with UNAVAILABLE.
+  const absl::Time drain_end = absl::Now() + options_.drain_timeout;
+  service_->BeginShutdown();
+  episodes_->StopAccepting();
+  if (!episodes_->WaitIdle(options_.drain_timeout)) {
+    std::fprintf(stderr, "glean-sim: drain timeout; ending %d open stepped episodes\n",
+                 episodes_->running());
+    service_->EndEpisodes();
+    episodes_->WaitIdle(absl::Seconds(5));
+  }
   rpc::DrainOptions drain;
-  drain.timeout = options_.drain_timeout;
+  drain.timeout = std::max(absl::ZeroDuration(), drain_end - absl::Now());
   drain.refuse_new_work = [this] { service_->BeginShutdown(); };
   drain.on_timeout = [this] {
     std::fprintf(stderr, "glean-sim: drain timeout; %d episodes still queued or running\n",

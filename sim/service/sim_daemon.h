@@ -25,6 +25,7 @@ struct SimDaemonOptions {
   std::string metrics_address = "127.0.0.1:9465";  // port 0: any free port
   int episode_threads = 0;                         // 0: the hardware threads
   int queue_capacity = 256;
+  int max_episodes = 16;  // stepped episodes open at once, each on its own thread
   absl::Duration drain_timeout = absl::Seconds(20);
   SimServiceOptions service;
   std::string version;
@@ -40,8 +41,9 @@ class SimDaemon {
   int grpc_port() const { return server_->port(); }
   int metrics_port() const { return metrics_endpoint_->port(); }
 
-  // Health turns NOT_SERVING, new requests get UNAVAILABLE, queued episodes run for up to the
-  // drain timeout; then the server stops. Idempotent.
+  // Health turns NOT_SERVING, new requests get UNAVAILABLE, queued and open episodes run for up
+  // to the drain timeout (open stepped episodes then end with UNAVAILABLE); then the server
+  // stops. Idempotent.
   void Shutdown();
 
  private:
@@ -50,6 +52,7 @@ class SimDaemon {
   const SimDaemonOptions options_;
   SimMetrics metrics_;
   std::unique_ptr<WorkQueue> queue_;
+  std::unique_ptr<WorkQueue> episodes_;
   std::unique_ptr<SimulatorService> service_;
   std::unique_ptr<rpc::MetricsEndpoint> metrics_endpoint_;
   std::unique_ptr<rpc::GrpcServer> server_;

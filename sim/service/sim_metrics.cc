@@ -16,7 +16,18 @@ SimMetrics::SimMetrics(const std::string& version)
       demonstrations_(rpc::AddCounter(*registry_, "glean_sim_demonstrations_total",
                                       "Demonstrations generated for GenerateDemonstrations")),
       queue_length_(rpc::AddGauge(*registry_, "glean_sim_queue_length",
-                                  "Requests waiting for an episode thread")) {
+                                  "Requests waiting for an episode thread")),
+      open_episodes_(rpc::AddGauge(*registry_, "glean_sim_episodes",
+                                   "Stepped episodes (RunEpisode streams) open now")),
+      stepped_episodes_(rpc::AddCounterFamily(*registry_, "glean_sim_stepped_episodes_total",
+                                              "Stepped episodes by outcome")),
+      step_duration_(rpc::AddHistogram(
+          *registry_, "glean_sim_step_duration_seconds",
+          "Wall time of one stepped-episode step, from its command to its frame, without pacing",
+          {0.0005, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.25})),
+      late_steps_(rpc::AddCounter(*registry_, "glean_sim_late_steps_total",
+                                  "Steps of paced (--real_time) episodes whose command came after "
+                                  "its frame's time")) {
   rpc::AddBuildInfo(*registry_, "glean_sim_build_info",
                     "Always 1; the labels say which glean-sim runs", version);
 }
@@ -32,5 +43,12 @@ void SimMetrics::EpisodeRan(double wall_s, double simulated_s) {
 
 void SimMetrics::DemonstrationsGenerated(int count) { demonstrations_.Increment(count); }
 void SimMetrics::SetQueueLength(int jobs) { queue_length_.Set(jobs); }
+void SimMetrics::SteppedEpisodeOpened() { open_episodes_.Increment(); }
+void SimMetrics::SteppedEpisodeEnded(const std::string& outcome) {
+  open_episodes_.Decrement();
+  stepped_episodes_.Add({{"outcome", outcome}}).Increment();
+}
+void SimMetrics::StepTook(double wall_s) { step_duration_.Observe(wall_s); }
+void SimMetrics::StepLate() { late_steps_.Increment(); }
 
 }  // namespace glean::sim

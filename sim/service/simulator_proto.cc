@@ -65,6 +65,53 @@ absl::StatusOr<FrameMatrix> PlanFromProto(const ArmModel& arm, const glean::v1::
   return plan;
 }
 
+std::vector<Perturbation> PerturbationsFromProto(
+    const google::protobuf::RepeatedPtrField<glean::v1::Perturbation>& proto) {
+  std::vector<Perturbation> out;
+  for (const glean::v1::Perturbation& p : proto) {
+    out.push_back(Perturbation{p.frame(), p.block(), p.dx_cm(), p.dy_cm()});
+  }
+  return out;
+}
+
+absl::StatusOr<Proprioception> CommandFromProto(
+    const ArmModel& arm, const google::protobuf::RepeatedField<double>& proto,
+    const std::string& field) {
+  const Eigen::Map<const Eigen::VectorXd> values(proto.data(), proto.size());
+  if (absl::Status valid = ValidateCommand(arm, values, field); !valid.ok()) return valid;
+  return Proprioception(values);
+}
+
+absl::StatusOr<EpisodeOptions> EpisodeStartFromProto(const ArmModel& arm,
+                                                     const glean::v1::EpisodeStart& p,
+                                                     const EpisodeOptions& defaults,
+                                                     Proprioception* first_command) {
+  EpisodeOptions o = defaults;
+  if (p.frames() != 0) o.frames = p.frames();
+  if (p.frame_duration_s() != 0) o.frame_duration_s = p.frame_duration_s();
+  o.record_frames = p.record_frames();
+  o.perturbations = PerturbationsFromProto(p.perturbations());
+  if (absl::Status valid = ValidateEpisodeOptions(o); !valid.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("start.", valid.message()));
+  }
+  if (p.first_command_size() == 0) {
+    *first_command = SteppedEpisode::HomeCommand(arm);
+  } else {
+    absl::StatusOr<Proprioception> c =
+        CommandFromProto(arm, p.first_command(), "start.first_command");
+    if (!c.ok()) return c.status();
+    *first_command = *c;
+  }
+  return o;
+}
+
+void ObservedFrameToProto(int frame, const Frame& values, double simulated_time_s,
+                          glean::v1::ObservedFrame* p) {
+  p->set_frame(frame);
+  for (int d = 0; d < kFrameDims; ++d) p->add_values(values(d));
+  p->set_simulated_time_s(simulated_time_s);
+}
+
 void FramesToProto(const FrameMatrix& frames, glean::v1::Trajectory* p) {
   p->set_steps(static_cast<int>(frames.rows()));
   for (int d = 0; d < kFrameDims; ++d) {
@@ -111,6 +158,15 @@ void ReportToProto(const EpisodeReport& r, glean::v1::EpisodeReport* p) {
     e->set_frame(f.frame);
     e->set_block(f.block);
     e->set_description(f.description);
+  }
+  for (const PerturbationRecord& rec : r.perturbations) {
+    glean::v1::PerturbationOutcome* o = p->add_perturbations();
+    o->mutable_perturbation()->set_frame(rec.frame);
+    o->mutable_perturbation()->set_block(rec.block);
+    o->mutable_perturbation()->set_dx_cm(rec.dx_cm);
+    o->mutable_perturbation()->set_dy_cm(rec.dy_cm);
+    o->set_applied(rec.applied);
+    o->set_not_applied_because(rec.not_applied_because);
   }
   if (r.frames.rows() > 0) FramesToProto(r.frames, p->mutable_frames());
   p->set_simulated_time_s(r.simulated_time_s);

@@ -3,6 +3,9 @@
 #ifndef GLEAN_SIM_SERVICE_SIMULATOR_PROTO_H_
 #define GLEAN_SIM_SERVICE_SIMULATOR_PROTO_H_
 
+#include <string>
+#include <vector>
+
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "glean/v1/simulator.pb.h"
@@ -11,6 +14,7 @@
 #include "sim/episode.h"
 #include "sim/report.h"
 #include "sim/scene.h"
+#include "sim/stepped_episode.h"
 
 namespace glean::sim {
 
@@ -24,6 +28,25 @@ void SceneToProto(const Scene& scene, glean::v1::Scene* proto);
 absl::StatusOr<FrameMatrix> PlanFromProto(const ArmModel& arm, const glean::v1::Trajectory& proto,
                                           const EpisodeOptions& options);
 
+// The perturbations of a request; their values are checked by ValidateEpisodeOptions.
+std::vector<Perturbation> PerturbationsFromProto(
+    const google::protobuf::RepeatedPtrField<glean::v1::Perturbation>& proto);
+
+// INVALID_ARGUMENT naming `field` ("step.command[3] (joint_3) = nan is not finite") unless there
+// are 8 values (dims 0-7) within the joint limits and the gripper's range.
+absl::StatusOr<Proprioception> CommandFromProto(
+    const ArmModel& arm, const google::protobuf::RepeatedField<double>& proto,
+    const std::string& field);
+
+// The options and first command of a stepped episode from its start message over `defaults`;
+// INVALID_ARGUMENT naming the field.
+absl::StatusOr<EpisodeOptions> EpisodeStartFromProto(const ArmModel& arm,
+                                                     const glean::v1::EpisodeStart& proto,
+                                                     const EpisodeOptions& defaults,
+                                                     Proprioception* first_command);
+
+void ObservedFrameToProto(int frame, const Frame& values, double simulated_time_s,
+                          glean::v1::ObservedFrame* proto);
 void FramesToProto(const FrameMatrix& frames, glean::v1::Trajectory* proto);
 void ReportToProto(const EpisodeReport& report, glean::v1::EpisodeReport* proto);
 void DescribeToProto(const ArmModel& arm, const EpisodeOptions& options,

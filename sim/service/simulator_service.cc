@@ -8,6 +8,7 @@
 #include "absl/time/clock.h"
 #include "rpc/status.h"
 #include "sim/sequence_generator.h"
+#include "sim/service/episode_stream.h"
 #include "sim/service/simulator_proto.h"
 
 namespace glean::sim {
@@ -57,8 +58,9 @@ class DemonstrationStream final : public grpc::ServerWriteReactor<glean::v1::Dem
 
 }  // namespace
 
-SimulatorService::SimulatorService(WorkQueue* queue, SimMetrics* metrics, SimServiceOptions options)
-    : queue_(queue), metrics_(metrics), options_(std::move(options)) {}
+SimulatorService::SimulatorService(WorkQueue* queue, WorkQueue* episodes, SimMetrics* metrics,
+                                   SimServiceOptions options)
+    : queue_(queue), episodes_(episodes), metrics_(metrics), options_(std::move(options)) {}
 
 grpc::ServerUnaryReactor* SimulatorService::Describe(grpc::CallbackServerContext* context,
                                                      const glean::v1::DescribeRequest*,
@@ -83,6 +85,8 @@ grpc::ServerUnaryReactor* SimulatorService::ExecutePlan(
   if (absl::Status valid = ValidateEpisodeOptions(options); !valid.ok()) {
     return reject(absl::InvalidArgumentError(absl::StrCat("frame_duration_s: ", valid.message())));
   }
+  options.perturbations = PerturbationsFromProto(request->perturbations());
+  if (absl::Status valid = ValidateEpisodeOptions(options); !valid.ok()) return reject(valid);
   absl::StatusOr<Scene> scene = SceneFromProto(request->scene());
   if (!scene.ok()) return reject(scene.status());
   absl::StatusOr<FrameMatrix> plan = PlanFromProto(arm_, request->plan(), options);
@@ -158,6 +162,30 @@ grpc::ServerWriteReactor<glean::v1::DemonstrationEvent>* SimulatorService::Gener
     stream->Finish(rpc::ToGrpcStatus(status));
   });
   if (!queued.ok()) stream->Finish(rpc::ToGrpcStatus(queued.status()));
+  return stream;
+}
+
+grpc::ServerBidiReactor<glean::v1::EpisodeRequest, glean::v1::EpisodeResponse>*
+SimulatorService::RunEpisode(grpc::CallbackServerContext*) {
+  EpisodeStreamConfig config;
+  config.arm = &arm_;
+  config.defaults = options_.demo.episode;
+  config.idle_timeout = options_.episode_idle_timeout;
+  config.real_time = options_.real_time;
+  config.metrics = metrics_;
+  config.end_now = &end_episodes_;
+  auto* stream = new EpisodeStream(std::move(config));
+  if (shutting_down_.load()) {
+    stream->Reject(absl::UnavailableError("glean-sim is shutting down"));
+    return stream;
+  }
+  absl::StatusOr<int> queued = episodes_->Submit([stream] { stream->Run(); });
+  if (!queued.ok()) {
+    stream->Reject(queued.status().code() == absl::StatusCode::kResourceExhausted
+                       ? absl::ResourceExhaustedError(absl::StrCat(
+                             "all ", episodes_->workers(), " episodes (--max_episodes) are open"))
+                       : queued.status());
+  }
   return stream;
 }
 

@@ -1,11 +1,14 @@
-// glean.v1.Simulator: the description, plan execution and streamed demonstrations. Reactors
-// only validate and schedule; episodes run on a WorkQueue whose threads the simulator owns.
+// glean.v1.Simulator: the description, plan execution, streamed demonstrations and stepped
+// episodes. Reactors only validate and schedule; episodes run on WorkQueues whose threads the
+// simulator owns (stepped episodes on a queue of their own, one thread each for the whole
+// stream).
 #ifndef GLEAN_SIM_SERVICE_SIMULATOR_SERVICE_H_
 #define GLEAN_SIM_SERVICE_SIMULATOR_SERVICE_H_
 
 #include <atomic>
 #include <cstdint>
 
+#include "absl/time/time.h"
 #include "base/work_queue.h"
 #include "glean/v1/simulator.grpc.pb.h"
 #include "sim/arm_model.h"
@@ -18,12 +21,16 @@ namespace glean::sim {
 struct SimServiceOptions {
   DemoOptions demo;               // demo.episode also sets how plans are executed
   int max_demonstrations = 5000;  // per GenerateDemonstrations request
+  absl::Duration episode_idle_timeout = absl::Seconds(30);  // RunEpisode: between two messages
+  bool real_time = false;  // RunEpisode: answer frame k no earlier than its time
 };
 
 // Thread-safe. Owned by glean-sim's main; the queue and the metrics must outlive it.
 class SimulatorService final : public glean::v1::Simulator::CallbackService {
  public:
-  SimulatorService(WorkQueue* queue, SimMetrics* metrics, SimServiceOptions options);
+  // `episodes` runs one RunEpisode stream per thread; no stream waits for one.
+  SimulatorService(WorkQueue* queue, WorkQueue* episodes, SimMetrics* metrics,
+                   SimServiceOptions options);
 
   grpc::ServerUnaryReactor* Describe(grpc::CallbackServerContext* context,
                                      const glean::v1::DescribeRequest* request,
@@ -34,16 +41,22 @@ class SimulatorService final : public glean::v1::Simulator::CallbackService {
   grpc::ServerWriteReactor<glean::v1::DemonstrationEvent>* GenerateDemonstrations(
       grpc::CallbackServerContext* context,
       const glean::v1::GenerateDemonstrationsRequest* request) override;
+  grpc::ServerBidiReactor<glean::v1::EpisodeRequest, glean::v1::EpisodeResponse>* RunEpisode(
+      grpc::CallbackServerContext* context) override;
 
   // From now on requests get UNAVAILABLE, and demonstration streams stop after the current one.
   void BeginShutdown() { shutting_down_.store(true); }
+  // Open RunEpisode streams end with UNAVAILABLE (the drain timeout is over).
+  void EndEpisodes() { end_episodes_.store(true); }
 
  private:
   const ArmModel arm_;
   WorkQueue* const queue_;
+  WorkQueue* const episodes_;
   SimMetrics* const metrics_;
   const SimServiceOptions options_;
   std::atomic<bool> shutting_down_{false};
+  std::atomic<bool> end_episodes_{false};
 };
 
 }  // namespace glean::sim
