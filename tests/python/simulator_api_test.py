@@ -6,6 +6,7 @@ prometheus_client's parser and linted by promtool."""
 import argparse
 import csv
 import os
+import queue
 import shutil
 import signal
 import subprocess
@@ -50,7 +51,8 @@ class SimulatorApiTest(unittest.TestCase):
         if 'grpc_port' not in ports:
             raise RuntimeError('glean-sim serve did not start; see ' + cls.log.name)
         cls.metrics_port = int(ports['metrics_port'])
-        cls.channel = grpc.insecure_channel('127.0.0.1:' + ports['grpc_port'])
+        cls.target = '127.0.0.1:' + ports['grpc_port']
+        cls.channel = grpc.insecure_channel(cls.target)
 
     @classmethod
     def tearDownClass(cls):
@@ -90,7 +92,9 @@ class SimulatorApiTest(unittest.TestCase):
         services = {s.name for s in responses[0].list_services_response.service}
         self.assertIn('glean.v1.Simulator', services)
 
-    def test_execute_a_demonstration_and_watch_the_metrics(self):
+    @staticmethod
+    def first_demonstration():
+        """The scene and plan of the first shipped test demonstration."""
         from glean.v1 import simulator_pb2, planner_pb2
         with open(os.path.join(ARGS.data, 'test.csv')) as f:
             rows = list(csv.reader(f))
@@ -106,6 +110,103 @@ class SimulatorApiTest(unittest.TestCase):
                                         y_cm=float(scene_row['disc%d_y_cm' % d])) for d in (0, 1)],
             task=simulator_pb2.Task(block=int(scene_row['task_block']),
                                     disc=int(scene_row['task_disc'])))
+        return scene, plan
+
+    def open_episode(self):
+        """A RunEpisode stream in lock step: returns (send, responses)."""
+        from glean.v1 import simulator_pb2
+        requests = queue.Queue()
+        call = self.channel.stream_stream(
+            '/glean.v1.Simulator/RunEpisode',
+            request_serializer=simulator_pb2.EpisodeRequest.SerializeToString,
+            response_deserializer=simulator_pb2.EpisodeResponse.FromString)
+        responses = call(iter(requests.get, None), timeout=60)
+        return requests.put, responses
+
+    def test_stepped_episode_matches_execute_plan(self):
+        from glean.v1 import simulator_pb2
+        scene, plan = self.first_demonstration()
+        whole = self.unary('/glean.v1.Simulator/ExecutePlan',
+                           simulator_pb2.ExecutePlanRequest(scene=scene, plan=plan,
+                                                            record_frames=True),
+                           simulator_pb2.EpisodeReport)
+        before, _ = self.samples()
+        send, responses = self.open_episode()
+        send(simulator_pb2.EpisodeRequest(start=simulator_pb2.EpisodeStart(
+            scene=scene, first_command=plan.values[0:8], record_frames=True)))
+        frame = next(responses).frame
+        self.assertEqual(frame.frame, 0)
+        self.assertEqual(list(frame.values), list(whole.frames.values[0:17]))
+        for k in range(1, plan.steps):
+            send(simulator_pb2.EpisodeRequest(step=simulator_pb2.EpisodeStep(
+                frame=k, command=plan.values[17 * k:17 * k + 8])))
+            frame = next(responses).frame
+            self.assertEqual(frame.frame, k)
+            self.assertEqual(list(frame.values), list(whole.frames.values[17 * k:17 * k + 17]))
+        send(simulator_pb2.EpisodeRequest(finish=simulator_pb2.EpisodeFinish()))
+        report = next(responses).report
+        send(None)  # half-close
+        self.assertEqual(list(responses), [])
+        whole.wall_time_s = report.wall_time_s = 0
+        self.assertEqual(report, whole)  # every field, bit for bit
+        after, _ = self.samples()
+        self.assertEqual(after[('glean_sim_episodes', ())], 0)
+        self.assertEqual(after[('glean_sim_step_duration_seconds_count', ())] -
+                         before.get(('glean_sim_step_duration_seconds_count', ()), 0), 79)
+        key = ('glean_sim_stepped_episodes_total', (('outcome', 'success'),))
+        self.assertEqual(after[key] - before.get(key, 0), 1)
+
+    def test_stepped_episode_refuses_a_step_after_finish(self):
+        import grpc
+        from glean.v1 import simulator_pb2
+        scene, plan = self.first_demonstration()
+        send, responses = self.open_episode()
+        send(simulator_pb2.EpisodeRequest(start=simulator_pb2.EpisodeStart(scene=scene)))
+        self.assertEqual(next(responses).frame.frame, 0)
+        send(simulator_pb2.EpisodeRequest(finish=simulator_pb2.EpisodeFinish()))
+        self.assertTrue(next(responses).HasField('report'))
+        send(simulator_pb2.EpisodeRequest(step=simulator_pb2.EpisodeStep(
+            frame=1, command=plan.values[17:25])))
+        with self.assertRaises(grpc.RpcError) as caught:
+            next(responses)
+        self.assertEqual(caught.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIn('a step after finish', caught.exception.details())
+        send(None)
+
+    def test_a_killed_client_process_frees_its_episode(self):
+        script = '\n'.join([
+            'import sys, time, grpc',
+            'sys.path.insert(0, %r)' % self.work,
+            'from glean.v1 import simulator_pb2 as s',
+            'ch = grpc.insecure_channel(%r)' % self.target,
+            'call = ch.stream_stream("/glean.v1.Simulator/RunEpisode",',
+            '    request_serializer=s.EpisodeRequest.SerializeToString,',
+            '    response_deserializer=s.EpisodeResponse.FromString)',
+            'def requests():',
+            '    yield s.EpisodeRequest(start=s.EpisodeStart(scene=s.Scene.FromString(%r)))'
+            % self.first_demonstration()[0].SerializeToString(),
+            '    time.sleep(600)',
+            'responses = call(requests(), timeout=600)',
+            'next(responses)',
+            'print("open", flush=True)',
+            'time.sleep(600)'])
+        child = subprocess.Popen([sys.executable, '-c', script], stdout=subprocess.PIPE)
+        try:
+            self.assertEqual(child.stdout.readline().strip(), b'open')
+            self.assertEqual(self.samples()[0][('glean_sim_episodes', ())], 1)
+        finally:
+            child.kill()
+            child.wait(timeout=30)
+            child.stdout.close()
+        for _ in range(500):
+            if self.samples()[0][('glean_sim_episodes', ())] == 0:
+                break
+            time.sleep(0.02)
+        self.assertEqual(self.samples()[0][('glean_sim_episodes', ())], 0)
+
+    def test_execute_a_demonstration_and_watch_the_metrics(self):
+        from glean.v1 import simulator_pb2
+        scene, plan = self.first_demonstration()
         before, _ = self.samples()
         report = self.unary('/glean.v1.Simulator/ExecutePlan',
                             simulator_pb2.ExecutePlanRequest(scene=scene, plan=plan),
