@@ -16,3 +16,14 @@ target_compile_definitions(glean-load-bench PRIVATE
   GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(glean-load-bench glean-server)
+
+# glean-sim-step-bench: stepped-episode step latency over loopback, unpaced and --real_time.
+if(TARGET glean_sim)
+  glean_executable(glean-sim-step-bench
+    SOURCES sim_step_bench.cc
+    LIBS glean::client glean::sim_tool glean::base absl::flags absl::flags_parse absl::time)
+  target_compile_definitions(glean-sim-step-bench PRIVATE
+    GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(glean-sim-step-bench glean-sim)
+endif()
