@@ -1,10 +1,12 @@
 #include "sim/stepped_episode.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "base/counter_rng.h"
 #include "gtest/gtest.h"
 #include "sim/arm_dataset.h"
 #include "sim/episode.h"
@@ -65,6 +67,31 @@ TEST_F(SteppedEpisodeTest, SteppingAPlanGivesExecutePlansReportAndFramesBitForBi
     EXPECT_TRUE(stepped_frames == whole->frames) << "sequence " << i;  // exact, every value
     EXPECT_TRUE(whole->success) << ReportToText(*whole);
   }
+}
+
+TEST_F(SteppedEpisodeTest, ANoisyPlanLikeAModelsStepsAsItExecutes) {
+  // A model's decoded plan is a demonstration with errors of a few degrees, not a scripted one.
+  const CounterRng rng(17, 3);
+  const ArmSequence& s = sequences_[2];
+  FrameMatrix plan = s.frames;
+  for (int k = 0; k < plan.rows(); ++k) {
+    for (int j = 0; j < kJoints; ++j) {
+      const double noise = 6 * rng.Uniform(k * kProprioDims + j) - 3;
+      plan(k, j) = std::clamp(plan(k, j) + noise, arm_.joint(j).min_deg, arm_.joint(j).max_deg);
+    }
+    const double noise = 10 * rng.Uniform(k * kProprioDims + kGripperDim) - 5;
+    plan(k, kGripperDim) = std::clamp(plan(k, kGripperDim) + noise, 0.0, 100.0);
+  }
+  EpisodeOptions o;
+  o.record_frames = true;
+  absl::StatusOr<EpisodeReport> whole = ExecutePlan(arm_, s.scene, plan, o);
+  ASSERT_TRUE(whole.ok()) << whole.status();
+  FrameMatrix stepped_frames;
+  absl::StatusOr<EpisodeReport> stepped = Step(s, plan, o, &stepped_frames);
+  ASSERT_TRUE(stepped.ok()) << stepped.status();
+  EXPECT_EQ(ReportToText(*whole), ReportToText(*stepped));
+  EXPECT_TRUE(stepped_frames == whole->frames);
+  EXPECT_NE(ReportToText(*whole), ReportToText(*ExecutePlan(arm_, s.scene, s.frames, o)));
 }
 
 TEST_F(SteppedEpisodeTest, AnUnrecordedEpisodeObservesTheSameFrames) {

@@ -31,7 +31,7 @@ echo "Dockerfile: COPY sources present"
 
 # Every binary the images start is a target of the build.
 for bin in glean-server glean-sim glean; do
-  grep -rqE "add_executable\($bin\b" --include=CMakeLists.txt . ||
+  grep -rqE "(add|glean)_executable\($bin\b" --include=CMakeLists.txt . ||
     { echo "Dockerfile: no CMake target builds '$bin'"; exit 1; }
 done
 echo "Dockerfile: binaries are build targets"
