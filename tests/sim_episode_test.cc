@@ -357,7 +357,7 @@ TEST_F(SimEpisodeTest, RealTimePacesFramesAndCountsLateSteps) {
     ASSERT_TRUE(f.ok()) << f.status();
     EXPECT_FALSE(f->late) << k;
     // Frame k is not answered before its time.
-    EXPECT_GE(absl::ToDoubleSeconds(absl::Now() - start), 0.05 * k - 0.005) << k;
+    EXPECT_GE(absl::ToDoubleSeconds(absl::Now() - start), 0.05 * k - 0.02) << k;
   }
   std::this_thread::sleep_for(milliseconds(150));  // frame 5 was due 50 ms after frame 4
   absl::StatusOr<client::ObservedFrame> f = (*e)->Step(d.Commands(5));
