@@ -6,7 +6,7 @@
 #include "bench/bench_models.h"
 #include "benchmark/benchmark.h"
 #include "models/closed_loop_trainer.h"
-#include "models/planner.h"
+#include "models/plan.h"
 
 namespace glean::models {
 namespace {
@@ -62,7 +62,7 @@ void PlanIterations(benchmark::State& st, ModelKind kind) {
       ClosedLoopInitialState(kind, spec, static_cast<int>(targets.size()), options));
   for (int i = 0; i < 5; ++i) trainer->RunEpoch();
   Model model;
-  model.kind = ModelKindName(kind);
+  model.kind = kind;
   model.spec = spec;
   const TrainingState& s = trainer->state();
   model.weights.assign(s.weights.data(), s.weights.data() + s.weights.size());

@@ -8,8 +8,8 @@
 #include "bench/bench_models.h"
 #include "benchmark/benchmark.h"
 #include "models/io/model_file.h"
-#include "models/planner.h"
-#include "models/trainer.h"
+#include "models/plan.h"
+#include "models/pvrnn_trainer.h"
 
 namespace glean::models {
 namespace {

@@ -16,7 +16,7 @@
 #include "absl/time/clock.h"
 #include "client/planner_client.h"
 #include "models/io/model_file.h"
-#include "models/planner.h"
+#include "models/plan.h"
 #include "tests/testing/daemon_process.h"
 
 ABSL_FLAG(int, clients, 8, "concurrent clients");

@@ -7,8 +7,8 @@
 #include "bench/bench_models.h"
 #include "benchmark/benchmark.h"
 #include "models/dataset.h"
+#include "models/pvrnn_trainer.h"
 #include "models/reference_specs.h"
-#include "models/trainer.h"
 
 namespace glean::models {
 namespace {
@@ -44,7 +44,7 @@ void RunEpochs(benchmark::State& st, const NetworkSpec& spec,
   options.threads = static_cast<int>(st.range(0));
   options.batch_shards = 2;
   auto trainer =
-      *Trainer::Create(spec, options, targets, InitialState(spec, targets.size(), options));
+      *PvrnnTrainer::Create(spec, options, targets, InitialState(spec, targets.size(), options));
   for (int i = 0; i < 20; ++i) trainer->RunEpoch();  // warm up
   for (auto _ : st) benchmark::DoNotOptimize(trainer->RunEpoch().reconstruction);
   const double flops = 3 * ForwardFlopsPerRowStep(spec) * spec.timesteps * targets.size();

@@ -59,12 +59,12 @@ absl::StatusOr<models::Model> LoadServedModel(const std::string& repository,
   const std::string path = absl::StrFormat("%s/%s/%d/model.pb", repository, m.name, m.version);
   absl::StatusOr<models::Model> model = models::ReadModelFile(path);
   if (!model.ok()) return model.status();
-  if (model->kind != m.kind ||
+  if (models::ModelKindName(model->kind) != m.kind ||
       (!m.dataset_digest.empty() && model->provenance.dataset_digest != m.dataset_digest)) {
     return absl::FailedPreconditionError(
-        absl::StrCat("model_repository: ", path, " (kind ", model->kind, ", data ",
-                     model->provenance.dataset_digest, ") is not the model served as ", m.name,
-                     " v", m.version, " (kind ", m.kind, ", data ", m.dataset_digest, ")"));
+        absl::StrCat("model_repository: ", path, " (kind ", models::ModelKindName(model->kind),
+                     ", data ", model->provenance.dataset_digest, ") is not the model served as ",
+                     m.name, " v", m.version, " (kind ", m.kind, ", data ", m.dataset_digest, ")"));
   }
   return model;
 }

@@ -16,7 +16,7 @@
 #include "models/dataset.h"
 #include "models/generator.h"
 #include "models/io/model_file.h"
-#include "models/planner.h"
+#include "models/plan.h"
 
 namespace glean::cli {
 namespace {

@@ -11,7 +11,7 @@
 #include "client/progress.h"
 #include "models/csv.h"
 #include "models/io/model_file.h"
-#include "models/planner.h"
+#include "models/plan.h"
 
 namespace glean::cli {
 namespace {

@@ -12,7 +12,6 @@
 #include "models/dataset.h"
 #include "models/io/model_file.h"
 #include "models/io/train_config.h"
-#include "models/trainer.h"
 #include "models/training.h"
 
 namespace glean::cli {
@@ -26,7 +25,7 @@ Model MakeModel(const models::TrainConfig& config, const models::Dataset& data,
                 double wall_time_s) {
   Model m;
   m.name = config.name;
-  m.kind = models::ModelKindName(config.kind);
+  m.kind = config.kind;
   m.spec = config.spec;
   m.weights.assign(state.weights.data(), state.weights.data() + state.weights.size());
   m.sequences = static_cast<int>(data.encoded.size());

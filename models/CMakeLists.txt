@@ -9,12 +9,16 @@ add_library(glean_models
   dataset.cc
   generator.cc
   look_ahead.cc
+  motor_inputs.cc
   network_spec.cc
   noise.cc
   npy.cc
-  planner.cc
+  plan.cc
+  plan_frames.cc
+  plan_loop.cc
   pvrnn_kernel.cc
-  trainer.cc
+  pvrnn_planner.cc
+  pvrnn_trainer.cc
   training.cc
 )
 add_library(glean::models ALIAS glean_models)
@@ -40,7 +44,7 @@ if(GLEAN_BUILD_TESTS)
     npy_test.cc
     pvrnn_golden_test.cc
     pvrnn_gradient_test.cc
-    trainer_test.cc
+    pvrnn_trainer_test.cc
   )
   target_link_libraries(models_test PRIVATE glean::models glean::warnings glean::native GTest::gtest_main)
   target_compile_definitions(models_test PRIVATE GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

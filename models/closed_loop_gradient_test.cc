@@ -10,7 +10,7 @@
 
 #include "gtest/gtest.h"
 #include "models/closed_loop_kernel.h"
-#include "models/closed_loop_planner.h"
+#include "models/motor_inputs.h"
 
 namespace glean::models {
 namespace {

@@ -4,29 +4,10 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
-#include "models/recurrent_product.h"
+#include "models/kernel_math.h"
 
 namespace glean::models {
 namespace {
-
-// The reference's llog(v) = ln(clip(v, 1e-4, 1e4)), on the reconstruction ratio and on the
-// variances inside the KL; TF's clip passes gradient only inside the range.
-constexpr double kClipLo = 1e-4;
-constexpr double kClipHi = 1e4;
-constexpr double kLogClipLo = -9.210340371976184;  // ln(1e-4)
-constexpr double kLogClipHi = 9.210340371976184;   // ln(1e4)
-
-template <typename A>
-auto InClipRange(const A& v) {
-  return ((v >= typename A::Scalar(kClipLo)) && (v <= typename A::Scalar(kClipHi)))
-      .template cast<typename A::Scalar>();
-}
-
-template <typename A>
-auto ClippedLog(const A& v) {
-  using S = typename A::Scalar;
-  return v.max(S(kClipLo)).min(S(kClipHi)).log();
-}
 
 // Bin q of every dim, rows q, Q + q, ..., of the columns [c0, c0 + n) of a [D*Q, cols] row-major
 // matrix, as a [D, n] array.
@@ -77,17 +58,6 @@ void AddLhsTransposedProduct32(const S* lhs, Eigen::Index lhs_stride, int C, int
   }
 }
 
-template <typename S>
-Eigen::Map<const MatR<S>> Tensor(const ClosedLoopLayout& layout, const S* flat, int slot) {
-  const TensorSlot& t = layout.slots()[slot];
-  return Eigen::Map<const MatR<S>>(flat + t.offset, t.rows, t.cols);
-}
-template <typename S>
-Eigen::Map<MatR<S>> Tensor(const ClosedLoopLayout& layout, S* flat, int slot) {
-  const TensorSlot& t = layout.slots()[slot];
-  return Eigen::Map<MatR<S>>(flat + t.offset, t.rows, t.cols);
-}
-
 }  // namespace
 
 int ClosedLoopSteps(ModelKind kind, const NetworkSpec& spec) {
@@ -97,6 +67,9 @@ int ClosedLoopSteps(ModelKind kind, const NetworkSpec& spec) {
 ClosedLoopLayout::ClosedLoopLayout(ModelKind kind, const NetworkSpec& spec) {
   assert(kind != ModelKind::kGlean);
   const int L = spec.num_layers();
+  auto Add = [this](std::string name, int rows, int cols) {
+    return tensors_.Add(std::move(name), rows, cols);
+  };
   w_in_ = Add("Win", spec.codec.channels(), spec.layers[0].neurons);
   b_in_ = Add("bin", 1, spec.layers[0].neurons);
   for (int l = 0; l < L; ++l) {
@@ -121,12 +94,6 @@ ClosedLoopLayout::ClosedLoopLayout(ModelKind kind, const NetworkSpec& spec) {
   b_out_ = Add("bout", 1, spec.codec.channels());
 }
 
-int ClosedLoopLayout::Add(std::string name, int rows, int cols) {
-  slots_.push_back({std::move(name), rows, cols, total_});
-  total_ += rows * cols;
-  return static_cast<int>(slots_.size()) - 1;
-}
-
 template <typename S>
 void ClosedLoopFused<S>::Compute(ModelKind kind, const NetworkSpec& spec,
                                  const ClosedLoopLayout& layout, const S* w) {
@@ -142,25 +109,25 @@ void ClosedLoopFused<S>::Compute(ModelKind kind, const NetworkSpec& spec,
   for (int l = 0; l < L; ++l) {
     const int off = spec.neuron_offset(l), n = spec.layers[l].neurons;
     const auto& ix = layout.layer(l);
-    const auto Wh = Tensor(layout, w, ix.Wh);
+    const auto Wh = WeightTensor(layout, w, ix.Wh);
     const S inv_tau_l = static_cast<S>(1.0 / spec.layers[l].tau);
-    forward.block(off, off, n, n).noalias() = Tensor(layout, w, ix.Wcl) * Wh;
-    RowVecX<S> bias = Tensor(layout, w, ix.bcl).row(0);
+    forward.block(off, off, n, n).noalias() = WeightTensor(layout, w, ix.Wcl) * Wh;
+    RowVecX<S> bias = WeightTensor(layout, w, ix.bcl).row(0);
     if (l == 0) {
-      bias += Tensor(layout, w, layout.bin()).row(0);
-      in_to_h.noalias() = Tensor(layout, w, layout.Win()) * Wh;
+      bias += WeightTensor(layout, w, layout.bin()).row(0);
+      in_to_h.noalias() = WeightTensor(layout, w, layout.Win()) * Wh;
       in_to_h *= inv_tau_l;
     }
     if (l + 1 < L) {
       const int up = spec.neuron_offset(l + 1), nu = spec.layers[l + 1].neurons;
-      forward.block(up, off, nu, n).noalias() = Tensor(layout, w, ix.Whl) * Wh;
-      bias += Tensor(layout, w, ix.bhl).row(0);
+      forward.block(up, off, nu, n).noalias() = WeightTensor(layout, w, ix.Whl) * Wh;
+      bias += WeightTensor(layout, w, ix.bhl).row(0);
     }
-    bias_to_h.segment(off, n) = (bias * Wh + Tensor(layout, w, ix.bh).row(0)) * inv_tau_l;
+    bias_to_h.segment(off, n) = (bias * Wh + WeightTensor(layout, w, ix.bh).row(0)) * inv_tau_l;
     if (si) {
-      z_to_u[l].noalias() = Tensor(layout, w, ix.Wz) * Wh;
+      z_to_u[l].noalias() = WeightTensor(layout, w, ix.Wz) * Wh;
       z_to_h[l] = z_to_u[l] * inv_tau_l;
-      bz_to_h[l] = (Tensor(layout, w, ix.bz).row(0) * Wh) * inv_tau_l;
+      bz_to_h[l] = (WeightTensor(layout, w, ix.bz).row(0) * Wh) * inv_tau_l;
     }
     inv_tau.segment(off, n).setConstant(inv_tau_l);
     decay.segment(off, n).setConstant(S(1) - inv_tau_l);
@@ -172,7 +139,7 @@ void ClosedLoopFused<S>::Compute(ModelKind kind, const NetworkSpec& spec,
     in_to_h32.setZero(C, 32);
     in_to_h32.leftCols(N1) = in_to_h;
     out_t32.setZero(C, 32);
-    out_t32.leftCols(N1) = Tensor(layout, w, layout.Wout()).transpose();
+    out_t32.leftCols(N1) = WeightTensor(layout, w, layout.Wout()).transpose();
   }
 }
 
@@ -223,8 +190,8 @@ void ClosedLoopKernel<S>::Forward(const S* w, const ClosedLoopFused<S>& fused,
   assert(in.given.rows() == C_ && in.given.cols() == steps_ * rows_);
   const int B = rows_;
   const bool feedback = (in.feedback.array() != S(0)).any();
-  const auto Wout = Tensor(layout_, w, layout_.Wout());
-  const auto bout = Tensor(layout_, w, layout_.bout());
+  const auto Wout = WeightTensor(layout_, w, layout_.Wout());
+  const auto bout = WeightTensor(layout_, w, layout_.bout());
 
   // The given inputs' part of h at every step, with the biases.
   h_.leftCols(N1_).noalias() = in.given.transpose() * fused.in_to_h;
@@ -334,8 +301,7 @@ void ClosedLoopKernel<S>::OutputLoss(const ClosedLoopInputs<S>& in, int r0, int 
     lr += lse;
     const auto weighted = Bins(in.weighted_target, q, Q, r0, n).rowwise() * fw;
     auto grad = Bins(go_, q, Q, r0, n);
-    grad = ((lr >= S(kLogClipLo)) && (lr <= S(kLogClipHi))).select(weighted, S(0));
-    rec += weighted * lr.max(S(kLogClipLo)).min(S(kLogClipHi));
+    AddClippedRatioTerm(lr, weighted, grad, rec);
     gsum += grad;
   }
   for (int q = 0; q < Q; ++q) {
@@ -351,7 +317,7 @@ void ClosedLoopKernel<S>::Backward(const S* w, const ClosedLoopFused<S>& fused,
                                    std::vector<MatR<S>>* a_grad) {
   const int B = rows_;
   const bool feedback = (in.feedback.array() != S(0)).any();
-  const auto Wout = Tensor(layout_, w, layout_.Wout());
+  const auto Wout = WeightTensor(layout_, w, layout_.Wout());
   // h_ becomes dL/dh, step by step from the last: the output (with what the fed-back output
   // contributes to the next input) and the recurrence.
   for (int s = steps_ - 1; s >= 0; --s) {
@@ -406,8 +372,9 @@ template <typename S>
 void ClosedLoopKernel<S>::AddWeightGradients(const S* w, const ClosedLoopInputs<S>& in, S* wg) {
   const int B = rows_, m = (steps_ - 1) * B;
   // The output layer, over every step at once.
-  Tensor(layout_, wg, layout_.Wout()).noalias() += d_.leftCols(N1_).transpose() * go_.transpose();
-  Tensor(layout_, wg, layout_.bout()) += go_.rowwise().sum().transpose();
+  WeightTensor(layout_, wg, layout_.Wout()).noalias() +=
+      d_.leftCols(N1_).transpose() * go_.transpose();
+  WeightTensor(layout_, wg, layout_.bout()) += go_.rowwise().sum().transpose();
   // u = s Wh + bh with s = X Win + [SI, step 0] z Wz + d_{s-1} Wcl + d^{l+1}_{s-1} Whl + biases:
   // every weight gradient follows from the products of the inputs with dU, summed over steps.
   xin_ = in.given;
@@ -424,40 +391,40 @@ void ClosedLoopKernel<S>::AddWeightGradients(const S* w, const ClosedLoopInputs<
     const int off = spec_.neuron_offset(l), n = spec_.layers[l].neurons;
     const auto& ix = layout_.layer(l);
     const auto du = h_.middleCols(off, n);
-    const auto Wh = Tensor(layout_, w, ix.Wh);
+    const auto Wh = WeightTensor(layout_, w, ix.Wh);
     const auto d_du = dd_.block(off, off, n, n);
     const RowVecX<S> b_du = du_sum.segment(off, n);
-    RowVecX<S> bias = Tensor(layout_, w, ix.bcl).row(0);
-    auto dWh = Tensor(layout_, wg, ix.Wh);
-    dWh.noalias() += Tensor(layout_, w, ix.Wcl).transpose() * d_du;
-    Tensor(layout_, wg, ix.Wcl).noalias() += d_du * Wh.transpose();
+    RowVecX<S> bias = WeightTensor(layout_, w, ix.bcl).row(0);
+    auto dWh = WeightTensor(layout_, wg, ix.Wh);
+    dWh.noalias() += WeightTensor(layout_, w, ix.Wcl).transpose() * d_du;
+    WeightTensor(layout_, wg, ix.Wcl).noalias() += d_du * Wh.transpose();
     const RowVecX<S> db = b_du * Wh.transpose();
-    Tensor(layout_, wg, ix.bcl) += db;
+    WeightTensor(layout_, wg, ix.bcl) += db;
     if (ix.Whl >= 0) {
       const int up = spec_.neuron_offset(l + 1), nu = spec_.layers[l + 1].neurons;
       const auto dup_du = dd_.block(up, off, nu, n);
-      dWh.noalias() += Tensor(layout_, w, ix.Whl).transpose() * dup_du;
-      Tensor(layout_, wg, ix.Whl).noalias() += dup_du * Wh.transpose();
-      Tensor(layout_, wg, ix.bhl) += db;
-      bias += Tensor(layout_, w, ix.bhl).row(0);
+      dWh.noalias() += WeightTensor(layout_, w, ix.Whl).transpose() * dup_du;
+      WeightTensor(layout_, wg, ix.Whl).noalias() += dup_du * Wh.transpose();
+      WeightTensor(layout_, wg, ix.bhl) += db;
+      bias += WeightTensor(layout_, w, ix.bhl).row(0);
     }
     if (l == 0) {
-      dWh.noalias() += Tensor(layout_, w, layout_.Win()).transpose() * x_du;
-      Tensor(layout_, wg, layout_.Win()).noalias() += x_du * Wh.transpose();
-      Tensor(layout_, wg, layout_.bin()) += db;
-      bias += Tensor(layout_, w, layout_.bin()).row(0);
+      dWh.noalias() += WeightTensor(layout_, w, layout_.Win()).transpose() * x_du;
+      WeightTensor(layout_, wg, layout_.Win()).noalias() += x_du * Wh.transpose();
+      WeightTensor(layout_, wg, layout_.bin()) += db;
+      bias += WeightTensor(layout_, w, layout_.bin()).row(0);
     }
     if (ix.Wz >= 0) {
       const auto du0 = du.topRows(B);
       const MatR<S> z_du = z_[l] * du0;  // [Z, n]
       const RowVecX<S> du0_sum = du0.colwise().sum();
-      dWh.noalias() += Tensor(layout_, w, ix.Wz).transpose() * z_du;
-      dWh.noalias() += Tensor(layout_, w, ix.bz).transpose() * du0_sum;
-      Tensor(layout_, wg, ix.Wz).noalias() += z_du * Wh.transpose();
-      Tensor(layout_, wg, ix.bz) += du0_sum * Wh.transpose();
+      dWh.noalias() += WeightTensor(layout_, w, ix.Wz).transpose() * z_du;
+      dWh.noalias() += WeightTensor(layout_, w, ix.bz).transpose() * du0_sum;
+      WeightTensor(layout_, wg, ix.Wz).noalias() += z_du * Wh.transpose();
+      WeightTensor(layout_, wg, ix.bz) += du0_sum * Wh.transpose();
     }
     dWh.noalias() += bias.transpose() * b_du;
-    Tensor(layout_, wg, ix.bh) += b_du;
+    WeightTensor(layout_, wg, ix.bh) += b_du;
   }
 }
 

@@ -9,7 +9,7 @@
 
 #include "gtest/gtest.h"
 #include "models/closed_loop_test_data.h"
-#include "models/planner.h"
+#include "models/plan.h"
 
 namespace glean::models {
 namespace {
@@ -36,7 +36,7 @@ struct Request {
   VecX<double> initial, goal;
 };
 Request RequestOf(const Model& m) {
-  const int index = m.kind == "fm" ? 9 : 13;
+  const int index = m.kind == ModelKind::kFm ? 9 : 13;
   const Trajectory t = SmallClosedLoopData(m.spec, 2 * kSequences - 1)[index];
   Request r;
   r.initial = t.row(0).transpose();
@@ -73,8 +73,8 @@ TEST_P(ClosedLoopPlannerTest, PlanningReducesThePlanLoss) {
   double mean = 0;
   for (double l : result->candidate_loss) mean += l / result->candidate_loss.size();
   std::printf("%s plan: best loss %.4f -> %.4f, mean %.4f -> %.4f, goal error %.2e -> %.2e\n",
-              m.kind.c_str(), reports.front().best_loss, result->loss, reports.front().mean_loss,
-              mean, reports.front().goal_error, result->goal_error);
+              ModelKindName(m.kind), reports.front().best_loss, result->loss,
+              reports.front().mean_loss, mean, reports.front().goal_error, result->goal_error);
   // Measured: fm best 1.63 -> 0.022, mean 1.64 -> 0.21; si best 0.25 -> 0.07, mean 0.98 -> 0.09.
   EXPECT_LT(result->loss, 0.5 * reports.front().best_loss);
   EXPECT_LT(mean, 0.5 * reports.front().mean_loss);
@@ -179,7 +179,7 @@ TEST_P(ClosedLoopPlannerTest, HeldFramesPullTheHeldDimsToTheInitialFrame) {
     return d;
   };
   std::printf("%s: follow's drift over frames 1-4 %.4f free, %.4f held; goal error %.2e, %.2e\n",
-              m.kind.c_str(), drift(free->plan), drift(held->plan), free->goal_error,
+              ModelKindName(m.kind), drift(free->plan), drift(held->plan), free->goal_error,
               held->goal_error);
   // Measured: fm 0.31 -> 0.06; si 0.29 -> 0.17 (its one latent also has the goal to meet).
   EXPECT_LT(drift(held->plan), 0.75 * drift(free->plan));

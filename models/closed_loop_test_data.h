@@ -62,7 +62,7 @@ inline std::vector<MatR<double>> EncodeAll(const NetworkSpec& spec,
 // dropout, the paper's closed-loop ratio 0.9).
 inline absl::StatusOr<Model> SmallTrainedModel(ModelKind kind, int sequences) {
   Model m;
-  m.kind = ModelKindName(kind);
+  m.kind = kind;
   m.spec = SmallClosedLoopSpec(kind);
   TrainOptions options;
   options.seed = 7;

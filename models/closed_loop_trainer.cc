@@ -9,13 +9,6 @@
 namespace glean::models {
 namespace {
 
-AdamOptions MakeAdamOptions(const TrainOptions& o) {
-  AdamOptions a;
-  a.learning_rate = o.learning_rate;
-  a.epsilon = o.adam_epsilon > 0 ? o.adam_epsilon : o.learning_rate / 10;
-  return a;
-}
-
 int AdaptationSize(ModelKind kind, const NetworkSpec& spec, int sequences) {
   if (kind != ModelKind::kSi) return 0;
   int n = 0;
@@ -29,21 +22,7 @@ TrainingState ClosedLoopInitialState(ModelKind kind, const NetworkSpec& spec, in
                                      const TrainOptions& options) {
   const ClosedLoopLayout layout(kind, spec);
   TrainingState state;
-  state.weights = VecX<float>::Zero(layout.total());
-  const CounterRng rng = NoiseStream(options.seed, NoisePurpose::kInit, 0);
-  uint64_t draw = 0;
-  for (const TensorSlot& t : layout.slots()) {
-    if (t.name[0] != 'W') continue;  // biases stay zero
-    // TF's glorot_normal: a normal truncated at 2 s_raw, s_raw = sqrt(2 / (in + out)) / 0.8796...
-    const double s_raw = std::sqrt(2.0 / (t.rows + t.cols)) / 0.87962566103423978;
-    for (int i = 0; i < t.size(); ++i) {
-      double v;
-      do {
-        v = NormalAt(rng, draw++);
-      } while (std::abs(v) > 2.0);
-      state.weights[t.offset + i] = static_cast<float>(v * s_raw);
-    }
-  }
+  state.weights = GlorotNormalWeights(layout.slots(), layout.total(), options.seed);
   if (kind == ModelKind::kSi) {
     for (const LayerSpec& l : spec.layers)
       state.a.push_back(MatR<float>::Zero(sequences, 2 * l.z_units));

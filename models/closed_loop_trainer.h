@@ -19,7 +19,7 @@
 #include "base/thread_pool.h"
 #include "models/closed_loop_kernel.h"
 #include "models/network_spec.h"
-#include "models/trainer.h"
+#include "models/training.h"
 
 namespace glean::models {
 

@@ -159,13 +159,11 @@ absl::StatusOr<Trajectory> PredictOneStepAhead(const Model& model, const Traject
         absl::StrCat("truth has shape [", truth.rows(), ", ", truth.cols(), "]; the model needs [",
                      spec.timesteps, ", ", spec.codec.raw_dims(), "]"));
   }
-  absl::StatusOr<ModelKind> kind = ParseModelKind(model.kind, "model kind");
-  if (!kind.ok()) return kind.status();
   absl::StatusOr<MatR<double>> enc = spec.codec.Encode(truth);
   if (!enc.ok()) return absl::InvalidArgumentError(absl::StrCat("truth: ", enc.status().message()));
-  Trajectory predicted = *kind == ModelKind::kGlean
+  Trajectory predicted = model.kind == ModelKind::kGlean
                              ? GleanLookAhead(model, *enc, options)
-                             : ClosedLoopLookAhead(model, *kind, *enc, options);
+                             : ClosedLoopLookAhead(model, model.kind, *enc, options);
   predicted.row(0) = truth.row(0);
   return predicted;
 }

@@ -33,7 +33,7 @@ struct Provenance {
 // Immutable once built; shared read-only between threads (e.g. as shared_ptr<const Model>).
 struct Model {
   std::string name;
-  std::string kind = "glean";  // "glean" (PV-RNN), "fm" or "si" (closed_loop_kernel.h)
+  ModelKind kind = ModelKind::kGlean;  // the file names it "glean", "fm" or "si"
   NetworkSpec spec;
   std::vector<float> weights;  // ParamLayout order (FM, SI: ClosedLoopLayout order)
   int sequences = 0;           // trained sequences

@@ -124,6 +124,9 @@ absl::Status NetworkSpec::Validate(ModelKind kind) const {
 
 ParamLayout::ParamLayout(const NetworkSpec& spec) {
   const int L = spec.num_layers();
+  auto Add = [this](std::string name, int rows, int cols) {
+    return tensors_.Add(std::move(name), rows, cols);
+  };
   for (int l = 0; l < L; ++l) {
     const int n = spec.layers[l].neurons, z = spec.layers[l].z_units;
     const std::string s = absl::StrCat(l + 1);
@@ -148,7 +151,7 @@ ParamLayout::ParamLayout(const NetworkSpec& spec) {
   b_out_ = Add("bout", 1, spec.codec.channels());
 }
 
-int ParamLayout::Add(std::string name, int rows, int cols) {
+int TensorSlots::Add(std::string name, int rows, int cols) {
   slots_.push_back({std::move(name), rows, cols, total_});
   total_ += rows * cols;
   return static_cast<int>(slots_.size()) - 1;

@@ -57,6 +57,20 @@ struct TensorSlot {
   int size() const { return rows * cols; }
 };
 
+// The tensors of a flat weight vector in the order they were added, each right after the one
+// before; what every layout is built from. A value type.
+class TensorSlots {
+ public:
+  // Appends a [rows, cols] tensor; returns its slot index.
+  int Add(std::string name, int rows, int cols);
+  const std::vector<TensorSlot>& slots() const { return slots_; }
+  int total() const { return total_; }
+
+ private:
+  std::vector<TensorSlot> slots_;
+  int total_ = 0;
+};
+
 // Where each weight tensor sits in the flat vector, in the reference order
 // (per layer: Wz bz Wcl bcl [Whl bhl] Wh bh Wpm bpm Wps bps; then Wout bout).
 class ParamLayout {
@@ -66,17 +80,16 @@ class ParamLayout {
   struct Layer {
     int Wz, bz, Wcl, bcl, Whl = -1, bhl = -1, Wh, bh, Wpm, bpm, Wps, bps;  // slot indices
   };
-  const std::vector<TensorSlot>& slots() const { return slots_; }
+  const std::vector<TensorSlot>& slots() const { return tensors_.slots(); }
   const Layer& layer(int l) const { return layers_[l]; }
   int Wout() const { return w_out_; }
   int bout() const { return b_out_; }
-  int total() const { return total_; }
+  int total() const { return tensors_.total(); }
 
  private:
-  int Add(std::string name, int rows, int cols);
-  std::vector<TensorSlot> slots_;
+  TensorSlots tensors_;
   std::vector<Layer> layers_;
-  int w_out_ = 0, b_out_ = 0, total_ = 0;
+  int w_out_ = 0, b_out_ = 0;
 };
 
 }  // namespace glean::models

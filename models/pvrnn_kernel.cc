@@ -3,15 +3,10 @@
 #include <cassert>
 #include <cmath>
 
+#include "models/kernel_math.h"
+
 namespace glean::models {
 namespace {
-
-// The reference clips with llog(v) = ln(clip(v, 1e-4, 1e4)) both the reconstruction ratio and
-// the variances inside the KL; TF's clip passes gradient only inside the range.
-constexpr double kClipLo = 1e-4;
-constexpr double kClipHi = 1e4;
-constexpr double kLogClipLo = -9.210340371976184;  // ln(1e-4)
-constexpr double kLogClipHi = 9.210340371976184;   // ln(1e4)
 
 // Runs of consecutive scored steps, as [first row, row count) ranges.
 template <typename F>
@@ -23,64 +18,6 @@ void ForScoredRanges(const std::vector<int>& steps, int rows_per_step, F&& f) {
     f(steps[i] * rows_per_step, static_cast<int>(j - i) * rows_per_step);
     i = j;
   }
-}
-
-// out[rows, NP] += lhs[rows, NP] * m[NP, NP], all row-major and contiguous, with a row of out
-// held in registers across the whole product; the per-step recurrent products are too small
-// for a general GEMM's packing to pay off.
-template <int NP, typename S>
-void AddProductFixed(const S* lhs, int rows, const S* m, S* out) {
-  using Row = Eigen::Matrix<S, 1, NP>;
-  const Eigen::Map<const Eigen::Matrix<S, NP, NP, Eigen::RowMajor>> mat(m);
-  int i = 0;
-  // Four rows at a time: independent accumulators hide the FMA latency. Every element is still
-  // summed over k in the same order, so the result does not depend on the blocking.
-  for (; i + 4 <= rows; i += 4) {
-    Eigen::Map<Row> o0(out + i * NP), o1(out + (i + 1) * NP), o2(out + (i + 2) * NP),
-        o3(out + (i + 3) * NP);
-    Row a0 = o0, a1 = o1, a2 = o2, a3 = o3;
-    const S* l = lhs + i * NP;
-    for (int k = 0; k < NP; ++k) {
-      const auto mk = mat.row(k);
-      a0.noalias() += l[k] * mk;
-      a1.noalias() += l[NP + k] * mk;
-      a2.noalias() += l[2 * NP + k] * mk;
-      a3.noalias() += l[3 * NP + k] * mk;
-    }
-    o0 = a0, o1 = a1, o2 = a2, o3 = a3;
-  }
-  for (; i < rows; ++i) {
-    Eigen::Map<Row> o(out + i * NP);
-    Row acc = o;
-    const S* l = lhs + i * NP;
-    for (int k = 0; k < NP; ++k) acc.noalias() += l[k] * mat.row(k);
-    o = acc;
-  }
-}
-
-// out += lhs * m for one step's rows of the stacked state.
-template <typename S, typename Out, typename Lhs>
-void AddRecurrentProduct(const Lhs& lhs, const MatR<S>& m, Out out) {
-  const int np = static_cast<int>(m.rows());
-  if (np == 32) {
-    AddProductFixed<32>(lhs.data(), static_cast<int>(lhs.rows()), m.data(), out.data());
-  } else if (np == 64) {
-    AddProductFixed<64>(lhs.data(), static_cast<int>(lhs.rows()), m.data(), out.data());
-  } else {
-    out.noalias() += lhs * m;
-  }
-}
-
-template <typename A>
-auto InClipRange(const A& v) {
-  return ((v >= typename A::Scalar(kClipLo)) && (v <= typename A::Scalar(kClipHi)))
-      .template cast<typename A::Scalar>();
-}
-
-template <typename A>
-auto ClippedLog(const A& v) {
-  using S = typename A::Scalar;
-  return v.max(S(kClipLo)).min(S(kClipHi)).log();
 }
 
 }  // namespace
@@ -185,7 +122,7 @@ void PvrnnKernel<S>::Forward(const S* w, const FusedWeights<S>& fused, const Sha
   for (int k = 0; k < T_; ++k) {
     auto hk = h_.middleRows(k * B, B);
     if (k > 0) {
-      AddRecurrentProduct<S>(d_.middleRows((k - 1) * B, B), fused.forward, hk);
+      AddStackedProduct<S>(d_.middleRows((k - 1) * B, B), fused.forward, hk);
       hk.array() += h_.middleRows((k - 1) * B, B).array().rowwise() * fused.decay.array();
     }
     d_.middleRows(k * B, B) = hk.array().tanh();
@@ -275,8 +212,7 @@ void PvrnnKernel<S>::OutputLoss(const S* w, const ShardInputs<S>& in, int r0, in
       log_ratio.row(q) += gmax;
       const auto lr = log_ratio.row(q);
       const auto weighted = target.row(q) * fw;
-      grad.row(q) = ((lr >= S(kLogClipLo)) && (lr <= S(kLogClipHi))).select(weighted, S(0));
-      rec += weighted * lr.max(S(kLogClipLo)).min(S(kLogClipHi));
+      AddClippedRatioTerm(lr, weighted, grad.row(q), rec);
       gsum += grad.row(q);
     }
     for (int q = 0; q < Q; ++q) grad.row(q) = x.row(q) * gsum - grad.row(q);
@@ -340,7 +276,7 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
   // dL/dd_k also gets dH_{k+1} diag(1/tau) M^T.
   for (int k = T_ - 1; k >= 0; --k) {
     auto gk = h_.middleRows(k * B, B);
-    if (k + 1 < T_) AddRecurrentProduct<S>(h_.middleRows((k + 1) * B, B), fused.backward, gk);
+    if (k + 1 < T_) AddStackedProduct<S>(h_.middleRows((k + 1) * B, B), fused.backward, gk);
     gk.array() *= S(1) - d_.middleRows(k * B, B).array().square();
     if (k + 1 < T_)
       gk.array() += h_.middleRows((k + 1) * B, B).array().rowwise() * fused.decay.array();

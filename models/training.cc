@@ -1,10 +1,45 @@
 #include "models/training.h"
 
+#include <cmath>
 #include <utility>
 
 #include "models/closed_loop_trainer.h"
+#include "models/noise.h"
+#include "models/pvrnn_trainer.h"
 
 namespace glean::models {
+
+double EpochLoss::total() const {
+  double t = reconstruction;
+  for (double c : complexity) t += c;
+  return t;
+}
+
+AdamOptions MakeAdamOptions(const TrainOptions& o) {
+  AdamOptions a;
+  a.learning_rate = o.learning_rate;
+  a.epsilon = o.adam_epsilon > 0 ? o.adam_epsilon : o.learning_rate / 10;
+  return a;
+}
+
+VecX<float> GlorotNormalWeights(const std::vector<TensorSlot>& slots, int total, uint64_t seed) {
+  VecX<float> weights = VecX<float>::Zero(total);
+  const CounterRng rng = NoiseStream(seed, NoisePurpose::kInit, 0);
+  uint64_t draw = 0;
+  for (const TensorSlot& t : slots) {
+    if (t.name[0] != 'W') continue;  // biases stay zero
+    // TF's glorot_normal: a normal truncated at 2 s_raw, s_raw = sqrt(2 / (in + out)) / 0.8796...
+    const double s_raw = std::sqrt(2.0 / (t.rows + t.cols)) / 0.87962566103423978;
+    for (int i = 0; i < t.size(); ++i) {
+      double v;
+      do {
+        v = NormalAt(rng, draw++);
+      } while (std::abs(v) > 2.0);
+      weights[t.offset + i] = static_cast<float>(v * s_raw);
+    }
+  }
+  return weights;
+}
 
 TrainingState InitialStateFor(ModelKind kind, const NetworkSpec& spec, int sequences,
                               const TrainOptions& options) {
@@ -16,7 +51,7 @@ absl::StatusOr<std::unique_ptr<EpochTrainer>> CreateTrainer(
     ModelKind kind, const NetworkSpec& spec, const TrainOptions& options,
     const std::vector<MatR<double>>& targets, TrainingState state) {
   if (kind == ModelKind::kGlean) {
-    auto t = Trainer::Create(spec, options, targets, std::move(state));
+    auto t = PvrnnTrainer::Create(spec, options, targets, std::move(state));
     if (!t.ok()) return t.status();
     return std::unique_ptr<EpochTrainer>(*std::move(t));
   }

@@ -84,8 +84,9 @@ void PlanCall::Run(const std::function<void(double)>& started,
     if (absl::Now() >= deadline_) RequestStop(StopReason::kDeadline);
     return stop_requested();
   };
-  absl::StatusOr<models::PlanResult> result = models::Plan(
-      *model_.model, inputs_.initial, inputs_.goal, inputs_.options, progress, cancelled);
+  absl::StatusOr<models::PlanResult> result =
+      models::Plan(*model_.model, inputs_.initial, inputs_.goal, inputs_.options, inputs_.limits,
+                   progress, cancelled);
   outcome.planning_s = absl::ToDoubleSeconds(absl::Now() - start);
   if (result.ok()) {
     outcome.iterations = result->iterations;

@@ -32,7 +32,7 @@ struct DaemonOptions {
   int queue_capacity = 64;
   absl::Duration poll_interval = absl::Seconds(10);  // 0: no polling
   absl::Duration drain_timeout = absl::Seconds(30);
-  PlanLimits limits;
+  models::PlanLimits limits;
   std::string version;
 };
 

@@ -38,17 +38,22 @@ absl::Status OutOfRange(const std::string& field, double value, const std::strin
   return absl::InvalidArgumentError(absl::StrCat(field, " = ", value, "; need ", limit));
 }
 
-glean::v1::ModelKind KindOf(const std::string& kind) {
-  if (kind == "glean") return glean::v1::MODEL_KIND_GLEAN;
-  if (kind == "fm") return glean::v1::MODEL_KIND_FM;
-  if (kind == "si") return glean::v1::MODEL_KIND_SI;
+glean::v1::ModelKind KindOf(models::ModelKind kind) {
+  switch (kind) {
+    case models::ModelKind::kGlean:
+      return glean::v1::MODEL_KIND_GLEAN;
+    case models::ModelKind::kFm:
+      return glean::v1::MODEL_KIND_FM;
+    case models::ModelKind::kSi:
+      return glean::v1::MODEL_KIND_SI;
+  }
   return glean::v1::MODEL_KIND_UNSPECIFIED;
 }
 
 }  // namespace
 
 absl::Status ValidatePlanRequest(const glean::v1::PlanRequest& request, const models::Model& model,
-                                 const PlanLimits& limits, PlanInputs* inputs) {
+                                 const models::PlanLimits& limits, PlanInputs* inputs) {
   const models::NetworkSpec& spec = model.spec;
   const int D = spec.codec.raw_dims();
   std::vector<int> all_dims(D);
@@ -69,22 +74,6 @@ absl::Status ValidatePlanRequest(const glean::v1::PlanRequest& request, const mo
   if (o.iterations() != 0) p.iterations = o.iterations();
   if (o.rate() != 0) p.rate = o.rate();
   if (o.candidates() != 0) p.candidates = o.candidates();
-  if (p.iterations < 1 || p.iterations > limits.max_iterations) {
-    return OutOfRange("options.iterations", p.iterations,
-                      absl::StrCat("1..", limits.max_iterations, " (0: the model's default)"));
-  }
-  if (!(p.rate > 0 && p.rate <= limits.max_rate)) {
-    return OutOfRange("options.rate", p.rate,
-                      absl::StrCat("(0, ", limits.max_rate, "] (0: the model's default)"));
-  }
-  if (p.candidates < 1 || p.candidates > limits.max_candidates) {
-    return OutOfRange("options.candidates", p.candidates,
-                      absl::StrCat("1..", limits.max_candidates, " (0: the model's default)"));
-  }
-  if (o.progress_interval() < 0 || o.progress_interval() > p.iterations) {
-    return OutOfRange("options.progress_interval", o.progress_interval(),
-                      absl::StrCat("0..", p.iterations, " (the iterations; 0: 10)"));
-  }
   p.progress_interval = o.progress_interval() == 0 ? 10 : o.progress_interval();
   p.seed = o.seed();
   p.all_candidates = o.return_all_candidates();
@@ -92,10 +81,15 @@ absl::Status ValidatePlanRequest(const glean::v1::PlanRequest& request, const mo
   p.batch_shards = std::min(p.batch_shards, p.candidates);
   p.hold_frames = o.hold_frames();
   p.hold_dims.assign(o.hold_dims().begin(), o.hold_dims().end());
-  if (absl::Status s = models::CheckHoldOptions(p, spec.timesteps, D); !s.ok()) {
+  if (absl::Status s = models::CheckPlanOptions(p, limits, spec.timesteps, D); !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("options.", s.message()));
   }
-  inputs->include_best_plan = o.include_best_plan();
+  // 0 asks for the default; the models' check knows only the value it was given.
+  if (o.progress_interval() < 0 || o.progress_interval() > p.iterations) {
+    return OutOfRange("options.progress_interval", o.progress_interval(),
+                      absl::StrCat("0..", p.iterations, " (the iterations; 0: 10)"));
+  }
+  inputs->limits = limits;
   return absl::OkStatus();
 }
 

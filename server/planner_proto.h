@@ -10,30 +10,24 @@
 #include "absl/status/status.h"
 #include "glean/v1/planner.pb.h"
 #include "grpcpp/support/status.h"
-#include "models/planner.h"
+#include "models/plan.h"
 #include "server/model_repository.h"
 
 namespace glean::server {
-
-// What a request may ask for; the server's flags set these.
-struct PlanLimits {
-  int max_iterations = 20000;
-  int max_candidates = 1024;
-  double max_rate = 1.0;
-};
 
 // A validated plan request in the planner's terms.
 struct PlanInputs {
   models::VecX<double> initial;
   models::VecX<double> goal;
   models::PlanOptions options;
-  bool include_best_plan = false;
+  models::PlanLimits limits;  // what the options were checked against
 };
 
 // Checks every field against the model and the limits: frame sizes, finiteness, the codec range
-// of each dim, and the options. INVALID_ARGUMENT names the field, the value and the limit.
+// of each dim, and the options (models::CheckPlanOptions with `limits`, the server's flags).
+// INVALID_ARGUMENT names the field, the value and the limit.
 absl::Status ValidatePlanRequest(const glean::v1::PlanRequest& request, const models::Model& model,
-                                 const PlanLimits& limits, PlanInputs* inputs);
+                                 const models::PlanLimits& limits, PlanInputs* inputs);
 
 void ModelInfoToProto(const ServedModel& served, const std::vector<int64_t>& versions,
                       glean::v1::ModelInfo* info);

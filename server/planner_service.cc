@@ -44,7 +44,8 @@ void LogPlan(const std::string& plan_id, const std::string& model, int64_t versi
 }
 
 PlannerService::PlannerService(ModelRepository* repository, WorkQueue* scheduler,
-                               ServerMetrics* metrics, PlanLimits limits, int threads_per_plan)
+                               ServerMetrics* metrics, models::PlanLimits limits,
+                               int threads_per_plan)
     : repository_(repository),
       scheduler_(scheduler),
       metrics_(metrics),

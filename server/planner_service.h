@@ -25,7 +25,7 @@ class PlannerService final : public glean::v1::Planner::CallbackService {
  public:
   // Each plan runs on `threads_per_plan` threads; results do not depend on it.
   PlannerService(ModelRepository* repository, WorkQueue* scheduler, ServerMetrics* metrics,
-                 PlanLimits limits, int threads_per_plan);
+                 models::PlanLimits limits, int threads_per_plan);
 
   grpc::ServerUnaryReactor* ListModels(grpc::CallbackServerContext* context,
                                        const glean::v1::ListModelsRequest* request,
@@ -53,7 +53,7 @@ class PlannerService final : public glean::v1::Planner::CallbackService {
   ModelRepository* const repository_;
   WorkQueue* const scheduler_;
   ServerMetrics* const metrics_;
-  const PlanLimits limits_;
+  const models::PlanLimits limits_;
   const int threads_per_plan_;
   const std::string id_prefix_;  // differs between server starts
   std::atomic<bool> shutting_down_{false};

@@ -1,5 +1,3 @@
-#include "models/planner.h"
-
 #include <algorithm>
 #include <cmath>
 
@@ -8,6 +6,7 @@
 #include "models/csv.h"
 #include "models/dataset.h"
 #include "models/io/model_file.h"
+#include "models/plan.h"
 
 namespace glean::models {
 namespace {

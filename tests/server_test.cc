@@ -24,7 +24,7 @@
 #include "gtest/gtest.h"
 #include "models/dataset.h"
 #include "models/io/model_file.h"
-#include "models/planner.h"
+#include "models/plan.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
 

@@ -65,9 +65,9 @@ std::vector<int64_t> AdaptationShape(ModelKind kind, const NetworkSpec& spec, in
 void ModelToProto(const Model& m, glean::v1::Model* p) {
   p->set_format(kFormat);
   p->set_name(m.name);
-  p->set_kind(m.kind);
+  p->set_kind(ModelKindName(m.kind));
   SpecToProto(m.spec, p->mutable_architecture());
-  const ModelKind kind = ParseModelKind(m.kind, "kind").value_or(ModelKind::kGlean);
+  const ModelKind kind = m.kind;
   for (const TensorSlot& s : WeightSlots(kind, m.spec)) {
     std::vector<int64_t> shape = s.rows == 1 && s.name[0] == 'b'
                                      ? std::vector<int64_t>{s.cols}
@@ -90,9 +90,9 @@ absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
   }
   Model m;
   m.name = p.name();
-  m.kind = p.kind();
-  auto kind = ParseModelKind(m.kind, "kind");
-  if (!kind.ok()) return Corrupt(absl::StrCat("kind '", m.kind, "' is not supported"));
+  auto kind = ParseModelKind(p.kind(), "kind");
+  if (!kind.ok()) return Corrupt(absl::StrCat("kind '", p.kind(), "' is not supported"));
+  m.kind = *kind;
   auto spec = SpecFromProto(p.architecture(), *kind);
   if (!spec.ok()) return Corrupt(spec.status().message());
   m.spec = *std::move(spec);
@@ -198,8 +198,7 @@ absl::StatusOr<Checkpoint> ParseCheckpoint(absl::string_view bytes) {
   Checkpoint c;
   ASSIGN_OR_RETURN(c.model, ModelFromProto(p.model()));
   TrainOptions options;  // only the shapes matter here; the Adam options come from the config
-  c.state = InitialStateFor(ParseModelKind(c.model.kind, "kind").value_or(ModelKind::kGlean),
-                            c.model.spec, c.model.sequences, options);
+  c.state = InitialStateFor(c.model.kind, c.model.spec, c.model.sequences, options);
   c.state.epoch = p.epoch();
   if (c.state.epoch < 0)
     return absl::DataLossError(absl::StrCat("checkpoint: epoch ", c.state.epoch));

@@ -6,8 +6,8 @@
 #include "gtest/gtest.h"
 #include "models/closed_loop_test_data.h"
 #include "models/closed_loop_trainer.h"
+#include "models/pvrnn_trainer.h"
 #include "models/reference_specs.h"
-#include "models/trainer.h"
 
 namespace glean::models {
 namespace {
@@ -104,7 +104,7 @@ TEST(ModelFileTest, RejectsInconsistentFiles) {
 Model SmallClosedLoopModel(ModelKind kind) {
   Model m;
   m.name = std::string("small_") + ModelKindName(kind);
-  m.kind = ModelKindName(kind);
+  m.kind = kind;
   m.spec = SmallClosedLoopSpec(kind);
   m.sequences = 5;
   TrainOptions options;
@@ -182,7 +182,7 @@ TEST(CheckpointTest, RoundTripsAnSiCheckpoint) {
   s.a_adam.Step(a_flat.data(), g.data());
   auto back = ParseCheckpoint(SerializeCheckpoint(m, s));
   ASSERT_TRUE(back.ok()) << back.status();
-  EXPECT_EQ(back->model.kind, "si");
+  EXPECT_EQ(back->model.kind, ModelKind::kSi);
   EXPECT_EQ(back->state.epoch, 3);
   EXPECT_EQ(back->state.a_adam.step(), 1);
   EXPECT_EQ(back->state.a_adam.m(), s.a_adam.m());

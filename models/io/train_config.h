@@ -8,7 +8,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "models/model.h"
-#include "models/trainer.h"
+#include "models/training.h"
 
 namespace glean::models {
 

@@ -1,14 +1,16 @@
-// GLean plan generation (pvrnn-reference.md sec. 5): with every weight frozen, infer the
-// adaptation variables A of K candidate plans that maximise the estimated lower bound on the
-// initial frame and the goal, then decode the best candidate's whole sequence. Models of the
-// baseline kinds FM and SI plan through the same entry point (closed_loop_planner.h).
-#ifndef GLEAN_MODELS_PLANNER_H_
-#define GLEAN_MODELS_PLANNER_H_
+// The planning API: plan generation for a model of any kind. GLean (pvrnn-reference.md sec. 5):
+// with every weight frozen, infer the adaptation variables A of K candidate plans that maximise
+// the estimated lower bound on the initial frame and the goal, then decode the best candidate's
+// whole sequence. The baseline kinds FM and SI plan through the same entry point with their own
+// plan variables (closed_loop_planner.h); all kinds run on one loop (plan_loop.h).
+#ifndef GLEAN_MODELS_PLAN_H_
+#define GLEAN_MODELS_PLAN_H_
 
 #include <cstdint>
 #include <functional>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "models/eigen_types.h"
 #include "models/model.h"
@@ -17,7 +19,7 @@ namespace glean::models {
 
 struct PlanOptions {
   int iterations = 500;
-  double rate = 0.05;  // Adam learning rate for A; epsilon is rate / 10
+  double rate = 0.05;  // Adam learning rate for the plan variables; epsilon is rate / 10
   int candidates = 60;
   uint64_t seed = 0;
   int progress_interval = 10;   // iterations between progress reports (and cancellation checks)
@@ -31,9 +33,22 @@ struct PlanOptions {
   std::vector<int> hold_dims;
 };
 
-// hold_frames in 0..T-2 and, when it is not 0, distinct hold_dims in 0..D-1. Errors name the
-// field and the value.
-absl::Status CheckHoldOptions(const PlanOptions& options, int timesteps, int dims);
+// What a plan may ask for. The defaults are what a service can expose to any caller: a plan at
+// the limits (20000 iterations of 1024 arm candidates) takes minutes and a few hundred MB, not
+// more, while the paper's plans (1000 x 120) and every local run and experiment fit well inside.
+// A rate above 1 only makes Adam's steps on A jump across the prior. glean-server's flags set
+// these.
+struct PlanLimits {
+  int max_iterations = 20000;
+  int max_candidates = 1024;
+  double max_rate = 1.0;
+};
+
+// The options against the limits and the model's T steps and D dims: iterations, rate,
+// candidates, progress_interval, batch_shards, hold_frames and hold_dims. The error names the
+// field, the value and the range.
+absl::Status CheckPlanOptions(const PlanOptions& options, const PlanLimits& limits, int timesteps,
+                              int dims);
 
 // The options a model carries (PlanDefaults) as PlanOptions.
 PlanOptions DefaultPlanOptions(const Model& model);
@@ -68,9 +83,16 @@ struct PlanResult {
 };
 
 // `initial`: the first frame, all D dims, raw. `goal`: the goal's raw values for the model's goal
-// dims (all D when it has none), in that order. Dispatches on model.kind ("glean", "fm", "si");
-// for FM the KLD and complexity fields are 0. Errors name the field and the value; a plan that
-// misses its goal is a result, not an error.
+// dims (all D when it has none), in that order. Dispatches on model.kind; for FM the KLD and
+// complexity fields are 0. Errors name the field and the value (the options as
+// CheckPlanOptions with `limits`); a plan that misses its goal is a result, not an error.
+absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
+                                const VecX<double>& goal, const PlanOptions& options,
+                                const PlanLimits& limits,
+                                const PlanProgressCallback& progress = nullptr,
+                                const PlanCancelled& cancelled = nullptr);
+
+// The same with the default PlanLimits.
 absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
                                 const VecX<double>& goal, const PlanOptions& options,
                                 const PlanProgressCallback& progress = nullptr,
@@ -78,4 +100,4 @@ absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
 
 }  // namespace glean::models
 
-#endif  // GLEAN_MODELS_PLANNER_H_
+#endif  // GLEAN_MODELS_PLAN_H_

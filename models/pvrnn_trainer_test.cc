@@ -1,4 +1,4 @@
-#include "models/trainer.h"
+#include "models/pvrnn_trainer.h"
 
 #include <chrono>
 #include <cstdio>
@@ -17,9 +17,10 @@ std::vector<MatR<double>> TrainingTargets(const NetworkSpec& spec) {
   return data->encoded;
 }
 
-std::unique_ptr<Trainer> MakeTrainer(const NetworkSpec& spec, const TrainOptions& options,
-                                     const std::vector<MatR<double>>& targets) {
-  auto t = Trainer::Create(spec, options, targets, InitialState(spec, targets.size(), options));
+std::unique_ptr<PvrnnTrainer> MakeTrainer(const NetworkSpec& spec, const TrainOptions& options,
+                                          const std::vector<MatR<double>>& targets) {
+  auto t =
+      PvrnnTrainer::Create(spec, options, targets, InitialState(spec, targets.size(), options));
   EXPECT_TRUE(t.ok()) << t.status();
   return *std::move(t);
 }
@@ -87,7 +88,7 @@ TEST(TrainerTest, ContinuingFromAStateIsBitIdentical) {
   for (int e = 0; e < 30; ++e) whole->RunEpoch();
   auto first = MakeTrainer(spec, options, targets);
   for (int e = 0; e < 15; ++e) first->RunEpoch();
-  auto second = Trainer::Create(spec, options, targets, first->state());
+  auto second = PvrnnTrainer::Create(spec, options, targets, first->state());
   ASSERT_TRUE(second.ok());
   for (int e = 0; e < 15; ++e) (*second)->RunEpoch();
   EXPECT_TRUE(SameState(whole->state(), (*second)->state()));
@@ -115,7 +116,7 @@ TEST(TrainerTest, InitialFrameWeightScalesOnlyTheFirstFrameInTraining) {
 
   TrainOptions bad;
   bad.initial_frame_weight = -1;
-  auto t = Trainer::Create(spec, bad, targets, InitialState(spec, 60, bad));
+  auto t = PvrnnTrainer::Create(spec, bad, targets, InitialState(spec, 60, bad));
   EXPECT_NE(t.status().message().find("initial_frame_weight = -1"), std::string::npos)
       << t.status();
 }
@@ -125,10 +126,10 @@ TEST(TrainerTest, RejectsAStateThatDoesNotFit) {
   const auto targets = TrainingTargets(spec);
   TrainOptions options;
   TrainingState state = InitialState(spec, 59, options);
-  auto t = Trainer::Create(spec, options, targets, state);
+  auto t = PvrnnTrainer::Create(spec, options, targets, state);
   EXPECT_EQ(t.status().code(), absl::StatusCode::kInvalidArgument);
   options.batch_shards = 0;
-  t = Trainer::Create(spec, options, targets, InitialState(spec, 60, options));
+  t = PvrnnTrainer::Create(spec, options, targets, InitialState(spec, 60, options));
   EXPECT_NE(t.status().message().find("batch_shards"), std::string::npos);
 }
 

@@ -1,4 +1,4 @@
-#include "models/trainer.h"
+#include "models/pvrnn_trainer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,39 +15,12 @@ int AdaptationSize(const NetworkSpec& spec, int sequences) {
   return n;
 }
 
-AdamOptions MakeAdamOptions(const TrainOptions& o) {
-  AdamOptions a;
-  a.learning_rate = o.learning_rate;
-  a.epsilon = o.adam_epsilon > 0 ? o.adam_epsilon : o.learning_rate / 10;
-  return a;
-}
-
 }  // namespace
-
-double EpochLoss::total() const {
-  double t = reconstruction;
-  for (double c : complexity) t += c;
-  return t;
-}
 
 TrainingState InitialState(const NetworkSpec& spec, int sequences, const TrainOptions& options) {
   const ParamLayout layout(spec);
   TrainingState state;
-  state.weights = VecX<float>::Zero(layout.total());
-  const CounterRng rng = NoiseStream(options.seed, NoisePurpose::kInit, 0);
-  uint64_t draw = 0;
-  for (const TensorSlot& t : layout.slots()) {
-    if (t.name[0] != 'W') continue;  // biases stay zero
-    // TF's glorot_normal: a normal truncated at 2 s_raw, s_raw = sqrt(2 / (in + out)) / 0.8796...
-    const double s_raw = std::sqrt(2.0 / (t.rows + t.cols)) / 0.87962566103423978;
-    for (int i = 0; i < t.size(); ++i) {
-      double v;
-      do {
-        v = NormalAt(rng, draw++);
-      } while (std::abs(v) > 2.0);
-      state.weights[t.offset + i] = static_cast<float>(v * s_raw);
-    }
-  }
+  state.weights = GlorotNormalWeights(layout.slots(), layout.total(), options.seed);
   for (const LayerSpec& l : spec.layers) {
     state.a.push_back(MatR<float>::Zero(spec.timesteps * sequences, 2 * l.z_units));
   }
@@ -57,18 +30,17 @@ TrainingState InitialState(const NetworkSpec& spec, int sequences, const TrainOp
   return state;
 }
 
-Trainer::Trainer(const NetworkSpec& spec, const TrainOptions& options, TrainingState state,
-                 int sequences)
+PvrnnTrainer::PvrnnTrainer(const NetworkSpec& spec, const TrainOptions& options,
+                           TrainingState state, int sequences)
     : spec_(spec),
       layout_(spec_),
       options_(options),
       state_(std::move(state)),
       sequences_(sequences) {}
 
-absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec,
-                                                         const TrainOptions& options,
-                                                         const std::vector<MatR<double>>& targets,
-                                                         TrainingState state) {
+absl::StatusOr<std::unique_ptr<PvrnnTrainer>> PvrnnTrainer::Create(
+    const NetworkSpec& spec, const TrainOptions& options, const std::vector<MatR<double>>& targets,
+    TrainingState state) {
   if (absl::Status s = spec.Validate(); !s.ok()) return s;
   const int S = static_cast<int>(targets.size()), T = spec.timesteps, C = spec.codec.channels();
   if (S < 1) return absl::InvalidArgumentError("training data: no sequences");
@@ -111,7 +83,7 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec
   // A restored state continues with the configured optimiser settings.
   state.weights_adam.set_options(MakeAdamOptions(options));
   state.a_adam.set_options(MakeAdamOptions(options));
-  std::unique_ptr<Trainer> t(new Trainer(spec, options, std::move(state), S));
+  std::unique_ptr<PvrnnTrainer> t(new PvrnnTrainer(spec, options, std::move(state), S));
   const int threads = options.threads > 0 ? options.threads : ThreadPool::HardwareThreads();
   t->pool_ = std::make_unique<ThreadPool>(std::min(threads, options.batch_shards));
   t->weight_grad_.resize(t->layout_.total());
@@ -147,11 +119,11 @@ absl::StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const NetworkSpec& spec
   return t;
 }
 
-EpochLoss Trainer::RunEpoch() { return Pass(true); }
+EpochLoss PvrnnTrainer::RunEpoch() { return Pass(true); }
 
-EpochLoss Trainer::Evaluate() { return Pass(false); }
+EpochLoss PvrnnTrainer::Evaluate() { return Pass(false); }
 
-EpochLoss Trainer::Pass(bool train) {
+EpochLoss PvrnnTrainer::Pass(bool train) {
   const int T = spec_.timesteps, S = sequences_, L = spec_.num_layers();
   const double inv_channels = 1.0 / spec_.codec.channels();
   const uint64_t epoch = static_cast<uint64_t>(state_.epoch);

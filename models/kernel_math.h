@@ -1,0 +1,98 @@
+// Numerics that the PV-RNN kernel and the FM/SI kernel share: the reference's clipped logarithm
+// (pvrnn-reference.md sec. 3), the clipped reconstruction ratio with its gradient mask, and the
+// per-step product of the stacked MTRNN state with a fused recurrent matrix. Header-only
+// templates on Eigen arrays; pure functions, thread-compatible.
+#ifndef GLEAN_MODELS_KERNEL_MATH_H_
+#define GLEAN_MODELS_KERNEL_MATH_H_
+
+#include "models/eigen_types.h"
+
+namespace glean::models {
+
+// The reference clips with llog(v) = ln(clip(v, 1e-4, 1e4)) both the reconstruction ratio and
+// the variances inside the KL; TF's clip passes gradient only inside the range.
+inline constexpr double kClipLo = 1e-4;
+inline constexpr double kClipHi = 1e4;
+inline constexpr double kLogClipLo = -9.210340371976184;  // ln(1e-4)
+inline constexpr double kLogClipHi = 9.210340371976184;   // ln(1e4)
+
+// 1 where v lies inside the clip range (where llog passes gradient), else 0.
+template <typename A>
+auto InClipRange(const A& v) {
+  return ((v >= typename A::Scalar(kClipLo)) && (v <= typename A::Scalar(kClipHi)))
+      .template cast<typename A::Scalar>();
+}
+
+// llog(v) = ln(clip(v, 1e-4, 1e4)).
+template <typename A>
+auto ClippedLog(const A& v) {
+  using S = typename A::Scalar;
+  return v.max(S(kClipLo)).min(S(kClipHi)).log();
+}
+
+// One bin of the reconstruction error e = sum target * ln clip(target / x), from the log ratio
+// `lr` = ln(target / x) and the weighted target: adds its term to `rec` and sets `grad` to the
+// weighted target where the ratio is unclipped, 0 where the clip stops the gradient.
+template <typename LogRatio, typename Weighted, typename Grad, typename Rec>
+void AddClippedRatioTerm(const LogRatio& lr, const Weighted& weighted, Grad&& grad, Rec&& rec) {
+  using S = typename LogRatio::Scalar;
+  grad = ((lr >= S(kLogClipLo)) && (lr <= S(kLogClipHi))).select(weighted, S(0));
+  rec += weighted * lr.max(S(kLogClipLo)).min(S(kLogClipHi));
+}
+
+namespace kernel_internal {
+
+// out[rows, NP] += lhs[rows, NP] * m[NP, NP], all row-major and contiguous, with a row of out
+// held in registers across the whole product; the per-step products are too small for a general
+// GEMM's packing to pay off.
+template <int NP, typename S>
+void AddProductFixed(const S* lhs, int rows, const S* m, S* out) {
+  using Row = Eigen::Matrix<S, 1, NP>;
+  const Eigen::Map<const Eigen::Matrix<S, NP, NP, Eigen::RowMajor>> mat(m);
+  int i = 0;
+  // Four rows at a time: independent accumulators hide the FMA latency. Every element is still
+  // summed over k in the same order, so the result does not depend on the blocking.
+  for (; i + 4 <= rows; i += 4) {
+    Eigen::Map<Row> o0(out + i * NP), o1(out + (i + 1) * NP), o2(out + (i + 2) * NP),
+        o3(out + (i + 3) * NP);
+    Row a0 = o0, a1 = o1, a2 = o2, a3 = o3;
+    const S* l = lhs + i * NP;
+    for (int k = 0; k < NP; ++k) {
+      const auto mk = mat.row(k);
+      a0.noalias() += l[k] * mk;
+      a1.noalias() += l[NP + k] * mk;
+      a2.noalias() += l[2 * NP + k] * mk;
+      a3.noalias() += l[3 * NP + k] * mk;
+    }
+    o0 = a0, o1 = a1, o2 = a2, o3 = a3;
+  }
+  for (; i < rows; ++i) {
+    Eigen::Map<Row> o(out + i * NP);
+    Row acc = o;
+    const S* l = lhs + i * NP;
+    for (int k = 0; k < NP; ++k) acc.noalias() += l[k] * mat.row(k);
+    o = acc;
+  }
+}
+
+}  // namespace kernel_internal
+
+// out += lhs * m for one step's rows of the stacked state. REQUIRES: m is square, lhs and out
+// have m.rows() columns and contiguous rows.
+template <typename S, typename Out, typename Lhs>
+void AddStackedProduct(const Lhs& lhs, const MatR<S>& m, Out out) {
+  const int np = static_cast<int>(m.rows());
+  if (np == 32) {
+    kernel_internal::AddProductFixed<32>(lhs.data(), static_cast<int>(lhs.rows()), m.data(),
+                                         out.data());
+  } else if (np == 64) {
+    kernel_internal::AddProductFixed<64>(lhs.data(), static_cast<int>(lhs.rows()), m.data(),
+                                         out.data());
+  } else {
+    out.noalias() += lhs * m;
+  }
+}
+
+}  // namespace glean::models
+
+#endif  // GLEAN_MODELS_KERNEL_MATH_H_

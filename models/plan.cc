@@ -1,0 +1,105 @@
+#include "models/plan.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "models/closed_loop_planner.h"
+#include "models/plan_frames.h"
+#include "models/pvrnn_planner.h"
+
+namespace glean::models {
+namespace {
+
+absl::Status CheckHoldOptions(const PlanOptions& o, int timesteps, int dims) {
+  if (o.hold_frames < 0 || o.hold_frames > timesteps - 2) {
+    return absl::InvalidArgumentError(absl::StrCat("hold_frames = ", o.hold_frames, "; need 0..",
+                                                   timesteps - 2,
+                                                   " (the frames between the first and the last)"));
+  }
+  if (o.hold_frames == 0) return absl::OkStatus();
+  if (o.hold_dims.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "hold_dims is empty; hold_frames = ", o.hold_frames, " needs the dims to hold"));
+  }
+  std::vector<bool> seen(std::max(dims, 0), false);
+  for (size_t i = 0; i < o.hold_dims.size(); ++i) {
+    const int d = o.hold_dims[i];
+    if (d < 0 || d >= dims) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("hold_dims[", i, "] = ", d, "; need 0..", dims - 1, " (the model's dims)"));
+    }
+    if (seen[d]) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("hold_dims[", i, "] = ", d, " is given twice"));
+    }
+    seen[d] = true;
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status CheckPlanOptions(const PlanOptions& o, const PlanLimits& limits, int timesteps,
+                              int dims) {
+  if (o.iterations < 1 || o.iterations > limits.max_iterations) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("iterations = ", o.iterations, "; need 1..", limits.max_iterations));
+  }
+  if (!(o.rate > 0 && o.rate <= limits.max_rate)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("rate = ", o.rate, "; need (0, ", limits.max_rate, "]"));
+  }
+  if (o.candidates < 1 || o.candidates > limits.max_candidates) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("candidates = ", o.candidates, "; need 1..", limits.max_candidates));
+  }
+  if (o.progress_interval < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("progress_interval = ", o.progress_interval, "; need >= 1"));
+  }
+  if (o.batch_shards < 1 || o.batch_shards > o.candidates) {
+    return absl::InvalidArgumentError(absl::StrCat("batch_shards = ", o.batch_shards, "; need 1..",
+                                                   o.candidates, " (the candidates)"));
+  }
+  return CheckHoldOptions(o, timesteps, dims);
+}
+
+PlanOptions DefaultPlanOptions(const Model& model) {
+  PlanOptions o;
+  o.iterations = model.plan_defaults.iterations;
+  o.rate = model.plan_defaults.rate;
+  o.candidates = model.plan_defaults.candidates;
+  return o;
+}
+
+absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
+                                const VecX<double>& goal, const PlanOptions& options,
+                                const PlanLimits& limits, const PlanProgressCallback& progress,
+                                const PlanCancelled& cancelled) {
+  const NetworkSpec& spec = model.spec;
+  if (absl::Status s = CheckPlanOptions(options, limits, spec.timesteps, spec.codec.raw_dims());
+      !s.ok()) {
+    return s;
+  }
+  absl::StatusOr<PlanFrames> frames =
+      EncodePlanFrames(spec, initial, goal, options.hold_frames, options.hold_dims);
+  if (!frames.ok()) return frames.status();
+  switch (model.kind) {
+    case ModelKind::kGlean:
+      return PlanPvrnn(model, *frames, options, progress, cancelled);
+    case ModelKind::kFm:
+    case ModelKind::kSi:
+      return PlanClosedLoop(model, *frames, options, progress, cancelled);
+  }
+  return absl::InternalError("model kind out of range");
+}
+
+absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
+                                const VecX<double>& goal, const PlanOptions& options,
+                                const PlanProgressCallback& progress,
+                                const PlanCancelled& cancelled) {
+  return Plan(model, initial, goal, options, PlanLimits(), progress, cancelled);
+}
+
+}  // namespace glean::models

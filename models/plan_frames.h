@@ -1,0 +1,39 @@
+// The checked and encoded form of a plan request that every model family plans from: the
+// scored frames, their channel masks and the reference's frame weight.
+#ifndef GLEAN_MODELS_PLAN_FRAMES_H_
+#define GLEAN_MODELS_PLAN_FRAMES_H_
+
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "models/eigen_types.h"
+#include "models/network_spec.h"
+
+namespace glean::models {
+
+// A value type, built once per plan and read by every shard.
+struct PlanFrames {
+  VecX<double> initial;        // [D] raw
+  VecX<double> goal;           // raw, one per goal dim
+  std::vector<int> goal_dims;  // the dims the goal gives (all dims when the model names none)
+  MatR<double> initial_enc;    // [1, C]
+  MatR<double> goal_enc;       // [1, C]; only the goal dims' channels are meaningful
+  VecX<float> goal_mask;       // [C]: 1 on the goal dims' channels
+  double frame_weight = 0;     // (T/3 [+ 1 when the goal gives only some dims]) / C
+  int hold_frames = 0;         // frames 1..hold_frames also score the initial frame's...
+  VecX<float> hold_mask;       // ...channels where this is 1 (hold_dims)
+};
+
+// `initial`: all D dims, raw; `goal`: the values of the spec's goal dims (all D when it names
+// none). Checks sizes, finiteness and the codec range; errors name the field and the value.
+// REQUIRES: hold_frames and hold_dims already checked (CheckPlanOptions).
+absl::StatusOr<PlanFrames> EncodePlanFrames(const NetworkSpec& spec, const VecX<double>& initial,
+                                            const VecX<double>& goal, int hold_frames,
+                                            const std::vector<int>& hold_dims);
+
+// The squared Euclidean error of the last row of `plan` ([k, D] raw) on the goal dims.
+double GoalError(const PlanFrames& frames, const Trajectory& plan);
+
+}  // namespace glean::models
+
+#endif  // GLEAN_MODELS_PLAN_FRAMES_H_

@@ -1,0 +1,65 @@
+// The one optimisation loop behind every plan, whatever the model family: K candidates split
+// over fixed shards, Adam on each family's plan variables, cancellation and progress between
+// iterations, the best candidate by its loss, a final scoring pass and the result. A family
+// (PV-RNN: A over every step; SI: the initial latent's A; FM: the motor plan u) brings its own
+// variables and its forward and backward passes as a PlanFamily.
+#ifndef GLEAN_MODELS_PLAN_LOOP_H_
+#define GLEAN_MODELS_PLAN_LOOP_H_
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "models/eigen_types.h"
+#include "models/plan.h"
+#include "models/plan_frames.h"
+#include "models/pvrnn_kernel.h"
+
+namespace glean::models {
+
+// One fixed slice of the candidates with its own plan variables, optimiser and workspace. Owned
+// by the loop; one thread at a time; not thread-safe.
+class PlanShard {
+ public:
+  virtual ~PlanShard() = default;
+  // One optimiser iteration: the forward pass with the draws of `iteration`, the backward pass
+  // and an Adam step on the plan variables.
+  virtual void Step(uint64_t iteration) = 0;
+  // A forward pass only, with the draws of `iteration` and the current variables; with
+  // `every_frame` the output of every frame is computed, so that Decode may read all of it.
+  virtual void Forward(uint64_t iteration, bool every_frame) = 0;
+  // Per row (candidate of this shard), the loss of the last forward pass.
+  virtual const VecX<float>& row_loss() const = 0;
+  // Row `row`'s plan from the last forward pass, raw, frames first_frame..T-1. Frames before
+  // T-1 need a forward pass with every_frame.
+  virtual Trajectory Decode(int row, int first_frame) const = 0;
+  // Row `row`'s unweighted KL(q||p) from the last forward pass, [T, L] (0 where it has none).
+  virtual MatR<double> Kld(int row) const = 0;
+};
+
+// A model family's side of the loop: it makes the shards and weighs the KL into complexity.
+// Constant while the loop runs and read by every shard; must outlive the loop.
+class PlanFamily {
+ public:
+  virtual ~PlanFamily() = default;
+  virtual int timesteps() const = 0;
+  // The shard of candidates [range.first, range.first + range.rows) of `candidates`.
+  virtual std::unique_ptr<PlanShard> MakeShard(ShardRange range, int candidates) const = 0;
+  // Per layer, the weighted complexity term of a candidate with this KL ([T, L]).
+  virtual std::vector<double> Complexity(const MatR<double>& kld_per_step) const = 0;
+};
+
+// Runs options.iterations iterations of every shard on a pool of min(threads, batch_shards)
+// threads, reporting progress every progress_interval iterations and at the last, then scores
+// every candidate once more after the last update and assembles the result. CANCELLED when
+// `cancelled` says so before an iteration or `progress` returns false.
+// REQUIRES: options checked (CheckPlanOptions); `frames` the request the family plans for.
+absl::StatusOr<PlanResult> RunPlanLoop(const PlanFamily& family, const PlanFrames& frames,
+                                       const PlanOptions& options,
+                                       const PlanProgressCallback& progress,
+                                       const PlanCancelled& cancelled);
+
+}  // namespace glean::models
+
+#endif  // GLEAN_MODELS_PLAN_LOOP_H_
