@@ -66,32 +66,15 @@ int ClosedLoopSteps(ModelKind kind, const NetworkSpec& spec) {
 
 ClosedLoopLayout::ClosedLoopLayout(ModelKind kind, const NetworkSpec& spec) {
   assert(kind != ModelKind::kGlean);
-  const int L = spec.num_layers();
-  auto Add = [this](std::string name, int rows, int cols) {
-    return tensors_.Add(std::move(name), rows, cols);
-  };
   w_in_ = Add("Win", spec.codec.channels(), spec.layers[0].neurons);
   b_in_ = Add("bin", 1, spec.layers[0].neurons);
-  for (int l = 0; l < L; ++l) {
-    const int n = spec.layers[l].neurons;
-    const std::string s = absl::StrCat(l + 1);
-    Layer idx;
-    if (kind == ModelKind::kSi) {
-      idx.Wz = Add("Wz" + s, spec.layers[l].z_units, n);
-      idx.bz = Add("bz" + s, 1, n);
-    }
-    idx.Wcl = Add("Wcl" + s, n, n);
-    idx.bcl = Add("bcl" + s, 1, n);
-    if (l + 1 < L) {
-      idx.Whl = Add("Whl" + s, spec.layers[l + 1].neurons, n);
-      idx.bhl = Add("bhl" + s, 1, n);
-    }
-    idx.Wh = Add("Wh" + s, n, n);
-    idx.bh = Add("bh" + s, 1, n);
-    layers_.push_back(idx);
+  for (int l = 0; l < spec.num_layers(); ++l) {
+    Layer ix;
+    if (kind == ModelKind::kSi) AddLatentInput(spec, l, &ix);
+    AddRecurrence(spec, l, &ix);
+    layers_.push_back(ix);
   }
-  w_out_ = Add("Wout", spec.layers[0].neurons, spec.codec.channels());
-  b_out_ = Add("bout", 1, spec.codec.channels());
+  AddOutput(spec);
 }
 
 template <typename S>
@@ -264,25 +247,16 @@ void ClosedLoopKernel<S>::Forward(const S* w, const ClosedLoopFused<S>& fused,
 template <typename S>
 void ClosedLoopKernel<S>::OutputStep(const ClosedLoopInputs<S>& in, int s) {
   const int B = rows_, r0 = s * B, Q = Q_;
-  // Softmax over the bins of every dim at once; ln(target / x) = ln target - logit + logsumexp
-  // later, so that no logarithm of x is formed.
+  // Softmax over the bins of every dim at once; ln(target / x) = ln target - logit + logsumexp,
+  // its last term added in OutputLoss.
   auto gmax = group_a_.leftCols(B);
   auto gsum = group_b_.leftCols(B);
-  gmax = Bins(x_, 0, Q, r0, B);
-  for (int q = 1; q < Q; ++q) gmax = gmax.max(Bins(x_, q, Q, r0, B));
   if (in.scored[s]) {
     for (int q = 0; q < Q; ++q)
       Bins(lr_, q, Q, r0, B) = Bins(in.log_target, q, Q, r0, B) - Bins(x_, q, Q, r0, B);
   }
-  gsum.setZero();
-  for (int q = 0; q < Q; ++q) {
-    auto x = Bins(x_, q, Q, r0, B);
-    x = (x - gmax).exp();
-    gsum += x;
-  }
-  lse_.middleCols(r0, B) = gmax + gsum.log();
-  gsum = gsum.inverse();
-  for (int q = 0; q < Q; ++q) Bins(x_, q, Q, r0, B) *= gsum;
+  const auto bin = [&](int q) { return Bins(x_, q, Q, r0, B); };
+  SoftmaxOverBins(Q, bin, gmax, gsum, lse_.middleCols(r0, B));
 }
 
 template <typename S>
@@ -392,22 +366,10 @@ void ClosedLoopKernel<S>::AddWeightGradients(const S* w, const ClosedLoopInputs<
     const auto& ix = layout_.layer(l);
     const auto du = h_.middleCols(off, n);
     const auto Wh = WeightTensor(layout_, w, ix.Wh);
-    const auto d_du = dd_.block(off, off, n, n);
     const RowVecX<S> b_du = du_sum.segment(off, n);
     RowVecX<S> bias = WeightTensor(layout_, w, ix.bcl).row(0);
     auto dWh = WeightTensor(layout_, wg, ix.Wh);
-    dWh.noalias() += WeightTensor(layout_, w, ix.Wcl).transpose() * d_du;
-    WeightTensor(layout_, wg, ix.Wcl).noalias() += d_du * Wh.transpose();
-    const RowVecX<S> db = b_du * Wh.transpose();
-    WeightTensor(layout_, wg, ix.bcl) += db;
-    if (ix.Whl >= 0) {
-      const int up = spec_.neuron_offset(l + 1), nu = spec_.layers[l + 1].neurons;
-      const auto dup_du = dd_.block(up, off, nu, n);
-      dWh.noalias() += WeightTensor(layout_, w, ix.Whl).transpose() * dup_du;
-      WeightTensor(layout_, wg, ix.Whl).noalias() += dup_du * Wh.transpose();
-      WeightTensor(layout_, wg, ix.bhl) += db;
-      bias += WeightTensor(layout_, w, ix.bhl).row(0);
-    }
+    const RowVecX<S> db = AddRecurrenceGradients(spec_, layout_, l, dd_, b_du, w, wg, dWh, &bias);
     if (l == 0) {
       dWh.noalias() += WeightTensor(layout_, w, layout_.Win()).transpose() * x_du;
       WeightTensor(layout_, wg, layout_.Win()).noalias() += x_du * Wh.transpose();

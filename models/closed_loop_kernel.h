@@ -47,28 +47,17 @@ namespace glean::models {
 int ClosedLoopSteps(ModelKind kind, const NetworkSpec& spec);
 
 // Where each weight tensor of an FM or SI network sits in the flat vector: Win bin; per layer
-// [Wz bz (SI)] Wcl bcl [Whl bhl] Wh bh; then Wout bout. [rows, cols] row-major, the reference's
-// [in, out] kernel layout. A value type.
-class ClosedLoopLayout {
+// [Wz bz (SI)] Wcl bcl [Whl bhl] Wh bh; then Wout bout. A value type.
+class ClosedLoopLayout : public WeightLayout {
  public:
   // REQUIRES: kind is kFm or kSi.
   ClosedLoopLayout(ModelKind kind, const NetworkSpec& spec);
 
-  struct Layer {
-    int Wz = -1, bz = -1, Wcl = 0, bcl = 0, Whl = -1, bhl = -1, Wh = 0, bh = 0;  // slot indices
-  };
-  const std::vector<TensorSlot>& slots() const { return tensors_.slots(); }
-  const Layer& layer(int l) const { return layers_[l]; }
   int Win() const { return w_in_; }
   int bin() const { return b_in_; }
-  int Wout() const { return w_out_; }
-  int bout() const { return b_out_; }
-  int total() const { return tensors_.total(); }
 
  private:
-  TensorSlots tensors_;
-  std::vector<Layer> layers_;
-  int w_in_ = 0, b_in_ = 0, w_out_ = 0, b_out_ = 0;
+  int w_in_ = 0, b_in_ = 0;
 };
 
 // Products of weights that the passes use, computed once per weight update and shared by every

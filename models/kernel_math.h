@@ -6,6 +6,7 @@
 #define GLEAN_MODELS_KERNEL_MATH_H_
 
 #include "models/eigen_types.h"
+#include "models/network_spec.h"
 
 namespace glean::models {
 
@@ -30,6 +31,27 @@ auto ClippedLog(const A& v) {
   return v.max(S(kClipLo)).min(S(kClipHi)).log();
 }
 
+// The softmax over the Q bins of the output channels, in place: bin(q) gives a writable array
+// view of bin q's logits, every bin of one shape, and `max` and `sum` are workspaces of that
+// shape. The largest logit is subtracted before exp. Writes the log-sum-exp of the logits to
+// `lse` (which may be `max`), from which ln(target / x) = ln target - logit + lse follows without
+// a logarithm of x. Where `lse` sits decides which elements Eigen's vectorised log computes, so
+// callers keep it in place from one release to the next.
+template <typename BinFn, typename Work, typename Lse>
+void SoftmaxOverBins(int Q, const BinFn& bin, Work&& max, Work&& sum, Lse&& lse) {
+  max = bin(0);
+  for (int q = 1; q < Q; ++q) max = max.max(bin(q));
+  sum.setZero();
+  for (int q = 0; q < Q; ++q) {
+    auto x = bin(q);
+    x = (x - max).exp();
+    sum += x;
+  }
+  lse = max + sum.log();
+  sum = sum.inverse();
+  for (int q = 0; q < Q; ++q) bin(q) *= sum;
+}
+
 // One bin of the reconstruction error e = sum target * ln clip(target / x), from the log ratio
 // `lr` = ln(target / x) and the weighted target: adds its term to `rec` and sets `grad` to the
 // weighted target where the ratio is unclipped, 0 where the clip stops the gradient.
@@ -38,6 +60,34 @@ void AddClippedRatioTerm(const LogRatio& lr, const Weighted& weighted, Grad&& gr
   using S = typename LogRatio::Scalar;
   grad = ((lr >= S(kLogClipLo)) && (lr <= S(kLogClipHi))).select(weighted, S(0));
   rec += weighted * lr.max(S(kLogClipLo)).min(S(kLogClipHi));
+}
+
+// The MTRNN recurrence's part of layer l's weight gradients, which both kernels share: with dU
+// the gradient on u (layer l's columns), d_du the block of d_{k-1}^T dU summed over steps for
+// this layer's own d (rows off..off+n of `dd`) and the layer above's, and b_du = 1^T dU, adds
+// Wcl^T d_du [+ Whl^T d'_du] to `dWh`, the gradients of Wcl bcl [Whl bhl] to `wg`, and bhl to
+// `bias`. Returns db = b_du Wh^T, the gradient of every bias that enters before Wh.
+template <typename S, typename DWh>
+RowVecX<S> AddRecurrenceGradients(const NetworkSpec& spec, const WeightLayout& layout, int l,
+                                  const MatR<S>& dd, const RowVecX<S>& b_du, const S* w, S* wg,
+                                  DWh& dWh, RowVecX<S>* bias) {
+  const int off = spec.neuron_offset(l), n = spec.layers[l].neurons;
+  const WeightLayout::Layer& ix = layout.layer(l);
+  const auto Wh = WeightTensor(layout, w, ix.Wh);
+  const auto d_du = dd.block(off, off, n, n);
+  dWh.noalias() += WeightTensor(layout, w, ix.Wcl).transpose() * d_du;
+  WeightTensor(layout, wg, ix.Wcl).noalias() += d_du * Wh.transpose();
+  const RowVecX<S> db = b_du * Wh.transpose();
+  WeightTensor(layout, wg, ix.bcl) += db;
+  if (ix.Whl >= 0) {
+    const int up = spec.neuron_offset(l + 1), nu = spec.layers[l + 1].neurons;
+    const auto dup_du = dd.block(up, off, nu, n);
+    dWh.noalias() += WeightTensor(layout, w, ix.Whl).transpose() * dup_du;
+    WeightTensor(layout, wg, ix.Whl).noalias() += dup_du * Wh.transpose();
+    WeightTensor(layout, wg, ix.bhl) += db;
+    *bias += WeightTensor(layout, w, ix.bhl).row(0);
+  }
+  return db;
 }
 
 namespace kernel_internal {

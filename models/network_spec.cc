@@ -122,39 +122,50 @@ absl::Status NetworkSpec::Validate(ModelKind kind) const {
   return absl::OkStatus();
 }
 
-ParamLayout::ParamLayout(const NetworkSpec& spec) {
-  const int L = spec.num_layers();
-  auto Add = [this](std::string name, int rows, int cols) {
-    return tensors_.Add(std::move(name), rows, cols);
-  };
-  for (int l = 0; l < L; ++l) {
-    const int n = spec.layers[l].neurons, z = spec.layers[l].z_units;
-    const std::string s = absl::StrCat(l + 1);
-    Layer idx;
-    idx.Wz = Add("Wz" + s, z, n);
-    idx.bz = Add("bz" + s, 1, n);
-    idx.Wcl = Add("Wcl" + s, n, n);
-    idx.bcl = Add("bcl" + s, 1, n);
-    if (l + 1 < L) {
-      idx.Whl = Add("Whl" + s, spec.layers[l + 1].neurons, n);
-      idx.bhl = Add("bhl" + s, 1, n);
-    }
-    idx.Wh = Add("Wh" + s, n, n);
-    idx.bh = Add("bh" + s, 1, n);
-    idx.Wpm = Add("Wpm" + s, n, z);
-    idx.bpm = Add("bpm" + s, 1, z);
-    idx.Wps = Add("Wps" + s, n, z);
-    idx.bps = Add("bps" + s, 1, z);
-    layers_.push_back(idx);
+int WeightLayout::Add(std::string name, int rows, int cols) {
+  slots_.push_back({std::move(name), rows, cols, total_});
+  total_ += rows * cols;
+  return static_cast<int>(slots_.size()) - 1;
+}
+
+void WeightLayout::AddLatentInput(const NetworkSpec& spec, int l, Layer* ix) {
+  const std::string s = absl::StrCat(l + 1);
+  ix->Wz = Add("Wz" + s, spec.layers[l].z_units, spec.layers[l].neurons);
+  ix->bz = Add("bz" + s, 1, spec.layers[l].neurons);
+}
+
+void WeightLayout::AddRecurrence(const NetworkSpec& spec, int l, Layer* ix) {
+  const int n = spec.layers[l].neurons;
+  const std::string s = absl::StrCat(l + 1);
+  ix->Wcl = Add("Wcl" + s, n, n);
+  ix->bcl = Add("bcl" + s, 1, n);
+  if (l + 1 < spec.num_layers()) {
+    ix->Whl = Add("Whl" + s, spec.layers[l + 1].neurons, n);
+    ix->bhl = Add("bhl" + s, 1, n);
   }
+  ix->Wh = Add("Wh" + s, n, n);
+  ix->bh = Add("bh" + s, 1, n);
+}
+
+void WeightLayout::AddOutput(const NetworkSpec& spec) {
   w_out_ = Add("Wout", spec.layers[0].neurons, spec.codec.channels());
   b_out_ = Add("bout", 1, spec.codec.channels());
 }
 
-int TensorSlots::Add(std::string name, int rows, int cols) {
-  slots_.push_back({std::move(name), rows, cols, total_});
-  total_ += rows * cols;
-  return static_cast<int>(slots_.size()) - 1;
+ParamLayout::ParamLayout(const NetworkSpec& spec) {
+  for (int l = 0; l < spec.num_layers(); ++l) {
+    const int n = spec.layers[l].neurons, z = spec.layers[l].z_units;
+    const std::string s = absl::StrCat(l + 1);
+    Layer ix;
+    AddLatentInput(spec, l, &ix);
+    AddRecurrence(spec, l, &ix);
+    ix.Wpm = Add("Wpm" + s, n, z);
+    ix.bpm = Add("bpm" + s, 1, z);
+    ix.Wps = Add("Wps" + s, n, z);
+    ix.bps = Add("bps" + s, 1, z);
+    layers_.push_back(ix);
+  }
+  AddOutput(spec);
 }
 
 }  // namespace glean::models

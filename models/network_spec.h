@@ -9,6 +9,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "models/codec.h"
+#include "models/eigen_types.h"
 
 namespace glean::models {
 
@@ -57,39 +58,61 @@ struct TensorSlot {
   int size() const { return rows * cols; }
 };
 
-// The tensors of a flat weight vector in the order they were added, each right after the one
-// before; what every layout is built from. A value type.
-class TensorSlots {
+// Where each weight tensor sits in a flat weight vector: the tensors in the order they were
+// added, each right after the one before, [rows, cols] row-major (the reference's [in, out]
+// kernel layout). The base of every model family's layout, which adds its tensors in its file
+// order; it holds the MTRNN's per-layer tensors and the output layer that all families share. A
+// value type.
+class WeightLayout {
  public:
-  // Appends a [rows, cols] tensor; returns its slot index.
-  int Add(std::string name, int rows, int cols);
-  const std::vector<TensorSlot>& slots() const { return slots_; }
-  int total() const { return total_; }
-
- private:
-  std::vector<TensorSlot> slots_;
-  int total_ = 0;
-};
-
-// Where each weight tensor sits in the flat vector, in the reference order
-// (per layer: Wz bz Wcl bcl [Whl bhl] Wh bh Wpm bpm Wps bps; then Wout bout).
-class ParamLayout {
- public:
-  explicit ParamLayout(const NetworkSpec& spec);
-
+  // Slot indices of one layer's tensors; -1 where the layer has none.
   struct Layer {
-    int Wz, bz, Wcl, bcl, Whl = -1, bhl = -1, Wh, bh, Wpm, bpm, Wps, bps;  // slot indices
+    int Wz = -1, bz = -1;                        // latent input (PV-RNN; SI at the first step)
+    int Wcl = -1, bcl = -1, Whl = -1, bhl = -1;  // recurrence, and from the layer above
+    int Wh = -1, bh = -1;
+    int Wpm = -1, bpm = -1, Wps = -1, bps = -1;  // the prior (PV-RNN only)
   };
-  const std::vector<TensorSlot>& slots() const { return tensors_.slots(); }
+
+  const std::vector<TensorSlot>& slots() const { return slots_; }
   const Layer& layer(int l) const { return layers_[l]; }
   int Wout() const { return w_out_; }
   int bout() const { return b_out_; }
-  int total() const { return tensors_.total(); }
+  int total() const { return total_; }
+
+ protected:
+  // Appends a [rows, cols] tensor; returns its slot index.
+  int Add(std::string name, int rows, int cols);
+  // Layer l's latent input Wz bz, [z_units, neurons] and [1, neurons].
+  void AddLatentInput(const NetworkSpec& spec, int l, Layer* ix);
+  // Layer l's recurrence: Wcl bcl [Whl bhl from the layer above] Wh bh.
+  void AddRecurrence(const NetworkSpec& spec, int l, Layer* ix);
+  // The output layer after the layers: Wout bout.
+  void AddOutput(const NetworkSpec& spec);
+
+  std::vector<Layer> layers_;
 
  private:
-  TensorSlots tensors_;
-  std::vector<Layer> layers_;
-  int w_out_ = 0, b_out_ = 0;
+  std::vector<TensorSlot> slots_;
+  int w_out_ = 0, b_out_ = 0, total_ = 0;
+};
+
+// Read-only and writable views of one tensor of a flat weight vector, by its slot in `layout`.
+template <typename S>
+Eigen::Map<const MatR<S>> WeightTensor(const WeightLayout& layout, const S* flat, int slot) {
+  const TensorSlot& t = layout.slots()[slot];
+  return Eigen::Map<const MatR<S>>(flat + t.offset, t.rows, t.cols);
+}
+template <typename S>
+Eigen::Map<MatR<S>> WeightTensor(const WeightLayout& layout, S* flat, int slot) {
+  const TensorSlot& t = layout.slots()[slot];
+  return Eigen::Map<MatR<S>>(flat + t.offset, t.rows, t.cols);
+}
+
+// The PV-RNN's layout, in the reference order
+// (per layer: Wz bz Wcl bcl [Whl bhl] Wh bh Wpm bpm Wps bps; then Wout bout).
+class ParamLayout : public WeightLayout {
+ public:
+  explicit ParamLayout(const NetworkSpec& spec);
 };
 
 }  // namespace glean::models

@@ -190,20 +190,10 @@ void PvrnnKernel<S>::OutputLoss(const S* w, const ShardInputs<S>& in, int r0, in
     auto grad = go_.block(c0, r0, Q, n).array();
     const auto target = in.weighted_target.block(c0, r0, Q, n).array();
     const auto log_target = in.log_target.block(c0, r0, Q, n).array();
-    // Softmax over the bins, and ln(target / x) = ln target - logit + logsumexp, so that no
-    // logarithm of x is formed.
-    gmax = x.row(0);
-    for (int q = 1; q < Q; ++q) gmax = gmax.max(x.row(q));
-    gsum.setZero();
-    for (int q = 0; q < Q; ++q) {
-      log_ratio.row(q) = log_target.row(q) - x.row(q);
-      x.row(q) -= gmax;
-      x.row(q) = x.row(q).exp();
-      gsum += x.row(q);
-    }
-    gmax += gsum.log();  // logsumexp
-    gsum = gsum.inverse();
-    for (int q = 0; q < Q; ++q) x.row(q) *= gsum;
+    // ln(target / x) = ln target - logit + logsumexp, its last term after the softmax.
+    for (int q = 0; q < Q; ++q) log_ratio.row(q) = log_target.row(q) - x.row(q);
+    const auto bin = [&](int q) { return x.row(q); };
+    SoftmaxOverBins(Q, bin, gmax, gsum, gmax);  // gmax becomes the logsumexp
 
     // e = sum target * ln clip(target / x); the gradient passes only where the ratio is
     // unclipped: de/dlogit_q = -t_q [in_q] + x_q sum_q' t_q' [in_q'].
@@ -313,26 +303,14 @@ void PvrnnKernel<S>::AddWeightGradients(const S* w, S* wg) {
     const auto du = h_.middleCols(off, n);
     const auto Wh = WeightTensor(layout_, w, ix.Wh);
     const MatR<S> z_du = z_[l] * du;  // [Z, n]
-    const auto d_du = dd_.block(off, off, n, n);
     const RowVecX<S> b_du = du_sum.segment(off, n);
     RowVecX<S> bias =
         WeightTensor(layout_, w, ix.bz).row(0) + WeightTensor(layout_, w, ix.bcl).row(0);
     auto dWh = WeightTensor(layout_, wg, ix.Wh);
     dWh.noalias() += WeightTensor(layout_, w, ix.Wz).transpose() * z_du;
-    dWh.noalias() += WeightTensor(layout_, w, ix.Wcl).transpose() * d_du;
     WeightTensor(layout_, wg, ix.Wz).noalias() += z_du * Wh.transpose();
-    WeightTensor(layout_, wg, ix.Wcl).noalias() += d_du * Wh.transpose();
-    const RowVecX<S> db = b_du * Wh.transpose();
+    const RowVecX<S> db = AddRecurrenceGradients(spec_, layout_, l, dd_, b_du, w, wg, dWh, &bias);
     WeightTensor(layout_, wg, ix.bz) += db;
-    WeightTensor(layout_, wg, ix.bcl) += db;
-    if (ix.Whl >= 0) {
-      const int up = spec_.neuron_offset(l + 1), nu = spec_.layers[l + 1].neurons;
-      const auto dup_du = dd_.block(up, off, nu, n);
-      dWh.noalias() += WeightTensor(layout_, w, ix.Whl).transpose() * dup_du;
-      WeightTensor(layout_, wg, ix.Whl).noalias() += dup_du * Wh.transpose();
-      WeightTensor(layout_, wg, ix.bhl) += db;
-      bias += WeightTensor(layout_, w, ix.bhl).row(0);
-    }
     dWh.noalias() += bias.transpose() * b_du;
     WeightTensor(layout_, wg, ix.bh) += b_du;
   }

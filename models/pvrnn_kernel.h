@@ -22,19 +22,6 @@ namespace glean::models {
 // that fits, so that the per-step products run on fixed-size rows. Padding units stay 0.
 int StackedWidth(const NetworkSpec& spec);
 
-// Read-only and writable views of one tensor of a flat weight vector, by its slot in `layout`
-// (a ParamLayout or a ClosedLoopLayout).
-template <typename Layout, typename S>
-Eigen::Map<const MatR<S>> WeightTensor(const Layout& layout, const S* flat, int slot) {
-  const TensorSlot& t = layout.slots()[slot];
-  return Eigen::Map<const MatR<S>>(flat + t.offset, t.rows, t.cols);
-}
-template <typename Layout, typename S>
-Eigen::Map<MatR<S>> WeightTensor(const Layout& layout, S* flat, int slot) {
-  const TensorSlot& t = layout.slots()[slot];
-  return Eigen::Map<MatR<S>>(flat + t.offset, t.rows, t.cols);
-}
-
 // Products of weights that the passes use, computed once per weight update and shared by every
 // shard. Owned by the caller; read-only during a pass.
 template <typename S>
