@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -10,7 +11,6 @@
 #include "models/closed_loop_kernel.h"
 #include "models/motor_inputs.h"
 #include "models/noise.h"
-#include "models/plan_loop.h"
 
 namespace glean::models {
 namespace {
@@ -23,12 +23,12 @@ constexpr double kMotorInitNoise = 0.3;
 // The frozen FM or SI network and the request every shard plans from. Constant during the loop.
 class ClosedLoopFamily final : public PlanFamily {
  public:
-  ClosedLoopFamily(const Model& model, const ClosedLoopLayout& layout, std::vector<int> motor_dims,
-                   const PlanFrames& frames, const PlanOptions& options)
+  ClosedLoopFamily(const Model& model, std::vector<int> motor_dims, const PlanFrames& frames,
+                   const PlanOptions& options)
       : model_(model),
         si_(model.kind == ModelKind::kSi),
         steps_(ClosedLoopSteps(model.kind, model.spec)),
-        layout_(layout),
+        layout_(model.kind, model.spec),
         motor_dims_(std::move(motor_dims)),
         frames_(frames),
         options_(options) {
@@ -55,7 +55,7 @@ class ClosedLoopFamily final : public PlanFamily {
   const Model& model_;
   const bool si_;
   const int steps_;  // S
-  const ClosedLoopLayout& layout_;
+  const ClosedLoopLayout layout_;
   const std::vector<int> motor_dims_;  // FM: the dims a goal does not give
   const PlanFrames& frames_;
   const PlanOptions& options_;
@@ -242,16 +242,15 @@ std::unique_ptr<PlanShard> ClosedLoopFamily::MakeShard(ShardRange range, int can
 
 }  // namespace
 
-absl::StatusOr<PlanResult> PlanClosedLoop(const Model& model, const PlanFrames& frames,
-                                          const PlanOptions& options,
-                                          const PlanProgressCallback& progress,
-                                          const PlanCancelled& cancelled) {
+absl::StatusOr<std::unique_ptr<PlanFamily>> MakeClosedLoopFamily(const Model& model,
+                                                                 const PlanFrames& frames,
+                                                                 const PlanOptions& options) {
   const NetworkSpec& spec = model.spec;
-  const ClosedLoopLayout layout(model.kind, spec);
-  if (static_cast<int>(model.weights.size()) != layout.total()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("model: ", model.weights.size(), " weights; an ", ModelKindName(model.kind),
-                     " model of this architecture has ", layout.total()));
+  const int weights = ClosedLoopLayout(model.kind, spec).total();
+  if (static_cast<int>(model.weights.size()) != weights) {
+    return absl::InvalidArgumentError(absl::StrCat("model: ", model.weights.size(), " weights; an ",
+                                                   ModelKindName(model.kind),
+                                                   " model of this architecture has ", weights));
   }
   const int D = spec.codec.raw_dims();
   std::vector<bool> in_goal(D, false);
@@ -264,8 +263,7 @@ absl::StatusOr<PlanResult> PlanClosedLoop(const Model& model, const PlanFrames& 
     return absl::InvalidArgumentError(
         "model: the goal gives every dim, so an fm model has no motor inputs to plan");
   }
-  const ClosedLoopFamily family(model, layout, std::move(motor_dims), frames, options);
-  return RunPlanLoop(family, frames, options, progress, cancelled);
+  return std::make_unique<ClosedLoopFamily>(model, std::move(motor_dims), frames, options);
 }
 
 }  // namespace glean::models

@@ -1,5 +1,5 @@
 // The plan family of the baseline models FM and SI (the paper's sec. 3.3), on the plan loop
-// (plan_loop.h); models::Plan (plan.h) calls it for models of those kinds after its checks.
+// (plan_loop.h); models::Plan (plan.h) plans models of those kinds with it after its checks.
 //
 // FM: the free variables are the motor (proprioceptive) inputs of steps 1..T-2, the dims a goal
 // does not give, as u (motor_inputs.h). Step 0 reads the initial frame; the sensory dims run
@@ -18,18 +18,22 @@
 #ifndef GLEAN_MODELS_CLOSED_LOOP_PLANNER_H_
 #define GLEAN_MODELS_CLOSED_LOOP_PLANNER_H_
 
+#include <memory>
+
 #include "absl/status/statusor.h"
 #include "models/model.h"
 #include "models/plan.h"
 #include "models/plan_frames.h"
+#include "models/plan_loop.h"
 
 namespace glean::models {
 
+// The family for RunPlanLoop; it refers to all three arguments, which must outlive it. Errors
+// when the weights do not fit the architecture or an FM model's goal leaves no motor dims.
 // REQUIRES: model.kind is kFm or kSi; options checked; `frames` encoded for model.spec.
-absl::StatusOr<PlanResult> PlanClosedLoop(const Model& model, const PlanFrames& frames,
-                                          const PlanOptions& options,
-                                          const PlanProgressCallback& progress,
-                                          const PlanCancelled& cancelled);
+absl::StatusOr<std::unique_ptr<PlanFamily>> MakeClosedLoopFamily(const Model& model,
+                                                                 const PlanFrames& frames,
+                                                                 const PlanOptions& options);
 
 }  // namespace glean::models
 

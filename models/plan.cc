@@ -1,11 +1,13 @@
 #include "models/plan.h"
 
 #include <algorithm>
+#include <memory>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "models/closed_loop_planner.h"
 #include "models/plan_frames.h"
+#include "models/plan_loop.h"
 #include "models/pvrnn_planner.h"
 
 namespace glean::models {
@@ -85,14 +87,11 @@ absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
   absl::StatusOr<PlanFrames> frames =
       EncodePlanFrames(spec, initial, goal, options.hold_frames, options.hold_dims);
   if (!frames.ok()) return frames.status();
-  switch (model.kind) {
-    case ModelKind::kGlean:
-      return PlanPvrnn(model, *frames, options, progress, cancelled);
-    case ModelKind::kFm:
-    case ModelKind::kSi:
-      return PlanClosedLoop(model, *frames, options, progress, cancelled);
-  }
-  return absl::InternalError("model kind out of range");
+  absl::StatusOr<std::unique_ptr<PlanFamily>> family =
+      model.kind == ModelKind::kGlean ? MakePvrnnFamily(model, *frames, options)
+                                      : MakeClosedLoopFamily(model, *frames, options);
+  if (!family.ok()) return family.status();
+  return RunPlanLoop(**family, *frames, options, progress, cancelled);
 }
 
 absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,

@@ -5,7 +5,6 @@
 
 #include "models/adam.h"
 #include "models/noise.h"
-#include "models/plan_loop.h"
 #include "models/pvrnn_kernel.h"
 
 namespace glean::models {
@@ -144,12 +143,9 @@ std::unique_ptr<PlanShard> PvrnnFamily::MakeShard(ShardRange range, int candidat
 
 }  // namespace
 
-absl::StatusOr<PlanResult> PlanPvrnn(const Model& model, const PlanFrames& frames,
-                                     const PlanOptions& options,
-                                     const PlanProgressCallback& progress,
-                                     const PlanCancelled& cancelled) {
-  const PvrnnFamily family(model, frames, options);
-  return RunPlanLoop(family, frames, options, progress, cancelled);
+std::unique_ptr<PlanFamily> MakePvrnnFamily(const Model& model, const PlanFrames& frames,
+                                            const PlanOptions& options) {
+  return std::make_unique<PvrnnFamily>(model, frames, options);
 }
 
 }  // namespace glean::models

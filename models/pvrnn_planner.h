@@ -6,18 +6,19 @@
 #ifndef GLEAN_MODELS_PVRNN_PLANNER_H_
 #define GLEAN_MODELS_PVRNN_PLANNER_H_
 
-#include "absl/status/statusor.h"
+#include <memory>
+
 #include "models/model.h"
 #include "models/plan.h"
 #include "models/plan_frames.h"
+#include "models/plan_loop.h"
 
 namespace glean::models {
 
+// The family for RunPlanLoop; it refers to all three arguments, which must outlive it.
 // REQUIRES: model.kind is kGlean; options checked; `frames` encoded for model.spec.
-absl::StatusOr<PlanResult> PlanPvrnn(const Model& model, const PlanFrames& frames,
-                                     const PlanOptions& options,
-                                     const PlanProgressCallback& progress,
-                                     const PlanCancelled& cancelled);
+std::unique_ptr<PlanFamily> MakePvrnnFamily(const Model& model, const PlanFrames& frames,
+                                            const PlanOptions& options);
 
 }  // namespace glean::models
 

@@ -208,5 +208,36 @@ TEST(PlannerTest, RejectsBadRequestsNamingTheField) {
   expect(ok, ok, bad, "hold_dims[1] = 1 is given twice");
 }
 
+TEST(PlannerTest, TheCallersLimitsBoundTheOptions) {
+  const Model model = ShippedModel("branching_intermediate");
+  const VecX<double> ok = VecX<double>::Constant(2, 0.2);
+  PlanLimits limits;
+  limits.max_iterations = 20;
+  limits.max_candidates = 8;
+  limits.max_rate = 0.1;
+  PlanOptions o = Quick(model);
+  o.iterations = 21;
+  o.candidates = 8;
+  auto p = Plan(model, ok, ok, o, limits);
+  EXPECT_EQ(p.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(p.status().message().find("iterations = 21; need 1..20"), std::string::npos)
+      << p.status();
+  o.iterations = 20;
+  o.candidates = 9;
+  p = Plan(model, ok, ok, o, limits);
+  EXPECT_NE(p.status().message().find("candidates = 9; need 1..8"), std::string::npos)
+      << p.status();
+  o.candidates = 8;
+  o.rate = 0.2;
+  p = Plan(model, ok, ok, o, limits);
+  EXPECT_NE(p.status().message().find("rate = 0.2; need (0, 0.1]"), std::string::npos)
+      << p.status();
+  o.rate = 0.05;
+  p = Plan(model, ok, ok, o, limits);
+  ASSERT_TRUE(p.ok()) << p.status();
+  EXPECT_EQ(p->iterations, 20);
+  EXPECT_EQ(p->candidate_loss.size(), 8u);
+}
+
 }  // namespace
 }  // namespace glean::models
