@@ -25,7 +25,8 @@ class ClosedLoopFamily final : public PlanFamily {
  public:
   ClosedLoopFamily(const Model& model, std::vector<int> motor_dims, const PlanFrames& frames,
                    const PlanOptions& options)
-      : model_(model),
+      : PlanFamily(model.spec.timesteps),
+        model_(model),
         si_(model.kind == ModelKind::kSi),
         steps_(ClosedLoopSteps(model.kind, model.spec)),
         layout_(model.kind, model.spec),
@@ -37,16 +38,15 @@ class ClosedLoopFamily final : public PlanFamily {
     adam_.epsilon = options.rate / 10;
   }
 
-  int timesteps() const override { return model_.spec.timesteps; }
   std::unique_ptr<PlanShard> MakeShard(ShardRange range, int candidates) const override;
 
   // SI: w_I (2 / Z_l) KL of the initial latent; FM has no latent.
   std::vector<double> Complexity(const MatR<double>& kld) const override {
     const NetworkSpec& spec = model_.spec;
-    std::vector<double> out;
-    for (int l = 0; l < spec.num_layers(); ++l) {
-      out.push_back(si_ ? spec.w_init * 2.0 / spec.layers[l].z_units * kld(0, l) : 0.0);
-    }
+    std::vector<double> out(spec.num_layers(), 0.0);
+    if (!si_) return out;
+    for (size_t l = 0; l < out.size(); ++l)
+      out[l] = spec.w_init * 2.0 / spec.layers[l].z_units * kld(0, l);
     return out;
   }
 

@@ -219,10 +219,6 @@ absl::StatusOr<std::unique_ptr<ClosedLoopTrainer>> ClosedLoopTrainer::Create(
   return t;
 }
 
-EpochLoss ClosedLoopTrainer::RunEpoch() { return Pass(true); }
-
-EpochLoss ClosedLoopTrainer::Evaluate() { return Pass(false); }
-
 EpochLoss ClosedLoopTrainer::Pass(bool train) {
   const int T = spec_.timesteps, L = spec_.num_layers();
   const bool si = kind_ == ModelKind::kSi;

@@ -59,8 +59,6 @@ class ClosedLoopTrainer : public EpochTrainer {
       ModelKind kind, const NetworkSpec& spec, const TrainOptions& options,
       const std::vector<MatR<double>>& targets, TrainingState state);
 
-  EpochLoss RunEpoch() override;
-  EpochLoss Evaluate() override;
   const TrainingState& state() const override { return state_; }
 
   // Of the last RunEpoch: the global gradient norm before clipping, and the gradients Adam got
@@ -72,7 +70,7 @@ class ClosedLoopTrainer : public EpochTrainer {
  private:
   ClosedLoopTrainer(ModelKind kind, const NetworkSpec& spec, const TrainOptions& options,
                     TrainingState state, int sequences);
-  EpochLoss Pass(bool train);
+  EpochLoss Pass(bool train) override;
 
   struct Shard {
     int first = 0;

@@ -42,12 +42,16 @@ class PlanShard {
 // Constant while the loop runs and read by every shard; must outlive the loop.
 class PlanFamily {
  public:
+  explicit PlanFamily(int timesteps) : timesteps_(timesteps) {}
   virtual ~PlanFamily() = default;
-  virtual int timesteps() const = 0;
+  int timesteps() const { return timesteps_; }  // T, the frames of a plan
   // The shard of candidates [range.first, range.first + range.rows) of `candidates`.
   virtual std::unique_ptr<PlanShard> MakeShard(ShardRange range, int candidates) const = 0;
   // Per layer, the weighted complexity term of a candidate with this KL ([T, L]).
   virtual std::vector<double> Complexity(const MatR<double>& kld_per_step) const = 0;
+
+ private:
+  const int timesteps_;
 };
 
 // Runs options.iterations iterations of every shard on a pool of min(threads, batch_shards)

@@ -14,7 +14,11 @@ namespace {
 class PvrnnFamily final : public PlanFamily {
  public:
   PvrnnFamily(const Model& model, const PlanFrames& frames, const PlanOptions& options)
-      : model_(model), frames_(frames), options_(options), layout_(model.spec) {
+      : PlanFamily(model.spec.timesteps),
+        model_(model),
+        frames_(frames),
+        options_(options),
+        layout_(model.spec) {
     fused_.Compute(model.spec, layout_, model.weights.data());
     adam_.learning_rate = options.rate;
     adam_.epsilon = options.rate / 10;
@@ -25,7 +29,6 @@ class PvrnnFamily final : public PlanFamily {
     for (int k = 0; k < model.spec.timesteps; ++k) every_step_.push_back(k);
   }
 
-  int timesteps() const override { return model_.spec.timesteps; }
   std::unique_ptr<PlanShard> MakeShard(ShardRange range, int candidates) const override;
 
   std::vector<double> Complexity(const MatR<double>& kld) const override {

@@ -119,10 +119,6 @@ absl::StatusOr<std::unique_ptr<PvrnnTrainer>> PvrnnTrainer::Create(
   return t;
 }
 
-EpochLoss PvrnnTrainer::RunEpoch() { return Pass(true); }
-
-EpochLoss PvrnnTrainer::Evaluate() { return Pass(false); }
-
 EpochLoss PvrnnTrainer::Pass(bool train) {
   const int T = spec_.timesteps, S = sequences_, L = spec_.num_layers();
   const double inv_channels = 1.0 / spec_.codec.channels();

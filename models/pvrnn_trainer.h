@@ -29,12 +29,6 @@ class PvrnnTrainer : public EpochTrainer {
       const NetworkSpec& spec, const TrainOptions& options,
       const std::vector<MatR<double>>& targets, TrainingState state);
 
-  // One epoch: forward, BPTT and an Adam step. Returns the loss before the step.
-  EpochLoss RunEpoch() override;
-
-  // The loss without dropout (the reference's test form) at the current weights.
-  EpochLoss Evaluate() override;
-
   const TrainingState& state() const override { return state_; }
   const NetworkSpec& spec() const { return spec_; }
   int sequences() const { return sequences_; }
@@ -42,7 +36,7 @@ class PvrnnTrainer : public EpochTrainer {
  private:
   PvrnnTrainer(const NetworkSpec& spec, const TrainOptions& options, TrainingState state,
                int sequences);
-  EpochLoss Pass(bool train);
+  EpochLoss Pass(bool train) override;
 
   struct Shard {
     int first = 0;  // first sequence

@@ -52,17 +52,21 @@ struct EpochLoss {
   double total() const;
 };
 
-// What drives training epoch by epoch, whatever the model kind (the PV-RNN's Trainer below,
+// What drives training epoch by epoch, whatever the model kind (the PV-RNN's PvrnnTrainer,
 // FM's and SI's ClosedLoopTrainer); CreateTrainer below makes the one a config asks for. Owned by
 // its caller; implementations are not thread-safe (one caller drives them).
 class EpochTrainer {
  public:
   virtual ~EpochTrainer() = default;
   // One epoch: forward, BPTT and an Adam step. Returns the loss before the step.
-  virtual EpochLoss RunEpoch() = 0;
-  // The loss without dropout at the current weights.
-  virtual EpochLoss Evaluate() = 0;
+  EpochLoss RunEpoch() { return Pass(true); }
+  // The loss without dropout (the reference's test form) at the current weights.
+  EpochLoss Evaluate() { return Pass(false); }
   virtual const TrainingState& state() const = 0;
+
+ protected:
+  // One pass over every sequence: with `train` with dropout and then an update, else neither.
+  virtual EpochLoss Pass(bool train) = 0;
 };
 
 // The Adam settings of a training run: its learning rate, and epsilon as configured or
