@@ -6,7 +6,7 @@
 #include "absl/time/clock.h"
 #include "base/status_macros.h"
 #include "models/io/model_file.h"
-#include "models/planner.h"
+#include "models/plan.h"
 
 namespace glean::cli {
 namespace {

@@ -17,7 +17,7 @@
 #include "models/dataset.h"
 #include "models/generator.h"
 #include "models/io/model_file.h"
-#include "models/planner.h"
+#include "models/plan.h"
 
 namespace glean::experiments {
 namespace {

@@ -1,4 +1,4 @@
-// Adam as TF1's AdamOptimizer computes it (pvrnn-reference.md sec. 4): the epsilon-hat form,
+// Adam as TF1's AdamOptimizer computes it (docs/numerics.md sec. 4): the epsilon-hat form,
 //   lr_t = lr sqrt(1 - b2^t) / (1 - b1^t);  theta -= lr_t m / (sqrt(v) + eps),
 // with eps not bias-corrected.
 #ifndef GLEAN_MODELS_ADAM_H_

@@ -1,6 +1,6 @@
 // The closed-loop MTRNN of the paper's two baseline models (sec. 3.3, Fig. FW and SI): the
 // forward model FM and the stochastic-initial-state model SI. Both are the PV-RNN's MTRNN
-// (pvrnn-reference.md sec. 2.2: the same cell with its inner map Wh, the same per-dimension
+// (docs/numerics.md sec. 2.2: the same cell with its inner map Wh, the same per-dimension
 // softmax output) that also reads a sensory input, the softmax-encoded frame, into its fastest
 // layer; its own output is fed back as the next input. The forward pass, the loss and a
 // hand-written BPTT for one shard of batch rows, batched so that every weight is a GEMM operand.
@@ -47,29 +47,17 @@ namespace glean::models {
 int ClosedLoopSteps(ModelKind kind, const NetworkSpec& spec);
 
 // Where each weight tensor of an FM or SI network sits in the flat vector: Win bin; per layer
-// [Wz bz (SI)] Wcl bcl [Whl bhl] Wh bh; then Wout bout. [rows, cols] row-major, the reference's
-// [in, out] kernel layout. A value type.
-class ClosedLoopLayout {
+// [Wz bz (SI)] Wcl bcl [Whl bhl] Wh bh; then Wout bout. A value type.
+class ClosedLoopLayout : public WeightLayout {
  public:
   // REQUIRES: kind is kFm or kSi.
   ClosedLoopLayout(ModelKind kind, const NetworkSpec& spec);
 
-  struct Layer {
-    int Wz = -1, bz = -1, Wcl = 0, bcl = 0, Whl = -1, bhl = -1, Wh = 0, bh = 0;  // slot indices
-  };
-  const std::vector<TensorSlot>& slots() const { return slots_; }
-  const Layer& layer(int l) const { return layers_[l]; }
   int Win() const { return w_in_; }
   int bin() const { return b_in_; }
-  int Wout() const { return w_out_; }
-  int bout() const { return b_out_; }
-  int total() const { return total_; }
 
  private:
-  int Add(std::string name, int rows, int cols);
-  std::vector<TensorSlot> slots_;
-  std::vector<Layer> layers_;
-  int w_in_ = 0, b_in_ = 0, w_out_ = 0, b_out_ = 0, total_ = 0;
+  int w_in_ = 0, b_in_ = 0;
 };
 
 // Products of weights that the passes use, computed once per weight update and shared by every

@@ -2,7 +2,7 @@
 // step over all sequences in the partially closed loop of closed_loop_kernel.h, each sensory
 // input X = r Y + (1 - r) ground truth in the encoded space (r = TrainOptions::closed_loop_ratio,
 // the paper's 0.9; FM's motor inputs are the demonstrated ones), the reconstruction loss of the
-// PV-RNN (pvrnn-reference.md sec. 3.1: KL of the softmax outputs with clipping, / C, error-signal
+// PV-RNN (docs/numerics.md sec. 3.1: KL of the softmax outputs with clipping, / C, error-signal
 // dropout when configured), for SI plus the weighted KL of the initial latent, and TF1-form Adam
 // (sec. 4) on the weights and, for SI, on the per-sequence A of the initial latent. With
 // gradient_clip_norm > 0 every gradient (weights and A together) is scaled by clip / max(global
@@ -19,7 +19,7 @@
 #include "base/thread_pool.h"
 #include "models/closed_loop_kernel.h"
 #include "models/network_spec.h"
-#include "models/trainer.h"
+#include "models/training.h"
 
 namespace glean::models {
 
@@ -59,8 +59,6 @@ class ClosedLoopTrainer : public EpochTrainer {
       ModelKind kind, const NetworkSpec& spec, const TrainOptions& options,
       const std::vector<MatR<double>>& targets, TrainingState state);
 
-  EpochLoss RunEpoch() override;
-  EpochLoss Evaluate() override;
   const TrainingState& state() const override { return state_; }
 
   // Of the last RunEpoch: the global gradient norm before clipping, and the gradients Adam got
@@ -72,7 +70,7 @@ class ClosedLoopTrainer : public EpochTrainer {
  private:
   ClosedLoopTrainer(ModelKind kind, const NetworkSpec& spec, const TrainOptions& options,
                     TrainingState state, int sequences);
-  EpochLoss Pass(bool train);
+  EpochLoss Pass(bool train) override;
 
   struct Shard {
     int first = 0;

@@ -1,4 +1,4 @@
-// The Gaussian-softmax encoding of raw values (pvrnn-reference.md sec. 1.2-1.3).
+// The Gaussian-softmax encoding of raw values (docs/numerics.md sec. 1.2-1.3).
 #ifndef GLEAN_MODELS_CODEC_H_
 #define GLEAN_MODELS_CODEC_H_
 

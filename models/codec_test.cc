@@ -1,4 +1,4 @@
-// Tests of the Gaussian-softmax codec (pvrnn-reference.md sec. 1.2-1.3).
+// Tests of the Gaussian-softmax codec (docs/numerics.md sec. 1.2-1.3).
 #include "models/codec.h"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Generation with a trained PV-RNN (pvrnn-reference.md sec. 6): posterior regeneration, prior
+// Generation with a trained PV-RNN (docs/numerics.md sec. 6): posterior regeneration, prior
 // generation and target regeneration. Forward only, step by step, since with z from the prior
 // every z depends on the previous d.
 #ifndef GLEAN_MODELS_GENERATOR_H_

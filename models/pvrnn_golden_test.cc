@@ -1,4 +1,4 @@
-// Reproduces ../shared/tools/pvrnn_golden.txt (pvrnn-reference.md sec. 9): deterministic weights,
+// Reproduces the golden numbers of docs/numerics.md sec. 9: deterministic weights,
 // A and noise on the 2D architecture with training sequences 0-2.
 #include <cmath>
 #include <string>

@@ -3,15 +3,10 @@
 #include <cassert>
 #include <cmath>
 
+#include "models/kernel_math.h"
+
 namespace glean::models {
 namespace {
-
-// The reference clips with llog(v) = ln(clip(v, 1e-4, 1e4)) both the reconstruction ratio and
-// the variances inside the KL; TF's clip passes gradient only inside the range.
-constexpr double kClipLo = 1e-4;
-constexpr double kClipHi = 1e4;
-constexpr double kLogClipLo = -9.210340371976184;  // ln(1e-4)
-constexpr double kLogClipHi = 9.210340371976184;   // ln(1e4)
 
 // Runs of consecutive scored steps, as [first row, row count) ranges.
 template <typename F>
@@ -23,64 +18,6 @@ void ForScoredRanges(const std::vector<int>& steps, int rows_per_step, F&& f) {
     f(steps[i] * rows_per_step, static_cast<int>(j - i) * rows_per_step);
     i = j;
   }
-}
-
-// out[rows, NP] += lhs[rows, NP] * m[NP, NP], all row-major and contiguous, with a row of out
-// held in registers across the whole product; the per-step recurrent products are too small
-// for a general GEMM's packing to pay off.
-template <int NP, typename S>
-void AddProductFixed(const S* lhs, int rows, const S* m, S* out) {
-  using Row = Eigen::Matrix<S, 1, NP>;
-  const Eigen::Map<const Eigen::Matrix<S, NP, NP, Eigen::RowMajor>> mat(m);
-  int i = 0;
-  // Four rows at a time: independent accumulators hide the FMA latency. Every element is still
-  // summed over k in the same order, so the result does not depend on the blocking.
-  for (; i + 4 <= rows; i += 4) {
-    Eigen::Map<Row> o0(out + i * NP), o1(out + (i + 1) * NP), o2(out + (i + 2) * NP),
-        o3(out + (i + 3) * NP);
-    Row a0 = o0, a1 = o1, a2 = o2, a3 = o3;
-    const S* l = lhs + i * NP;
-    for (int k = 0; k < NP; ++k) {
-      const auto mk = mat.row(k);
-      a0.noalias() += l[k] * mk;
-      a1.noalias() += l[NP + k] * mk;
-      a2.noalias() += l[2 * NP + k] * mk;
-      a3.noalias() += l[3 * NP + k] * mk;
-    }
-    o0 = a0, o1 = a1, o2 = a2, o3 = a3;
-  }
-  for (; i < rows; ++i) {
-    Eigen::Map<Row> o(out + i * NP);
-    Row acc = o;
-    const S* l = lhs + i * NP;
-    for (int k = 0; k < NP; ++k) acc.noalias() += l[k] * mat.row(k);
-    o = acc;
-  }
-}
-
-// out += lhs * m for one step's rows of the stacked state.
-template <typename S, typename Out, typename Lhs>
-void AddRecurrentProduct(const Lhs& lhs, const MatR<S>& m, Out out) {
-  const int np = static_cast<int>(m.rows());
-  if (np == 32) {
-    AddProductFixed<32>(lhs.data(), static_cast<int>(lhs.rows()), m.data(), out.data());
-  } else if (np == 64) {
-    AddProductFixed<64>(lhs.data(), static_cast<int>(lhs.rows()), m.data(), out.data());
-  } else {
-    out.noalias() += lhs * m;
-  }
-}
-
-template <typename A>
-auto InClipRange(const A& v) {
-  return ((v >= typename A::Scalar(kClipLo)) && (v <= typename A::Scalar(kClipHi)))
-      .template cast<typename A::Scalar>();
-}
-
-template <typename A>
-auto ClippedLog(const A& v) {
-  using S = typename A::Scalar;
-  return v.max(S(kClipLo)).min(S(kClipHi)).log();
 }
 
 }  // namespace
@@ -185,7 +122,7 @@ void PvrnnKernel<S>::Forward(const S* w, const FusedWeights<S>& fused, const Sha
   for (int k = 0; k < T_; ++k) {
     auto hk = h_.middleRows(k * B, B);
     if (k > 0) {
-      AddRecurrentProduct<S>(d_.middleRows((k - 1) * B, B), fused.forward, hk);
+      AddStackedProduct<S>(d_.middleRows((k - 1) * B, B), fused.forward, hk);
       hk.array() += h_.middleRows((k - 1) * B, B).array().rowwise() * fused.decay.array();
     }
     d_.middleRows(k * B, B) = hk.array().tanh();
@@ -253,20 +190,10 @@ void PvrnnKernel<S>::OutputLoss(const S* w, const ShardInputs<S>& in, int r0, in
     auto grad = go_.block(c0, r0, Q, n).array();
     const auto target = in.weighted_target.block(c0, r0, Q, n).array();
     const auto log_target = in.log_target.block(c0, r0, Q, n).array();
-    // Softmax over the bins, and ln(target / x) = ln target - logit + logsumexp, so that no
-    // logarithm of x is formed.
-    gmax = x.row(0);
-    for (int q = 1; q < Q; ++q) gmax = gmax.max(x.row(q));
-    gsum.setZero();
-    for (int q = 0; q < Q; ++q) {
-      log_ratio.row(q) = log_target.row(q) - x.row(q);
-      x.row(q) -= gmax;
-      x.row(q) = x.row(q).exp();
-      gsum += x.row(q);
-    }
-    gmax += gsum.log();  // logsumexp
-    gsum = gsum.inverse();
-    for (int q = 0; q < Q; ++q) x.row(q) *= gsum;
+    // ln(target / x) = ln target - logit + logsumexp, its last term after the softmax.
+    for (int q = 0; q < Q; ++q) log_ratio.row(q) = log_target.row(q) - x.row(q);
+    const auto bin = [&](int q) { return x.row(q); };
+    SoftmaxOverBins(Q, bin, gmax, gsum, gmax);  // gmax becomes the logsumexp
 
     // e = sum target * ln clip(target / x); the gradient passes only where the ratio is
     // unclipped: de/dlogit_q = -t_q [in_q] + x_q sum_q' t_q' [in_q'].
@@ -275,8 +202,7 @@ void PvrnnKernel<S>::OutputLoss(const S* w, const ShardInputs<S>& in, int r0, in
       log_ratio.row(q) += gmax;
       const auto lr = log_ratio.row(q);
       const auto weighted = target.row(q) * fw;
-      grad.row(q) = ((lr >= S(kLogClipLo)) && (lr <= S(kLogClipHi))).select(weighted, S(0));
-      rec += weighted * lr.max(S(kLogClipLo)).min(S(kLogClipHi));
+      AddClippedRatioTerm(lr, weighted, grad.row(q), rec);
       gsum += grad.row(q);
     }
     for (int q = 0; q < Q; ++q) grad.row(q) = x.row(q) * gsum - grad.row(q);
@@ -340,7 +266,7 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
   // dL/dd_k also gets dH_{k+1} diag(1/tau) M^T.
   for (int k = T_ - 1; k >= 0; --k) {
     auto gk = h_.middleRows(k * B, B);
-    if (k + 1 < T_) AddRecurrentProduct<S>(h_.middleRows((k + 1) * B, B), fused.backward, gk);
+    if (k + 1 < T_) AddStackedProduct<S>(h_.middleRows((k + 1) * B, B), fused.backward, gk);
     gk.array() *= S(1) - d_.middleRows(k * B, B).array().square();
     if (k + 1 < T_)
       gk.array() += h_.middleRows((k + 1) * B, B).array().rowwise() * fused.decay.array();
@@ -377,26 +303,14 @@ void PvrnnKernel<S>::AddWeightGradients(const S* w, S* wg) {
     const auto du = h_.middleCols(off, n);
     const auto Wh = WeightTensor(layout_, w, ix.Wh);
     const MatR<S> z_du = z_[l] * du;  // [Z, n]
-    const auto d_du = dd_.block(off, off, n, n);
     const RowVecX<S> b_du = du_sum.segment(off, n);
     RowVecX<S> bias =
         WeightTensor(layout_, w, ix.bz).row(0) + WeightTensor(layout_, w, ix.bcl).row(0);
     auto dWh = WeightTensor(layout_, wg, ix.Wh);
     dWh.noalias() += WeightTensor(layout_, w, ix.Wz).transpose() * z_du;
-    dWh.noalias() += WeightTensor(layout_, w, ix.Wcl).transpose() * d_du;
     WeightTensor(layout_, wg, ix.Wz).noalias() += z_du * Wh.transpose();
-    WeightTensor(layout_, wg, ix.Wcl).noalias() += d_du * Wh.transpose();
-    const RowVecX<S> db = b_du * Wh.transpose();
+    const RowVecX<S> db = AddRecurrenceGradients(spec_, layout_, l, dd_, b_du, w, wg, dWh, &bias);
     WeightTensor(layout_, wg, ix.bz) += db;
-    WeightTensor(layout_, wg, ix.bcl) += db;
-    if (ix.Whl >= 0) {
-      const int up = spec_.neuron_offset(l + 1), nu = spec_.layers[l + 1].neurons;
-      const auto dup_du = dd_.block(up, off, nu, n);
-      dWh.noalias() += WeightTensor(layout_, w, ix.Whl).transpose() * dup_du;
-      WeightTensor(layout_, wg, ix.Whl).noalias() += dup_du * Wh.transpose();
-      WeightTensor(layout_, wg, ix.bhl) += db;
-      bias += WeightTensor(layout_, w, ix.bhl).row(0);
-    }
     dWh.noalias() += bias.transpose() * b_du;
     WeightTensor(layout_, wg, ix.bh) += b_du;
   }

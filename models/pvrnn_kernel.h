@@ -1,5 +1,5 @@
 // The PV-RNN's forward pass, loss and hand-written BPTT for one shard of batch rows
-// (pvrnn-reference.md sec. 2-3), batched so that every weight is a GEMM operand.
+// (docs/numerics.md sec. 2-3), batched so that every weight is a GEMM operand.
 //
 // Batch row i at step k is column (or row) r = k*B + i. z comes from the posterior (A) at every
 // step, as in training and planning; then z, the prior and the output do not feed the
@@ -21,18 +21,6 @@ namespace glean::models {
 // The width of the stacked state of all layers: the total neurons, padded to 32 or 64 where
 // that fits, so that the per-step products run on fixed-size rows. Padding units stay 0.
 int StackedWidth(const NetworkSpec& spec);
-
-// Read-only and writable views of one tensor of a flat weight vector.
-template <typename S>
-Eigen::Map<const MatR<S>> WeightTensor(const ParamLayout& layout, const S* flat, int slot) {
-  const TensorSlot& t = layout.slots()[slot];
-  return Eigen::Map<const MatR<S>>(flat + t.offset, t.rows, t.cols);
-}
-template <typename S>
-Eigen::Map<MatR<S>> WeightTensor(const ParamLayout& layout, S* flat, int slot) {
-  const TensorSlot& t = layout.slots()[slot];
-  return Eigen::Map<MatR<S>>(flat + t.offset, t.rows, t.cols);
-}
 
 // Products of weights that the passes use, computed once per weight update and shared by every
 // shard. Owned by the caller; read-only during a pass.

@@ -1,0 +1,25 @@
+// GLean's plan family (docs/numerics.md sec. 5): the plan variables are the adaptation
+// variables A of every step and layer, one set per candidate, starting at 0; fresh posterior
+// noise every iteration. The loss is the negative estimated lower bound on the scored frames
+// (the initial frame, frames 1..hold_frames on the held dims, the goal dims at the last frame),
+// each weighted by the request's frame weight.
+#ifndef GLEAN_MODELS_PVRNN_PLANNER_H_
+#define GLEAN_MODELS_PVRNN_PLANNER_H_
+
+#include <memory>
+
+#include "models/model.h"
+#include "models/plan.h"
+#include "models/plan_frames.h"
+#include "models/plan_loop.h"
+
+namespace glean::models {
+
+// The family for RunPlanLoop; it refers to all three arguments, which must outlive it.
+// REQUIRES: model.kind is kGlean; options checked; `frames` encoded for model.spec.
+std::unique_ptr<PlanFamily> MakePvrnnFamily(const Model& model, const PlanFrames& frames,
+                                            const PlanOptions& options);
+
+}  // namespace glean::models
+
+#endif  // GLEAN_MODELS_PVRNN_PLANNER_H_
