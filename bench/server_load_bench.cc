@@ -35,6 +35,8 @@ double Percentile(std::vector<double> v, double p) {
 
 }  // namespace
 
+// One straight run, top to bottom: start the real daemon, load it with the clients, print the
+// figures, stop it. Kept in one piece (over 80 lines) so the run reads in the order it happens.
 int main(int argc, char** argv) {
   absl::ParseCommandLine(argc, argv);
   const std::string name = absl::GetFlag(FLAGS_model);

@@ -70,6 +70,8 @@ BENCHMARK(BM_ArmDemonstration)->Unit(benchmark::kMillisecond)->UseRealTime();
 // The arm as dynamic ODE bodies at the home pose: links as capsules (masses of a 7-DOF arm of
 // this class, ~20 kg in all), hinge joints with velocity motors servoing to the home angles,
 // two slider fingers, and the two blocks resting on the table; dWorldStep at 1 ms.
+// Kept in one piece (over 80 lines): it builds a throwaway ODE world that no product code has,
+// body by body, only to time a step of it.
 void BM_DynamicArmChainStep(benchmark::State& st) {
   EnsureOdeThread();
   const ArmModel arm;

@@ -56,6 +56,8 @@ void Fit(const Plot& p, double* x_lo, double* x_hi, double* y_lo, double* y_hi) 
   *y_hi = p.y_lo < p.y_hi ? p.y_hi : yh + 0.05 * (yh - yl);
 }
 
+// One panel: frame, ticks, grid, the series and the legend, in drawing order (just over 80
+// lines; each part is a few lines that only make sense in that order).
 std::string Panel(const Plot& p, double ox, double oy, int w, int h) {
   const double left = 55, right = 12, top = 28, bottom = 42;
   double xl, xh, yl, yh;

@@ -150,15 +150,8 @@ absl::StatusOr<std::unique_ptr<ClosedLoopTrainer>> ClosedLoopTrainer::Create(
     return absl::InvalidArgumentError("ClosedLoopTrainer trains fm and si models, not glean");
   }
   if (absl::Status s = spec.Validate(kind); !s.ok()) return s;
-  const int S = static_cast<int>(targets.size()), T = spec.timesteps, C = spec.codec.channels();
-  if (S < 1) return absl::InvalidArgumentError("training data: no sequences");
-  if (!(options.learning_rate > 0) || !std::isfinite(options.learning_rate)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("learning_rate = ", options.learning_rate, "; need > 0"));
-  }
-  if (!(options.dropout >= 0 && options.dropout < 1)) {
-    return absl::InvalidArgumentError(absl::StrCat("dropout = ", options.dropout, "; need [0, 1)"));
-  }
+  const int S = static_cast<int>(targets.size());
+  if (absl::Status s = CheckTrainingInputs(spec, options, targets); !s.ok()) return s;
   if (!(options.closed_loop_ratio >= 0 && options.closed_loop_ratio <= 1)) {
     return absl::InvalidArgumentError(
         absl::StrCat("closed_loop_ratio = ", options.closed_loop_ratio, "; need [0, 1]"));
@@ -166,17 +159,6 @@ absl::StatusOr<std::unique_ptr<ClosedLoopTrainer>> ClosedLoopTrainer::Create(
   if (!(options.gradient_clip_norm >= 0) || !std::isfinite(options.gradient_clip_norm)) {
     return absl::InvalidArgumentError(absl::StrCat(
         "gradient_clip_norm = ", options.gradient_clip_norm, "; need >= 0 (0: no clipping)"));
-  }
-  if (options.batch_shards < 1 || options.batch_shards > S) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("batch_shards = ", options.batch_shards, "; need 1..", S, " (the sequences)"));
-  }
-  for (int n = 0; n < S; ++n) {
-    if (targets[n].rows() != T || targets[n].cols() != C) {
-      return absl::InvalidArgumentError(absl::StrCat("training sequence ", n, " is ",
-                                                     targets[n].rows(), " x ", targets[n].cols(),
-                                                     "; need ", T, " x ", C));
-    }
   }
   const ClosedLoopLayout layout(kind, spec);
   const size_t a_layers = kind == ModelKind::kSi ? spec.layers.size() : 0;

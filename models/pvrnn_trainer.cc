@@ -43,28 +43,10 @@ absl::StatusOr<std::unique_ptr<PvrnnTrainer>> PvrnnTrainer::Create(
     TrainingState state) {
   if (absl::Status s = spec.Validate(); !s.ok()) return s;
   const int S = static_cast<int>(targets.size()), T = spec.timesteps, C = spec.codec.channels();
-  if (S < 1) return absl::InvalidArgumentError("training data: no sequences");
-  if (!(options.learning_rate > 0) || !std::isfinite(options.learning_rate)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("learning_rate = ", options.learning_rate, "; need > 0"));
-  }
-  if (!(options.dropout >= 0 && options.dropout < 1)) {
-    return absl::InvalidArgumentError(absl::StrCat("dropout = ", options.dropout, "; need [0, 1)"));
-  }
+  if (absl::Status s = CheckTrainingInputs(spec, options, targets); !s.ok()) return s;
   if (!(options.initial_frame_weight > 0) || !std::isfinite(options.initial_frame_weight)) {
     return absl::InvalidArgumentError(
         absl::StrCat("initial_frame_weight = ", options.initial_frame_weight, "; need > 0"));
-  }
-  if (options.batch_shards < 1 || options.batch_shards > S) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("batch_shards = ", options.batch_shards, "; need 1..", S, " (the sequences)"));
-  }
-  for (int n = 0; n < S; ++n) {
-    if (targets[n].rows() != T || targets[n].cols() != C) {
-      return absl::InvalidArgumentError(absl::StrCat("training sequence ", n, " is ",
-                                                     targets[n].rows(), " x ", targets[n].cols(),
-                                                     "; need ", T, " x ", C));
-    }
   }
   const ParamLayout layout(spec);
   if (state.weights.size() != layout.total() || state.a.size() != spec.layers.size() ||

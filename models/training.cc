@@ -3,6 +3,7 @@
 #include <cmath>
 #include <utility>
 
+#include "absl/strings/str_cat.h"
 #include "models/closed_loop_trainer.h"
 #include "models/noise.h"
 #include "models/pvrnn_trainer.h"
@@ -13,6 +14,31 @@ double EpochLoss::total() const {
   double t = reconstruction;
   for (double c : complexity) t += c;
   return t;
+}
+
+absl::Status CheckTrainingInputs(const NetworkSpec& spec, const TrainOptions& options,
+                                 const std::vector<MatR<double>>& targets) {
+  const int S = static_cast<int>(targets.size()), T = spec.timesteps, C = spec.codec.channels();
+  if (S < 1) return absl::InvalidArgumentError("training data: no sequences");
+  if (!(options.learning_rate > 0) || !std::isfinite(options.learning_rate)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("learning_rate = ", options.learning_rate, "; need > 0"));
+  }
+  if (!(options.dropout >= 0 && options.dropout < 1)) {
+    return absl::InvalidArgumentError(absl::StrCat("dropout = ", options.dropout, "; need [0, 1)"));
+  }
+  if (options.batch_shards < 1 || options.batch_shards > S) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("batch_shards = ", options.batch_shards, "; need 1..", S, " (the sequences)"));
+  }
+  for (int n = 0; n < S; ++n) {
+    if (targets[n].rows() != T || targets[n].cols() != C) {
+      return absl::InvalidArgumentError(absl::StrCat("training sequence ", n, " is ",
+                                                     targets[n].rows(), " x ", targets[n].cols(),
+                                                     "; need ", T, " x ", C));
+    }
+  }
+  return absl::OkStatus();
 }
 
 AdamOptions MakeAdamOptions(const TrainOptions& o) {

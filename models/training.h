@@ -71,6 +71,12 @@ class EpochTrainer {
 
 // The Adam settings of a training run: its learning rate, and epsilon as configured or
 // learning_rate / 10 (the reference's).
+// What both trainers check first: at least one training sequence, each T x C (encoded);
+// learning_rate > 0; dropout in [0, 1); batch_shards in 1..sequences. The error names the field
+// and the value.
+absl::Status CheckTrainingInputs(const NetworkSpec& spec, const TrainOptions& options,
+                                 const std::vector<MatR<double>>& targets);
+
 AdamOptions MakeAdamOptions(const TrainOptions& options);
 
 // Glorot-normal kernels (TF's glorot_normal, truncated at two standard deviations, TF >= 1.13)

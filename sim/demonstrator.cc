@@ -28,15 +28,11 @@ Eigen::Matrix3d PointingDown() {
   return r;
 }
 
-}  // namespace
-
-absl::StatusOr<Demonstration> Demonstrate(const ArmModel& arm, const Scene& scene,
-                                          const DemoOptions& options) {
-  RETURN_IF_ERROR(ValidateScene(scene));
-  RETURN_IF_ERROR(ValidateEpisodeOptions(options.episode));
-  if (!scene.task.given()) {
-    return absl::InvalidArgumentError("scene.task: a demonstration needs a task (block and disc)");
-  }
+// The gripper's path from home over the block, down, closed, lifted, over the disc and down
+// (and open, with open_at_disc), its segments' durations fitted with the tail into the frames.
+// Sets *total_s to the path's duration.
+std::vector<Segment> GraspAndPlacePath(const ArmModel& arm, const Scene& scene,
+                                       const DemoOptions& options, double* total_s) {
   const EpisodeOptions& eo = options.episode;
   const double block_z_m = (Table().top_z_cm + kBlockSizeCm / 2) / 100;
   const Eigen::Vector2d b = scene.block_xy_cm[scene.task.block] / 100;
@@ -60,18 +56,24 @@ absl::StatusOr<Demonstration> Demonstrate(const ArmModel& arm, const Scene& scen
   };
   if (options.open_at_disc) path.push_back({at_disc, at_disc, options.open_s, 100});
   // Fit the movement and its tail into the frames, leaving a few for padding.
-  double total_s = 0;
-  for (const Segment& s : path) total_s += s.duration_s;
+  *total_s = 0;
+  for (const Segment& s : path) *total_s += s.duration_s;
   const double room_s = (eo.frames - 4) * eo.frame_duration_s - options.tail_s;
-  if (total_s > room_s) {
-    for (Segment& s : path) s.duration_s *= room_s / total_s;
-    total_s = room_s;
+  if (*total_s > room_s) {
+    for (Segment& s : path) s.duration_s *= room_s / *total_s;
+    *total_s = room_s;
   }
+  return path;
+}
 
-  // IK knots every ik_step_s along the path.
+// The joint angles and gripper command at IK knots every ik_step_s along the path, with the
+// gripper pointing down; FAILED_PRECONDITION where the arm cannot reach a point.
+absl::Status SolveKnots(const ArmModel& arm, const std::vector<Segment>& path, double total_s,
+                        const DemoOptions& options, std::vector<JointVector>* q,
+                        std::vector<double>* gripper) {
   const int knots = static_cast<int>(std::ceil(total_s / options.ik_step_s)) + 1;
-  std::vector<JointVector> q(knots);
-  std::vector<double> gripper(knots);
+  q->resize(knots);
+  gripper->resize(knots);
   IkOptions ik;
   ik.rest_rad = DegToRad(arm.home_deg());
   JointVector guess = ik.rest_rad;
@@ -92,9 +94,28 @@ absl::StatusOr<Demonstration> Demonstrate(const ArmModel& arm, const Scene& scen
           100 * target.position_m.x(), 100 * target.position_m.y(), 100 * target.position_m.z(),
           1000 * r.position_error_m, r.orientation_error_rad));
     }
-    q[i] = guess = r.q_rad;
-    gripper[i] = s.gripper;
+    (*q)[i] = guess = r.q_rad;
+    (*gripper)[i] = s.gripper;
   }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<Demonstration> Demonstrate(const ArmModel& arm, const Scene& scene,
+                                          const DemoOptions& options) {
+  RETURN_IF_ERROR(ValidateScene(scene));
+  RETURN_IF_ERROR(ValidateEpisodeOptions(options.episode));
+  if (!scene.task.given()) {
+    return absl::InvalidArgumentError("scene.task: a demonstration needs a task (block and disc)");
+  }
+  const EpisodeOptions& eo = options.episode;
+  double total_s = 0;
+  const std::vector<Segment> path = GraspAndPlacePath(arm, scene, options, &total_s);
+  std::vector<JointVector> q;
+  std::vector<double> gripper;
+  RETURN_IF_ERROR(SolveKnots(arm, path, total_s, options, &q, &gripper));
+  const int knots = static_cast<int>(q.size());
 
   // Execute and record once per frame.
   ASSIGN_OR_RETURN(std::unique_ptr<Simulation> sim,

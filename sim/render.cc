@@ -84,26 +84,8 @@ std::string PanelFrame(const View& v, const std::string& title, const std::strin
   return s;
 }
 
-}  // namespace
-
-std::string RenderEpisodeSvg(const Scene& scene, const EpisodeReport& report,
-                             const std::string& title) {
-  // Top view as the robot sees it: forward (+x) up the page, its left (+y) to the left, so the
-  // horizontal axis is -y.
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-  for (const auto& p : scene.block_xy_cm) centre += p / 4;
-  for (const auto& p : scene.disc_xy_cm) centre += p / 4;
-  const View top{0, 30, -centre.y(), centre.x()};
-  const double table_z = Table().top_z_cm;
-  const View side{kPanel, 30, centre.x(), table_z + kSpanCm / 2 - 8};
-  const FrameMatrix& f = report.frames;
-
-  std::string s = absl::StrFormat(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d "
-      "%d\">\n"
-      "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n"
-      "<g font-family=\"sans-serif\" font-size=\"11\">\n",
-      2 * kPanel, kPanel + 30, 2 * kPanel, kPanel + 30);
+// The line above both panels: the title, the task, the outcome and the failures.
+std::string Headline(const EpisodeReport& report, const std::string& title) {
   std::string headline = title;
   if (report.task.given()) {
     absl::StrAppendFormat(&headline, "  task: block %d onto disc %d", report.task.block,
@@ -113,10 +95,14 @@ std::string RenderEpisodeSvg(const Scene& scene, const EpisodeReport& report,
                         report.success ? "success" : "failure", report.placement_error_cm);
   for (const Failure& fl : report.failures)
     absl::StrAppend(&headline, "  [", FailureName(fl.kind), "]");
-  absl::StrAppendFormat(&s, "<text x=\"10\" y=\"20\" font-size=\"13\">%s</text>\n",
-                        Escape(headline));
+  return headline;
+}
 
-  // Top view.
+// The top view: discs, the blocks where they started (dashed) and ended, the paths of the
+// gripper and the blocks, and the grasps.
+std::string TopView(const Scene& scene, const EpisodeReport& report, const View& top) {
+  const FrameMatrix& f = report.frames;
+  std::string s;
   s += PanelFrame(top, "top view", "y (cm), the robot's left to the left", "x (cm), forward", -1);
   const double sc = top.scale();
   for (int d = 0; d < kDiscs; ++d) {
@@ -161,8 +147,16 @@ std::string RenderEpisodeSvg(const Scene& scene, const EpisodeReport& report,
                           top.X(-f(g.frame, kGripperXyzDim + 1)) + 6,
                           top.Y(f(g.frame, kGripperXyzDim)) + 14, g.frame);
   }
+  return s;
+}
 
-  // Side view: x against height.
+// The side view, x against height: the table, the discs, where the blocks ended and the paths.
+std::string SideView(const Scene& scene, const EpisodeReport& report, const View& side,
+                     double table_z) {
+  const FrameMatrix& f = report.frames;
+  const double sc = side.scale();
+  const double half = kBlockSizeCm / 2;
+  std::string s;
   s += PanelFrame(side, "side view", "x (cm), forward", "z (cm)", 1);
   absl::StrAppendFormat(&s,
                         "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#8c564b\" "
@@ -194,6 +188,32 @@ std::string RenderEpisodeSvg(const Scene& scene, const EpisodeReport& report,
   absl::StrAppendFormat(
       &s, "<text x=\"%.1f\" y=\"%.1f\">dashed: gripper centre; solid: blocks</text>\n",
       side.ox + kMargin + 4, side.oy + kMargin + 14);
+  return s;
+}
+
+}  // namespace
+
+std::string RenderEpisodeSvg(const Scene& scene, const EpisodeReport& report,
+                             const std::string& title) {
+  // Top view as the robot sees it: forward (+x) up the page, its left (+y) to the left, so the
+  // horizontal axis is -y.
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const auto& p : scene.block_xy_cm) centre += p / 4;
+  for (const auto& p : scene.disc_xy_cm) centre += p / 4;
+  const View top{0, 30, -centre.y(), centre.x()};
+  const double table_z = Table().top_z_cm;
+  const View side{kPanel, 30, centre.x(), table_z + kSpanCm / 2 - 8};
+
+  std::string s = absl::StrFormat(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d "
+      "%d\">\n"
+      "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n"
+      "<g font-family=\"sans-serif\" font-size=\"11\">\n",
+      2 * kPanel, kPanel + 30, 2 * kPanel, kPanel + 30);
+  absl::StrAppendFormat(&s, "<text x=\"10\" y=\"20\" font-size=\"13\">%s</text>\n",
+                        Escape(Headline(report, title)));
+  s += TopView(scene, report, top);
+  s += SideView(scene, report, side, table_z);
   return s + "</g>\n</svg>\n";
 }
 

@@ -44,34 +44,38 @@ const char* FailureName(FailureKind kind) {
   return "unknown";
 }
 
-EpisodeReport ScoreEpisode(const Scene& scene, const Simulation& sim, double frame_duration_s,
-                           int plan_frames) {
-  EpisodeReport r;
-  r.task = scene.task;
-  r.simulated_time_s = static_cast<double>(sim.steps()) * sim.dt_s();
-  r.physics_steps = sim.steps();
-  r.solver_messages = sim.solver_messages();
-  const TableSpec& t = Table();
+namespace {
+
+// The grasps and releases as frames; a block released too high above the table is dropped.
+// Returns which blocks were grasped.
+std::array<bool, kBlocks> RecordGraspsAndReleases(const Simulation& sim, double frame_duration_s,
+                                                  int plan_frames, EpisodeReport* r) {
   std::array<bool, kBlocks> grasped{};
   for (const GraspEvent& g : sim.grasps()) {
-    r.grasps.push_back(
+    r->grasps.push_back(
         GraspRecord{FrameOf(g.time_s, frame_duration_s, plan_frames), g.block, g.offset_cm});
     grasped[g.block] = true;
   }
   for (const ReleaseEvent& e : sim.releases()) {
     const int frame = FrameOf(e.time_s, frame_duration_s, plan_frames);
-    r.releases.push_back(ReleaseRecord{frame, e.block, e.height_above_table_cm});
+    r->releases.push_back(ReleaseRecord{frame, e.block, e.height_above_table_cm});
     if (e.height_above_table_cm > kDropHeightCm) {
-      r.failures.push_back(
+      r->failures.push_back(
           Failure{FailureKind::kDropped, frame, e.block,
                   absl::StrFormat("block %d released %.1f cm above the table%s", e.block,
                                   e.height_above_table_cm,
                                   frame >= plan_frames ? " at the end of the plan" : "")});
     }
   }
+  return grasped;
+}
+
+// The arm driven into the table or down onto a block, and the first restored block state.
+void RecordStallsAndInstability(const Simulation& sim, double frame_duration_s, int plan_frames,
+                                EpisodeReport* r) {
   if (sim.first_table_stall_s() >= 0) {
     const int frame = FrameOf(sim.first_table_stall_s(), frame_duration_s, plan_frames);
-    r.failures.push_back(Failure{
+    r->failures.push_back(Failure{
         FailureKind::kHitTable, frame, -1,
         absl::StrFormat("the arm was driven into the table from frame %d (%d ms of stall)", frame,
                         static_cast<int>(sim.table_stall_steps() * sim.dt_s() * 1000 + 0.5))});
@@ -79,7 +83,7 @@ EpisodeReport ScoreEpisode(const Scene& scene, const Simulation& sim, double fra
   for (int b = 0; b < kBlocks; ++b) {
     if (sim.first_block_stall_s(b) < 0) continue;
     const int frame = FrameOf(sim.first_block_stall_s(b), frame_duration_s, plan_frames);
-    r.failures.push_back(Failure{
+    r->failures.push_back(Failure{
         FailureKind::kHitBlock, frame, b,
         absl::StrFormat("the arm was driven down onto block %d from frame %d (%d ms of stall)", b,
                         frame,
@@ -87,12 +91,73 @@ EpisodeReport ScoreEpisode(const Scene& scene, const Simulation& sim, double fra
   }
   for (const auto& [time_s, b] : sim.unstable_events()) {
     bool seen = false;
-    for (const Failure& f : r.failures) seen = seen || (f.kind == FailureKind::kUnstable);
+    for (const Failure& f : r->failures) seen = seen || (f.kind == FailureKind::kUnstable);
     if (seen) continue;
     const int frame = FrameOf(time_s, frame_duration_s, plan_frames);
-    r.failures.push_back(Failure{FailureKind::kUnstable, frame, b,
-                                 absl::StrFormat("block %d's state was restored", b)});
+    r->failures.push_back(Failure{FailureKind::kUnstable, frame, b,
+                                  absl::StrFormat("block %d's state was restored", b)});
   }
+}
+
+// Where block b ended: position, tilt, yaw, the nearest disc and whether it lies on it; a block
+// knocked over, off the table or pushed without a grasp is a failure.
+void ScoreBlock(const Scene& scene, const Simulation& sim, int b, bool grasped, EpisodeReport* r) {
+  const TableSpec& t = Table();
+  const BlockState s = sim.block(b);
+  BlockOutcome& o = r->blocks[b];
+  o.position_cm = 100 * s.position_m;
+  double up = 0;
+  int up_axis = 2;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(s.rotation(2, k)) > up) up = std::abs(s.rotation(2, k)), up_axis = k;
+  }
+  o.tilt_deg = std::acos(std::min(1.0, up)) * kDegPerRad;
+  // Yaw of a side axis (one of the two axes that is not up), folded into (-45, 45].
+  const int side = up_axis == 0 ? 1 : 0;
+  double yaw = std::atan2(s.rotation(1, side), s.rotation(0, side)) * kDegPerRad;
+  yaw = std::fmod(yaw + 45.0, 90.0);
+  if (yaw <= 0) yaw += 90;
+  o.yaw_deg = yaw - 45;
+  const double rest_z_cm = t.top_z_cm + kBlockSizeCm / 2;
+  o.upright_on_table = o.tilt_deg < kMaxTiltDeg && std::abs(o.position_cm.z() - rest_z_cm) < 1.0;
+  double best = 1e300;
+  for (int d = 0; d < kDiscs; ++d) {
+    const double e = (o.position_cm.head<2>() - scene.disc_xy_cm[d]).norm();
+    if (e < best) best = e, o.nearest_disc = d;
+  }
+  o.placement_error_cm = best;
+  o.on_disc =
+      o.upright_on_table && FootprintOverlapsDisc(o.position_cm.head<2>(), o.yaw_deg / kDegPerRad,
+                                                  scene.disc_xy_cm[o.nearest_disc]);
+  if (o.tilt_deg >= kMaxTiltDeg) {
+    r->failures.push_back(
+        Failure{FailureKind::kKnockedOver, -1, b,
+                absl::StrFormat("block %d ended tilted %.0f deg", b, o.tilt_deg)});
+  }
+  if (o.position_cm.z() < t.top_z_cm - 1) {
+    r->failures.push_back(
+        Failure{FailureKind::kOffTable, -1, b, absl::StrFormat("block %d fell off the table", b)});
+  }
+  const double moved_cm = (o.position_cm.head<2>() - scene.block_xy_cm[b]).norm();
+  if (!grasped && moved_cm > kDisturbedCm) {
+    r->failures.push_back(
+        Failure{FailureKind::kDisturbed, -1, b,
+                absl::StrFormat("block %d was pushed %.1f cm without being grasped", b, moved_cm)});
+  }
+}
+
+}  // namespace
+
+EpisodeReport ScoreEpisode(const Scene& scene, const Simulation& sim, double frame_duration_s,
+                           int plan_frames) {
+  EpisodeReport r;
+  r.task = scene.task;
+  r.simulated_time_s = static_cast<double>(sim.steps()) * sim.dt_s();
+  r.physics_steps = sim.steps();
+  r.solver_messages = sim.solver_messages();
+  const std::array<bool, kBlocks> grasped =
+      RecordGraspsAndReleases(sim, frame_duration_s, plan_frames, &r);
+  RecordStallsAndInstability(sim, frame_duration_s, plan_frames, &r);
   if (sim.grasps().empty()) {
     r.failures.push_back(Failure{FailureKind::kNoGrasp, -1, -1, "no block was grasped"});
   } else if (scene.task.given() && !grasped[scene.task.block]) {
@@ -100,50 +165,7 @@ EpisodeReport ScoreEpisode(const Scene& scene, const Simulation& sim, double fra
                                  absl::StrFormat("block %d was grasped, the task's block is %d",
                                                  1 - scene.task.block, scene.task.block)});
   }
-
-  for (int b = 0; b < kBlocks; ++b) {
-    const BlockState s = sim.block(b);
-    BlockOutcome& o = r.blocks[b];
-    o.position_cm = 100 * s.position_m;
-    double up = 0;
-    int up_axis = 2;
-    for (int k = 0; k < 3; ++k) {
-      if (std::abs(s.rotation(2, k)) > up) up = std::abs(s.rotation(2, k)), up_axis = k;
-    }
-    o.tilt_deg = std::acos(std::min(1.0, up)) * kDegPerRad;
-    // Yaw of a side axis (one of the two axes that is not up), folded into (-45, 45].
-    const int side = up_axis == 0 ? 1 : 0;
-    double yaw = std::atan2(s.rotation(1, side), s.rotation(0, side)) * kDegPerRad;
-    yaw = std::fmod(yaw + 45.0, 90.0);
-    if (yaw <= 0) yaw += 90;
-    o.yaw_deg = yaw - 45;
-    const double rest_z_cm = t.top_z_cm + kBlockSizeCm / 2;
-    o.upright_on_table = o.tilt_deg < kMaxTiltDeg && std::abs(o.position_cm.z() - rest_z_cm) < 1.0;
-    double best = 1e300;
-    for (int d = 0; d < kDiscs; ++d) {
-      const double e = (o.position_cm.head<2>() - scene.disc_xy_cm[d]).norm();
-      if (e < best) best = e, o.nearest_disc = d;
-    }
-    o.placement_error_cm = best;
-    o.on_disc =
-        o.upright_on_table && FootprintOverlapsDisc(o.position_cm.head<2>(), o.yaw_deg / kDegPerRad,
-                                                    scene.disc_xy_cm[o.nearest_disc]);
-    if (o.tilt_deg >= kMaxTiltDeg) {
-      r.failures.push_back(
-          Failure{FailureKind::kKnockedOver, -1, b,
-                  absl::StrFormat("block %d ended tilted %.0f deg", b, o.tilt_deg)});
-    }
-    if (o.position_cm.z() < t.top_z_cm - 1) {
-      r.failures.push_back(Failure{FailureKind::kOffTable, -1, b,
-                                   absl::StrFormat("block %d fell off the table", b)});
-    }
-    const double moved_cm = (o.position_cm.head<2>() - scene.block_xy_cm[b]).norm();
-    if (!grasped[b] && moved_cm > kDisturbedCm) {
-      r.failures.push_back(Failure{
-          FailureKind::kDisturbed, -1, b,
-          absl::StrFormat("block %d was pushed %.1f cm without being grasped", b, moved_cm)});
-    }
-  }
+  for (int b = 0; b < kBlocks; ++b) ScoreBlock(scene, sim, b, grasped[b], &r);
 
   const bool unstable = !sim.unstable_events().empty();
   if (scene.task.given()) {

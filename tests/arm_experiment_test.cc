@@ -36,6 +36,8 @@ std::string TempDir() {
   return ::mkdtemp(templ.data());
 }
 
+// One scenario end to end (over 80 lines): both daemons, a short experiment, every file it
+// writes, then a resume that must find nothing left to do.
 TEST(ArmExperimentTest, ShortRunWritesTheReportAndResumes) {
   const std::string dir = TempDir();
   const std::string repo = dir + "/repo/arm_intermediate/1";
