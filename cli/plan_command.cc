@@ -19,15 +19,8 @@ namespace glean::cli {
 namespace {
 
 absl::StatusOr<models::Trajectory> ReadOneSequence(const std::string& path, int dims) {
-  ASSIGN_OR_RETURN(std::string text, ReadFile(path));
-  auto table = models::ParseCsv(text);
-  if (!table.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": ", table.status().message()));
-  }
-  auto seqs = models::SequencesFromCsv(*table);
-  if (!seqs.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": ", seqs.status().message()));
-  }
+  absl::StatusOr<std::vector<models::Trajectory>> seqs = models::ReadSequencesCsv(path);
+  if (!seqs.ok()) return seqs.status();
   if (seqs->size() != 1) {
     return absl::InvalidArgumentError(
         absl::StrCat(path, ": holds ", seqs->size(), " sequences; need one"));

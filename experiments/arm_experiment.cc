@@ -56,15 +56,8 @@ absl::StatusOr<std::string> PlannerTarget(const std::vector<std::string>& planne
 absl::StatusOr<std::vector<ArmTestCase>> LoadTests(const std::string& dir) {
   const std::string csv_path = absl::StrCat(dir, "/test.csv");
   const std::string scenes_path = absl::StrCat(dir, "/test_scenes.csv");
-  ASSIGN_OR_RETURN(std::string csv_text, ReadFile(csv_path));
-  absl::StatusOr<models::CsvTable> table = models::ParseCsv(csv_text);
-  if (!table.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(csv_path, ": ", table.status().message()));
-  }
-  absl::StatusOr<std::vector<models::Trajectory>> sequences = models::SequencesFromCsv(*table);
-  if (!sequences.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(csv_path, ": ", sequences.status().message()));
-  }
+  absl::StatusOr<std::vector<models::Trajectory>> sequences = models::ReadSequencesCsv(csv_path);
+  if (!sequences.ok()) return sequences.status();
   ASSIGN_OR_RETURN(std::string scenes_text, ReadFile(scenes_path));
   std::vector<absl::string_view> lines = absl::StrSplit(scenes_text, '\n', absl::SkipWhitespace());
   if (lines.size() != sequences->size() + 1) {

@@ -127,11 +127,8 @@ absl::Status SaveRunTrajectories(const std::string& out_dir, const ArmRun& run,
 std::optional<models::Trajectory> ReadRunTrajectory(const std::string& out_dir,
                                                     const std::string& model, int64_t version,
                                                     int test, const char* what) {
-  absl::StatusOr<std::string> text = ReadFile(RunFile(out_dir, model, version, test, what));
-  if (!text.ok()) return std::nullopt;
-  absl::StatusOr<models::CsvTable> table = models::ParseCsv(*text);
-  if (!table.ok()) return std::nullopt;
-  absl::StatusOr<std::vector<models::Trajectory>> seqs = models::SequencesFromCsv(*table);
+  absl::StatusOr<std::vector<models::Trajectory>> seqs =
+      models::ReadSequencesCsv(RunFile(out_dir, model, version, test, what));
   if (!seqs.ok() || seqs->size() != 1) return std::nullopt;
   return (*seqs)[0];
 }

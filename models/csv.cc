@@ -9,6 +9,8 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "base/atomic_file.h"
+#include "base/status_macros.h"
 
 namespace glean::models {
 namespace {
@@ -126,6 +128,19 @@ std::string SequencesToCsv(const std::vector<Trajectory>& sequences) {
     out += "\n";
   }
   return out;
+}
+
+absl::StatusOr<std::vector<Trajectory>> ReadSequencesCsv(const std::string& path) {
+  ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  absl::StatusOr<CsvTable> table = ParseCsv(text);
+  if (!table.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": ", table.status().message()));
+  }
+  absl::StatusOr<std::vector<Trajectory>> sequences = SequencesFromCsv(*table);
+  if (!sequences.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": ", sequences.status().message()));
+  }
+  return sequences;
 }
 
 }  // namespace glean::models

@@ -26,6 +26,10 @@ absl::StatusOr<CsvTable> ParseCsv(absl::string_view text);
 // The sequences in a table of either layout (a trajectory-layout table is one sequence).
 absl::StatusOr<std::vector<Trajectory>> SequencesFromCsv(const CsvTable& table);
 
+// The sequences of the CSV file at `path`, read, parsed and split as above; a parse error names
+// the path before the line and the column.
+absl::StatusOr<std::vector<Trajectory>> ReadSequencesCsv(const std::string& path);
+
 // A trajectory-layout CSV: a header of `names`, then one row per step, 9 significant digits.
 std::string TrajectoryToCsv(const Trajectory& trajectory, const std::vector<std::string>& names);
 

@@ -123,15 +123,8 @@ absl::StatusOr<std::vector<ArmSequence>> ReadArmDataset(const std::string& dir,
                                                         const std::string& name) {
   const std::string csv_path = dir + "/" + name + ".csv";
   const std::string scenes_path = dir + "/" + name + "_scenes.csv";
-  ASSIGN_OR_RETURN(std::string csv, ReadFile(csv_path));
-  absl::StatusOr<models::CsvTable> table = models::ParseCsv(csv);
-  if (!table.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(csv_path, ": ", table.status().message()));
-  }
-  absl::StatusOr<std::vector<models::Trajectory>> raw = models::SequencesFromCsv(*table);
-  if (!raw.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(csv_path, ": ", raw.status().message()));
-  }
+  absl::StatusOr<std::vector<models::Trajectory>> raw = models::ReadSequencesCsv(csv_path);
+  if (!raw.ok()) return raw.status();
   std::vector<ArmSequence> out(raw->size());
   for (size_t i = 0; i < raw->size(); ++i) {
     if ((*raw)[i].cols() != kFrameDims) {
