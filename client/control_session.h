@@ -1,0 +1,92 @@
+// An online-planning session on glean-server (Planner::StartControl opens one): the server makes
+// the first plan from frame 0 and the goal, then each observed frame is answered with the
+// replanned commands of the next frame(s) and the step's figures (models/online_planner.h). No
+// gRPC or protobuf types appear here.
+#ifndef GLEAN_CLIENT_CONTROL_SESSION_H_
+#define GLEAN_CLIENT_CONTROL_SESSION_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "client/planner_client.h"
+
+namespace glean::client {
+
+// Options left at 0 take the model's defaults (the first plan) or the server's (the steps).
+struct ControlSettings {
+  std::string model;
+  int64_t version = 0;              // 0: the highest
+  std::vector<double> first_frame;  // frame 0 as observed, every dim, raw
+  std::vector<double> goal;         // the model's goal dims, raw
+  // The first plan, made before the robot moves.
+  int iterations = 0;
+  int candidates = 0;
+  double rate = 0;
+  uint64_t seed = 0;
+  // Every later step.
+  int step_iterations = 0;
+  int step_candidates = 0;
+  int window = 0;           // observed frames scored: 0 every one, else the last `window`
+  int commands_ahead = 1;   // frames of commands in each reply
+  bool include_plan = false;  // each reply carries the whole current plan
+  // The time a step may take, from the observation's arrival to the reply; a later reply still
+  // comes, and counts as a deadline miss. 0: no step deadline.
+  absl::Duration step_deadline = absl::ZeroDuration();
+  absl::Duration deadline = absl::ZeroDuration();  // the whole session's; 0: the connection's
+};
+
+// The server's answer to the opening (frame 0) or to one observed frame.
+struct ControlStep {
+  int frame = 0;  // t, the last observed frame
+  // The plan's frames t+1..t+commands_ahead (fewer near the end; none after the last frame),
+  // every dim raw, row-major [n, D]: a robot executes their motor dims.
+  Trajectory commands;
+  Trajectory plan;  // [T, D]: frames 0..t reconstructed, t+1.. planned; only with include_plan
+  int iterations = 0;
+  double loss = 0;
+  double reconstruction = 0;
+  double goal_error = 0;     // squared error of the plan's last frame on the goal dims
+  double kld_pq_sum = 0;
+  double observed_rmse = 0;  // of the reconstruction on the scored observed frames
+  double step_time_s = 0;    // on the server, from the observation's arrival to the reply
+  bool deadline_missed = false;
+};
+
+// One open session. Not thread-safe: one controller drives it. Destroying an unfinished session
+// cancels it.
+class ControlSession {
+ public:
+  ~ControlSession();
+  ControlSession(const ControlSession&) = delete;
+  ControlSession& operator=(const ControlSession&) = delete;
+
+  const std::string& session_id() const;
+  // The reply to the opening, then to the last Observe.
+  const ControlStep& last_step() const { return last_; }
+
+  // `frame`: frame last_step().frame + 1 as observed, every dim raw. An error (a bad frame, the
+  // session's deadline or idle timeout, the server gone or draining) ends the session; so does
+  // an Observe after Finish or Cancel (FAILED_PRECONDITION).
+  absl::StatusOr<ControlStep> Observe(const std::vector<double>& frame);
+  // Ends the session cleanly (the server frees it); OK when it was open.
+  absl::Status Finish();
+  // Ends the session at once. Idempotent.
+  void Cancel();
+
+ private:
+  friend class Planner;
+  struct Impl;
+  explicit ControlSession(std::unique_ptr<Impl> impl);
+
+  std::unique_ptr<Impl> impl_;
+  ControlStep last_;
+};
+
+}  // namespace glean::client
+
+#endif  // GLEAN_CLIENT_CONTROL_SESSION_H_

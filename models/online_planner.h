@@ -1,0 +1,96 @@
+// Online planning (docs/numerics.md sec. 5.3): recognise, replan and act while the robot moves.
+// At control step t the frames 0..t have been observed. One optimisation, with every weight
+// frozen, infers the plan variables so that the posterior reconstructs the observed frames
+// (error regression) and the plan's last frame meets the goal (GLean's plan objective over the
+// future), warm-started from step t-1's variables and Adam state, for a fixed iteration budget.
+// The plan's frames t+1.. are the commands to execute next.
+//
+// The first step (frame 0 only) is an offline plan of K candidates with the plan's full budget,
+// made before the robot moves; every later step carries on the `step_candidates` best of them
+// (by the first step's loss) with `step_iterations` iterations, which is what bounds a step's
+// time. Every model family runs the same loop (plan_loop.h):
+//   GLean: A of every step; the observed frames are scored on every dim, each with the weight of
+//     the initial frame; with a window of W frames only frames t-W+1..t are scored and A of the
+//     steps before them is frozen at what was inferred while they were in the window.
+//   SI: its initial latent's A, re-inferred from the observed frames the same way.
+//   FM: the observed frames are its inputs (the motor commands and the senses as they were), and
+//     it re-searches its motor plan for the steps after t.
+// Same model, seed, options and observations: the same plans, bit for bit.
+#ifndef GLEAN_MODELS_ONLINE_PLANNER_H_
+#define GLEAN_MODELS_ONLINE_PLANNER_H_
+
+#include <memory>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "models/eigen_types.h"
+#include "models/model.h"
+#include "models/plan.h"
+
+namespace glean::models {
+
+struct OnlinePlanOptions {
+  // The first step's plan: candidates, iterations, rate, seed, shards, threads, progress. Its
+  // hold_frames must be 0: the observed frames take the place of held ones.
+  PlanOptions first;
+  int step_iterations = 20;  // iterations of every later step
+  int step_candidates = 1;   // candidates carried on after the first step, the best ones
+  int window = 0;            // observed frames scored: 0 every one, else the last `window`
+};
+
+// The options against the limits and the model's T steps and D dims, as CheckPlanOptions for
+// `first` (and hold_frames 0), step_iterations 1..max_iterations, step_candidates
+// 1..first.candidates, window 0..T. The error names the field, the value and the range.
+absl::Status CheckOnlinePlanOptions(const OnlinePlanOptions& options, const PlanLimits& limits,
+                                    int timesteps, int dims);
+
+// One control step's outcome.
+struct OnlineStep {
+  int frame = 0;  // t, the last observed frame
+  // The best candidate after this step: plan [T, D] raw holds the reconstruction of frames 0..t
+  // and the plan of frames t+1..T-1; the loss terms of this step's objective (reconstruction
+  // counts the scored observed frames and the goal); iterations: this step's.
+  PlanResult result;
+  // Root-mean-square error of the reconstruction on the scored observed frames, raw units over
+  // every dim (FM: 0; its observed frames are inputs).
+  double observed_rmse = 0;
+};
+
+// One robot's plan, step by step. Owns its variables and optimiser state; refers to the model,
+// which must outlive it. Not thread-safe: one controller drives it.
+class OnlinePlanner {
+ public:
+  // The first step: checks the options (against `limits`), the frame and the goal as Plan does
+  // (`first_frame` as "initial"), then plans K candidates. CANCELLED as Plan.
+  static absl::StatusOr<std::unique_ptr<OnlinePlanner>> Start(
+      const Model& model, const VecX<double>& first_frame, const VecX<double>& goal,
+      const OnlinePlanOptions& options, const PlanLimits& limits,
+      const PlanProgressCallback& progress = nullptr, const PlanCancelled& cancelled = nullptr);
+
+  ~OnlinePlanner();
+  OnlinePlanner(const OnlinePlanner&) = delete;
+  OnlinePlanner& operator=(const OnlinePlanner&) = delete;
+
+  // The latest step (after Start: frame 0).
+  const OnlineStep& last() const;
+  int timesteps() const;
+  // Whether frames are left to plan for: last().frame < T - 1.
+  bool open() const;
+
+  // `frame`: frame last().frame + 1 as observed, all D dims raw. Replans with step_iterations
+  // iterations and returns the new step. INVALID_ARGUMENT naming the field ("observation[3] =
+  // nan is not finite", wrong size, outside the codec range); FAILED_PRECONDITION once the last
+  // frame has been observed or after a cancelled step; CANCELLED when `cancelled` says so
+  // before an iteration (the planner is then spent: a session ends with it).
+  absl::StatusOr<OnlineStep> Observe(const VecX<double>& frame,
+                                     const PlanCancelled& cancelled = nullptr);
+
+ private:
+  struct State;
+  explicit OnlinePlanner(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace glean::models
+
+#endif  // GLEAN_MODELS_ONLINE_PLANNER_H_
