@@ -31,8 +31,8 @@ struct ControlSettings {
   // Every later step.
   int step_iterations = 0;
   int step_candidates = 0;
-  int window = 0;           // observed frames scored: 0 every one, else the last `window`
-  int commands_ahead = 1;   // frames of commands in each reply
+  int window = 0;             // observed frames scored: 0 every one, else the last `window`
+  int commands_ahead = 1;     // frames of commands in each reply
   bool include_plan = false;  // each reply carries the whole current plan
   // The time a step may take, from the observation's arrival to the reply; a later reply still
   // comes, and counts as a deadline miss. 0: no step deadline.
@@ -50,7 +50,7 @@ struct ControlStep {
   int iterations = 0;
   double loss = 0;
   double reconstruction = 0;
-  double goal_error = 0;     // squared error of the plan's last frame on the goal dims
+  double goal_error = 0;  // squared error of the plan's last frame on the goal dims
   double kld_pq_sum = 0;
   double observed_rmse = 0;  // of the reconstruction on the scored observed frames
   double step_time_s = 0;    // on the server, from the observation's arrival to the reply

@@ -4,6 +4,7 @@
 glean_library(models
   SOURCES closed_loop_kernel.cc closed_loop_planner.cc closed_loop_trainer.cc codec.cc csv.cc
           dataset.cc generator.cc look_ahead.cc motor_inputs.cc network_spec.cc noise.cc npy.cc
+          online_planner.cc
           plan.cc plan_frames.cc plan_loop.cc pvrnn_kernel.cc pvrnn_planner.cc pvrnn_trainer.cc
           training.cc
   # PUBLIC: every user of Eigen types must be compiled for the same vector width, or Eigen's
@@ -15,6 +16,7 @@ add_subdirectory(io)
 
 glean_test(models_test
   SOURCES closed_loop_gradient_test.cc closed_loop_planner_test.cc closed_loop_trainer_test.cc
-          codec_test.cc csv_test.cc dataset_test.cc npy_test.cc pvrnn_golden_test.cc
+          codec_test.cc csv_test.cc dataset_test.cc npy_test.cc online_gradient_test.cc
+          pvrnn_golden_test.cc
           pvrnn_gradient_test.cc pvrnn_trainer_test.cc
   LIBS glean::models glean::native)

@@ -17,7 +17,10 @@ namespace {
 
 constexpr int kRows = 2;
 
-enum class Form { kTraining, kPlan };
+// kOnline: the plan form of online planning, with frames 1..2 observed: SI scores them too, FM
+// reads them as its inputs with no feedback (forced steps).
+enum class Form { kTraining, kPlan, kOnline };
+constexpr int kObservedFrames = 2;
 
 struct RandomSetup {
   ModelKind kind;
@@ -82,6 +85,14 @@ struct RandomSetup {
       }
       // The goal frame gives only dims 1 and 2.
       inputs.weighted_target.rightCols(kRows).topRows(4).setZero();
+      if (form == Form::kOnline && si) {
+        for (int s = 1; s <= kObservedFrames; ++s) inputs.scored[s] = true;
+      } else if (form == Form::kOnline) {
+        inputs.forced_steps = kObservedFrames;
+        inputs.given.middleCols(kRows, kObservedFrames * kRows) =
+            target.middleCols(kRows, kObservedFrames * kRows);
+        SetMotorInputs(spec.codec, motor_dims, motor_logits, kRows, &inputs.given);
+      }
     }
     if (si) {
       for (const LayerSpec& l : spec.layers) {
@@ -178,8 +189,11 @@ void CheckAllGradients(ModelKind kind, Form form, double logit_scale = 1) {
             "A layer " + std::to_string(l + 1) + " [" + std::to_string(i) + "]");
     }
   }
+  const char* form_name = form == Form::kTraining ? "training"
+                          : form == Form::kPlan   ? "plan"
+                                                  : "online";
   std::printf("%s %s: max relative error %.2e (|gradient| > 1e-3)\n", ModelKindName(kind),
-              form == Form::kTraining ? "training" : "plan", worst);
+              form_name, worst);
 }
 
 TEST(ClosedLoopGradientTest, FmTrainingFormMatchesFiniteDifferences) {
@@ -196,6 +210,14 @@ TEST(ClosedLoopGradientTest, FmPlanFormMatchesFiniteDifferences) {
 
 TEST(ClosedLoopGradientTest, SiPlanFormMatchesFiniteDifferences) {
   CheckAllGradients(ModelKind::kSi, Form::kPlan);
+}
+
+TEST(ClosedLoopGradientTest, FmOnlineFormMatchesFiniteDifferences) {
+  CheckAllGradients(ModelKind::kFm, Form::kOnline);
+}
+
+TEST(ClosedLoopGradientTest, SiOnlineFormMatchesFiniteDifferences) {
+  CheckAllGradients(ModelKind::kSi, Form::kOnline);
 }
 
 TEST(ClosedLoopGradientTest, LargeLogitsMatchFiniteDifferences) {

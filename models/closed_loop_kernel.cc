@@ -1,5 +1,6 @@
 #include "models/closed_loop_kernel.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -207,7 +208,7 @@ void ClosedLoopKernel<S>::Forward(const S* w, const ClosedLoopFused<S>& fused,
   for (int s = 0; s < steps_; ++s) {
     auto hs = h_.middleRows(s * B, B);
     if (s > 0) {
-      if (feedback) {
+      if (feedback && s > in.forced_steps) {
         fb_.noalias() = in.feedback.asDiagonal() * x_.middleCols((s - 1) * B, B);
         if (N1_ <= 32) {  // the padding columns add 0 to layer 2's units
           AddLhsTransposedProduct32(fb_.data(), fb_.cols(), C_, B, fused.in_to_h32.data(),
@@ -296,7 +297,7 @@ void ClosedLoopKernel<S>::Backward(const S* w, const ClosedLoopFused<S>& fused,
   // contributes to the next input) and the recurrence.
   for (int s = steps_ - 1; s >= 0; --s) {
     auto go = go_.middleCols(s * B, B);
-    if (s + 1 < steps_ && feedback) {
+    if (s + 1 < steps_ && s + 1 > in.forced_steps && feedback) {
       // dL/dY_s = alpha dL/dX_{s+1}, through the softmax of each dim:
       // dL/dlogit_q += y_q (f_q - sum_q' y_q' f_q').
       fb_.noalias() = in.feedback.asDiagonal() * gx_.middleCols((s + 1) * B, B);
@@ -352,8 +353,10 @@ void ClosedLoopKernel<S>::AddWeightGradients(const S* w, const ClosedLoopInputs<
   // u = s Wh + bh with s = X Win + [SI, step 0] z Wz + d_{s-1} Wcl + d^{l+1}_{s-1} Whl + biases:
   // every weight gradient follows from the products of the inputs with dU, summed over steps.
   xin_ = in.given;
-  if ((in.feedback.array() != S(0)).any() && m > 0)
-    xin_.rightCols(m).noalias() += in.feedback.asDiagonal() * x_.leftCols(m);
+  // Steps 1..forced_steps read no feedback.
+  const int fed = std::max(0, m - in.forced_steps * B);
+  if ((in.feedback.array() != S(0)).any() && fed > 0)
+    xin_.rightCols(fed).noalias() += in.feedback.asDiagonal() * x_.middleCols(m - fed, fed);
   const MatR<S> x_du = xin_ * h_.leftCols(N1_);  // [C, N1]
   if (m > 0) {
     dd_.noalias() = d_.topRows(m).transpose() * h_.bottomRows(m);

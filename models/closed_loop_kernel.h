@@ -19,6 +19,8 @@
 //   FM planning: G_0 = the initial frame; G_s = softmax(motor logits) on the motor channels;
 //     alpha = 1 on the sensory channels (their predictions run closed loop), 0 on the motor ones.
 //   SI planning: G = 0, alpha = 1 (fully closed loop).
+//   FM online planning: as FM planning, but steps 1..forced_steps read the observed frames as G
+//     with no feedback (the senses and the commands as they were).
 // The gradient flows through the fed-back outputs (full BPTT through the loop).
 //
 // SI's z: at s = 0 only, |z^l| = |d^l| units per layer, z = mu + sigma eps with
@@ -91,6 +93,7 @@ struct ClosedLoopInputs {
   MatR<S> log_target;        // [C, S*B]: ln(target), 0 where the target is 0
   VecX<S> frame_weight;      // [S*B]: the weight of e_{n,s}
   std::vector<bool> scored;  // per step: whether the loss reads Y_s
+  int forced_steps = 0;      // steps 1..forced_steps read G only (alpha = 0): observed frames
   std::vector<MatR<S>> a;    // SI, per layer [2 Z_l, B]: sigma pre-activations, then mu
   std::vector<MatR<S>> eps;  // SI, per layer [Z_l, B]
 };

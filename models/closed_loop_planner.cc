@@ -69,42 +69,16 @@ class ClosedLoopShard final : public PlanShard {
   ClosedLoopShard(const ClosedLoopFamily& family, ShardRange range, int candidates)
       : f_(family), first_(range.first), candidates_(candidates) {
     const NetworkSpec& spec = f_.model_.spec;
-    const int S = f_.steps_, C = spec.codec.channels(), B = range.rows, SB = S * B;
-    const float fw = static_cast<float>(f_.frames_.frame_weight);
-    ClosedLoopInputs<float>& in = inputs_;
-    in.rows = B;
-    in.given.setZero(C, SB);
-    in.feedback.setOnes(C);
-    in.weighted_target.setZero(C, SB);
-    in.log_target.setZero(C, SB);
-    in.frame_weight.setZero(SB);
-    in.scored.assign(S, false);
-    in.scored[S - 1] = true;
-    in.frame_weight.tail(B).setConstant(fw);
-    const PlanFrames& fr = f_.frames_;
-    for (int i = 0; i < B; ++i) {
-      for (int c = 0; c < C; ++c) {
-        SetClosedLoopTarget(&in, c, (S - 1) * B + i,
-                            static_cast<float>(fr.goal_enc(0, c)) * fr.goal_mask[c]);
-      }
-    }
-    // Held frames 1..H: SI's step k outputs frame k, FM's step k outputs frame k + 1.
-    for (int k = 1; k <= fr.hold_frames; ++k) {
-      const int step = f_.si_ ? k : k - 1;
-      in.scored[step] = true;
-      in.frame_weight.segment(step * B, B).setConstant(fw);
-      for (int i = 0; i < B; ++i) {
-        for (int c = 0; c < C; ++c) {
-          SetClosedLoopTarget(&in, c, step * B + i,
-                              static_cast<float>(fr.initial_enc(0, c)) * fr.hold_mask[c]);
-        }
-      }
-    }
+    const int C = spec.codec.channels(), B = range.rows, SB = f_.steps_ * B;
+    inputs_.rows = B;
+    inputs_.given.setZero(C, SB);
+    inputs_.feedback.setOnes(C);
     if (f_.si_) {
-      InitLatent(fw);
+      InitLatent();
     } else {
       InitMotor();
     }
+    Retarget();
     kernel_ = std::make_unique<ClosedLoopKernel<float>>(f_.model_.kind, spec, f_.layout_, B);
   }
 
@@ -119,6 +93,8 @@ class ClosedLoopShard final : public PlanShard {
       MotorGradient(f_.model_.spec.codec, f_.motor_dims_, motor_, inputs_.given,
                     kernel_->input_grad(), inputs_.rows, &motor_grad_);
       adam_[0].Step(motor_.data(), motor_grad_.data());
+      // The observed steps' commands are what was executed.
+      if (frozen_motor_.cols() > 0) motor_.leftCols(frozen_motor_.cols()) = frozen_motor_;
     }
   }
 
@@ -151,18 +127,105 @@ class ClosedLoopShard final : public PlanShard {
     return kl;
   }
 
- private:
-  // SI: the initial frame is scored too; A starts at 0.
-  void InitLatent(float fw) {
+  // SI's step k outputs frame k; FM's step k outputs frame k + 1 and reads the observed frames
+  // 1..t as its inputs.
+  void Retarget() override {
+    const PlanFrames& fr = f_.frames_;
     const NetworkSpec& spec = f_.model_.spec;
-    const int C = spec.codec.channels(), B = inputs_.rows;
+    const int S = f_.steps_, C = spec.codec.channels(), B = inputs_.rows, SB = S * B;
+    const int T = spec.timesteps, t = fr.last_observed();
     ClosedLoopInputs<float>& in = inputs_;
-    in.scored[0] = true;
-    in.frame_weight.head(B).setConstant(fw);
-    for (int i = 0; i < B; ++i) {
-      for (int c = 0; c < C; ++c)
-        SetClosedLoopTarget(&in, c, i, static_cast<float>(f_.frames_.initial_enc(0, c)));
+    in.weighted_target.setZero(C, SB);
+    in.log_target.setZero(C, SB);
+    in.frame_weight.setZero(SB);
+    in.scored.assign(S, false);
+    auto score = [&](int step, const auto& target_of_channel) {
+      in.scored[step] = true;
+      in.frame_weight.segment(step * B, B).setConstant(static_cast<float>(fr.frame_weight));
+      for (int i = 0; i < B; ++i) {
+        for (int c = 0; c < C; ++c) SetClosedLoopTarget(&in, c, step * B + i, target_of_channel(c));
+      }
+    };
+    auto observed = [&](int k) {
+      return [&fr, k](int c) { return static_cast<float>(fr.ObservedEncoded(k)(0, c)); };
+    };
+    auto held = [&](int c) { return static_cast<float>(fr.initial_enc(0, c)) * fr.hold_mask[c]; };
+    auto goal = [&](int c) { return static_cast<float>(fr.goal_enc(0, c)) * fr.goal_mask[c]; };
+    if (f_.si_) {
+      for (int k = fr.window_first; k <= t; ++k) score(k, observed(k));
+      for (int k = std::max(t + 1, 1); k <= fr.hold_frames; ++k) score(k, held);
+      if (t < T - 1) score(S - 1, goal);
+      return;
     }
+    for (int k = std::max(t + 1, 1); k <= fr.hold_frames; ++k) score(k - 1, held);
+    if (t < T - 1) {
+      score(S - 1, goal);
+    } else {
+      score(S - 1, observed(T - 1));
+    }
+    ForceObservedSteps(std::min(t, S - 1));
+  }
+
+  void CopyRow(const PlanShard& from_shard, int from_row, int to_row) override {
+    const auto& from = static_cast<const ClosedLoopShard&>(from_shard);
+    const int B = inputs_.rows, Bf = from.inputs_.rows, S = f_.steps_;
+    if (f_.si_) {
+      for (size_t l = 0; l < inputs_.a.size(); ++l) {
+        VecX<float> m = adam_[l].m(), v = adam_[l].v();
+        for (int r = 0; r < inputs_.a[l].rows(); ++r) {
+          inputs_.a[l](r, to_row) = from.inputs_.a[l](r, from_row);
+          m[r * B + to_row] = from.adam_[l].m()[r * Bf + from_row];
+          v[r * B + to_row] = from.adam_[l].v()[r * Bf + from_row];
+        }
+        adam_[l].Restore(from.adam_[l].step(), m, v);
+      }
+      return;
+    }
+    VecX<float> m = adam_[0].m(), v = adam_[0].v();
+    for (int r = 0; r < motor_.rows(); ++r) {
+      for (int s = 0; s < S; ++s) {
+        motor_(r, s * B + to_row) = from.motor_(r, s * Bf + from_row);
+        m[r * S * B + s * B + to_row] = from.adam_[0].m()[r * S * Bf + s * Bf + from_row];
+        v[r * S * B + s * B + to_row] = from.adam_[0].v()[r * S * Bf + s * Bf + from_row];
+      }
+    }
+    adam_[0].Restore(from.adam_[0].step(), m, v);
+  }
+
+ private:
+  // FM: steps 1..forced read the observed frames (senses and commands) with no feedback; their
+  // motor variables hold the observed commands and stay there.
+  void ForceObservedSteps(int forced) {
+    const NetworkSpec& spec = f_.model_.spec;
+    const PlanFrames& fr = f_.frames_;
+    const int C = spec.codec.channels(), B = inputs_.rows;
+    for (int s = inputs_.forced_steps + 1; s <= forced; ++s) {
+      for (int i = 0; i < B; ++i) {
+        for (int c = 0; c < C; ++c) {
+          inputs_.given(c, s * B + i) = static_cast<float>(fr.ObservedEncoded(s)(0, c));
+        }
+        for (size_t m = 0; m < f_.motor_dims_.size(); ++m) {
+          motor_(m, s * B + i) =
+              MotorLogit(spec.codec.dim(f_.motor_dims_[m]), fr.observed(s - 1, f_.motor_dims_[m]));
+        }
+      }
+    }
+    inputs_.forced_steps = forced;
+    if (forced > 0) frozen_motor_ = motor_.leftCols((forced + 1) * B);
+  }
+
+  // FM's u for a raw motor value, its fraction of the codec range kept off 0 and 1.
+  static float MotorLogit(const DimCodec& d, double value) {
+    const double f = std::clamp((value - d.min) / (d.max - d.min), kMotorFractionMargin,
+                                1 - kMotorFractionMargin);
+    return static_cast<float>(std::log(f / (1 - f)));
+  }
+
+  // SI: A starts at 0.
+  void InitLatent() {
+    const NetworkSpec& spec = f_.model_.spec;
+    ClosedLoopInputs<float>& in = inputs_;
+    const int B = in.rows;
     for (const LayerSpec& l : spec.layers) {
       in.a.push_back(MatR<float>::Zero(2 * l.z_units, B));
       in.eps.emplace_back(l.z_units, B);
@@ -234,6 +297,7 @@ class ClosedLoopShard final : public PlanShard {
   std::vector<Adam<float>> adam_;    // SI: per layer over A; FM: one over the motor variables
   MatR<float> motor_;                // FM: u, [motor dims, S*B]
   MatR<float> motor_grad_;
+  MatR<float> frozen_motor_;  // FM online: u of steps 0..forced_steps, the observed commands
 };
 
 std::unique_ptr<PlanShard> ClosedLoopFamily::MakeShard(ShardRange range, int candidates) const {

@@ -51,8 +51,8 @@ struct OnlineStep {
   // and the plan of frames t+1..T-1; the loss terms of this step's objective (reconstruction
   // counts the scored observed frames and the goal); iterations: this step's.
   PlanResult result;
-  // Root-mean-square error of the reconstruction on the scored observed frames, raw units over
-  // every dim (FM: 0; its observed frames are inputs).
+  // Root-mean-square error of the plan on the scored observed frames, raw units over every dim
+  // (FM: of its one-step predictions from the observed frames before).
   double observed_rmse = 0;
 };
 

@@ -1,5 +1,6 @@
 #include "models/plan_frames.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
@@ -65,6 +66,22 @@ absl::StatusOr<PlanFrames> EncodePlanFrames(const NetworkSpec& spec, const VecX<
   // frame counts as much as the first.
   f.frame_weight = (T / 3.0 + (static_cast<int>(f.goal_dims.size()) < D ? 1.0 : 0.0)) / C;
   return f;
+}
+
+absl::Status AddObservedFrame(const NetworkSpec& spec, const VecX<double>& frame, int window,
+                              PlanFrames* frames) {
+  const int D = spec.codec.raw_dims();
+  if (absl::Status s = CheckFrame(frame, D, "observation"); !s.ok()) return s;
+  auto enc = spec.codec.Encode(frame.transpose());
+  if (!enc.ok())
+    return absl::InvalidArgumentError(absl::StrCat("observation: ", enc.status().message()));
+  const int t = frames->last_observed() + 1;
+  frames->observed.conservativeResize(t, D);
+  frames->observed.row(t - 1) = frame.transpose();
+  frames->observed_enc.conservativeResize(t, spec.codec.channels());
+  frames->observed_enc.row(t - 1) = enc->row(0);
+  if (window > 0) frames->window_first = std::max(0, t - window + 1);
+  return absl::OkStatus();
 }
 
 double GoalError(const PlanFrames& frames, const Trajectory& plan) {

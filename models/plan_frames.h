@@ -22,6 +22,18 @@ struct PlanFrames {
   double frame_weight = 0;     // (T/3 [+ 1 when the goal gives only some dims]) / C
   int hold_frames = 0;         // frames 1..hold_frames also score the initial frame's...
   VecX<float> hold_mask;       // ...channels where this is 1 (hold_dims)
+  // Online planning: frames 1..t as observed after the initial one, raw [t, D] and encoded
+  // [t, C]. Frames window_first..t (frame 0 is the initial frame) are scored on every channel,
+  // with frame_weight; once frame T-1 is observed it takes the goal's place.
+  Trajectory observed;
+  MatR<double> observed_enc;
+  int window_first = 0;
+
+  int last_observed() const { return static_cast<int>(observed.rows()); }  // t
+  // Frame k <= t, encoded, as a row [1, C].
+  auto ObservedEncoded(int k) const {
+    return k == 0 ? initial_enc.row(0) : observed_enc.row(k - 1);
+  }
 };
 
 // `initial`: all D dims, raw; `goal`: the values of the spec's goal dims (all D when it names
@@ -30,6 +42,12 @@ struct PlanFrames {
 absl::StatusOr<PlanFrames> EncodePlanFrames(const NetworkSpec& spec, const VecX<double>& initial,
                                             const VecX<double>& goal, int hold_frames,
                                             const std::vector<int>& hold_dims);
+
+// Appends `frame` (all D dims, raw) as frame t + 1 and slides the window to its last `window`
+// frames (0: every frame). Checks size, finiteness and the codec range; errors name
+// "observation" and the value. REQUIRES: t + 1 < T.
+absl::Status AddObservedFrame(const NetworkSpec& spec, const VecX<double>& frame, int window,
+                              PlanFrames* frames);
 
 // The squared Euclidean error of the last row of `plan` ([k, D] raw) on the goal dims.
 double GoalError(const PlanFrames& frames, const Trajectory& plan);

@@ -34,41 +34,77 @@ CandidateIndex BestOf(const Shards& shards, int candidates, double* best_loss, d
   return best;
 }
 
-// The progress report after `done` iterations.
-PlanProgress Report(const Shards& shards, const PlanFrames& frames, const PlanOptions& options,
-                    int timesteps, int done) {
+// The progress report after `done` iterations of a run that started at iteration `first`.
+PlanProgress Report(const Shards& shards, const PlanFrames& frames, int candidates,
+                    bool progress_plan, int timesteps, uint64_t first, int done) {
   PlanProgress p;
   p.iteration = done;
-  const CandidateIndex b = BestOf(shards, options.candidates, &p.best_loss, &p.mean_loss);
+  const CandidateIndex b = BestOf(shards, candidates, &p.best_loss, &p.mean_loss);
   PlanShard& shard = *shards[b.shard];
   p.goal_error = GoalError(frames, shard.Decode(b.row, timesteps - 1));
   p.kld = shard.Kld(b.row).sum();
-  if (options.progress_plan) {
+  if (progress_plan) {
     // A forward pass of the best candidate's shard after the update, with the draws the next
     // iteration makes anyway; the next iteration recomputes everything, so the plan's course
     // does not depend on whether progress carries plans.
-    shard.Forward(done, /*every_frame=*/true);
+    shard.Forward(first + done, /*every_frame=*/true);
     p.best_plan = shard.Decode(b.row, 0);
   }
   return p;
 }
 
-// The result from the last forward pass, which computed every frame of every shard.
-PlanResult Result(const PlanFamily& family, const Shards& shards, const PlanFrames& frames,
-                  const PlanOptions& options) {
-  const int T = family.timesteps();
+}  // namespace
+
+PlanLoop::PlanLoop(const PlanFamily& family, const PlanFrames& frames, int candidates,
+                   int batch_shards, int threads)
+    : family_(family), frames_(frames), candidates_(candidates), threads_(threads) {
+  for (int s = 0; s < batch_shards; ++s) {
+    shards_.push_back(family.MakeShard(ShardOf(s, batch_shards, candidates), candidates));
+  }
+  pool_ = std::make_unique<ThreadPool>(std::min(threads, batch_shards));
+}
+
+PlanLoop::~PlanLoop() = default;
+
+absl::Status PlanLoop::Iterate(uint64_t first, int count, int progress_interval, bool progress_plan,
+                               const PlanProgressCallback& progress,
+                               const PlanCancelled& cancelled) {
+  const int shard_count = static_cast<int>(shards_.size());
+  for (int it = 0; it < count; ++it) {
+    if (cancelled && cancelled()) {
+      return absl::CancelledError(absl::StrCat("plan cancelled before iteration ", it + 1));
+    }
+    pool_->ParallelFor(shard_count, [&](int s) { shards_[s]->Step(first + it); });
+    const bool report = (it + 1) % progress_interval == 0 || it + 1 == count;
+    if (progress && report &&
+        !progress(Report(shards_, frames_, candidates_, progress_plan, family_.timesteps(), first,
+                         it + 1))) {
+      return absl::CancelledError(absl::StrCat("plan cancelled after iteration ", it + 1));
+    }
+  }
+  return absl::OkStatus();
+}
+
+void PlanLoop::Score(uint64_t iteration) {
+  pool_->ParallelFor(static_cast<int>(shards_.size()),
+                     [&](int s) { shards_[s]->Forward(iteration, /*every_frame=*/true); });
+}
+
+PlanResult PlanLoop::Result(int iterations, bool all_candidates) const {
+  const int T = family_.timesteps();
+  const Shards& shards = shards_;
   PlanResult result;
   double mean_loss;
-  const CandidateIndex b = BestOf(shards, options.candidates, &result.loss, &mean_loss);
+  const CandidateIndex b = BestOf(shards, candidates_, &result.loss, &mean_loss);
   result.best_candidate = b.row;
   for (int s = 0; s < b.shard; ++s) result.best_candidate += shards[s]->row_loss().size();
   result.plan = shards[b.shard]->Decode(b.row, 0);
-  result.goal_error = GoalError(frames, result.plan);
+  result.goal_error = GoalError(frames_, result.plan);
   result.kld_per_step = shards[b.shard]->Kld(b.row);
   result.kld_sum = result.kld_per_step.sum();
   result.kld_mean = result.kld_sum / T;
-  result.iterations = options.iterations;
-  result.complexity = family.Complexity(result.kld_per_step);
+  result.iterations = iterations;
+  result.complexity = family_.Complexity(result.kld_per_step);
   double complexity = 0;
   for (double c : result.complexity) complexity += c;
   result.reconstruction = result.loss - complexity;
@@ -76,7 +112,7 @@ PlanResult Result(const PlanFamily& family, const Shards& shards, const PlanFram
     const VecX<float>& rows = shard->row_loss();
     for (int i = 0; i < rows.size(); ++i) result.candidate_loss.push_back(rows[i]);
   }
-  if (options.all_candidates) {
+  if (all_candidates) {
     for (const auto& shard : shards) {
       for (int i = 0; i < shard->row_loss().size(); ++i) {
         result.candidates.push_back(shard->Decode(i, 0));
@@ -86,36 +122,48 @@ PlanResult Result(const PlanFamily& family, const Shards& shards, const PlanFram
   return result;
 }
 
-}  // namespace
+void PlanLoop::Narrow(int keep) {
+  // Every candidate by its last loss, the first of equals in candidate order first.
+  std::vector<std::pair<float, CandidateIndex>> ranked;
+  for (int s = 0; s < static_cast<int>(shards_.size()); ++s) {
+    const VecX<float>& rows = shards_[s]->row_loss();
+    for (int i = 0; i < rows.size(); ++i) ranked.push_back({rows[i], {s, i}});
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  const int shard_count = std::min(keep, static_cast<int>(shards_.size()));
+  Shards kept;
+  for (int s = 0; s < shard_count; ++s) {
+    const ShardRange range = ShardOf(s, shard_count, keep);
+    kept.push_back(family_.MakeShard(range, keep));
+    for (int i = 0; i < range.rows; ++i) {
+      const CandidateIndex from = ranked[range.first + i].second;
+      kept.back()->CopyRow(*shards_[from.shard], from.row, i);
+    }
+  }
+  shards_ = std::move(kept);
+  candidates_ = keep;
+  pool_ = std::make_unique<ThreadPool>(std::min(threads_, shard_count));
+}
+
+void PlanLoop::Retarget() {
+  for (auto& shard : shards_) shard->Retarget();
+}
 
 absl::StatusOr<PlanResult> RunPlanLoop(const PlanFamily& family, const PlanFrames& frames,
                                        const PlanOptions& options,
                                        const PlanProgressCallback& progress,
                                        const PlanCancelled& cancelled) {
-  const int K = options.candidates, T = family.timesteps();
-  Shards shards;
-  for (int s = 0; s < options.batch_shards; ++s) {
-    shards.push_back(family.MakeShard(ShardOf(s, options.batch_shards, K), K));
-  }
   const int threads = options.threads > 0 ? options.threads : ThreadPool::HardwareThreads();
-  ThreadPool pool(std::min(threads, options.batch_shards));
-  const int shard_count = static_cast<int>(shards.size());
-
-  for (int it = 0; it < options.iterations; ++it) {
-    if (cancelled && cancelled()) {
-      return absl::CancelledError(absl::StrCat("plan cancelled before iteration ", it + 1));
-    }
-    pool.ParallelFor(shard_count, [&](int s) { shards[s]->Step(it); });
-    const bool report = (it + 1) % options.progress_interval == 0 || it + 1 == options.iterations;
-    if (progress && report && !progress(Report(shards, frames, options, T, it + 1))) {
-      return absl::CancelledError(absl::StrCat("plan cancelled after iteration ", it + 1));
-    }
+  PlanLoop loop(family, frames, options.candidates, options.batch_shards, threads);
+  if (absl::Status s = loop.Iterate(0, options.iterations, options.progress_interval,
+                                    options.progress_plan, progress, cancelled);
+      !s.ok()) {
+    return s;
   }
-
   // Score every candidate once more after the last update, computing every frame this time.
-  pool.ParallelFor(shard_count,
-                   [&](int s) { shards[s]->Forward(options.iterations, /*every_frame=*/true); });
-  return Result(family, shards, frames, options);
+  loop.Score(options.iterations);
+  return loop.Result(options.iterations, options.all_candidates);
 }
 
 }  // namespace glean::models

@@ -10,7 +10,9 @@
 #include <memory>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "base/thread_pool.h"
 #include "models/eigen_types.h"
 #include "models/plan.h"
 #include "models/plan_frames.h"
@@ -36,6 +38,12 @@ class PlanShard {
   virtual Trajectory Decode(int row, int first_frame) const = 0;
   // Row `row`'s unweighted KL(q||p) from the last forward pass, [T, L] (0 where it has none).
   virtual MatR<double> Kld(int row) const = 0;
+  // Online planning: reads the family's frames again (more observed frames, a moved window)
+  // and lays them onto every row's targets; variables of steps that left the window freeze.
+  virtual void Retarget() = 0;
+  // Online planning: row `to_row` takes row `from_row` of `from` (a shard of the same family):
+  // its plan variables and their optimiser state.
+  virtual void CopyRow(const PlanShard& from, int from_row, int to_row) = 0;
 };
 
 // A model family's side of the loop: it makes the shards and weighs the KL into complexity.
@@ -54,10 +62,47 @@ class PlanFamily {
   const int timesteps_;
 };
 
-// Runs options.iterations iterations of every shard on a pool of min(threads, batch_shards)
-// threads, reporting progress every progress_interval iterations and at the last, then scores
-// every candidate once more after the last update and assembles the result. CANCELLED when
-// `cancelled` says so before an iteration or `progress` returns false.
+// The shards of one plan and the pool that runs them: K candidates split over fixed shards,
+// iterated, scored and narrowed. Owned by one caller; not thread-safe. The family must outlive it.
+class PlanLoop {
+ public:
+  // REQUIRES: 1 <= batch_shards <= candidates; threads >= 1.
+  PlanLoop(const PlanFamily& family, const PlanFrames& frames, int candidates, int batch_shards,
+           int threads);
+  ~PlanLoop();
+  PlanLoop(const PlanLoop&) = delete;
+  PlanLoop& operator=(const PlanLoop&) = delete;
+
+  int candidates() const { return candidates_; }
+
+  // Iterations first..first+count-1 of every shard (the draws of each iteration number),
+  // reporting progress every progress_interval iterations and at the last (iteration counts
+  // from 1 within this call). CANCELLED when `cancelled` says so before an iteration or
+  // `progress` returns false.
+  absl::Status Iterate(uint64_t first, int count, int progress_interval, bool progress_plan,
+                       const PlanProgressCallback& progress, const PlanCancelled& cancelled);
+  // A forward pass of every shard with the draws of `iteration`, computing every frame.
+  void Score(uint64_t iteration);
+  // The result from the last Score; `iterations` is reported as done.
+  PlanResult Result(int iterations, bool all_candidates) const;
+  // Keeps the `keep` candidates of lowest loss in the last pass, best first, in
+  // min(keep, shards) shards on as many threads. REQUIRES: 1 <= keep <= candidates().
+  void Narrow(int keep);
+  // Every shard re-reads the family's frames (PlanShard::Retarget).
+  void Retarget();
+
+ private:
+  const PlanFamily& family_;
+  const PlanFrames& frames_;
+  int candidates_;
+  int threads_;
+  std::vector<std::unique_ptr<PlanShard>> shards_;
+  std::unique_ptr<ThreadPool> pool_;
+};
+
+// An offline plan: options.iterations iterations on a PlanLoop of options.candidates in
+// options.batch_shards shards and min(threads, batch_shards) threads, then every candidate
+// scored once more after the last update, and the result.
 // REQUIRES: options checked (CheckPlanOptions); `frames` the request the family plans for.
 absl::StatusOr<PlanResult> RunPlanLoop(const PlanFamily& family, const PlanFrames& frames,
                                        const PlanOptions& options,

@@ -12,8 +12,16 @@
 #include "models/plan.h"
 #include "models/plan_frames.h"
 #include "models/plan_loop.h"
+#include "models/pvrnn_kernel.h"
 
 namespace glean::models {
+
+// Lays the request's scored frames onto a shard's targets: the observed frames in the window
+// (the initial frame alone offline), the held frames not yet observed, and the goal frame until
+// it is observed, each weighted frames.frame_weight; every other step is unscored.
+// REQUIRES: in->rows set; `frames` encoded for a spec of `timesteps` steps.
+template <typename S>
+void SetPvrnnPlanTargets(const PlanFrames& frames, int timesteps, ShardInputs<S>* in);
 
 // The family for RunPlanLoop; it refers to all three arguments, which must outlive it.
 // REQUIRES: model.kind is kGlean; options checked; `frames` encoded for model.spec.

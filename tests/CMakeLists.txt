@@ -4,6 +4,7 @@ glean_test(cli_test SOURCES cli_test.cc LIBS glean::model_io glean::base DEPENDS
 # GLean planning with the shipped 2D models.
 glean_test(planner_test SOURCES planner_test.cc LIBS glean::model_io)
 glean_test(look_ahead_test SOURCES look_ahead_test.cc LIBS glean::model_io)
+glean_test(online_planner_test SOURCES online_planner_test.cc LIBS glean::model_io)
 
 # glean-server on loopback, through the generated stubs and the client library.
 glean_test(server_test

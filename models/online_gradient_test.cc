@@ -1,0 +1,154 @@
+// The online planner's objective for GLean (online_planner.h): the targets SetPvrnnPlanTargets
+// lays out for observed frames in a window and a goal, and the A gradients of that objective
+// against central finite differences in float64, over the window, the future and the steps
+// before the window.
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "models/plan_frames.h"
+#include "models/pvrnn_kernel.h"
+#include "models/pvrnn_planner.h"
+
+namespace glean::models {
+namespace {
+
+constexpr int kRows = 2;
+constexpr int kSteps = 7;
+
+struct OnlineSetup {
+  NetworkSpec spec;
+  std::unique_ptr<ParamLayout> layout;
+  std::vector<double> weights;
+  PlanFrames frames;
+  ShardInputs<double> inputs;
+
+  // Frames 1..observed observed after the initial one, the last `window` of them scored.
+  OnlineSetup(int observed, int window) {
+    spec.layers = {{5, 2, 2.0, 0.1}, {4, 1, 3.0, 0.05}, {3, 2, 5.0, 0.02}};
+    spec.w_init = 0.03;
+    spec.timesteps = kSteps;
+    spec.codec = Codec({{"a", "", -1, 1, 0.3, 5}, {"b", "", 0, 10, 8, 5}});
+    spec.goal_dims = {1};
+    layout = std::make_unique<ParamLayout>(spec);
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> normal(0, 0.6);
+    std::uniform_real_distribution<double> unit(0, 1);
+    weights.resize(layout->total());
+    for (double& w : weights) w = normal(rng);
+    auto frame = [&] {
+      VecX<double> f(2);
+      f << -0.9 + 1.8 * unit(rng), 0.5 + 9 * unit(rng);
+      return f;
+    };
+    VecX<double> goal(1);
+    goal << 7.5;
+    auto encoded = EncodePlanFrames(spec, frame(), goal, 0, {});
+    EXPECT_TRUE(encoded.ok()) << encoded.status();
+    frames = *std::move(encoded);
+    for (int k = 1; k <= observed; ++k) {
+      EXPECT_TRUE(AddObservedFrame(spec, frame(), window, &frames).ok());
+    }
+    inputs.rows = kRows;
+    for (const LayerSpec& l : spec.layers) {
+      MatR<double> a(2 * l.z_units, kSteps * kRows), eps(l.z_units, kSteps * kRows);
+      for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = normal(rng);
+      for (Eigen::Index i = 0; i < eps.size(); ++i) eps.data()[i] = normal(rng);
+      inputs.a.push_back(a);
+      inputs.eps.push_back(eps);
+    }
+    SetPvrnnPlanTargets(frames, kSteps, &inputs);
+  }
+
+  double Loss() {
+    FusedWeights<double> fused;
+    fused.Compute(spec, *layout, weights.data());
+    PvrnnKernel<double> kernel(spec, *layout, kRows);
+    kernel.Forward(weights.data(), fused, inputs);
+    double total = kernel.loss().reconstruction;
+    for (double r : kernel.loss().complexity) total -= r;
+    return total;
+  }
+};
+
+TEST(OnlineTargetsTest, ScoreTheWindowAndTheGoalOnly) {
+  OnlineSetup s(/*observed=*/3, /*window=*/2);
+  EXPECT_EQ(s.frames.window_first, 2);
+  EXPECT_EQ(s.inputs.scored_steps, (std::vector<int>{2, 3, kSteps - 1}));
+  const int C = s.spec.codec.channels();
+  for (int k = 0; k < kSteps; ++k) {
+    const bool scored = k == 2 || k == 3 || k == kSteps - 1;
+    for (int i = 0; i < kRows; ++i) {
+      EXPECT_EQ(s.inputs.frame_weight[k * kRows + i], scored ? s.frames.frame_weight : 0.0)
+          << "step " << k;
+    }
+  }
+  // Observed frames on every channel, as encoded; the goal on the goal dim's channels only.
+  for (int c = 0; c < C; ++c) {
+    EXPECT_EQ(s.inputs.weighted_target(c, 3 * kRows + 1), s.frames.observed_enc(2, c));
+    const double goal = c >= 5 ? s.frames.goal_enc(0, c) : 0.0;
+    EXPECT_EQ(s.inputs.weighted_target(c, (kSteps - 1) * kRows), goal);
+  }
+  // Every observed frame, the initial one included, with no window.
+  OnlineSetup all(3, 0);
+  EXPECT_EQ(all.inputs.scored_steps, (std::vector<int>{0, 1, 2, 3, kSteps - 1}));
+  // Once the last frame is observed it takes the goal's place.
+  OnlineSetup last(kSteps - 1, 0);
+  EXPECT_EQ(last.inputs.scored_steps.back(), kSteps - 1);
+  EXPECT_EQ(last.inputs.weighted_target(0, (kSteps - 1) * kRows),
+            last.frames.observed_enc(kSteps - 2, 0));
+}
+
+void CheckAGradients(int observed, int window) {
+  OnlineSetup s(observed, window);
+  FusedWeights<double> fused;
+  fused.Compute(s.spec, *s.layout, s.weights.data());
+  PvrnnKernel<double> kernel(s.spec, *s.layout, kRows);
+  kernel.Forward(s.weights.data(), fused, s.inputs);
+  std::vector<MatR<double>> ag = s.inputs.a;
+  kernel.Backward(s.weights.data(), fused, s.inputs, nullptr, &ag);
+  const double h = 1e-6;
+  double worst = 0;
+  int nonzero_before_window = 0, nonzero_future = 0;
+  for (size_t l = 0; l < s.inputs.a.size(); ++l) {
+    MatR<double>& a = s.inputs.a[l];
+    for (int r = 0; r < a.rows(); ++r) {
+      for (int col = 0; col < a.cols(); ++col) {
+        const double old = a(r, col);
+        a(r, col) = old + h;
+        const double plus = s.Loss();
+        a(r, col) = old - h;
+        const double minus = s.Loss();
+        a(r, col) = old;
+        const double numeric = (plus - minus) / (2 * h), analytic = ag[l](r, col);
+        EXPECT_NEAR(analytic, numeric, 1e-6 + 1e-5 * std::abs(numeric))
+            << "A layer " << l + 1 << " row " << r << " step " << col / kRows;
+        if (std::abs(numeric) > 1e-3) {
+          worst = std::max(worst, std::abs(analytic - numeric) / std::abs(numeric));
+        }
+        const int step = col / kRows;
+        if (std::abs(analytic) > 1e-9) {
+          nonzero_before_window += step < s.frames.window_first;
+          nonzero_future += step > observed;
+        }
+      }
+    }
+  }
+  // The goal pulls on the future's A; the steps before the window still shape the scored
+  // frames (the planner freezes them, not the objective).
+  EXPECT_GT(nonzero_future, 0);
+  if (s.frames.window_first > 0) {
+    EXPECT_GT(nonzero_before_window, 0);
+  }
+  std::printf("observed %d, window %d: max relative error %.2e (|gradient| > 1e-3)\n", observed,
+              window, worst);
+}
+
+TEST(OnlineGradientTest, WholePastMatchesFiniteDifferences) { CheckAGradients(3, 0); }
+
+TEST(OnlineGradientTest, SlidingWindowMatchesFiniteDifferences) { CheckAGradients(4, 2); }
+
+}  // namespace
+}  // namespace glean::models

@@ -1,0 +1,153 @@
+#include "models/online_planner.h"
+
+#include <cmath>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "base/thread_pool.h"
+#include "models/closed_loop_planner.h"
+#include "models/plan_frames.h"
+#include "models/plan_loop.h"
+#include "models/pvrnn_planner.h"
+
+namespace glean::models {
+namespace {
+
+// Root-mean-square error of `plan` on the scored observed frames, over every dim.
+double ObservedRmse(const PlanFrames& frames, const Trajectory& plan) {
+  double se = 0;
+  int n = 0;
+  for (int k = frames.window_first; k <= frames.last_observed(); ++k) {
+    for (int j = 0; j < plan.cols(); ++j) {
+      const double observed = k == 0 ? frames.initial[j] : frames.observed(k - 1, j);
+      const double e = plan(k, j) - observed;
+      se += e * e;
+      ++n;
+    }
+  }
+  return n > 0 ? std::sqrt(se / n) : 0.0;
+}
+
+}  // namespace
+
+absl::Status CheckOnlinePlanOptions(const OnlinePlanOptions& o, const PlanLimits& limits,
+                                    int timesteps, int dims) {
+  if (absl::Status s = CheckPlanOptions(o.first, limits, timesteps, dims); !s.ok()) return s;
+  if (o.first.hold_frames != 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("hold_frames = ", o.first.hold_frames,
+                     "; online planning scores the observed frames instead, so it must be 0"));
+  }
+  if (o.step_iterations < 1 || o.step_iterations > limits.max_iterations) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("step_iterations = ", o.step_iterations, "; need 1..", limits.max_iterations));
+  }
+  if (o.step_candidates < 1 || o.step_candidates > o.first.candidates) {
+    return absl::InvalidArgumentError(absl::StrCat("step_candidates = ", o.step_candidates,
+                                                   "; need 1..", o.first.candidates,
+                                                   " (the first plan's candidates)"));
+  }
+  if (o.window < 0 || o.window > timesteps) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("window = ", o.window, "; need 0..", timesteps, " (0: every observed frame)"));
+  }
+  return absl::OkStatus();
+}
+
+// Everything a planner carries from step to step. Heap-allocated once: the family refers to
+// `frames` and `options`, the loop to the family.
+struct OnlinePlanner::State {
+  State(const Model& m, const OnlinePlanOptions& o) : model(m), options(o) {}
+  const Model& model;
+  const OnlinePlanOptions options;
+  PlanFrames frames;
+  std::unique_ptr<PlanFamily> family;
+  std::unique_ptr<PlanLoop> loop;
+  uint64_t next_iteration = 0;  // every iteration of every step draws its own noise
+  OnlineStep last;
+  bool spent = false;  // a step was cancelled
+};
+
+OnlinePlanner::OnlinePlanner(std::unique_ptr<State> state) : state_(std::move(state)) {}
+OnlinePlanner::~OnlinePlanner() = default;
+
+absl::StatusOr<std::unique_ptr<OnlinePlanner>> OnlinePlanner::Start(
+    const Model& model, const VecX<double>& first_frame, const VecX<double>& goal,
+    const OnlinePlanOptions& options, const PlanLimits& limits,
+    const PlanProgressCallback& progress, const PlanCancelled& cancelled) {
+  const NetworkSpec& spec = model.spec;
+  if (absl::Status s =
+          CheckOnlinePlanOptions(options, limits, spec.timesteps, spec.codec.raw_dims());
+      !s.ok()) {
+    return s;
+  }
+  auto state = std::make_unique<State>(model, options);
+  absl::StatusOr<PlanFrames> frames = EncodePlanFrames(spec, first_frame, goal, 0, {});
+  if (!frames.ok()) return frames.status();
+  state->frames = *std::move(frames);
+  const PlanOptions& first = state->options.first;
+  if (model.kind == ModelKind::kGlean) {
+    state->family = MakePvrnnFamily(model, state->frames, first);
+  } else {
+    absl::StatusOr<std::unique_ptr<PlanFamily>> family =
+        MakeClosedLoopFamily(model, state->frames, first);
+    if (!family.ok()) return family.status();
+    state->family = *std::move(family);
+  }
+  // The first step is the offline plan (RunPlanLoop's calls, so the same plan bit for bit).
+  const int threads = first.threads > 0 ? first.threads : ThreadPool::HardwareThreads();
+  state->loop = std::make_unique<PlanLoop>(*state->family, state->frames, first.candidates,
+                                           first.batch_shards, threads);
+  if (absl::Status s = state->loop->Iterate(0, first.iterations, first.progress_interval,
+                                            first.progress_plan, progress, cancelled);
+      !s.ok()) {
+    return s;
+  }
+  state->loop->Score(first.iterations);
+  state->last.frame = 0;
+  state->last.result = state->loop->Result(first.iterations, first.all_candidates);
+  state->last.observed_rmse = ObservedRmse(state->frames, state->last.result.plan);
+  state->next_iteration = first.iterations + 1;
+  // Later steps refine the best few: each has only a few iterations, too few to carry many
+  // candidates, and the first step's ranking already says which are worth it.
+  state->loop->Narrow(options.step_candidates);
+  return std::unique_ptr<OnlinePlanner>(new OnlinePlanner(std::move(state)));
+}
+
+const OnlineStep& OnlinePlanner::last() const { return state_->last; }
+int OnlinePlanner::timesteps() const { return state_->model.spec.timesteps; }
+bool OnlinePlanner::open() const { return state_->last.frame < timesteps() - 1; }
+
+absl::StatusOr<OnlineStep> OnlinePlanner::Observe(const VecX<double>& frame,
+                                                  const PlanCancelled& cancelled) {
+  State& s = *state_;
+  if (s.spent) {
+    return absl::FailedPreconditionError("a step of this plan was cancelled; start a new one");
+  }
+  if (!open()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("frame ", timesteps() - 1,
+                     ", the last, has been observed; nothing is left "
+                     "to plan"));
+  }
+  if (absl::Status st = AddObservedFrame(s.model.spec, frame, s.options.window, &s.frames);
+      !st.ok()) {
+    return st;
+  }
+  s.loop->Retarget();
+  const int iterations = s.options.step_iterations;
+  if (absl::Status st =
+          s.loop->Iterate(s.next_iteration, iterations, iterations, false, nullptr, cancelled);
+      !st.ok()) {
+    s.spent = true;
+    return st;
+  }
+  s.next_iteration += iterations;
+  s.loop->Score(s.next_iteration++);
+  s.last.frame = s.frames.last_observed();
+  s.last.result = s.loop->Result(iterations, false);
+  s.last.observed_rmse = ObservedRmse(s.frames, s.last.result.plan);
+  return s.last;
+}
+
+}  // namespace glean::models
