@@ -1,6 +1,7 @@
 # glean-bench: Google Benchmark figures for docs/performance.md.
 glean_executable(glean-bench
   SOURCES baseline_bench.cc train_epoch_bench.cc plan_bench.cc baseline_models_bench.cc
+          control_step_bench.cc
   LIBS glean::models glean::model_io benchmark::benchmark)
 target_compile_definitions(glean-bench PRIVATE GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET glean_sim)

@@ -1,4 +1,4 @@
-// Online planning (docs/numerics.md sec. 5.3): recognise, replan and act while the robot moves.
+// Online planning (docs/numerics.md sec. 14): recognise, replan and act while the robot moves.
 // At control step t the frames 0..t have been observed. One optimisation, with every weight
 // frozen, infers the plan variables so that the posterior reconstructs the observed frames
 // (error regression) and the plan's last frame meets the goal (GLean's plan objective over the
