@@ -139,9 +139,9 @@ class ClosedLoopShard final : public PlanShard {
     in.log_target.setZero(C, SB);
     in.frame_weight.setZero(SB);
     in.scored.assign(S, false);
-    auto score = [&](int step, const auto& target_of_channel) {
+    auto score = [&](int step, double weight, const auto& target_of_channel) {
       in.scored[step] = true;
-      in.frame_weight.segment(step * B, B).setConstant(static_cast<float>(fr.frame_weight));
+      in.frame_weight.segment(step * B, B).setConstant(static_cast<float>(weight));
       for (int i = 0; i < B; ++i) {
         for (int c = 0; c < C; ++c) SetClosedLoopTarget(&in, c, step * B + i, target_of_channel(c));
       }
@@ -152,16 +152,16 @@ class ClosedLoopShard final : public PlanShard {
     auto held = [&](int c) { return static_cast<float>(fr.initial_enc(0, c)) * fr.hold_mask[c]; };
     auto goal = [&](int c) { return static_cast<float>(fr.goal_enc(0, c)) * fr.goal_mask[c]; };
     if (f_.si_) {
-      for (int k = fr.window_first; k <= t; ++k) score(k, observed(k));
-      for (int k = std::max(t + 1, 1); k <= fr.hold_frames; ++k) score(k, held);
-      if (t < T - 1) score(S - 1, goal);
+      for (int k = fr.window_first; k <= t; ++k) score(k, fr.ObservedFrameWeight(), observed(k));
+      for (int k = std::max(t + 1, 1); k <= fr.hold_frames; ++k) score(k, fr.frame_weight, held);
+      if (t < T - 1) score(S - 1, fr.frame_weight, goal);
       return;
     }
-    for (int k = std::max(t + 1, 1); k <= fr.hold_frames; ++k) score(k - 1, held);
+    for (int k = std::max(t + 1, 1); k <= fr.hold_frames; ++k) score(k - 1, fr.frame_weight, held);
     if (t < T - 1) {
-      score(S - 1, goal);
+      score(S - 1, fr.frame_weight, goal);
     } else {
-      score(S - 1, observed(T - 1));
+      score(S - 1, fr.ObservedFrameWeight(), observed(T - 1));
     }
     ForceObservedSteps(std::min(t, S - 1));
   }

@@ -91,6 +91,12 @@ TEST(OnlineTargetsTest, ScoreTheWindowAndTheGoalOnly) {
     const double goal = c >= 5 ? s.frames.goal_enc(0, c) : 0.0;
     EXPECT_EQ(s.inputs.weighted_target(c, (kSteps - 1) * kRows), goal);
   }
+  // observed_weight scales the observed frames once any is observed, not the goal.
+  OnlineSetup heavy(3, 2);
+  heavy.frames.observed_weight = 3;
+  SetPvrnnPlanTargets(heavy.frames, kSteps, &heavy.inputs);
+  EXPECT_DOUBLE_EQ(heavy.inputs.frame_weight[2 * kRows], 3 * heavy.frames.frame_weight);
+  EXPECT_DOUBLE_EQ(heavy.inputs.frame_weight[(kSteps - 1) * kRows], heavy.frames.frame_weight);
   // Every observed frame, the initial one included, with no window.
   OnlineSetup all(3, 0);
   EXPECT_EQ(all.inputs.scored_steps, (std::vector<int>{0, 1, 2, 3, kSteps - 1}));
@@ -101,8 +107,10 @@ TEST(OnlineTargetsTest, ScoreTheWindowAndTheGoalOnly) {
             last.frames.observed_enc(kSteps - 2, 0));
 }
 
-void CheckAGradients(int observed, int window) {
+void CheckAGradients(int observed, int window, double observed_weight = 1) {
   OnlineSetup s(observed, window);
+  s.frames.observed_weight = observed_weight;
+  SetPvrnnPlanTargets(s.frames, kSteps, &s.inputs);
   FusedWeights<double> fused;
   fused.Compute(s.spec, *s.layout, s.weights.data());
   PvrnnKernel<double> kernel(s.spec, *s.layout, kRows);
@@ -149,6 +157,8 @@ void CheckAGradients(int observed, int window) {
 TEST(OnlineGradientTest, WholePastMatchesFiniteDifferences) { CheckAGradients(3, 0); }
 
 TEST(OnlineGradientTest, SlidingWindowMatchesFiniteDifferences) { CheckAGradients(4, 2); }
+
+TEST(OnlineGradientTest, HeavyObservationsMatchFiniteDifferences) { CheckAGradients(3, 0, 10); }
 
 }  // namespace
 }  // namespace glean::models

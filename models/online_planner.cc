@@ -13,6 +13,10 @@
 namespace glean::models {
 namespace {
 
+// Beyond this an observed frame outweighs the goal and the prior so far that the plan stops
+// planning; the bound keeps the float sums far from overflow.
+constexpr double kMaxObservedWeight = 1000;
+
 // Root-mean-square error of `plan` on the scored observed frames, over every dim.
 double ObservedRmse(const PlanFrames& frames, const Trajectory& plan) {
   double se = 0;
@@ -46,6 +50,10 @@ absl::Status CheckOnlinePlanOptions(const OnlinePlanOptions& o, const PlanLimits
     return absl::InvalidArgumentError(absl::StrCat("step_candidates = ", o.step_candidates,
                                                    "; need 1..", o.first.candidates,
                                                    " (the first plan's candidates)"));
+  }
+  if (!(o.observed_weight > 0 && o.observed_weight <= kMaxObservedWeight)) {
+    return absl::InvalidArgumentError(absl::StrCat("observed_weight = ", o.observed_weight,
+                                                   "; need (0, ", kMaxObservedWeight, "]"));
   }
   if (o.window < 0 || o.window > timesteps) {
     return absl::InvalidArgumentError(
@@ -85,6 +93,7 @@ absl::StatusOr<std::unique_ptr<OnlinePlanner>> OnlinePlanner::Start(
   absl::StatusOr<PlanFrames> frames = EncodePlanFrames(spec, first_frame, goal, 0, {});
   if (!frames.ok()) return frames.status();
   state->frames = *std::move(frames);
+  state->frames.observed_weight = options.observed_weight;
   const PlanOptions& first = state->options.first;
   if (model.kind == ModelKind::kGlean) {
     state->family = MakePvrnnFamily(model, state->frames, first);

@@ -36,11 +36,15 @@ struct OnlinePlanOptions {
   int step_iterations = 20;  // iterations of every later step
   int step_candidates = 1;   // candidates carried on after the first step, the best ones
   int window = 0;            // observed frames scored: 0 every one, else the last `window`
+  // Each observed frame's weight in the later steps, as a multiple of the initial frame's in
+  // the plan objective (docs/numerics.md sec. 14).
+  double observed_weight = 1;
 };
 
 // The options against the limits and the model's T steps and D dims, as CheckPlanOptions for
 // `first` (and hold_frames 0), step_iterations 1..max_iterations, step_candidates
-// 1..first.candidates, window 0..T. The error names the field, the value and the range.
+// 1..first.candidates, window 0..T, observed_weight (0, 1000]. The error names the field, the
+// value and the range.
 absl::Status CheckOnlinePlanOptions(const OnlinePlanOptions& options, const PlanLimits& limits,
                                     int timesteps, int dims);
 

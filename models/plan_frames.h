@@ -24,10 +24,17 @@ struct PlanFrames {
   VecX<float> hold_mask;       // ...channels where this is 1 (hold_dims)
   // Online planning: frames 1..t as observed after the initial one, raw [t, D] and encoded
   // [t, C]. Frames window_first..t (frame 0 is the initial frame) are scored on every channel,
-  // with frame_weight; once frame T-1 is observed it takes the goal's place.
+  // with frame_weight times observed_weight once t > 0; once frame T-1 is observed it takes the
+  // goal's place.
   Trajectory observed;
   MatR<double> observed_enc;
   int window_first = 0;
+  double observed_weight = 1;
+
+  // The weight of each observed frame in the window.
+  double ObservedFrameWeight() const {
+    return last_observed() > 0 ? frame_weight * observed_weight : frame_weight;
+  }
 
   int last_observed() const { return static_cast<int>(observed.rows()); }  // t
   // Frame k <= t, encoded, as a row [1, C].

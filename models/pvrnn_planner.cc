@@ -177,23 +177,26 @@ void SetPvrnnPlanTargets(const PlanFrames& fr, int timesteps, ShardInputs<S>* in
   in->log_target.setZero(C, T * B);
   in->frame_weight.setZero(T * B);
   in->scored_steps.clear();
-  auto score = [&](int k, const auto& target_of_channel) {
+  auto score = [&](int k, double weight, const auto& target_of_channel) {
     in->scored_steps.push_back(k);
-    in->frame_weight.segment(k * B, B).setConstant(static_cast<S>(fr.frame_weight));
+    in->frame_weight.segment(k * B, B).setConstant(static_cast<S>(weight));
     for (int i = 0; i < B; ++i) {
       for (int c = 0; c < C; ++c) SetTarget(in, c, k * B + i, target_of_channel(c));
     }
   };
   // The observed frames in the window (frame 0, the initial frame, at least), ascending.
   for (int k = fr.window_first; k <= t; ++k) {
-    score(k, [&](int c) { return static_cast<S>(fr.ObservedEncoded(k)(0, c)); });
+    score(k, fr.ObservedFrameWeight(),
+          [&](int c) { return static_cast<S>(fr.ObservedEncoded(k)(0, c)); });
   }
   // Held frames not yet observed: the initial frame's values on the held channels.
   for (int k = std::max(t + 1, 1); k <= fr.hold_frames; ++k) {
-    score(k, [&](int c) { return static_cast<S>(fr.initial_enc(0, c)) * fr.hold_mask[c]; });
+    score(k, fr.frame_weight,
+          [&](int c) { return static_cast<S>(fr.initial_enc(0, c)) * fr.hold_mask[c]; });
   }
   if (t < T - 1) {
-    score(T - 1, [&](int c) { return static_cast<S>(fr.goal_enc(0, c)) * fr.goal_mask[c]; });
+    score(T - 1, fr.frame_weight,
+          [&](int c) { return static_cast<S>(fr.goal_enc(0, c)) * fr.goal_mask[c]; });
   }
 }
 

@@ -166,6 +166,11 @@ TEST(OnlinePlannerTest, OptionsAreCheckedByName) {
   o.window = T + 1;
   EXPECT_EQ(message(o), "window = 31; need 0..30 (0: every observed frame)");
   o = Quick(model);
+  o.observed_weight = 0;
+  EXPECT_EQ(message(o), "observed_weight = 0; need (0, 1000]");
+  o.observed_weight = std::nan("");
+  EXPECT_EQ(message(o), "observed_weight = nan; need (0, 1000]");
+  o = Quick(model);
   o.first.hold_frames = 3;
   o.first.hold_dims = {0};
   EXPECT_NE(message(o).find("hold_frames = 3; online planning"), std::string::npos);
