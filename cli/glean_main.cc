@@ -63,6 +63,22 @@ ABSL_FLAG(std::string, model_repository, "",
           "comparison (exp2compare) runs on its model files");
 ABSL_FLAG(int, look_ahead_iterations, 0,
           "experiment arm: error-regression iterations per step of the look-ahead; 0: 100");
+ABSL_FLAG(bool, closed_loop, false,
+          "experiment arm: also run every job closed loop (replanning at every frame through a "
+          "control session, driving a stepped episode), beside its first plan executed open loop");
+ABSL_FLAG(int, step_iterations, 0,
+          "experiment arm --closed_loop: iterations of every control step (0: the server's)");
+ABSL_FLAG(int, step_candidates, 0,
+          "experiment arm --closed_loop: candidates carried past the first step (0: the server's)");
+ABSL_FLAG(int, window, 0,
+          "experiment arm --closed_loop: observed frames each step scores (0: the server's, every "
+          "one)");
+ABSL_FLAG(int, step_deadline_ms, 100,
+          "experiment arm --closed_loop: the time a control step may take; later is a deadline "
+          "miss (0: none)");
+ABSL_FLAG(std::string, perturb, "",
+          "experiment arm: FRAME:CM, the task block moved CM cm just before FRAME is observed, in "
+          "the open and the closed run (e.g. 8:3; empty: none)");
 ABSL_FLAG(std::string, test, "", "experiment: directory of test sequences (*.csv)");
 ABSL_FLAG(std::string, center, "", "experiment branching: directory of centre-goal sequences");
 ABSL_FLAG(std::string, train_data, "", "experiment branching: training data, for its plot");
@@ -113,6 +129,15 @@ int ExperimentArm() {
   e.model_repository = absl::GetFlag(FLAGS_model_repository);
   e.look_ahead_iterations = absl::GetFlag(FLAGS_look_ahead_iterations);
   e.resume = absl::GetFlag(FLAGS_resume);
+  e.closed_loop = absl::GetFlag(FLAGS_closed_loop);
+  e.step_iterations = absl::GetFlag(FLAGS_step_iterations);
+  e.step_candidates = absl::GetFlag(FLAGS_step_candidates);
+  e.window = absl::GetFlag(FLAGS_window);
+  e.step_deadline = absl::Milliseconds(absl::GetFlag(FLAGS_step_deadline_ms));
+  absl::StatusOr<glean::experiments::PerturbSpec> perturb =
+      glean::experiments::ParsePerturb(absl::GetFlag(FLAGS_perturb));
+  if (!perturb.ok()) return Report(perturb.status());
+  e.perturb = *perturb;
   if (e.planners.empty() || e.sim.empty() || e.test_dir.empty() || e.out_dir.empty()) {
     return Missing("experiment arm", "--planner, --sim, --test and --out are");
   }
@@ -203,7 +228,7 @@ int main(int argc, char** argv) {
       "  plan      --server HOST:PORT --model NAME --init CSV --goal CSV [--seed S] [--out CSV]\n"
       "  experiment branching --models A,B,C --test DIR --out DIR [--runs 10]\n"
       "  experiment arm --planner HOST:PORT[,...] --sim HOST:PORT --test DIR --out DIR [--runs 10] "
-      "[--resume] [--model_repository DIR]");
+      "[--resume] [--model_repository DIR] [--closed_loop] [--perturb FRAME:CM]");
   std::vector<char*> args = absl::ParseCommandLine(argc, argv);
   const std::map<std::string, std::function<int()>> commands = {
       {"train", Train}, {"generate", Generate}, {"plan", Plan}};

@@ -20,9 +20,11 @@
 #include "base/status_macros.h"
 #include "client/planner_client.h"
 #include "client/simulator_client.h"
+#include "experiments/arm_job.h"
 #include "experiments/arm_plots.h"
 #include "experiments/arm_report.h"
 #include "experiments/arm_runs.h"
+#include "experiments/arm_scoring.h"
 #include "models/csv.h"
 #include "sim/layout.h"
 
@@ -30,7 +32,6 @@ namespace glean::experiments {
 namespace {
 
 using sim::kFrameDims;
-constexpr int kFirstSensoryDim = sim::kProprioDims;
 
 // "a:1,b:2" as one gRPC target that round_robin spreads over: "ipv4:a:1,b:2" for IPv4
 // addresses; a single address of any form is used as it is.
@@ -106,61 +107,21 @@ absl::StatusOr<std::vector<ArmTestCase>> LoadTests(const std::string& dir) {
   return tests;
 }
 
-struct Job {
-  const client::ModelInfo* model;
-  int test;
-  int run;
-};
-
-// Scale of dim d to [0, 1] by the model's codec range.
-double Scaled(const client::ModelInfo& m, int d, double v) {
-  return (v - m.dims[d].min) / (m.dims[d].max - m.dims[d].min);
-}
-
-void Score(const client::ModelInfo& m, const client::Trajectory& plan,
-           const models::Trajectory& truth, ArmRun* run) {
-  double se = 0;
-  int n = 0;
-  for (int k = 0; k < plan.steps; ++k) {
-    for (int d = kFirstSensoryDim; d < kFrameDims; ++d) {
-      const double e = Scaled(m, d, plan.at(k, d)) - Scaled(m, d, truth(k, d));
-      se += e * e;
-      ++n;
-    }
-  }
-  run->rmse = std::sqrt(se / n);
-  run->gd = 0;
-  const int last = plan.steps - 1;
-  for (int d = kFirstSensoryDim; d < kFrameDims; ++d) {
-    const double e = Scaled(m, d, plan.at(last, d)) - Scaled(m, d, truth(last, d));
-    run->gd += e * e;
-  }
-}
-
-// A plan's commands clamped into the simulator's joint and gripper limits, as a controller
-// would; returns how many values moved.
-int ClampCommands(const client::SimulatorInfo& sim, client::Trajectory* plan) {
-  int clamped = 0;
-  for (int k = 0; k < plan->steps; ++k) {
-    for (int d = 0; d < static_cast<int>(sim.command_dims.size()); ++d) {
-      const int dim = sim.command_dims[d];
-      const bool joint = dim < static_cast<int>(sim.joints.size());
-      const double lo = joint ? sim.joints[dim].min_deg : sim.gripper_min;
-      const double hi = joint ? sim.joints[dim].max_deg : sim.gripper_max;
-      double& v = plan->values[static_cast<size_t>(k) * plan->dims() + dim];
-      const double c = std::clamp(v, lo, hi);
-      if (c != v) ++clamped, v = c;
-    }
-  }
-  return clamped;
-}
-
 // The plan settings the runs in an output directory were made with: --resume must not mix runs
 // of different settings in one table.
 absl::Status CheckPlanSettings(const ArmExperiment& ex) {
   const std::string path = absl::StrCat(ex.out_dir, "/plan_settings.txt");
-  const std::string settings =
+  std::string settings =
       absl::StrCat("iterations\t", ex.iterations, "\nhold_frames\t", ex.hold_frames, "\n");
+  // Open-loop runs without a perturbation keep the settings file they always had.
+  if (ex.closed_loop) {
+    absl::StrAppend(&settings, "closed_loop\t1\nstep_iterations\t", ex.step_iterations,
+                    "\nstep_candidates\t", ex.step_candidates, "\nwindow\t", ex.window,
+                    "\nstep_deadline_ms\t", absl::ToInt64Milliseconds(ex.step_deadline), "\n");
+  }
+  if (ex.perturb.frame > 0) {
+    absl::StrAppend(&settings, "perturb\t", ex.perturb.frame, ":", ex.perturb.cm, "\n");
+  }
   if (ex.resume) {
     absl::StatusOr<std::string> kept = ReadFile(path);
     if (kept.ok() && *kept != settings) {
@@ -203,7 +164,9 @@ absl::StatusOr<std::vector<client::ModelInfo>> SelectModels(
 }
 
 // runs.tsv rewritten whole (atomically) with the runs that survive from an earlier run (with
-// --resume), then opened for appending; `done` receives those runs.
+// --resume), then opened for appending; `done` receives those runs. In a closed-loop experiment
+// a job's open run whose closed run was not written (a crash between the two lines) is dropped,
+// and the job runs again.
 absl::StatusOr<std::FILE*> OpenRunLog(const ArmExperiment& ex, const std::string& runs_path,
                                       std::vector<ArmRun>* done) {
   if (ex.resume) {
@@ -211,6 +174,15 @@ absl::StatusOr<std::FILE*> OpenRunLog(const ArmExperiment& ex, const std::string
     if (text.ok()) {
       ASSIGN_OR_RETURN(*done, ParseArmRuns(*text));
     }
+  }
+  if (ex.closed_loop) {
+    std::set<std::string> closed;
+    for (const ArmRun& r : *done) {
+      if (r.mode == "closed") closed.insert(r.Key());
+    }
+    done->erase(std::remove_if(done->begin(), done->end(),
+                               [&](const ArmRun& r) { return closed.count(r.Key()) == 0; }),
+                done->end());
   }
   std::string log_text = ArmRunsHeader() + "\n";
   for (const ArmRun& r : *done) absl::StrAppend(&log_text, ArmRunToLine(r), "\n");
@@ -220,12 +192,14 @@ absl::StatusOr<std::FILE*> OpenRunLog(const ArmExperiment& ex, const std::string
   return log;
 }
 
-// Every (model, test, run) not yet in `done`.
-std::vector<Job> JobsToDo(const std::vector<client::ModelInfo>& models, size_t tests, int runs,
-                          const std::vector<ArmRun>& done) {
+// Every (model, test, run) not yet in `done` (closed loop: without its closed run).
+std::vector<ArmJob> JobsToDo(const std::vector<client::ModelInfo>& models, size_t tests, int runs,
+                             bool closed_loop, const std::vector<ArmRun>& done) {
   std::set<std::string> done_keys;
-  for (const ArmRun& r : done) done_keys.insert(r.Key());
-  std::vector<Job> jobs;
+  for (const ArmRun& r : done) {
+    if (!closed_loop || r.mode == "closed") done_keys.insert(r.Key());
+  }
+  std::vector<ArmJob> jobs;
   for (const client::ModelInfo& m : models) {
     for (int t = 0; t < static_cast<int>(tests); ++t) {
       for (int r = 0; r < runs; ++r) {
@@ -238,17 +212,12 @@ std::vector<Job> JobsToDo(const std::vector<client::ModelInfo>& models, size_t t
   return jobs;
 }
 
-// The servers an experiment talks to, and what the simulator says of itself.
-struct Daemons {
-  std::unique_ptr<client::Planner> planner;
-  std::unique_ptr<client::Simulator> sim;
-  client::SimulatorInfo sim_info;
-};
-
-// One job: its plan from the planners, scored against the demonstration, then executed in the
-// simulator; run 0 of each test keeps its trajectories. Errors name the model, test and run.
-absl::StatusOr<ArmRun> RunJob(const ArmExperiment& ex, const Daemons& daemons,
-                              const ArmTestCase& test, const Job& job) {
+// One open-loop job: its plan from the planners, scored against the demonstration, then
+// executed in the simulator; run 0 of each test keeps its trajectories. Errors name the model,
+// test and run.
+absl::StatusOr<std::vector<ArmRun>> RunOpenLoopJob(const ArmExperiment& ex,
+                                                   const ArmDaemons& daemons,
+                                                   const ArmTestCase& test, const ArmJob& job) {
   const client::ModelInfo& m = *job.model;
   client::PlanRequest request;
   request.model = m.name;
@@ -259,42 +228,39 @@ absl::StatusOr<ArmRun> RunJob(const ArmExperiment& ex, const Daemons& daemons,
   request.seed = job.run;
   request.hold_frames = ex.hold_frames;
   if (ex.hold_frames > 0) request.hold_dims = ArmHeldDims();
-  auto named = [&](const absl::Status& s) {
-    return absl::Status(
-        s.code(), absl::StrCat(m.name, " test ", job.test, " run ", job.run, ": ", s.message()));
-  };
   absl::StatusOr<client::PlanResult> plan = daemons.planner->Plan(request);
-  if (!plan.ok()) return named(plan.status());
+  if (!plan.ok()) return JobError(job, plan.status());
   ArmRun run;
   run.model = m.name, run.version = m.version, run.kind = m.kind;
   run.test = job.test, run.run = job.run;
-  Score(m, plan->plan, test.truth, &run);
+  const TrajectoryScore planned = ScoreTrajectory(m, plan->plan, test.truth);
+  run.rmse = planned.rmse, run.gd = planned.gd;
   run.kld_pq_sum = plan->kld_pq_sum;
   run.kld_pq_mean = plan->kld_pq_mean;
   run.plan_s = plan->wall_time_s;
   client::Trajectory commands = plan->plan;
   run.clamped_values = ClampCommands(daemons.sim_info, &commands);
-  const bool keep = job.run == 0;
   absl::StatusOr<client::EpisodeReport> episode =
-      daemons.sim->ExecutePlan(test.scene, commands, keep);
-  if (!episode.ok()) return named(episode.status());
-  run.success = episode->success;
-  run.placement_error_cm = episode->placement_error_cm;
-  std::vector<std::string> kinds;
-  for (const client::EpisodeFailure& f : episode->failures) kinds.push_back(f.kind);
-  run.failures = absl::StrJoin(kinds, ",");
-  if (keep) {
+      daemons.sim->ExecutePlan(test.scene, commands, /*record_frames=*/true,
+                               TaskBlockPerturbations(ex.perturb, test.scene, daemons.sim_info));
+  if (!episode.ok()) return JobError(job, episode.status());
+  RecordEpisode(*episode, &run);
+  const TrajectoryScore executed = ScoreTrajectory(m, episode->frames, test.truth);
+  run.executed_rmse = executed.rmse, run.executed_gd = executed.gd;
+  if (job.run == 0) {
     absl::Status saved = SaveRunTrajectories(ex.out_dir, run, plan->plan, episode->frames);
-    if (!saved.ok()) return named(saved);
+    if (!saved.ok()) return JobError(job, saved);
   }
-  return run;
+  return std::vector<ArmRun>{run};
 }
 
-// Runs the jobs on ex.in_flight threads, each run appended to `log` as it finishes and to
-// `results`; the first error stops the rest, as does ex.stop_requested.
-absl::Status RunJobs(const ArmExperiment& ex, const Daemons& daemons,
-                     const std::vector<ArmTestCase>& tests, const std::vector<Job>& jobs,
+// Runs the jobs on ex.in_flight threads, open or closed loop, each job's runs appended to `log`
+// (in one write) as it finishes and to `results`; the first error stops the rest, as does
+// ex.stop_requested.
+absl::Status RunJobs(const ArmExperiment& ex, const ArmDaemons& daemons,
+                     const std::vector<ArmTestCase>& tests, const std::vector<ArmJob>& jobs,
                      std::FILE* log, std::vector<ArmRun>* results) {
+  const auto run_job = RunOpenLoopJob;  // TEMP-CLOSED-LOOP
   absl::Mutex mu;
   absl::Status failure;
   std::atomic<size_t> next{0};
@@ -309,20 +275,24 @@ absl::Status RunJobs(const ArmExperiment& ex, const Daemons& daemons,
         absl::MutexLock lock(&mu);
         if (!failure.ok()) return;
       }
-      const Job& job = jobs[i];
-      absl::StatusOr<ArmRun> run = RunJob(ex, daemons, tests[job.test], job);
+      const ArmJob& job = jobs[i];
+      absl::StatusOr<std::vector<ArmRun>> runs = run_job(ex, daemons, tests[job.test], job);
       absl::MutexLock lock(&mu);
-      if (!run.ok()) {
-        if (failure.ok()) failure = run.status();
+      if (!runs.ok()) {
+        if (failure.ok()) failure = runs.status();
         return;
       }
-      std::fprintf(log, "%s\n", ArmRunToLine(*run).c_str());
+      std::string lines, detail;
+      for (const ArmRun& r : *runs) {
+        absl::StrAppend(&lines, ArmRunToLine(r), "\n");
+        absl::StrAppendFormat(&detail, ", %s %s %.2f cm", r.mode, r.success ? "success" : "failure",
+                              r.placement_error_cm);
+      }
+      std::fputs(lines.c_str(), log);
       std::fflush(log);
-      results->push_back(*run);
-      progress.Update(
-          ++finished,
-          absl::StrFormat("%s test %d run %d: %s, %.2f cm", run->model, job.test, job.run,
-                          run->success ? "success" : "failure", run->placement_error_cm));
+      results->insert(results->end(), runs->begin(), runs->end());
+      progress.Update(++finished, absl::StrFormat("%s test %d run %d%s", job.model->name, job.test,
+                                                  job.run, detail));
     }
   };
   std::vector<std::thread> threads;
@@ -332,7 +302,41 @@ absl::Status RunJobs(const ArmExperiment& ex, const Daemons& daemons,
   return failure;
 }
 
+// The closed loop's and the perturbation's settings against each other and the simulator.
+absl::Status CheckLoopSettings(const ArmExperiment& ex, const client::SimulatorInfo& sim) {
+  if (ex.closed_loop) {  // TEMP-CLOSED-LOOP
+    return absl::UnimplementedError("closed_loop: this build has no control session client");
+  }
+  if (ex.closed_loop && ex.hold_frames > 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("hold_frames = ", ex.hold_frames,
+                     " with closed_loop: the observed frames take the place of held ones; use 0"));
+  }
+  if (ex.perturb.frame >= sim.frames) {
+    return absl::InvalidArgumentError(absl::StrCat("perturb frame = ", ex.perturb.frame,
+                                                   "; the episode has frames 0..", sim.frames - 1));
+  }
+  const std::pair<const char*, int> counts[] = {{"step_iterations", ex.step_iterations},
+                                                {"step_candidates", ex.step_candidates},
+                                                {"window", ex.window}};
+  for (const auto& [name, value] : counts) {
+    if (value < 0) {
+      return absl::InvalidArgumentError(absl::StrCat(name, " = ", value, "; need >= 0"));
+    }
+  }
+  if (ex.step_deadline < absl::ZeroDuration()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("step_deadline = ", absl::FormatDuration(ex.step_deadline), "; need >= 0"));
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
+
+absl::Status JobError(const ArmJob& job, const absl::Status& status) {
+  return absl::Status(status.code(), absl::StrCat(job.model->name, " test ", job.test, " run ",
+                                                  job.run, ": ", status.message()));
+}
 
 std::vector<int> ArmHeldDims() {
   std::vector<int> dims;
@@ -349,10 +353,11 @@ absl::Status RunArmExperiment(const ArmExperiment& ex) {
     return absl::InvalidArgumentError(absl::StrCat("in_flight = ", ex.in_flight, "; need >= 1"));
   }
   ASSIGN_OR_RETURN(const std::string target, PlannerTarget(ex.planners));
-  Daemons daemons;
+  ArmDaemons daemons;
   ASSIGN_OR_RETURN(daemons.planner, client::Planner::Connect(target));
   ASSIGN_OR_RETURN(daemons.sim, client::Simulator::Connect(ex.sim));
   ASSIGN_OR_RETURN(daemons.sim_info, daemons.sim->Describe());
+  RETURN_IF_ERROR(CheckLoopSettings(ex, daemons.sim_info));
   ASSIGN_OR_RETURN(std::vector<client::ModelInfo> served, daemons.planner->ListModels());
   ASSIGN_OR_RETURN(const std::vector<client::ModelInfo> models,
                    SelectModels(ex, served, daemons.sim_info, target));
@@ -364,9 +369,10 @@ absl::Status RunArmExperiment(const ArmExperiment& ex) {
   const std::string runs_path = absl::StrCat(ex.out_dir, "/runs.tsv");
   std::vector<ArmRun> done;
   ASSIGN_OR_RETURN(std::FILE * log, OpenRunLog(ex, runs_path, &done));
-  const std::vector<Job> jobs = JobsToDo(models, tests.size(), ex.runs, done);
-  std::fprintf(stderr, "arm experiment: %zu models x %zu tests x %d runs; %zu to do, %zu done\n",
-               models.size(), tests.size(), ex.runs, jobs.size(), done.size());
+  const std::vector<ArmJob> jobs = JobsToDo(models, tests.size(), ex.runs, ex.closed_loop, done);
+  std::fprintf(stderr, "arm experiment%s: %zu models x %zu tests x %d runs; %zu to do, %zu done\n",
+               ex.closed_loop ? " (open and closed loop)" : "", models.size(), tests.size(),
+               ex.runs, jobs.size(), done.size());
   std::vector<ArmRun> results = done;
   const absl::Status failure = RunJobs(ex, daemons, tests, jobs, log, &results);
   std::fclose(log);

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/time/time.h"
+#include "experiments/arm_perturbation.h"
 
 namespace glean::experiments {
 
@@ -27,7 +29,19 @@ struct ArmExperiment {
   // Beyond the paper: plans also score the blocks' xyz (dims 11-16) at their initial values over
   // frames 1..hold_frames, since the blocks stay put until the arm reaches them. 0: the paper's.
   int hold_frames = 0;
-  int in_flight = 4;  // plans requested at once
+  int in_flight = 4;  // plans requested at once (closed loop: episodes driven at once)
+  // Beyond the paper: every job also runs closed loop, replanning at every frame from what the
+  // simulator observed (a control session on glean-server driving a stepped episode), beside
+  // the open-loop execution of its first plan. Needs hold_frames 0.
+  bool closed_loop = false;
+  // The control session's later steps; 0: the server's defaults.
+  int step_iterations = 0;
+  int step_candidates = 0;
+  int window = 0;
+  absl::Duration step_deadline = absl::Milliseconds(100);  // a frame; 0: none
+  // The task block moved perturb.cm cm just before frame perturb.frame is observed, in the open
+  // and in the closed run (arm_perturbation.h says which way). 0: no perturbation.
+  PerturbSpec perturb;
   // The planners' model repository (<dir>/<name>/<version>/model.pb); given, the one-step
   // look-ahead comparison exp2compare runs on the comparison set's model files in this process.
   std::string model_repository;
@@ -39,8 +53,9 @@ struct ArmExperiment {
 // The dims that ArmExperiment::hold_frames holds: both blocks' xyz.
 std::vector<int> ArmHeldDims();
 
-// Writes <out>/runs.tsv (one line per run, as it finishes), look_ahead.tsv (with a model
-// repository), tables.md, tables.csv, results.json and SVG plots; prints the tables.
+// Writes <out>/runs.tsv (one line per run, as it finishes; a closed-loop job writes its open and
+// its closed run), look_ahead.tsv (with a model repository), tables.md, tables.csv,
+// results.json and SVG plots; prints the tables.
 absl::Status RunArmExperiment(const ArmExperiment& experiment);
 
 }  // namespace glean::experiments

@@ -17,19 +17,6 @@ namespace {
 const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
                          "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 
-std::string RunFile(const std::string& out_dir, const std::string& model, int64_t version, int test,
-                    const char* what) {
-  return absl::StrFormat("%s/runs/%s_v%d_test%d_%s.csv", out_dir, model, version, test, what);
-}
-
-models::Trajectory ToMatrix(const client::Trajectory& t) {
-  models::Trajectory m(t.steps, t.dims());
-  for (int k = 0; k < t.steps; ++k) {
-    for (int d = 0; d < t.dims(); ++d) m(k, d) = t.at(k, d);
-  }
-  return m;
-}
-
 // Predicted sensory (top) and motor (bottom) dims over time for one test, one column per model
 // and one for the ground truth (the paper's Fig. exp2plangen).
 std::string PlanGenerationSvg(const std::vector<std::pair<std::string, models::Trajectory>>& plans,
@@ -111,15 +98,29 @@ std::string ExecutedTopViewSvg(
 
 }  // namespace
 
+std::string RunTrajectoryPath(const std::string& out_dir, const std::string& model, int64_t version,
+                              int test, const char* what) {
+  return absl::StrFormat("%s/runs/%s_v%d_test%d_%s.csv", out_dir, model, version, test, what);
+}
+
+models::Trajectory ToMatrix(const client::Trajectory& t) {
+  models::Trajectory m(t.steps, t.dims());
+  for (int k = 0; k < t.steps; ++k) {
+    for (int d = 0; d < t.dims(); ++d) m(k, d) = t.at(k, d);
+  }
+  return m;
+}
+
 absl::Status SaveRunTrajectories(const std::string& out_dir, const ArmRun& run,
                                  const client::Trajectory& plan,
                                  const client::Trajectory& executed) {
-  RETURN_IF_ERROR(WriteFileAtomically(RunFile(out_dir, run.model, run.version, run.test, "plan"),
-                                      models::TrajectoryToCsv(ToMatrix(plan), plan.names)));
+  RETURN_IF_ERROR(
+      WriteFileAtomically(RunTrajectoryPath(out_dir, run.model, run.version, run.test, "plan"),
+                          models::TrajectoryToCsv(ToMatrix(plan), plan.names)));
   if (executed.steps > 0) {
-    RETURN_IF_ERROR(
-        WriteFileAtomically(RunFile(out_dir, run.model, run.version, run.test, "executed"),
-                            models::TrajectoryToCsv(ToMatrix(executed), executed.names)));
+    RETURN_IF_ERROR(WriteFileAtomically(
+        RunTrajectoryPath(out_dir, run.model, run.version, run.test, "executed"),
+        models::TrajectoryToCsv(ToMatrix(executed), executed.names)));
   }
   return absl::OkStatus();
 }
@@ -128,7 +129,7 @@ std::optional<models::Trajectory> ReadRunTrajectory(const std::string& out_dir,
                                                     const std::string& model, int64_t version,
                                                     int test, const char* what) {
   absl::StatusOr<std::vector<models::Trajectory>> seqs =
-      models::ReadSequencesCsv(RunFile(out_dir, model, version, test, what));
+      models::ReadSequencesCsv(RunTrajectoryPath(out_dir, model, version, test, what));
   if (!seqs.ok() || seqs->size() != 1) return std::nullopt;
   return (*seqs)[0];
 }

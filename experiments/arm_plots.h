@@ -17,6 +17,13 @@
 
 namespace glean::experiments {
 
+// <out>/runs/<model>_v<N>_test<K>_<what>.csv: where a kept trajectory lives.
+std::string RunTrajectoryPath(const std::string& out_dir, const std::string& model, int64_t version,
+                              int test, const char* what);
+
+// A client trajectory as a matrix [steps, dims].
+models::Trajectory ToMatrix(const client::Trajectory& t);
+
 // Keeps a run's plan and executed frames (when it has any).
 absl::Status SaveRunTrajectories(const std::string& out_dir, const ArmRun& run,
                                  const client::Trajectory& plan,

@@ -12,6 +12,8 @@
 #include "absl/strings/str_split.h"
 #include "base/atomic_file.h"
 #include "base/status_macros.h"
+#include "experiments/arm_closed_loop_plot.h"
+#include "experiments/arm_closed_loop_table.h"
 #include "experiments/arm_plots.h"
 #include "experiments/branching_results.h"
 #include "experiments/paper_values.h"
@@ -39,7 +41,10 @@ ModelSummary Summarise(const client::ModelInfo& m, const std::vector<ArmRun>& ru
   s.info = &m;
   std::map<int, std::vector<const ArmRun*>> by_run;
   for (const ArmRun& r : runs) {
-    if (r.model == m.name && r.version == m.version) by_run[r.run].push_back(&r);
+    // The paper's tables hold the open runs; closed runs have a table of their own.
+    if (r.model == m.name && r.version == m.version && r.mode == "open") {
+      by_run[r.run].push_back(&r);
+    }
   }
   double plan_s = 0;
   for (const auto& [run, rs] : by_run) {
@@ -320,7 +325,69 @@ std::string Notes(const ArmExperiment& ex, const std::vector<ModelSummary>& summ
                     " (`--hold_frames ", ex.hold_frames,
                     "`): the blocks stay where they are until the arm reaches them.\n");
   }
+  if (ex.perturb.frame > 0) {
+    absl::StrAppendFormat(
+        &md,
+        "\nPerturbed (`--perturb %d:%g`): the task block is moved %g cm just before frame %d "
+        "is observed, in the open and in the closed run, along y away from the other block (the "
+        "other way where that would leave the table); the simulator applies it only to a block "
+        "not yet grasped.\n",
+        ex.perturb.frame, ex.perturb.cm, ex.perturb.cm, ex.perturb.frame);
+  }
   return md;
+}
+
+// tables.csv widened by the closed-loop columns (blank in the other rows), then the closed-loop
+// rows; unchanged without them.
+std::string WithClosedLoopRows(const std::string& csv, const std::vector<LoopSummary>& loops) {
+  if (loops.empty()) return csv;
+  std::string out;
+  bool header = true;
+  for (absl::string_view line : absl::StrSplit(csv, '\n', absl::SkipEmpty())) {
+    absl::StrAppend(&out, line, header ? "," + ClosedLoopCsvColumns() : ClosedLoopCsvBlanks(),
+                    "\n");
+    header = false;
+  }
+  for (const LoopSummary& s : loops) absl::StrAppend(&out, ClosedLoopCsvRow(s));
+  return out;
+}
+
+// results.json's closed-loop rows and settings.
+void AddClosedLoopResults(const ArmExperiment& ex, const std::vector<LoopSummary>& loops,
+                          v1::ArmResults* out) {
+  out->set_closed_loop(ex.closed_loop);
+  out->set_step_iterations(ex.step_iterations);
+  out->set_step_candidates(ex.step_candidates);
+  out->set_window(ex.window);
+  out->set_step_deadline_s(absl::ToDoubleSeconds(ex.step_deadline));
+  out->set_perturb_frame(ex.perturb.frame);
+  out->set_perturb_cm(ex.perturb.cm);
+  for (const LoopSummary& s : loops) {
+    v1::ArmResults::ClosedLoop* row = out->add_closed_loop_rows();
+    row->set_name(s.info->name);
+    row->set_version(static_cast<int32_t>(s.info->version));
+    row->set_kind(s.info->kind);
+    row->set_mode(s.mode);
+    row->set_runs(s.runs);
+    row->set_episodes(s.episodes);
+    row->set_successes(s.successes);
+    row->set_error_cm(s.error_cm);
+    row->set_error_cm_sem(s.error_cm_sem);
+    row->set_rmse(s.rmse);
+    row->set_gd(s.gd);
+    row->set_executed_rmse(s.executed_rmse);
+    row->set_executed_gd(s.executed_gd);
+    row->set_step_s_median(s.step_s_median);
+    row->set_step_s_p99(s.step_s_p99);
+    row->set_round_trip_s_median(s.round_trip_s_median);
+    row->set_round_trip_s_p99(s.round_trip_s_p99);
+    row->set_steps(s.steps);
+    row->set_deadline_misses(s.deadline_misses);
+    row->set_late_frames(s.late_frames);
+    row->set_clamped_values(s.clamped_values);
+    row->set_perturbations_applied(s.perturbations_applied);
+    row->set_perturbations_not_applied(s.perturbations_not_applied);
+  }
 }
 
 // results.json without the look-ahead rows: the set-up and every summary figure.
@@ -396,13 +463,17 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
   v1::ArmResults results = ResultsMessage(ex, tests.size(), summaries);
   AddPlanTables(summaries, compared, &tables);
   AddLookAheadTable(ex, comparison, look_ahead, &tables, &results);
-  absl::StrAppend(&tables.md, MissTable(ex, summaries, tests, runs),
+  const std::vector<LoopSummary> loops = SummariseLoops(ordered, runs);
+  AddClosedLoopResults(ex, loops, &results);
+  absl::StrAppend(&tables.md, ClosedLoopTableMd(loops), MissTable(ex, summaries, tests, runs),
                   Notes(ex, summaries, tests.size()));
   ASSIGN_OR_RETURN(const std::string json, ReportJson(results));
   RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/tables.md", tables.md));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/tables.csv", tables.csv));
+  RETURN_IF_ERROR(
+      WriteFileAtomically(ex.out_dir + "/tables.csv", WithClosedLoopRows(tables.csv, loops)));
   RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/results.json", json));
   RETURN_IF_ERROR(WriteArmPlots(ex.out_dir, ordered, tests, sim));
+  RETURN_IF_ERROR(WriteClosedLoopPlot(ex.out_dir, ordered, tests).status());
   std::printf("%s\nwritten to %s: tables.md, tables.csv, results.json, runs.tsv, *.svg\n",
               tables.md.c_str(), ex.out_dir.c_str());
   return absl::OkStatus();

@@ -1,5 +1,5 @@
-// One run of the arm experiment (a model, a test sequence, a seed) as measured, and its line in
-// runs.tsv, the experiment's append-only log that --resume reads back.
+// One run of the arm experiment (a model, a test sequence, a seed, open or closed loop) as
+// measured, and its line in runs.tsv, the experiment's append-only log that --resume reads back.
 #ifndef GLEAN_EXPERIMENTS_ARM_RUNS_H_
 #define GLEAN_EXPERIMENTS_ARM_RUNS_H_
 
@@ -27,12 +27,29 @@ struct ArmRun {
   double placement_error_cm = 0;
   int clamped_values = 0;  // plan commands clamped into the joint limits before execution
   std::string failures;    // the simulator's failure kinds, comma-separated ("-": none)
+  // "open": the plan executed blind; "closed": replanned at every frame (--closed_loop). In a
+  // closed run rmse and gd score the last step's plan.
+  std::string mode = "open";
+  double executed_rmse = 0;  // rmse and gd of the executed frames
+  double executed_gd = 0;
+  // Closed runs: control steps (observed frames 1..T-1), the server's step time and the
+  // client's round trip per step (median, p99 over the run), steps past the step deadline, and
+  // frames whose command reached a --real_time glean-sim late.
+  int steps = 0;
+  double step_s_median = 0, step_s_p99 = 0;
+  double round_trip_s_median = 0, round_trip_s_p99 = 0;
+  int deadline_misses = 0;
+  int late_frames = 0;
+  // --perturb: perturbations the simulator applied, and those it did not (the block was held).
+  int perturbations_applied = 0;
+  int perturbations_not_applied = 0;
 
-  std::string Key() const;  // model, version, test and run
+  std::string Key() const;  // model, version, test and run: the job, whatever its mode
 };
 
 // The header line of runs.tsv, and one run as a line (no newline) and back. Parse errors name
-// the field.
+// the field. Lines and files written before the mode column existed (14 fields) read as open
+// runs.
 std::string ArmRunsHeader();
 std::string ArmRunToLine(const ArmRun& run);
 absl::StatusOr<ArmRun> ArmRunFromLine(absl::string_view line);

@@ -54,5 +54,76 @@ TEST(ArmRunsTest, TornLastLineIsDroppedAndBadFieldsAreNamed) {
   EXPECT_FALSE(ParseArmRuns("not a header\n").ok());
 }
 
+ArmRun ClosedExample() {
+  ArmRun r = Example();
+  r.mode = "closed";
+  r.executed_rmse = 0.0187654321;
+  r.executed_gd = 1.25e-05;
+  r.steps = 79;
+  r.step_s_median = 0.0412;
+  r.step_s_p99 = 0.0873;
+  r.round_trip_s_median = 0.0431;
+  r.round_trip_s_p99 = 0.0911;
+  r.deadline_misses = 1;
+  r.late_frames = 2;
+  r.perturbations_applied = 1;
+  r.perturbations_not_applied = 0;
+  return r;
+}
+
+TEST(ArmRunsTest, ClosedLoopFieldsRoundTrip) {
+  const ArmRun r = ClosedExample();
+  absl::StatusOr<ArmRun> back = ArmRunFromLine(ArmRunToLine(r));
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(ArmRunToLine(*back), ArmRunToLine(r));
+  EXPECT_EQ(back->mode, "closed");
+  EXPECT_EQ(back->executed_rmse, r.executed_rmse);
+  EXPECT_EQ(back->executed_gd, r.executed_gd);
+  EXPECT_EQ(back->steps, 79);
+  EXPECT_EQ(back->step_s_median, 0.0412);
+  EXPECT_EQ(back->step_s_p99, 0.0873);
+  EXPECT_EQ(back->round_trip_s_median, 0.0431);
+  EXPECT_EQ(back->round_trip_s_p99, 0.0911);
+  EXPECT_EQ(back->deadline_misses, 1);
+  EXPECT_EQ(back->late_frames, 2);
+  EXPECT_EQ(back->perturbations_applied, 1);
+  EXPECT_EQ(back->perturbations_not_applied, 0);
+  // The mode is not part of the job's key: one job has an open and a closed run.
+  EXPECT_EQ(back->Key(), Example().Key());
+
+  std::string bad = ArmRunToLine(r);
+  bad.replace(bad.find("\tclosed\t"), 8, "\tshut\t");
+  EXPECT_TRUE(absl::StrContains(ArmRunFromLine(bad).status().message(), "field mode = 'shut'"))
+      << ArmRunFromLine(bad).status();
+}
+
+// A runs.tsv written before the closed loop existed reads as open runs, whose other new figures
+// are zero; a line of the other width under either header is refused.
+TEST(ArmRunsTest, OpenLoopOnlyFilesStillRead) {
+  const std::string old_header =
+      "model\tversion\tkind\ttest\trun\trmse\tgd\tkld_pq_sum\tkld_pq_mean\tplan_s\tsuccess\t"
+      "placement_error_cm\tclamped_values\tfailures";
+  const std::string old_line =
+      "arm_intermediate\t3\tglean\t7\t2\t0.0231\t6.9e-05\t4.64\t0.058\t2.250000\t1\t1.52\t3\t"
+      "dropped";
+  absl::StatusOr<std::vector<ArmRun>> runs = ParseArmRuns(old_header + "\n" + old_line + "\n");
+  ASSERT_TRUE(runs.ok()) << runs.status();
+  ASSERT_EQ(runs->size(), 1u);
+  EXPECT_EQ((*runs)[0].mode, "open");
+  EXPECT_EQ((*runs)[0].placement_error_cm, 1.52);
+  EXPECT_EQ((*runs)[0].failures, "dropped");
+  EXPECT_EQ((*runs)[0].steps, 0);
+  EXPECT_TRUE(absl::StartsWith(ArmRunsHeader(), old_header + "\tmode\t"));
+
+  absl::StatusOr<std::vector<ArmRun>> mixed =
+      ParseArmRuns(old_header + "\n" + ArmRunToLine(ClosedExample()) + "\n");
+  EXPECT_FALSE(mixed.ok());
+  EXPECT_TRUE(absl::StrContains(mixed.status().message(),
+                                "line 2: runs.tsv: 26 fields under a "
+                                "header of 14"))
+      << mixed.status();
+  EXPECT_FALSE(ParseArmRuns(ArmRunsHeader() + "\n" + old_line + "\n").ok());
+}
+
 }  // namespace
 }  // namespace glean::experiments
