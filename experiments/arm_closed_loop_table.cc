@@ -128,7 +128,7 @@ std::string ClosedLoopTableMd(const std::vector<LoopSummary>& summaries) {
       "server's time from an observation's arrival to its reply; round trip: the client's "
       "(the median of the runs' medians; p99: the highest of the runs' p99s). Late frames: "
       "commands that reached a --real_time glean-sim after their frame's time. Closed-loop "
-      "plans: closed_loop.svg.\n");
+      "plans: [closed_loop.svg](closed_loop.svg).\n");
   return md;
 }
 

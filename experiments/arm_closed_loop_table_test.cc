@@ -70,6 +70,7 @@ TEST(ArmClosedLoopTableTest, OpenAndClosedRowsOverTheClosedJobs) {
 
   const std::string md = ClosedLoopTableMd(loops);
   EXPECT_TRUE(absl::StrContains(md, "## Closed loop beside open loop")) << md;
+  EXPECT_TRUE(absl::StrContains(md, "[closed_loop.svg](closed_loop.svg)")) << md;
   EXPECT_TRUE(absl::StrContains(
       md,
       "| arm_intermediate | open | 2 | 50.0 % | 1.00 +- 0.00 | 0.0200 | 1.00e-04 | 0.0300 | "

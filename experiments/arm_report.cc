@@ -329,7 +329,8 @@ std::string Notes(const ArmExperiment& ex, const std::vector<ModelSummary>& summ
     absl::StrAppendFormat(
         &md,
         "\nPerturbed (`--perturb %d:%g`): the task block is moved %g cm just before frame %d "
-        "is observed, in the open and in the closed run, along y away from the other block (the "
+        "is observed in every episode (open and closed loop), along y away from the other block "
+        "(the "
         "other way where that would leave the table); the simulator applies it only to a block "
         "not yet grasped.\n",
         ex.perturb.frame, ex.perturb.cm, ex.perturb.cm, ex.perturb.frame);
