@@ -5,6 +5,7 @@
 
 #include "base/status_macros.h"
 #include "client/internal/grpc_call_util.h"
+#include "client/internal/planner_convert.h"
 #include "glean/v1/planner.grpc.pb.h"
 #include "google/protobuf/io/tokenizer.h"
 #include "google/protobuf/text_format.h"
@@ -115,8 +116,6 @@ PlanResult FromProto(const v1::PlanResult& p) {
 }
 
 }  // namespace
-
-struct Planner::Impl : internal::Connection<v1::Planner> {};
 
 Planner::Planner(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Planner::~Planner() = default;

@@ -116,6 +116,9 @@ struct PlanResult {
   std::vector<Trajectory> candidates;  // only with return_all_candidates
 };
 
+class ControlSession;  // control_session.h
+struct ControlSettings;
+
 // Return false to stop the plan; Plan then returns CANCELLED.
 using ProgressCallback = std::function<bool(const PlanProgress&)>;
 using AcceptedCallback = std::function<void(const PlanAccepted&)>;
@@ -138,6 +141,9 @@ class Planner {
                                   const ProgressCallback& progress = nullptr,
                                   const AcceptedCallback& accepted = nullptr);
   absl::Status CancelPlan(const std::string& plan_id);
+  // Opens an online-planning session (control_session.h): sends the start and waits for the
+  // first plan's step. A start refused UNAVAILABLE is retried as Plan is.
+  absl::StatusOr<std::unique_ptr<ControlSession>> StartControl(const ControlSettings& settings);
 
  private:
   struct Impl;

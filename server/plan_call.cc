@@ -19,7 +19,8 @@ PlanCall::PlanCall(std::string id, ServedModel model, PlanInputs inputs, absl::T
       model_(std::move(model)),
       inputs_(std::move(inputs)),
       deadline_(deadline),
-      accepted_at_(absl::Now()) {}
+      accepted_at_(absl::Now()),
+      outbox_([](const glean::v1::PlanEvent& e) { return e.has_progress(); }, kMaxPendingEvents) {}
 
 void PlanCall::RequestStop(StopReason reason) {
   StopReason none = StopReason::kNone;
@@ -111,80 +112,8 @@ void PlanCall::Run(const std::function<void(double)>& started,
   Finish(outcome.status);
 }
 
-void PlanCall::Push(glean::v1::PlanEvent event) {
-  {
-    absl::MutexLock lock(&mu_);
-    if (client_gone_ || final_status_.has_value()) return;
-    if (pending_.size() >= kMaxPendingEvents && event.has_progress() &&
-        pending_.back().has_progress()) {
-      pending_.back() = std::move(event);
-    } else {
-      pending_.push_back(std::move(event));
-    }
-  }
-  Pump();
-}
-
-void PlanCall::Finish(const absl::Status& status) {
-  {
-    absl::MutexLock lock(&mu_);
-    if (final_status_.has_value()) return;
-    final_status_ = rpc::ToGrpcStatus(status);
-  }
-  Pump();
-}
-
-void PlanCall::Attach(PlanStreamReactor* reactor) {
-  {
-    absl::MutexLock lock(&mu_);
-    reactor_ = reactor;
-  }
-  Pump();
-}
-
-void PlanCall::Detach() {
-  absl::MutexLock lock(&mu_);
-  reactor_ = nullptr;
-}
-
 void PlanCall::OnWriteDone(bool ok) {
-  {
-    absl::MutexLock lock(&mu_);
-    write_in_flight_ = false;
-    if (!ok) {
-      client_gone_ = true;
-      pending_.clear();
-    }
-  }
-  if (!ok) RequestStop(StopReason::kClientCancelled);
-  Pump();
-}
-
-void PlanCall::Pump() {
-  PlanStreamReactor* reactor = nullptr;
-  std::optional<grpc::Status> finish;
-  {
-    absl::MutexLock lock(&mu_);
-    if (reactor_ == nullptr || write_in_flight_ || finish_called_) return;
-    if (!pending_.empty()) {
-      writing_event_ = std::move(pending_.front());
-      pending_.pop_front();
-      write_in_flight_ = true;
-    } else if (final_status_.has_value()) {
-      finish_called_ = true;
-      finish = *final_status_;
-    } else {
-      return;
-    }
-    reactor = reactor_;
-  }
-  // Outside mu_: gRPC may run OnWriteDone inline. The reactor is alive: it is deleted only in
-  // OnDone, which follows Finish, and Finish is the last thing done to it.
-  if (finish.has_value()) {
-    reactor->Finish(*finish);
-  } else {
-    reactor->StartWrite(&writing_event_);
-  }
+  if (!outbox_.OnWriteDone(ok)) RequestStop(StopReason::kClientCancelled);
 }
 
 PlanStreamReactor::PlanStreamReactor(std::shared_ptr<PlanCall> call) : call_(std::move(call)) {

@@ -4,20 +4,18 @@
 #define GLEAN_SERVER_PLAN_CALL_H_
 
 #include <atomic>
-#include <deque>
 #include <functional>
 #include <memory>
-#include <optional>
 #include <string>
+#include <utility>
 
-#include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
-#include "absl/synchronization/mutex.h"
 #include "absl/synchronization/notification.h"
 #include "absl/time/time.h"
 #include "glean/v1/planner.grpc.pb.h"
 #include "server/model_repository.h"
 #include "server/planner_proto.h"
+#include "server/stream_outbox.h"
 
 namespace glean::server {
 
@@ -27,8 +25,8 @@ class PlanStreamReactor;
 enum class StopReason { kNone, kClientCancelled, kCancelPlan, kDeadline, kShutdown };
 
 // The state of one plan shared by its stream reactor (gRPC threads) and its job (a planner
-// thread): the validated request, the stop request, and the outbox of stream events with the
-// one-write-in-flight rule. Thread-safe. Owned jointly by shared_ptr.
+// thread): the validated request, the stop request, and the outbox of stream events.
+// Thread-safe. Owned jointly by shared_ptr.
 class PlanCall {
  public:
   PlanCall(std::string id, ServedModel model, PlanInputs inputs, absl::Time deadline);
@@ -41,7 +39,7 @@ class PlanCall {
   bool stop_requested() const { return stop_reason_.load() != StopReason::kNone; }
 
   // Sends the `accepted` event; the job's Run waits for it, so it is always the first event.
-  void Accept(int queue_position) ABSL_LOCKS_EXCLUDED(mu_);
+  void Accept(int queue_position);
 
   // What Run reports as the plan ends, just before the stream finishes.
   struct Outcome {
@@ -56,18 +54,15 @@ class PlanCall {
            const std::function<void(const Outcome&)>& ended);
 
   // Outbox operations; any thread.
-  void Push(glean::v1::PlanEvent event) ABSL_LOCKS_EXCLUDED(mu_);
-  void Finish(const absl::Status& status) ABSL_LOCKS_EXCLUDED(mu_);
+  void Push(glean::v1::PlanEvent event) { outbox_.Push(std::move(event)); }
+  void Finish(const absl::Status& status) { outbox_.Finish(status); }
 
   // For the reactor.
-  void Attach(PlanStreamReactor* reactor) ABSL_LOCKS_EXCLUDED(mu_);
-  void OnWriteDone(bool ok) ABSL_LOCKS_EXCLUDED(mu_);
-  void Detach() ABSL_LOCKS_EXCLUDED(mu_);
+  void Attach(PlanStreamReactor* reactor) { outbox_.Attach(reactor); }
+  void OnWriteDone(bool ok);
+  void Detach() { outbox_.Detach(); }
 
  private:
-  // Starts the next write, or Finish once nothing is left; never with mu_ held, since gRPC may
-  // run a reaction inline.
-  void Pump() ABSL_LOCKS_EXCLUDED(mu_);
   absl::Status StopStatus(int iteration) const;
 
   const std::string id_;
@@ -77,15 +72,7 @@ class PlanCall {
   const absl::Time accepted_at_;
   absl::Notification accepted_;
   std::atomic<StopReason> stop_reason_{StopReason::kNone};
-
-  absl::Mutex mu_;
-  PlanStreamReactor* reactor_ ABSL_GUARDED_BY(mu_) = nullptr;
-  std::deque<glean::v1::PlanEvent> pending_ ABSL_GUARDED_BY(mu_);
-  glean::v1::PlanEvent writing_event_;  // the write in flight; touched only by its writer
-  bool write_in_flight_ ABSL_GUARDED_BY(mu_) = false;
-  bool client_gone_ ABSL_GUARDED_BY(mu_) = false;
-  std::optional<grpc::Status> final_status_ ABSL_GUARDED_BY(mu_);
-  bool finish_called_ ABSL_GUARDED_BY(mu_) = false;
+  StreamOutbox<PlanStreamReactor, glean::v1::PlanEvent> outbox_;
 };
 
 // The server-streaming reactor of one Plan RPC. It only moves events from the PlanCall's outbox

@@ -25,14 +25,29 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
     return absl::InvalidArgumentError(
         absl::StrCat("planner_threads = ", options.planner_threads, "; need >= 0"));
   }
+  if (options.max_sessions < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_sessions = ", options.max_sessions, "; need >= 1"));
+  }
+  if (options.control_idle_timeout <= absl::ZeroDuration()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("control_idle_timeout = ", absl::FormatDuration(options.control_idle_timeout),
+                     "; need > 0"));
+  }
   std::unique_ptr<PlannerDaemon> d(new PlannerDaemon(options));
   d->OnScan(d->repository_.Scan());
 
   const int threads =
       options.planner_threads > 0 ? options.planner_threads : ThreadPool::HardwareThreads();
   d->scheduler_ = std::make_unique<WorkQueue>(threads, options.queue_capacity);
-  d->planner_ = std::make_unique<PlannerService>(&d->repository_, d->scheduler_.get(), &d->metrics_,
-                                                 options.limits, options.threads_per_plan);
+  ControlOptions control;
+  control.max_sessions = options.max_sessions;
+  control.idle_timeout = options.control_idle_timeout;
+  control.limits = options.limits;
+  d->control_ = std::make_unique<ControlSessions>(&d->repository_, &d->metrics_, control);
+  d->planner_ =
+      std::make_unique<PlannerService>(&d->repository_, d->scheduler_.get(), d->control_.get(),
+                                       &d->metrics_, options.limits, options.threads_per_plan);
   PlannerDaemon* raw = d.get();
   d->admin_ = std::make_unique<AdminService>(
       &d->repository_, [raw](const ScanReport& report) { raw->OnScan(report); });
@@ -79,10 +94,17 @@ void PlannerDaemon::Shutdown() {
   absl::MutexLock lock(&shutdown_mu_);
   if (shut_down_ || server_ == nullptr) return;
   shut_down_ = true;
-  std::fprintf(stderr, "glean-server: shutting down, %d plans in flight\n", planner_->in_flight());
+  std::fprintf(stderr, "glean-server: shutting down, %d plans in flight, %d control sessions\n",
+               planner_->in_flight(), control_->open());
   rpc::DrainOptions drain;
   drain.timeout = options_.drain_timeout;
-  drain.refuse_new_work = [this] { planner_->BeginShutdown(); };
+  // Sessions end after their step in flight (they do not wait for plans); plans run meanwhile.
+  drain.refuse_new_work = [this] {
+    planner_->BeginShutdown();
+    if (!control_->Drain(options_.drain_timeout)) {
+      std::fprintf(stderr, "glean-server: drain timeout; stopped the control steps\n");
+    }
+  };
   drain.on_timeout = [this] {
     std::fprintf(stderr, "glean-server: drain timeout; stopping %d plans\n", planner_->in_flight());
     planner_->StopAll();

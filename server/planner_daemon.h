@@ -16,6 +16,7 @@
 #include "rpc/grpc_server.h"
 #include "rpc/metrics.h"
 #include "server/admin_service.h"
+#include "server/control_sessions.h"
 #include "server/model_repository.h"
 #include "server/planner_proto.h"
 #include "server/planner_service.h"
@@ -33,6 +34,8 @@ struct DaemonOptions {
   int queue_capacity = 64;
   absl::Duration poll_interval = absl::Seconds(10);  // 0: no polling
   absl::Duration drain_timeout = absl::Seconds(30);
+  int max_sessions = 8;  // Control sessions open at once
+  absl::Duration control_idle_timeout = absl::Seconds(30);
   models::PlanLimits limits;
   std::string version;
 };
@@ -49,8 +52,9 @@ class PlannerDaemon {
 
   // Rescans the repository now (SIGHUP).
   void Reload();
-  // Health turns NOT_SERVING and new plans get UNAVAILABLE; accepted plans run until
-  // `drain_timeout`, then are stopped; then the server stops. Idempotent.
+  // Health turns NOT_SERVING and new plans and sessions get UNAVAILABLE; open Control sessions
+  // end after their step in flight; accepted plans run until `drain_timeout`, then are stopped;
+  // then the server stops. Idempotent.
   void Shutdown();
 
  private:
@@ -62,6 +66,7 @@ class PlannerDaemon {
   ServerMetrics metrics_;
   ModelRepository repository_;
   std::unique_ptr<WorkQueue> scheduler_;
+  std::unique_ptr<ControlSessions> control_;
   std::unique_ptr<PlannerService> planner_;
   std::unique_ptr<AdminService> admin_;
   std::unique_ptr<rpc::MetricsEndpoint> metrics_endpoint_;

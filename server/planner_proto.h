@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/time/time.h"
 #include "glean/v1/planner.pb.h"
+#include "models/online_planner.h"
 #include "models/plan.h"
 #include "server/model_repository.h"
 
@@ -27,6 +29,33 @@ struct PlanInputs {
 // INVALID_ARGUMENT names the field, the value and the limit.
 absl::Status ValidatePlanRequest(const glean::v1::PlanRequest& request, const models::Model& model,
                                  const models::PlanLimits& limits, PlanInputs* inputs);
+
+// A validated ControlStart in the online planner's terms.
+struct ControlInputs {
+  models::VecX<double> first_frame;
+  models::VecX<double> goal;
+  models::OnlinePlanOptions options;
+  models::PlanLimits limits;  // what the options were checked against
+  int commands_ahead = 1;
+  bool include_plan = false;
+  absl::Duration step_deadline = absl::ZeroDuration();  // zero: none
+};
+
+// Checks every field of a session's start as ValidatePlanRequest does ("start.first_frame",
+// "start.goal"), and the online options with models::CheckOnlinePlanOptions against `limits`.
+absl::Status ValidateControlStart(const glean::v1::ControlStart& start, const models::Model& model,
+                                  const models::PlanLimits& limits, ControlInputs* inputs);
+
+// The values of an observation: every dim, finite, inside the codec range
+// ("observation.values[4] (y) = nan is not finite"). The frame index is the session's to check.
+absl::Status ValidateObservationValues(const glean::v1::ControlObservation& observation,
+                                       const models::Model& model, models::VecX<double>* frame);
+
+// One online step as the client sees it: the plan's frames t+1..t+commands_ahead as commands,
+// the whole plan when asked, and the step's figures. The caller sets step_time_s and
+// deadline_missed.
+void ControlStepToProto(const models::OnlineStep& step, const models::NetworkSpec& spec,
+                        int commands_ahead, bool include_plan, glean::v1::ControlStep* proto);
 
 void ModelInfoToProto(const ServedModel& served, const std::vector<int64_t>& versions,
                       glean::v1::ModelInfo* info);

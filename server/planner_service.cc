@@ -38,10 +38,11 @@ void LogPlan(const std::string& plan_id, const std::string& model, int64_t versi
 }
 
 PlannerService::PlannerService(ModelRepository* repository, WorkQueue* scheduler,
-                               ServerMetrics* metrics, models::PlanLimits limits,
-                               int threads_per_plan)
+                               ControlSessions* control, ServerMetrics* metrics,
+                               models::PlanLimits limits, int threads_per_plan)
     : repository_(repository),
       scheduler_(scheduler),
+      control_(control),
       metrics_(metrics),
       limits_(limits),
       threads_per_plan_(threads_per_plan),
@@ -148,6 +149,11 @@ grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext
   }
   call->RequestStop(StopReason::kCancelPlan);
   return rpc::FinishUnary(context, absl::OkStatus());
+}
+
+grpc::ServerBidiReactor<glean::v1::ControlRequest, glean::v1::ControlResponse>*
+PlannerService::Control(grpc::CallbackServerContext* context) {
+  return control_->Open(context);
 }
 
 void PlannerService::BeginShutdown() { shutting_down_.store(true); }

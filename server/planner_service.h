@@ -12,6 +12,7 @@
 #include "absl/synchronization/mutex.h"
 #include "base/work_queue.h"
 #include "glean/v1/planner.grpc.pb.h"
+#include "server/control_sessions.h"
 #include "server/model_repository.h"
 #include "server/plan_call.h"
 #include "server/planner_proto.h"
@@ -19,13 +20,14 @@
 
 namespace glean::server {
 
-// The Planner service. Reactors only validate and schedule; plans run on the WorkQueue.
-// Thread-safe. Owned by the server's main; the repository, scheduler and metrics must outlive it.
+// The Planner service. Reactors only validate and schedule; plans run on the WorkQueue, Control
+// sessions are `control`'s. Thread-safe. Owned by the server's main; the repository, scheduler,
+// sessions and metrics must outlive it.
 class PlannerService final : public glean::v1::Planner::CallbackService {
  public:
   // Each plan runs on `threads_per_plan` threads; results do not depend on it.
-  PlannerService(ModelRepository* repository, WorkQueue* scheduler, ServerMetrics* metrics,
-                 models::PlanLimits limits, int threads_per_plan);
+  PlannerService(ModelRepository* repository, WorkQueue* scheduler, ControlSessions* control,
+                 ServerMetrics* metrics, models::PlanLimits limits, int threads_per_plan);
 
   grpc::ServerUnaryReactor* ListModels(grpc::CallbackServerContext* context,
                                        const glean::v1::ListModelsRequest* request,
@@ -38,6 +40,8 @@ class PlannerService final : public glean::v1::Planner::CallbackService {
   grpc::ServerUnaryReactor* CancelPlan(grpc::CallbackServerContext* context,
                                        const glean::v1::CancelPlanRequest* request,
                                        glean::v1::CancelPlanResponse* response) override;
+  grpc::ServerBidiReactor<glean::v1::ControlRequest, glean::v1::ControlResponse>* Control(
+      grpc::CallbackServerContext* context) override;
 
   // From now on Plan answers UNAVAILABLE; plans already accepted continue.
   void BeginShutdown();
@@ -52,6 +56,7 @@ class PlannerService final : public glean::v1::Planner::CallbackService {
 
   ModelRepository* const repository_;
   WorkQueue* const scheduler_;
+  ControlSessions* const control_;
   ServerMetrics* const metrics_;
   const models::PlanLimits limits_;
   const int threads_per_plan_;

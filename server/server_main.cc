@@ -26,6 +26,10 @@ ABSL_FLAG(absl::Duration, poll_interval, absl::Seconds(10),
           "how often the repository is rescanned for new and removed versions (0: never)");
 ABSL_FLAG(absl::Duration, drain_timeout, absl::Seconds(30),
           "on SIGTERM/SIGINT, how long accepted plans may still run");
+ABSL_FLAG(int, max_sessions, 8,
+          "Control sessions open at once; one more is refused RESOURCE_EXHAUSTED");
+ABSL_FLAG(absl::Duration, control_idle_timeout, absl::Seconds(30),
+          "a Control session that sends no message for this long ends DEADLINE_EXCEEDED");
 ABSL_FLAG(int, max_iterations, 20000, "the most optimiser iterations a request may ask for");
 ABSL_FLAG(int, max_candidates, 1024, "the most candidate plans a request may ask for");
 ABSL_FLAG(double, max_rate, 1.0, "the highest plan adaptation rate a request may ask for");
@@ -54,6 +58,8 @@ int main(int argc, char** argv) {
   options.queue_capacity = absl::GetFlag(FLAGS_queue_capacity);
   options.poll_interval = absl::GetFlag(FLAGS_poll_interval);
   options.drain_timeout = absl::GetFlag(FLAGS_drain_timeout);
+  options.max_sessions = absl::GetFlag(FLAGS_max_sessions);
+  options.control_idle_timeout = absl::GetFlag(FLAGS_control_idle_timeout);
   options.limits.max_iterations = absl::GetFlag(FLAGS_max_iterations);
   options.limits.max_candidates = absl::GetFlag(FLAGS_max_candidates);
   options.limits.max_rate = absl::GetFlag(FLAGS_max_rate);

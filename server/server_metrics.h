@@ -36,6 +36,14 @@ class ServerMetrics {
   void SetModelsLoaded(int models);
   void AddModelLoadFailures(int failures);
 
+  // Control sessions: how many are open; one that ended, with its outcome ("finished",
+  // "cancelled", "timed_out", "error", "drained", or "rejected" for one refused before it
+  // opened); a step that answered an observation, with its time and whether it was slower than
+  // the session's step deadline.
+  void SetControlSessions(int sessions);
+  void ControlSessionEnded(const std::string& outcome);
+  void ControlStepRan(double duration_s, bool deadline_missed);
+
  private:
   std::shared_ptr<prometheus::Registry> registry_;
   prometheus::Family<prometheus::Histogram>& plan_duration_;
@@ -46,6 +54,10 @@ class ServerMetrics {
   prometheus::Gauge& queue_length_;
   prometheus::Gauge& models_loaded_;
   prometheus::Counter& load_failures_;
+  prometheus::Gauge& control_sessions_;
+  prometheus::Family<prometheus::Counter>& control_sessions_total_;
+  prometheus::Histogram& control_step_seconds_;
+  prometheus::Counter& control_deadline_misses_;
 };
 
 }  // namespace glean::server

@@ -12,6 +12,18 @@ glean_test(server_test
   LIBS glean::client glean::grpc_services glean::model_io glean::base
   DEPENDS glean-server)
 
+# Online planning sessions (Planner.Control) on glean-server over loopback; the helper client is
+# a process the tests kill.
+if(GLEAN_BUILD_TESTS)
+  add_executable(control_test_client testing/control_client_main.cc)
+  target_link_libraries(control_test_client PRIVATE glean::client absl::strings glean::warnings)
+endif()
+glean_test(control_test
+  SOURCES control_test.cc
+  LIBS glean::client glean::grpc_services glean::model_io glean::models glean::base
+  DEPENDS glean-server control_test_client
+  TIMEOUT 300)
+
 # The same API from outside: a Python grpcio client, health, reflection, and the metrics through
 # prometheus_client's parser and promtool.
 add_test(NAME planner_api_python

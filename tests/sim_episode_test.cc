@@ -1,10 +1,7 @@
 // Stepped episodes (Simulator.RunEpisode) over the real glean-sim on 127.0.0.1, through the
 // client library: the same report as ExecutePlan, perturbations, pacing, and every way an
 // episode ends (finish, cancel, idle timeout, max_episodes, SIGTERM, bad input).
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <signal.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -15,14 +12,13 @@
 #include <vector>
 
 #include "absl/strings/match.h"
-#include "absl/strings/numbers.h"
-#include "absl/strings/str_split.h"
 #include "absl/time/clock.h"
 #include "client/episode_session.h"
 #include "client/simulator_client.h"
 #include "gtest/gtest.h"
 #include "sim/arm_dataset.h"
 #include "tests/testing/daemon_process.h"
+#include "tests/testing/metric_value.h"
 #include "tests/testing/status_testing.h"
 
 namespace glean {
@@ -30,6 +26,7 @@ namespace {
 
 using ::glean::testing::DaemonProcess;
 using ::glean::testing::HasError;
+using ::glean::testing::MetricValue;
 using std::chrono::milliseconds;
 
 const std::string kSim = GLEAN_BIN_DIR "/glean-sim";
@@ -37,30 +34,6 @@ const std::string kSim = GLEAN_BIN_DIR "/glean-sim";
 std::string TempDir() {
   std::string templ = std::string(::testing::TempDir()) + "/sim_episode_test_XXXXXX";
   return ::mkdtemp(templ.data());
-}
-
-// GET /metrics from 127.0.0.1:port; the value of the sample named exactly `sample`, or -1.
-double MetricValue(int port, const std::string& sample) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  std::string text;
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0) {
-    const std::string get = "GET /metrics HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
-    if (::write(fd, get.data(), get.size()) == static_cast<ssize_t>(get.size())) {
-      char buf[4096];
-      for (ssize_t n; (n = ::read(fd, buf, sizeof(buf))) > 0;) text.append(buf, n);
-    }
-  }
-  ::close(fd);
-  for (absl::string_view line : absl::StrSplit(text, '\n')) {
-    if (!absl::ConsumePrefix(&line, sample + " ")) continue;
-    double v = -1;
-    if (absl::SimpleAtod(line, &v)) return v;
-  }
-  return -1;
 }
 
 // The shipped demonstrations of the authors' spread, as client types.

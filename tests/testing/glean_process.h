@@ -1,5 +1,5 @@
-// The glean CLI run as a real child process for a test, its output (stdout and stderr) in a log
-// file. Needs GLEAN_BIN_DIR, the build's binary directory.
+// The glean CLI (or another of the project's binaries) run as a real child process for a test, its
+// output (stdout and stderr) in a log file. Needs GLEAN_BIN_DIR, the build's binary directory.
 #ifndef GLEAN_TESTS_TESTING_GLEAN_PROCESS_H_
 #define GLEAN_TESTS_TESTING_GLEAN_PROCESS_H_
 
@@ -8,13 +8,13 @@
 #include <unistd.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace glean::testing {
 
-// Starts `glean args...`; returns its pid.
-inline pid_t SpawnGlean(std::vector<std::string> args, const std::string& log) {
-  args.insert(args.begin(), GLEAN_BIN_DIR "/glean");
+// Starts `argv[0] argv[1...]`, its stdout and stderr in `log`; returns its pid.
+inline pid_t Spawn(std::vector<std::string> args, const std::string& log) {
   // Prepared before fork: the child of a threaded process may only make async-signal-safe calls.
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -29,6 +29,12 @@ inline pid_t SpawnGlean(std::vector<std::string> args, const std::string& log) {
   }
   ::close(fd);
   return pid;
+}
+
+// Starts `glean args...`; returns its pid.
+inline pid_t SpawnGlean(std::vector<std::string> args, const std::string& log) {
+  args.insert(args.begin(), GLEAN_BIN_DIR "/glean");
+  return Spawn(std::move(args), log);
 }
 
 // The exit code of the child `pid` once it ends; 128 + the signal if a signal ended it.
