@@ -20,6 +20,7 @@
 #include "base/status_macros.h"
 #include "client/planner_client.h"
 #include "client/simulator_client.h"
+#include "experiments/arm_closed_loop.h"
 #include "experiments/arm_job.h"
 #include "experiments/arm_plots.h"
 #include "experiments/arm_report.h"
@@ -260,7 +261,7 @@ absl::StatusOr<std::vector<ArmRun>> RunOpenLoopJob(const ArmExperiment& ex,
 absl::Status RunJobs(const ArmExperiment& ex, const ArmDaemons& daemons,
                      const std::vector<ArmTestCase>& tests, const std::vector<ArmJob>& jobs,
                      std::FILE* log, std::vector<ArmRun>* results) {
-  const auto run_job = RunOpenLoopJob;  // TEMP-CLOSED-LOOP
+  const auto run_job = ex.closed_loop ? RunClosedLoopJob : RunOpenLoopJob;
   absl::Mutex mu;
   absl::Status failure;
   std::atomic<size_t> next{0};
@@ -304,9 +305,6 @@ absl::Status RunJobs(const ArmExperiment& ex, const ArmDaemons& daemons,
 
 // The closed loop's and the perturbation's settings against each other and the simulator.
 absl::Status CheckLoopSettings(const ArmExperiment& ex, const client::SimulatorInfo& sim) {
-  if (ex.closed_loop) {  // TEMP-CLOSED-LOOP
-    return absl::UnimplementedError("closed_loop: this build has no control session client");
-  }
   if (ex.closed_loop && ex.hold_frames > 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("hold_frames = ", ex.hold_frames,

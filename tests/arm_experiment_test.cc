@@ -1,14 +1,17 @@
 // `glean experiment arm` end to end: the real glean-server (with the shipped arm model) and the
-// real glean-sim on 127.0.0.1, a short run, its report, and --resume.
+// real glean-sim on 127.0.0.1, a short run, its report, and --resume; open loop, and closed loop
+// with a moved block.
 #include <stdlib.h>
 
 #include <algorithm>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_split.h"
 #include "base/atomic_file.h"
+#include "experiments/arm_runs.h"
 #include "glean/v1/report.pb.h"
 #include "gmock/gmock.h"
 #include "google/protobuf/util/json_util.h"
@@ -36,24 +39,42 @@ std::string TempDir() {
   return ::mkdtemp(templ.data());
 }
 
+// <dir>/repo serving the shipped arm_intermediate as version 1, and the daemons' work dirs;
+// whether they were made.
+bool PrepareDaemonDirs(const std::string& dir) {
+  const std::string repo = dir + "/repo/arm_intermediate/1";
+  absl::StatusOr<std::string> model =
+      ReadFile(GLEAN_SOURCE_DIR "/model_repository/arm_intermediate/1/model.pb");
+  EXPECT_TRUE(model.ok()) << model.status();
+  return model.ok() && MakeDirectories(repo).ok() &&
+         WriteFileAtomically(repo + "/model.pb", *model).ok() &&
+         MakeDirectories(dir + "/server").ok() && MakeDirectories(dir + "/sim").ok();
+}
+
+// Both daemons on loopback under a fresh temporary dir: glean-server serving the shipped
+// arm_intermediate, and glean-sim.
+struct Daemons {
+  explicit Daemons(const std::string& dir)
+      : dir(dir),
+        prepared(PrepareDaemonDirs(dir)),
+        server(GLEAN_BIN_DIR "/glean-server",
+               {"--model_repository=" + dir + "/repo", "--poll_interval=0"}, dir + "/server"),
+        sim(GLEAN_BIN_DIR "/glean-sim", {"serve"}, dir + "/sim") {}
+  bool ok() const { return prepared && server.ok() && sim.ok(); }
+  std::string log() const { return server.log() + sim.log(); }
+
+  const std::string dir;
+  const bool prepared;
+  DaemonProcess server, sim;
+};
+
 // One scenario end to end (over 80 lines): both daemons, a short experiment, every file it
 // writes, then a resume that must find nothing left to do.
 TEST(ArmExperimentTest, ShortRunWritesTheReportAndResumes) {
-  const std::string dir = TempDir();
-  const std::string repo = dir + "/repo/arm_intermediate/1";
-  ASSERT_TRUE(MakeDirectories(repo).ok());
-  absl::StatusOr<std::string> model =
-      ReadFile(GLEAN_SOURCE_DIR "/model_repository/arm_intermediate/1/model.pb");
-  ASSERT_TRUE(model.ok()) << model.status();
-  ASSERT_TRUE(WriteFileAtomically(repo + "/model.pb", *model).ok());
-  ASSERT_TRUE(MakeDirectories(dir + "/server").ok());
-  ASSERT_TRUE(MakeDirectories(dir + "/sim").ok());
-  DaemonProcess server(GLEAN_BIN_DIR "/glean-server",
-                       {"--model_repository=" + dir + "/repo", "--poll_interval=0"},
-                       dir + "/server");
-  ASSERT_TRUE(server.ok()) << server.log();
-  DaemonProcess sim(GLEAN_BIN_DIR "/glean-sim", {"serve"}, dir + "/sim");
-  ASSERT_TRUE(sim.ok()) << sim.log();
+  const Daemons daemons(TempDir());
+  ASSERT_TRUE(daemons.ok()) << daemons.log();
+  const std::string& dir = daemons.dir;
+  const DaemonProcess &server = daemons.server, &sim = daemons.sim;
 
   const std::string out = dir + "/out";
   const std::vector<std::string> args = {"experiment",   "arm",
@@ -143,6 +164,130 @@ TEST(ArmExperimentTest, ShortRunWritesTheReportAndResumes) {
   bad.push_back("--models=nope");
   EXPECT_EQ(RunGlean(bad, log), 1);
   EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "'nope' is not served"));
+}
+
+// The job's open and closed runs in runs.tsv, by mode; fails the test on a file that does not
+// read.
+std::map<std::string, experiments::ArmRun> RunsByMode(const std::string& path) {
+  absl::StatusOr<std::vector<experiments::ArmRun>> runs =
+      experiments::ParseArmRuns(ReadFile(path).value_or(""));
+  EXPECT_TRUE(runs.ok()) << runs.status();
+  std::map<std::string, experiments::ArmRun> by_mode;
+  for (const experiments::ArmRun& r : runs.value_or(std::vector<experiments::ArmRun>{})) {
+    EXPECT_EQ(by_mode.count(r.mode), 0u) << r.mode;
+    by_mode[r.mode] = r;
+  }
+  return by_mode;
+}
+
+// --closed_loop with the task block moved at frame 8: one job gives an open and a closed run,
+// both perturbed, the closed one stepped over every frame; the tables, results.json and the plot
+// say so, --resume finds nothing left, and runs made with other loop settings are not mixed in.
+TEST(ArmExperimentTest, ClosedLoopRunsBesideOpenLoopWithAMovedBlock) {
+  const Daemons daemons(TempDir());
+  ASSERT_TRUE(daemons.ok()) << daemons.log();
+  const std::string& dir = daemons.dir;
+  const DaemonProcess &server = daemons.server, &sim = daemons.sim;
+
+  const std::string out = dir + "/out";
+  const std::vector<std::string> args = {"experiment",
+                                         "arm",
+                                         "--planner",
+                                         server.address(),
+                                         "--sim",
+                                         sim.address(),
+                                         "--test",
+                                         GLEAN_SOURCE_DIR "/data/arm",
+                                         "--max_tests",
+                                         "1",
+                                         "--runs",
+                                         "1",
+                                         "--iterations",
+                                         "10",
+                                         "--step_iterations",
+                                         "2",
+                                         "--in_flight",
+                                         "1",
+                                         "--closed_loop",
+                                         "--perturb",
+                                         "8:3",
+                                         "--out",
+                                         out};
+  const std::string log = dir + "/glean.log";
+  ASSERT_EQ(RunGlean(args, log), 0) << ReadFile(log).value_or("");
+
+  std::map<std::string, experiments::ArmRun> runs = RunsByMode(out + "/runs.tsv");
+  ASSERT_EQ(runs.size(), 2u);
+  ASSERT_EQ(runs.count("open"), 1u);
+  ASSERT_EQ(runs.count("closed"), 1u);
+  const experiments::ArmRun& open = runs["open"];
+  const experiments::ArmRun& closed = runs["closed"];
+  EXPECT_EQ(open.Key(), closed.Key());
+  EXPECT_EQ(open.steps, 0);
+  EXPECT_EQ(closed.steps, 79);  // frames 1..T-1 observed
+  for (const experiments::ArmRun* r : {&open, &closed}) {
+    EXPECT_GT(r->rmse, 0) << r->mode;
+    EXPECT_LT(r->rmse, 1) << r->mode;
+    EXPECT_GT(r->executed_rmse, 0) << r->mode;
+    EXPECT_LT(r->executed_rmse, 1) << r->mode;
+    EXPECT_GE(r->placement_error_cm, 0) << r->mode;
+    EXPECT_LT(r->placement_error_cm, 100) << r->mode;
+    EXPECT_GT(r->kld_pq_sum, 0) << r->mode;
+    // Frame 8 comes before any grasp: the simulator moved the block in both episodes.
+    EXPECT_EQ(r->perturbations_applied, 1) << r->mode;
+    EXPECT_EQ(r->perturbations_not_applied, 0) << r->mode;
+  }
+  // Both loops start from the session's first plan, whose cost is the same figure.
+  EXPECT_EQ(open.plan_s, closed.plan_s);
+  EXPECT_GT(closed.step_s_median, 0);
+  EXPECT_GE(closed.step_s_p99, closed.step_s_median);
+  EXPECT_GT(closed.round_trip_s_median, 0);
+  EXPECT_GE(closed.round_trip_s_p99, closed.round_trip_s_median);
+  EXPECT_GE(closed.deadline_misses, 0);
+  EXPECT_LE(closed.deadline_misses, closed.steps);
+  EXPECT_EQ(closed.late_frames, 0);  // glean-sim without --real_time never calls a frame late
+
+  const std::string tables = ReadFile(out + "/tables.md").value_or("");
+  const size_t at = tables.find("## Closed loop beside open loop");
+  ASSERT_NE(at, std::string::npos) << tables;
+  EXPECT_NE(tables.find("| arm_intermediate | open | 1 | ", at), std::string::npos) << tables;
+  EXPECT_NE(tables.find("| arm_intermediate | closed | 1 | ", at), std::string::npos) << tables;
+  EXPECT_NE(tables.find(" / 79 | 0 | ", at), std::string::npos) << tables;
+  EXPECT_NE(tables.find("| 1 / 0 |", at), std::string::npos) << tables;
+  EXPECT_TRUE(absl::StrContains(tables, "Perturbed (`--perturb 8:3`)")) << tables;
+  // The paper's tables hold the open run only.
+  EXPECT_TRUE(absl::StrContains(tables, "| arm_intermediate | 1 | ")) << tables;
+  const v1::ArmResults results = ReadResults(out + "/results.json");
+  EXPECT_TRUE(results.closed_loop());
+  EXPECT_EQ(results.perturb_frame(), 8);
+  EXPECT_EQ(results.perturb_cm(), 3);
+  EXPECT_EQ(results.step_iterations(), 2);
+  ASSERT_EQ(results.closed_loop_rows_size(), 2);
+  EXPECT_EQ(results.closed_loop_rows(1).mode(), "closed");
+  EXPECT_EQ(results.closed_loop_rows(1).steps(), 79);
+  const std::string plot = ReadFile(out + "/closed_loop.svg").value_or("");
+  EXPECT_TRUE(absl::StartsWith(plot, "<svg")) << plot.substr(0, 200);
+  EXPECT_TRUE(absl::StrContains(plot, "arm_intermediate test 0: top view"));
+
+  // --resume has nothing left; without --closed_loop it refuses the directory.
+  std::vector<std::string> again = args;
+  again.push_back("--resume");
+  ASSERT_EQ(RunGlean(again, log), 0) << ReadFile(log).value_or("");
+  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "0 to do, 2 done"))
+      << ReadFile(log).value_or("");
+  std::vector<std::string> open_only = again;
+  open_only.erase(std::find(open_only.begin(), open_only.end(), "--closed_loop"));
+  EXPECT_EQ(RunGlean(open_only, log), 1);
+  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "closed_loop\t1"))
+      << ReadFile(log).value_or("");
+
+  // Held frames have no place in a control session.
+  std::vector<std::string> held = args;
+  *(std::find(held.begin(), held.end(), "--out") + 1) = dir + "/held";
+  held.push_back("--hold_frames=5");
+  EXPECT_EQ(RunGlean(held, log), 1);
+  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "hold_frames = 5 with closed_loop"))
+      << ReadFile(log).value_or("");
 }
 
 }  // namespace

@@ -1,0 +1,198 @@
+#include "experiments/arm_closed_loop.h"
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
+#include "base/status_macros.h"
+#include "client/control_session.h"
+#include "client/episode_session.h"
+#include "experiments/arm_closed_loop_plot.h"
+#include "experiments/arm_plots.h"
+#include "experiments/arm_scoring.h"
+#include "sim/layout.h"
+
+namespace glean::experiments {
+namespace {
+
+// What the control loop saw, frame by frame.
+struct LoopRecord {
+  std::vector<double> observed;  // frames 0..T-1, row-major [T, 17]
+  std::vector<double> step_s, round_trip_s;
+  int deadline_misses = 0;
+  int clamped_values = 0;
+  std::vector<client::Trajectory> plans;  // the first plan, then every step's
+};
+
+// The commands of the step's first command row, clamped into the joint limits.
+absl::StatusOr<std::vector<double>> NextCommand(const client::SimulatorInfo& sim,
+                                                const client::ControlStep& step,
+                                                LoopRecord* record) {
+  if (step.commands.steps < 1 || step.commands.dims() != sim::kFrameDims) {
+    return absl::InternalError(absl::StrCat("control step ", step.frame, ": ", step.commands.steps,
+                                            " command rows of ", step.commands.dims(),
+                                            " dims; need one of ", sim::kFrameDims));
+  }
+  client::Trajectory row = step.commands;
+  row.steps = 1;
+  row.values.resize(row.dims());
+  record->clamped_values += ClampCommands(sim, &row);
+  std::vector<double> command;
+  for (int d : sim.command_dims) command.push_back(row.at(0, d));
+  return command;
+}
+
+// t = 0..T-2: the last reply's next command goes to the episode, and the frame it yields to the
+// session.
+absl::Status DriveEpisode(const client::SimulatorInfo& sim, int timesteps,
+                          client::ControlSession* session, client::EpisodeSession* episode,
+                          LoopRecord* record) {
+  for (int t = 0; t + 1 < timesteps; ++t) {
+    ASSIGN_OR_RETURN(const std::vector<double> command,
+                     NextCommand(sim, session->last_step(), record));
+    ASSIGN_OR_RETURN(const client::ObservedFrame frame, episode->Step(command));
+    record->observed.insert(record->observed.end(), frame.values.begin(), frame.values.end());
+    const absl::Time sent = absl::Now();
+    ASSIGN_OR_RETURN(const client::ControlStep reply, session->Observe(frame.values));
+    record->round_trip_s.push_back(absl::ToDoubleSeconds(absl::Now() - sent));
+    record->step_s.push_back(reply.step_time_s);
+    if (reply.deadline_missed) ++record->deadline_misses;
+    record->plans.push_back(reply.plan);
+  }
+  return absl::OkStatus();
+}
+
+// The figures both modes share: the plan scored (frames 0..T-1), the executed frames scored, and
+// the episode's outcome.
+ArmRun MeasuredRun(const client::ModelInfo& m, const ArmTestCase& test, const ArmJob& job,
+                   const char* mode, const client::ControlStep& plan_step,
+                   const client::Trajectory& executed, const client::EpisodeReport& report) {
+  ArmRun run;
+  run.model = m.name, run.version = m.version, run.kind = m.kind;
+  run.test = job.test, run.run = job.run, run.mode = mode;
+  const TrajectoryScore planned = ScoreTrajectory(m, plan_step.plan, test.truth);
+  run.rmse = planned.rmse, run.gd = planned.gd;
+  const TrajectoryScore done = ScoreTrajectory(m, executed, test.truth);
+  run.executed_rmse = done.rmse, run.executed_gd = done.gd;
+  run.kld_pq_sum = plan_step.kld_pq_sum;
+  run.kld_pq_mean = plan_step.kld_pq_sum / test.truth.rows();
+  RecordEpisode(report, &run);
+  return run;
+}
+
+client::Trajectory ObservedTrajectory(const client::SimulatorInfo& sim,
+                                      std::vector<double> values) {
+  client::Trajectory t;
+  t.names = sim.dim_names;
+  t.units = sim.dim_units;
+  t.steps = static_cast<int>(values.size() / sim::kFrameDims);
+  t.values = std::move(values);
+  return t;
+}
+
+client::ControlSettings SessionSettings(const ArmExperiment& ex, const client::ModelInfo& m,
+                                        const ArmTestCase& test, const ArmJob& job,
+                                        const std::vector<double>& first_frame) {
+  client::ControlSettings s;
+  s.model = m.name;
+  s.version = m.version;
+  s.first_frame = first_frame;
+  for (int g : m.goal_dims) s.goal.push_back(test.truth(test.truth.rows() - 1, g));
+  s.iterations = ex.iterations;
+  s.seed = job.run;
+  s.step_iterations = ex.step_iterations;
+  s.step_candidates = ex.step_candidates;
+  s.window = ex.window;
+  s.commands_ahead = 1;
+  // Every reply carries its plan: the first is the open run's, the last is the closed run's
+  // scored plan, and the ones between are the replanned futures of the plot.
+  s.include_plan = true;
+  s.step_deadline = ex.step_deadline;
+  return s;
+}
+
+// The closed run: opens the episode (frame 0 commanded as the demonstration's) and the session,
+// drives them to the last frame and finishes both. `first` receives the session's first step.
+absl::StatusOr<ArmRun> ClosedRun(const ArmExperiment& ex, const ArmDaemons& daemons,
+                                 const ArmTestCase& test, const ArmJob& job,
+                                 client::ControlStep* first) {
+  const client::ModelInfo& m = *job.model;
+  const int timesteps = static_cast<int>(test.truth.rows());
+  client::EpisodeSettings episode_settings;
+  for (int d = 0; d < sim::kProprioDims; ++d) {
+    episode_settings.first_command.push_back(test.truth(0, d));
+  }
+  episode_settings.frames = timesteps;
+  episode_settings.perturbations = TaskBlockPerturbations(ex.perturb, test.scene, daemons.sim_info);
+  ASSIGN_OR_RETURN(std::unique_ptr<client::EpisodeSession> episode,
+                   daemons.sim->StartEpisode(test.scene, episode_settings));
+  LoopRecord record;
+  record.observed = episode->last_frame().values;
+  ASSIGN_OR_RETURN(
+      std::unique_ptr<client::ControlSession> session,
+      daemons.planner->StartControl(SessionSettings(ex, m, test, job, record.observed)));
+  *first = session->last_step();
+  if (first->plan.steps != timesteps) {
+    return absl::InternalError(absl::StrCat("the first control step carries a plan of ",
+                                            first->plan.steps, " frames; need ", timesteps));
+  }
+  record.plans.push_back(first->plan);
+  RETURN_IF_ERROR(DriveEpisode(daemons.sim_info, timesteps, session.get(), episode.get(), &record));
+  ASSIGN_OR_RETURN(const client::EpisodeReport report, episode->Finish());
+  const client::ControlStep last = session->last_step();
+  RETURN_IF_ERROR(session->Finish());
+
+  const client::Trajectory executed = ObservedTrajectory(daemons.sim_info, record.observed);
+  ArmRun run = MeasuredRun(m, test, job, "closed", last, executed, report);
+  run.plan_s = first->step_time_s;
+  run.clamped_values = record.clamped_values;
+  run.steps = static_cast<int>(record.step_s.size());
+  run.step_s_median = Quantile(record.step_s, 0.5);
+  run.step_s_p99 = Quantile(record.step_s, 0.99);
+  run.round_trip_s_median = Quantile(record.round_trip_s, 0.5);
+  run.round_trip_s_p99 = Quantile(record.round_trip_s, 0.99);
+  run.deadline_misses = record.deadline_misses;
+  if (job.run == 0 && job.test < kClosedLoopPlottedTests) {
+    RETURN_IF_ERROR(SaveClosedLoopTrajectories(ex.out_dir, run, executed, record.plans));
+  }
+  return run;
+}
+
+// The open run: the session's first step is the offline plan (the same first frame, goal,
+// options and seed that Plan takes), so it is executed blind here rather than planned again.
+absl::StatusOr<ArmRun> OpenRun(const ArmExperiment& ex, const ArmDaemons& daemons,
+                               const ArmTestCase& test, const ArmJob& job,
+                               const client::ControlStep& first) {
+  client::Trajectory commands = first.plan;
+  const int clamped = ClampCommands(daemons.sim_info, &commands);
+  ASSIGN_OR_RETURN(
+      const client::EpisodeReport report,
+      daemons.sim->ExecutePlan(test.scene, commands, /*record_frames=*/true,
+                               TaskBlockPerturbations(ex.perturb, test.scene, daemons.sim_info)));
+  ArmRun run = MeasuredRun(*job.model, test, job, "open", first, report.frames, report);
+  run.plan_s = first.step_time_s;
+  run.clamped_values = clamped;
+  if (job.run == 0)
+    RETURN_IF_ERROR(SaveRunTrajectories(ex.out_dir, run, first.plan, report.frames));
+  return run;
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<ArmRun>> RunClosedLoopJob(const ArmExperiment& ex,
+                                                     const ArmDaemons& daemons,
+                                                     const ArmTestCase& test, const ArmJob& job) {
+  // The closed run goes first: a paced (--real_time) episode must not wait on the open one.
+  client::ControlStep first;
+  absl::StatusOr<ArmRun> closed = ClosedRun(ex, daemons, test, job, &first);
+  if (!closed.ok()) return JobError(job, closed.status());
+  absl::StatusOr<ArmRun> open = OpenRun(ex, daemons, test, job, first);
+  if (!open.ok()) return JobError(job, open.status());
+  return std::vector<ArmRun>{*std::move(open), *std::move(closed)};
+}
+
+}  // namespace glean::experiments
