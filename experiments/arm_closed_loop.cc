@@ -115,8 +115,22 @@ client::ControlSettings SessionSettings(const ArmExperiment& ex, const client::M
   return s;
 }
 
-// The closed run: opens the episode (frame 0 commanded as the demonstration's) and the session,
-// drives them to the last frame and finishes both. `first` receives the session's first step.
+// Frame 0 of a stepped episode in the test's scene, frame 0 commanded as the demonstration's.
+// glean-sim paces a --real_time episode from its frame 0, and the arm should hold still while
+// the first plan is made (seconds, as a robot would wait): so frame 0 is read from an episode
+// opened only for it, and the episode the loop drives opens after the first plan. The
+// simulation is deterministic; ClosedRun checks that both start from the same frame.
+absl::StatusOr<std::vector<double>> FrameZero(const ArmDaemons& daemons, const ArmTestCase& test,
+                                              const client::EpisodeSettings& settings) {
+  ASSIGN_OR_RETURN(std::unique_ptr<client::EpisodeSession> probe,
+                   daemons.sim->StartEpisode(test.scene, settings));
+  std::vector<double> frame = probe->last_frame().values;
+  probe->Cancel();
+  return frame;
+}
+
+// The closed run: the session's first plan from frame 0, then the episode driven to the last
+// frame by the session, and both finished. `first` receives the session's first step.
 absl::StatusOr<ArmRun> ClosedRun(const ArmExperiment& ex, const ArmDaemons& daemons,
                                  const ArmTestCase& test, const ArmJob& job,
                                  client::ControlStep* first) {
@@ -128,18 +142,23 @@ absl::StatusOr<ArmRun> ClosedRun(const ArmExperiment& ex, const ArmDaemons& daem
   }
   episode_settings.frames = timesteps;
   episode_settings.perturbations = TaskBlockPerturbations(ex.perturb, test.scene, daemons.sim_info);
-  ASSIGN_OR_RETURN(std::unique_ptr<client::EpisodeSession> episode,
-                   daemons.sim->StartEpisode(test.scene, episode_settings));
-  LoopRecord record;
-  record.observed = episode->last_frame().values;
-  ASSIGN_OR_RETURN(
-      std::unique_ptr<client::ControlSession> session,
-      daemons.planner->StartControl(SessionSettings(ex, m, test, job, record.observed)));
+  ASSIGN_OR_RETURN(const std::vector<double> frame_zero,
+                   FrameZero(daemons, test, episode_settings));
+  ASSIGN_OR_RETURN(std::unique_ptr<client::ControlSession> session,
+                   daemons.planner->StartControl(SessionSettings(ex, m, test, job, frame_zero)));
   *first = session->last_step();
   if (first->plan.steps != timesteps) {
     return absl::InternalError(absl::StrCat("the first control step carries a plan of ",
                                             first->plan.steps, " frames; need ", timesteps));
   }
+  ASSIGN_OR_RETURN(std::unique_ptr<client::EpisodeSession> episode,
+                   daemons.sim->StartEpisode(test.scene, episode_settings));
+  if (episode->last_frame().values != frame_zero) {
+    return absl::InternalError(
+        "glean-sim observed another frame 0 in the same scene with the same first command");
+  }
+  LoopRecord record;
+  record.observed = frame_zero;
   record.plans.push_back(first->plan);
   RETURN_IF_ERROR(DriveEpisode(daemons.sim_info, timesteps, session.get(), episode.get(), &record));
   ASSIGN_OR_RETURN(const client::EpisodeReport report, episode->Finish());
