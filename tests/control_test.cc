@@ -163,6 +163,17 @@ class ControlTest : public ::testing::Test {
   std::unique_ptr<v1::Planner::Stub> stub_;
 };
 
+using ControlStream = grpc::ClientReaderWriter<v1::ControlRequest, v1::ControlResponse>;
+
+// Reads (at most 100 messages) until the first plan's first progress: the plan is running.
+bool ReadToFirstProgress(ControlStream& stream) {
+  v1::ControlResponse response;
+  for (int i = 0; i < 100 && stream.Read(&response); ++i) {
+    if (response.has_progress()) return true;
+  }
+  return false;
+}
+
 // What a perfect executor sees: each observed frame is the frame the previous step commanded.
 struct ExecutedRun {
   std::vector<client::ControlStep> steps;  // the opening, then one per observation
@@ -281,12 +292,8 @@ TEST_F(ControlTest, CancelMidPlanFreesTheSession) {
   grpc::ClientContext context;
   auto stream = stub_->Control(&context);
   ASSERT_TRUE(stream->Write(StartRequest(/*iterations=*/20000, /*candidates=*/60)));
+  ASSERT_TRUE(ReadToFirstProgress(*stream));
   v1::ControlResponse response;
-  bool progressing = false;
-  for (int i = 0; i < 100 && !progressing && stream->Read(&response); ++i) {
-    progressing = response.has_progress();
-  }
-  ASSERT_TRUE(progressing);
   EXPECT_EQ(Metric("glean_control_sessions"), 1);
   context.TryCancel();
   while (stream->Read(&response)) {
@@ -383,12 +390,8 @@ TEST_F(ControlTest, SigtermEndsSessionsAfterTheirStepAndExitsZero) {
   grpc::ClientContext context;
   auto stream = stub_->Control(&context);
   ASSERT_TRUE(stream->Write(StartRequest(/*iterations=*/3000, /*candidates=*/60)));
+  ASSERT_TRUE(ReadToFirstProgress(*stream));
   v1::ControlResponse response;
-  bool progressing = false;
-  for (int i = 0; i < 100 && !progressing && stream->Read(&response); ++i) {
-    progressing = response.has_progress();
-  }
-  ASSERT_TRUE(progressing);
   daemon_->Signal(SIGTERM);
   // The running session still gets its step, then the stream ends UNAVAILABLE.
   bool stepped = false;

@@ -127,8 +127,10 @@ class PlannerApiTest(unittest.TestCase):
         planner = [f for f in files if f.name == 'glean/v1/planner.proto']
         self.assertEqual(len(planner), 1)
         methods = {m.name: m for m in planner[0].service[0].method}
-        self.assertEqual(set(methods), {'ListModels', 'GetModel', 'Plan', 'CancelPlan'})
+        self.assertEqual(set(methods), {'ListModels', 'GetModel', 'Plan', 'CancelPlan', 'Control'})
         self.assertTrue(methods['Plan'].server_streaming)
+        self.assertTrue(methods['Control'].client_streaming)
+        self.assertTrue(methods['Control'].server_streaming)
 
     def test_list_models_and_plan_from_python(self):
         from glean.v1 import planner_pb2
@@ -167,6 +169,104 @@ class PlannerApiTest(unittest.TestCase):
             self.plan(request)
         self.assertEqual(caught.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
         self.assertIn('options.hold_frames = 40; need 0..28', caught.exception.details())
+
+    def control(self, requests):
+        from glean.v1 import planner_pb2
+        call = self.channel.stream_stream(
+            '/glean.v1.Planner/Control',
+            request_serializer=planner_pb2.ControlRequest.SerializeToString,
+            response_deserializer=planner_pb2.ControlResponse.FromString)
+        return call(requests, timeout=60)
+
+    def control_start(self):
+        from glean.v1 import planner_pb2
+        return planner_pb2.ControlRequest(start=planner_pb2.ControlStart(
+            model='branching', first_frame=[0.5, 0.05], goal=[0.2, 0.8], iterations=100,
+            candidates=8, seed=5, step_iterations=10, step_candidates=2))
+
+    def wait_sessions_closed(self):
+        """Waits (at most 10 s) until glean_control_sessions is 0; returns the samples."""
+        for _ in range(1000):
+            samples = self.samples()
+            if samples[('glean_control_sessions', ())] == 0:
+                return samples
+            time.sleep(0.01)
+        self.fail('a control session stayed open')
+
+    def test_control_session_observes_every_frame(self):
+        import queue
+        from glean.v1 import planner_pb2
+        before = self.samples()
+        steps = queue.Queue()
+
+        def requests():
+            # A perfect executor: each observed frame is the one the last step commanded.
+            yield self.control_start()
+            for frame in range(1, 30):
+                step = steps.get(timeout=30)
+                yield planner_pb2.ControlRequest(observation=planner_pb2.ControlObservation(
+                    frame=frame, values=list(step.commands.values[:2])))
+            steps.get(timeout=30)
+            yield planner_pb2.ControlRequest(finish=planner_pb2.ControlFinish())
+
+        kinds, replies = [], []
+        for response in self.control(requests()):
+            kinds.append(response.WhichOneof('response'))
+            if response.HasField('step'):
+                replies.append(response.step)
+                steps.put(response.step)
+        self.assertEqual(kinds[:11], ['accepted'] + ['progress'] * 10)
+        self.assertEqual([r.frame for r in replies], list(range(30)))
+        self.assertEqual(replies[0].iterations, 100)
+        self.assertTrue(all(r.iterations == 10 for r in replies[1:]))
+        self.assertTrue(all(r.commands.steps == 1 for r in replies[:-1]))
+        self.assertEqual(replies[-1].commands.steps, 0)
+        self.assertEqual(list(replies[0].commands.names), ['x', 'y'])
+        self.assertLess(replies[-1].goal_error, 0.01)
+        self.assertTrue(all(r.step_time_s > 0 for r in replies))
+
+        after = self.wait_sessions_closed()
+        finished = ('glean_control_sessions_total', (('outcome', 'finished'),))
+        self.assertEqual(after[finished] - before.get(finished, 0), 1)
+        steps_count = ('glean_control_step_duration_seconds_count', ())
+        self.assertEqual(after[steps_count] - before[steps_count], 29)
+        lint = subprocess.run(['promtool', 'check', 'metrics'], input=self.scrape().encode(),
+                              capture_output=True)
+        self.assertEqual(lint.returncode, 0, lint.stdout.decode() + lint.stderr.decode())
+
+    def test_control_bad_observation_names_the_field(self):
+        import grpc
+        from glean.v1 import planner_pb2
+        bad = planner_pb2.ControlRequest(observation=planner_pb2.ControlObservation(
+            frame=1, values=[0.5, float('nan')]))
+        with self.assertRaises(grpc.RpcError) as caught:
+            list(self.control(iter([self.control_start(), bad])))
+        self.assertEqual(caught.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIn('observation.values[1] (y) = nan is not finite', caught.exception.details())
+        with self.assertRaises(grpc.RpcError) as caught:
+            list(self.control(iter([bad])))
+        self.assertEqual(caught.exception.code(), grpc.StatusCode.FAILED_PRECONDITION)
+        self.assertIn('the first message must be start', caught.exception.details())
+
+    def test_control_session_of_a_killed_client_closes(self):
+        before = self.samples()
+        client = subprocess.Popen([sys.executable, '-c', KILLED_CLIENT, self.work,
+                                   '127.0.0.1:%d' % self.grpc_port],
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        try:
+            line = client.stdout.readline().strip()
+            if line != b'open':
+                client.kill()
+                self.fail('the client did not open a session: ' + client.stderr.read().decode())
+            self.assertEqual(self.samples()[('glean_control_sessions', ())], 1)
+        finally:
+            client.kill()
+            client.wait(timeout=30)
+            client.stdout.close()
+            client.stderr.close()
+        after = self.wait_sessions_closed()
+        cancelled = ('glean_control_sessions_total', (('outcome', 'cancelled'),))
+        self.assertEqual(after[cancelled] - before.get(cancelled, 0), 1)
 
     def test_corrupt_version_counts_a_load_failure_and_keeps_serving(self):
         from glean.v1 import planner_pb2
@@ -217,6 +317,25 @@ class PlannerApiTest(unittest.TestCase):
         lint = subprocess.run(['promtool', 'check', 'metrics'], input=self.scrape().encode(),
                               capture_output=True)
         self.assertEqual(lint.returncode, 0, lint.stdout.decode() + lint.stderr.decode())
+
+
+# Opens a Control session, says "open" once the first step arrived, and waits to be killed.
+KILLED_CLIENT = """
+import sys, time, grpc
+sys.path.insert(0, sys.argv[1])
+from glean.v1 import planner_pb2
+channel = grpc.insecure_channel(sys.argv[2])
+call = channel.stream_stream('/glean.v1.Planner/Control',
+                             request_serializer=planner_pb2.ControlRequest.SerializeToString,
+                             response_deserializer=planner_pb2.ControlResponse.FromString)
+def requests():
+    yield planner_pb2.ControlRequest(start=planner_pb2.ControlStart(
+        model='branching', first_frame=[0.5, 0.05], goal=[0.2, 0.8], iterations=20, candidates=4))
+    time.sleep(120)
+for response in call(requests(), timeout=120):
+    if response.HasField('step'):
+        print('open', flush=True)
+"""
 
 
 def main():
