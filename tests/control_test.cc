@@ -269,6 +269,29 @@ TEST_F(ControlTest, SameSeedAndObservationsGiveTheSameCommands) {
   EXPECT_EQ(Metric("glean_control_sessions_total{outcome=\"finished\"}"), 2);
 }
 
+TEST_F(ControlTest, ASessionKeepsItsModelThroughAnUnload) {
+  Start();
+  absl::StatusOr<std::unique_ptr<client::ControlSession>> session =
+      planner_->StartControl(Settings());
+  ASSERT_TRUE(session.ok()) << session.status();
+  auto admin = v1::PlannerAdmin::NewStub(
+      grpc::CreateChannel(daemon_->address(), grpc::InsecureChannelCredentials()));
+  grpc::ClientContext context;
+  v1::UnloadModelRequest unload;
+  unload.set_name("branching");
+  v1::UnloadModelResponse unloaded;
+  ASSERT_TRUE(admin->UnloadModel(&context, unload, &unloaded).ok());
+  EXPECT_EQ(planner_->StartControl(Settings()).status().code(), absl::StatusCode::kNotFound);
+  // The open session goes on with the model it holds.
+  for (int t = 1; t <= 3; ++t) {
+    absl::StatusOr<client::ControlStep> step =
+        (*session)->Observe(Row((*session)->last_step().commands, 0));
+    ASSERT_TRUE(step.ok()) << step.status();
+    EXPECT_EQ(step->frame, t);
+  }
+  EXPECT_TRUE((*session)->Finish().ok());
+}
+
 TEST_F(ControlTest, StepDeadlineMissesAreCountedNotFatal) {
   Start();
   client::ControlSettings settings = Settings();
