@@ -13,7 +13,7 @@ namespace {
 
 namespace v1 = glean::v1;
 
-// Sessions outcomes, the values of glean_control_sessions_total{outcome}.
+// Session outcomes, the values of glean_control_sessions_total{outcome}.
 constexpr char kFinished[] = "finished";
 constexpr char kCancelled[] = "cancelled";
 constexpr char kTimedOut[] = "timed_out";

@@ -1,37 +1,21 @@
 #include "server/control_sessions.h"
 
 #include <algorithm>
-#include <chrono>
-#include <random>
 #include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "rpc/status.h"
+#include "server/call_util.h"
 
 namespace glean::server {
-namespace {
-
-absl::Time DeadlineOf(const grpc::CallbackServerContext& context) {
-  const auto deadline = context.deadline();
-  if (deadline == std::chrono::system_clock::time_point::max()) return absl::InfiniteFuture();
-  return absl::FromChrono(deadline);
-}
-
-std::string RandomPrefix() {
-  std::random_device device;
-  return absl::StrFormat("%08x", device());
-}
-
-}  // namespace
 
 ControlSessions::ControlSessions(ModelRepository* repository, ServerMetrics* metrics,
                                  const ControlOptions& options)
     : metrics_(metrics),
       options_(options),
-      id_prefix_(RandomPrefix()),
+      id_prefix_(RandomIdPrefix()),
       steps_(std::max(1, options.max_sessions), 0) {
   env_.repository = repository;
   env_.metrics = metrics;

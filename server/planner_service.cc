@@ -1,8 +1,6 @@
 #include "server/planner_service.h"
 
-#include <chrono>
 #include <cstdio>
-#include <random>
 #include <utility>
 #include <vector>
 
@@ -10,22 +8,9 @@
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "rpc/status.h"
+#include "server/call_util.h"
 
 namespace glean::server {
-namespace {
-
-std::string RandomPrefix() {
-  std::random_device device;
-  return absl::StrFormat("%08x", device());
-}
-
-absl::Time DeadlineOf(const grpc::CallbackServerContext& context) {
-  const auto deadline = context.deadline();
-  if (deadline == std::chrono::system_clock::time_point::max()) return absl::InfiniteFuture();
-  return absl::FromChrono(deadline);
-}
-
-}  // namespace
 
 void LogPlan(const std::string& plan_id, const std::string& model, int64_t version,
              const absl::Status& status, double queue_s, double planning_s, int iterations) {
@@ -46,7 +31,7 @@ PlannerService::PlannerService(ModelRepository* repository, WorkQueue* scheduler
       metrics_(metrics),
       limits_(limits),
       threads_per_plan_(threads_per_plan),
-      id_prefix_(RandomPrefix()) {}
+      id_prefix_(RandomIdPrefix()) {}
 
 grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext* context,
                                                      const glean::v1::ListModelsRequest*,

@@ -174,6 +174,11 @@ bool ReadToFirstProgress(ControlStream& stream) {
   return false;
 }
 
+// The next frame as a perfect executor observes it: the one the last step commanded.
+absl::StatusOr<client::ControlStep> ObserveCommanded(client::ControlSession& session) {
+  return session.Observe(Row(session.last_step().commands, 0));
+}
+
 // What a perfect executor sees: each observed frame is the frame the previous step commanded.
 struct ExecutedRun {
   std::vector<client::ControlStep> steps;  // the opening, then one per observation
@@ -284,8 +289,7 @@ TEST_F(ControlTest, ASessionKeepsItsModelThroughAnUnload) {
   EXPECT_EQ(planner_->StartControl(Settings()).status().code(), absl::StatusCode::kNotFound);
   // The open session goes on with the model it holds.
   for (int t = 1; t <= 3; ++t) {
-    absl::StatusOr<client::ControlStep> step =
-        (*session)->Observe(Row((*session)->last_step().commands, 0));
+    absl::StatusOr<client::ControlStep> step = ObserveCommanded(**session);
     ASSERT_TRUE(step.ok()) << step.status();
     EXPECT_EQ(step->frame, t);
   }
@@ -301,8 +305,7 @@ TEST_F(ControlTest, StepDeadlineMissesAreCountedNotFatal) {
   ASSERT_TRUE(session.ok()) << session.status();
   EXPECT_FALSE((*session)->last_step().deadline_missed);  // the opening has no step deadline
   for (int t = 1; t <= 3; ++t) {
-    absl::StatusOr<client::ControlStep> step =
-        (*session)->Observe(Row((*session)->last_step().commands, 0));
+    absl::StatusOr<client::ControlStep> step = ObserveCommanded(**session);
     ASSERT_TRUE(step.ok()) << step.status();
     EXPECT_TRUE(step->deadline_missed);
   }
@@ -363,8 +366,7 @@ TEST_F(ControlTest, AnIdleSessionTimesOut) {
       planner_->StartControl(Settings());
   ASSERT_TRUE(session.ok()) << session.status();
   ASSERT_TRUE(AllSessionsClose());
-  EXPECT_TRUE(HasError((*session)->Observe(Row((*session)->last_step().commands, 0)).status(),
-                       absl::StatusCode::kDeadlineExceeded,
+  EXPECT_TRUE(HasError(ObserveCommanded(**session).status(), absl::StatusCode::kDeadlineExceeded,
                        {"no message for 300ms", "--control_idle_timeout"}));
   // A stream that never sends its start times out the same way.
   grpc::ClientContext context;
@@ -423,8 +425,8 @@ TEST_F(ControlTest, SigtermEndsSessionsAfterTheirStepAndExitsZero) {
   const grpc::Status running = stream->Finish();
   EXPECT_EQ(running.error_code(), grpc::StatusCode::UNAVAILABLE) << running.error_message();
   EXPECT_TRUE(absl::StrContains(running.error_message(), "ended after frame 0"));
-  EXPECT_TRUE(HasError((*idle)->Observe(Row((*idle)->last_step().commands, 0)).status(),
-                       absl::StatusCode::kUnavailable, {"shutting down"}));
+  EXPECT_TRUE(HasError(ObserveCommanded(**idle).status(), absl::StatusCode::kUnavailable,
+                       {"shutting down"}));
   EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
   EXPECT_TRUE(absl::StrContains(daemon_->log(), "outcome=drained")) << daemon_->log();
 }
