@@ -163,6 +163,22 @@ class ControlTest : public ::testing::Test {
   std::unique_ptr<v1::Planner::Stub> stub_;
 };
 
+using ControlStream = grpc::ClientReaderWriter<v1::ControlRequest, v1::ControlResponse>;
+
+// Reads (at most 100 messages) until the first plan's first progress: the plan is running.
+bool ReadToFirstProgress(ControlStream& stream) {
+  v1::ControlResponse response;
+  for (int i = 0; i < 100 && stream.Read(&response); ++i) {
+    if (response.has_progress()) return true;
+  }
+  return false;
+}
+
+// The next frame as a perfect executor observes it: the one the last step commanded.
+absl::StatusOr<client::ControlStep> ObserveCommanded(client::ControlSession& session) {
+  return session.Observe(Row(session.last_step().commands, 0));
+}
+
 // What a perfect executor sees: each observed frame is the frame the previous step commanded.
 struct ExecutedRun {
   std::vector<client::ControlStep> steps;  // the opening, then one per observation
@@ -258,6 +274,28 @@ TEST_F(ControlTest, SameSeedAndObservationsGiveTheSameCommands) {
   EXPECT_EQ(Metric("glean_control_sessions_total{outcome=\"finished\"}"), 2);
 }
 
+TEST_F(ControlTest, ASessionKeepsItsModelThroughAnUnload) {
+  Start();
+  absl::StatusOr<std::unique_ptr<client::ControlSession>> session =
+      planner_->StartControl(Settings());
+  ASSERT_TRUE(session.ok()) << session.status();
+  auto admin = v1::PlannerAdmin::NewStub(
+      grpc::CreateChannel(daemon_->address(), grpc::InsecureChannelCredentials()));
+  grpc::ClientContext context;
+  v1::UnloadModelRequest unload;
+  unload.set_name("branching");
+  v1::UnloadModelResponse unloaded;
+  ASSERT_TRUE(admin->UnloadModel(&context, unload, &unloaded).ok());
+  EXPECT_EQ(planner_->StartControl(Settings()).status().code(), absl::StatusCode::kNotFound);
+  // The open session goes on with the model it holds.
+  for (int t = 1; t <= 3; ++t) {
+    absl::StatusOr<client::ControlStep> step = ObserveCommanded(**session);
+    ASSERT_TRUE(step.ok()) << step.status();
+    EXPECT_EQ(step->frame, t);
+  }
+  EXPECT_TRUE((*session)->Finish().ok());
+}
+
 TEST_F(ControlTest, StepDeadlineMissesAreCountedNotFatal) {
   Start();
   client::ControlSettings settings = Settings();
@@ -267,8 +305,7 @@ TEST_F(ControlTest, StepDeadlineMissesAreCountedNotFatal) {
   ASSERT_TRUE(session.ok()) << session.status();
   EXPECT_FALSE((*session)->last_step().deadline_missed);  // the opening has no step deadline
   for (int t = 1; t <= 3; ++t) {
-    absl::StatusOr<client::ControlStep> step =
-        (*session)->Observe(Row((*session)->last_step().commands, 0));
+    absl::StatusOr<client::ControlStep> step = ObserveCommanded(**session);
     ASSERT_TRUE(step.ok()) << step.status();
     EXPECT_TRUE(step->deadline_missed);
   }
@@ -281,12 +318,8 @@ TEST_F(ControlTest, CancelMidPlanFreesTheSession) {
   grpc::ClientContext context;
   auto stream = stub_->Control(&context);
   ASSERT_TRUE(stream->Write(StartRequest(/*iterations=*/20000, /*candidates=*/60)));
+  ASSERT_TRUE(ReadToFirstProgress(*stream));
   v1::ControlResponse response;
-  bool progressing = false;
-  for (int i = 0; i < 100 && !progressing && stream->Read(&response); ++i) {
-    progressing = response.has_progress();
-  }
-  ASSERT_TRUE(progressing);
   EXPECT_EQ(Metric("glean_control_sessions"), 1);
   context.TryCancel();
   while (stream->Read(&response)) {
@@ -333,8 +366,7 @@ TEST_F(ControlTest, AnIdleSessionTimesOut) {
       planner_->StartControl(Settings());
   ASSERT_TRUE(session.ok()) << session.status();
   ASSERT_TRUE(AllSessionsClose());
-  EXPECT_TRUE(HasError((*session)->Observe(Row((*session)->last_step().commands, 0)).status(),
-                       absl::StatusCode::kDeadlineExceeded,
+  EXPECT_TRUE(HasError(ObserveCommanded(**session).status(), absl::StatusCode::kDeadlineExceeded,
                        {"no message for 300ms", "--control_idle_timeout"}));
   // A stream that never sends its start times out the same way.
   grpc::ClientContext context;
@@ -383,12 +415,8 @@ TEST_F(ControlTest, SigtermEndsSessionsAfterTheirStepAndExitsZero) {
   grpc::ClientContext context;
   auto stream = stub_->Control(&context);
   ASSERT_TRUE(stream->Write(StartRequest(/*iterations=*/3000, /*candidates=*/60)));
+  ASSERT_TRUE(ReadToFirstProgress(*stream));
   v1::ControlResponse response;
-  bool progressing = false;
-  for (int i = 0; i < 100 && !progressing && stream->Read(&response); ++i) {
-    progressing = response.has_progress();
-  }
-  ASSERT_TRUE(progressing);
   daemon_->Signal(SIGTERM);
   // The running session still gets its step, then the stream ends UNAVAILABLE.
   bool stepped = false;
@@ -397,8 +425,8 @@ TEST_F(ControlTest, SigtermEndsSessionsAfterTheirStepAndExitsZero) {
   const grpc::Status running = stream->Finish();
   EXPECT_EQ(running.error_code(), grpc::StatusCode::UNAVAILABLE) << running.error_message();
   EXPECT_TRUE(absl::StrContains(running.error_message(), "ended after frame 0"));
-  EXPECT_TRUE(HasError((*idle)->Observe(Row((*idle)->last_step().commands, 0)).status(),
-                       absl::StatusCode::kUnavailable, {"shutting down"}));
+  EXPECT_TRUE(HasError(ObserveCommanded(**idle).status(), absl::StatusCode::kUnavailable,
+                       {"shutting down"}));
   EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
   EXPECT_TRUE(absl::StrContains(daemon_->log(), "outcome=drained")) << daemon_->log();
 }
