@@ -166,9 +166,12 @@ void ControlCall::HandleObservation(const v1::ControlObservation& observation, a
 void ControlCall::Schedule(std::function<void()> job) {
   std::shared_ptr<ControlCall> self = self_.lock();
   absl::StatusOr<int> queued = env_.steps->Submit([self, job = std::move(job)] { job(); });
-  // At most one job per session and as many step threads as sessions: only a server that has
-  // stopped accepting work refuses one.
-  if (!queued.ok()) End(queued.status(), kDrained);
+  // The step queue has room for every session (control_sessions.h); only a server that has
+  // stopped accepting work could refuse one.
+  if (!queued.ok()) {
+    End(queued.status(),
+        queued.status().code() == absl::StatusCode::kUnavailable ? kDrained : kError);
+  }
 }
 
 bool ControlCall::Cancelled() {

@@ -16,7 +16,7 @@ ControlSessions::ControlSessions(ModelRepository* repository, ServerMetrics* met
     : metrics_(metrics),
       options_(options),
       id_prefix_(RandomIdPrefix()),
-      steps_(std::max(1, options.max_sessions), 0) {
+      steps_(std::max(1, options.max_sessions), std::max(1, options.max_sessions)) {
   env_.repository = repository;
   env_.metrics = metrics;
   env_.steps = &steps_;

@@ -28,10 +28,11 @@ struct ControlOptions {
   models::PlanLimits limits;
 };
 
-// Every open session. Each has a step thread of its own while it computes (as many threads as
-// sessions, so a session never waits for another's step, and never for a queued Plan), and at
-// most one job at a time, so the step queue never refuses one. Thread-safe. Owned by the daemon;
-// the repository and metrics must outlive it, and it must outlive the gRPC server.
+// Every open session. A session computes on a step thread of its own (as many threads as
+// sessions, so a session never waits for another's step, nor for a queued Plan). It has one job
+// at a time, but its next job may be queued while the one that sent the reply returns, so the
+// step queue holds one waiting job per session and never refuses one. Thread-safe. Owned by the
+// daemon; the repository and metrics must outlive it, and it must outlive the gRPC server.
 class ControlSessions {
  public:
   ControlSessions(ModelRepository* repository, ServerMetrics* metrics,

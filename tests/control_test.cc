@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -429,6 +431,64 @@ TEST_F(ControlTest, SigtermEndsSessionsAfterTheirStepAndExitsZero) {
                        {"shutting down"}));
   EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
   EXPECT_TRUE(absl::StrContains(daemon_->log(), "outcome=drained")) << daemon_->log();
+}
+
+TEST_F(ControlTest, SessionsSideBySideAllFinishAndClose) {
+  Start({"--max_sessions=7"});
+  // 6 clients x 3 whole sessions, each client with one session open at a time, while a seventh
+  // opens and cancels sessions mid-plan. A session is refused only in the moment between a
+  // client's end of a session and the server's release of it; nothing else fails, every
+  // session is counted once, and nothing stays open.
+  std::atomic<int> finished{0}, failed{0};
+  std::vector<std::thread> clients;
+  for (int c = 0; c < 6; ++c) {
+    clients.emplace_back([&, c] {
+      for (int i = 0; i < 3; ++i) {
+        absl::StatusOr<std::unique_ptr<client::ControlSession>> session =
+            planner_->StartControl(Settings(/*seed=*/c * 10 + i));
+        if (!session.ok()) {
+          ++failed;
+          continue;
+        }
+        const ExecutedRun run = PerfectExecutor(**session);
+        if (run.steps.size() == static_cast<size_t>(kT) && (*session)->Finish().ok()) {
+          ++finished;
+        } else {
+          ++failed;
+        }
+      }
+    });
+  }
+  int cancelled = 0;
+  for (int i = 0; i < 10; ++i) {
+    grpc::ClientContext context;
+    auto stream = stub_->Control(&context);
+    stream->Write(StartRequest(/*iterations=*/20000, /*candidates=*/60));
+    // Either the plan runs and is cancelled, or the server is full and refuses the session.
+    const bool running = ReadToFirstProgress(*stream);
+    if (running) context.TryCancel();
+    v1::ControlResponse response;
+    while (stream->Read(&response)) {
+    }
+    const grpc::StatusCode code = stream->Finish().error_code();
+    EXPECT_EQ(code, running ? grpc::StatusCode::CANCELLED : grpc::StatusCode::RESOURCE_EXHAUSTED);
+    cancelled += running;
+    // The client knows at once; the server releases the session once its plan has stopped.
+    for (int k = 0; k < 1000 && running &&
+                    Metric("glean_control_sessions_total{outcome=\"cancelled\"}") < cancelled;
+         ++k) {
+      std::this_thread::sleep_for(milliseconds(10));
+    }
+  }
+  for (std::thread& t : clients) t.join();
+  EXPECT_EQ(finished.load() + failed.load(), 18);
+  EXPECT_GE(finished.load(), 12);
+  EXPECT_GE(cancelled, 1);
+  ASSERT_TRUE(AllSessionsClose());
+  EXPECT_EQ(Metric("glean_control_sessions_total{outcome=\"finished\"}"), finished.load());
+  EXPECT_EQ(Metric("glean_control_sessions_total{outcome=\"cancelled\"}"), cancelled);
+  const double rejected = Metric("glean_control_sessions_total{outcome=\"rejected\"}");
+  EXPECT_EQ(std::max(0.0, rejected), failed.load() + (10 - cancelled));
 }
 
 TEST_F(ControlTest, EveryBadMessageIsRefusedNamingTheField) {
