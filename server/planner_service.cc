@@ -1,8 +1,6 @@
 #include "server/planner_service.h"
 
-#include <chrono>
 #include <cstdio>
-#include <random>
 #include <utility>
 #include <vector>
 
@@ -10,22 +8,9 @@
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "rpc/status.h"
+#include "server/call_util.h"
 
 namespace glean::server {
-namespace {
-
-std::string RandomPrefix() {
-  std::random_device device;
-  return absl::StrFormat("%08x", device());
-}
-
-absl::Time DeadlineOf(const grpc::CallbackServerContext& context) {
-  const auto deadline = context.deadline();
-  if (deadline == std::chrono::system_clock::time_point::max()) return absl::InfiniteFuture();
-  return absl::FromChrono(deadline);
-}
-
-}  // namespace
 
 void LogPlan(const std::string& plan_id, const std::string& model, int64_t version,
              const absl::Status& status, double queue_s, double planning_s, int iterations) {
@@ -38,14 +23,15 @@ void LogPlan(const std::string& plan_id, const std::string& model, int64_t versi
 }
 
 PlannerService::PlannerService(ModelRepository* repository, WorkQueue* scheduler,
-                               ServerMetrics* metrics, models::PlanLimits limits,
-                               int threads_per_plan)
+                               ControlSessions* control, ServerMetrics* metrics,
+                               models::PlanLimits limits, int threads_per_plan)
     : repository_(repository),
       scheduler_(scheduler),
+      control_(control),
       metrics_(metrics),
       limits_(limits),
       threads_per_plan_(threads_per_plan),
-      id_prefix_(RandomPrefix()) {}
+      id_prefix_(RandomIdPrefix()) {}
 
 grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext* context,
                                                      const glean::v1::ListModelsRequest*,
@@ -148,6 +134,11 @@ grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext
   }
   call->RequestStop(StopReason::kCancelPlan);
   return rpc::FinishUnary(context, absl::OkStatus());
+}
+
+grpc::ServerBidiReactor<glean::v1::ControlRequest, glean::v1::ControlResponse>*
+PlannerService::Control(grpc::CallbackServerContext* context) {
+  return control_->Open(context);
 }
 
 void PlannerService::BeginShutdown() { shutting_down_.store(true); }
