@@ -111,15 +111,6 @@ class ClosedLoopShard final : public PlanShard {
     kernel_->Forward(f_.model_.weights.data(), f_.fused_, inputs_);
   }
 
-  void ForwardMean() override {
-    if (f_.si_) {
-      for (MatR<float>& eps : inputs_.eps) eps.setZero();
-    } else {
-      SetMotorInputs(f_.model_.spec.codec, f_.motor_dims_, motor_, inputs_.rows, &inputs_.given);
-    }
-    kernel_->Forward(f_.model_.weights.data(), f_.fused_, inputs_);
-  }
-
   const VecX<float>& row_loss() const override { return kernel_->loss().row_loss; }
 
   Trajectory Decode(int row, int first_frame) const override {

@@ -152,9 +152,7 @@ absl::StatusOr<OnlineStep> OnlinePlanner::Observe(const VecX<double>& frame,
     return st;
   }
   s.next_iteration += iterations;
-  // The commands come from the posterior means: a fresh noise draw at every step would make the
-  // robot follow a different sample of the plan each frame.
-  s.loop->ScoreMean();
+  s.loop->Score(s.next_iteration++);
   s.last.frame = s.frames.last_observed();
   s.last.result = s.loop->Result(iterations, false);
   s.last.observed_rmse = ObservedRmse(s.frames, s.last.result.plan);

@@ -90,10 +90,6 @@ void PlanLoop::Score(uint64_t iteration) {
                      [&](int s) { shards_[s]->Forward(iteration, /*every_frame=*/true); });
 }
 
-void PlanLoop::ScoreMean() {
-  pool_->ParallelFor(static_cast<int>(shards_.size()), [&](int s) { shards_[s]->ForwardMean(); });
-}
-
 PlanResult PlanLoop::Result(int iterations, bool all_candidates) const {
   const int T = family_.timesteps();
   const Shards& shards = shards_;

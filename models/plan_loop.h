@@ -31,8 +31,6 @@ class PlanShard {
   // A forward pass only, with the draws of `iteration` and the current variables; with
   // `every_frame` the output of every frame is computed, so that Decode may read all of it.
   virtual void Forward(uint64_t iteration, bool every_frame) = 0;
-  // A forward pass of every frame with z at the posterior means (no noise; FM has none).
-  virtual void ForwardMean() = 0;
   // Per row (candidate of this shard), the loss of the last forward pass.
   virtual const VecX<float>& row_loss() const = 0;
   // Row `row`'s plan from the last forward pass, raw, frames first_frame..T-1. Frames before
@@ -85,9 +83,7 @@ class PlanLoop {
                        const PlanProgressCallback& progress, const PlanCancelled& cancelled);
   // A forward pass of every shard with the draws of `iteration`, computing every frame.
   void Score(uint64_t iteration);
-  // The same with z at the posterior means (PlanShard::ForwardMean).
-  void ScoreMean();
-  // The result from the last Score or ScoreMean; `iterations` is reported as done.
+  // The result from the last Score; `iterations` is reported as done.
   PlanResult Result(int iterations, bool all_candidates) const;
   // Keeps the `keep` candidates of lowest loss in the last pass, best first, in
   // min(keep, shards) shards on as many threads. REQUIRES: 1 <= keep <= candidates().

@@ -90,14 +90,6 @@ class PvrnnShard final : public PlanShard {
     if (every_frame) inputs_.scored_steps = scored;
   }
 
-  void ForwardMean() override {
-    for (MatR<float>& eps : inputs_.eps) eps.setZero();
-    const std::vector<int> scored = inputs_.scored_steps;
-    inputs_.scored_steps = f_.every_step_;
-    kernel_->Forward(f_.model_.weights.data(), f_.fused_, inputs_);
-    inputs_.scored_steps = scored;
-  }
-
   void Retarget() override {
     SetPvrnnPlanTargets(f_.frames_, f_.model_.spec.timesteps, &inputs_);
     // A of the steps before the window keeps what was inferred while they were in it.
