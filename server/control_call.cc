@@ -80,7 +80,7 @@ void ControlCall::HandleStart(const v1::ControlStart& start, absl::Time arrived)
   {
     absl::MutexLock lock(&mu_);
     started = phase_ != Phase::kWaitingStart;
-    phase_ = Phase::kComputing;
+    if (!started) phase_ = Phase::kComputing;
   }
   if (started) {
     End(absl::FailedPreconditionError(
@@ -128,6 +128,8 @@ void ControlCall::HandleStart(const v1::ControlStart& start, absl::Time arrived)
 
 absl::Status ControlCall::CheckObservationOrder(int frame) {
   absl::MutexLock lock(&mu_);
+  // Ended while the observation was on its way (idle, drain): its End stands.
+  if (phase_ == Phase::kEnded) return absl::CancelledError("the session has ended");
   if (phase_ == Phase::kWaitingStart) {
     return absl::FailedPreconditionError(
         "observation: the session has not started; the first message must be start");
