@@ -30,7 +30,7 @@ class ControlReactor;
 struct ControlEnv {
   ModelRepository* repository = nullptr;
   ServerMetrics* metrics = nullptr;
-  WorkQueue* steps = nullptr;  // where the plans run; one job per session at a time
+  WorkQueue* steps = nullptr;  // where the plans run (control_sessions.h)
   models::PlanLimits limits;
   absl::Duration idle_timeout = absl::Seconds(30);
 };
