@@ -31,7 +31,9 @@ struct ControlSettings {
   // Every later step.
   int step_iterations = 0;
   int step_candidates = 0;
-  int window = 0;             // observed frames scored: 0 every one, else the last `window`
+  int window = 0;  // observed frames scored: 0 every one, else the last `window`
+  // Each observed frame's weight, a multiple of the initial frame's in the plan objective (0: 1).
+  double observed_weight = 0;
   int commands_ahead = 1;     // frames of commands in each reply
   bool include_plan = false;  // each reply carries the whole current plan
   // The time a step may take, from the observation's arrival to the reply; a later reply still

@@ -140,6 +140,7 @@ absl::Status ValidateControlStart(const glean::v1::ControlStart& start, const mo
   if (start.step_iterations() != 0) o.step_iterations = start.step_iterations();
   if (start.step_candidates() != 0) o.step_candidates = start.step_candidates();
   o.window = start.window();
+  if (start.observed_weight() != 0) o.observed_weight = start.observed_weight();
   if (absl::Status s = models::CheckOnlinePlanOptions(o, limits, T, spec.codec.raw_dims());
       !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("start.", s.message()));

@@ -272,8 +272,19 @@ TEST_F(ControlTest, SameSeedAndObservationsGiveTheSameCommands) {
     EXPECT_EQ(step->loss, a.steps[t].loss) << "frame " << t;
   }
   EXPECT_TRUE((*second)->Finish().ok());
+
+  // The observed frames' weight reaches the planner: the same observation, another step.
+  settings.observed_weight = 50;
+  absl::StatusOr<std::unique_ptr<client::ControlSession>> weighted =
+      planner_->StartControl(settings);
+  ASSERT_TRUE(weighted.ok()) << weighted.status();
+  EXPECT_EQ((*weighted)->last_step().commands.values, a.steps[0].commands.values);
+  absl::StatusOr<client::ControlStep> step = (*weighted)->Observe(a.observed[0]);
+  ASSERT_TRUE(step.ok()) << step.status();
+  EXPECT_NE(step->loss, a.steps[1].loss);
+  EXPECT_TRUE((*weighted)->Finish().ok());
   ASSERT_TRUE(AllSessionsClose());
-  EXPECT_EQ(Metric("glean_control_sessions_total{outcome=\"finished\"}"), 2);
+  EXPECT_EQ(Metric("glean_control_sessions_total{outcome=\"finished\"}"), 3);
 }
 
 TEST_F(ControlTest, ASessionKeepsItsModelThroughAnUnload) {
@@ -549,6 +560,9 @@ TEST_F(ControlTest, EveryBadMessageIsRefusedNamingTheField) {
   r = start;
   r.mutable_start()->set_iterations(20001);
   cases.push_back({{r}, absl::StatusCode::kInvalidArgument, {"iterations = 20001"}});
+  r = start;
+  r.mutable_start()->set_observed_weight(-1);
+  cases.push_back({{r}, absl::StatusCode::kInvalidArgument, {"start.observed_weight = -1"}});
   r = start;
   r.mutable_start()->set_commands_ahead(30);
   cases.push_back({{r}, absl::StatusCode::kInvalidArgument, {"start.commands_ahead = 30"}});

@@ -14,6 +14,7 @@ void ToProto(const ControlSettings& s, glean::v1::ControlStart* p) {
   p->set_step_iterations(s.step_iterations);
   p->set_step_candidates(s.step_candidates);
   p->set_window(s.window);
+  p->set_observed_weight(s.observed_weight);
   p->set_commands_ahead(s.commands_ahead);
   p->set_include_plan(s.include_plan);
   p->set_step_deadline_s(absl::ToDoubleSeconds(s.step_deadline));
