@@ -73,6 +73,9 @@ ABSL_FLAG(int, step_candidates, 0,
 ABSL_FLAG(int, window, 0,
           "experiment arm --closed_loop: observed frames each step scores (0: the server's, every "
           "one)");
+ABSL_FLAG(double, observed_weight, 0,
+          "experiment arm --closed_loop: each observed frame's weight against the goal, as a "
+          "multiple of the first frame's (0: the server's)");
 ABSL_FLAG(int, step_deadline_ms, 100,
           "experiment arm --closed_loop: the time a control step may take; later is a deadline "
           "miss (0: none)");
@@ -133,6 +136,7 @@ int ExperimentArm() {
   e.step_iterations = absl::GetFlag(FLAGS_step_iterations);
   e.step_candidates = absl::GetFlag(FLAGS_step_candidates);
   e.window = absl::GetFlag(FLAGS_window);
+  e.observed_weight = absl::GetFlag(FLAGS_observed_weight);
   e.step_deadline = absl::Milliseconds(absl::GetFlag(FLAGS_step_deadline_ms));
   absl::StatusOr<glean::experiments::PerturbSpec> perturb =
       glean::experiments::ParsePerturb(absl::GetFlag(FLAGS_perturb));

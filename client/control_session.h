@@ -31,11 +31,10 @@ struct ControlSettings {
   // Every later step.
   int step_iterations = 0;
   int step_candidates = 0;
-  int window = 0;  // observed frames scored: 0 every one, else the last `window`
-  // Each observed frame's weight, a multiple of the initial frame's in the plan objective (0: 1).
-  double observed_weight = 0;
-  int commands_ahead = 1;     // frames of commands in each reply
-  bool include_plan = false;  // each reply carries the whole current plan
+  double observed_weight = 0;  // each observed frame's weight against the goal (0: the server's)
+  int window = 0;              // observed frames scored: 0 every one, else the last `window`
+  int commands_ahead = 1;      // frames of commands in each reply
+  bool include_plan = false;   // each reply carries the whole current plan
   // The time a step may take, from the observation's arrival to the reply; a later reply still
   // comes, and counts as a deadline miss. 0: no step deadline.
   absl::Duration step_deadline = absl::ZeroDuration();

@@ -107,6 +107,7 @@ client::ControlSettings SessionSettings(const ArmExperiment& ex, const client::M
   s.step_iterations = ex.step_iterations;
   s.step_candidates = ex.step_candidates;
   s.window = ex.window;
+  s.observed_weight = ex.observed_weight;
   s.commands_ahead = 1;
   // Every reply carries its plan: the first is the open run's, the last is the closed run's
   // scored plan, and the ones between are the replanned futures of the plot.

@@ -118,7 +118,8 @@ absl::Status CheckPlanSettings(const ArmExperiment& ex) {
   if (ex.closed_loop) {
     absl::StrAppend(&settings, "closed_loop\t1\nstep_iterations\t", ex.step_iterations,
                     "\nstep_candidates\t", ex.step_candidates, "\nwindow\t", ex.window,
-                    "\nstep_deadline_ms\t", absl::ToInt64Milliseconds(ex.step_deadline), "\n");
+                    "\nobserved_weight\t", ex.observed_weight, "\nstep_deadline_ms\t",
+                    absl::ToInt64Milliseconds(ex.step_deadline), "\n");
   }
   if (ex.perturb.frame > 0) {
     absl::StrAppend(&settings, "perturb\t", ex.perturb.frame, ":", ex.perturb.cm, "\n");
@@ -321,6 +322,10 @@ absl::Status CheckLoopSettings(const ArmExperiment& ex, const client::SimulatorI
     if (value < 0) {
       return absl::InvalidArgumentError(absl::StrCat(name, " = ", value, "; need >= 0"));
     }
+  }
+  if (!std::isfinite(ex.observed_weight) || ex.observed_weight < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("observed_weight = ", ex.observed_weight, "; need >= 0 (0: the server's)"));
   }
   if (ex.step_deadline < absl::ZeroDuration()) {
     return absl::InvalidArgumentError(

@@ -38,6 +38,7 @@ struct ArmExperiment {
   int step_iterations = 0;
   int step_candidates = 0;
   int window = 0;
+  double observed_weight = 0;
   absl::Duration step_deadline = absl::Milliseconds(100);  // a frame; 0: none
   // The task block moved perturb.cm cm just before frame perturb.frame is observed, in the open
   // and in the closed run (arm_perturbation.h says which way). 0: no perturbation.

@@ -360,6 +360,7 @@ void AddClosedLoopResults(const ArmExperiment& ex, const std::vector<LoopSummary
   out->set_step_iterations(ex.step_iterations);
   out->set_step_candidates(ex.step_candidates);
   out->set_window(ex.window);
+  out->set_observed_weight(ex.observed_weight);
   out->set_step_deadline_s(absl::ToDoubleSeconds(ex.step_deadline));
   out->set_perturb_frame(ex.perturb.frame);
   out->set_perturb_cm(ex.perturb.cm);

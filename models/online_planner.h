@@ -38,7 +38,7 @@ struct OnlinePlanOptions {
   int window = 0;            // observed frames scored: 0 every one, else the last `window`
   // Each observed frame's weight in the later steps, as a multiple of the initial frame's in
   // the plan objective (docs/numerics.md sec. 14).
-  double observed_weight = 1;
+  double observed_weight = 10;
 };
 
 // The options against the limits and the model's T steps and D dims, as CheckPlanOptions for
