@@ -271,8 +271,8 @@ std::string MissTable(const ArmExperiment& ex, const std::vector<ModelSummary>& 
       ++plans;
       for (const ArmRun& r : runs) {
         if (r.model == s.info->name && r.version == s.info->version &&
-            r.test == static_cast<int>(t) && r.run == 0 && r.success) {
-          ++successes;
+            r.test == static_cast<int>(t) && r.run == 0 && r.mode == "open" && r.success) {
+          ++successes;  // the kept plans are the open runs'
         }
       }
       const PlanMiss m = MissOf(*plan, tests[t]);

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# The closed-loop arm experiments of docs/experiments/arm.md ("Closed loop"): glean-server and
+# glean-sim on loopback, then `glean experiment arm --closed_loop` on data/arm_refspread for each
+# network, without and with the task block moved 3 cm at frame 8. Resumable: rerun to continue.
+#   ARM_TESTS=20 ARM_RUNS=10 (the paper's protocol; the defaults), MODELS=a,b (default: the five
+#   networks below), PERTURB=0 skips the moved-block runs, REAL_TIME=1 paces glean-sim to the
+#   wall clock (one 0.1 s frame per frame).
+# Writes build/experiment_closed_loop/<model>[_perturb]/. Needs a built tree (scripts/build.sh).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+models=${MODELS:-arm_refspread_intermediate,arm_refspread_weak,arm_refspread_strong,arm_refspread_si,arm_refspread_fm}
+run=build/experiment_closed_loop
+mkdir -p "$run"
+rm -f "$run"/server.ports "$run"/sim.ports
+sim_flags=()
+[ "${REAL_TIME:-0}" = 1 ] && sim_flags+=(--real_time)
+./build/bin/glean-server --model_repository model_repository --host 127.0.0.1 --port 0 \
+  --metrics_address 127.0.0.1:0 --port_file "$run/server.ports" 2> "$run/server.log" &
+server_pid=$!
+./build/bin/glean-sim serve --host 127.0.0.1 --port 0 --metrics_address 127.0.0.1:0 \
+  --port_file "$run/sim.ports" "${sim_flags[@]}" 2> "$run/sim.log" &
+sim_pid=$!
+trap 'kill -TERM $server_pid $sim_pid 2>/dev/null; wait $server_pid $sim_pid 2>/dev/null || true' EXIT
+for _ in $(seq 300); do
+  [ -f "$run/server.ports" ] && [ -f "$run/sim.ports" ] && break
+  sleep 0.1
+done
+[ -f "$run/server.ports" ] || { cat "$run/server.log"; exit 1; }
+[ -f "$run/sim.ports" ] || { cat "$run/sim.log"; exit 1; }
+port() { sed -n "s/^$1=//p" "$2"; }
+server=127.0.0.1:$(port grpc_port "$run/server.ports")
+sim=127.0.0.1:$(port grpc_port "$run/sim.ports")
+echo "glean-server on $server, glean-sim on $sim"
+
+IFS=, read -r -a model_list <<< "$models"
+for model in "${model_list[@]}"; do
+  variants=("")
+  [ "${PERTURB:-1}" = 1 ] && variants+=("8:3")
+  for perturb in "${variants[@]}"; do
+    out="$run/$model${perturb:+_perturb}"
+    echo
+    echo "== closed loop: $model${perturb:+, task block moved 3 cm at frame 8} -> $out"
+    ./build/bin/glean experiment arm --planner "$server" --sim "$sim" --test data/arm_refspread \
+      --max_tests "${ARM_TESTS:-20}" --runs "${ARM_RUNS:-10}" --in_flight 2 --closed_loop \
+      ${perturb:+--perturb "$perturb"} --models "$model" --out "$out" --resume
+  done
+done
