@@ -9,9 +9,10 @@
 // made before the robot moves; every later step carries on the `step_candidates` best of them
 // (by the first step's loss) with `step_iterations` iterations, which is what bounds a step's
 // time. Every model family runs the same loop (plan_loop.h):
-//   GLean: A of every step; the observed frames are scored on every dim, each with the weight of
-//     the initial frame; with a window of W frames only frames t-W+1..t are scored and A of the
-//     steps before them is frozen at what was inferred while they were in the window.
+//   GLean: A of every step; the observed frames are scored on every dim, each with the initial
+//     frame's weight times observed_weight; with a window of W frames only frames t-W+1..t are
+//     scored and A of the steps before them is frozen at what was inferred while they were in
+//     the window.
 //   SI: its initial latent's A, re-inferred from the observed frames the same way.
 //   FM: the observed frames are its inputs (the motor commands and the senses as they were), and
 //     it re-searches its motor plan for the steps after t.

@@ -86,7 +86,7 @@ class PlanLoop {
   // The result from the last Score; `iterations` is reported as done.
   PlanResult Result(int iterations, bool all_candidates) const;
   // Keeps the `keep` candidates of lowest loss in the last pass, best first, in
-  // min(keep, shards) shards on as many threads. REQUIRES: 1 <= keep <= candidates().
+  // min(keep, shards) shards on at most that many threads. REQUIRES: 1 <= keep <= candidates().
   void Narrow(int keep);
   // Every shard re-reads the family's frames (PlanShard::Retarget).
   void Retarget();
