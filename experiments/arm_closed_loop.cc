@@ -1,5 +1,6 @@
 #include "experiments/arm_closed_loop.h"
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <utility>
@@ -46,18 +47,32 @@ absl::StatusOr<std::vector<double>> NextCommand(const client::SimulatorInfo& sim
   return command;
 }
 
+// An observed frame clamped into the model's codec range, as a controller must before it hands
+// the frame to the planner (a block knocked off the table reads beyond the range); returns how
+// many values moved.
+int ClampObservation(const client::ModelInfo& m, std::vector<double>* frame) {
+  int clamped = 0;
+  for (size_t d = 0; d < frame->size() && d < m.dims.size(); ++d) {
+    const double c = std::clamp((*frame)[d], m.dims[d].min, m.dims[d].max);
+    if (c != (*frame)[d]) ++clamped, (*frame)[d] = c;
+  }
+  return clamped;
+}
+
 // t = 0..T-2: the last reply's next command goes to the episode, and the frame it yields to the
 // session.
-absl::Status DriveEpisode(const client::SimulatorInfo& sim, int timesteps,
-                          client::ControlSession* session, client::EpisodeSession* episode,
-                          LoopRecord* record) {
+absl::Status DriveEpisode(const client::SimulatorInfo& sim, const client::ModelInfo& m,
+                          int timesteps, client::ControlSession* session,
+                          client::EpisodeSession* episode, LoopRecord* record) {
   for (int t = 0; t + 1 < timesteps; ++t) {
     ASSIGN_OR_RETURN(const std::vector<double> command,
                      NextCommand(sim, session->last_step(), record));
     ASSIGN_OR_RETURN(const client::ObservedFrame frame, episode->Step(command));
     record->observed.insert(record->observed.end(), frame.values.begin(), frame.values.end());
+    std::vector<double> observation = frame.values;
+    record->clamped_values += ClampObservation(m, &observation);
     const absl::Time sent = absl::Now();
-    ASSIGN_OR_RETURN(const client::ControlStep reply, session->Observe(frame.values));
+    ASSIGN_OR_RETURN(const client::ControlStep reply, session->Observe(observation));
     record->round_trip_s.push_back(absl::ToDoubleSeconds(absl::Now() - sent));
     record->step_s.push_back(reply.step_time_s);
     if (reply.deadline_missed) ++record->deadline_misses;
@@ -161,7 +176,8 @@ absl::StatusOr<ArmRun> ClosedRun(const ArmExperiment& ex, const ArmDaemons& daem
   LoopRecord record;
   record.observed = frame_zero;
   record.plans.push_back(first->plan);
-  RETURN_IF_ERROR(DriveEpisode(daemons.sim_info, timesteps, session.get(), episode.get(), &record));
+  RETURN_IF_ERROR(
+      DriveEpisode(daemons.sim_info, m, timesteps, session.get(), episode.get(), &record));
   ASSIGN_OR_RETURN(const client::EpisodeReport report, episode->Finish());
   const client::ControlStep last = session->last_step();
   RETURN_IF_ERROR(session->Finish());

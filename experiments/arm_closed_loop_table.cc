@@ -127,8 +127,10 @@ std::string ClosedLoopTableMd(const std::vector<LoopSummary>& summaries) {
       "observed); the executed ones score the frames the simulator recorded. Step: the "
       "server's time from an observation's arrival to its reply; round trip: the client's "
       "(the median of the runs' medians; p99: the highest of the runs' p99s). Late frames: "
-      "commands that reached a --real_time glean-sim after their frame's time. Closed-loop "
-      "plans: [closed_loop.svg](closed_loop.svg).\n");
+      "commands that reached a --real_time glean-sim after their frame's time. Values clamped: "
+      "commands clamped into the joint limits and, in the closed loop, observed values clamped "
+      "into the model's codec range before they reach the planner (a block knocked off the "
+      "table). Closed-loop plans: [closed_loop.svg](closed_loop.svg).\n");
   return md;
 }
 
