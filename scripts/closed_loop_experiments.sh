@@ -4,12 +4,12 @@
 # network, without and with the task block moved 3 cm at frame 8. Resumable: rerun to continue.
 #   ARM_TESTS=20 ARM_RUNS=10 (the paper's protocol; the defaults), MODELS=a,b (default: the five
 #   networks below), PERTURB=0 skips the moved-block runs, REAL_TIME=1 paces glean-sim to the
-#   wall clock (one 0.1 s frame per frame).
+#   wall clock (one 0.1 s frame per frame), OUT=DIR writes elsewhere.
 # Writes build/experiment_closed_loop/<model>[_perturb]/. Needs a built tree (scripts/build.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 models=${MODELS:-arm_refspread_intermediate,arm_refspread_weak,arm_refspread_strong,arm_refspread_si,arm_refspread_fm}
-run=build/experiment_closed_loop
+run=${OUT:-build/experiment_closed_loop}
 mkdir -p "$run"
 rm -f "$run"/server.ports "$run"/sim.ports
 sim_flags=()
