@@ -10,27 +10,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 models=${MODELS:-arm_refspread_intermediate,arm_refspread_weak,arm_refspread_strong,arm_refspread_si,arm_refspread_fm}
 run=${OUT:-build/experiment_closed_loop}
-mkdir -p "$run"
-rm -f "$run"/server.ports "$run"/sim.ports
 sim_flags=()
 [ "${REAL_TIME:-0}" = 1 ] && sim_flags+=(--real_time)
-./build/bin/glean-server --model_repository model_repository --host 127.0.0.1 --port 0 \
-  --metrics_address 127.0.0.1:0 --port_file "$run/server.ports" 2> "$run/server.log" &
-server_pid=$!
-./build/bin/glean-sim serve --host 127.0.0.1 --port 0 --metrics_address 127.0.0.1:0 \
-  --port_file "$run/sim.ports" "${sim_flags[@]}" 2> "$run/sim.log" &
-sim_pid=$!
-trap 'kill -TERM $server_pid $sim_pid 2>/dev/null; wait $server_pid $sim_pid 2>/dev/null || true' EXIT
-for _ in $(seq 300); do
-  [ -f "$run/server.ports" ] && [ -f "$run/sim.ports" ] && break
-  sleep 0.1
-done
-[ -f "$run/server.ports" ] || { cat "$run/server.log"; exit 1; }
-[ -f "$run/sim.ports" ] || { cat "$run/sim.log"; exit 1; }
-port() { sed -n "s/^$1=//p" "$2"; }
-server=127.0.0.1:$(port grpc_port "$run/server.ports")
-sim=127.0.0.1:$(port grpc_port "$run/sim.ports")
-echo "glean-server on $server, glean-sim on $sim"
+source scripts/start_daemons.sh
 
 IFS=, read -r -a model_list <<< "$models"
 for model in "${model_list[@]}"; do

@@ -22,25 +22,7 @@ models="$(latest branching_weak),$(latest branching_intermediate),$(latest branc
 
 # The daemons, on free loopback ports; stopped (SIGTERM, drained) however this script ends.
 run=build/main_job
-mkdir -p "$run"
-rm -f "$run"/server.ports "$run"/sim.ports
-./build/bin/glean-server --model_repository model_repository --host 127.0.0.1 --port 0 \
-  --metrics_address 127.0.0.1:0 --port_file "$run/server.ports" 2> "$run/server.log" &
-server_pid=$!
-./build/bin/glean-sim serve --host 127.0.0.1 --port 0 --metrics_address 127.0.0.1:0 \
-  --port_file "$run/sim.ports" 2> "$run/sim.log" &
-sim_pid=$!
-trap 'kill -TERM $server_pid $sim_pid 2>/dev/null; wait $server_pid $sim_pid 2>/dev/null || true' EXIT
-for _ in $(seq 300); do
-  [ -f "$run/server.ports" ] && [ -f "$run/sim.ports" ] && break
-  sleep 0.1
-done
-[ -f "$run/server.ports" ] || { cat "$run/server.log"; exit 1; }
-[ -f "$run/sim.ports" ] || { cat "$run/sim.log"; exit 1; }
-port() { sed -n "s/^$1=//p" "$2"; }
-server=127.0.0.1:$(port grpc_port "$run/server.ports")
-sim=127.0.0.1:$(port grpc_port "$run/sim.ports")
-echo "glean-server on $server (metrics :$(port metrics_port "$run/server.ports")), glean-sim on $sim"
+source scripts/start_daemons.sh
 
 # One experiment per dataset, each with the models trained on it: data/arm (the paper's sigma =
 # 3 cm scene spread), data/arm_refspread (the spread of the authors' published test files) and

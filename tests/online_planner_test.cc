@@ -9,25 +9,16 @@
 
 #include "gtest/gtest.h"
 #include "models/csv.h"
-#include "models/dataset.h"
-#include "models/io/model_file.h"
 #include "models/plan.h"
+#include "tests/testing/shipped_models.h"
 
 namespace glean::models {
 namespace {
 
-Model ShippedModel(const std::string& name) {
-  auto m = ReadModelFile(std::string(GLEAN_SOURCE_DIR "/model_repository/") + name + "/1/model.pb");
-  EXPECT_TRUE(m.ok()) << m.status();
-  return *std::move(m);
-}
+using testing::ShippedModel;
 
 Trajectory TestSequence(const Model& model, int index) {
-  auto data = LoadDataset(std::string(GLEAN_SOURCE_DIR "/data/branching_path/test/path_2g_test_") +
-                              std::to_string(index) + "_softmax10.csv",
-                          model.spec.codec, model.spec.timesteps);
-  EXPECT_TRUE(data.ok()) << data.status();
-  return data->raw[0];
+  return testing::BranchingTestSequence(model, index);
 }
 
 OnlinePlanOptions Quick(const Model& model) {
