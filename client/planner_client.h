@@ -15,13 +15,32 @@
 
 namespace glean::client {
 
+// TLS for a connection. With ca_file empty the connection is plaintext.
+struct TlsOptions {
+  std::string ca_file;    // PEM roots the server's certificate must chain to; set: TLS
+  std::string cert_file;  // PEM client certificate chain, for mutual TLS (with key_file)
+  std::string key_file;   // PEM private key of cert_file
+  // The name the server's certificate must carry (empty: the host of the target).
+  std::string server_name;
+};
+
 struct ConnectionOptions {
   absl::Duration deadline = absl::Minutes(10);  // per call, unless the call sets its own
-  // UNAVAILABLE (no server yet, or one shutting down) is retried with exponential backoff.
+  // Unary calls refused UNAVAILABLE (no server yet, or one shutting down) are retried by gRPC's
+  // retry policy: jittered exponential backoff, every attempt within the call's one deadline.
   int max_attempts = 5;
   absl::Duration initial_backoff = absl::Milliseconds(100);
   absl::Duration max_backoff = absl::Seconds(5);
+  // A plan stream or a control start refused UNAVAILABLE before the server accepted it is
+  // started again (same seed, same plan) only when the caller sets this.
+  bool retry_plan_streams = false;
+  TlsOptions tls;
+  std::string token;  // bearer token sent with every call (empty: none)
 };
+
+// A token file's token: its first line that is neither empty nor a '#' comment, trimmed.
+// NOT_FOUND naming the path when unreadable; INVALID_ARGUMENT when it holds no token.
+absl::StatusOr<std::string> ReadTokenFile(const std::string& path);
 
 // A T x D trajectory in raw units, row-major.
 struct Trajectory {
