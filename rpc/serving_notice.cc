@@ -1,9 +1,8 @@
 #include "rpc/serving_notice.h"
 
-#include <cstdio>
-
 #include "absl/strings/str_cat.h"
 #include "base/atomic_file.h"
+#include "base/log.h"
 
 namespace glean::rpc {
 
@@ -15,9 +14,8 @@ absl::Status WritePortFile(const std::string& path, int grpc_port, int metrics_p
 absl::Status AnnounceServing(const ServingNotice& notice) {
   const std::string metrics_host =
       notice.metrics_address.substr(0, notice.metrics_address.rfind(':'));
-  std::fprintf(stderr, "%s %s: serving %s:%d, metrics on http://%s:%d/metrics\n",
-               notice.program.c_str(), notice.version.c_str(), notice.host.c_str(),
-               notice.grpc_port, metrics_host.c_str(), notice.metrics_port);
+  LogInfo(absl::StrCat(notice.version, " serving ", notice.host, ":", notice.grpc_port,
+                       ", metrics on http://", metrics_host, ":", notice.metrics_port, "/metrics"));
   if (notice.port_file.empty()) return absl::OkStatus();
   const absl::Status written =
       WritePortFile(notice.port_file, notice.grpc_port, notice.metrics_port);

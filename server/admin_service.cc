@@ -32,6 +32,9 @@ grpc::ServerUnaryReactor* AdminService::LoadModel(grpc::CallbackServerContext* c
                                                   const glean::v1::LoadModelRequest* request,
                                                   glean::v1::LoadModelResponse* response) {
   if (absl::Status s = CheckLoopback(*context); !s.ok()) return rpc::FinishUnary(context, s);
+  if (request->name().empty()) {
+    return rpc::FinishUnary(context, absl::InvalidArgumentError("name: required"));
+  }
   ScanReport report;
   absl::StatusOr<std::vector<int64_t>> versions = repository_->Load(request->name(), &report);
   on_scan_(report);
@@ -44,6 +47,9 @@ grpc::ServerUnaryReactor* AdminService::UnloadModel(grpc::CallbackServerContext*
                                                     const glean::v1::UnloadModelRequest* request,
                                                     glean::v1::UnloadModelResponse*) {
   if (absl::Status s = CheckLoopback(*context); !s.ok()) return rpc::FinishUnary(context, s);
+  if (request->name().empty()) {
+    return rpc::FinishUnary(context, absl::InvalidArgumentError("name: required"));
+  }
   absl::Status status = repository_->Unload(request->name());
   if (status.ok()) on_scan_(ScanReport{});
   return rpc::FinishUnary(context, status);

@@ -1,5 +1,5 @@
-// What the Planner's calls share: the absl form of a call's deadline, and the per-start prefix of
-// plan and session ids.
+// What the Planner's calls share: the absl form of a call's deadline, and plan and session ids
+// that cannot be guessed.
 #ifndef GLEAN_SERVER_CALL_UTIL_H_
 #define GLEAN_SERVER_CALL_UTIL_H_
 
@@ -20,10 +20,11 @@ inline absl::Time DeadlineOf(const grpc::CallbackServerContext& context) {
   return absl::FromChrono(deadline);
 }
 
-// 8 random hex digits: ids differ between server starts.
-inline std::string RandomIdPrefix() {
+// 128 random bits as 32 hex digits, from the OS's random source: an id that a caller who has
+// seen other ids cannot guess.
+inline std::string RandomId() {
   std::random_device device;
-  return absl::StrFormat("%08x", device());
+  return absl::StrFormat("%08x%08x%08x%08x", device(), device(), device(), device());
 }
 
 }  // namespace glean::server

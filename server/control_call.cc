@@ -1,12 +1,12 @@
 #include "server/control_call.h"
 
-#include <cstdio>
 #include <utility>
 
-#include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
+#include "base/log.h"
+#include "base/quote.h"
 
 namespace glean::server {
 namespace {
@@ -88,9 +88,13 @@ void ControlCall::HandleStart(const v1::ControlStart& start, absl::Time arrived)
         kError);
     return;
   }
+  if (start.model().empty()) {
+    End(absl::InvalidArgumentError("start.model: required (the served model's name)"), kError);
+    return;
+  }
   if (env_.repository->List().count(start.model()) == 0) {
     End(absl::NotFoundError(
-            absl::StrCat("start.model = '", absl::CEscape(start.model()), "': no such model")),
+            absl::StrCat("start.model = ", Quote(start.model()), ": no such model")),
         kError);
     return;
   }
@@ -309,11 +313,11 @@ void ControlCall::End(const absl::Status& status, const char* outcome) {
   env_.metrics->ControlSessionEnded(outcome);
   std::string line = absl::StrFormat(
       "control id=%s model=%s version=%d outcome=%s status=%s frames=%d duration_s=%.3f", id_,
-      model.empty() ? "-" : model, version, outcome, absl::StatusCodeToString(status.code()),
+      model.empty() ? "-" : Quote(model), version, outcome, absl::StatusCodeToString(status.code()),
       frames, absl::ToDoubleSeconds(absl::Now() - opened_at_));
   // Caller strings in the message are escaped where it is made.
   if (!status.ok()) absl::StrAppend(&line, " error=\"", status.message(), "\"");
-  std::fprintf(stderr, "%s\n", line.c_str());
+  LogInfo(line);
   // Last: a client that has its status sees the metrics and the log line of its session.
   outbox_.Finish(status);
 }

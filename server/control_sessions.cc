@@ -15,7 +15,6 @@ ControlSessions::ControlSessions(ModelRepository* repository, ServerMetrics* met
                                  const ControlOptions& options)
     : metrics_(metrics),
       options_(options),
-      id_prefix_(RandomIdPrefix()),
       steps_(std::max(1, options.max_sessions), std::max(1, options.max_sessions)) {
   env_.repository = repository;
   env_.metrics = metrics;
@@ -43,7 +42,7 @@ ControlSessions::Open(grpc::CallbackServerContext* context) {
           absl::StrCat("the server holds --max_sessions = ", options_.max_sessions,
                        " open control sessions; retry when one has ended"));
     } else {
-      const std::string id = absl::StrCat(id_prefix_, "-c", next_id_.fetch_add(1));
+      const std::string id = RandomId();
       call =
           std::make_shared<ControlCall>(id, env_, DeadlineOf(*context), [this, id] { Closed(id); });
       calls_[id] = call;

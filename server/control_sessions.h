@@ -3,7 +3,6 @@
 #ifndef GLEAN_SERVER_CONTROL_SESSIONS_H_
 #define GLEAN_SERVER_CONTROL_SESSIONS_H_
 
-#include <atomic>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -64,8 +63,6 @@ class ControlSessions {
   ServerMetrics* const metrics_;
   const ControlOptions options_;
   ControlEnv env_;
-  const std::string id_prefix_;  // differs between server starts
-  std::atomic<uint64_t> next_id_{1};
 
   mutable absl::Mutex mu_;
   std::map<std::string, std::weak_ptr<ControlCall>> calls_ ABSL_GUARDED_BY(mu_);

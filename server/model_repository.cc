@@ -10,6 +10,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/quote.h"
 #include "models/io/model_file.h"
 
 namespace glean::server {
@@ -114,7 +115,7 @@ absl::StatusOr<std::vector<int64_t>> ModelRepository::Load(const std::string& na
   if (name.empty() || name.find('/') != std::string::npos || name == "." || name == ".." ||
       !fs::is_directory(absl::StrCat(root_, "/", name), ec)) {
     return absl::NotFoundError(
-        absl::StrCat("name: no model directory '", name, "' in the repository ", root_));
+        absl::StrCat("name: no model directory ", Quote(name), " in the repository ", root_));
   }
   {
     absl::MutexLock scan_lock(&scan_mu_);
@@ -127,7 +128,8 @@ absl::StatusOr<std::vector<int64_t>> ModelRepository::Load(const std::string& na
   const auto listed = List();
   auto it = listed.find(name);
   if (it == listed.end()) {
-    return absl::NotFoundError(absl::StrCat("name: model '", name, "' has no loadable version (",
+    return absl::NotFoundError(absl::StrCat("name: model ", Quote(name),
+                                            " has no loadable version (",
                                             absl::StrJoin(report->failed, "; "), ")"));
   }
   return it->second;
@@ -137,7 +139,7 @@ absl::Status ModelRepository::Unload(const std::string& name) {
   absl::MutexLock scan_lock(&scan_mu_);
   absl::MutexLock lock(&mu_);
   if (models_.erase(name) == 0) {
-    return absl::NotFoundError(absl::StrCat("name: model '", name, "' is not loaded"));
+    return absl::NotFoundError(absl::StrCat("name: model ", Quote(name), " is not loaded"));
   }
   unloaded_.insert(name);
   return absl::OkStatus();
@@ -147,13 +149,13 @@ absl::StatusOr<ServedModel> ModelRepository::Get(const std::string& name, int64_
   absl::MutexLock lock(&mu_);
   auto it = models_.find(name);
   if (it == models_.end() || it->second.empty()) {
-    return absl::NotFoundError(absl::StrCat("model: no model named '", name, "'"));
+    return absl::NotFoundError(absl::StrCat("model: no model named ", Quote(name)));
   }
   const auto& versions = it->second;
   auto v = version == 0 ? std::prev(versions.end()) : versions.find(version);
   if (v == versions.end()) {
     return absl::NotFoundError(
-        absl::StrCat("version: model '", name, "' has no version ", version));
+        absl::StrCat("version: model ", Quote(name), " has no version ", version));
   }
   return ServedModel{name, v->first, v->second.model};
 }

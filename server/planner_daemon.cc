@@ -1,9 +1,12 @@
 #include "server/planner_daemon.h"
 
-#include <cstdio>
+#include <filesystem>
+#include <system_error>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "base/log.h"
+#include "base/quote.h"
 #include "base/thread_pool.h"
 #include "rpc/drain.h"
 
@@ -34,8 +37,18 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
         absl::StrCat("control_idle_timeout = ", absl::FormatDuration(options.control_idle_timeout),
                      "; need > 0"));
   }
+  // A mistyped path would otherwise serve no models, and say nothing.
+  std::error_code ec;
+  if (!std::filesystem::is_directory(options.model_repository, ec)) {
+    return absl::NotFoundError(absl::StrCat("model_repository = ", Quote(options.model_repository),
+                                            ": no such directory"));
+  }
   std::unique_ptr<PlannerDaemon> d(new PlannerDaemon(options));
   d->OnScan(d->repository_.Scan());
+  if (d->repository_.loaded_models() == 0) {
+    LogWarning(absl::StrCat("the model repository ", Quote(options.model_repository),
+                            " holds no loadable model yet; serving none"));
+  }
 
   const int threads =
       options.planner_threads > 0 ? options.planner_threads : ThreadPool::HardwareThreads();
@@ -73,13 +86,9 @@ PlannerDaemon::~PlannerDaemon() {
 }
 
 void PlannerDaemon::OnScan(const ScanReport& report) {
-  for (const std::string& s : report.loaded) std::fprintf(stderr, "model loaded: %s\n", s.c_str());
-  for (const std::string& s : report.removed) {
-    std::fprintf(stderr, "model removed: %s\n", s.c_str());
-  }
-  for (const std::string& s : report.failed) {
-    std::fprintf(stderr, "model load failed: %s\n", s.c_str());
-  }
+  for (const std::string& s : report.loaded) LogInfo(absl::StrCat("model loaded: ", s));
+  for (const std::string& s : report.removed) LogInfo(absl::StrCat("model removed: ", s));
+  for (const std::string& s : report.failed) LogWarning(absl::StrCat("model load failed: ", s));
   metrics_.AddModelLoadFailures(static_cast<int>(report.failed.size()));
   metrics_.SetModelsLoaded(repository_.loaded_models());
 }
@@ -94,25 +103,25 @@ void PlannerDaemon::Shutdown() {
   absl::MutexLock lock(&shutdown_mu_);
   if (shut_down_ || server_ == nullptr) return;
   shut_down_ = true;
-  std::fprintf(stderr, "glean-server: shutting down, %d plans in flight, %d control sessions\n",
-               planner_->in_flight(), control_->open());
+  LogInfo(absl::StrCat("shutting down, ", planner_->in_flight(), " plans in flight, ",
+                       control_->open(), " control sessions"));
   rpc::DrainOptions drain;
   drain.timeout = options_.drain_timeout;
   // Sessions end after their step in flight (they do not wait for plans); plans run meanwhile.
   drain.refuse_new_work = [this] {
     planner_->BeginShutdown();
     if (!control_->Drain(options_.drain_timeout)) {
-      std::fprintf(stderr, "glean-server: drain timeout; stopped the control steps\n");
+      LogWarning("drain timeout; stopped the control steps");
     }
   };
   drain.on_timeout = [this] {
-    std::fprintf(stderr, "glean-server: drain timeout; stopping %d plans\n", planner_->in_flight());
+    LogWarning(absl::StrCat("drain timeout; stopping ", planner_->in_flight(), " plans"));
     planner_->StopAll();
     // Plans stop within one iteration.
     scheduler_->WaitIdle(absl::Seconds(30));
   };
   rpc::DrainAndStop(*server_, *scheduler_, drain);
-  std::fprintf(stderr, "glean-server: stopped\n");
+  LogInfo("stopped");
 }
 
 }  // namespace glean::server

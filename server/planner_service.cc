@@ -1,12 +1,13 @@
 #include "server/planner_service.h"
 
-#include <cstdio>
 #include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
+#include "base/log.h"
+#include "base/quote.h"
 #include "rpc/status.h"
 #include "server/call_util.h"
 
@@ -16,10 +17,10 @@ void LogPlan(const std::string& plan_id, const std::string& model, int64_t versi
              const absl::Status& status, double queue_s, double planning_s, int iterations) {
   std::string line = absl::StrFormat(
       "plan id=%s model=%s version=%d outcome=%s queue_s=%.3f duration_s=%.3f iterations=%d",
-      plan_id.empty() ? "-" : plan_id, model.empty() ? "-" : model, version,
+      plan_id.empty() ? "-" : plan_id, model.empty() ? "-" : Quote(model), version,
       rpc::OutcomeLabel(status.code()), queue_s, planning_s, iterations);
   if (!status.ok()) absl::StrAppend(&line, " error=\"", status.message(), "\"");
-  std::fprintf(stderr, "%s\n", line.c_str());
+  LogInfo(line);
 }
 
 PlannerService::PlannerService(ModelRepository* repository, WorkQueue* scheduler,
@@ -30,8 +31,7 @@ PlannerService::PlannerService(ModelRepository* repository, WorkQueue* scheduler
       control_(control),
       metrics_(metrics),
       limits_(limits),
-      threads_per_plan_(threads_per_plan),
-      id_prefix_(RandomIdPrefix()) {}
+      threads_per_plan_(threads_per_plan) {}
 
 grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext* context,
                                                      const glean::v1::ListModelsRequest*,
@@ -47,6 +47,10 @@ grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext
 grpc::ServerUnaryReactor* PlannerService::GetModel(grpc::CallbackServerContext* context,
                                                    const glean::v1::GetModelRequest* request,
                                                    glean::v1::ModelInfo* response) {
+  if (request->name().empty()) {
+    return rpc::FinishUnary(context,
+                            absl::InvalidArgumentError("name: required (the served model's name)"));
+  }
   absl::StatusOr<ServedModel> served = repository_->Get(request->name(), request->version());
   if (!served.ok()) return rpc::FinishUnary(context, served.status());
   const auto listed = repository_->List();
@@ -67,6 +71,9 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
   if (shutting_down_.load()) {
     return Reject("", absl::UnavailableError("the server is shutting down"));
   }
+  if (request->model().empty()) {
+    return Reject("", absl::InvalidArgumentError("model: required (the served model's name)"));
+  }
   absl::StatusOr<ServedModel> served = repository_->Get(request->model(), request->version());
   if (!served.ok()) return Reject("", served.status());
   PlanInputs inputs;
@@ -74,7 +81,7 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
     return Reject(served->name, s);
   }
   inputs.options.threads = threads_per_plan_;
-  const std::string id = absl::StrCat(id_prefix_, "-", next_id_.fetch_add(1));
+  const std::string id = RandomId();
   auto call = std::make_shared<PlanCall>(id, *served, std::move(inputs), DeadlineOf(*context));
   {
     absl::MutexLock lock(&mu_);
@@ -121,6 +128,11 @@ void PlannerService::Ended(const PlanCall& call, const PlanCall::Outcome& outcom
 grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext* context,
                                                      const glean::v1::CancelPlanRequest* request,
                                                      glean::v1::CancelPlanResponse*) {
+  if (request->plan_id().empty()) {
+    return rpc::FinishUnary(
+        context,
+        absl::InvalidArgumentError("plan_id: required (the id in the plan's accepted event)"));
+  }
   std::shared_ptr<PlanCall> call;
   {
     absl::MutexLock lock(&mu_);
@@ -129,8 +141,8 @@ grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext
   }
   if (!call) {
     return rpc::FinishUnary(context,
-                            absl::NotFoundError(absl::StrCat("plan_id: no queued or running plan '",
-                                                             request->plan_id(), "'")));
+                            absl::NotFoundError(absl::StrCat("plan_id: no queued or running plan ",
+                                                             Quote(request->plan_id()))));
   }
   call->RequestStop(StopReason::kCancelPlan);
   return rpc::FinishUnary(context, absl::OkStatus());

@@ -60,9 +60,7 @@ class PlannerService final : public glean::v1::Planner::CallbackService {
   ServerMetrics* const metrics_;
   const models::PlanLimits limits_;
   const int threads_per_plan_;
-  const std::string id_prefix_;  // differs between server starts
   std::atomic<bool> shutting_down_{false};
-  std::atomic<uint64_t> next_id_{1};
 
   mutable absl::Mutex mu_;
   std::map<std::string, std::weak_ptr<PlanCall>> calls_ ABSL_GUARDED_BY(mu_);

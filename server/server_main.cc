@@ -1,5 +1,4 @@
 // glean-server: holds trained models and streams GLean plans over gRPC.
-#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -7,6 +6,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/time/time.h"
+#include "base/log.h"
 #include "rpc/serving_notice.h"
 #include "rpc/stop_signals.h"
 #include "server/planner_daemon.h"
@@ -40,11 +40,12 @@ int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
       "glean-server --model_repository DIR [--port 50051] [--metrics_address 127.0.0.1:9464]");
   absl::ParseCommandLine(argc, argv);
+  glean::SetLogProgram("glean-server");
 
   // Before any thread starts, so that every thread leaves the signals to signals.Wait().
   std::unique_ptr<glean::server::PlannerDaemon> daemon;
   glean::rpc::StopSignals signals([&daemon] {
-    std::fprintf(stderr, "glean-server: SIGHUP, rescanning the repository\n");
+    glean::LogInfo("SIGHUP, rescanning the repository");
     daemon->Reload();
   });
 
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
   absl::StatusOr<std::unique_ptr<glean::server::PlannerDaemon>> started =
       glean::server::PlannerDaemon::Start(options);
   if (!started.ok()) {
-    std::fprintf(stderr, "glean-server: %s\n", std::string(started.status().message()).c_str());
+    glean::LogError(started.status().message());
     return 1;
   }
   daemon = *std::move(started);
@@ -76,11 +77,11 @@ int main(int argc, char** argv) {
       {"glean-server", GLEAN_VERSION, options.host, daemon->grpc_port(), options.metrics_address,
        daemon->metrics_port(), absl::GetFlag(FLAGS_port_file)});
   if (!announced.ok()) {
-    std::fprintf(stderr, "glean-server: %s\n", std::string(announced.message()).c_str());
+    glean::LogError(announced.message());
     return 1;
   }
   const int signal = signals.Wait();
-  std::fprintf(stderr, "glean-server: %s\n", glean::rpc::StopSignals::Name(signal));
+  glean::LogInfo(glean::rpc::StopSignals::Name(signal));
   daemon->Shutdown();
   return 0;
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "absl/strings/match.h"
+#include "absl/strings/str_split.h"
 #include "absl/synchronization/notification.h"
 #include "base/atomic_file.h"
 #include "client/planner_client.h"
@@ -389,6 +390,117 @@ TEST_F(ServerTest, EveryBadRequestIsRefusedNamingTheField) {
         << s.status.error_message() << " vs " << c.message;
     EXPECT_TRUE(s.events.empty());
   }
+}
+
+TEST_F(ServerTest, EmptyRequiredFieldsAreInvalidArgument) {
+  Start();
+  EXPECT_EQ(PlanStatus(v1::PlanRequest()), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(absl::StrContains(PlanError(v1::PlanRequest()), "model: required"));
+  grpc::ClientContext c1;
+  v1::ModelInfo info;
+  const grpc::Status get = stub_->GetModel(&c1, v1::GetModelRequest(), &info);
+  EXPECT_EQ(get.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(absl::StrContains(get.error_message(), "name: required"));
+  grpc::ClientContext c2;
+  v1::CancelPlanResponse cancelled;
+  const grpc::Status cancel = stub_->CancelPlan(&c2, v1::CancelPlanRequest(), &cancelled);
+  EXPECT_EQ(cancel.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(absl::StrContains(cancel.error_message(), "plan_id: required"));
+  grpc::ClientContext c3;
+  v1::LoadModelResponse loaded;
+  const grpc::Status load = admin_->LoadModel(&c3, v1::LoadModelRequest(), &loaded);
+  EXPECT_EQ(load.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(absl::StrContains(load.error_message(), "name: required"));
+}
+
+// A hostile model name comes back bounded and escaped: a 120,000-character name is NOT_FOUND (not
+// RESOURCE_EXHAUSTED for oversized metadata), and a name holding a newline and a NUL leaves one
+// log line, not a forged second one.
+TEST_F(ServerTest, HostileNamesGetAShortEscapedNotFoundAndOneLogLine) {
+  Start();
+  v1::PlanRequest r = Request(10, 4);
+  r.set_model(std::string(120000, 'n'));
+  const PlanStream huge = RunPlan(r);
+  EXPECT_EQ(huge.status.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_LT(huge.status.error_message().size(), 200u) << huge.status.error_message();
+  EXPECT_TRUE(absl::StrContains(huge.status.error_message(), "(120000 bytes)"));
+  grpc::ClientContext c1;
+  v1::GetModelRequest get;
+  get.set_name(std::string(120000, 'n'));
+  v1::ModelInfo info;
+  const grpc::Status got = stub_->GetModel(&c1, get, &info);
+  EXPECT_EQ(got.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_LT(got.error_message().size(), 200u);
+
+  r.set_model(std::string("evil\nplan id=forged outcome=OK\0tail", 36));
+  const PlanStream forged = RunPlan(r);
+  EXPECT_EQ(forged.status.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_TRUE(absl::StrContains(forged.status.error_message(), "evil\\nplan id=forged"));
+  const std::string log = daemon_->log();
+  EXPECT_EQ(log.find('\0'), std::string::npos);
+  int lines_with_forged = 0, lines_starting_forged = 0, lines_with_huge_name = 0;
+  for (absl::string_view line : absl::StrSplit(log, '\n')) {
+    lines_with_forged += absl::StrContains(line, "id=forged");
+    lines_starting_forged += absl::StartsWith(line, "plan id=forged");
+    lines_with_huge_name += absl::StrContains(line, std::string(1000, 'n'));
+    EXPECT_LT(line.size(), 1000u) << line.substr(0, 200);
+  }
+  EXPECT_EQ(lines_with_forged, 1) << log;
+  EXPECT_EQ(lines_starting_forged, 0);
+  EXPECT_EQ(lines_with_huge_name, 0);
+}
+
+// Log lines carry a UTC timestamp and a level.
+TEST_F(ServerTest, LogLinesHaveATimestampAndALevel) {
+  Start();
+  ASSERT_TRUE(RunPlan(Request(5, 2)).status.ok());
+  const std::string log = daemon_->log();
+  int lines = 0;
+  for (absl::string_view line : absl::StrSplit(log, '\n', absl::SkipEmpty())) {
+    ++lines;
+    ASSERT_GT(line.size(), 30u) << line;
+    EXPECT_EQ(line[4], '-');
+    EXPECT_EQ(line[10], 'T');
+    EXPECT_EQ(line.substr(23, 2), "Z ");
+    const absl::string_view rest = line.substr(25);
+    EXPECT_TRUE(absl::StartsWith(rest, "INFO glean-server: ") ||
+                absl::StartsWith(rest, "WARNING glean-server: ") ||
+                absl::StartsWith(rest, "ERROR glean-server: "))
+        << line;
+  }
+  EXPECT_GE(lines, 3);  // model loaded, serving, the plan
+}
+
+// A plan id is 128 random bits: one seen id tells nothing about the next, and a neighbour of a
+// real id cancels nothing.
+TEST_F(ServerTest, PlanIdsCannotBeGuessed) {
+  Start();
+  BackgroundPlan plan(stub_.get(), Request(20000, 60));
+  ASSERT_TRUE(plan.WaitAccepted());
+  const std::string id = plan.accepted().plan_id();
+  ASSERT_EQ(id.size(), 32u) << id;
+  EXPECT_EQ(id.find_first_not_of("0123456789abcdef"), std::string::npos) << id;
+  const PlanStream other = RunPlan(Request(5, 2));
+  ASSERT_TRUE(other.status.ok());
+  const std::string other_id = other.events.front().accepted().plan_id();
+  EXPECT_NE(other_id.substr(0, 8), id.substr(0, 8));  // no shared prefix
+  std::string neighbour = id;
+  neighbour.back() = neighbour.back() == '0' ? '1' : '0';
+  grpc::ClientContext c1;
+  v1::CancelPlanRequest cancel;
+  cancel.set_plan_id(neighbour);
+  v1::CancelPlanResponse response;
+  EXPECT_EQ(stub_->CancelPlan(&c1, cancel, &response).error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_FALSE(plan.done());
+  plan.Cancel();
+}
+
+TEST_F(ServerTest, AMissingModelRepositoryIsAnErrorNamingIt) {
+  DaemonProcess missing(kServer, {"--model_repository=" + dir_ + "/no_such_dir"}, dir_);
+  EXPECT_FALSE(missing.ok());
+  EXPECT_EQ(missing.Wait(milliseconds(10000)), 1);
+  EXPECT_TRUE(absl::StrContains(missing.log(), "model_repository"));
+  EXPECT_TRUE(absl::StrContains(missing.log(), "no such directory"));
 }
 
 TEST_F(ServerTest, ClientCancellationFreesTheWorker) {

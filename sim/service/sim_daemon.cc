@@ -1,11 +1,11 @@
 #include "sim/service/sim_daemon.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "base/log.h"
 #include "base/thread_pool.h"
 #include "rpc/drain.h"
 #include "rpc/serving_notice.h"
@@ -67,8 +67,8 @@ void SimDaemon::Shutdown() {
   service_->BeginShutdown();
   episodes_->StopAccepting();
   if (!episodes_->WaitIdle(options_.drain_timeout)) {
-    std::fprintf(stderr, "glean-sim: drain timeout; ending %d open stepped episodes\n",
-                 episodes_->running());
+    LogWarning(
+        absl::StrCat("drain timeout; ending ", episodes_->running(), " open stepped episodes"));
     service_->EndEpisodes();
     episodes_->WaitIdle(absl::Seconds(5));
   }
@@ -76,14 +76,15 @@ void SimDaemon::Shutdown() {
   drain.timeout = std::max(absl::ZeroDuration(), drain_end - absl::Now());
   drain.refuse_new_work = [this] { service_->BeginShutdown(); };
   drain.on_timeout = [this] {
-    std::fprintf(stderr, "glean-sim: drain timeout; %d episodes still queued or running\n",
-                 queue_->queued() + queue_->running());
+    LogWarning(absl::StrCat("drain timeout; ", queue_->queued() + queue_->running(),
+                            " episodes still queued or running"));
   };
   rpc::DrainAndStop(*server_, *queue_, drain);
-  std::fprintf(stderr, "glean-sim: stopped\n");
+  LogInfo("stopped");
 }
 
 absl::Status RunServe(const SimDaemonOptions& options) {
+  SetLogProgram("glean-sim");
   rpc::StopSignals signals;  // before the daemon's threads start, so they leave the signals to it
   absl::StatusOr<std::unique_ptr<SimDaemon>> daemon = SimDaemon::Start(options);
   if (!daemon.ok()) return daemon.status();
@@ -94,7 +95,7 @@ absl::Status RunServe(const SimDaemonOptions& options) {
     return announced;
   }
   const int signal = signals.Wait();
-  std::fprintf(stderr, "glean-sim: %s\n", rpc::StopSignals::Name(signal));
+  LogInfo(rpc::StopSignals::Name(signal));
   (*daemon)->Shutdown();
   return absl::OkStatus();
 }
