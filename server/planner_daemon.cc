@@ -1,5 +1,6 @@
 #include "server/planner_daemon.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <system_error>
 #include <utility>
@@ -11,6 +12,20 @@
 #include "rpc/drain.h"
 
 namespace glean::server {
+namespace {
+
+// The peer without its port ("ipv4:10.0.0.7"): one host, whichever connection it uses.
+std::string PeerHost(const std::string& peer) {
+  const size_t colon = peer.rfind(':');
+  return colon == std::string::npos ? peer : peer.substr(0, colon);
+}
+
+int MaxPlansPerCaller(const DaemonOptions& options, int planner_threads, bool tokens) {
+  if (options.max_plans_per_caller >= 0) return options.max_plans_per_caller;
+  return tokens ? std::max(1, planner_threads - 1) : 0;
+}
+
+}  // namespace
 
 PlannerDaemon::PlannerDaemon(const DaemonOptions& options)
     : options_(options), metrics_(options.version), repository_(options.model_repository) {}
@@ -27,6 +42,10 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
   if (options.planner_threads < 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("planner_threads = ", options.planner_threads, "; need >= 0"));
+  }
+  if (options.max_plans_per_caller < -1) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_plans_per_caller = ", options.max_plans_per_caller, "; need >= -1 (-1: automatic)"));
   }
   if (options.max_sessions < 1) {
     return absl::InvalidArgumentError(
@@ -58,9 +77,15 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
   control.idle_timeout = options.control_idle_timeout;
   control.limits = options.limits;
   d->control_ = std::make_unique<ControlSessions>(&d->repository_, &d->metrics_, control);
-  d->planner_ =
-      std::make_unique<PlannerService>(&d->repository_, d->scheduler_.get(), d->control_.get(),
-                                       &d->metrics_, options.limits, options.threads_per_plan);
+  PlannerServiceOptions service;
+  service.limits = options.limits;
+  service.threads_per_plan = options.threads_per_plan;
+  service.max_plans_per_caller = MaxPlansPerCaller(options, threads, /*tokens=*/false);
+  service.caller_of = [](const grpc::ServerContextBase& context) {
+    return PeerHost(context.peer());
+  };
+  d->planner_ = std::make_unique<PlannerService>(&d->repository_, d->scheduler_.get(),
+                                                 d->control_.get(), &d->metrics_, service);
   PlannerDaemon* raw = d.get();
   d->admin_ = std::make_unique<AdminService>(
       &d->repository_, [raw](const ScanReport& report) { raw->OnScan(report); });

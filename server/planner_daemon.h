@@ -37,6 +37,9 @@ struct DaemonOptions {
   int max_sessions = 8;  // Control sessions open at once
   absl::Duration control_idle_timeout = absl::Seconds(30);
   models::PlanLimits limits;
+  // Plans one caller may have queued or running; -1: with tokens, one less than the planner
+  // threads (at least 1), so no caller holds them all; without tokens, no limit. 0: no limit.
+  int max_plans_per_caller = -1;
   std::string version;
 };
 

@@ -25,13 +25,12 @@ void LogPlan(const std::string& plan_id, const std::string& model, int64_t versi
 
 PlannerService::PlannerService(ModelRepository* repository, WorkQueue* scheduler,
                                ControlSessions* control, ServerMetrics* metrics,
-                               models::PlanLimits limits, int threads_per_plan)
+                               PlannerServiceOptions options)
     : repository_(repository),
       scheduler_(scheduler),
       control_(control),
       metrics_(metrics),
-      limits_(limits),
-      threads_per_plan_(threads_per_plan) {}
+      options_(std::move(options)) {}
 
 grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext* context,
                                                      const glean::v1::ListModelsRequest*,
@@ -77,15 +76,15 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
   absl::StatusOr<ServedModel> served = repository_->Get(request->model(), request->version());
   if (!served.ok()) return Reject("", served.status());
   PlanInputs inputs;
-  if (absl::Status s = ValidatePlanRequest(*request, *served->model, limits_, &inputs); !s.ok()) {
+  if (absl::Status s = ValidatePlanRequest(*request, *served->model, options_.limits, &inputs);
+      !s.ok()) {
     return Reject(served->name, s);
   }
-  inputs.options.threads = threads_per_plan_;
+  inputs.options.threads = options_.threads_per_plan;
   const std::string id = RandomId();
   auto call = std::make_shared<PlanCall>(id, *served, std::move(inputs), DeadlineOf(*context));
-  {
-    absl::MutexLock lock(&mu_);
-    calls_[id] = call;
+  if (absl::Status s = Admit(options_.caller_of(*context), call); !s.ok()) {
+    return Reject(served->name, s);
   }
   auto* reactor = new PlanStreamReactor(call);
   absl::StatusOr<int> position = scheduler_->Submit([this, call] {
@@ -93,10 +92,7 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
               [this, &call](const PlanCall::Outcome& outcome) { Ended(*call, outcome); });
   });
   if (!position.ok()) {
-    {
-      absl::MutexLock lock(&mu_);
-      calls_.erase(id);
-    }
+    Forget(id);
     metrics_->PlanEnded(served->name, rpc::OutcomeLabel(position.status().code()));
     LogPlan(id, served->name, served->version, position.status(), 0, 0, 0);
     call->Finish(position.status());
@@ -117,12 +113,34 @@ void PlannerService::Ended(const PlanCall& call, const PlanCall::Outcome& outcom
   if (outcome.planning_s > 0) metrics_->PlanRan(model, outcome.planning_s, outcome.iterations);
   LogPlan(call.id(), model, call.model().version, outcome.status, outcome.queue_s,
           outcome.planning_s, outcome.iterations);
-  {
-    absl::MutexLock lock(&mu_);
-    calls_.erase(call.id());
-    metrics_->SetInFlight(static_cast<int>(calls_.size()));
-  }
+  Forget(call.id());
   metrics_->SetQueueLength(scheduler_->queued());
+}
+
+absl::Status PlannerService::Admit(const std::string& caller,
+                                   const std::shared_ptr<PlanCall>& call) {
+  absl::MutexLock lock(&mu_);
+  auto it = plans_of_caller_.find(caller);
+  const int plans = it == plans_of_caller_.end() ? 0 : it->second;
+  if (options_.max_plans_per_caller > 0 && plans >= options_.max_plans_per_caller) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("caller ", Quote(caller), " has ", plans,
+                     " plans queued or running, the most max_plans_per_caller (",
+                     options_.max_plans_per_caller, ") allows; wait for one to end"));
+  }
+  ++plans_of_caller_[caller];
+  calls_[call->id()] = Entry{call, caller};
+  return absl::OkStatus();
+}
+
+void PlannerService::Forget(const std::string& id) {
+  absl::MutexLock lock(&mu_);
+  auto it = calls_.find(id);
+  if (it == calls_.end()) return;
+  auto owner = plans_of_caller_.find(it->second.caller);
+  if (owner != plans_of_caller_.end() && --owner->second <= 0) plans_of_caller_.erase(owner);
+  calls_.erase(it);
+  metrics_->SetInFlight(static_cast<int>(calls_.size()));
 }
 
 grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext* context,
@@ -134,10 +152,20 @@ grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext
         absl::InvalidArgumentError("plan_id: required (the id in the plan's accepted event)"));
   }
   std::shared_ptr<PlanCall> call;
+  std::string owner;
   {
     absl::MutexLock lock(&mu_);
     auto it = calls_.find(request->plan_id());
-    if (it != calls_.end()) call = it->second.lock();
+    if (it != calls_.end()) {
+      call = it->second.call.lock();
+      owner = it->second.caller;
+    }
+  }
+  if (call && owner != options_.caller_of(*context)) {
+    return rpc::FinishUnary(context,
+                            absl::PermissionDeniedError(absl::StrCat(
+                                "plan_id: plan ", Quote(request->plan_id()),
+                                " was started by another caller; only its caller may cancel it")));
   }
   if (!call) {
     return rpc::FinishUnary(context,
@@ -157,8 +185,10 @@ void PlannerService::BeginShutdown() { shutting_down_.store(true); }
 
 void PlannerService::StopAll() {
   absl::MutexLock lock(&mu_);
-  for (auto& [id, weak] : calls_) {
-    if (std::shared_ptr<PlanCall> call = weak.lock()) call->RequestStop(StopReason::kShutdown);
+  for (auto& [id, entry] : calls_) {
+    if (std::shared_ptr<PlanCall> call = entry.call.lock()) {
+      call->RequestStop(StopReason::kShutdown);
+    }
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -20,14 +21,25 @@
 
 namespace glean::server {
 
+// Who a call is (a token's name, or the peer's address): the owner of the plans it starts.
+using CallerOf = std::function<std::string(const grpc::ServerContextBase&)>;
+
+struct PlannerServiceOptions {
+  models::PlanLimits limits;
+  int threads_per_plan = 1;  // each plan's threads; results do not depend on it
+  // The most plans one caller may have queued or running at once (0: no limit).
+  int max_plans_per_caller = 0;
+  CallerOf caller_of;
+};
+
 // The Planner service. Reactors only validate and schedule; plans run on the WorkQueue, Control
-// sessions are `control`'s. Thread-safe. Owned by the server's main; the repository, scheduler,
-// sessions and metrics must outlive it.
+// sessions are `control`'s. A plan can be cancelled only by the caller that started it.
+// Thread-safe. Owned by the server's main; the repository, scheduler, sessions and metrics must
+// outlive it.
 class PlannerService final : public glean::v1::Planner::CallbackService {
  public:
-  // Each plan runs on `threads_per_plan` threads; results do not depend on it.
   PlannerService(ModelRepository* repository, WorkQueue* scheduler, ControlSessions* control,
-                 ServerMetrics* metrics, models::PlanLimits limits, int threads_per_plan);
+                 ServerMetrics* metrics, PlannerServiceOptions options);
 
   grpc::ServerUnaryReactor* ListModels(grpc::CallbackServerContext* context,
                                        const glean::v1::ListModelsRequest* request,
@@ -53,17 +65,26 @@ class PlannerService final : public glean::v1::Planner::CallbackService {
   grpc::ServerWriteReactor<glean::v1::PlanEvent>* Reject(const std::string& model,
                                                          const absl::Status& status);
   void Ended(const PlanCall& call, const PlanCall::Outcome& outcome) ABSL_LOCKS_EXCLUDED(mu_);
+  // Records a new call of `caller`; RESOURCE_EXHAUSTED when it has its limit already.
+  absl::Status Admit(const std::string& caller, const std::shared_ptr<PlanCall>& call)
+      ABSL_LOCKS_EXCLUDED(mu_);
+  void Forget(const std::string& id) ABSL_LOCKS_EXCLUDED(mu_);
+
+  struct Entry {
+    std::weak_ptr<PlanCall> call;
+    std::string caller;
+  };
 
   ModelRepository* const repository_;
   WorkQueue* const scheduler_;
   ControlSessions* const control_;
   ServerMetrics* const metrics_;
-  const models::PlanLimits limits_;
-  const int threads_per_plan_;
+  const PlannerServiceOptions options_;
   std::atomic<bool> shutting_down_{false};
 
   mutable absl::Mutex mu_;
-  std::map<std::string, std::weak_ptr<PlanCall>> calls_ ABSL_GUARDED_BY(mu_);
+  std::map<std::string, Entry> calls_ ABSL_GUARDED_BY(mu_);
+  std::map<std::string, int> plans_of_caller_ ABSL_GUARDED_BY(mu_);
 };
 
 // One log line per ended plan request, on stderr.

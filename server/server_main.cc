@@ -26,6 +26,9 @@ ABSL_FLAG(absl::Duration, poll_interval, absl::Seconds(10),
           "how often the repository is rescanned for new and removed versions (0: never)");
 ABSL_FLAG(absl::Duration, drain_timeout, absl::Seconds(30),
           "on SIGTERM/SIGINT, how long accepted plans may still run");
+ABSL_FLAG(int, max_plans_per_caller, -1,
+          "plans one caller may have queued or running; -1: with tokens one less than the planner "
+          "threads (at least 1), without tokens no limit; 0: no limit");
 ABSL_FLAG(int, max_sessions, 8,
           "Control sessions open at once; one more is refused RESOURCE_EXHAUSTED");
 ABSL_FLAG(absl::Duration, control_idle_timeout, absl::Seconds(30),
@@ -59,6 +62,7 @@ int main(int argc, char** argv) {
   options.queue_capacity = absl::GetFlag(FLAGS_queue_capacity);
   options.poll_interval = absl::GetFlag(FLAGS_poll_interval);
   options.drain_timeout = absl::GetFlag(FLAGS_drain_timeout);
+  options.max_plans_per_caller = absl::GetFlag(FLAGS_max_plans_per_caller);
   options.max_sessions = absl::GetFlag(FLAGS_max_sessions);
   options.control_idle_timeout = absl::GetFlag(FLAGS_control_idle_timeout);
   options.limits.max_iterations = absl::GetFlag(FLAGS_max_iterations);

@@ -495,6 +495,29 @@ TEST_F(ServerTest, PlanIdsCannotBeGuessed) {
   plan.Cancel();
 }
 
+// One caller cannot take every planner thread: past its limit a plan is refused at once, naming
+// the limit, and is admitted again once one of its plans has ended.
+TEST_F(ServerTest, ACallerPastItsPlanLimitIsResourceExhausted) {
+  Start({"--planner_threads=2", "--max_plans_per_caller=1"});
+  {
+    BackgroundPlan running(stub_.get(), Request(20000, 60));
+    ASSERT_TRUE(running.WaitAccepted());
+    const PlanStream refused = RunPlan(Request(5, 2));
+    EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+    EXPECT_TRUE(absl::StrContains(refused.status.error_message(), "max_plans_per_caller (1)"))
+        << refused.status.error_message();
+    // Cancelled by the server (not the client's own TryCancel), so that the stream ends only
+    // after the server has counted the plan out.
+    grpc::ClientContext c1;
+    v1::CancelPlanRequest cancel;
+    cancel.set_plan_id(running.accepted().plan_id());
+    v1::CancelPlanResponse response;
+    ASSERT_TRUE(stub_->CancelPlan(&c1, cancel, &response).ok());
+    EXPECT_EQ(running.Wait().error_code(), grpc::StatusCode::CANCELLED);
+  }
+  EXPECT_TRUE(RunPlan(Request(5, 2)).status.ok());
+}
+
 TEST_F(ServerTest, AMissingModelRepositoryIsAnErrorNamingIt) {
   DaemonProcess missing(kServer, {"--model_repository=" + dir_ + "/no_such_dir"}, dir_);
   EXPECT_FALSE(missing.ok());
