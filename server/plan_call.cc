@@ -14,11 +14,13 @@ constexpr size_t kMaxPendingEvents = 8;
 
 }  // namespace
 
-PlanCall::PlanCall(std::string id, ServedModel model, PlanInputs inputs, absl::Time deadline)
+PlanCall::PlanCall(std::string id, ServedModel model, PlanInputs inputs, absl::Time deadline,
+                   absl::Duration max_planning)
     : id_(std::move(id)),
       model_(std::move(model)),
       inputs_(std::move(inputs)),
       deadline_(deadline),
+      max_planning_(max_planning),
       accepted_at_(absl::Now()),
       outbox_([](const glean::v1::PlanEvent& e) { return e.has_progress(); }, kMaxPendingEvents) {}
 
@@ -40,6 +42,10 @@ absl::Status PlanCall::StopStatus(int iteration) const {
       return absl::CancelledError(absl::StrCat("plan ", id_, " was cancelled by CancelPlan", when));
     case StopReason::kDeadline:
       return absl::DeadlineExceededError(absl::StrCat("the deadline passed", when));
+    case StopReason::kTimeLimit:
+      return absl::DeadlineExceededError(absl::StrCat("plan ", id_, " planned for max_plan_time (",
+                                                      absl::FormatDuration(max_planning_),
+                                                      "), the most this server allows", when));
     case StopReason::kShutdown:
       return absl::UnavailableError(
           absl::StrCat("the server is shutting down and stopped plan ", id_, when));
@@ -84,6 +90,7 @@ void PlanCall::Run(const std::function<void(double)>& started,
   };
   auto cancelled = [&] {
     if (absl::Now() >= deadline_) RequestStop(StopReason::kDeadline);
+    if (absl::Now() - start >= max_planning_) RequestStop(StopReason::kTimeLimit);
     return stop_requested();
   };
   absl::StatusOr<models::PlanResult> result =

@@ -22,14 +22,17 @@ namespace glean::server {
 class PlanStreamReactor;
 
 // Why a plan stopped early; the first reason recorded wins.
-enum class StopReason { kNone, kClientCancelled, kCancelPlan, kDeadline, kShutdown };
+enum class StopReason { kNone, kClientCancelled, kCancelPlan, kDeadline, kTimeLimit, kShutdown };
 
 // The state of one plan shared by its stream reactor (gRPC threads) and its job (a planner
 // thread): the validated request, the stop request, and the outbox of stream events.
 // Thread-safe. Owned jointly by shared_ptr.
 class PlanCall {
  public:
-  PlanCall(std::string id, ServedModel model, PlanInputs inputs, absl::Time deadline);
+  // The plan stops at `deadline` (the client's) or after planning for `max_planning`, the
+  // server's bound on what one plan may spend (InfiniteDuration: none).
+  PlanCall(std::string id, ServedModel model, PlanInputs inputs, absl::Time deadline,
+           absl::Duration max_planning = absl::InfiniteDuration());
 
   const std::string& id() const { return id_; }
   const ServedModel& model() const { return model_; }
@@ -69,6 +72,7 @@ class PlanCall {
   const ServedModel model_;
   const PlanInputs inputs_;
   const absl::Time deadline_;
+  const absl::Duration max_planning_;
   const absl::Time accepted_at_;
   absl::Notification accepted_;
   std::atomic<StopReason> stop_reason_{StopReason::kNone};

@@ -43,6 +43,10 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
     return absl::InvalidArgumentError(
         absl::StrCat("planner_threads = ", options.planner_threads, "; need >= 0"));
   }
+  if (options.max_plan_time <= absl::ZeroDuration()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_plan_time = ", absl::FormatDuration(options.max_plan_time), "; need > 0"));
+  }
   if (options.max_plans_per_caller < -1) {
     return absl::InvalidArgumentError(absl::StrCat(
         "max_plans_per_caller = ", options.max_plans_per_caller, "; need >= -1 (-1: automatic)"));
@@ -80,6 +84,7 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
   PlannerServiceOptions service;
   service.limits = options.limits;
   service.threads_per_plan = options.threads_per_plan;
+  service.max_plan_time = options.max_plan_time;
   service.max_plans_per_caller = MaxPlansPerCaller(options, threads, /*tokens=*/false);
   service.caller_of = [](const grpc::ServerContextBase& context) {
     return PeerHost(context.peer());

@@ -40,6 +40,7 @@ struct DaemonOptions {
   // Plans one caller may have queued or running; -1: with tokens, one less than the planner
   // threads (at least 1), so no caller holds them all; without tokens, no limit. 0: no limit.
   int max_plans_per_caller = -1;
+  absl::Duration max_plan_time = absl::Minutes(10);  // one plan's planning; longer is stopped
   std::string version;
 };
 

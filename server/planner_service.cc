@@ -82,7 +82,8 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
   }
   inputs.options.threads = options_.threads_per_plan;
   const std::string id = RandomId();
-  auto call = std::make_shared<PlanCall>(id, *served, std::move(inputs), DeadlineOf(*context));
+  auto call = std::make_shared<PlanCall>(id, *served, std::move(inputs), DeadlineOf(*context),
+                                         options_.max_plan_time);
   if (absl::Status s = Admit(options_.caller_of(*context), call); !s.ok()) {
     return Reject(served->name, s);
   }

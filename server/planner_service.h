@@ -11,6 +11,7 @@
 
 #include "absl/base/thread_annotations.h"
 #include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
 #include "base/work_queue.h"
 #include "glean/v1/planner.grpc.pb.h"
 #include "server/control_sessions.h"
@@ -29,6 +30,8 @@ struct PlannerServiceOptions {
   int threads_per_plan = 1;  // each plan's threads; results do not depend on it
   // The most plans one caller may have queued or running at once (0: no limit).
   int max_plans_per_caller = 0;
+  // The longest one plan may plan (its queue time aside); longer ends DEADLINE_EXCEEDED.
+  absl::Duration max_plan_time = absl::InfiniteDuration();
   CallerOf caller_of;
 };
 

@@ -29,6 +29,8 @@ ABSL_FLAG(absl::Duration, drain_timeout, absl::Seconds(30),
 ABSL_FLAG(int, max_plans_per_caller, -1,
           "plans one caller may have queued or running; -1: with tokens one less than the planner "
           "threads (at least 1), without tokens no limit; 0: no limit");
+ABSL_FLAG(absl::Duration, max_plan_time, absl::Minutes(10),
+          "the longest one plan may plan (queue time aside); longer ends DEADLINE_EXCEEDED");
 ABSL_FLAG(int, max_sessions, 8,
           "Control sessions open at once; one more is refused RESOURCE_EXHAUSTED");
 ABSL_FLAG(absl::Duration, control_idle_timeout, absl::Seconds(30),
@@ -63,6 +65,7 @@ int main(int argc, char** argv) {
   options.poll_interval = absl::GetFlag(FLAGS_poll_interval);
   options.drain_timeout = absl::GetFlag(FLAGS_drain_timeout);
   options.max_plans_per_caller = absl::GetFlag(FLAGS_max_plans_per_caller);
+  options.max_plan_time = absl::GetFlag(FLAGS_max_plan_time);
   options.max_sessions = absl::GetFlag(FLAGS_max_sessions);
   options.control_idle_timeout = absl::GetFlag(FLAGS_control_idle_timeout);
   options.limits.max_iterations = absl::GetFlag(FLAGS_max_iterations);

@@ -518,6 +518,15 @@ TEST_F(ServerTest, ACallerPastItsPlanLimitIsResourceExhausted) {
   EXPECT_TRUE(RunPlan(Request(5, 2)).status.ok());
 }
 
+// The server bounds what one plan may spend, whatever deadline its client gave.
+TEST_F(ServerTest, APlanPastMaxPlanTimeEndsDeadlineExceeded) {
+  Start({"--max_plan_time=300ms"});
+  const PlanStream s = RunPlan(Request(20000, 60), milliseconds(60000));
+  EXPECT_EQ(s.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_TRUE(absl::StrContains(s.status.error_message(), "max_plan_time (300ms)"))
+      << s.status.error_message();
+}
+
 TEST_F(ServerTest, AMissingModelRepositoryIsAnErrorNamingIt) {
   DaemonProcess missing(kServer, {"--model_repository=" + dir_ + "/no_such_dir"}, dir_);
   EXPECT_FALSE(missing.ok());
