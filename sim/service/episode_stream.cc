@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "rpc/status.h"
+#include "sim/service/episode_log.h"
 #include "sim/service/simulator_proto.h"
 
 namespace glean::sim {
@@ -43,6 +44,7 @@ void EpisodeStream::OnCancel() {
 void EpisodeStream::Reject(const absl::Status& status) {
   config_.metrics->SteppedEpisodeOpened();
   config_.metrics->SteppedEpisodeEnded(rpc::OutcomeLabel(status.code()));
+  LogEpisode("stepped", rpc::OutcomeLabel(status.code()), status, 0);
   Finish(rpc::ToGrpcStatus(status));
 }
 
@@ -193,8 +195,11 @@ absl::Status EpisodeStream::Serve() {
 
 void EpisodeStream::Run() {
   config_.metrics->SteppedEpisodeOpened();
+  const absl::Time opened = absl::Now();
   const absl::Status status = Serve();
   config_.metrics->SteppedEpisodeEnded(OutcomeOf(status, success_));
+  LogEpisode("stepped", OutcomeOf(status, success_), status,
+             absl::ToDoubleSeconds(absl::Now() - opened));
   Finish(rpc::ToGrpcStatus(status));
 }
 

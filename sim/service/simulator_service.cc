@@ -8,6 +8,7 @@
 #include "absl/time/clock.h"
 #include "rpc/status.h"
 #include "sim/sequence_generator.h"
+#include "sim/service/episode_log.h"
 #include "sim/service/episode_stream.h"
 #include "sim/service/simulator_proto.h"
 
@@ -75,6 +76,7 @@ grpc::ServerUnaryReactor* SimulatorService::ExecutePlan(
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   auto reject = [&](const absl::Status& status) {
     metrics_->EpisodeEnded(rpc::OutcomeLabel(status.code()));
+    LogEpisode("execute", rpc::OutcomeLabel(status.code()), status, 0);
     reactor->Finish(rpc::ToGrpcStatus(status));
     return reactor;
   };
@@ -98,6 +100,7 @@ grpc::ServerUnaryReactor* SimulatorService::ExecutePlan(
         const double wall_s = absl::ToDoubleSeconds(absl::Now() - start);
         if (!report.ok()) {
           metrics_->EpisodeEnded(rpc::OutcomeLabel(report.status().code()));
+          LogEpisode("execute", rpc::OutcomeLabel(report.status().code()), report.status(), wall_s);
           reactor->Finish(rpc::ToGrpcStatus(report.status()));
           return;
         }
@@ -105,6 +108,7 @@ grpc::ServerUnaryReactor* SimulatorService::ExecutePlan(
         response->set_wall_time_s(wall_s);
         metrics_->EpisodeRan(wall_s, report->simulated_time_s);
         metrics_->EpisodeEnded(report->success ? "success" : "failure");
+        LogEpisode("execute", report->success ? "success" : "failure", absl::OkStatus(), wall_s);
         metrics_->SetQueueLength(queue_->queued());
         reactor->Finish(grpc::Status::OK);
       });
