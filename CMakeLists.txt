@@ -28,6 +28,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 find_package(gRPC REQUIRED)
 find_package(prometheus-cpp REQUIRED)
+find_package(OpenSSL REQUIRED)
 
 if(GLEAN_SANITIZE)
   # Every target, ours and the tests', so that a report points into our code; UB stops the run.

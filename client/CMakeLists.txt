@@ -2,6 +2,6 @@
 # callbacks, no gRPC or protobuf types in its public headers (client/internal/ holds the rest).
 glean_library(client
   SOURCES control_session.cc episode_session.cc planner_client.cc simulator_client.cc
-          internal/planner_convert.cc internal/sim_convert.cc
+          internal/channel.cc internal/planner_convert.cc internal/sim_convert.cc
   PUBLIC absl::status absl::statusor absl::time
-  PRIVATE glean::grpc_services gRPC::grpc++ absl::strings)
+  PRIVATE glean::grpc_services gRPC::grpc++ absl::strings absl::str_format)

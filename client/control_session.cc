@@ -93,11 +93,11 @@ absl::StatusOr<std::unique_ptr<ControlSession>> Planner::StartControl(
     const ControlSettings& settings) {
   v1::ControlRequest request;
   internal::ToProto(settings, request.mutable_start());
-  return internal::WithRetry<std::unique_ptr<ControlSession>>(
+  return internal::WithStreamRetry<std::unique_ptr<ControlSession>>(
       impl_->options, [&]() -> absl::StatusOr<std::unique_ptr<ControlSession>> {
         auto impl = std::make_unique<ControlSession::Impl>();
         impl->channel = impl_->channel;
-        internal::SetDeadline(impl_->options, settings.deadline, &impl->context);
+        internal::PrepareContext(impl_->options, settings.deadline, &impl->context);
         impl->stream = impl_->stub->Control(&impl->context);
         std::unique_ptr<ControlSession> session(new ControlSession(std::move(impl)));
         absl::StatusOr<ControlStep> first = session->impl_->Exchange(request, "the start");

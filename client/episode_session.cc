@@ -85,7 +85,7 @@ absl::StatusOr<EpisodeReport> EpisodeSession::Finish() {
 absl::StatusOr<std::unique_ptr<EpisodeSession>> Simulator::StartEpisode(
     const SimScene& scene, const EpisodeSettings& settings) {
   auto impl = std::make_unique<EpisodeSession::Impl>();
-  internal::SetDeadline(impl_->options, settings.deadline, &impl->context);
+  internal::PrepareContext(impl_->options, settings.deadline, &impl->context);
   impl->stream = impl_->stub->RunEpisode(&impl->context);
   v1::EpisodeRequest request;
   v1::EpisodeStart* start = request.mutable_start();

@@ -154,9 +154,9 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
                                          const ProgressCallback& progress,
                                          const AcceptedCallback& accepted) {
   const v1::PlanRequest proto = ToProto(request);
-  return internal::WithRetry<PlanResult>(impl_->options, [&]() -> absl::StatusOr<PlanResult> {
+  return internal::WithStreamRetry<PlanResult>(impl_->options, [&]() -> absl::StatusOr<PlanResult> {
     grpc::ClientContext context;
-    internal::SetDeadline(impl_->options, request.deadline, &context);
+    internal::PrepareContext(impl_->options, request.deadline, &context);
     std::unique_ptr<grpc::ClientReader<v1::PlanEvent>> reader = impl_->stub->Plan(&context, proto);
     std::optional<PlanResult> result;
     const absl::Status status = internal::ReadStream<v1::PlanEvent>(

@@ -154,8 +154,8 @@ class Planner {
 
   absl::StatusOr<std::vector<ModelInfo>> ListModels();
   absl::StatusOr<ModelInfo> GetModel(const std::string& name, int64_t version = 0);
-  // Streams one plan. A retry after UNAVAILABLE starts the plan afresh (same seed, same plan), so
-  // `accepted` and `progress` may be called again from the start.
+  // Streams one plan. With retry_plan_streams, a retry after UNAVAILABLE starts the plan afresh
+  // (same seed, same plan), so `accepted` and `progress` may be called again from the start.
   absl::StatusOr<PlanResult> Plan(const PlanRequest& request,
                                   const ProgressCallback& progress = nullptr,
                                   const AcceptedCallback& accepted = nullptr);

@@ -84,7 +84,7 @@ absl::Status Simulator::GenerateDemonstrations(
   request.set_count(count);
   request.set_seed(seed);
   grpc::ClientContext context;
-  internal::SetDeadline(impl_->options, absl::ZeroDuration(), &context);
+  internal::PrepareContext(impl_->options, absl::ZeroDuration(), &context);
   auto reader = impl_->stub->GenerateDemonstrations(&context, request);
   return internal::ReadStream<v1::DemonstrationEvent>(
       &context, reader.get(),

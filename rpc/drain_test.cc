@@ -20,7 +20,7 @@ class DrainTest : public ::testing::Test {
  protected:
   void SetUp() override {
     absl::StatusOr<std::unique_ptr<GrpcServer>> server =
-        GrpcServer::Start({"127.0.0.1", 0}, {&service_});
+        GrpcServer::Start(GrpcServerOptions(), {&service_});
     ASSERT_TRUE(server.ok()) << server.status();
     server_ = *std::move(server);
   }

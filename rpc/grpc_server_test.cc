@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/descriptor.pb.h"
 #include "google/protobuf/message.h"
@@ -129,7 +130,7 @@ std::vector<std::string> FilesContaining(int port, const std::string& symbol) {
 TEST(GrpcServerTest, PortZeroPicksAPortThatServesTheServices) {
   FixedStatusSimulator service(absl::OkStatus());
   absl::StatusOr<std::unique_ptr<GrpcServer>> server =
-      GrpcServer::Start({"127.0.0.1", 0}, {&service});
+      GrpcServer::Start(GrpcServerOptions(), {&service});
   ASSERT_TRUE(server.ok()) << server.status();
   ASSERT_GT((*server)->port(), 0);
   auto stub = glean::v1::Simulator::NewStub(LoopbackChannel((*server)->port()));
@@ -141,7 +142,7 @@ TEST(GrpcServerTest, PortZeroPicksAPortThatServesTheServices) {
 TEST(GrpcServerTest, HealthIsServingUntilShutdownBegins) {
   FixedStatusSimulator service(absl::OkStatus());
   absl::StatusOr<std::unique_ptr<GrpcServer>> server =
-      GrpcServer::Start({"127.0.0.1", 0}, {&service});
+      GrpcServer::Start(GrpcServerOptions(), {&service});
   ASSERT_TRUE(server.ok()) << server.status();
   const int port = (*server)->port();
   EXPECT_EQ(HealthOf(port, ""), HealthResponse::SERVING);
@@ -152,10 +153,59 @@ TEST(GrpcServerTest, HealthIsServingUntilShutdownBegins) {
   (*server)->Shutdown(absl::Seconds(1));  // idempotent
 }
 
+TEST(GrpcServerTest, HealthNamesEachServiceAndDrainTurnsThemAllNotServing) {
+  FixedStatusSimulator service(absl::OkStatus());
+  GrpcServerOptions options;
+  options.health_services = {"glean.v1.Simulator"};
+  absl::StatusOr<std::unique_ptr<GrpcServer>> server = GrpcServer::Start(options, {&service});
+  ASSERT_TRUE(server.ok()) << server.status();
+  const int port = (*server)->port();
+  EXPECT_EQ(HealthOf(port, "glean.v1.Simulator"), HealthResponse::SERVING);
+  EXPECT_EQ(HealthOf(port, "glean.v1.Planner"), -static_cast<int>(grpc::StatusCode::NOT_FOUND));
+  (*server)->SetNotServing();
+  EXPECT_EQ(HealthOf(port, ""), HealthResponse::NOT_SERVING);
+  EXPECT_EQ(HealthOf(port, "glean.v1.Simulator"), HealthResponse::NOT_SERVING);
+}
+
+TEST(GrpcServerTest, ASecondServerOnATakenPortFailsSayingTheAddressIsInUse) {
+  FixedStatusSimulator service(absl::OkStatus());
+  absl::StatusOr<std::unique_ptr<GrpcServer>> first =
+      GrpcServer::Start(GrpcServerOptions(), {&service});
+  ASSERT_TRUE(first.ok()) << first.status();
+  FixedStatusSimulator other(absl::OkStatus());
+  GrpcServerOptions options;
+  options.port = (*first)->port();
+  absl::StatusOr<std::unique_ptr<GrpcServer>> second = GrpcServer::Start(options, {&other});
+  ASSERT_FALSE(second.ok());
+  EXPECT_EQ(second.status().code(), absl::StatusCode::kUnavailable);
+  EXPECT_EQ(
+      second.status().message(),
+      absl::StrCat("port: cannot listen on 127.0.0.1:", options.port, ": the address is in use"));
+}
+
+TEST(GrpcServerTest, TlsFilesItCannotUseAreNamedWithTheirFlag) {
+  FixedStatusSimulator service(absl::OkStatus());
+  GrpcServerOptions options;
+  options.tls.cert_file = ::testing::TempDir() + "/no_such_cert.pem";
+  options.tls.key_file = ::testing::TempDir() + "/no_such_key.pem";
+  absl::StatusOr<std::unique_ptr<GrpcServer>> server = GrpcServer::Start(options, {&service});
+  ASSERT_FALSE(server.ok());
+  EXPECT_EQ(server.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(server.status().message().find("--tls_cert: cannot read " + options.tls.cert_file),
+            absl::string_view::npos)
+      << server.status();
+  options.tls.cert_file.clear();
+  server = GrpcServer::Start(options, {&service});
+  ASSERT_FALSE(server.ok());
+  EXPECT_NE(server.status().message().find("--tls_cert: empty, but --tls_key"),
+            absl::string_view::npos)
+      << server.status();
+}
+
 TEST(GrpcServerTest, ReflectionListsAndDescribesTheServices) {
   FixedStatusSimulator service(absl::OkStatus());
   absl::StatusOr<std::unique_ptr<GrpcServer>> server =
-      GrpcServer::Start({"127.0.0.1", 0}, {&service});
+      GrpcServer::Start(GrpcServerOptions(), {&service});
   ASSERT_TRUE(server.ok()) << server.status();
   const std::vector<std::string> services = ListedServices((*server)->port());
   for (const char* name : {"glean.v1.Simulator", "grpc.health.v1.Health",
@@ -168,8 +218,9 @@ TEST(GrpcServerTest, ReflectionListsAndDescribesTheServices) {
 
 TEST(GrpcServerTest, AnAddressItCannotListenOnIsUnavailableAndNamed) {
   FixedStatusSimulator service(absl::OkStatus());
-  absl::StatusOr<std::unique_ptr<GrpcServer>> server =
-      GrpcServer::Start({"192.0.2.1", 0}, {&service});  // TEST-NET-1: no local interface
+  GrpcServerOptions options;
+  options.host = "192.0.2.1";  // TEST-NET-1: no local interface
+  absl::StatusOr<std::unique_ptr<GrpcServer>> server = GrpcServer::Start(options, {&service});
   ASSERT_FALSE(server.ok());
   EXPECT_EQ(server.status().code(), absl::StatusCode::kUnavailable);
   EXPECT_NE(server.status().message().find("port: cannot listen on 192.0.2.1:0"),
@@ -180,7 +231,7 @@ TEST(GrpcServerTest, AnAddressItCannotListenOnIsUnavailableAndNamed) {
 TEST(GrpcServerTest, AServiceErrorReachesTheCallerWithItsCodeAndMessage) {
   FixedStatusSimulator service(absl::ResourceExhaustedError("queue_capacity: 4 requests wait"));
   absl::StatusOr<std::unique_ptr<GrpcServer>> server =
-      GrpcServer::Start({"127.0.0.1", 0}, {&service});
+      GrpcServer::Start(GrpcServerOptions(), {&service});
   ASSERT_TRUE(server.ok()) << server.status();
   auto stub = glean::v1::Simulator::NewStub(LoopbackChannel((*server)->port()));
   grpc::ClientContext context;

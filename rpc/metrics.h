@@ -39,10 +39,12 @@ void AddBuildInfo(prometheus::Registry& registry, const std::string& name, const
 // it serves; thread-safe (civetweb serves on its own threads, the registry is thread-safe).
 class MetricsEndpoint {
  public:
-  // `address` is "host:port"; port 0 picks a free port. UNAVAILABLE naming the address when it
-  // cannot bind.
+  // `address` is "host:port"; port 0 picks a free port. With `auth_file` set (a file whose first
+  // line is "user:password") /metrics asks for HTTP basic auth. UNAVAILABLE naming the address
+  // when it cannot bind; INVALID_ARGUMENT naming --metrics_auth_file when the file will not do.
   static absl::StatusOr<std::unique_ptr<MetricsEndpoint>> Start(
-      const std::string& address, std::shared_ptr<prometheus::Registry> registry);
+      const std::string& address, std::shared_ptr<prometheus::Registry> registry,
+      const std::string& auth_file = "");
 
   // The port it listens on (the chosen one when asked for port 0).
   int port() const { return port_; }

@@ -2,36 +2,20 @@
 
 #include <utility>
 
-#include "absl/strings/match.h"
-#include "absl/strings/str_cat.h"
 #include "rpc/status.h"
 
 namespace glean::server {
-namespace {
-
-// Admin calls change what every client sees, so they are refused from other hosts.
-absl::Status CheckLoopback(const grpc::CallbackServerContext& context) {
-  const std::string peer = context.peer();
-  if (IsLoopbackPeer(peer)) return absl::OkStatus();
-  return absl::PermissionDeniedError(
-      absl::StrCat("admin calls are allowed from loopback only; the caller is ", peer));
-}
-
-}  // namespace
-
-bool IsLoopbackPeer(const std::string& peer) {
-  return absl::StartsWith(peer, "ipv4:127.") || absl::StartsWith(peer, "ipv6:[::1]") ||
-         absl::StartsWith(peer, "ipv6:[::ffff:127.") || absl::StartsWith(peer, "unix:");
-}
 
 AdminService::AdminService(ModelRepository* repository,
-                           std::function<void(const ScanReport&)> on_scan)
-    : repository_(repository), on_scan_(std::move(on_scan)) {}
+                           std::function<void(const ScanReport&)> on_scan,
+                           const rpc::TokenAuth* auth)
+    : repository_(repository), on_scan_(std::move(on_scan)), auth_(auth) {}
 
 grpc::ServerUnaryReactor* AdminService::LoadModel(grpc::CallbackServerContext* context,
                                                   const glean::v1::LoadModelRequest* request,
                                                   glean::v1::LoadModelResponse* response) {
-  if (absl::Status s = CheckLoopback(*context); !s.ok()) return rpc::FinishUnary(context, s);
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kAdmin); !s.ok())
+    return rpc::FinishUnary(context, s);
   ScanReport report;
   absl::StatusOr<std::vector<int64_t>> versions = repository_->Load(request->name(), &report);
   on_scan_(report);
@@ -43,7 +27,8 @@ grpc::ServerUnaryReactor* AdminService::LoadModel(grpc::CallbackServerContext* c
 grpc::ServerUnaryReactor* AdminService::UnloadModel(grpc::CallbackServerContext* context,
                                                     const glean::v1::UnloadModelRequest* request,
                                                     glean::v1::UnloadModelResponse*) {
-  if (absl::Status s = CheckLoopback(*context); !s.ok()) return rpc::FinishUnary(context, s);
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kAdmin); !s.ok())
+    return rpc::FinishUnary(context, s);
   absl::Status status = repository_->Unload(request->name());
   if (status.ok()) on_scan_(ScanReport{});
   return rpc::FinishUnary(context, status);
@@ -52,7 +37,8 @@ grpc::ServerUnaryReactor* AdminService::UnloadModel(grpc::CallbackServerContext*
 grpc::ServerUnaryReactor* AdminService::ReloadModels(grpc::CallbackServerContext* context,
                                                      const glean::v1::ReloadModelsRequest*,
                                                      glean::v1::ReloadModelsResponse* response) {
-  if (absl::Status s = CheckLoopback(*context); !s.ok()) return rpc::FinishUnary(context, s);
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kAdmin); !s.ok())
+    return rpc::FinishUnary(context, s);
   const ScanReport report = repository_->Scan();
   on_scan_(report);
   for (const std::string& s : report.loaded) response->add_loaded(s);

@@ -1,4 +1,5 @@
-// glean.v1.PlannerAdmin: load, unload and rescan models, for callers on loopback only.
+// glean.v1.PlannerAdmin: load, unload and rescan models, for admin callers (rpc/auth.h: an admin
+// token, or loopback).
 #ifndef GLEAN_SERVER_ADMIN_SERVICE_H_
 #define GLEAN_SERVER_ADMIN_SERVICE_H_
 
@@ -6,20 +7,18 @@
 #include <string>
 
 #include "glean/v1/planner.grpc.pb.h"
+#include "rpc/auth.h"
 #include "server/model_repository.h"
 
 namespace glean::server {
 
-// True for a gRPC peer string of a loopback or Unix-socket caller ("ipv4:127.0.0.1:5000",
-// "ipv6:[::1]:5000", "unix:/path").
-bool IsLoopbackPeer(const std::string& peer);
-
-// The admin service. Every change goes through the repository; `on_scan` is told of each scan
-// (for the metrics and the log). Thread-safe. Owned by the server's main; the repository must
-// outlive it.
+// The admin service. Every call needs Scope::kAdmin; every change goes through the repository;
+// `on_scan` is told of each scan (for the metrics and the log). Thread-safe. Owned by the
+// server's main; the repository and auth must outlive it.
 class AdminService final : public glean::v1::PlannerAdmin::CallbackService {
  public:
-  AdminService(ModelRepository* repository, std::function<void(const ScanReport&)> on_scan);
+  AdminService(ModelRepository* repository, std::function<void(const ScanReport&)> on_scan,
+               const rpc::TokenAuth* auth);
 
   grpc::ServerUnaryReactor* LoadModel(grpc::CallbackServerContext* context,
                                       const glean::v1::LoadModelRequest* request,
@@ -34,6 +33,7 @@ class AdminService final : public glean::v1::PlannerAdmin::CallbackService {
  private:
   ModelRepository* const repository_;
   const std::function<void(const ScanReport&)> on_scan_;
+  const rpc::TokenAuth* const auth_;
 };
 
 }  // namespace glean::server

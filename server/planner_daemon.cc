@@ -34,7 +34,14 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
         absl::StrCat("control_idle_timeout = ", absl::FormatDuration(options.control_idle_timeout),
                      "; need > 0"));
   }
+  if (absl::Status s = rpc::CheckExposure(options.host, options.metrics_address, options.security);
+      !s.ok()) {
+    return s;
+  }
+  absl::StatusOr<rpc::TokenAuth> auth = rpc::TokenAuth::Load(options.security.tokens);
+  if (!auth.ok()) return auth.status();
   std::unique_ptr<PlannerDaemon> d(new PlannerDaemon(options));
+  d->auth_ = *std::move(auth);
   d->OnScan(d->repository_.Scan());
 
   const int threads =
@@ -45,19 +52,26 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
   control.idle_timeout = options.control_idle_timeout;
   control.limits = options.limits;
   d->control_ = std::make_unique<ControlSessions>(&d->repository_, &d->metrics_, control);
-  d->planner_ =
-      std::make_unique<PlannerService>(&d->repository_, d->scheduler_.get(), d->control_.get(),
-                                       &d->metrics_, options.limits, options.threads_per_plan);
+  d->planner_ = std::make_unique<PlannerService>(&d->repository_, d->scheduler_.get(),
+                                                 d->control_.get(), &d->metrics_, options.limits,
+                                                 options.threads_per_plan, &d->auth_);
   PlannerDaemon* raw = d.get();
   d->admin_ = std::make_unique<AdminService>(
-      &d->repository_, [raw](const ScanReport& report) { raw->OnScan(report); });
+      &d->repository_, [raw](const ScanReport& report) { raw->OnScan(report); }, &d->auth_);
 
   absl::StatusOr<std::unique_ptr<rpc::MetricsEndpoint>> metrics_endpoint =
-      rpc::MetricsEndpoint::Start(options.metrics_address, d->metrics_.shared_registry());
+      rpc::MetricsEndpoint::Start(options.metrics_address, d->metrics_.shared_registry(),
+                                  options.security.metrics_auth_file);
   if (!metrics_endpoint.ok()) return metrics_endpoint.status();
   d->metrics_endpoint_ = *std::move(metrics_endpoint);
+  rpc::GrpcServerOptions grpc_options;
+  grpc_options.host = options.host;
+  grpc_options.port = options.port;
+  grpc_options.tls = options.security.tls;
+  grpc_options.health_services = {glean::v1::Planner::service_full_name(),
+                                  glean::v1::PlannerAdmin::service_full_name()};
   absl::StatusOr<std::unique_ptr<rpc::GrpcServer>> server =
-      rpc::GrpcServer::Start({options.host, options.port}, {d->planner_.get(), d->admin_.get()});
+      rpc::GrpcServer::Start(grpc_options, {d->planner_.get(), d->admin_.get()});
   if (!server.ok()) return server.status();
   d->server_ = *std::move(server);
   if (options.poll_interval > absl::ZeroDuration()) {

@@ -13,6 +13,8 @@
 #include "absl/synchronization/notification.h"
 #include "absl/time/time.h"
 #include "base/work_queue.h"
+#include "rpc/auth.h"
+#include "rpc/daemon_security.h"
 #include "rpc/grpc_server.h"
 #include "rpc/metrics.h"
 #include "server/admin_service.h"
@@ -26,7 +28,7 @@ namespace glean::server {
 
 struct DaemonOptions {
   std::string model_repository;
-  std::string host = "0.0.0.0";
+  std::string host = "127.0.0.1";
   int port = 50051;                                // 0: any free port
   std::string metrics_address = "127.0.0.1:9464";  // port 0: any free port
   int planner_threads = 0;                         // plans at once; 0: the hardware threads
@@ -37,6 +39,7 @@ struct DaemonOptions {
   int max_sessions = 8;  // Control sessions open at once
   absl::Duration control_idle_timeout = absl::Seconds(30);
   models::PlanLimits limits;
+  rpc::DaemonSecurity security;  // beyond loopback: TLS and tokens, or insecure
   std::string version;
 };
 
@@ -63,6 +66,7 @@ class PlannerDaemon {
   void PollLoop();
 
   const DaemonOptions options_;
+  rpc::TokenAuth auth_;
   ServerMetrics metrics_;
   ModelRepository repository_;
   std::unique_ptr<WorkQueue> scheduler_;

@@ -24,18 +24,23 @@ void LogPlan(const std::string& plan_id, const std::string& model, int64_t versi
 
 PlannerService::PlannerService(ModelRepository* repository, WorkQueue* scheduler,
                                ControlSessions* control, ServerMetrics* metrics,
-                               models::PlanLimits limits, int threads_per_plan)
+                               models::PlanLimits limits, int threads_per_plan,
+                               const rpc::TokenAuth* auth)
     : repository_(repository),
       scheduler_(scheduler),
       control_(control),
       metrics_(metrics),
       limits_(limits),
       threads_per_plan_(threads_per_plan),
+      auth_(auth),
       id_prefix_(RandomIdPrefix()) {}
 
 grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext* context,
                                                      const glean::v1::ListModelsRequest*,
                                                      glean::v1::ListModelsResponse* response) {
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+    return rpc::FinishUnary(context, s);
+  }
   for (const auto& [name, versions] : repository_->List()) {
     absl::StatusOr<ServedModel> served = repository_->Get(name, 0);
     if (!served.ok()) continue;  // unloaded between the two calls
@@ -47,6 +52,9 @@ grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext
 grpc::ServerUnaryReactor* PlannerService::GetModel(grpc::CallbackServerContext* context,
                                                    const glean::v1::GetModelRequest* request,
                                                    glean::v1::ModelInfo* response) {
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+    return rpc::FinishUnary(context, s);
+  }
   absl::StatusOr<ServedModel> served = repository_->Get(request->name(), request->version());
   if (!served.ok()) return rpc::FinishUnary(context, served.status());
   const auto listed = repository_->List();
@@ -64,6 +72,7 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Reject(const std
 
 grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
     grpc::CallbackServerContext* context, const glean::v1::PlanRequest* request) {
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) return Reject("", s);
   if (shutting_down_.load()) {
     return Reject("", absl::UnavailableError("the server is shutting down"));
   }
@@ -121,6 +130,9 @@ void PlannerService::Ended(const PlanCall& call, const PlanCall::Outcome& outcom
 grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext* context,
                                                      const glean::v1::CancelPlanRequest* request,
                                                      glean::v1::CancelPlanResponse*) {
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+    return rpc::FinishUnary(context, s);
+  }
   std::shared_ptr<PlanCall> call;
   {
     absl::MutexLock lock(&mu_);
@@ -138,6 +150,9 @@ grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext
 
 grpc::ServerBidiReactor<glean::v1::ControlRequest, glean::v1::ControlResponse>*
 PlannerService::Control(grpc::CallbackServerContext* context) {
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+    return ControlReactor::Rejected(rpc::ToGrpcStatus(s));
+  }
   return control_->Open(context);
 }
 

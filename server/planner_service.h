@@ -12,6 +12,7 @@
 #include "absl/synchronization/mutex.h"
 #include "base/work_queue.h"
 #include "glean/v1/planner.grpc.pb.h"
+#include "rpc/auth.h"
 #include "server/control_sessions.h"
 #include "server/model_repository.h"
 #include "server/plan_call.h"
@@ -20,14 +21,15 @@
 
 namespace glean::server {
 
-// The Planner service. Reactors only validate and schedule; plans run on the WorkQueue, Control
-// sessions are `control`'s. Thread-safe. Owned by the server's main; the repository, scheduler,
-// sessions and metrics must outlive it.
+// The Planner service. Reactors only check the caller's token, validate and schedule; plans run
+// on the WorkQueue, Control sessions are `control`'s. Thread-safe. Owned by the server's main;
+// the repository, scheduler, sessions, metrics and auth must outlive it.
 class PlannerService final : public glean::v1::Planner::CallbackService {
  public:
   // Each plan runs on `threads_per_plan` threads; results do not depend on it.
   PlannerService(ModelRepository* repository, WorkQueue* scheduler, ControlSessions* control,
-                 ServerMetrics* metrics, models::PlanLimits limits, int threads_per_plan);
+                 ServerMetrics* metrics, models::PlanLimits limits, int threads_per_plan,
+                 const rpc::TokenAuth* auth);
 
   grpc::ServerUnaryReactor* ListModels(grpc::CallbackServerContext* context,
                                        const glean::v1::ListModelsRequest* request,
@@ -60,6 +62,7 @@ class PlannerService final : public glean::v1::Planner::CallbackService {
   ServerMetrics* const metrics_;
   const models::PlanLimits limits_;
   const int threads_per_plan_;
+  const rpc::TokenAuth* const auth_;
   const std::string id_prefix_;  // differs between server starts
   std::atomic<bool> shutting_down_{false};
   std::atomic<uint64_t> next_id_{1};

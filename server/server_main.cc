@@ -7,13 +7,15 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/time/time.h"
+#include "rpc/daemon_security.h"
 #include "rpc/serving_notice.h"
 #include "rpc/stop_signals.h"
 #include "server/planner_daemon.h"
 
 ABSL_FLAG(std::string, model_repository, "model_repository",
           "directory of <model>/<version>/model.pb");
-ABSL_FLAG(std::string, host, "0.0.0.0", "address the gRPC services listen on");
+ABSL_FLAG(std::string, host, "127.0.0.1",
+          "address the gRPC services listen on; beyond loopback it needs TLS and tokens");
 ABSL_FLAG(int, port, 50051, "gRPC port (0: any free port)");
 ABSL_FLAG(std::string, metrics_address, "127.0.0.1:9464",
           "host:port of the Prometheus /metrics endpoint (port 0: any free port)");
@@ -33,6 +35,9 @@ ABSL_FLAG(absl::Duration, control_idle_timeout, absl::Seconds(30),
 ABSL_FLAG(int, max_iterations, 20000, "the most optimiser iterations a request may ask for");
 ABSL_FLAG(int, max_candidates, 1024, "the most candidate plans a request may ask for");
 ABSL_FLAG(double, max_rate, 1.0, "the highest plan adaptation rate a request may ask for");
+ABSL_FLAG(std::string, admin_token_file, "",
+          "file of admin bearer tokens (as --auth_token_file) for glean.v1.PlannerAdmin; without "
+          "it admin calls need a loopback caller");
 ABSL_FLAG(std::string, port_file, "",
           "once serving, write 'grpc_port=N' and 'metrics_port=N' lines to this file");
 
@@ -63,6 +68,8 @@ int main(int argc, char** argv) {
   options.limits.max_iterations = absl::GetFlag(FLAGS_max_iterations);
   options.limits.max_candidates = absl::GetFlag(FLAGS_max_candidates);
   options.limits.max_rate = absl::GetFlag(FLAGS_max_rate);
+  options.security = glean::rpc::DaemonSecurityFromFlags();
+  options.security.tokens.admin_token_file = absl::GetFlag(FLAGS_admin_token_file);
   options.version = GLEAN_VERSION;
 
   absl::StatusOr<std::unique_ptr<glean::server::PlannerDaemon>> started =

@@ -11,6 +11,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
+#include "rpc/daemon_security.h"
 #include "sim/generate_command.h"
 #include "sim/render_command.h"
 #include "sim/replay_command.h"
@@ -36,7 +37,8 @@ ABSL_FLAG(bool, through_codec, false,
           "replay: pass each plan through the arm codec (encode, decode by expectation) first");
 ABSL_FLAG(double, frame_duration_s, 0.1,
           "generate, replay, render, serve: seconds per plan frame (serve: the default)");
-ABSL_FLAG(std::string, host, "0.0.0.0", "serve: address the gRPC service listens on");
+ABSL_FLAG(std::string, host, "127.0.0.1",
+          "serve: address the gRPC service listens on; beyond loopback it needs TLS and tokens");
 ABSL_FLAG(int, port, 50052, "serve: gRPC port (0: any free port)");
 ABSL_FLAG(std::string, metrics_address, "127.0.0.1:9465",
           "serve: host:port of the Prometheus /metrics endpoint (port 0: any free port)");
@@ -120,6 +122,7 @@ const std::vector<Subcommand>& Commands() {
          o.service.episode_idle_timeout = absl::GetFlag(FLAGS_episode_idle_timeout);
          o.service.real_time = absl::GetFlag(FLAGS_real_time);
          o.service.demo.episode = EpisodeFromFlags();
+         o.security = glean::rpc::DaemonSecurityFromFlags();
          o.version = GLEAN_VERSION;
          return glean::sim::RunServe(o);
        }},

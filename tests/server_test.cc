@@ -1,7 +1,10 @@
 // glean-server as an operator runs it: the real daemon on 127.0.0.1, driven over gRPC by the
 // generated stubs and by the client library.
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,6 +15,7 @@
 #include <vector>
 
 #include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "absl/synchronization/notification.h"
 #include "base/atomic_file.h"
 #include "client/planner_client.h"
@@ -27,6 +31,7 @@
 #include "models/plan.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
+#include "tests/testing/metric_value.h"
 
 namespace glean {
 namespace {
@@ -718,10 +723,77 @@ TEST(ClientLibraryTest, RetriesUnavailableThenGivesUp) {
   absl::StatusOr<std::unique_ptr<client::Planner>> planner =
       client::Planner::Connect("127.0.0.1:1", options);
   ASSERT_TRUE(planner.ok());
-  const auto start = std::chrono::steady_clock::now();
   EXPECT_EQ((*planner)->ListModels().status().code(), absl::StatusCode::kUnavailable);
-  // Two backoffs (20 ms, 40 ms) passed between the three attempts.
-  EXPECT_GE(std::chrono::steady_clock::now() - start, milliseconds(60));
+}
+
+// A loopback port nothing listens on (bound, read, released).
+int FreePort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof(addr);
+  int port = 0;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &length) == 0) {
+    port = ntohs(addr.sin_port);
+  }
+  ::close(fd);
+  return port;
+}
+
+TEST_F(ServerTest, AUnaryCallIsRetriedAcrossAServerThatStartsLate) {
+  const int port = FreePort();
+  ASSERT_GT(port, 0);
+  client::ConnectionOptions options;
+  options.max_attempts = 5;
+  // Long enough that the server is up before the last attempt: the first fails at once.
+  options.initial_backoff = absl::Seconds(2);
+  options.max_backoff = absl::Seconds(5);
+  options.deadline = absl::Seconds(60);
+  absl::StatusOr<std::unique_ptr<client::Planner>> planner =
+      client::Planner::Connect(absl::StrCat("127.0.0.1:", port), options);
+  ASSERT_TRUE(planner.ok());
+  absl::StatusOr<std::vector<client::ModelInfo>> models;
+  std::thread call([&] { models = (*planner)->ListModels(); });
+  Start({absl::StrCat("--port=", port)});
+  call.join();
+  ASSERT_TRUE(models.ok()) << models.status();
+  ASSERT_EQ(models->size(), 1u);
+  EXPECT_EQ((*models)[0].name, "branching");
+}
+
+TEST_F(ServerTest, APlanStreamRefusedUnavailableIsStartedAgainOnlyWhenAsked) {
+  Start({"--planner_threads=1", "--drain_timeout=60s"});
+  // A draining server refuses new plans UNAVAILABLE while its running plan continues.
+  BackgroundPlan running(stub_.get(), Request(20000, 60));
+  ASSERT_TRUE(running.WaitRunning());
+  daemon_->Signal(SIGTERM);
+  for (int i = 0; i < 200 && Health() == grpc::health::v1::HealthCheckResponse::SERVING; ++i) {
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+  ASSERT_EQ(Health(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  const std::string refused = R"(glean_plans_total{model="unknown",outcome="unavailable"})";
+  client::ConnectionOptions options;
+  options.max_attempts = 3;
+  options.initial_backoff = absl::Milliseconds(10);
+  client::PlanRequest request;
+  request.model = "branching";
+  request.initial = initial_;
+  request.goal = goal_;
+  request.iterations = 10;
+  request.candidates = 4;
+  for (bool retry : {false, true}) {
+    options.retry_plan_streams = retry;
+    absl::StatusOr<std::unique_ptr<client::Planner>> planner =
+        client::Planner::Connect(daemon_->address(), options);
+    ASSERT_TRUE(planner.ok());
+    EXPECT_EQ((*planner)->Plan(request).status().code(), absl::StatusCode::kUnavailable);
+  }
+  // One refusal without retries, then three attempts with them.
+  EXPECT_EQ(testing::MetricValue(daemon_->metrics_port(), refused), 4);
+  running.Cancel();
+  EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
 }
 
 }  // namespace

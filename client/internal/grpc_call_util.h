@@ -1,5 +1,5 @@
-// Internal to the client library (not a public header): the status conversion, deadline and
-// retry rules every client call shares, and the Trajectory conversion.
+// Internal to the client library (not a public header): the channel, the status conversion,
+// deadline, token and retry rules every client call shares, and the Trajectory conversion.
 #ifndef GLEAN_CLIENT_INTERNAL_GRPC_CALL_UTIL_H_
 #define GLEAN_CLIENT_INTERNAL_GRPC_CALL_UTIL_H_
 
@@ -30,19 +30,24 @@ inline absl::Status FromGrpc(const grpc::Status& status) {
   return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
 }
 
-inline void SetDeadline(const ConnectionOptions& options, absl::Duration deadline,
-                        grpc::ClientContext* context) {
+// Every call's context: its deadline (`deadline`, or the connection's when 0) and the bearer
+// token as "authorization" metadata (sent per call, so plaintext loopback channels carry it too).
+inline void PrepareContext(const ConnectionOptions& options, absl::Duration deadline,
+                           grpc::ClientContext* context) {
   const absl::Duration d = deadline > absl::ZeroDuration() ? deadline : options.deadline;
   context->set_deadline(absl::ToChronoTime(absl::Now() + d));
+  if (!options.token.empty()) context->AddMetadata("authorization", "Bearer " + options.token);
 }
 
-// Runs `attempt` until it returns something other than UNAVAILABLE, at most max_attempts times,
-// with exponential backoff between attempts.
+// Runs a stream start `attempt` once, or, with retry_plan_streams, until it returns something
+// other than UNAVAILABLE, at most max_attempts times with exponential backoff. Unary calls are
+// retried by the channel's retry policy instead (ServiceConfigJson).
 template <typename T>
-absl::StatusOr<T> WithRetry(const ConnectionOptions& options,
-                            const std::function<absl::StatusOr<T>()>& attempt) {
-  absl::Duration backoff = options.initial_backoff;
+absl::StatusOr<T> WithStreamRetry(const ConnectionOptions& options,
+                                  const std::function<absl::StatusOr<T>()>& attempt) {
   absl::StatusOr<T> result = attempt();
+  if (!options.retry_plan_streams) return result;
+  absl::Duration backoff = options.initial_backoff;
   for (int i = 1;
        i < options.max_attempts && result.status().code() == absl::StatusCode::kUnavailable; ++i) {
     std::this_thread::sleep_for(absl::ToChronoNanoseconds(backoff));
@@ -52,22 +57,19 @@ absl::StatusOr<T> WithRetry(const ConnectionOptions& options,
   return result;
 }
 
-// The channel every client uses: checked options, large messages (a plan with all candidates),
-// round robin over the addresses of a multi-address target. `field` names the address in errors.
-inline absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const std::string& target,
-                                                                  const ConnectionOptions& options,
-                                                                  const char* field) {
-  if (target.empty())
-    return absl::InvalidArgumentError(absl::StrCat(field, ": the address is empty"));
-  if (options.max_attempts < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_attempts = ", options.max_attempts, "; need >= 1"));
-  }
-  grpc::ChannelArguments args;
-  args.SetMaxReceiveMessageSize(256 << 20);
-  args.SetLoadBalancingPolicyName("round_robin");
-  return grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
-}
+// The service config of every channel: round robin, and a retry policy (max_attempts, capped at
+// gRPC's 5; the backoffs; UNAVAILABLE only) for the unary methods. No policy for 1 attempt.
+std::string ServiceConfigJson(const ConnectionOptions& options);
+
+// Plaintext credentials without tls.ca_file; else TLS, mutual with cert_file and key_file.
+// NOT_FOUND naming the field and path of a file it cannot read.
+absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> MakeCredentials(const TlsOptions& tls);
+
+// The channel every client uses (channel.cc): checked options, TLS, large messages (a plan with
+// all candidates), the service config. `field` names the address in errors.
+absl::StatusOr<std::shared_ptr<grpc::Channel>> MakeChannel(const std::string& target,
+                                                           const ConnectionOptions& options,
+                                                           const char* field);
 
 // What a client class holds for one service: its options, channel and stub. Owned by the client
 // object; thread-safe, as gRPC stubs are.
@@ -89,20 +91,18 @@ struct Connection {
     return absl::OkStatus();
   }
 
-  // One unary call with the connection's deadline, retried on UNAVAILABLE: `call` runs the RPC
-  // into a fresh response, `convert` turns the response into the result.
+  // One unary call with the connection's deadline and token (the channel retries it on
+  // UNAVAILABLE): `call` runs the RPC into `response`, `convert` turns it into the result.
   template <typename Response, typename Result>
   absl::StatusOr<Result> Unary(
       const std::function<grpc::Status(grpc::ClientContext*, Response*)>& call,
       const std::function<Result(const Response&)>& convert) const {
-    return WithRetry<Result>(options, [&]() -> absl::StatusOr<Result> {
-      grpc::ClientContext context;
-      SetDeadline(options, absl::ZeroDuration(), &context);
-      Response response;
-      grpc::Status status = call(&context, &response);
-      if (!status.ok()) return FromGrpc(status);
-      return convert(response);
-    });
+    grpc::ClientContext context;
+    PrepareContext(options, absl::ZeroDuration(), &context);
+    Response response;
+    grpc::Status status = call(&context, &response);
+    if (!status.ok()) return FromGrpc(status);
+    return convert(response);
   }
 };
 

@@ -37,20 +37,33 @@ absl::StatusOr<std::unique_ptr<SimDaemon>> SimDaemon::Start(const SimDaemonOptio
   if (absl::Status valid = ValidateEpisodeOptions(options.service.demo.episode); !valid.ok()) {
     return valid;
   }
+  if (absl::Status s = rpc::CheckExposure(options.host, options.metrics_address, options.security);
+      !s.ok()) {
+    return s;
+  }
+  absl::StatusOr<rpc::TokenAuth> auth = rpc::TokenAuth::Load(options.security.tokens);
+  if (!auth.ok()) return auth.status();
   std::unique_ptr<SimDaemon> d(new SimDaemon(options));
+  d->auth_ = *std::move(auth);
   const int threads =
       options.episode_threads > 0 ? options.episode_threads : ThreadPool::HardwareThreads();
   d->queue_ = std::make_unique<WorkQueue>(threads, options.queue_capacity);
   d->episodes_ = std::make_unique<WorkQueue>(options.max_episodes, /*queue_capacity=*/0);
   d->service_ = std::make_unique<SimulatorService>(d->queue_.get(), d->episodes_.get(),
-                                                   &d->metrics_, options.service);
+                                                   &d->metrics_, options.service, &d->auth_);
 
   absl::StatusOr<std::unique_ptr<rpc::MetricsEndpoint>> metrics_endpoint =
-      rpc::MetricsEndpoint::Start(options.metrics_address, d->metrics_.registry());
+      rpc::MetricsEndpoint::Start(options.metrics_address, d->metrics_.registry(),
+                                  options.security.metrics_auth_file);
   if (!metrics_endpoint.ok()) return metrics_endpoint.status();
   d->metrics_endpoint_ = *std::move(metrics_endpoint);
+  rpc::GrpcServerOptions grpc_options;
+  grpc_options.host = options.host;
+  grpc_options.port = options.port;
+  grpc_options.tls = options.security.tls;
+  grpc_options.health_services = {glean::v1::Simulator::service_full_name()};
   absl::StatusOr<std::unique_ptr<rpc::GrpcServer>> server =
-      rpc::GrpcServer::Start({options.host, options.port}, {d->service_.get()});
+      rpc::GrpcServer::Start(grpc_options, {d->service_.get()});
   if (!server.ok()) return server.status();
   d->server_ = *std::move(server);
   return d;

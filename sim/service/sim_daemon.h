@@ -12,6 +12,8 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 #include "base/work_queue.h"
+#include "rpc/auth.h"
+#include "rpc/daemon_security.h"
 #include "rpc/grpc_server.h"
 #include "rpc/metrics.h"
 #include "sim/service/sim_metrics.h"
@@ -20,7 +22,7 @@
 namespace glean::sim {
 
 struct SimDaemonOptions {
-  std::string host = "0.0.0.0";
+  std::string host = "127.0.0.1";
   int port = 50052;                                // 0: any free port
   std::string metrics_address = "127.0.0.1:9465";  // port 0: any free port
   int episode_threads = 0;                         // 0: the hardware threads
@@ -28,6 +30,7 @@ struct SimDaemonOptions {
   int max_episodes = 16;  // stepped episodes open at once, each on its own thread
   absl::Duration drain_timeout = absl::Seconds(20);
   SimServiceOptions service;
+  rpc::DaemonSecurity security;  // beyond loopback: TLS and tokens, or insecure
   std::string version;
   std::string port_file;  // once serving: "grpc_port=N" and "metrics_port=N" lines
 };
@@ -50,6 +53,7 @@ class SimDaemon {
   explicit SimDaemon(const SimDaemonOptions& options);
 
   const SimDaemonOptions options_;
+  rpc::TokenAuth auth_;
   SimMetrics metrics_;
   std::unique_ptr<WorkQueue> queue_;
   std::unique_ptr<WorkQueue> episodes_;

@@ -59,12 +59,19 @@ class DemonstrationStream final : public grpc::ServerWriteReactor<glean::v1::Dem
 }  // namespace
 
 SimulatorService::SimulatorService(WorkQueue* queue, WorkQueue* episodes, SimMetrics* metrics,
-                                   SimServiceOptions options)
-    : queue_(queue), episodes_(episodes), metrics_(metrics), options_(std::move(options)) {}
+                                   SimServiceOptions options, const rpc::TokenAuth* auth)
+    : queue_(queue),
+      episodes_(episodes),
+      metrics_(metrics),
+      options_(std::move(options)),
+      auth_(auth) {}
 
 grpc::ServerUnaryReactor* SimulatorService::Describe(grpc::CallbackServerContext* context,
                                                      const glean::v1::DescribeRequest*,
                                                      glean::v1::SimulatorDescription* response) {
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+    return rpc::FinishUnary(context, s);
+  }
   DescribeToProto(arm_, options_.demo.episode, response);
   return rpc::FinishUnary(context, absl::OkStatus());
 }
@@ -78,6 +85,7 @@ grpc::ServerUnaryReactor* SimulatorService::ExecutePlan(
     reactor->Finish(rpc::ToGrpcStatus(status));
     return reactor;
   };
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) return reject(s);
   if (shutting_down_.load()) return reject(absl::UnavailableError("glean-sim is shutting down"));
   EpisodeOptions options = options_.demo.episode;
   if (request->frame_duration_s() != 0) options.frame_duration_s = request->frame_duration_s();
@@ -116,6 +124,10 @@ grpc::ServerUnaryReactor* SimulatorService::ExecutePlan(
 grpc::ServerWriteReactor<glean::v1::DemonstrationEvent>* SimulatorService::GenerateDemonstrations(
     grpc::CallbackServerContext* context, const glean::v1::GenerateDemonstrationsRequest* request) {
   auto* stream = new DemonstrationStream();
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+    stream->Finish(rpc::ToGrpcStatus(s));
+    return stream;
+  }
   const int count = request->count();
   if (count < 1 || count > options_.max_demonstrations) {
     stream->Finish(rpc::ToGrpcStatus(absl::InvalidArgumentError(
@@ -166,7 +178,7 @@ grpc::ServerWriteReactor<glean::v1::DemonstrationEvent>* SimulatorService::Gener
 }
 
 grpc::ServerBidiReactor<glean::v1::EpisodeRequest, glean::v1::EpisodeResponse>*
-SimulatorService::RunEpisode(grpc::CallbackServerContext*) {
+SimulatorService::RunEpisode(grpc::CallbackServerContext* context) {
   EpisodeStreamConfig config;
   config.arm = &arm_;
   config.defaults = options_.demo.episode;
@@ -175,6 +187,10 @@ SimulatorService::RunEpisode(grpc::CallbackServerContext*) {
   config.metrics = metrics_;
   config.end_now = &end_episodes_;
   auto* stream = new EpisodeStream(std::move(config));
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+    stream->Reject(s);
+    return stream;
+  }
   if (shutting_down_.load()) {
     stream->Reject(absl::UnavailableError("glean-sim is shutting down"));
     return stream;

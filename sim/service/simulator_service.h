@@ -11,6 +11,7 @@
 #include "absl/time/time.h"
 #include "base/work_queue.h"
 #include "glean/v1/simulator.grpc.pb.h"
+#include "rpc/auth.h"
 #include "sim/arm_model.h"
 #include "sim/demonstrator.h"
 #include "sim/episode.h"
@@ -25,12 +26,13 @@ struct SimServiceOptions {
   bool real_time = false;  // RunEpisode: answer frame k no earlier than its time
 };
 
-// Thread-safe. Owned by glean-sim's main; the queue and the metrics must outlive it.
+// Every call needs a caller with Scope::kUser (rpc/auth.h). Thread-safe. Owned by glean-sim's
+// main; the queues, the metrics and auth must outlive it.
 class SimulatorService final : public glean::v1::Simulator::CallbackService {
  public:
   // `episodes` runs one RunEpisode stream per thread; no stream waits for one.
   SimulatorService(WorkQueue* queue, WorkQueue* episodes, SimMetrics* metrics,
-                   SimServiceOptions options);
+                   SimServiceOptions options, const rpc::TokenAuth* auth);
 
   grpc::ServerUnaryReactor* Describe(grpc::CallbackServerContext* context,
                                      const glean::v1::DescribeRequest* request,
@@ -55,6 +57,7 @@ class SimulatorService final : public glean::v1::Simulator::CallbackService {
   WorkQueue* const episodes_;
   SimMetrics* const metrics_;
   const SimServiceOptions options_;
+  const rpc::TokenAuth* const auth_;
   std::atomic<bool> shutting_down_{false};
   std::atomic<bool> end_episodes_{false};
 };

@@ -1,5 +1,6 @@
 // A daemon (glean-server, glean-sim) run as a real child process on loopback for a test: started
-// with --port 0 and --metrics_address 127.0.0.1:0, it reports its ports through --port_file.
+// with --host 127.0.0.1, --port 0 and --metrics_address 127.0.0.1:0 unless `args` set them, it
+// reports its ports through --port_file.
 #ifndef GLEAN_TESTS_TESTING_DAEMON_PROCESS_H_
 #define GLEAN_TESTS_TESTING_DAEMON_PROCESS_H_
 
@@ -31,10 +32,13 @@ class DaemonProcess {
       : log_path_(work_dir + "/daemon.log") {
     const std::string port_file = work_dir + "/ports.txt";
     ::unlink(port_file.c_str());
+    for (const char* flag : {"--host=127.0.0.1", "--port=0", "--metrics_address=127.0.0.1:0"}) {
+      const std::string name = std::string(flag).substr(0, std::string(flag).find('=') + 1);
+      bool given = false;
+      for (const std::string& a : args) given = given || a.rfind(name, 0) == 0;
+      if (!given) args.push_back(flag);
+    }
     args.insert(args.begin(), binary);
-    args.push_back("--host=127.0.0.1");
-    args.push_back("--port=0");
-    args.push_back("--metrics_address=127.0.0.1:0");
     args.push_back("--port_file=" + port_file);
     // Everything the child needs is prepared before fork: the parent has other threads, so the
     // child may only make async-signal-safe calls.
