@@ -12,6 +12,13 @@ glean_test(server_test
   LIBS glean::client glean::grpc_services glean::model_io glean::base
   DEPENDS glean-server)
 
+# TLS, mutual TLS and tokens on glean-server and glean-sim, with certificates made by
+# scripts/make_test_certs.sh.
+glean_test(security_test
+  SOURCES security_test.cc
+  LIBS glean::client glean::grpc_services glean::base absl::strings absl::synchronization
+  DEPENDS glean-server glean-sim)
+
 # Online planning sessions (Planner.Control) on glean-server over loopback; the helper client is
 # a process the tests kill.
 if(GLEAN_BUILD_TESTS)
@@ -33,6 +40,16 @@ add_test(NAME planner_api_python
     --proto_dir ${PROJECT_SOURCE_DIR}/proto
     --version ${PROJECT_VERSION})
 set_tests_properties(planner_api_python PROPERTIES TIMEOUT 300)
+
+# The same guards from grpcio: TLS credentials, a bearer token in metadata, health and reflection
+# open.
+add_test(NAME security_api_python
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/security_api_test.py
+    --server $<TARGET_FILE:glean-server>
+    --model ${PROJECT_SOURCE_DIR}/model_repository/branching_strong/1/model.pb
+    --proto_dir ${PROJECT_SOURCE_DIR}/proto
+    --make_certs ${PROJECT_SOURCE_DIR}/scripts/make_test_certs.sh)
+set_tests_properties(security_api_python PROPERTIES TIMEOUT 300)
 
 # The independent numpy statement of the reference PV-RNN that docs/experiments/branching_statement.md
 # compares glean with: golden numbers, finite differences, resume, and a model glean reads.
