@@ -14,12 +14,6 @@
 namespace glean::server {
 namespace {
 
-// The peer without its port ("ipv4:10.0.0.7"): one host, whichever connection it uses.
-std::string PeerHost(const std::string& peer) {
-  const size_t colon = peer.rfind(':');
-  return colon == std::string::npos ? peer : peer.substr(0, colon);
-}
-
 int MaxPlansPerCaller(const DaemonOptions& options, int planner_threads, bool tokens) {
   if (options.max_plans_per_caller >= 0) return options.max_plans_per_caller;
   return tokens ? std::max(1, planner_threads - 1) : 0;
@@ -66,7 +60,14 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
     return absl::NotFoundError(absl::StrCat("model_repository = ", Quote(options.model_repository),
                                             ": no such directory"));
   }
+  if (absl::Status s = rpc::CheckExposure(options.host, options.metrics_address, options.security);
+      !s.ok()) {
+    return s;
+  }
+  absl::StatusOr<rpc::TokenAuth> auth = rpc::TokenAuth::Load(options.security.tokens);
+  if (!auth.ok()) return auth.status();
   std::unique_ptr<PlannerDaemon> d(new PlannerDaemon(options));
+  d->auth_ = *std::move(auth);
   d->OnScan(d->repository_.Scan());
   if (d->repository_.loaded_models() == 0) {
     LogWarning(absl::StrCat("the model repository ", Quote(options.model_repository),
@@ -85,22 +86,26 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
   service.limits = options.limits;
   service.threads_per_plan = options.threads_per_plan;
   service.max_plan_time = options.max_plan_time;
-  service.max_plans_per_caller = MaxPlansPerCaller(options, threads, /*tokens=*/false);
-  service.caller_of = [](const grpc::ServerContextBase& context) {
-    return PeerHost(context.peer());
-  };
-  d->planner_ = std::make_unique<PlannerService>(&d->repository_, d->scheduler_.get(),
-                                                 d->control_.get(), &d->metrics_, service);
+  service.max_plans_per_caller = MaxPlansPerCaller(options, threads, d->auth_.enabled());
+  d->planner_ = std::make_unique<PlannerService>(
+      &d->repository_, d->scheduler_.get(), d->control_.get(), &d->metrics_, service, &d->auth_);
   PlannerDaemon* raw = d.get();
   d->admin_ = std::make_unique<AdminService>(
-      &d->repository_, [raw](const ScanReport& report) { raw->OnScan(report); });
+      &d->repository_, [raw](const ScanReport& report) { raw->OnScan(report); }, &d->auth_);
 
   absl::StatusOr<std::unique_ptr<rpc::MetricsEndpoint>> metrics_endpoint =
-      rpc::MetricsEndpoint::Start(options.metrics_address, d->metrics_.shared_registry());
+      rpc::MetricsEndpoint::Start(options.metrics_address, d->metrics_.shared_registry(),
+                                  options.security.metrics_auth_file);
   if (!metrics_endpoint.ok()) return metrics_endpoint.status();
   d->metrics_endpoint_ = *std::move(metrics_endpoint);
+  rpc::GrpcServerOptions grpc_options;
+  grpc_options.host = options.host;
+  grpc_options.port = options.port;
+  grpc_options.tls = options.security.tls;
+  grpc_options.health_services = {glean::v1::Planner::service_full_name(),
+                                  glean::v1::PlannerAdmin::service_full_name()};
   absl::StatusOr<std::unique_ptr<rpc::GrpcServer>> server =
-      rpc::GrpcServer::Start({options.host, options.port}, {d->planner_.get(), d->admin_.get()});
+      rpc::GrpcServer::Start(grpc_options, {d->planner_.get(), d->admin_.get()});
   if (!server.ok()) return server.status();
   d->server_ = *std::move(server);
   if (options.poll_interval > absl::ZeroDuration()) {

@@ -25,16 +25,20 @@ void LogPlan(const std::string& plan_id, const std::string& model, int64_t versi
 
 PlannerService::PlannerService(ModelRepository* repository, WorkQueue* scheduler,
                                ControlSessions* control, ServerMetrics* metrics,
-                               PlannerServiceOptions options)
+                               PlannerServiceOptions options, const rpc::TokenAuth* auth)
     : repository_(repository),
       scheduler_(scheduler),
       control_(control),
       metrics_(metrics),
-      options_(std::move(options)) {}
+      options_(std::move(options)),
+      auth_(auth) {}
 
 grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext* context,
                                                      const glean::v1::ListModelsRequest*,
                                                      glean::v1::ListModelsResponse* response) {
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+    return rpc::FinishUnary(context, s);
+  }
   for (const auto& [name, versions] : repository_->List()) {
     absl::StatusOr<ServedModel> served = repository_->Get(name, 0);
     if (!served.ok()) continue;  // unloaded between the two calls
@@ -46,6 +50,9 @@ grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext
 grpc::ServerUnaryReactor* PlannerService::GetModel(grpc::CallbackServerContext* context,
                                                    const glean::v1::GetModelRequest* request,
                                                    glean::v1::ModelInfo* response) {
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+    return rpc::FinishUnary(context, s);
+  }
   if (request->name().empty()) {
     return rpc::FinishUnary(context,
                             absl::InvalidArgumentError("name: required (the served model's name)"));
@@ -67,6 +74,7 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Reject(const std
 
 grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
     grpc::CallbackServerContext* context, const glean::v1::PlanRequest* request) {
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) return Reject("", s);
   if (shutting_down_.load()) {
     return Reject("", absl::UnavailableError("the server is shutting down"));
   }
@@ -84,7 +92,7 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
   const std::string id = RandomId();
   auto call = std::make_shared<PlanCall>(id, *served, std::move(inputs), DeadlineOf(*context),
                                          options_.max_plan_time);
-  if (absl::Status s = Admit(options_.caller_of(*context), call); !s.ok()) {
+  if (absl::Status s = Admit(auth_->Caller(*context), call); !s.ok()) {
     return Reject(served->name, s);
   }
   auto* reactor = new PlanStreamReactor(call);
@@ -147,6 +155,9 @@ void PlannerService::Forget(const std::string& id) {
 grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext* context,
                                                      const glean::v1::CancelPlanRequest* request,
                                                      glean::v1::CancelPlanResponse*) {
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+    return rpc::FinishUnary(context, s);
+  }
   if (request->plan_id().empty()) {
     return rpc::FinishUnary(
         context,
@@ -162,7 +173,7 @@ grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext
       owner = it->second.caller;
     }
   }
-  if (call && owner != options_.caller_of(*context)) {
+  if (call && owner != auth_->Caller(*context)) {
     return rpc::FinishUnary(context,
                             absl::PermissionDeniedError(absl::StrCat(
                                 "plan_id: plan ", Quote(request->plan_id()),
@@ -179,6 +190,9 @@ grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext
 
 grpc::ServerBidiReactor<glean::v1::ControlRequest, glean::v1::ControlResponse>*
 PlannerService::Control(grpc::CallbackServerContext* context) {
+  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+    return ControlReactor::Rejected(rpc::ToGrpcStatus(s));
+  }
   return control_->Open(context);
 }
 

@@ -14,6 +14,7 @@
 #include "absl/time/time.h"
 #include "base/work_queue.h"
 #include "glean/v1/planner.grpc.pb.h"
+#include "rpc/auth.h"
 #include "server/control_sessions.h"
 #include "server/model_repository.h"
 #include "server/plan_call.h"
@@ -22,9 +23,6 @@
 
 namespace glean::server {
 
-// Who a call is (a token's name, or the peer's address): the owner of the plans it starts.
-using CallerOf = std::function<std::string(const grpc::ServerContextBase&)>;
-
 struct PlannerServiceOptions {
   models::PlanLimits limits;
   int threads_per_plan = 1;  // each plan's threads; results do not depend on it
@@ -32,17 +30,16 @@ struct PlannerServiceOptions {
   int max_plans_per_caller = 0;
   // The longest one plan may plan (its queue time aside); longer ends DEADLINE_EXCEEDED.
   absl::Duration max_plan_time = absl::InfiniteDuration();
-  CallerOf caller_of;
 };
 
-// The Planner service. Reactors only validate and schedule; plans run on the WorkQueue, Control
-// sessions are `control`'s. A plan can be cancelled only by the caller that started it.
-// Thread-safe. Owned by the server's main; the repository, scheduler, sessions and metrics must
-// outlive it.
+// The Planner service. Reactors only check the caller's token, validate and schedule; plans run
+// on the WorkQueue, Control sessions are `control`'s. A plan can be cancelled only by the caller
+// that started it (rpc::TokenAuth::Caller). Thread-safe. Owned by the server's main; the
+// repository, scheduler, sessions, metrics and auth must outlive it.
 class PlannerService final : public glean::v1::Planner::CallbackService {
  public:
   PlannerService(ModelRepository* repository, WorkQueue* scheduler, ControlSessions* control,
-                 ServerMetrics* metrics, PlannerServiceOptions options);
+                 ServerMetrics* metrics, PlannerServiceOptions options, const rpc::TokenAuth* auth);
 
   grpc::ServerUnaryReactor* ListModels(grpc::CallbackServerContext* context,
                                        const glean::v1::ListModelsRequest* request,
@@ -83,6 +80,7 @@ class PlannerService final : public glean::v1::Planner::CallbackService {
   ControlSessions* const control_;
   ServerMetrics* const metrics_;
   const PlannerServiceOptions options_;
+  const rpc::TokenAuth* const auth_;
   std::atomic<bool> shutting_down_{false};
 
   mutable absl::Mutex mu_;

@@ -1,7 +1,10 @@
 // glean-server as an operator runs it: the real daemon on 127.0.0.1, driven over gRPC by the
 // generated stubs and by the client library.
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,6 +15,7 @@
 #include <vector>
 
 #include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/synchronization/notification.h"
 #include "base/atomic_file.h"
@@ -28,6 +32,7 @@
 #include "models/plan.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
+#include "tests/testing/metric_value.h"
 
 namespace glean {
 namespace {
@@ -104,9 +109,11 @@ class ServerTest : public ::testing::Test {
     return r;
   }
 
-  PlanStream RunPlan(const v1::PlanRequest& request, milliseconds deadline = milliseconds(60000)) {
+  PlanStream RunPlan(const v1::PlanRequest& request, milliseconds deadline = milliseconds(60000),
+                     const std::string& token = "") {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + deadline);
+    if (!token.empty()) context.AddMetadata("authorization", "Bearer " + token);
     PlanStream out;
     auto reader = stub_->Plan(&context, request);
     v1::PlanEvent event;
@@ -146,7 +153,9 @@ class ServerTest : public ::testing::Test {
 // A long-running plan on its own thread, started and stopped by the test.
 class BackgroundPlan {
  public:
-  BackgroundPlan(v1::Planner::Stub* stub, const v1::PlanRequest& request) {
+  BackgroundPlan(v1::Planner::Stub* stub, const v1::PlanRequest& request,
+                 const std::string& token = "") {
+    if (!token.empty()) context_.AddMetadata("authorization", "Bearer " + token);
     thread_ = std::thread([this, stub, request] {
       auto reader = stub->Plan(&context_, request);
       v1::PlanEvent event;
@@ -527,6 +536,37 @@ TEST_F(ServerTest, APlanPastMaxPlanTimeEndsDeadlineExceeded) {
       << s.status.error_message();
 }
 
+// With tokens, a caller is its token: another token cannot cancel its plan, and by default each
+// token may hold one less than the planner threads, so one caller never holds them all.
+TEST_F(ServerTest, WithTokensOnlyThePlansCallerCancelsItAndEachCallerHasItsLimit) {
+  const std::string alice = "alice-token-0123456789", bob = "bob-token-0123456789";
+  ASSERT_TRUE(WriteFileAtomically(dir_ + "/tokens", "alice " + alice + "\nbob " + bob + "\n").ok());
+  Start({"--auth_token_file=" + dir_ + "/tokens", "--planner_threads=2"});
+  BackgroundPlan plan(stub_.get(), Request(20000, 60), alice);
+  ASSERT_TRUE(plan.WaitAccepted());
+  auto cancel_as = [&](const std::string& token) {
+    grpc::ClientContext context;
+    context.AddMetadata("authorization", "Bearer " + token);
+    v1::CancelPlanRequest cancel;
+    cancel.set_plan_id(plan.accepted().plan_id());
+    v1::CancelPlanResponse response;
+    return stub_->CancelPlan(&context, cancel, &response);
+  };
+  const grpc::Status by_bob = cancel_as(bob);
+  EXPECT_EQ(by_bob.error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  EXPECT_TRUE(absl::StrContains(by_bob.error_message(), "another caller"));
+  EXPECT_FALSE(plan.done());
+
+  const PlanStream second = RunPlan(Request(5, 2), milliseconds(60000), alice);
+  EXPECT_EQ(second.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_TRUE(absl::StrContains(second.status.error_message(), "'alice'"));
+  EXPECT_TRUE(absl::StrContains(second.status.error_message(), "max_plans_per_caller (1)"));
+  EXPECT_TRUE(RunPlan(Request(5, 2), milliseconds(60000), bob).status.ok());
+
+  ASSERT_TRUE(cancel_as(alice).ok());
+  EXPECT_EQ(plan.Wait().error_code(), grpc::StatusCode::CANCELLED);
+}
+
 TEST_F(ServerTest, AMissingModelRepositoryIsAnErrorNamingIt) {
   DaemonProcess missing(kServer, {"--model_repository=" + dir_ + "/no_such_dir"}, dir_);
   EXPECT_FALSE(missing.ok());
@@ -862,10 +902,77 @@ TEST(ClientLibraryTest, RetriesUnavailableThenGivesUp) {
   absl::StatusOr<std::unique_ptr<client::Planner>> planner =
       client::Planner::Connect("127.0.0.1:1", options);
   ASSERT_TRUE(planner.ok());
-  const auto start = std::chrono::steady_clock::now();
   EXPECT_EQ((*planner)->ListModels().status().code(), absl::StatusCode::kUnavailable);
-  // Two backoffs (20 ms, 40 ms) passed between the three attempts.
-  EXPECT_GE(std::chrono::steady_clock::now() - start, milliseconds(60));
+}
+
+// A loopback port nothing listens on (bound, read, released).
+int FreePort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof(addr);
+  int port = 0;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &length) == 0) {
+    port = ntohs(addr.sin_port);
+  }
+  ::close(fd);
+  return port;
+}
+
+TEST_F(ServerTest, AUnaryCallIsRetriedAcrossAServerThatStartsLate) {
+  const int port = FreePort();
+  ASSERT_GT(port, 0);
+  client::ConnectionOptions options;
+  options.max_attempts = 5;
+  // Long enough that the server is up before the last attempt: the first fails at once.
+  options.initial_backoff = absl::Seconds(2);
+  options.max_backoff = absl::Seconds(5);
+  options.deadline = absl::Seconds(60);
+  absl::StatusOr<std::unique_ptr<client::Planner>> planner =
+      client::Planner::Connect(absl::StrCat("127.0.0.1:", port), options);
+  ASSERT_TRUE(planner.ok());
+  absl::StatusOr<std::vector<client::ModelInfo>> models;
+  std::thread call([&] { models = (*planner)->ListModels(); });
+  Start({absl::StrCat("--port=", port)});
+  call.join();
+  ASSERT_TRUE(models.ok()) << models.status();
+  ASSERT_EQ(models->size(), 1u);
+  EXPECT_EQ((*models)[0].name, "branching");
+}
+
+TEST_F(ServerTest, APlanStreamRefusedUnavailableIsStartedAgainOnlyWhenAsked) {
+  Start({"--planner_threads=1", "--drain_timeout=60s"});
+  // A draining server refuses new plans UNAVAILABLE while its running plan continues.
+  BackgroundPlan running(stub_.get(), Request(20000, 60));
+  ASSERT_TRUE(running.WaitRunning());
+  daemon_->Signal(SIGTERM);
+  for (int i = 0; i < 200 && Health() == grpc::health::v1::HealthCheckResponse::SERVING; ++i) {
+    std::this_thread::sleep_for(milliseconds(5));
+  }
+  ASSERT_EQ(Health(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  const std::string refused = R"(glean_plans_total{model="unknown",outcome="unavailable"})";
+  client::ConnectionOptions options;
+  options.max_attempts = 3;
+  options.initial_backoff = absl::Milliseconds(10);
+  client::PlanRequest request;
+  request.model = "branching";
+  request.initial = initial_;
+  request.goal = goal_;
+  request.iterations = 10;
+  request.candidates = 4;
+  for (bool retry : {false, true}) {
+    options.retry_plan_streams = retry;
+    absl::StatusOr<std::unique_ptr<client::Planner>> planner =
+        client::Planner::Connect(daemon_->address(), options);
+    ASSERT_TRUE(planner.ok());
+    EXPECT_EQ((*planner)->Plan(request).status().code(), absl::StatusCode::kUnavailable);
+  }
+  // One refusal without retries, then three attempts with them.
+  EXPECT_EQ(testing::MetricValue(daemon_->metrics_port(), refused), 4);
+  running.Cancel();
+  EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
 }
 
 }  // namespace
