@@ -173,6 +173,38 @@ TEST_F(SecurityTest, TlsHandshakeSucceedsAndAPlanRuns) {
   EXPECT_EQ(result->iterations, 20);
 }
 
+TEST_F(SecurityTest, TheServerNameOverrideMustMatchTheCertificate) {
+  std::unique_ptr<DaemonProcess> server = StartServer(TlsFlags());
+  ASSERT_TRUE(server->ok()) << server->log();
+  client::ConnectionOptions o = Options("ca.pem", "");
+  o.tls.server_name = "glean-server";  // one of the certificate's names, not the target's host
+  EXPECT_TRUE(Planner(*server, o)->ListModels().ok());
+  o.tls.server_name = "planner.example.com";
+  EXPECT_EQ(Planner(*server, o)->ListModels().status().code(), absl::StatusCode::kUnavailable);
+}
+
+TEST_F(SecurityTest, TheClientReadsTheFirstTokenLineAndNamesABadFile) {
+  ASSERT_TRUE(
+      WriteFileAtomically(dir_ + "/client_token", absl::StrCat("# mine\n\n  ", kUserToken, " \n"))
+          .ok());
+  absl::StatusOr<std::string> token = client::ReadTokenFile(dir_ + "/client_token");
+  ASSERT_TRUE(token.ok()) << token.status();
+  EXPECT_EQ(*token, kUserToken);
+  absl::StatusOr<std::string> missing = client::ReadTokenFile(dir_ + "/no_such_file");
+  EXPECT_EQ(missing.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_TRUE(absl::StrContains(missing.status().message(), dir_ + "/no_such_file"));
+  ASSERT_TRUE(WriteFileAtomically(dir_ + "/empty_token", "# none\n").ok());
+  EXPECT_EQ(client::ReadTokenFile(dir_ + "/empty_token").status().code(),
+            absl::StatusCode::kInvalidArgument);
+  // A TLS file the client cannot read is named too.
+  client::ConnectionOptions o = Options("", "");
+  o.tls.ca_file = dir_ + "/no_such_ca.pem";
+  absl::StatusOr<std::unique_ptr<client::Planner>> p = client::Planner::Connect("127.0.0.1:1", o);
+  ASSERT_FALSE(p.ok());
+  EXPECT_TRUE(absl::StrContains(p.status().message(), "tls.ca_file: cannot read '" + o.tls.ca_file))
+      << p.status();
+}
+
 TEST_F(SecurityTest, OpensslSeesTheServerCertificate) {
   std::unique_ptr<DaemonProcess> server = StartServer(TlsFlags());
   ASSERT_TRUE(server->ok()) << server->log();
