@@ -1,13 +1,25 @@
 #include "server/planner_daemon.h"
 
-#include <cstdio>
+#include <algorithm>
+#include <filesystem>
+#include <system_error>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "base/log.h"
+#include "base/quote.h"
 #include "base/thread_pool.h"
 #include "rpc/drain.h"
 
 namespace glean::server {
+namespace {
+
+int MaxPlansPerCaller(const DaemonOptions& options, int planner_threads, bool tokens) {
+  if (options.max_plans_per_caller >= 0) return options.max_plans_per_caller;
+  return tokens ? std::max(1, planner_threads - 1) : 0;
+}
+
+}  // namespace
 
 PlannerDaemon::PlannerDaemon(const DaemonOptions& options)
     : options_(options), metrics_(options.version), repository_(options.model_repository) {}
@@ -25,6 +37,14 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
     return absl::InvalidArgumentError(
         absl::StrCat("planner_threads = ", options.planner_threads, "; need >= 0"));
   }
+  if (options.max_plan_time <= absl::ZeroDuration()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_plan_time = ", absl::FormatDuration(options.max_plan_time), "; need > 0"));
+  }
+  if (options.max_plans_per_caller < -1) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_plans_per_caller = ", options.max_plans_per_caller, "; need >= -1 (-1: automatic)"));
+  }
   if (options.max_sessions < 1) {
     return absl::InvalidArgumentError(
         absl::StrCat("max_sessions = ", options.max_sessions, "; need >= 1"));
@@ -33,6 +53,12 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
     return absl::InvalidArgumentError(
         absl::StrCat("control_idle_timeout = ", absl::FormatDuration(options.control_idle_timeout),
                      "; need > 0"));
+  }
+  // A mistyped path would otherwise serve no models, and say nothing.
+  std::error_code ec;
+  if (!std::filesystem::is_directory(options.model_repository, ec)) {
+    return absl::NotFoundError(absl::StrCat("model_repository = ", Quote(options.model_repository),
+                                            ": no such directory"));
   }
   if (absl::Status s = rpc::CheckExposure(options.host, options.metrics_address, options.security);
       !s.ok()) {
@@ -43,6 +69,10 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
   std::unique_ptr<PlannerDaemon> d(new PlannerDaemon(options));
   d->auth_ = *std::move(auth);
   d->OnScan(d->repository_.Scan());
+  if (d->repository_.loaded_models() == 0) {
+    LogWarning(absl::StrCat("the model repository ", Quote(options.model_repository),
+                            " holds no loadable model yet; serving none"));
+  }
 
   const int threads =
       options.planner_threads > 0 ? options.planner_threads : ThreadPool::HardwareThreads();
@@ -52,9 +82,18 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
   control.idle_timeout = options.control_idle_timeout;
   control.limits = options.limits;
   d->control_ = std::make_unique<ControlSessions>(&d->repository_, &d->metrics_, control);
+  PlannerServiceOptions service;
+  service.limits = options.limits;
+  service.threads_per_plan = options.threads_per_plan;
+  service.max_plan_time = options.max_plan_time;
+  service.max_plans_per_caller = MaxPlansPerCaller(options, threads, d->auth_.enabled());
+  service.auth = &d->auth_;
+  const rpc::TokenAuth* auth_ptr = &d->auth_;
+  service.caller_of = [auth_ptr](const grpc::ServerContextBase& context) {
+    return auth_ptr->Caller(context);
+  };
   d->planner_ = std::make_unique<PlannerService>(&d->repository_, d->scheduler_.get(),
-                                                 d->control_.get(), &d->metrics_, options.limits,
-                                                 options.threads_per_plan, &d->auth_);
+                                                 d->control_.get(), &d->metrics_, service);
   PlannerDaemon* raw = d.get();
   d->admin_ = std::make_unique<AdminService>(
       &d->repository_, [raw](const ScanReport& report) { raw->OnScan(report); }, &d->auth_);
@@ -87,13 +126,9 @@ PlannerDaemon::~PlannerDaemon() {
 }
 
 void PlannerDaemon::OnScan(const ScanReport& report) {
-  for (const std::string& s : report.loaded) std::fprintf(stderr, "model loaded: %s\n", s.c_str());
-  for (const std::string& s : report.removed) {
-    std::fprintf(stderr, "model removed: %s\n", s.c_str());
-  }
-  for (const std::string& s : report.failed) {
-    std::fprintf(stderr, "model load failed: %s\n", s.c_str());
-  }
+  for (const std::string& s : report.loaded) LogInfo(absl::StrCat("model loaded: ", s));
+  for (const std::string& s : report.removed) LogInfo(absl::StrCat("model removed: ", s));
+  for (const std::string& s : report.failed) LogWarning(absl::StrCat("model load failed: ", s));
   metrics_.AddModelLoadFailures(static_cast<int>(report.failed.size()));
   metrics_.SetModelsLoaded(repository_.loaded_models());
 }
@@ -108,25 +143,25 @@ void PlannerDaemon::Shutdown() {
   absl::MutexLock lock(&shutdown_mu_);
   if (shut_down_ || server_ == nullptr) return;
   shut_down_ = true;
-  std::fprintf(stderr, "glean-server: shutting down, %d plans in flight, %d control sessions\n",
-               planner_->in_flight(), control_->open());
+  LogInfo(absl::StrCat("shutting down, ", planner_->in_flight(), " plans in flight, ",
+                       control_->open(), " control sessions"));
   rpc::DrainOptions drain;
   drain.timeout = options_.drain_timeout;
   // Sessions end after their step in flight (they do not wait for plans); plans run meanwhile.
   drain.refuse_new_work = [this] {
     planner_->BeginShutdown();
     if (!control_->Drain(options_.drain_timeout)) {
-      std::fprintf(stderr, "glean-server: drain timeout; stopped the control steps\n");
+      LogWarning("drain timeout; stopped the control steps");
     }
   };
   drain.on_timeout = [this] {
-    std::fprintf(stderr, "glean-server: drain timeout; stopping %d plans\n", planner_->in_flight());
+    LogWarning(absl::StrCat("drain timeout; stopping ", planner_->in_flight(), " plans"));
     planner_->StopAll();
     // Plans stop within one iteration.
     scheduler_->WaitIdle(absl::Seconds(30));
   };
   rpc::DrainAndStop(*server_, *scheduler_, drain);
-  std::fprintf(stderr, "glean-server: stopped\n");
+  LogInfo("stopped");
 }
 
 }  // namespace glean::server

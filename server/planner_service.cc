@@ -1,12 +1,13 @@
 #include "server/planner_service.h"
 
-#include <cstdio>
 #include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
+#include "base/log.h"
+#include "base/quote.h"
 #include "rpc/status.h"
 #include "server/call_util.h"
 
@@ -16,29 +17,25 @@ void LogPlan(const std::string& plan_id, const std::string& model, int64_t versi
              const absl::Status& status, double queue_s, double planning_s, int iterations) {
   std::string line = absl::StrFormat(
       "plan id=%s model=%s version=%d outcome=%s queue_s=%.3f duration_s=%.3f iterations=%d",
-      plan_id.empty() ? "-" : plan_id, model.empty() ? "-" : model, version,
+      plan_id.empty() ? "-" : plan_id, model.empty() ? "-" : Quote(model), version,
       rpc::OutcomeLabel(status.code()), queue_s, planning_s, iterations);
   if (!status.ok()) absl::StrAppend(&line, " error=\"", status.message(), "\"");
-  std::fprintf(stderr, "%s\n", line.c_str());
+  LogInfo(line);
 }
 
 PlannerService::PlannerService(ModelRepository* repository, WorkQueue* scheduler,
                                ControlSessions* control, ServerMetrics* metrics,
-                               models::PlanLimits limits, int threads_per_plan,
-                               const rpc::TokenAuth* auth)
+                               PlannerServiceOptions options)
     : repository_(repository),
       scheduler_(scheduler),
       control_(control),
       metrics_(metrics),
-      limits_(limits),
-      threads_per_plan_(threads_per_plan),
-      auth_(auth),
-      id_prefix_(RandomIdPrefix()) {}
+      options_(std::move(options)) {}
 
 grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext* context,
                                                      const glean::v1::ListModelsRequest*,
                                                      glean::v1::ListModelsResponse* response) {
-  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+  if (absl::Status s = options_.auth->Check(*context, rpc::Scope::kUser); !s.ok()) {
     return rpc::FinishUnary(context, s);
   }
   for (const auto& [name, versions] : repository_->List()) {
@@ -52,8 +49,12 @@ grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext
 grpc::ServerUnaryReactor* PlannerService::GetModel(grpc::CallbackServerContext* context,
                                                    const glean::v1::GetModelRequest* request,
                                                    glean::v1::ModelInfo* response) {
-  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+  if (absl::Status s = options_.auth->Check(*context, rpc::Scope::kUser); !s.ok()) {
     return rpc::FinishUnary(context, s);
+  }
+  if (request->name().empty()) {
+    return rpc::FinishUnary(context,
+                            absl::InvalidArgumentError("name: required (the served model's name)"));
   }
   absl::StatusOr<ServedModel> served = repository_->Get(request->name(), request->version());
   if (!served.ok()) return rpc::FinishUnary(context, served.status());
@@ -72,22 +73,27 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Reject(const std
 
 grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
     grpc::CallbackServerContext* context, const glean::v1::PlanRequest* request) {
-  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) return Reject("", s);
+  if (absl::Status s = options_.auth->Check(*context, rpc::Scope::kUser); !s.ok())
+    return Reject("", s);
   if (shutting_down_.load()) {
     return Reject("", absl::UnavailableError("the server is shutting down"));
+  }
+  if (request->model().empty()) {
+    return Reject("", absl::InvalidArgumentError("model: required (the served model's name)"));
   }
   absl::StatusOr<ServedModel> served = repository_->Get(request->model(), request->version());
   if (!served.ok()) return Reject("", served.status());
   PlanInputs inputs;
-  if (absl::Status s = ValidatePlanRequest(*request, *served->model, limits_, &inputs); !s.ok()) {
+  if (absl::Status s = ValidatePlanRequest(*request, *served->model, options_.limits, &inputs);
+      !s.ok()) {
     return Reject(served->name, s);
   }
-  inputs.options.threads = threads_per_plan_;
-  const std::string id = absl::StrCat(id_prefix_, "-", next_id_.fetch_add(1));
-  auto call = std::make_shared<PlanCall>(id, *served, std::move(inputs), DeadlineOf(*context));
-  {
-    absl::MutexLock lock(&mu_);
-    calls_[id] = call;
+  inputs.options.threads = options_.threads_per_plan;
+  const std::string id = RandomId();
+  auto call = std::make_shared<PlanCall>(id, *served, std::move(inputs), DeadlineOf(*context),
+                                         options_.max_plan_time);
+  if (absl::Status s = Admit(options_.caller_of(*context), call); !s.ok()) {
+    return Reject(served->name, s);
   }
   auto* reactor = new PlanStreamReactor(call);
   absl::StatusOr<int> position = scheduler_->Submit([this, call] {
@@ -95,10 +101,7 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
               [this, &call](const PlanCall::Outcome& outcome) { Ended(*call, outcome); });
   });
   if (!position.ok()) {
-    {
-      absl::MutexLock lock(&mu_);
-      calls_.erase(id);
-    }
+    Forget(id);
     metrics_->PlanEnded(served->name, rpc::OutcomeLabel(position.status().code()));
     LogPlan(id, served->name, served->version, position.status(), 0, 0, 0);
     call->Finish(position.status());
@@ -119,30 +122,67 @@ void PlannerService::Ended(const PlanCall& call, const PlanCall::Outcome& outcom
   if (outcome.planning_s > 0) metrics_->PlanRan(model, outcome.planning_s, outcome.iterations);
   LogPlan(call.id(), model, call.model().version, outcome.status, outcome.queue_s,
           outcome.planning_s, outcome.iterations);
-  {
-    absl::MutexLock lock(&mu_);
-    calls_.erase(call.id());
-    metrics_->SetInFlight(static_cast<int>(calls_.size()));
-  }
+  Forget(call.id());
   metrics_->SetQueueLength(scheduler_->queued());
+}
+
+absl::Status PlannerService::Admit(const std::string& caller,
+                                   const std::shared_ptr<PlanCall>& call) {
+  absl::MutexLock lock(&mu_);
+  auto it = plans_of_caller_.find(caller);
+  const int plans = it == plans_of_caller_.end() ? 0 : it->second;
+  if (options_.max_plans_per_caller > 0 && plans >= options_.max_plans_per_caller) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("caller ", Quote(caller), " has ", plans,
+                     " plans queued or running, the most max_plans_per_caller (",
+                     options_.max_plans_per_caller, ") allows; wait for one to end"));
+  }
+  ++plans_of_caller_[caller];
+  calls_[call->id()] = Entry{call, caller};
+  return absl::OkStatus();
+}
+
+void PlannerService::Forget(const std::string& id) {
+  absl::MutexLock lock(&mu_);
+  auto it = calls_.find(id);
+  if (it == calls_.end()) return;
+  auto owner = plans_of_caller_.find(it->second.caller);
+  if (owner != plans_of_caller_.end() && --owner->second <= 0) plans_of_caller_.erase(owner);
+  calls_.erase(it);
+  metrics_->SetInFlight(static_cast<int>(calls_.size()));
 }
 
 grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext* context,
                                                      const glean::v1::CancelPlanRequest* request,
                                                      glean::v1::CancelPlanResponse*) {
-  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+  if (absl::Status s = options_.auth->Check(*context, rpc::Scope::kUser); !s.ok()) {
     return rpc::FinishUnary(context, s);
   }
+  if (request->plan_id().empty()) {
+    return rpc::FinishUnary(
+        context,
+        absl::InvalidArgumentError("plan_id: required (the id in the plan's accepted event)"));
+  }
   std::shared_ptr<PlanCall> call;
+  std::string owner;
   {
     absl::MutexLock lock(&mu_);
     auto it = calls_.find(request->plan_id());
-    if (it != calls_.end()) call = it->second.lock();
+    if (it != calls_.end()) {
+      call = it->second.call.lock();
+      owner = it->second.caller;
+    }
+  }
+  if (call && owner != options_.caller_of(*context)) {
+    return rpc::FinishUnary(context,
+                            absl::PermissionDeniedError(absl::StrCat(
+                                "plan_id: plan ", Quote(request->plan_id()),
+                                " was started by another caller; only its caller may cancel it")));
   }
   if (!call) {
     return rpc::FinishUnary(context,
-                            absl::NotFoundError(absl::StrCat("plan_id: no queued or running plan '",
-                                                             request->plan_id(), "'")));
+                            absl::NotFoundError(absl::StrCat("plan_id: no queued or running plan ",
+                                                             Quote(request->plan_id()))));
   }
   call->RequestStop(StopReason::kCancelPlan);
   return rpc::FinishUnary(context, absl::OkStatus());
@@ -150,7 +190,7 @@ grpc::ServerUnaryReactor* PlannerService::CancelPlan(grpc::CallbackServerContext
 
 grpc::ServerBidiReactor<glean::v1::ControlRequest, glean::v1::ControlResponse>*
 PlannerService::Control(grpc::CallbackServerContext* context) {
-  if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
+  if (absl::Status s = options_.auth->Check(*context, rpc::Scope::kUser); !s.ok()) {
     return ControlReactor::Rejected(rpc::ToGrpcStatus(s));
   }
   return control_->Open(context);
@@ -160,8 +200,10 @@ void PlannerService::BeginShutdown() { shutting_down_.store(true); }
 
 void PlannerService::StopAll() {
   absl::MutexLock lock(&mu_);
-  for (auto& [id, weak] : calls_) {
-    if (std::shared_ptr<PlanCall> call = weak.lock()) call->RequestStop(StopReason::kShutdown);
+  for (auto& [id, entry] : calls_) {
+    if (std::shared_ptr<PlanCall> call = entry.call.lock()) {
+      call->RequestStop(StopReason::kShutdown);
+    }
   }
 }
 

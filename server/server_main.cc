@@ -1,5 +1,4 @@
 // glean-server: holds trained models and streams GLean plans over gRPC.
-#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -7,6 +6,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/time/time.h"
+#include "base/log.h"
 #include "rpc/daemon_security.h"
 #include "rpc/serving_notice.h"
 #include "rpc/stop_signals.h"
@@ -28,6 +28,11 @@ ABSL_FLAG(absl::Duration, poll_interval, absl::Seconds(10),
           "how often the repository is rescanned for new and removed versions (0: never)");
 ABSL_FLAG(absl::Duration, drain_timeout, absl::Seconds(30),
           "on SIGTERM/SIGINT, how long accepted plans may still run");
+ABSL_FLAG(int, max_plans_per_caller, -1,
+          "plans one caller may have queued or running; -1: with tokens one less than the planner "
+          "threads (at least 1), without tokens no limit; 0: no limit");
+ABSL_FLAG(absl::Duration, max_plan_time, absl::Minutes(10),
+          "the longest one plan may plan (queue time aside); longer ends DEADLINE_EXCEEDED");
 ABSL_FLAG(int, max_sessions, 8,
           "Control sessions open at once; one more is refused RESOURCE_EXHAUSTED");
 ABSL_FLAG(absl::Duration, control_idle_timeout, absl::Seconds(30),
@@ -45,11 +50,12 @@ int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
       "glean-server --model_repository DIR [--port 50051] [--metrics_address 127.0.0.1:9464]");
   absl::ParseCommandLine(argc, argv);
+  glean::SetLogProgram("glean-server");
 
   // Before any thread starts, so that every thread leaves the signals to signals.Wait().
   std::unique_ptr<glean::server::PlannerDaemon> daemon;
   glean::rpc::StopSignals signals([&daemon] {
-    std::fprintf(stderr, "glean-server: SIGHUP, rescanning the repository\n");
+    glean::LogInfo("SIGHUP, rescanning the repository");
     daemon->Reload();
   });
 
@@ -63,6 +69,8 @@ int main(int argc, char** argv) {
   options.queue_capacity = absl::GetFlag(FLAGS_queue_capacity);
   options.poll_interval = absl::GetFlag(FLAGS_poll_interval);
   options.drain_timeout = absl::GetFlag(FLAGS_drain_timeout);
+  options.max_plans_per_caller = absl::GetFlag(FLAGS_max_plans_per_caller);
+  options.max_plan_time = absl::GetFlag(FLAGS_max_plan_time);
   options.max_sessions = absl::GetFlag(FLAGS_max_sessions);
   options.control_idle_timeout = absl::GetFlag(FLAGS_control_idle_timeout);
   options.limits.max_iterations = absl::GetFlag(FLAGS_max_iterations);
@@ -75,7 +83,7 @@ int main(int argc, char** argv) {
   absl::StatusOr<std::unique_ptr<glean::server::PlannerDaemon>> started =
       glean::server::PlannerDaemon::Start(options);
   if (!started.ok()) {
-    std::fprintf(stderr, "glean-server: %s\n", std::string(started.status().message()).c_str());
+    glean::LogError(started.status().message());
     return 1;
   }
   daemon = *std::move(started);
@@ -83,11 +91,11 @@ int main(int argc, char** argv) {
       {"glean-server", GLEAN_VERSION, options.host, daemon->grpc_port(), options.metrics_address,
        daemon->metrics_port(), absl::GetFlag(FLAGS_port_file)});
   if (!announced.ok()) {
-    std::fprintf(stderr, "glean-server: %s\n", std::string(announced.message()).c_str());
+    glean::LogError(announced.message());
     return 1;
   }
   const int signal = signals.Wait();
-  std::fprintf(stderr, "glean-server: %s\n", glean::rpc::StopSignals::Name(signal));
+  glean::LogInfo(glean::rpc::StopSignals::Name(signal));
   daemon->Shutdown();
   return 0;
 }
