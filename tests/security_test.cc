@@ -286,6 +286,40 @@ TEST_F(SecurityTest, TokensGuardEveryCallAndTheAdminTokenTheAdminCalls) {
   EXPECT_FALSE(absl::StrContains(server->log(), kAdminToken));
 }
 
+// With tokens on, a caller is its token's name: the per-caller limit and plan ownership follow it.
+TEST_F(SecurityTest, WithTokensPlansBelongToTheTokensName) {
+  std::vector<std::string> flags = TlsFlags();
+  for (const std::string& f : TokenFlags()) flags.push_back(f);
+  flags.push_back("--planner_threads=2");
+  flags.push_back("--max_plans_per_caller=1");
+  std::unique_ptr<DaemonProcess> server = StartServer(flags);
+  ASSERT_TRUE(server->ok()) << server->log();
+  std::unique_ptr<client::Planner> alice = Planner(*server, Options("ca.pem", kUserToken));
+  std::unique_ptr<client::Planner> root = Planner(*server, Options("ca.pem", kAdminToken));
+  client::PlanRequest long_plan = SmallPlan();
+  long_plan.iterations = 20000;
+  long_plan.candidates = 60;
+  absl::Notification accepted;
+  std::string plan_id;
+  absl::Status long_status;
+  std::thread plan([&] {
+    long_status = alice
+                      ->Plan(long_plan, nullptr,
+                             [&](const client::PlanAccepted& a) {
+                               plan_id = a.plan_id;
+                               accepted.Notify();
+                             })
+                      .status();
+  });
+  ASSERT_TRUE(accepted.WaitForNotificationWithTimeout(absl::Seconds(30)));
+  EXPECT_EQ(alice->Plan(SmallPlan()).status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_TRUE(root->Plan(SmallPlan()).ok());
+  EXPECT_EQ(root->CancelPlan(plan_id).code(), absl::StatusCode::kPermissionDenied);
+  EXPECT_TRUE(alice->CancelPlan(plan_id).ok());
+  plan.join();
+  EXPECT_EQ(long_status.code(), absl::StatusCode::kCancelled) << long_status;
+}
+
 // Reflection without a token is checked from Python (tests/python/security_api_test.py).
 TEST_F(SecurityTest, HealthAnswersWithoutATokenAndDrainTurnsEveryNameNotServing) {
   std::vector<std::string> flags = TlsFlags();
