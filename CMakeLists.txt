@@ -19,6 +19,7 @@ set(GLEAN_SANITIZE "" CACHE STRING
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(GleanTargets)
+include(GleanRevision)
 
 find_package(Threads REQUIRED)
 find_package(absl REQUIRED)

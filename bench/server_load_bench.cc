@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "base/parse_flags.h"
 #include "client/planner_client.h"
 #include "models/io/model_file.h"
 #include "models/plan.h"
@@ -38,7 +38,8 @@ double Percentile(std::vector<double> v, double p) {
 // One straight run, top to bottom: start the real daemon, load it with the clients, print the
 // figures, stop it. Kept in one piece (over 80 lines) so the run reads in the order it happens.
 int main(int argc, char** argv) {
-  absl::ParseCommandLine(argc, argv);
+  glean::ParseFlags(argc, argv, "glean-load-bench", "glean-load-bench [--clients 8] [--plans 50]",
+                    __FILE__);
   const std::string name = absl::GetFlag(FLAGS_model);
   const std::string repo = GLEAN_SOURCE_DIR "/model_repository";
   const int clients = absl::GetFlag(FLAGS_clients);

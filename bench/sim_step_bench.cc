@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
 #include "absl/time/clock.h"
+#include "base/parse_flags.h"
 #include "client/episode_session.h"
 #include "client/simulator_client.h"
 #include "sim/arm_dataset.h"
@@ -75,7 +75,8 @@ bool Run(const std::vector<glean::sim::ArmSequence>& demos, const std::vector<st
 }  // namespace
 
 int main(int argc, char** argv) {
-  absl::ParseCommandLine(argc, argv);
+  glean::ParseFlags(argc, argv, "glean-sim-step-bench", "glean-sim-step-bench [--episodes 5]",
+                    __FILE__);
   absl::StatusOr<std::vector<glean::sim::ArmSequence>> demos =
       glean::sim::ReadArmDataset(absl::GetFlag(FLAGS_data), "test");
   if (!demos.ok() || demos->empty()) {

@@ -4,9 +4,8 @@
 #include <string>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
 #include "absl/time/time.h"
+#include "base/parse_flags.h"
 #include "rpc/serving_notice.h"
 #include "rpc/stop_signals.h"
 #include "server/planner_daemon.h"
@@ -37,9 +36,10 @@ ABSL_FLAG(std::string, port_file, "",
           "once serving, write 'grpc_port=N' and 'metrics_port=N' lines to this file");
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage(
-      "glean-server --model_repository DIR [--port 50051] [--metrics_address 127.0.0.1:9464]");
-  absl::ParseCommandLine(argc, argv);
+  glean::ParseFlags(
+      argc, argv, "glean-server",
+      "glean-server --model_repository DIR [--port 50051] [--metrics_address 127.0.0.1:9464]",
+      __FILE__);
 
   // Before any thread starts, so that every thread leaves the signals to signals.Wait().
   std::unique_ptr<glean::server::PlannerDaemon> daemon;

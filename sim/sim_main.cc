@@ -6,11 +6,10 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
+#include "base/parse_flags.h"
 #include "sim/generate_command.h"
 #include "sim/render_command.h"
 #include "sim/replay_command.h"
@@ -132,8 +131,7 @@ const std::vector<Subcommand>& Commands() {
 int main(int argc, char** argv) {
   std::string usage = "glean-sim <command> [flags]";
   for (const Subcommand& c : Commands()) absl::StrAppend(&usage, "\n  ", c.name, "  ", c.usage);
-  absl::SetProgramUsageMessage(usage);
-  std::vector<char*> args = absl::ParseCommandLine(argc, argv);
+  std::vector<char*> args = glean::ParseFlags(argc, argv, "glean-sim", usage, __FILE__);
   if (args.size() != 2) {
     std::fprintf(stderr, "%s\n", usage.c_str());
     return 2;
