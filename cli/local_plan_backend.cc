@@ -7,6 +7,7 @@
 #include "base/status_macros.h"
 #include "models/io/model_file.h"
 #include "models/plan.h"
+#include "models/plan_request.h"
 
 namespace glean::cli {
 namespace {
@@ -56,15 +57,19 @@ absl::StatusOr<std::unique_ptr<LocalPlanBackend>> LocalPlanBackend::Open(
 
 absl::StatusOr<client::PlanResult> LocalPlanBackend::Plan(
     const client::PlanRequest& request, const client::ProgressCallback& progress) {
-  models::PlanOptions options = models::DefaultPlanOptions(model_);
-  if (request.iterations > 0) options.iterations = request.iterations;
-  if (request.rate > 0) options.rate = request.rate;
-  if (request.candidates > 0) options.candidates = request.candidates;
-  options.seed = request.seed;
+  // The service's own construction and check of the options, with its default limits, so a
+  // value it would refuse is refused here in the same words.
+  models::RequestedOptions requested;
+  requested.iterations = request.iterations;
+  requested.rate = request.rate;
+  requested.candidates = request.candidates;
+  requested.seed = request.seed;
+  requested.progress_interval = request.progress_interval;
+  requested.hold_frames = request.hold_frames;
+  requested.hold_dims = request.hold_dims;
+  ASSIGN_OR_RETURN(models::PlanOptions options,
+                   models::RequestedPlanOptions(model_, requested, models::PlanLimits()));
   options.threads = threads_;
-  if (request.progress_interval > 0) options.progress_interval = request.progress_interval;
-  options.hold_frames = request.hold_frames;
-  options.hold_dims = request.hold_dims;
   const models::VecX<double> initial =
       Eigen::Map<const models::VecX<double>>(request.initial.data(), request.initial.size());
   const models::VecX<double> goal =

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "models/io/architecture_proto.h"
+#include "models/plan_request.h"
 
 namespace glean::server {
 namespace {
@@ -48,29 +50,6 @@ std::vector<int> GoalDims(const models::NetworkSpec& spec) {
   return spec.goal_dims.empty() ? AllDims(spec) : spec.goal_dims;
 }
 
-// The plan options a request asks for: the model's defaults, with each field the request sets
-// (non-zero) taking their place.
-models::PlanOptions RequestedPlanOptions(const models::Model& model, int iterations, double rate,
-                                         int candidates, uint64_t seed, int progress_interval) {
-  models::PlanOptions p = models::DefaultPlanOptions(model);
-  if (iterations != 0) p.iterations = iterations;
-  if (rate != 0) p.rate = rate;
-  if (candidates != 0) p.candidates = candidates;
-  p.progress_interval = progress_interval == 0 ? 10 : progress_interval;
-  p.seed = seed;
-  p.batch_shards = std::min(p.batch_shards, p.candidates);
-  return p;
-}
-
-// 0 asks for the default; the models' check knows only the value it was given.
-absl::Status CheckProgressInterval(const std::string& field, int requested, int iterations) {
-  if (requested < 0 || requested > iterations) {
-    return OutOfRange(field, requested,
-                      absl::StrCat("0..", iterations, " (the iterations; 0: 10)"));
-  }
-  return absl::OkStatus();
-}
-
 glean::v1::ModelKind KindOf(models::ModelKind kind) {
   switch (kind) {
     case models::ModelKind::kGlean:
@@ -88,7 +67,6 @@ glean::v1::ModelKind KindOf(models::ModelKind kind) {
 absl::Status ValidatePlanRequest(const glean::v1::PlanRequest& request, const models::Model& model,
                                  const models::PlanLimits& limits, PlanInputs* inputs) {
   const models::NetworkSpec& spec = model.spec;
-  const int D = spec.codec.raw_dims();
   if (absl::Status s =
           CheckFrame(request.initial(), AllDims(spec), spec.codec, "initial", &inputs->initial);
       !s.ok()) {
@@ -100,21 +78,20 @@ absl::Status ValidatePlanRequest(const glean::v1::PlanRequest& request, const mo
     return s;
   }
   const glean::v1::PlanOptions& o = request.options();
-  models::PlanOptions& p = inputs->options;
-  p = RequestedPlanOptions(model, o.iterations(), o.rate(), o.candidates(), o.seed(),
-                           o.progress_interval());
-  p.all_candidates = o.return_all_candidates();
-  p.progress_plan = o.include_best_plan();
-  p.hold_frames = o.hold_frames();
-  p.hold_dims.assign(o.hold_dims().begin(), o.hold_dims().end());
-  if (absl::Status s = models::CheckPlanOptions(p, limits, spec.timesteps, D); !s.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat("options.", s.message()));
-  }
-  if (absl::Status s =
-          CheckProgressInterval("options.progress_interval", o.progress_interval(), p.iterations);
-      !s.ok()) {
-    return s;
-  }
+  models::RequestedOptions requested;
+  requested.iterations = o.iterations();
+  requested.rate = o.rate();
+  requested.candidates = o.candidates();
+  requested.seed = o.seed();
+  requested.progress_interval = o.progress_interval();
+  requested.hold_frames = o.hold_frames();
+  requested.hold_dims.assign(o.hold_dims().begin(), o.hold_dims().end());
+  absl::StatusOr<models::PlanOptions> options =
+      models::RequestedPlanOptions(model, requested, limits);
+  if (!options.ok()) return options.status();
+  inputs->options = *std::move(options);
+  inputs->options.all_candidates = o.return_all_candidates();
+  inputs->options.progress_plan = o.include_best_plan();
   inputs->limits = limits;
   return absl::OkStatus();
 }
@@ -135,8 +112,9 @@ absl::Status ValidateControlStart(const glean::v1::ControlStart& start, const mo
   }
   models::OnlinePlanOptions& o = inputs->options;
   o = models::OnlinePlanOptions{};
-  o.first = RequestedPlanOptions(model, start.iterations(), start.rate(), start.candidates(),
-                                 start.seed(), start.progress_interval());
+  o.first =
+      models::ApplyRequestedOptions(model, start.iterations(), start.rate(), start.candidates(),
+                                    start.seed(), start.progress_interval());
   if (start.step_iterations() != 0) o.step_iterations = start.step_iterations();
   if (start.step_candidates() != 0) o.step_candidates = start.step_candidates();
   o.window = start.window();
@@ -145,8 +123,8 @@ absl::Status ValidateControlStart(const glean::v1::ControlStart& start, const mo
       !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("start.", s.message()));
   }
-  if (absl::Status s = CheckProgressInterval("start.progress_interval", start.progress_interval(),
-                                             o.first.iterations);
+  if (absl::Status s = models::CheckProgressInterval("start.progress_interval",
+                                                     start.progress_interval(), o.first.iterations);
       !s.ok()) {
     return s;
   }
