@@ -1,17 +1,18 @@
-# The glean command-line tool: its commands (glean::cli) and the binary that parses the flags and
-# dispatches to them.
-find_package(absl REQUIRED COMPONENTS flags flags_parse)
+# The glean command-line tool: its commands (glean::cli) and the binary that declares each
+# subcommand's flags (CLI11, one *_flags.cc per subcommand) and runs them.
+find_package(CLI11 REQUIRED)
 
 glean_library(cli
   SOURCES dim_list.cc generate_command.cc local_plan_backend.cc plan_command.cc plan_files.cc
-          remote_plan_backend.cc train_command.cc
+          remote_plan_backend.cc token_file.cc train_command.cc
   PUBLIC glean::client glean::models glean::base absl::status absl::statusor absl::strings
          absl::time
   PRIVATE glean::experiments glean::model_io glean::proto absl::str_format
   DEFINES GLEAN_VERSION="${PROJECT_VERSION}")
 
 glean_executable(glean
-  SOURCES glean_main.cc
-  LIBS glean::cli glean::experiments absl::flags absl::flags_parse)
+  SOURCES glean_main.cc command_line.cc connection_flags.cc experiment_flags.cc
+          generate_flags.cc health_flags.cc plan_flags.cc train_flags.cc
+  LIBS glean::cli glean::experiments CLI11::CLI11)
 
 glean_test(cli_unit_test SOURCES dim_list_test.cc LIBS glean::cli)

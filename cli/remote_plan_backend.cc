@@ -13,9 +13,8 @@ RemotePlanBackend::RemotePlanBackend(std::string server, std::unique_ptr<client:
     : server_(std::move(server)), planner_(std::move(planner)), info_(std::move(info)) {}
 
 absl::StatusOr<std::unique_ptr<RemotePlanBackend>> RemotePlanBackend::Connect(
-    const std::string& server, const std::string& model, int64_t version, absl::Duration deadline) {
-  client::ConnectionOptions connection;
-  connection.deadline = deadline;
+    const std::string& server, const std::string& model, int64_t version,
+    const client::ConnectionOptions& connection) {
   ASSIGN_OR_RETURN(std::unique_ptr<client::Planner> planner,
                    client::Planner::Connect(server, connection));
   ASSIGN_OR_RETURN(client::ModelInfo info, planner->GetModel(model, version));

@@ -8,7 +8,6 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "absl/time/time.h"
 #include "cli/plan_backend.h"
 #include "client/planner_client.h"
 
@@ -17,11 +16,11 @@ namespace glean::cli {
 // Owns its connection to the server; not thread-safe.
 class RemotePlanBackend : public PlanBackend {
  public:
-  // `version` 0: the highest the server holds. `deadline` bounds every call.
-  static absl::StatusOr<std::unique_ptr<RemotePlanBackend>> Connect(const std::string& server,
-                                                                    const std::string& model,
-                                                                    int64_t version,
-                                                                    absl::Duration deadline);
+  // `version` 0: the highest the server holds. `connection` (TLS, token) with its deadline
+  // bounds every call.
+  static absl::StatusOr<std::unique_ptr<RemotePlanBackend>> Connect(
+      const std::string& server, const std::string& model, int64_t version,
+      const client::ConnectionOptions& connection);
 
   const client::ModelInfo& model() const override { return info_; }
   // Says on stderr which plan the server accepted, and where it stands in the queue.

@@ -1,7 +1,8 @@
 # The C++ client library of glean-server and glean-sim (glean::client): StatusOr API, progress
 # callbacks, no gRPC or protobuf types in its public headers (client/internal/ holds the rest).
 glean_library(client
-  SOURCES control_session.cc episode_session.cc planner_client.cc simulator_client.cc
+  SOURCES control_session.cc episode_session.cc health_client.cc planner_client.cc
+          simulator_client.cc
           internal/planner_convert.cc internal/sim_convert.cc
   PUBLIC absl::status absl::statusor absl::time
   PRIVATE glean::grpc_services gRPC::grpc++ absl::strings)

@@ -357,8 +357,10 @@ absl::Status RunArmExperiment(const ArmExperiment& ex) {
   }
   ASSIGN_OR_RETURN(const std::string target, PlannerTarget(ex.planners));
   ArmDaemons daemons;
-  ASSIGN_OR_RETURN(daemons.planner, client::Planner::Connect(target));
-  ASSIGN_OR_RETURN(daemons.sim, client::Simulator::Connect(ex.sim));
+  client::ConnectionOptions connection = ex.connection;
+  connection.retry_plan_streams = true;
+  ASSIGN_OR_RETURN(daemons.planner, client::Planner::Connect(target, connection));
+  ASSIGN_OR_RETURN(daemons.sim, client::Simulator::Connect(ex.sim, connection));
   ASSIGN_OR_RETURN(daemons.sim_info, daemons.sim->Describe());
   RETURN_IF_ERROR(CheckLoopSettings(ex, daemons.sim_info));
   ASSIGN_OR_RETURN(std::vector<client::ModelInfo> served, daemons.planner->ListModels());

@@ -10,6 +10,7 @@
 
 #include "absl/status/status.h"
 #include "absl/time/time.h"
+#include "client/planner_client.h"
 #include "experiments/arm_perturbation.h"
 
 namespace glean::experiments {
@@ -17,8 +18,11 @@ namespace glean::experiments {
 struct ArmExperiment {
   std::vector<std::string> planners;  // host:port of each glean-server; plans spread round robin
   std::string sim;                    // host:port of glean-sim
-  std::string test_dir;               // test.csv and test_scenes.csv (glean-sim generate)
-  std::vector<std::string> models;    // served model names; empty: every 17-dim model served
+  // TLS and token for the planners and the sim. The experiment sets retry_plan_streams itself:
+  // its plans are to survive a restarting server.
+  client::ConnectionOptions connection;
+  std::string test_dir;             // test.csv and test_scenes.csv (glean-sim generate)
+  std::vector<std::string> models;  // served model names; empty: every 17-dim model served
   // The GLean model set against FM and SI in the comparison tables; empty: the served GLean
   // model with the paper's intermediate meta-prior (the last, if several).
   std::string compare_glean;

@@ -10,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-grpcio python3-protobuf python3-prometheus-client
   prometheus docker-compose
-  clang-format
+  clang-format libcli11-dev
 )
 
 missing=()

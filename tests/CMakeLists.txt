@@ -56,6 +56,16 @@ add_test(NAME doc_links COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_links.s
 
 # glean-sim serve on loopback, through the client library.
 if(GLEAN_BUILD_SIM)
+  # The binaries' command lines: --help, --version, refused flags.
+  glean_test(cli_flags_test SOURCES cli_flags_test.cc LIBS glean::base
+    DEPENDS glean glean-server glean-sim)
+  target_compile_definitions(cli_flags_test PRIVATE GLEAN_VERSION="${PROJECT_VERSION}"
+                             GLEAN_REVISION="${GLEAN_REVISION}")
+
+  # The CLI against real daemons on loopback: health checks, the same refusals local and served.
+  glean_test(cli_daemon_test SOURCES cli_daemon_test.cc LIBS glean::base absl::strings
+    DEPENDS glean glean-server glean-sim)
+
   glean_test(sim_service_test
     SOURCES sim_service_test.cc
     LIBS glean::client glean::grpc_services glean::models glean::base

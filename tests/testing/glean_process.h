@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "base/atomic_file.h"
+
 namespace glean::testing {
 
 // Starts `argv[0] argv[1...]`, its stdout and stderr in `log`; returns its pid.
@@ -47,6 +49,22 @@ inline int WaitExit(pid_t pid) {
 // Runs `glean args...` to its end; returns its exit code.
 inline int RunGlean(std::vector<std::string> args, const std::string& log) {
   return WaitExit(SpawnGlean(std::move(args), log));
+}
+
+// A finished run: its exit code and what it printed (stdout and stderr).
+struct Finished {
+  int exit_code = -1;
+  std::string output;
+};
+
+// Runs `binary args...` (a name in GLEAN_BIN_DIR) to its end, its output through `log`.
+inline Finished RunBinary(const std::string& binary, std::vector<std::string> args,
+                          const std::string& log) {
+  args.insert(args.begin(), std::string(GLEAN_BIN_DIR "/") + binary);
+  Finished finished;
+  finished.exit_code = WaitExit(Spawn(std::move(args), log));
+  finished.output = ReadFile(log).value_or("");
+  return finished;
 }
 
 }  // namespace glean::testing

@@ -1,0 +1,170 @@
+// The glean CLI against real daemons on loopback: `glean health` on a serving glean-server and
+// glean-sim, an unknown service and an address nothing listens on; and `glean plan` refusing a
+// bad option with the same words whether the plan runs locally or on the server.
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_split.h"
+#include "base/atomic_file.h"
+#include "gtest/gtest.h"
+#include "tests/testing/daemon_process.h"
+#include "tests/testing/glean_process.h"
+
+namespace glean {
+namespace {
+
+using ::glean::testing::DaemonProcess;
+using ::glean::testing::Finished;
+
+const std::string kIntermediate =
+    GLEAN_SOURCE_DIR "/model_repository/branching_intermediate/1/model.pb";
+const std::string kTest0 =
+    GLEAN_SOURCE_DIR "/data/branching_path/test/path_2g_test_0_softmax10.csv";
+
+std::string TempDir() {
+  std::string templ = std::string(::testing::TempDir()) + "/cli_daemon_XXXXXX";
+  return ::mkdtemp(templ.data());
+}
+
+// `glean args...`, its output in a log file of its own in `dir`.
+Finished Glean(const std::string& dir, const std::vector<std::string>& args) {
+  static int n = 0;
+  return ::glean::testing::RunBinary("glean", args, dir + "/glean_" + std::to_string(n++) + ".log");
+}
+
+// The lines of `output` that start with "glean: ", the CLI's error lines.
+std::vector<std::string> ErrorLines(const std::string& output) {
+  std::vector<std::string> lines;
+  for (absl::string_view line : absl::StrSplit(output, '\n')) {
+    if (absl::StartsWith(line, "glean: ")) lines.emplace_back(line);
+  }
+  return lines;
+}
+
+// A loopback port nothing listens on: bound, then closed, by this process.
+int UnusedPort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address = {};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t size = sizeof(address);
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &size) != 0) {
+    ::close(fd);
+    return 0;
+  }
+  ::close(fd);
+  return ntohs(address.sin_port);
+}
+
+class CliDaemonTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(TempDir());
+    const std::string repo = *dir_ + "/repo/branching_intermediate/1";
+    ASSERT_TRUE(MakeDirectories(repo).ok());
+    ASSERT_TRUE(WriteFileAtomically(repo + "/model.pb", *ReadFile(kIntermediate)).ok());
+    ASSERT_TRUE(MakeDirectories(*dir_ + "/server").ok());
+    server_ = new DaemonProcess(GLEAN_BIN_DIR "/glean-server",
+                                {"--model_repository=" + *dir_ + "/repo", "--poll_interval=0"},
+                                *dir_ + "/server");
+  }
+
+  static void TearDownTestSuite() {
+    delete server_;
+    delete dir_;
+  }
+
+  void SetUp() override { ASSERT_TRUE(server_->ok()) << server_->log(); }
+
+  static std::string* dir_;
+  static DaemonProcess* server_;
+};
+
+std::string* CliDaemonTest::dir_ = nullptr;
+DaemonProcess* CliDaemonTest::server_ = nullptr;
+
+TEST_F(CliDaemonTest, HealthOfAServingServer) {
+  const Finished run = Glean(*dir_, {"health", server_->address()});
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(run.output, "SERVING\n");
+  const Finished with_timeout = Glean(*dir_, {"health", server_->address(), "--timeout=2s"});
+  EXPECT_EQ(with_timeout.exit_code, 0) << with_timeout.output;
+}
+
+TEST_F(CliDaemonTest, HealthOfAServingSim) {
+  const std::string dir = TempDir();
+  DaemonProcess sim(GLEAN_BIN_DIR "/glean-sim", {"serve"}, dir);
+  ASSERT_TRUE(sim.ok()) << sim.log();
+  const Finished run = Glean(dir, {"health", sim.address(), "--timeout", "5s"});
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(run.output, "SERVING\n");
+}
+
+TEST_F(CliDaemonTest, HealthOfAnUnknownService) {
+  const Finished run = Glean(*dir_, {"health", server_->address(), "--service", "no.such.Service"});
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_TRUE(absl::StartsWith(run.output, "NOT_FOUND")) << run.output;
+}
+
+TEST_F(CliDaemonTest, HealthWhereNothingListens) {
+  const int port = UnusedPort();
+  ASSERT_NE(port, 0);
+  const Finished run =
+      Glean(*dir_, {"health", "127.0.0.1:" + std::to_string(port), "--timeout", "3s"});
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_TRUE(absl::StartsWith(run.output, "UNAVAILABLE")) << run.output;
+}
+
+TEST_F(CliDaemonTest, HealthRefusesHalfAClientCertificate) {
+  const Finished run = Glean(
+      *dir_, {"health", server_->address(), "--tls_ca", "ca.pem", "--tls_cert", "client.pem"});
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_TRUE(absl::StrContains(run.output, "--tls_key")) << run.output;
+}
+
+TEST_F(CliDaemonTest, LocalAndServedPlansRefuseBadOptionsInTheSameWords) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--iterations", "-5"}, "glean: options.iterations = -5; need 1..20000"},
+      {{"--iterations", "20001"}, "glean: options.iterations = 20001; need 1..20000"},
+      {{"--rate", "-0.5"}, "glean: options.rate = -0.5; need (0, 1]"},
+      {{"--candidates", "-3"}, "glean: options.candidates = -3; need 1..1024"},
+      {{"--hold_frames", "-2"}, "glean: options.hold_frames = -2; need 0..28"},
+      {{"--hold_frames", "40", "--hold_dims", "x"}, "glean: options.hold_frames = 40; need 0..28"},
+  };
+  for (const auto& [options, message] : cases) {
+    std::vector<std::string> local = {"plan", "--model", kIntermediate, "--init",
+                                      kTest0, "--goal",  kTest0};
+    std::vector<std::string> served = {"plan",
+                                       "--server",
+                                       server_->address(),
+                                       "--model",
+                                       "branching_intermediate",
+                                       "--init",
+                                       kTest0,
+                                       "--goal",
+                                       kTest0,
+                                       "--out",
+                                       *dir_ + "/never.csv"};
+    local.insert(local.end(), options.begin(), options.end());
+    served.insert(served.end(), options.begin(), options.end());
+    const Finished local_run = Glean(*dir_, local);
+    const Finished served_run = Glean(*dir_, served);
+    EXPECT_EQ(local_run.exit_code, 1) << message << "\n" << local_run.output;
+    EXPECT_EQ(served_run.exit_code, 1) << message << "\n" << served_run.output;
+    const std::vector<std::string> local_errors = ErrorLines(local_run.output);
+    ASSERT_EQ(local_errors.size(), 1u) << local_run.output;
+    EXPECT_TRUE(absl::StartsWith(local_errors[0], message)) << local_errors[0];
+    EXPECT_EQ(ErrorLines(served_run.output), local_errors) << served_run.output;
+  }
+  EXPECT_FALSE(ReadFile(*dir_ + "/never.csv").ok()) << "a refused plan writes nothing";
+}
+
+}  // namespace
+}  // namespace glean

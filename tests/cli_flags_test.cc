@@ -1,0 +1,134 @@
+// The command lines of the project's binaries as a user types them: --help lists each binary's
+// (and each glean subcommand's) own flags, --version names the version and the revision, and a
+// flag a subcommand does not declare is refused with exit code 2, named.
+#include <stdlib.h>
+
+#include <string>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "gtest/gtest.h"
+#include "tests/testing/glean_process.h"
+
+namespace glean {
+namespace {
+
+using ::glean::testing::Finished;
+
+// `binary args...`, its output in a log file of its own.
+Finished RunCommand(const std::string& binary, const std::vector<std::string>& args) {
+  static int n = 0;
+  return ::glean::testing::RunBinary(
+      binary, args,
+      std::string(::testing::TempDir()) + "/cli_flags_" + std::to_string(n++) + ".log");
+}
+
+TEST(HelpTest, EveryBinaryListsItsFlags) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> flags = {
+      {"glean", {"train", "generate", "plan", "experiment", "health", "--version"}},
+      {"glean-server", {"--model_repository", "--max_iterations", "--drain_timeout", "--port"}},
+      {"glean-sim", {"--frame_duration_s", "--real_time", "--episode_threads", "--port"}},
+  };
+  for (const auto& [binary, names] : flags) {
+    const Finished run = RunCommand(binary, {"--help"});
+    EXPECT_EQ(run.exit_code, 0) << binary << "\n" << run.output;
+    EXPECT_FALSE(absl::StrContains(run.output, "No flags matched")) << binary;
+    for (const std::string& name : names) {
+      EXPECT_TRUE(absl::StrContains(run.output, name)) << binary << " --help lacks " << name << "\n"
+                                                       << run.output;
+    }
+  }
+}
+
+TEST(HelpTest, VersionNamesTheVersionAndTheRevision) {
+  for (const std::string binary : {"glean", "glean-server", "glean-sim"}) {
+    const Finished run = RunCommand(binary, {"--version"});
+    EXPECT_EQ(run.exit_code, 0) << binary;
+    EXPECT_EQ(run.output, binary + " " GLEAN_VERSION " (git " GLEAN_REVISION ")\n") << binary;
+  }
+}
+
+TEST(HelpTest, ASubcommandListsItsOwnFlagsOnly) {
+  const Finished plan = RunCommand("glean", {"plan", "--help"});
+  EXPECT_EQ(plan.exit_code, 0);
+  for (const char* name : {"--model", "--init", "--goal", "--iterations", "--rate", "--candidates",
+                           "--hold_frames", "--server", "--model_version", "--deadline", "--tls_ca",
+                           "--tls_cert", "--tls_key", "--tls_server_name", "--token_file"}) {
+    EXPECT_TRUE(absl::StrContains(plan.output, name)) << name << "\n" << plan.output;
+  }
+  for (const char* name : {"--config", "--stop_after_epoch", "--planner", "--closed_loop"}) {
+    EXPECT_FALSE(absl::StrContains(plan.output, name)) << name << "\n" << plan.output;
+  }
+  const Finished health = RunCommand("glean", {"health", "--help"});
+  EXPECT_EQ(health.exit_code, 0);
+  for (const char* name : {"ADDR", "--service", "--timeout", "--tls_ca", "--token_file"}) {
+    EXPECT_TRUE(absl::StrContains(health.output, name)) << name << "\n" << health.output;
+  }
+  const Finished arm = RunCommand("glean", {"experiment", "arm", "--help"});
+  EXPECT_EQ(arm.exit_code, 0);
+  for (const char* name : {"--planner", "--sim", "--closed_loop", "--perturb", "--tls_ca"}) {
+    EXPECT_TRUE(absl::StrContains(arm.output, name)) << name << "\n" << arm.output;
+  }
+  EXPECT_FALSE(absl::StrContains(arm.output, "--center"));
+}
+
+TEST(RefusalTest, AnotherSubcommandsFlagIsRefusedNamed) {
+  const Finished run = RunCommand("glean", {"train", "--server", "x"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_TRUE(absl::StrContains(run.output, "glean train: unknown flag --server")) << run.output;
+}
+
+TEST(RefusalTest, AnUnknownFlagIsRefusedNamed) {
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"generate", "--model", "m.pb", "--frobnicate"},
+           {"generate", "--model", "m.pb", "--frobnicate=3"},
+           {"plan", "--model", "m.pb", "--init", "a.csv", "--goal", "b.csv", "--version", "2"}}) {
+    const Finished run = RunCommand("glean", args);
+    EXPECT_EQ(run.exit_code, 2) << args[0];
+    EXPECT_TRUE(absl::StrContains(run.output, "unknown flag --")) << run.output;
+  }
+  const Finished version = RunCommand(
+      "glean", {"plan", "--model", "m.pb", "--init", "a.csv", "--goal", "b.csv", "--version", "2"});
+  EXPECT_TRUE(absl::StrContains(version.output, "glean plan: unknown flag --version"))
+      << "the served model's version is --model_version now\n"
+      << version.output;
+  const Finished command = RunCommand("glean", {"frobnicate"});
+  EXPECT_EQ(command.exit_code, 2);
+  EXPECT_TRUE(absl::StrContains(command.output, "'frobnicate'")) << command.output;
+}
+
+TEST(RefusalTest, BadValuesAreRefusedNamingTheFlag) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"plan", "--model", "m.pb", "--init", "a.csv", "--goal", "b.csv", "--server", "h:1",
+        "--deadline", "10 minutes"},
+       "--deadline"},
+      {{"plan", "--model", "m.pb", "--init", "a.csv", "--goal", "b.csv", "--seed", "-5"}, "--seed"},
+      {{"plan", "--model", "m.pb", "--init", "a.csv", "--goal", "b.csv", "--iterations", "many"},
+       "--iterations"},
+      {{"health", "127.0.0.1:1", "--timeout=5"}, "--timeout"},
+      {{"train", "--out", "dir"}, "--config"},
+      {{"experiment", "arm", "--planner", "h:1", "--sim", "h:2", "--test", "t"}, "--out"},
+  };
+  for (const auto& [args, flag] : cases) {
+    const Finished run = RunCommand("glean", args);
+    EXPECT_EQ(run.exit_code, 2) << flag << "\n" << run.output;
+    EXPECT_TRUE(absl::StrContains(run.output, flag)) << flag << "\n" << run.output;
+  }
+}
+
+TEST(RefusalTest, BothFlagFormsAndDurationsParse) {
+  // Bad files, good command lines: exit 1 (the model does not open), not 2.
+  const Finished spaced = RunCommand(
+      "glean", {"generate", "--model", "/nonexistent.pb", "--samples", "3", "--mode", "prior"});
+  EXPECT_EQ(spaced.exit_code, 1) << spaced.output;
+  const Finished joined = RunCommand(
+      "glean", {"generate", "--model=/nonexistent.pb", "--samples=3", "--mode=prior", "--seed=4"});
+  EXPECT_EQ(joined.exit_code, 1) << joined.output;
+  const Finished duration =
+      RunCommand("glean", {"plan", "--model=/nonexistent.pb", "--init", "a.csv", "--goal=b.csv",
+                           "--deadline", "1m30s", "--hold_frames=0"});
+  EXPECT_EQ(duration.exit_code, 1) << duration.output;
+}
+
+}  // namespace
+}  // namespace glean
