@@ -1,8 +1,8 @@
 # glean-bench: Google Benchmark figures for docs/performance.md.
 glean_executable(glean-bench
-  SOURCES baseline_bench.cc train_epoch_bench.cc plan_bench.cc baseline_models_bench.cc
-          control_step_bench.cc
-  LIBS glean::models glean::model_io benchmark::benchmark)
+  SOURCES bench_main.cc baseline_bench.cc train_epoch_bench.cc plan_bench.cc
+          baseline_models_bench.cc control_step_bench.cc
+  LIBS glean::models glean::model_io glean::base benchmark::benchmark)
 target_compile_definitions(glean-bench PRIVATE GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET glean_sim)
   target_sources(glean-bench PRIVATE sim_bench.cc)

@@ -83,5 +83,3 @@ BENCHMARK(BM_TrainEpochArm)
 
 }  // namespace
 }  // namespace glean::models
-
-BENCHMARK_MAIN();

@@ -61,6 +61,11 @@ if(GLEAN_BUILD_SIM)
     DEPENDS glean glean-server glean-sim)
   target_compile_definitions(cli_flags_test PRIVATE GLEAN_VERSION="${PROJECT_VERSION}"
                              GLEAN_REVISION="${GLEAN_REVISION}")
+  if(GLEAN_BUILD_BENCHMARKS)
+    # bench/ comes after tests/; CMake resolves the dependencies once every target is known.
+    add_dependencies(cli_flags_test glean-bench glean-load-bench glean-sim-step-bench)
+    target_compile_definitions(cli_flags_test PRIVATE GLEAN_BENCHMARKS)
+  endif()
 
   # The CLI against real daemons on loopback: health checks, the same refusals local and served.
   glean_test(cli_daemon_test SOURCES cli_daemon_test.cc LIBS glean::base absl::strings

@@ -28,6 +28,11 @@ TEST(HelpTest, EveryBinaryListsItsFlags) {
       {"glean", {"train", "generate", "plan", "experiment", "health", "--version"}},
       {"glean-server", {"--model_repository", "--max_iterations", "--drain_timeout", "--port"}},
       {"glean-sim", {"--frame_duration_s", "--real_time", "--episode_threads", "--port"}},
+#ifdef GLEAN_BENCHMARKS
+      {"glean-bench", {"--benchmark_filter"}},
+      {"glean-load-bench", {"--clients", "--plans"}},
+      {"glean-sim-step-bench", {"--episodes", "--data"}},
+#endif
   };
   for (const auto& [binary, names] : flags) {
     const Finished run = RunCommand(binary, {"--help"});
@@ -41,7 +46,11 @@ TEST(HelpTest, EveryBinaryListsItsFlags) {
 }
 
 TEST(HelpTest, VersionNamesTheVersionAndTheRevision) {
-  for (const std::string binary : {"glean", "glean-server", "glean-sim"}) {
+  std::vector<std::string> binaries = {"glean", "glean-server", "glean-sim"};
+#ifdef GLEAN_BENCHMARKS
+  binaries.insert(binaries.end(), {"glean-bench", "glean-load-bench", "glean-sim-step-bench"});
+#endif
+  for (const std::string& binary : binaries) {
     const Finished run = RunCommand(binary, {"--version"});
     EXPECT_EQ(run.exit_code, 0) << binary;
     EXPECT_EQ(run.output, binary + " " GLEAN_VERSION " (git " GLEAN_REVISION ")\n") << binary;
