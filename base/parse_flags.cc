@@ -8,27 +8,25 @@
 #include "absl/flags/internal/usage.h"
 #include "absl/flags/usage.h"
 #include "absl/flags/usage_config.h"
+#include "absl/strings/match.h"
 #include "base/version.h"
 
 namespace glean {
 namespace {
 
-absl::string_view Basename(absl::string_view path) {
-  const size_t slash = path.rfind('/');
-  return slash == absl::string_view::npos ? path : path.substr(slash + 1);
-}
+// absl's own flags (--flagfile, --helpfull, ...) are defined in its absl/flags/ sources.
+bool IsProgramFlagFile(absl::string_view file) { return !absl::StrContains(file, "absl/"); }
 
 }  // namespace
 
 std::vector<char*> ParseFlags(int argc, char** argv, absl::string_view program,
-                              absl::string_view usage, absl::string_view flags_file) {
+                              absl::string_view usage) {
   absl::SetProgramUsageMessage(usage);
   // absl matches flag files against the program's name (glean-server against server_main.cc
-  // finds none); match the defining file's name instead, wherever the build puts the sources.
-  const std::string file(Basename(flags_file));
+  // finds none); list the program's flags wherever they are defined instead.
   const std::string name(program);
   absl::FlagsUsageConfig config;
-  config.contains_help_flags = [file](absl::string_view f) { return Basename(f) == file; };
+  config.contains_help_flags = IsProgramFlagFile;
   config.contains_helpshort_flags = config.contains_help_flags;
   config.version_string = [name] { return VersionLine(name) + "\n"; };
   absl::SetFlagsUsageConfig(config);

@@ -9,13 +9,13 @@
 
 namespace glean {
 
-// absl::ParseCommandLine, except that --help (and --helpfull, --helpshort, --help=substring)
-// lists the flags defined in the file `flags_file` (pass __FILE__ from the file that defines
-// them) under `usage` and exits 0, not 1 with "No flags matched"; --version prints
-// VersionLine(program) and exits 0. Returns the positional arguments, argv[0] first. Call once,
-// from main, before any thread starts.
+// absl::ParseCommandLine, except that --help (and --helpshort, --help=substring) lists the
+// program's own flags (every flag defined outside abseil: the main file's and those of the
+// libraries it links, such as the daemons' security flags) under `usage` and exits 0, not 1 with
+// "No flags matched"; --version prints VersionLine(program) and exits 0. Returns the positional
+// arguments, argv[0] first. Call once, from main, before any thread starts.
 std::vector<char*> ParseFlags(int argc, char** argv, absl::string_view program,
-                              absl::string_view usage, absl::string_view flags_file);
+                              absl::string_view usage);
 
 }  // namespace glean
 

@@ -38,8 +38,7 @@ double Percentile(std::vector<double> v, double p) {
 // One straight run, top to bottom: start the real daemon, load it with the clients, print the
 // figures, stop it. Kept in one piece (over 80 lines) so the run reads in the order it happens.
 int main(int argc, char** argv) {
-  glean::ParseFlags(argc, argv, "glean-load-bench", "glean-load-bench [--clients 8] [--plans 50]",
-                    __FILE__);
+  glean::ParseFlags(argc, argv, "glean-load-bench", "glean-load-bench [--clients 8] [--plans 50]");
   const std::string name = absl::GetFlag(FLAGS_model);
   const std::string repo = GLEAN_SOURCE_DIR "/model_repository";
   const int clients = absl::GetFlag(FLAGS_clients);

@@ -75,8 +75,7 @@ bool Run(const std::vector<glean::sim::ArmSequence>& demos, const std::vector<st
 }  // namespace
 
 int main(int argc, char** argv) {
-  glean::ParseFlags(argc, argv, "glean-sim-step-bench", "glean-sim-step-bench [--episodes 5]",
-                    __FILE__);
+  glean::ParseFlags(argc, argv, "glean-sim-step-bench", "glean-sim-step-bench [--episodes 5]");
   absl::StatusOr<std::vector<glean::sim::ArmSequence>> demos =
       glean::sim::ReadArmDataset(absl::GetFlag(FLAGS_data), "test");
   if (!demos.ok() || demos->empty()) {
