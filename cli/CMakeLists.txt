@@ -4,7 +4,7 @@ find_package(CLI11 REQUIRED)
 
 glean_library(cli
   SOURCES dim_list.cc generate_command.cc local_plan_backend.cc plan_command.cc plan_files.cc
-          remote_plan_backend.cc token_file.cc train_command.cc
+          remote_plan_backend.cc train_command.cc
   PUBLIC glean::client glean::models glean::base absl::status absl::statusor absl::strings
          absl::time
   PRIVATE glean::experiments glean::model_io glean::proto absl::str_format

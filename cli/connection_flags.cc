@@ -1,7 +1,6 @@
 #include "cli/connection_flags.h"
 
 #include "absl/strings/str_cat.h"
-#include "cli/token_file.h"
 
 namespace glean::cli {
 
@@ -40,7 +39,7 @@ absl::StatusOr<client::ConnectionOptions> MakeConnectionOptions(const Connection
   options.tls.key_file = flags.tls_key;
   options.tls.server_name = flags.tls_server_name;
   if (!flags.token_file.empty()) {
-    absl::StatusOr<std::string> token = ReadToken(flags.token_file);
+    absl::StatusOr<std::string> token = client::ReadTokenFile(flags.token_file);
     if (!token.ok()) {
       return absl::Status(token.status().code(),
                           absl::StrCat("--token_file: ", token.status().message()));

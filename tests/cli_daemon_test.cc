@@ -96,6 +96,10 @@ TEST_F(CliDaemonTest, HealthOfAServingServer) {
   EXPECT_EQ(run.output, "SERVING\n");
   const Finished with_timeout = Glean(*dir_, {"health", server_->address(), "--timeout=2s"});
   EXPECT_EQ(with_timeout.exit_code, 0) << with_timeout.output;
+  const Finished planner =
+      Glean(*dir_, {"health", server_->address(), "--service", "glean.v1.Planner"});
+  EXPECT_EQ(planner.exit_code, 0) << planner.output;
+  EXPECT_EQ(planner.output, "SERVING\n");
 }
 
 TEST_F(CliDaemonTest, HealthOfAServingSim) {
@@ -105,6 +109,9 @@ TEST_F(CliDaemonTest, HealthOfAServingSim) {
   const Finished run = Glean(dir, {"health", sim.address(), "--timeout", "5s"});
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_EQ(run.output, "SERVING\n");
+  const Finished simulator = Glean(dir, {"health", sim.address(), "--service=glean.v1.Simulator"});
+  EXPECT_EQ(simulator.exit_code, 0) << simulator.output;
+  EXPECT_EQ(simulator.output, "SERVING\n");
 }
 
 TEST_F(CliDaemonTest, HealthOfAnUnknownService) {
@@ -164,6 +171,92 @@ TEST_F(CliDaemonTest, LocalAndServedPlansRefuseBadOptionsInTheSameWords) {
     EXPECT_EQ(ErrorLines(served_run.output), local_errors) << served_run.output;
   }
   EXPECT_FALSE(ReadFile(*dir_ + "/never.csv").ok()) << "a refused plan writes nothing";
+}
+
+// A glean-server with TLS and a token file, and the certificates and token files its clients use.
+class CliTlsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = TempDir();
+    const Finished certs =
+        RunCommand({"/bin/bash", GLEAN_SOURCE_DIR "/scripts/make_test_certs.sh", dir_ + "/certs"},
+                   dir_ + "/certs.log");
+    ASSERT_EQ(certs.exit_code, 0) << certs.output;
+    ASSERT_TRUE(MakeDirectories(dir_ + "/repo/branching_intermediate/1").ok());
+    ASSERT_TRUE(WriteFileAtomically(dir_ + "/repo/branching_intermediate/1/model.pb",
+                                    *ReadFile(kIntermediate))
+                    .ok());
+    ASSERT_TRUE(WriteFileAtomically(dir_ + "/tokens", "alice cli-test-token-0123456789\n").ok());
+    ASSERT_TRUE(WriteFileAtomically(dir_ + "/token", "# alice\ncli-test-token-0123456789\n").ok());
+    ASSERT_TRUE(MakeDirectories(dir_ + "/server").ok());
+    server_ = std::make_unique<DaemonProcess>(
+        GLEAN_BIN_DIR "/glean-server",
+        std::vector<std::string>{"--model_repository=" + dir_ + "/repo", "--poll_interval=0",
+                                 "--tls_cert=" + dir_ + "/certs/server.pem",
+                                 "--tls_key=" + dir_ + "/certs/server.key",
+                                 "--auth_token_file=" + dir_ + "/tokens"},
+        dir_ + "/server");
+    ASSERT_TRUE(server_->ok()) << server_->log();
+  }
+
+  // `glean args...` with --tls_ca and --token_file appended.
+  Finished Secure(std::vector<std::string> args) const {
+    args.push_back("--tls_ca=" + dir_ + "/certs/ca.pem");
+    args.push_back("--token_file");
+    args.push_back(dir_ + "/token");
+    return Glean(dir_, args);
+  }
+
+  static Finished RunCommand(const std::vector<std::string>& args, const std::string& log) {
+    Finished finished;
+    finished.exit_code = ::glean::testing::WaitExit(::glean::testing::Spawn(args, log));
+    finished.output = ReadFile(log).value_or("");
+    return finished;
+  }
+
+  std::string dir_;
+  std::unique_ptr<DaemonProcess> server_;
+};
+
+TEST_F(CliTlsTest, HealthOverTls) {
+  const Finished secure = Secure({"health", server_->address()});
+  EXPECT_EQ(secure.exit_code, 0) << secure.output;
+  EXPECT_EQ(secure.output, "SERVING\n");
+  const Finished plaintext = Glean(dir_, {"health", server_->address(), "--timeout=3s"});
+  EXPECT_EQ(plaintext.exit_code, 1) << "a plaintext check of a TLS port gets no answer";
+  EXPECT_TRUE(absl::StartsWith(plaintext.output, "UNAVAILABLE")) << plaintext.output;
+}
+
+TEST_F(CliTlsTest, ServedPlanSendsTheToken) {
+  const std::vector<std::string> plan = {"plan",
+                                         "--server",
+                                         server_->address(),
+                                         "--model",
+                                         "branching_intermediate",
+                                         "--init",
+                                         kTest0,
+                                         "--goal",
+                                         kTest0,
+                                         "--out",
+                                         dir_ + "/plan.csv",
+                                         "--iterations",
+                                         "-5"};
+  // Past TLS and the token check, the server refuses the options: the token arrived.
+  const Finished secure = Secure(plan);
+  EXPECT_EQ(secure.exit_code, 1) << secure.output;
+  EXPECT_EQ(ErrorLines(secure.output),
+            std::vector<std::string>{"glean: options.iterations = -5; need 1..20000"})
+      << secure.output;
+  std::vector<std::string> without_token = plan;
+  without_token.push_back("--tls_ca=" + dir_ + "/certs/ca.pem");
+  const Finished refused = Glean(dir_, without_token);
+  EXPECT_EQ(refused.exit_code, 1) << refused.output;
+  EXPECT_FALSE(absl::StrContains(refused.output, "options.iterations")) << refused.output;
+  std::vector<std::string> missing_file = without_token;
+  missing_file.push_back("--token_file=" + dir_ + "/no_such_token");
+  const Finished missing = Glean(dir_, missing_file);
+  EXPECT_EQ(missing.exit_code, 1) << missing.output;
+  EXPECT_TRUE(absl::StrContains(missing.output, "--token_file")) << missing.output;
 }
 
 }  // namespace

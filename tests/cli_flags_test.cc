@@ -26,8 +26,11 @@ Finished RunCommand(const std::string& binary, const std::vector<std::string>& a
 TEST(HelpTest, EveryBinaryListsItsFlags) {
   const std::vector<std::pair<std::string, std::vector<std::string>>> flags = {
       {"glean", {"train", "generate", "plan", "experiment", "health", "--version"}},
-      {"glean-server", {"--model_repository", "--max_iterations", "--drain_timeout", "--port"}},
-      {"glean-sim", {"--frame_duration_s", "--real_time", "--episode_threads", "--port"}},
+      {"glean-server",
+       {"--model_repository", "--max_iterations", "--drain_timeout", "--port", "--tls_cert",
+        "--auth_token_file"}},
+      {"glean-sim",
+       {"--frame_duration_s", "--real_time", "--episode_threads", "--port", "--tls_cert"}},
 #ifdef GLEAN_BENCHMARKS
       {"glean-bench", {"--benchmark_filter"}},
       {"glean-load-bench", {"--clients", "--plans"}},
