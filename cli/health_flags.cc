@@ -45,8 +45,10 @@ Subcommand AddHealth(CLI::App* parent) {
       "Check a glean-server or glean-sim with grpc.health.v1: prints SERVING (exit 0) or the "
       "status it got (exit 1)");
   app->add_option("ADDR", f->target, "the daemon's gRPC address, host:port")->required();
-  app->add_option("--service", f->service,
-                  "the service to check, by its full name (default: the daemon as a whole)");
+  app->add_option(
+      "--service", f->service,
+      "the service to check by its full name, e.g. glean.v1.Planner (default: the daemon "
+      "as a whole)");
   AddDuration(app, "--timeout", &f->timeout, "how long the check may take");
   AddConnectionFlags(app, &f->connection);
   return {app, [f] { return RunHealth(*f); }};

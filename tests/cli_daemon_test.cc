@@ -47,6 +47,20 @@ std::vector<std::string> ErrorLines(const std::string& output) {
   return lines;
 }
 
+// A model repository at `repo` serving the shipped branching_intermediate as version 1.
+bool MakeRepository(const std::string& repo) {
+  const std::string version = repo + "/branching_intermediate/1";
+  absl::StatusOr<std::string> model = ReadFile(kIntermediate);
+  return model.ok() && MakeDirectories(version).ok() &&
+         WriteFileAtomically(version + "/model.pb", *model).ok();
+}
+
+// `glean plan` of test sequence 0 on the served branching_intermediate, written to `out`.
+std::vector<std::string> ServedPlan(const std::string& address, const std::string& out) {
+  return {"plan",   "--server", address, "--model", "branching_intermediate", "--init", kTest0,
+          "--goal", kTest0,     "--out", out};
+}
+
 // A loopback port nothing listens on: bound, then closed, by this process.
 int UnusedPort() {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
@@ -67,9 +81,7 @@ class CliDaemonTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::string(TempDir());
-    const std::string repo = *dir_ + "/repo/branching_intermediate/1";
-    ASSERT_TRUE(MakeDirectories(repo).ok());
-    ASSERT_TRUE(WriteFileAtomically(repo + "/model.pb", *ReadFile(kIntermediate)).ok());
+    ASSERT_TRUE(MakeRepository(*dir_ + "/repo"));
     ASSERT_TRUE(MakeDirectories(*dir_ + "/server").ok());
     server_ = new DaemonProcess(GLEAN_BIN_DIR "/glean-server",
                                 {"--model_repository=" + *dir_ + "/repo", "--poll_interval=0"},
@@ -148,17 +160,7 @@ TEST_F(CliDaemonTest, LocalAndServedPlansRefuseBadOptionsInTheSameWords) {
   for (const auto& [options, message] : cases) {
     std::vector<std::string> local = {"plan", "--model", kIntermediate, "--init",
                                       kTest0, "--goal",  kTest0};
-    std::vector<std::string> served = {"plan",
-                                       "--server",
-                                       server_->address(),
-                                       "--model",
-                                       "branching_intermediate",
-                                       "--init",
-                                       kTest0,
-                                       "--goal",
-                                       kTest0,
-                                       "--out",
-                                       *dir_ + "/never.csv"};
+    std::vector<std::string> served = ServedPlan(server_->address(), *dir_ + "/never.csv");
     local.insert(local.end(), options.begin(), options.end());
     served.insert(served.end(), options.begin(), options.end());
     const Finished local_run = Glean(*dir_, local);
@@ -178,14 +180,11 @@ class CliTlsTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = TempDir();
-    const Finished certs =
-        RunCommand({"/bin/bash", GLEAN_SOURCE_DIR "/scripts/make_test_certs.sh", dir_ + "/certs"},
-                   dir_ + "/certs.log");
+    const Finished certs = ::glean::testing::RunToEnd(
+        {"/bin/bash", GLEAN_SOURCE_DIR "/scripts/make_test_certs.sh", dir_ + "/certs"},
+        dir_ + "/certs.log");
     ASSERT_EQ(certs.exit_code, 0) << certs.output;
-    ASSERT_TRUE(MakeDirectories(dir_ + "/repo/branching_intermediate/1").ok());
-    ASSERT_TRUE(WriteFileAtomically(dir_ + "/repo/branching_intermediate/1/model.pb",
-                                    *ReadFile(kIntermediate))
-                    .ok());
+    ASSERT_TRUE(MakeRepository(dir_ + "/repo"));
     ASSERT_TRUE(WriteFileAtomically(dir_ + "/tokens", "alice cli-test-token-0123456789\n").ok());
     ASSERT_TRUE(WriteFileAtomically(dir_ + "/token", "# alice\ncli-test-token-0123456789\n").ok());
     ASSERT_TRUE(MakeDirectories(dir_ + "/server").ok());
@@ -207,13 +206,6 @@ class CliTlsTest : public ::testing::Test {
     return Glean(dir_, args);
   }
 
-  static Finished RunCommand(const std::vector<std::string>& args, const std::string& log) {
-    Finished finished;
-    finished.exit_code = ::glean::testing::WaitExit(::glean::testing::Spawn(args, log));
-    finished.output = ReadFile(log).value_or("");
-    return finished;
-  }
-
   std::string dir_;
   std::unique_ptr<DaemonProcess> server_;
 };
@@ -228,19 +220,8 @@ TEST_F(CliTlsTest, HealthOverTls) {
 }
 
 TEST_F(CliTlsTest, ServedPlanSendsTheToken) {
-  const std::vector<std::string> plan = {"plan",
-                                         "--server",
-                                         server_->address(),
-                                         "--model",
-                                         "branching_intermediate",
-                                         "--init",
-                                         kTest0,
-                                         "--goal",
-                                         kTest0,
-                                         "--out",
-                                         dir_ + "/plan.csv",
-                                         "--iterations",
-                                         "-5"};
+  std::vector<std::string> plan = ServedPlan(server_->address(), dir_ + "/plan.csv");
+  plan.insert(plan.end(), {"--iterations", "-5"});
   // Past TLS and the token check, the server refuses the options: the token arrived.
   const Finished secure = Secure(plan);
   EXPECT_EQ(secure.exit_code, 1) << secure.output;

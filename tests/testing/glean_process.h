@@ -57,14 +57,19 @@ struct Finished {
   std::string output;
 };
 
-// Runs `binary args...` (a name in GLEAN_BIN_DIR) to its end, its output through `log`.
-inline Finished RunBinary(const std::string& binary, std::vector<std::string> args,
-                          const std::string& log) {
-  args.insert(args.begin(), std::string(GLEAN_BIN_DIR "/") + binary);
+// Runs `args[0] args[1...]` to its end, its output through `log`.
+inline Finished RunToEnd(std::vector<std::string> args, const std::string& log) {
   Finished finished;
   finished.exit_code = WaitExit(Spawn(std::move(args), log));
   finished.output = ReadFile(log).value_or("");
   return finished;
+}
+
+// Runs `binary args...` (a name in GLEAN_BIN_DIR) to its end, its output through `log`.
+inline Finished RunBinary(const std::string& binary, std::vector<std::string> args,
+                          const std::string& log) {
+  args.insert(args.begin(), std::string(GLEAN_BIN_DIR "/") + binary);
+  return RunToEnd(std::move(args), log);
 }
 
 }  // namespace glean::testing
