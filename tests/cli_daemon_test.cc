@@ -240,5 +240,27 @@ TEST_F(CliTlsTest, ServedPlanSendsTheToken) {
   EXPECT_TRUE(absl::StrContains(missing.output, "--token_file")) << missing.output;
 }
 
+TEST_F(CliTlsTest, ArmExperimentReachesBothDaemonsOverTls) {
+  ASSERT_TRUE(MakeDirectories(dir_ + "/sim").ok());
+  DaemonProcess sim(
+      GLEAN_BIN_DIR "/glean-sim",
+      {"serve", "--tls_cert=" + dir_ + "/certs/server.pem",
+       "--tls_key=" + dir_ + "/certs/server.key", "--auth_token_file=" + dir_ + "/tokens"},
+      dir_ + "/sim");
+  ASSERT_TRUE(sim.ok()) << sim.log();
+  const std::vector<std::string> arm = {
+      "experiment", "arm",         "--planner", server_->address(),
+      "--sim",      sim.address(), "--test",    GLEAN_SOURCE_DIR "/data/arm",
+      "--out",      dir_ + "/arm"};
+  // The sim described itself and the server listed its models, both over TLS with the token;
+  // the server holds no arm model, so the experiment stops there.
+  const Finished secure = Secure(arm);
+  EXPECT_EQ(secure.exit_code, 1) << secure.output;
+  EXPECT_TRUE(absl::StrContains(secure.output, "no 17-dim model is served by")) << secure.output;
+  const Finished plaintext = Glean(dir_, arm);
+  EXPECT_EQ(plaintext.exit_code, 1) << plaintext.output;
+  EXPECT_FALSE(absl::StrContains(plaintext.output, "no 17-dim model")) << plaintext.output;
+}
+
 }  // namespace
 }  // namespace glean
