@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "base/atomic_file.h"
+#include "base/parse_flags.h"
 #include "client/planner_client.h"
 #include "models/io/model_file.h"
 #include "models/plan.h"
@@ -63,7 +63,7 @@ bool Transport(const std::string& transport, const std::string& dir,
 // clients, print the figures, stop it. Kept in one piece (over 80 lines) so the run reads in the
 // order it happens.
 int main(int argc, char** argv) {
-  absl::ParseCommandLine(argc, argv);
+  glean::ParseFlags(argc, argv, "glean-load-bench", "glean-load-bench [--clients 8] [--plans 50]");
   const std::string name = absl::GetFlag(FLAGS_model);
   const std::string repo = GLEAN_SOURCE_DIR "/model_repository";
   const int clients = absl::GetFlag(FLAGS_clients);

@@ -1,6 +1,6 @@
-# The glean command-line tool: its commands (glean::cli) and the binary that parses the flags and
-# dispatches to them.
-find_package(absl REQUIRED COMPONENTS flags flags_parse)
+# The glean command-line tool: its commands (glean::cli) and the binary that declares each
+# subcommand's flags (CLI11, one *_flags.cc per subcommand) and runs them.
+find_package(CLI11 REQUIRED)
 
 glean_library(cli
   SOURCES dim_list.cc generate_command.cc local_plan_backend.cc plan_command.cc plan_files.cc
@@ -11,7 +11,8 @@ glean_library(cli
   DEFINES GLEAN_VERSION="${PROJECT_VERSION}")
 
 glean_executable(glean
-  SOURCES glean_main.cc
-  LIBS glean::cli glean::experiments absl::flags absl::flags_parse)
+  SOURCES glean_main.cc command_line.cc connection_flags.cc experiment_flags.cc
+          generate_flags.cc health_flags.cc plan_flags.cc train_flags.cc
+  LIBS glean::cli glean::experiments CLI11::CLI11)
 
 glean_test(cli_unit_test SOURCES dim_list_test.cc LIBS glean::cli)

@@ -3,10 +3,9 @@
 #include <string>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
 #include "absl/time/time.h"
 #include "base/log.h"
+#include "base/parse_flags.h"
 #include "rpc/daemon_security.h"
 #include "rpc/serving_notice.h"
 #include "rpc/stop_signals.h"
@@ -47,9 +46,9 @@ ABSL_FLAG(std::string, port_file, "",
           "once serving, write 'grpc_port=N' and 'metrics_port=N' lines to this file");
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage(
+  glean::ParseFlags(
+      argc, argv, "glean-server",
       "glean-server --model_repository DIR [--port 50051] [--metrics_address 127.0.0.1:9464]");
-  absl::ParseCommandLine(argc, argv);
   glean::SetLogProgram("glean-server");
 
   // Before any thread starts, so that every thread leaves the signals to signals.Wait().
