@@ -15,12 +15,15 @@ namespace {
 
 using ::glean::testing::Finished;
 
-// `binary args...`, its output in a log file of its own.
+// `binary args...`, its output in a log file of its own, in a directory of this process's (ctest
+// runs the tests of this file in parallel processes).
 Finished RunCommand(const std::string& binary, const std::vector<std::string>& args) {
+  static const std::string dir = [] {
+    std::string templ = std::string(::testing::TempDir()) + "/cli_flags_XXXXXX";
+    return std::string(::mkdtemp(templ.data()));
+  }();
   static int n = 0;
-  return ::glean::testing::RunBinary(
-      binary, args,
-      std::string(::testing::TempDir()) + "/cli_flags_" + std::to_string(n++) + ".log");
+  return ::glean::testing::RunBinary(binary, args, dir + "/" + std::to_string(n++) + ".log");
 }
 
 TEST(HelpTest, EveryBinaryListsItsFlags) {
