@@ -9,9 +9,13 @@ packages=(
   libeigen3-dev libode-dev libabsl-dev prometheus-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-grpcio python3-protobuf python3-prometheus-client
+  python3-pip python3-setuptools python3-wheel python3-yaml
   prometheus docker-compose
   clang-format
 )
+# kubectl for deploy/k8s's offline checks: Debian's, unless one is installed already (another
+# kubectl package owns /usr/bin/kubectl, and a newer one checks more).
+command -v kubectl > /dev/null || packages+=(kubernetes-client)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -78,3 +78,16 @@ if(GLEAN_BUILD_SIM)
       --data ${PROJECT_SOURCE_DIR}/data/arm)
   set_tests_properties(simulator_api_python PROPERTIES TIMEOUT 300)
 endif()
+
+# python/: the glean_client package, generated, pip-installed offline and used against the real
+# glean-server and glean-sim.
+if(GLEAN_BUILD_SIM)
+  add_test(NAME python_client
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/tests/client_test.py
+      --server $<TARGET_FILE:glean-server>
+      --sim $<TARGET_FILE:glean-sim>
+      --model ${PROJECT_SOURCE_DIR}/model_repository/branching_strong/1/model.pb
+      --proto_dir ${PROJECT_SOURCE_DIR}/proto
+      --data ${PROJECT_SOURCE_DIR}/data/arm)
+  set_tests_properties(python_client PROPERTIES TIMEOUT 300)
+endif()
