@@ -91,3 +91,16 @@ if(GLEAN_BUILD_SIM)
       --data ${PROJECT_SOURCE_DIR}/data/arm)
   set_tests_properties(python_client PROPERTIES TIMEOUT 300)
 endif()
+
+# docker/grafana's dashboard: every metric its panels read is exported by the real daemons after
+# a plan and an episode, and every expression parses in promtool.
+if(GLEAN_BUILD_SIM)
+  add_test(NAME grafana_dashboard
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/dashboard_test.py
+      --server $<TARGET_FILE:glean-server>
+      --sim $<TARGET_FILE:glean-sim>
+      --model ${PROJECT_SOURCE_DIR}/model_repository/branching_strong/1/model.pb
+      --data ${PROJECT_SOURCE_DIR}/data/arm
+      --dashboard ${PROJECT_SOURCE_DIR}/docker/grafana/glean-dashboard.json)
+  set_tests_properties(grafana_dashboard PROPERTIES TIMEOUT 300)
+endif()
