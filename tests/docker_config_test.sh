@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The docker/ files checked by the tools that can without a container engine: docker-compose
 # parses and validates compose.yaml, promtool checks prometheus.yml, apt knows every runtime
-# package the Dockerfile installs, and every path the Dockerfile copies exists.
+# package the Dockerfile installs, every path the Dockerfile copies exists, and
+# tests/docker_rules.py holds the images to their operating rules (lean runtime, tests off,
+# models mounted, health checks, non-root, the compose flags) and refuses copies that break each.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -35,3 +37,37 @@ for bin in glean-server glean-sim glean; do
     { echo "Dockerfile: no CMake target builds '$bin'"; exit 1; }
 done
 echo "Dockerfile: binaries are build targets"
+
+# The operating rules, on the real files and on copies that each break one.
+rules="/usr/bin/python3 tests/docker_rules.py"
+$rules docker/Dockerfile docker/compose.yaml CMakeLists.txt
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+# expect_refused FILE SED MESSAGE: FILE (Dockerfile or compose.yaml) edited by SED fails the
+# rules with MESSAGE.
+expect_refused() {
+  local file=$1 edit=$2 message=$3 out
+  cp docker/Dockerfile docker/compose.yaml "$scratch/"
+  sed -i -e "$edit" "$scratch/$file"
+  cmp -s "docker/$file" "$scratch/$file" && { echo "FAIL: '$edit' changes nothing in $file"; exit 1; }
+  if out=$($rules "$scratch/Dockerfile" "$scratch/compose.yaml" CMakeLists.txt); then
+    echo "FAIL: $file with '$edit' keeps the rules"; exit 1
+  fi
+  grep -qF -- "$message" <<< "$out" || { echo "FAIL: '$edit' not reported as '$message':"; echo "$out"; exit 1; }
+  echo "ok: $file with '$edit' is refused: $message"
+}
+expect_refused Dockerfile 's/-DGLEAN_BUILD_TESTS=OFF//' 'does not configure with -DGLEAN_BUILD_TESTS=OFF'
+expect_refused Dockerfile 's/libode8/libode8 g++ libgrpc++-dev/' "build-only package 'g++'"
+expect_refused Dockerfile 's/libode8/libode8 libgtest-dev/' "build-only package 'libgtest-dev'"
+expect_refused Dockerfile '/^USER /d' 'glean-server runs as root'
+expect_refused Dockerfile 's/^USER .*/USER 0/' "USER '0' is not a numeric non-root uid"
+expect_refused Dockerfile 's|^VOLUME .*|COPY model_repository /srv/glean/model_repository|' \
+  'glean-server bakes the models in'
+expect_refused Dockerfile '/^HEALTHCHECK.*start-period=30s/,+1d' 'glean-server has no HEALTHCHECK'
+expect_refused Dockerfile 's/glean.v1.Simulator/glean.v1.Planner/' 'glean-sim HEALTHCHECK is not'
+expect_refused compose.yaml 's/"--host=0.0.0.0", "--insecure", "--drain/"--drain/' \
+  'glean-server command lacks --host=0.0.0.0'
+expect_refused compose.yaml 's/\["--host=0.0.0.0", "--insecure"\]/["--host=0.0.0.0"]/' \
+  'glean-sim command lacks --insecure'
+expect_refused compose.yaml 's|model_repository:ro|model_repository|' 'does not mount'
+expect_refused compose.yaml 's/private compose network/compose network/' 'private compose network'
