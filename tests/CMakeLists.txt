@@ -104,3 +104,9 @@ if(GLEAN_BUILD_SIM)
       --dashboard ${PROJECT_SOURCE_DIR}/docker/grafana/glean-dashboard.json)
   set_tests_properties(grafana_dashboard PROPERTIES TIMEOUT 300)
 endif()
+
+# deploy/k8s: rendered by kubectl kustomize, checked against the Kubernetes API types and the
+# operating rules, and refused when a rule is broken.
+add_test(NAME k8s_manifests
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/k8s_manifests_test.py
+    --root ${PROJECT_SOURCE_DIR})

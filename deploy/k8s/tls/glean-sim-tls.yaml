@@ -1,0 +1,35 @@
+# glean-sim serving TLS with tokens from the Secret glean-tls. The kubelet's gRPC probe speaks
+# plaintext only, so the probes here open a TCP connection to the TLS port instead.
+apiVersion: apps/v1
+kind: Deployment
+metadata:
+  name: glean-sim
+spec:
+  template:
+    spec:
+      securityContext:
+        fsGroup: 10001
+      containers:
+        - name: glean-sim
+          args:
+            - --host=0.0.0.0
+            - --tls_cert=/etc/glean/secrets/tls.crt
+            - --tls_key=/etc/glean/secrets/tls.key
+            - --auth_token_file=/etc/glean/secrets/tokens
+          readinessProbe:
+            grpc: null
+            tcpSocket:
+              port: 50052
+          livenessProbe:
+            grpc: null
+            tcpSocket:
+              port: 50052
+          volumeMounts:
+            - name: secrets
+              mountPath: /etc/glean/secrets
+              readOnly: true
+      volumes:
+        - name: secrets
+          secret:
+            secretName: glean-tls
+            defaultMode: 0440
