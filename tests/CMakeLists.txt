@@ -90,11 +90,9 @@ if(GLEAN_BUILD_SIM)
       --proto_dir ${PROJECT_SOURCE_DIR}/proto
       --data ${PROJECT_SOURCE_DIR}/data/arm)
   set_tests_properties(python_client PROPERTIES TIMEOUT 300)
-endif()
 
-# docker/grafana's dashboard: every metric its panels read is exported by the real daemons after
-# a plan and an episode, and every expression parses in promtool.
-if(GLEAN_BUILD_SIM)
+  # docker/grafana's dashboard: every metric its panels read is exported by the real daemons
+  # after a plan and an episode, and every expression parses in promtool.
   add_test(NAME grafana_dashboard
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/dashboard_test.py
       --server $<TARGET_FILE:glean-server>

@@ -30,12 +30,9 @@ class PlanStream:
 
 
 class Planner(Connection):
-    """A glean-server at target. See Connection for TLS, the token and threads."""
+    """A glean-server at target. See Connection for the arguments, TLS, the token and threads."""
 
-    def __init__(self, target, ca_file=None, cert_file=None, key_file=None, token=None,
-                 timeout_s=60.0, channel_options=()):
-        super().__init__(target, ca_file, cert_file, key_file, token, timeout_s, channel_options)
-        self._stub = planner_pb2_grpc.PlannerStub(self._channel)
+    STUB = planner_pb2_grpc.PlannerStub
 
     @translate_rpc_errors
     def list_models(self):

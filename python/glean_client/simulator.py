@@ -17,12 +17,11 @@ def scene_to_proto(scene):
 
 
 class Simulator(Connection):
-    """A glean-sim serve at target. See Connection for TLS, the token and threads."""
+    """A glean-sim serve at target. See Connection for the arguments, TLS, the token and
+    threads; an episode may take longer than a plan, hence the longer default deadline."""
 
-    def __init__(self, target, ca_file=None, cert_file=None, key_file=None, token=None,
-                 timeout_s=120.0, channel_options=()):
-        super().__init__(target, ca_file, cert_file, key_file, token, timeout_s, channel_options)
-        self._stub = simulator_pb2_grpc.SimulatorStub(self._channel)
+    STUB = simulator_pb2_grpc.SimulatorStub
+    DEFAULT_TIMEOUT_S = 120.0
 
     @translate_rpc_errors
     def describe(self):

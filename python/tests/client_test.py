@@ -3,13 +3,14 @@
 by `pip install` (offline, no build isolation) into a scratch directory, and every call made
 against a real glean-server and glean-sim on 127.0.0.1."""
 
-import argparse
 import os
 import shutil
 import subprocess
 import sys
 import tempfile
 import unittest
+
+import daemons
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ARGS = None
@@ -36,8 +37,6 @@ class ClientTest(unittest.TestCase):
     def setUpClass(cls):
         cls.work = tempfile.mkdtemp(prefix='glean_client_test_')
         sys.path.insert(0, install_package(cls.work))
-        sys.path.insert(1, HERE)
-        import daemons
         import glean_client
         # The installed copy, not the source tree.
         assert glean_client.__file__.startswith(cls.work), glean_client.__file__
@@ -120,7 +119,6 @@ class ClientTest(unittest.TestCase):
         self.assertIn('no_such_model', caught.exception.message)
 
     def test_describe_and_execute_a_demonstration(self):
-        import daemons
         from glean_client import Scene, Trajectory
         description = self.simulator.describe()
         self.assertEqual(description.frames, 80)
@@ -140,7 +138,6 @@ class ClientTest(unittest.TestCase):
         self.assertEqual(len(report.blocks), 2)
 
     def test_simulator_rejects_a_short_plan(self):
-        import daemons
         from glean_client import GleanError, Scene
         blocks, discs, task, frames = daemons.arm_demonstration(ARGS.data)
         with self.assertRaises(GleanError) as caught:
@@ -164,13 +161,7 @@ class ClientTest(unittest.TestCase):
 
 def main():
     global ARGS
-    parser = argparse.ArgumentParser()
-    parser.add_argument('--server', required=True)
-    parser.add_argument('--sim', required=True)
-    parser.add_argument('--model', required=True, help='a 2D model.pb (branching)')
-    parser.add_argument('--proto_dir', required=True)
-    parser.add_argument('--data', required=True, help='data/arm')
-    ARGS, rest = parser.parse_known_args()
+    ARGS, rest = daemons.test_arguments('--proto_dir')
     unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
 
 

@@ -88,3 +88,17 @@ def arm_demonstration(data_dir, index=0):
     blocks = [(float(scene['block%d_x_cm' % b]), float(scene['block%d_y_cm' % b])) for b in (0, 1)]
     discs = [(float(scene['disc%d_x_cm' % d]), float(scene['disc%d_y_cm' % d])) for d in (0, 1)]
     return blocks, discs, (int(scene['task_block']), int(scene['task_disc'])), frames
+
+
+def test_arguments(*extra_required):
+    """The daemon tests' command line: the binaries, a 2D model, data/arm and extra_required
+    flags; returns (namespace, the arguments left for unittest)."""
+    import argparse
+    parser = argparse.ArgumentParser()
+    parser.add_argument('--server', required=True, help='glean-server')
+    parser.add_argument('--sim', required=True, help='glean-sim')
+    parser.add_argument('--model', required=True, help='a 2D model.pb (branching)')
+    parser.add_argument('--data', required=True, help='data/arm')
+    for flag in extra_required:
+        parser.add_argument(flag, required=True)
+    return parser.parse_known_args()

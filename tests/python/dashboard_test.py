@@ -3,7 +3,6 @@
 that a panel's expression names is in glean-server's or glean-sim's /metrics, and every
 expression parses in promtool (as a recording rule)."""
 
-import argparse
 import json
 import os
 import re
@@ -14,8 +13,11 @@ import tempfile
 import unittest
 import urllib.request
 
-ARGS = None
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..')
+sys.path.insert(0, os.path.join(ROOT, 'python', 'tests'))
+import daemons  # noqa: E402
+
+ARGS = None
 
 # What may stand in a PromQL expression beside metric names (the functions, aggregations and
 # keywords the dashboard uses, and more that a panel might reasonably use).
@@ -70,9 +72,7 @@ class DashboardTest(unittest.TestCase):
         subprocess.run([sys.executable, os.path.join(ROOT, 'python', 'generate_stubs.py'),
                         '--proto_dir', os.path.join(ROOT, 'proto'), '--out', cls.work],
                        check=True, stdout=subprocess.DEVNULL)
-        sys.path[:0] = [cls.work, os.path.join(ROOT, 'python'),
-                        os.path.join(ROOT, 'python', 'tests')]
-        import daemons
+        sys.path[:0] = [cls.work, os.path.join(ROOT, 'python')]
         from glean_client import Planner, Scene, Simulator
         cls.server = daemons.planner(ARGS.server, {'branching': ARGS.model})
         cls.sim = daemons.simulator(ARGS.sim)
@@ -130,13 +130,7 @@ class DashboardTest(unittest.TestCase):
 
 def main():
     global ARGS
-    parser = argparse.ArgumentParser()
-    parser.add_argument('--server', required=True)
-    parser.add_argument('--sim', required=True)
-    parser.add_argument('--model', required=True, help='a 2D model.pb (branching)')
-    parser.add_argument('--data', required=True, help='data/arm')
-    parser.add_argument('--dashboard', required=True)
-    ARGS, rest = parser.parse_known_args()
+    ARGS, rest = daemons.test_arguments('--dashboard')
     unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
 
 
