@@ -39,8 +39,9 @@ class Daemon:
                 break
             time.sleep(0.01)
         if 'grpc_port' not in ports or 'metrics_port' not in ports:
+            log = self.log()
             self.stop()
-            raise RuntimeError('%s did not start; its log:\n%s' % (self.name, self.log()))
+            raise RuntimeError('%s did not start; its log:\n%s' % (self.name, log))
         self.grpc_target = '127.0.0.1:' + ports['grpc_port']
         self.metrics_url = 'http://127.0.0.1:%s/metrics' % ports['metrics_port']
         return self
@@ -58,14 +59,15 @@ class Daemon:
         shutil.rmtree(self.work, ignore_errors=True)
 
 
-def planner(server_binary, model_files):
-    """A glean-server serving model_files ({name: path to model.pb}) as version 1 each."""
+def planner(server_binary, model_files, extra_flags=()):
+    """A glean-server serving model_files ({name: path to model.pb}) as version 1 each, with
+    extra_flags."""
     daemon = Daemon([server_binary], 'glean-server')
     repo = os.path.join(daemon.work, 'repo')
     for name, path in model_files.items():
         os.makedirs(os.path.join(repo, name, '1'))
         shutil.copy(path, os.path.join(repo, name, '1', 'model.pb'))
-    daemon.argv += ['--model_repository=' + repo, '--poll_interval=0']
+    daemon.argv += ['--model_repository=' + repo, '--poll_interval=0'] + list(extra_flags)
     return daemon.start()
 
 
