@@ -22,7 +22,8 @@ RUN apt-get update \
       libabsl20220623 libc-ares2 libcivetweb1 libgrpc++1.51 libgrpc29 libode8 \
       libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 libprotobuf32 libre2-9 libssl3 \
  && rm -rf /var/lib/apt/lists/* \
- && useradd --system --uid 10001 --user-group --no-create-home glean
+ && groupadd --system --gid 10001 glean \
+ && useradd --system --uid 10001 --gid 10001 --no-create-home glean
 COPY --from=build /src/build/bin/glean-server /src/build/bin/glean-sim /src/build/bin/glean \
      /usr/local/bin/
 # Numeric, so that Kubernetes' runAsNonRoot can verify it without reading /etc/passwd.

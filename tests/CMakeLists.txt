@@ -45,8 +45,15 @@ add_test(NAME pvrnn_statement_python
     --test_dir ${PROJECT_SOURCE_DIR}/data/branching_path/test)
 set_tests_properties(pvrnn_statement_python PROPERTIES TIMEOUT 300)
 
-# docker/: compose and Prometheus configs validated by docker-compose and promtool.
-add_test(NAME docker_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_config_test.sh)
+# docker/: compose and Prometheus configs validated by docker-compose and promtool, the images'
+# rules, and (with the simulator built, as the image builds it) the runtime packages against the
+# libraries the binaries load.
+if(GLEAN_BUILD_SIM)
+  add_test(NAME docker_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_config_test.sh
+    $<TARGET_FILE_DIR:glean-server>)
+else()
+  add_test(NAME docker_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_config_test.sh)
+endif()
 
 # The include rules of docs/architecture.md, and the checker itself on trees that break them.
 add_test(NAME include_rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_rules_test.sh)

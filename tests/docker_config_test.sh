@@ -38,6 +38,29 @@ for bin in glean-server glean-sim glean; do
 done
 echo "Dockerfile: binaries are build targets"
 
+# Given the build's bin directory: every shared library the three binaries load belongs to a
+# runtime package or to one of their dependencies, so the lean image can start them.
+if [ $# -ge 1 ]; then
+  closure=$(apt-cache depends --recurse --no-recommends --no-suggests --no-conflicts \
+    --no-breaks --no-replaces --no-enhances $packages 2>/dev/null | grep -v '^ ' |
+    sed 's/:amd64$//' | sort -u)
+  libs=$(for bin in glean-server glean-sim glean; do
+    [ -x "$1/$bin" ] || { echo "no binary $1/$bin" >&2; exit 1; }
+    ldd "$1/$bin" | awk '/=> \//{print $3}'
+  done | sort -u)
+  # dpkg lists files under /lib or /usr/lib: look for both spellings of each path.
+  paths=$(for lib in $libs; do readlink -f "$lib"; echo "$lib"; done |
+    sed -E 's|^/usr/lib/|/lib/|' | sort -u | sed -E 'p; s|^/lib/|/usr/lib/|')
+  owners=$(grep -l -F -x -f <(echo "$paths") /var/lib/dpkg/info/*.list | xargs -n1 basename |
+    sed -E 's/\.list$//; s/:amd64$//' | sort -u)
+  [ -n "$owners" ] || { echo "Dockerfile: no package owns the binaries' libraries"; exit 1; }
+  for owner in $owners; do
+    grep -qx "$owner" <<< "$closure" ||
+      { echo "Dockerfile: runtime lacks '$owner', which the binaries load"; exit 1; }
+  done
+  echo "Dockerfile: the runtime packages hold all $(echo $libs | wc -w) libraries the binaries load"
+fi
+
 # The operating rules, on the real files and on copies that each break one.
 rules="/usr/bin/python3 tests/docker_rules.py"
 $rules docker/Dockerfile docker/compose.yaml CMakeLists.txt
