@@ -80,7 +80,8 @@ def check_dockerfile(text, cmakelists, errors):
         if not users:
             errors.append('Dockerfile: %s runs as root (no USER)' % name)
         elif not re.fullmatch(r'[1-9][0-9]*(:[1-9][0-9]*)?', users[-1]):
-            errors.append('Dockerfile: %s: USER %r is not a numeric non-root uid' % (name, users[-1]))
+            errors.append('Dockerfile: %s: USER %r is not a numeric non-root uid'
+                          % (name, users[-1]))
         for instruction, arguments in stages[name][1] + stages['runtime'][1]:
             if instruction in ('COPY', 'ADD') and 'model_repository' in arguments:
                 errors.append('Dockerfile: %s bakes the models in (%s %s)' % (name, instruction,

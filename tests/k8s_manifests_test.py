@@ -10,7 +10,6 @@ Each rule is also broken in a copy of the rendered objects, which must be refuse
 import argparse
 import copy
 import os
-import re
 import subprocess
 import sys
 import unittest

@@ -40,6 +40,7 @@ class Simulator(Connection):
         if not isinstance(plan, Trajectory):
             plan = Trajectory.from_rows(plan)
         request = simulator_pb2.ExecutePlanRequest(
-            scene=scene_to_proto(scene), plan=plan.to_proto(), record_frames=record_frames, frame_duration_s=frame_duration_s)
+            scene=scene_to_proto(scene), plan=plan.to_proto(), record_frames=record_frames,
+            frame_duration_s=frame_duration_s)
         report = self._stub.ExecutePlan(request, **self._call_options(timeout_s))
         return EpisodeReport.from_proto(report)

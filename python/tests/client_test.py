@@ -107,6 +107,18 @@ class ClientTest(unittest.TestCase):
         self.assertEqual(caught.exception.code, 'NOT_FOUND')
         self.assertIn(accepted.plan_id, caught.exception.message)
 
+    def test_cancelling_the_stream_ends_it_cancelled(self):
+        from glean_client import GleanError, PlanAccepted
+        stream = self.planner.plan_events('branching', [0.5, 0.05], [0.2, 0.8],
+                                          iterations=20000, candidates=1024,
+                                          progress_interval=20000)
+        events = iter(stream)
+        self.assertIsInstance(next(events), PlanAccepted)
+        stream.cancel()
+        with self.assertRaises(GleanError) as caught:
+            list(events)
+        self.assertEqual(caught.exception.code, 'CANCELLED')
+
     def test_bad_requests_raise_with_code_and_message(self):
         from glean_client import GleanError
         with self.assertRaises(GleanError) as caught:

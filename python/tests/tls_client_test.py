@@ -21,7 +21,8 @@ def make_certificate(work, name):
     """A self-signed certificate for 127.0.0.1 and localhost: (cert path, key path)."""
     cert, key = os.path.join(work, name + '.crt'), os.path.join(work, name + '.key')
     subprocess.run(['openssl', 'req', '-x509', '-newkey', 'rsa:2048', '-nodes', '-days', '2',
-                    '-subj', '/CN=localhost', '-addext', 'subjectAltName=IP:127.0.0.1,DNS:localhost',
+                    '-subj', '/CN=localhost',
+                    '-addext', 'subjectAltName=IP:127.0.0.1,DNS:localhost',
                     '-keyout', key, '-out', cert], check=True, stdout=subprocess.DEVNULL,
                    stderr=subprocess.DEVNULL)
     return cert, key
