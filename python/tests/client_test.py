@@ -171,11 +171,5 @@ class ClientTest(unittest.TestCase):
             open_channel('127.0.0.1:1', ca_file=os.path.join(self.work, 'missing.pem'))
 
 
-def main():
-    global ARGS
-    ARGS, rest = daemons.test_arguments('--proto_dir')
-    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
-
-
 if __name__ == '__main__':
-    main()
+    daemons.run_tests(globals(), '--proto_dir')

@@ -5,6 +5,7 @@ import shutil
 import signal
 import subprocess
 import tempfile
+import sys
 import time
 
 
@@ -104,3 +105,12 @@ def test_arguments(*extra_required):
     for flag in extra_required:
         parser.add_argument(flag, required=True)
     return parser.parse_known_args()
+
+
+def run_tests(module_globals, *extra_required):
+    """A daemon test's main: parses the command line into the module's ARGS and runs its
+    unittest cases."""
+    import unittest
+    args, rest = test_arguments(*extra_required)
+    module_globals['ARGS'] = args
+    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)

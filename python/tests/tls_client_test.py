@@ -76,11 +76,5 @@ class TlsClientTest(unittest.TestCase):
                 self.assertEqual(caught.exception.code, 'UNAVAILABLE', ca_file)
 
 
-def main():
-    global ARGS
-    ARGS, rest = daemons.test_arguments('--proto_dir')
-    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
-
-
 if __name__ == '__main__':
-    main()
+    daemons.run_tests(globals(), '--proto_dir')

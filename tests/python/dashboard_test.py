@@ -128,11 +128,5 @@ class DashboardTest(unittest.TestCase):
         self.assertIn('SUCCESS: %d rules found' % len(self.expressions), check.stdout)
 
 
-def main():
-    global ARGS
-    ARGS, rest = daemons.test_arguments('--dashboard')
-    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)
-
-
 if __name__ == '__main__':
-    main()
+    daemons.run_tests(globals(), '--dashboard')
