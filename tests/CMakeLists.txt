@@ -62,8 +62,15 @@ add_test(NAME pvrnn_statement_python
     --test_dir ${PROJECT_SOURCE_DIR}/data/branching_path/test)
 set_tests_properties(pvrnn_statement_python PROPERTIES TIMEOUT 300)
 
-# docker/: compose and Prometheus configs validated by docker-compose and promtool.
-add_test(NAME docker_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_config_test.sh)
+# docker/: compose and Prometheus configs validated by docker-compose and promtool, the images'
+# rules, and (with the simulator built, as the image builds it) the runtime packages against the
+# libraries the binaries load.
+if(GLEAN_BUILD_SIM)
+  add_test(NAME docker_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_config_test.sh
+    $<TARGET_FILE_DIR:glean-server>)
+else()
+  add_test(NAME docker_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_config_test.sh)
+endif()
 
 # The include rules of docs/architecture.md, and the checker itself on trees that break them.
 add_test(NAME include_rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_rules_test.sh)
@@ -110,3 +117,33 @@ if(GLEAN_BUILD_SIM)
       --data ${PROJECT_SOURCE_DIR}/data/arm)
   set_tests_properties(simulator_api_python PROPERTIES TIMEOUT 300)
 endif()
+
+# python/: the glean_client package, generated, pip-installed offline and used against the real
+# glean-server and glean-sim.
+if(GLEAN_BUILD_SIM)
+  add_test(NAME python_client
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/tests/client_test.py
+      --server $<TARGET_FILE:glean-server>
+      --sim $<TARGET_FILE:glean-sim>
+      --model ${PROJECT_SOURCE_DIR}/model_repository/branching_strong/1/model.pb
+      --proto_dir ${PROJECT_SOURCE_DIR}/proto
+      --data ${PROJECT_SOURCE_DIR}/data/arm)
+  set_tests_properties(python_client PROPERTIES TIMEOUT 300)
+
+  # docker/grafana's dashboard: every metric its panels read is exported by the real daemons
+  # after a plan and an episode, and every expression parses in promtool.
+  add_test(NAME grafana_dashboard
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/dashboard_test.py
+      --server $<TARGET_FILE:glean-server>
+      --sim $<TARGET_FILE:glean-sim>
+      --model ${PROJECT_SOURCE_DIR}/model_repository/branching_strong/1/model.pb
+      --data ${PROJECT_SOURCE_DIR}/data/arm
+      --dashboard ${PROJECT_SOURCE_DIR}/docker/grafana/glean-dashboard.json)
+  set_tests_properties(grafana_dashboard PROPERTIES TIMEOUT 300)
+endif()
+
+# deploy/k8s: rendered by kubectl kustomize, checked against the Kubernetes API types and the
+# operating rules, and refused when a rule is broken.
+add_test(NAME k8s_manifests
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/k8s_manifests_test.py
+    --root ${PROJECT_SOURCE_DIR})
