@@ -130,6 +130,17 @@ if(GLEAN_BUILD_SIM)
       --data ${PROJECT_SOURCE_DIR}/data/arm)
   set_tests_properties(python_client PROPERTIES TIMEOUT 300)
 
+  # glean_client over TLS with a bearer token against glean-server's --tls_cert and
+  # --auth_token_file.
+  add_test(NAME python_client_tls
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/python/tests/tls_client_test.py
+      --server $<TARGET_FILE:glean-server>
+      --sim $<TARGET_FILE:glean-sim>
+      --model ${PROJECT_SOURCE_DIR}/model_repository/branching_strong/1/model.pb
+      --proto_dir ${PROJECT_SOURCE_DIR}/proto
+      --data ${PROJECT_SOURCE_DIR}/data/arm)
+  set_tests_properties(python_client_tls PROPERTIES TIMEOUT 300)
+
   # docker/grafana's dashboard: every metric its panels read is exported by the real daemons
   # after a plan and an episode, and every expression parses in promtool.
   add_test(NAME grafana_dashboard

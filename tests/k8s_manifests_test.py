@@ -146,12 +146,14 @@ def probe_errors(where, probe, kind, ports, grpc_port, service, tls):
 
 
 def secret_file_errors(where, args, pod, container):
-    """TLS and token flags name files under a read-only mount of a Secret volume."""
+    """TLS, token and metrics password flags name files under a read-only mount of a Secret
+    volume: without --insecure the daemons refuse a gRPC host beyond loopback unless TLS and tokens
+    guard it, and the image's metrics address (0.0.0.0) unless a password does."""
     secret_volumes = {v['name'] for v in pod.get('volumes', []) if 'secret' in v}
     mounts = [m['mountPath'].rstrip('/') + '/' for m in container.get('volumeMounts', [])
               if m['name'] in secret_volumes and m.get('readOnly')]
     errors = []
-    for flag in ('--tls_cert', '--tls_key', '--auth_token_file'):
+    for flag in ('--tls_cert', '--tls_key', '--auth_token_file', '--metrics_auth_file'):
         values = [a.split('=', 1)[1] for a in args if a.startswith(flag + '=')]
         if not values:
             errors.append('%s: args lack %s' % (where, flag))
@@ -364,6 +366,9 @@ class ManifestsTest(unittest.TestCase):
         self.refused(self.base, lambda d: c(d)['ports'].pop(), 'containerPort 9464')
         self.refused(self.tls, lambda d: c(d)['args'].append('--insecure'),
                      '--insecure beside TLS', tls=True)
+        self.refused(self.tls, lambda d: c(d)['args'].remove(
+            '--metrics_auth_file=/etc/glean/secrets/metrics_auth'),
+                     'args lack --metrics_auth_file', tls=True)
         self.refused(self.tls, lambda d: mount(c(d), 'secrets').pop('readOnly'),
                      'is not on a read-only Secret mount', tls=True)
         # A gRPC probe against a TLS port fails: the overlay must not keep one.

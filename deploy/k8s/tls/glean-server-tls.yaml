@@ -17,6 +17,9 @@ spec:
             - --tls_key=/etc/glean/secrets/tls.key
             - --auth_token_file=/etc/glean/secrets/tokens
             - --admin_token_file=/etc/glean/secrets/admin_tokens
+            # /metrics listens beyond loopback (the image's 0.0.0.0): a basic-auth password
+            # guards it, and the Prometheus scrape job sends it (basic_auth).
+            - --metrics_auth_file=/etc/glean/secrets/metrics_auth
             - --drain_timeout=30s
             - --poll_interval=30s
             - --planner_threads=2

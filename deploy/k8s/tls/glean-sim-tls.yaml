@@ -16,6 +16,9 @@ spec:
             - --tls_cert=/etc/glean/secrets/tls.crt
             - --tls_key=/etc/glean/secrets/tls.key
             - --auth_token_file=/etc/glean/secrets/tokens
+            # /metrics listens beyond loopback (the image's 0.0.0.0): a basic-auth password
+            # guards it, and the Prometheus scrape job sends it (basic_auth).
+            - --metrics_auth_file=/etc/glean/secrets/metrics_auth
           readinessProbe:
             grpc: null
             tcpSocket:

@@ -2,7 +2,7 @@
 # from the Secret glean-tls, mounted read-only at /etc/glean/secrets, and admit clients from
 # anywhere. Create the Secret first (deploy/k8s/README.md):
 #   kubectl -n glean create secret generic glean-tls --from-file=tls.crt --from-file=tls.key \
-#     --from-file=tokens --from-file=admin_tokens
+#     --from-file=tokens --from-file=admin_tokens --from-file=metrics_auth
 # `bases` and `patchesStrategicMerge`, which both kubectl 1.20's kustomize and today's read.
 apiVersion: kustomize.config.k8s.io/v1beta1
 kind: Kustomization
