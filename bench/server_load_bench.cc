@@ -109,8 +109,11 @@ int main(int argc, char** argv) {
   }
   int failed = 0;
   for (const std::string& transport : absl::GetFlag(FLAGS_transports)) {
+    // The clients share one connection and one token, so they are one caller: no per-caller
+    // limit, which with tokens on would otherwise hold them to one plan less than the threads.
     std::vector<std::string> flags = {"--model_repository=" + repo, "--poll_interval=0",
-                                      absl::StrCat("--queue_capacity=", clients)};
+                                      absl::StrCat("--queue_capacity=", clients),
+                                      "--max_plans_per_caller=0"};
     glean::client::ConnectionOptions connection;
     if (!Transport(transport, dir, &flags, &connection)) {
       std::fprintf(stderr, "--transports: unknown '%s'; need plaintext, tls or tls+token\n",
