@@ -225,5 +225,22 @@ TEST_F(SimServiceTest, SigtermStopsCleanly) {
   EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
 }
 
+// glean-sim has nothing to reload: SIGHUP is logged and it goes on serving (SIGHUP's default
+// action would kill it, with no drain), then drains on SIGTERM as usual.
+TEST_F(SimServiceTest, SighupLeavesItServing) {
+  daemon_->Signal(SIGHUP);
+  bool logged = false;
+  for (int i = 0; i < 500 && !logged; ++i) {
+    logged = absl::StrContains(daemon_->log(), "SIGHUP");
+    if (!logged) std::this_thread::sleep_for(milliseconds(10));
+  }
+  EXPECT_TRUE(logged) << daemon_->log();
+  EXPECT_EQ(daemon_->Wait(milliseconds(100)), -1) << "glean-sim exited on SIGHUP";
+  absl::StatusOr<client::SimulatorInfo> info = sim_->Describe();
+  EXPECT_TRUE(info.ok()) << info.status();
+  daemon_->Signal(SIGTERM);
+  EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
+}
+
 }  // namespace
 }  // namespace glean

@@ -98,7 +98,9 @@ void SimDaemon::Shutdown() {
 
 absl::Status RunServe(const SimDaemonOptions& options) {
   SetLogProgram("glean-sim");
-  rpc::StopSignals signals;  // before the daemon's threads start, so they leave the signals to it
+  // Before the daemon's threads start, so that they leave the signals to it. glean-sim has
+  // nothing to reload, but SIGHUP's default action would kill it without a drain.
+  rpc::StopSignals signals([] { LogInfo("SIGHUP: nothing to reload; serving on"); });
   absl::StatusOr<std::unique_ptr<SimDaemon>> daemon = SimDaemon::Start(options);
   if (!daemon.ok()) return daemon.status();
   if (absl::Status announced = rpc::AnnounceServing(
