@@ -135,14 +135,17 @@ EpisodeReport FinishEpisode(const Scene& scene, const JointVector& hold_q_rad,
   return r;
 }
 
-absl::StatusOr<EpisodeReport> ExecutePlan(const ArmModel& arm, const Scene& scene,
-                                          const FrameMatrix& plan, const EpisodeOptions& options) {
+absl::StatusOr<EpisodeReport> ExecutePlan(
+    const ArmModel& arm, const Scene& scene, const FrameMatrix& plan, const EpisodeOptions& options,
+    const std::function<absl::Status(int frame)>& interrupted) {
   RETURN_IF_ERROR(ValidateEpisodeOptions(options));
   RETURN_IF_ERROR(ValidatePlan(arm, plan, options));
+  if (interrupted) RETURN_IF_ERROR(interrupted(0));
   ASSIGN_OR_RETURN(
       std::unique_ptr<SteppedEpisode> episode,
       SteppedEpisode::Start(arm, scene, options, plan.row(0).head<kProprioDims>().transpose()));
   for (int k = 1; k < options.frames; ++k) {
+    if (interrupted) RETURN_IF_ERROR(interrupted(k));
     RETURN_IF_ERROR(episode->Step(plan.row(k).head<kProprioDims>().transpose()).status());
   }
   return episode->Finish();

@@ -6,6 +6,7 @@
 #ifndef GLEAN_SIM_EPISODE_H_
 #define GLEAN_SIM_EPISODE_H_
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -65,9 +66,12 @@ absl::Status ValidateCommand(const ArmModel& arm, const Eigen::Ref<const Eigen::
 // Runs one episode on the calling thread by stepping a SteppedEpisode through the plan's frames
 // (sim/stepped_episode.h), so a stepped episode given the same frames ends identically. Errors only
 // for bad input (scene, plan, options); a plan that fails the task is a report with its failures
-// named. Same inputs, bit-identical report.
-absl::StatusOr<EpisodeReport> ExecutePlan(const ArmModel& arm, const Scene& scene,
-                                          const FrameMatrix& plan, const EpisodeOptions& options);
+// named. Same inputs, bit-identical report. `interrupted(frame)`, when given, is asked before
+// each frame, the first included; a status other than OK stops the episode with that status (a
+// drain, a client that left).
+absl::StatusOr<EpisodeReport> ExecutePlan(
+    const ArmModel& arm, const Scene& scene, const FrameMatrix& plan, const EpisodeOptions& options,
+    const std::function<absl::Status(int frame)>& interrupted = nullptr);
 
 // The end of every episode: holds `hold_q_rad`, opens the gripper, lets the blocks settle, and
 // scores. `frames` (possibly empty) becomes the report's frames.

@@ -21,6 +21,7 @@
 #include "gtest/gtest.h"
 #include "models/csv.h"
 #include "tests/testing/daemon_process.h"
+#include "tests/testing/metric_value.h"
 
 namespace glean {
 namespace {
@@ -223,6 +224,44 @@ TEST_F(SimServiceTest, SigtermStopsCleanly) {
   EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
   daemon_->Signal(SIGTERM);
   EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
+}
+
+// At the drain timeout, episodes still queued or running stop (before their next frame) instead
+// of holding the process until every one has run: six slow episodes on one thread, a 1 s drain.
+TEST_F(SimServiceTest, TheDrainTimeoutStopsQueuedAndRunningEpisodes) {
+  const std::string dir = TempDir();
+  DaemonProcess slow(
+      kSim, {"serve", "--frame_duration_s=10", "--episode_threads=1", "--drain_timeout=1s"}, dir);
+  ASSERT_TRUE(slow.ok()) << slow.log();
+  absl::StatusOr<std::unique_ptr<client::Simulator>> sim =
+      client::Simulator::Connect(slow.address());
+  ASSERT_TRUE(sim.ok());
+  const client::Trajectory plan = AsPlan(tests_.sequences[0]);
+  std::vector<absl::Status> statuses(6);
+  std::vector<std::thread> clients;
+  for (int i = 0; i < 6; ++i) {
+    clients.emplace_back(
+        [&, i] { statuses[i] = (*sim)->ExecutePlan(tests_.scenes[0], plan).status(); });
+  }
+  // The first episode runs, the other five wait for the one thread.
+  bool running = false;
+  for (int i = 0; i < 1000 && !running; ++i) {
+    running = ::glean::testing::MetricValue(slow.metrics_port(), "glean_sim_queue_length") == 5;
+    if (!running) std::this_thread::sleep_for(milliseconds(10));
+  }
+  EXPECT_TRUE(running);
+  slow.Signal(SIGTERM);
+  // Six episodes of 800,000 physics steps each would hold it for many seconds.
+  EXPECT_EQ(slow.Wait(milliseconds(8000)), 0) << slow.log();
+  for (std::thread& t : clients) t.join();
+  // An episode may still end within the drain; the queued ones cannot all have.
+  int stopped = 0;
+  for (const absl::Status& s : statuses) {
+    EXPECT_TRUE(s.ok() || s.code() == absl::StatusCode::kUnavailable) << s;
+    stopped += s.code() == absl::StatusCode::kUnavailable;
+  }
+  EXPECT_GE(stopped, 3);
+  EXPECT_TRUE(absl::StrContains(slow.log(), "stopped before frame")) << slow.log();
 }
 
 // glean-sim has nothing to reload: SIGHUP is logged and it goes on serving (SIGHUP's default

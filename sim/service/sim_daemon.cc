@@ -89,6 +89,7 @@ void SimDaemon::Shutdown() {
   drain.timeout = std::max(absl::ZeroDuration(), drain_end - absl::Now());
   drain.refuse_new_work = [this] { service_->BeginShutdown(); };
   drain.on_timeout = [this] {
+    service_->EndEpisodes();
     LogWarning(absl::StrCat("drain timeout; ", queue_->queued() + queue_->running(),
                             " episodes still queued or running"));
   };

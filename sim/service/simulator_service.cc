@@ -101,10 +101,25 @@ grpc::ServerUnaryReactor* SimulatorService::ExecutePlan(
   if (!scene.ok()) return reject(scene.status());
   absl::StatusOr<FrameMatrix> plan = PlanFromProto(arm_, request->plan(), options);
   if (!plan.ok()) return reject(plan.status());
-  absl::StatusOr<int> queued = queue_->Submit(
-      [this, reactor, response, scene = *std::move(scene), plan = *std::move(plan), options] {
+  absl::StatusOr<int> queued =
+      queue_->Submit([this, context, reactor, response, scene = *std::move(scene),
+                      plan = *std::move(plan), options] {
         const absl::Time start = absl::Now();
-        absl::StatusOr<EpisodeReport> report = sim::ExecutePlan(arm_, scene, plan, options);
+        // Asked before every frame, the first included: a queued episode whose client has left,
+        // or one still queued or running when the drain times out, stops instead of running on.
+        auto interrupted = [this, context](int frame) -> absl::Status {
+          if (end_episodes_.load()) {
+            return absl::UnavailableError(absl::StrCat(
+                "glean-sim is shutting down; the episode stopped before frame ", frame));
+          }
+          if (context->IsCancelled()) {
+            return absl::CancelledError(
+                absl::StrCat("the client left; the episode stopped before frame ", frame));
+          }
+          return absl::OkStatus();
+        };
+        absl::StatusOr<EpisodeReport> report =
+            sim::ExecutePlan(arm_, scene, plan, options, interrupted);
         const double wall_s = absl::ToDoubleSeconds(absl::Now() - start);
         if (!report.ok()) {
           metrics_->EpisodeEnded(rpc::OutcomeLabel(report.status().code()));

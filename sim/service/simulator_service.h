@@ -48,7 +48,8 @@ class SimulatorService final : public glean::v1::Simulator::CallbackService {
 
   // From now on requests get UNAVAILABLE, and demonstration streams stop after the current one.
   void BeginShutdown() { shutting_down_.store(true); }
-  // Open RunEpisode streams end with UNAVAILABLE (the drain timeout is over).
+  // Open RunEpisode streams, and ExecutePlan episodes queued or running, end with UNAVAILABLE
+  // (the drain timeout is over).
   void EndEpisodes() { end_episodes_.store(true); }
 
  private:
