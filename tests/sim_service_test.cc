@@ -264,6 +264,34 @@ TEST_F(SimServiceTest, TheDrainTimeoutStopsQueuedAndRunningEpisodes) {
   EXPECT_TRUE(absl::StrContains(slow.log(), "stopped before frame")) << slow.log();
 }
 
+// An episode whose client gave up (its deadline passed) is not simulated on: queued, it never
+// starts; running (should it have come first), it stops before its next frame.
+TEST_F(SimServiceTest, AnEpisodeWhoseClientLeftIsNotSimulatedOn) {
+  const std::string dir = TempDir();
+  DaemonProcess slow(kSim, {"serve", "--frame_duration_s=2", "--episode_threads=1"}, dir);
+  ASSERT_TRUE(slow.ok()) << slow.log();
+  absl::StatusOr<std::unique_ptr<client::Simulator>> patient =
+      client::Simulator::Connect(slow.address());
+  client::ConnectionOptions hasty_options;
+  hasty_options.deadline = absl::Milliseconds(300);
+  absl::StatusOr<std::unique_ptr<client::Simulator>> hasty =
+      client::Simulator::Connect(slow.address(), hasty_options);
+  ASSERT_TRUE(patient.ok() && hasty.ok());
+  const client::Trajectory plan = AsPlan(tests_.sequences[0]);
+  absl::Status first;
+  std::thread running([&] { first = (*patient)->ExecutePlan(tests_.scenes[0], plan).status(); });
+  EXPECT_EQ((*hasty)->ExecutePlan(tests_.scenes[0], plan).status().code(),
+            absl::StatusCode::kDeadlineExceeded);
+  running.join();
+  EXPECT_TRUE(first.ok()) << first;
+  bool skipped = false;
+  for (int i = 0; i < 1000 && !skipped; ++i) {
+    skipped = absl::StrContains(slow.log(), "the client left; the episode stopped before frame");
+    if (!skipped) std::this_thread::sleep_for(milliseconds(10));
+  }
+  EXPECT_TRUE(skipped) << slow.log();
+}
+
 // glean-sim has nothing to reload: SIGHUP is logged and it goes on serving (SIGHUP's default
 // action would kill it, with no drain), then drains on SIGTERM as usual.
 TEST_F(SimServiceTest, SighupLeavesItServing) {
