@@ -2,6 +2,7 @@
 // client library and the generated stubs.
 #include <signal.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -290,6 +291,39 @@ TEST_F(SimServiceTest, AnEpisodeWhoseClientLeftIsNotSimulatedOn) {
     if (!skipped) std::this_thread::sleep_for(milliseconds(10));
   }
   EXPECT_TRUE(skipped) << slow.log();
+}
+
+// A long GenerateDemonstrations shares the episode thread: an ExecutePlan sent meanwhile runs
+// after the demonstration in progress, not after all of them.
+TEST_F(SimServiceTest, ALongDemonstrationRequestLetsEpisodesThrough) {
+  const std::string dir = TempDir();
+  DaemonProcess one_thread(kSim, {"serve", "--episode_threads=1"}, dir);
+  ASSERT_TRUE(one_thread.ok()) << one_thread.log();
+  absl::StatusOr<std::unique_ptr<client::Simulator>> sim =
+      client::Simulator::Connect(one_thread.address());
+  ASSERT_TRUE(sim.ok());
+  constexpr int kCount = 400;
+  std::atomic<int> received{0};
+  std::atomic<bool> stop{false};
+  absl::Status demonstrations;
+  std::thread generating([&] {
+    demonstrations =
+        (*sim)->GenerateDemonstrations(kCount, 7, [&](const client::SimDemonstration&) {
+          ++received;
+          return !stop.load();
+        });
+  });
+  for (int i = 0; i < 3000 && received.load() == 0; ++i) {
+    std::this_thread::sleep_for(milliseconds(10));
+  }
+  ASSERT_GT(received.load(), 0);
+  const absl::Status executed =
+      (*sim)->ExecutePlan(tests_.scenes[0], AsPlan(tests_.sequences[0])).status();
+  EXPECT_TRUE(executed.ok()) << executed;
+  EXPECT_LT(received.load(), kCount) << "the episode waited for every demonstration";
+  stop.store(true);
+  generating.join();
+  EXPECT_EQ(demonstrations.code(), absl::StatusCode::kCancelled) << demonstrations;
 }
 
 // glean-sim has nothing to reload: SIGHUP is logged and it goes on serving (SIGHUP's default

@@ -1,6 +1,8 @@
 #include "sim/service/simulator_service.h"
 
+#include <atomic>
 #include <cstdio>
+#include <memory>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -56,6 +58,68 @@ class DemonstrationStream final : public grpc::ServerWriteReactor<glean::v1::Dem
   bool write_ok_ ABSL_GUARDED_BY(mu_) = true;
   bool cancelled_ ABSL_GUARDED_BY(mu_) = false;
 };
+
+// One GenerateDemonstrations call: what generating its demonstrations needs. Shared by the jobs
+// that generate them, one demonstration each.
+struct DemonstrationJob {
+  const ArmModel* arm;
+  const DemoOptions* demo;
+  WorkQueue* queue;
+  SimMetrics* metrics;
+  const std::atomic<bool>* shutting_down;
+  DemonstrationStream* stream;
+  int count;
+  uint64_t seed;
+};
+
+// Generates demonstration i and writes it with its progress event. CANCELLED when the client
+// has left.
+absl::Status SendDemonstration(const DemonstrationJob& job, int i) {
+  int rejected = 0;
+  absl::StatusOr<GeneratedSequence> generated =
+      GenerateSequence(*job.arm, job.seed, /*split=*/0, i, SceneSpread(), *job.demo, &rejected);
+  if (!generated.ok()) return generated.status();
+  const ArmSequence& sequence = generated->sequence;
+  glean::v1::DemonstrationEvent event;
+  glean::v1::Demonstration* d = event.mutable_demonstration();
+  d->set_index(i);
+  SceneToProto(sequence.scene, d->mutable_scene());
+  FramesToProto(sequence.frames, d->mutable_trajectory());
+  d->set_grasp_frame(sequence.grasp_frame);
+  d->set_last_moving_frame(sequence.last_moving_frame);
+  ReportToProto(generated->report, d->mutable_report());
+  job.metrics->DemonstrationsGenerated(1);
+  glean::v1::DemonstrationEvent progress;
+  progress.mutable_progress()->set_done(i + 1);
+  progress.mutable_progress()->set_total(job.count);
+  if (!job.stream->Write(std::move(event)) || !job.stream->Write(std::move(progress))) {
+    return absl::CancelledError(absl::StrCat("the client left after ", i + 1, " of ", job.count));
+  }
+  return absl::OkStatus();
+}
+
+// Generates and sends demonstration i; then demonstration i + 1 goes to the back of the queue, so
+// a long request shares the episode threads with the ExecutePlan calls that arrive meanwhile
+// (when the queue is full it goes on here). Finishes the stream after the last one or an error.
+void GenerateDemonstrationsFrom(const std::shared_ptr<DemonstrationJob>& job, int i) {
+  for (;; ++i) {
+    absl::Status status;
+    if (job->shutting_down->load()) {
+      status = absl::UnavailableError(
+          absl::StrCat("glean-sim is shutting down; ", i, " of ", job->count, " were sent"));
+    } else {
+      status = SendDemonstration(*job, i);
+    }
+    if (!status.ok() || i + 1 == job->count) {
+      job->stream->Finish(rpc::ToGrpcStatus(status));
+      return;
+    }
+    const absl::StatusOr<int> queued =
+        job->queue->Submit([job, i] { GenerateDemonstrationsFrom(job, i + 1); });
+    job->metrics->SetQueueLength(job->queue->queued());
+    if (queued.ok()) return;
+  }
+}
 
 }  // namespace
 
@@ -157,41 +221,10 @@ grpc::ServerWriteReactor<glean::v1::DemonstrationEvent>* SimulatorService::Gener
     stream->Finish(rpc::ToGrpcStatus(absl::UnavailableError("glean-sim is shutting down")));
     return stream;
   }
-  const uint64_t seed = request->seed();
-  absl::StatusOr<int> queued = queue_->Submit([this, stream, count, seed] {
-    absl::Status status;
-    for (int i = 0; i < count && status.ok(); ++i) {
-      if (shutting_down_.load()) {
-        status = absl::UnavailableError(
-            absl::StrCat("glean-sim is shutting down; ", i, " of ", count, " were sent"));
-        break;
-      }
-      int rejected = 0;
-      absl::StatusOr<GeneratedSequence> generated =
-          GenerateSequence(arm_, seed, /*split=*/0, i, SceneSpread(), options_.demo, &rejected);
-      if (!generated.ok()) {
-        status = generated.status();
-        break;
-      }
-      const ArmSequence* sequence = &generated->sequence;
-      glean::v1::DemonstrationEvent event;
-      glean::v1::Demonstration* d = event.mutable_demonstration();
-      d->set_index(i);
-      SceneToProto(sequence->scene, d->mutable_scene());
-      FramesToProto(sequence->frames, d->mutable_trajectory());
-      d->set_grasp_frame(sequence->grasp_frame);
-      d->set_last_moving_frame(sequence->last_moving_frame);
-      ReportToProto(generated->report, d->mutable_report());
-      metrics_->DemonstrationsGenerated(1);
-      glean::v1::DemonstrationEvent progress;
-      progress.mutable_progress()->set_done(i + 1);
-      progress.mutable_progress()->set_total(count);
-      if (!stream->Write(std::move(event)) || !stream->Write(std::move(progress))) {
-        status = absl::CancelledError(absl::StrCat("the client left after ", i + 1, " of ", count));
-      }
-    }
-    stream->Finish(rpc::ToGrpcStatus(status));
-  });
+  auto job = std::make_shared<DemonstrationJob>(DemonstrationJob{
+      &arm_, &options_.demo, queue_, metrics_, &shutting_down_, stream, count, request->seed()});
+  absl::StatusOr<int> queued = queue_->Submit([job] { GenerateDemonstrationsFrom(job, 0); });
+  metrics_->SetQueueLength(queue_->queued());
   if (!queued.ok()) stream->Finish(rpc::ToGrpcStatus(queued.status()));
   return stream;
 }
