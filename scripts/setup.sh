@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev libode-dev libabsl-dev prometheus-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-grpcio python3-protobuf python3-prometheus-client
-  python3-pip python3-setuptools python3-wheel python3-yaml python3-kubernetes
+  python3-pip python3-venv python3-setuptools python3-wheel python3-yaml python3-kubernetes
   prometheus docker-compose
   clang-format openssl libssl-dev libcli11-dev
 )
