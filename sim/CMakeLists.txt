@@ -27,7 +27,7 @@ add_subdirectory(service)
 
 glean_executable(glean-sim
   SOURCES sim_main.cc
-  LIBS glean::sim_tool glean::sim_service absl::flags absl::flags_parse)
+  LIBS glean::sim_tool glean::sim_service absl::flags absl::flags_parse absl::flags_reflection)
 
 glean_test(sim_test
   SOURCES arm_dataset_test.cc arm_model_test.cc concurrency_test.cc demonstrator_test.cc

@@ -1,13 +1,17 @@
 // glean-sim: the arm task's simulator as a command-line tool. Each subcommand is one line of
 // kCommands and a function in its own file.
+#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "absl/flags/flag.h"
+#include "absl/flags/reflection.h"
 #include "absl/status/status.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
 #include "absl/time/time.h"
 #include "base/parse_flags.h"
 #include "rpc/daemon_security.h"
@@ -61,6 +65,28 @@ glean::sim::EpisodeOptions EpisodeFromFlags() {
   glean::sim::EpisodeOptions o;
   o.frame_duration_s = absl::GetFlag(FLAGS_frame_duration_s);
   return o;
+}
+
+// INVALID_ARGUMENT naming the first flag given a value (other than its default) that `command`
+// does not take. A flag's help starts with the subcommands that take it ("generate, serve: ...");
+// the security flags are serve's.
+absl::Status CheckFlagsOf(const std::string& command) {
+  for (const auto& [name, flag] : absl::GetAllFlags()) {
+    const std::string file = flag->Filename();
+    const bool security = absl::EndsWith(file, "daemon_security_flags.cc");
+    if ((!absl::EndsWith(file, "sim/sim_main.cc") && !security) ||
+        flag->CurrentValue() == flag->DefaultValue()) {
+      continue;
+    }
+    const std::string help = flag->Help();
+    const std::string owners = security ? "serve" : help.substr(0, help.find(':'));
+    const std::vector<std::string> takers = absl::StrSplit(owners, ", ");
+    if (std::find(takers.begin(), takers.end(), command) == takers.end()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--", name, " is not a flag of ", command, " (it is ", owners, "'s)"));
+    }
+  }
+  return absl::OkStatus();
 }
 
 struct Subcommand {
@@ -141,7 +167,10 @@ int main(int argc, char** argv) {
   }
   for (const Subcommand& c : Commands()) {
     if (args[1] != std::string(c.name)) continue;
-    const absl::Status status = c.run();
+    const absl::Status status = [&] {
+      absl::Status flags = CheckFlagsOf(c.name);
+      return flags.ok() ? c.run() : flags;
+    }();
     if (status.ok()) return 0;
     std::fprintf(stderr, "glean-sim %s: %s\n", c.name, std::string(status.message()).c_str());
     return status.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;

@@ -112,6 +112,22 @@ TEST(RefusalTest, AnUnknownFlagIsRefusedNamed) {
   EXPECT_TRUE(absl::StrContains(command.output, "'frobnicate'")) << command.output;
 }
 
+// glean-sim's subcommands share one set of flags; each takes only the ones its help names.
+TEST(RefusalTest, GleanSimRefusesAnotherSubcommandsFlag) {
+  const Finished render = RunCommand("glean-sim", {"render", "--episode_threads", "3"});
+  EXPECT_EQ(render.exit_code, 2);
+  EXPECT_TRUE(absl::StrContains(render.output,
+                                "glean-sim render: --episode_threads is not a flag of render"))
+      << render.output;
+  const Finished generate = RunCommand("glean-sim", {"generate", "--tls_cert=x.pem"});
+  EXPECT_EQ(generate.exit_code, 2);
+  EXPECT_TRUE(absl::StrContains(generate.output, "--tls_cert is not a flag of generate"))
+      << generate.output;
+  // A flag the subcommand takes gets past the check (to the subcommand's own complaint).
+  const Finished own = RunCommand("glean-sim", {"render", "--frame_duration_s", "0.2"});
+  EXPECT_TRUE(absl::StrContains(own.output, "--data and --out are required")) << own.output;
+}
+
 TEST(RefusalTest, BadValuesAreRefusedNamingTheFlag) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"plan", "--model", "m.pb", "--init", "a.csv", "--goal", "b.csv", "--server", "h:1",
