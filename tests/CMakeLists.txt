@@ -130,6 +130,14 @@ if(GLEAN_BUILD_SIM)
       --data ${PROJECT_SOURCE_DIR}/data/arm)
   set_tests_properties(python_client PROPERTIES TIMEOUT 300)
 
+  # docker/Dockerfile's HEALTHCHECK commands, run against the real daemons.
+  add_test(NAME docker_healthcheck
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/healthcheck_test.py
+      --bin_dir $<TARGET_FILE_DIR:glean-server>
+      --dockerfile ${PROJECT_SOURCE_DIR}/docker/Dockerfile
+      --model_repository ${PROJECT_SOURCE_DIR}/model_repository)
+  set_tests_properties(docker_healthcheck PROPERTIES TIMEOUT 120)
+
   # glean_client over TLS with a bearer token against glean-server's --tls_cert and
   # --auth_token_file.
   add_test(NAME python_client_tls
