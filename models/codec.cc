@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "models/input_limits.h"
 
 namespace glean::models {
 
@@ -17,11 +18,16 @@ Codec::Codec(std::vector<DimCodec> dims) : dims_(std::move(dims)) {
 
 absl::Status Codec::Validate() const {
   if (dims_.empty()) return absl::InvalidArgumentError("codec: no dimensions");
+  if (dims_.size() > static_cast<size_t>(kMaxRawDims)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("codec: ", dims_.size(), " dims; at most ", kMaxRawDims));
+  }
   for (size_t j = 0; j < dims_.size(); ++j) {
     const DimCodec& d = dims_[j];
     const std::string where = absl::StrCat("codec dim ", j, " ('", d.name, "')");
-    if (d.bins < 2 || d.bins > 1000) {
-      return absl::InvalidArgumentError(absl::StrCat(where, ": bins = ", d.bins, ", need 2..1000"));
+    if (d.bins < 2 || d.bins > kMaxBins) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, ": bins = ", d.bins, ", need 2..", kMaxBins));
     }
     if (!std::isfinite(d.min) || !std::isfinite(d.max) || !(d.min < d.max)) {
       return absl::InvalidArgumentError(

@@ -246,5 +246,10 @@ TEST(CodecValidateTest, RejectsANonPositiveSigmaNamingTheDim) {
   }
 }
 
+TEST(CodecValidateTest, RejectsTooManyDimsNamingTheCount) {
+  const Codec codec(std::vector<DimCodec>(1025, {"x", "", 0, 1, 0.01, 2}));
+  EXPECT_TRUE(HasError(codec.Validate(), absl::StatusCode::kInvalidArgument, {"1025 dims"}));
+}
+
 }  // namespace
 }  // namespace glean::models

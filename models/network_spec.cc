@@ -1,9 +1,11 @@
 #include "models/network_spec.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "models/input_limits.h"
 
 namespace glean::models {
 
@@ -23,6 +25,20 @@ int NetworkSpec::max_z() const {
   int z = 0;
   for (const LayerSpec& l : layers) z = std::max(z, l.z_units);
   return z;
+}
+
+int64_t NetworkSpec::ParameterCount(ModelKind kind) const {
+  const int64_t channels = codec.channels(), n0 = layers.empty() ? 0 : layers[0].neurons;
+  int64_t total = 0;
+  if (kind != ModelKind::kGlean) total += channels * n0 + n0;  // Win bin
+  for (size_t l = 0; l < layers.size(); ++l) {
+    const int64_t n = layers[l].neurons, z = layers[l].z_units;
+    if (kind != ModelKind::kFm) total += z * n + n;                              // Wz bz
+    total += 2 * (n * n + n);                                                    // Wcl bcl Wh bh
+    if (l + 1 < layers.size()) total += int64_t{layers[l + 1].neurons} * n + n;  // Whl bhl
+    if (kind == ModelKind::kGlean) total += 2 * (n * z + z);                     // Wpm bpm Wps bps
+  }
+  return total + n0 * channels + channels;  // Wout bout
 }
 
 const char* ModelKindName(ModelKind kind) {
@@ -47,20 +63,20 @@ absl::StatusOr<ModelKind> ParseModelKind(absl::string_view name, absl::string_vi
 
 absl::Status NetworkSpec::Validate(ModelKind kind) const {
   if (layers.empty()) return absl::InvalidArgumentError("architecture: layers is empty; need >= 1");
-  if (layers.size() > 16) {
+  if (layers.size() > static_cast<size_t>(kMaxLayers)) {
     return absl::InvalidArgumentError(
-        absl::StrCat("architecture: ", layers.size(), " layers; at most 16"));
+        absl::StrCat("architecture: ", layers.size(), " layers; at most ", kMaxLayers));
   }
   for (size_t i = 0; i < layers.size(); ++i) {
     const LayerSpec& l = layers[i];
     const std::string where = absl::StrCat("architecture: layer ", i + 1);
-    if (l.neurons < 1 || l.neurons > 4096) {
+    if (l.neurons < 1 || l.neurons > kMaxNeurons) {
       return absl::InvalidArgumentError(
-          absl::StrCat(where, " neurons = ", l.neurons, "; need 1..4096"));
+          absl::StrCat(where, " neurons = ", l.neurons, "; need 1..", kMaxNeurons));
     }
-    if (kind == ModelKind::kGlean && (l.z_units < 1 || l.z_units > 4096)) {
+    if (kind == ModelKind::kGlean && (l.z_units < 1 || l.z_units > kMaxZUnits)) {
       return absl::InvalidArgumentError(
-          absl::StrCat(where, " z_units = ", l.z_units, "; need 1..4096"));
+          absl::StrCat(where, " z_units = ", l.z_units, "; need 1..", kMaxZUnits));
     }
     if (kind == ModelKind::kFm && l.z_units != 0) {
       return absl::InvalidArgumentError(
@@ -88,13 +104,18 @@ absl::Status NetworkSpec::Validate(ModelKind kind) const {
     return absl::InvalidArgumentError(
         absl::StrCat("architecture: w_init = ", w_init, "; need >= 0"));
   }
-  if (timesteps < 2 || timesteps > 100000) {
+  if (timesteps < 2 || timesteps > kMaxTimesteps) {
     return absl::InvalidArgumentError(
-        absl::StrCat("architecture: timesteps = ", timesteps, "; need 2..100000"));
+        absl::StrCat("architecture: timesteps = ", timesteps, "; need 2..", kMaxTimesteps));
   }
   absl::Status codec_status = codec.Validate();
   if (!codec_status.ok())
     return absl::InvalidArgumentError(absl::StrCat("architecture: ", codec_status.message()));
+  // Every count above is bounded, so this product cannot overflow 64 bits.
+  if (const int64_t n = ParameterCount(kind); n > kMaxParameters) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("architecture: ", n, " parameters; at most ", kMaxParameters));
+  }
   std::vector<bool> in_goal(codec.raw_dims(), false);
   for (int g : goal_dims) {
     if (g < 0 || g >= codec.raw_dims()) {
@@ -124,6 +145,8 @@ absl::Status NetworkSpec::Validate(ModelKind kind) const {
 
 int WeightLayout::Add(std::string name, int rows, int cols) {
   slots_.push_back({std::move(name), rows, cols, total_});
+  // A validated spec has at most kMaxParameters weights, so the running total fits an int.
+  assert(int64_t{total_} + int64_t{rows} * cols <= kMaxParameters);
   total_ += rows * cols;
   return static_cast<int>(slots_.size()) - 1;
 }

@@ -2,6 +2,7 @@
 #ifndef GLEAN_MODELS_NETWORK_SPEC_H_
 #define GLEAN_MODELS_NETWORK_SPEC_H_
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -41,8 +42,12 @@ struct NetworkSpec {
   int total_neurons() const;  // sum of |d^l|, the width of the stacked state
   int neuron_offset(int l) const;
   int max_z() const;
+  // The number of weights of a model of `kind`, in 64 bits; exact for a spec whose counts
+  // Validate bounds.
+  int64_t ParameterCount(ModelKind kind) const;
 
-  // Every count positive and bounded, tau >= 1 and finite, w >= 0, the codec valid; for FM no
+  // Every count positive and bounded (models/input_limits.h), the weights at most
+  // kMaxParameters, tau >= 1 and finite, w >= 0, the codec valid; for FM no
   // z units, meta-priors or w_I and goal dims that leave some dims as motor inputs; for SI
   // z_units = neurons and no meta-priors. The error names the field and the value.
   absl::Status Validate(ModelKind kind = ModelKind::kGlean) const;
@@ -55,7 +60,7 @@ struct TensorSlot {
   int rows = 0;
   int cols = 0;
   int offset = 0;
-  int size() const { return rows * cols; }
+  int64_t size() const { return int64_t{rows} * cols; }
 };
 
 // Where each weight tensor sits in a flat weight vector: the tensors in the order they were

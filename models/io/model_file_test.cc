@@ -209,4 +209,43 @@ TEST(CheckpointTest, RoundTripsTheOptimiserState) {
 }
 
 }  // namespace
+// 16 layers of 4096 units and 140 dims of 1000 bins: every size within its own bound, but the
+// weights would number over 2^31, which no int (and no memory here) holds.
+glean::v1::Model HugeArchitectureModel() {
+  glean::v1::Model p;
+  p.set_format("glean.model.v1");
+  p.set_kind("glean");
+  auto* arch = p.mutable_architecture();
+  for (int l = 0; l < 16; ++l) {
+    auto* layer = arch->add_layers();
+    layer->set_neurons(4096);
+    layer->set_z_units(4096);
+    layer->set_tau(2);
+  }
+  arch->set_timesteps(30);
+  for (int d = 0; d < 140; ++d) {
+    auto* dim = arch->add_dims();
+    dim->set_name("d");
+    dim->set_min(0);
+    dim->set_max(1);
+    dim->set_sigma(0.01);
+    dim->set_bins(1000);
+  }
+  return p;
+}
+
+TEST(ModelFileTest, RejectsAnArchitectureWithTooManyParametersNamingTheCount) {
+  auto m = ParseModel(HugeArchitectureModel().SerializeAsString());
+  ExpectDataLoss(m, "parameters");
+  EXPECT_NE(m.status().message().find("268435456"), std::string::npos) << m.status();
+}
+
+TEST(ModelFileTest, RejectsTooManyDimsNamingTheCount) {
+  glean::v1::Model p;
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  auto* arch = p.mutable_architecture();
+  while (arch->dims_size() < 1025) *arch->add_dims() = arch->dims(0);
+  ExpectDataLoss(ParseModel(p.SerializeAsString()), "1025 dims");
+}
+
 }  // namespace glean::models

@@ -68,6 +68,17 @@ TEST(TrainConfigTest, RejectsBadFieldsNamingThem) {
   ExpectInvalid(With("timesteps: 30", "timesteps: 1"), "timesteps = 1");
 }
 
+TEST(TrainConfigTest, RejectsAnArchitectureWithTooManyParameters) {
+  std::string layers;
+  for (int l = 0; l < 16; ++l) layers += "layers { neurons: 4096 z_units: 4096 tau: 2 }\n";
+  std::string dims;
+  for (int d = 0; d < 140; ++d)
+    dims += "dims { name: \"d\" min: 0 max: 1 sigma: 0.01 bins: 1000 }\n";
+  ExpectInvalid("name: \"huge\"\narchitecture {\n" + layers + "timesteps: 30\n" + dims +
+                    "}\nlearning_rate: 0.001\nepochs: 10\ntrain_data: \"data.npy\"\n",
+                "parameters");
+}
+
 TEST(TrainConfigTest, ReportsTextFormatErrorsWithTheirPosition) {
   ExpectInvalid(With("epochs: 100", "epochs: lots"), "line 12 column 9");
   ExpectInvalid(With("epochs: 100", "epoch_count: 100"), "epoch_count");

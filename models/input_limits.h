@@ -1,0 +1,24 @@
+// The bounds on what an input file (a model file, a checkpoint, a training config, a dataset) may
+// ask for, in one place (docs/numerics.md, "Limits on input files"). Each is generous for real
+// use (the paper's largest network has under 10^5 weights) and keeps every size product within
+// 64-bit arithmetic and the memory of one machine.
+#ifndef GLEAN_MODELS_INPUT_LIMITS_H_
+#define GLEAN_MODELS_INPUT_LIMITS_H_
+
+#include <cstdint>
+
+namespace glean::models {
+
+// Architecture (model files and training configs).
+inline constexpr int kMaxLayers = 16;
+inline constexpr int kMaxNeurons = 4096;  // |d^l| per layer
+inline constexpr int kMaxZUnits = 4096;   // |z^l| per layer
+inline constexpr int kMaxRawDims = 1024;  // raw dims of a frame
+inline constexpr int kMaxBins = 1000;     // softmax bins per dim
+inline constexpr int kMaxTimesteps = 100000;
+// Weights of one network: 2^28 floats are 1 GiB.
+inline constexpr int64_t kMaxParameters = int64_t{1} << 28;
+
+}  // namespace glean::models
+
+#endif  // GLEAN_MODELS_INPUT_LIMITS_H_
