@@ -29,10 +29,17 @@ std::string DirectoryOf(const std::string& path) {
 
 }  // namespace
 
-absl::StatusOr<std::string> ReadFile(absl::string_view path) {
+absl::StatusOr<std::string> ReadFile(absl::string_view path, int64_t max_bytes) {
   const std::string p(path);
   const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return ErrnoError("cannot open", p, errno);
+  auto too_large = [&](int64_t size) {
+    ::close(fd);
+    return absl::FailedPreconditionError(
+        absl::StrCat("'", p, "' is ", size, " bytes or more; at most ", max_bytes));
+  };
+  struct stat st;
+  if (::fstat(fd, &st) == 0 && st.st_size > max_bytes) return too_large(st.st_size);
   std::string out;
   char buffer[1 << 16];
   while (true) {
@@ -44,6 +51,8 @@ absl::StatusOr<std::string> ReadFile(absl::string_view path) {
       return ErrnoError("cannot read", p, err);
     }
     if (n == 0) break;
+    // A pipe or a growing file has no size to check up front.
+    if (static_cast<int64_t>(out.size()) + n > max_bytes) return too_large(out.size() + n);
     out.append(buffer, static_cast<size_t>(n));
   }
   ::close(fd);

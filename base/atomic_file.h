@@ -3,6 +3,7 @@
 #ifndef GLEAN_BASE_ATOMIC_FILE_H_
 #define GLEAN_BASE_ATOMIC_FILE_H_
 
+#include <cstdint>
 #include <string>
 
 #include "absl/status/status.h"
@@ -11,8 +12,12 @@
 
 namespace glean {
 
-// Reads the whole file. NOT_FOUND if it does not exist; the message names the path.
-absl::StatusOr<std::string> ReadFile(absl::string_view path);
+// The most ReadFile reads unless told less: 2^31 - 1 bytes, the most a protobuf message may be.
+inline constexpr int64_t kMaxReadFileBytes = 2147483647;
+
+// Reads the whole file. NOT_FOUND if it does not exist; a file larger than `max_bytes` is
+// FAILED_PRECONDITION before anything is read. The message names the path (and the sizes).
+absl::StatusOr<std::string> ReadFile(absl::string_view path, int64_t max_bytes = kMaxReadFileBytes);
 
 // Writes `contents` to `path` atomically (temp file, fsync, rename, fsync of the directory).
 // On any failure (a full disk among them) the previous file is left untouched and the temporary

@@ -35,6 +35,16 @@ TEST(AtomicFileTest, WritesAndReplaces) {
   EXPECT_EQ(CountEntries(dir), 1) << "no temporary file may be left behind";
 }
 
+TEST(AtomicFileTest, ReadRefusesAFileOverItsLimitNamingTheSizes) {
+  const std::string dir = TempDir(), path = dir + "/f.bin";
+  ASSERT_TRUE(WriteFileAtomically(path, "first").ok());
+  auto read = ReadFile(path, 4);
+  EXPECT_EQ(read.status().code(), absl::StatusCode::kFailedPrecondition) << read.status();
+  EXPECT_NE(read.status().message().find("is 5 bytes or more; at most 4"), std::string::npos)
+      << read.status();
+  EXPECT_TRUE(ReadFile(path, 5).ok());
+}
+
 TEST(AtomicFileTest, MissingFileIsNotFoundAndNamesThePath) {
   auto read = ReadFile("/nonexistent/dir/x.pb");
   EXPECT_EQ(read.status().code(), absl::StatusCode::kNotFound);

@@ -19,6 +19,11 @@ inline constexpr int kMaxTimesteps = 100000;
 // Weights of one network: 2^28 floats are 1 GiB.
 inline constexpr int64_t kMaxParameters = int64_t{1} << 28;
 
+// File sizes, checked before a file is read. A model file or a checkpoint is one protobuf
+// message, which cannot exceed 2^31 - 1 bytes.
+inline constexpr int64_t kMaxModelFileBytes = 2147483647;
+inline constexpr int64_t kMaxTrainConfigBytes = int64_t{1} << 20;  // text format, 1 MiB
+
 }  // namespace glean::models
 
 #endif  // GLEAN_MODELS_INPUT_LIMITS_H_

@@ -8,6 +8,7 @@
 #include "base/status_macros.h"
 #include "glean/v1/model.pb.h"
 #include "models/closed_loop_kernel.h"
+#include "models/input_limits.h"
 #include "models/io/architecture_proto.h"
 #include "models/training.h"
 
@@ -101,14 +102,18 @@ absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
     return Corrupt(
         absl::StrCat(p.weights_size(), " weight tensors; the architecture needs ", slots.size()));
   }
-  m.weights.resize(slots.back().offset + slots.back().size());
+  // Every tensor is checked before the weights are allocated, so the memory asked for is bounded
+  // by the values the file really holds, not by what its architecture declares.
   for (size_t i = 0; i < slots.size(); ++i) {
     const TensorSlot& s = slots[i];
     std::vector<int64_t> shape =
         s.name[0] == 'b' ? std::vector<int64_t>{s.cols} : std::vector<int64_t>{s.rows, s.cols};
     RETURN_IF_ERROR(CheckTensor(p.weights(i), s.name, shape));
+  }
+  m.weights.resize(slots.back().offset + slots.back().size());
+  for (size_t i = 0; i < slots.size(); ++i) {
     std::copy(p.weights(i).values().begin(), p.weights(i).values().end(),
-              m.weights.begin() + s.offset);
+              m.weights.begin() + slots[i].offset);
   }
   m.sequences = p.provenance().sequences();
   if (m.sequences < 1 || m.sequences > 1000000) {
@@ -165,6 +170,9 @@ absl::Status AdamFromProto(const glean::v1::AdamState& p, absl::string_view what
 absl::StatusOr<Model> ParseModel(absl::string_view bytes) {
   glean::v1::Model p;
   if (bytes.empty()) return Corrupt("empty file");
+  if (static_cast<int64_t>(bytes.size()) > kMaxModelFileBytes) {
+    return Corrupt(absl::StrCat(bytes.size(), " bytes; at most ", kMaxModelFileBytes));
+  }
   if (!p.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
     return Corrupt(
         absl::StrCat("cannot parse ", bytes.size(), " bytes (truncated or not a model file)"));
@@ -179,7 +187,7 @@ std::string SerializeModel(const Model& model) {
 }
 
 absl::StatusOr<Model> ReadModelFile(absl::string_view path) {
-  ASSIGN_OR_RETURN(std::string bytes, ReadFile(path));
+  ASSIGN_OR_RETURN(std::string bytes, ReadFile(path, kMaxModelFileBytes));
   auto model = ParseModel(bytes);
   if (!model.ok())
     return absl::Status(model.status().code(), absl::StrCat(path, ": ", model.status().message()));
@@ -192,6 +200,10 @@ absl::Status WriteModelFile(absl::string_view path, const Model& model) {
 
 absl::StatusOr<Checkpoint> ParseCheckpoint(absl::string_view bytes) {
   glean::v1::Checkpoint p;
+  if (static_cast<int64_t>(bytes.size()) > kMaxModelFileBytes) {
+    return absl::DataLossError(
+        absl::StrCat("checkpoint: ", bytes.size(), " bytes; at most ", kMaxModelFileBytes));
+  }
   if (bytes.empty() || !p.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
     return absl::DataLossError(absl::StrCat("checkpoint: cannot parse ", bytes.size(), " bytes"));
   }

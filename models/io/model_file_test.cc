@@ -1,11 +1,18 @@
 #include "models/io/model_file.h"
 
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "glean/v1/model.pb.h"
 #include "gtest/gtest.h"
 #include "models/closed_loop_test_data.h"
 #include "models/closed_loop_trainer.h"
+#include "models/input_limits.h"
 #include "models/pvrnn_trainer.h"
 #include "models/reference_specs.h"
 
@@ -246,6 +253,62 @@ TEST(ModelFileTest, RejectsTooManyDimsNamingTheCount) {
   auto* arch = p.mutable_architecture();
   while (arch->dims_size() < 1025) *arch->add_dims() = arch->dims(0);
   ExpectDataLoss(ParseModel(p.SerializeAsString()), "1025 dims");
+}
+
+// AddressSanitizer reserves terabytes of shadow memory, so an address-space limit cannot be set
+// under it.
+#if !defined(__SANITIZE_ADDRESS__)
+// Parses `bytes` with 128 MB more address space than is mapped now and exits 0 if the parse
+// fails with DATA_LOSS (an allocation past the limit aborts instead).
+void ParseUnderAnAddressSpaceLimit(const std::string& bytes) {
+  long pages = 0;
+  if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld", &pages) != 1) pages = 0;
+    std::fclose(f);
+  }
+  const rlim_t limit = static_cast<rlim_t>(pages) * ::sysconf(_SC_PAGESIZE) + (128 << 20);
+  const rlimit rl{limit, limit};
+  ::setrlimit(RLIMIT_AS, &rl);
+  auto m = ParseModel(bytes);
+  std::_Exit(!m.ok() && m.status().code() == absl::StatusCode::kDataLoss ? 0 : 1);
+}
+
+TEST(ModelFileDeathTest, ChecksEveryTensorBeforeAllocatingTheWeights) {
+  // One layer of 4096 neurons and 4096 z units: 84 million weights (335 MB) declared by a file
+  // of a few kilobytes whose tensors hold no values.
+  NetworkSpec spec;
+  spec.layers = {{4096, 4096, 2.0, 0.01}};
+  spec.timesteps = 30;
+  spec.codec = Codec({{"x", "", 0, 1, 0.005, 10}, {"y", "", 0, 1, 0.005, 10}});
+  glean::v1::Model p;
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  p.clear_weights();
+  p.mutable_architecture()->clear_layers();
+  auto* layer = p.mutable_architecture()->add_layers();
+  layer->set_neurons(4096);
+  layer->set_z_units(4096);
+  layer->set_tau(2);
+  const ParamLayout layout(spec);
+  for (const TensorSlot& s : layout.slots()) p.add_weights()->set_name(s.name);
+  const std::string bytes = p.SerializeAsString();
+  ASSERT_LT(bytes.size(), 4000u);
+  EXPECT_EXIT(ParseUnderAnAddressSpaceLimit(bytes), ::testing::ExitedWithCode(0), "");
+}
+#endif
+
+TEST(ModelFileTest, RefusesAFileOverTheSizeLimitBeforeReadingIt) {
+  const std::string path = ::testing::TempDir() + "/huge_model.pb";
+  const int fd = ::open(path.c_str(), O_CREAT | O_TRUNC | O_WRONLY, 0644);
+  ASSERT_GE(fd, 0);
+  // A sparse file of 2 GiB: no disk, and nothing read if the size is checked first.
+  ASSERT_EQ(::ftruncate(fd, kMaxModelFileBytes + 1), 0);
+  ::close(fd);
+  auto m = ReadModelFile(path);
+  ::unlink(path.c_str());
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.status().code(), absl::StatusCode::kFailedPrecondition) << m.status();
+  EXPECT_NE(m.status().message().find("2147483648 bytes"), std::string::npos) << m.status();
+  EXPECT_NE(m.status().message().find(path), std::string::npos) << m.status();
 }
 
 }  // namespace glean::models

@@ -10,6 +10,7 @@
 #include "glean/v1/model.pb.h"
 #include "google/protobuf/io/tokenizer.h"
 #include "google/protobuf/text_format.h"
+#include "models/input_limits.h"
 #include "models/io/architecture_proto.h"
 
 namespace glean::models {
@@ -110,7 +111,7 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::strin
 }
 
 absl::StatusOr<TrainConfig> ReadTrainConfig(absl::string_view path) {
-  ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  ASSIGN_OR_RETURN(std::string text, ReadFile(path, kMaxTrainConfigBytes));
   const size_t slash = path.rfind('/');
   const std::string dir =
       slash == absl::string_view::npos ? "." : std::string(path.substr(0, slash));
