@@ -1,5 +1,6 @@
 #include "base/atomic_file.h"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -7,10 +8,15 @@
 #include <cerrno>
 #include <cstring>
 
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 
 namespace glean {
 namespace {
+
+// A temporary is the target's name, this, and mkstemp's six characters.
+constexpr char kTemporaryInfix[] = ".tmp.";
 
 absl::Status ErrnoError(absl::string_view what, absl::string_view path, int err) {
   std::string message = absl::StrCat(what, " '", path, "': ", std::strerror(err));
@@ -27,7 +33,43 @@ std::string DirectoryOf(const std::string& path) {
   return path.substr(0, slash);
 }
 
+std::string BaseNameOf(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+// True for `<base>.tmp.` and six characters of mkstemp's alphabet.
+bool IsTemporaryOf(absl::string_view entry, absl::string_view base) {
+  const std::string prefix = absl::StrCat(base, kTemporaryInfix);
+  if (entry.size() != prefix.size() + 6 || !absl::StartsWith(entry, prefix)) return false;
+  for (char c : entry.substr(prefix.size())) {
+    if (!absl::ascii_isalnum(static_cast<unsigned char>(c))) return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+absl::StatusOr<int> RemoveStaleTemporaries(absl::string_view path) {
+  const std::string target(path);
+  const std::string dir = DirectoryOf(target), base = BaseNameOf(target);
+  DIR* d = ::opendir(dir.c_str());
+  if (d == nullptr) return ErrnoError("cannot list the directory of", target, errno);
+  int removed = 0;
+  absl::Status status;
+  while (const dirent* e = ::readdir(d)) {
+    if (!IsTemporaryOf(e->d_name, base)) continue;
+    const std::string stale = absl::StrCat(dir, "/", e->d_name);
+    if (::unlink(stale.c_str()) == 0) {
+      ++removed;
+    } else if (errno != ENOENT && status.ok()) {
+      status = ErrnoError("cannot remove the stale temporary", stale, errno);
+    }
+  }
+  ::closedir(d);
+  if (!status.ok()) return status;
+  return removed;
+}
 
 absl::StatusOr<std::string> ReadFile(absl::string_view path, int64_t max_bytes) {
   const std::string p(path);
@@ -61,7 +103,7 @@ absl::StatusOr<std::string> ReadFile(absl::string_view path, int64_t max_bytes) 
 
 absl::Status WriteFileAtomically(absl::string_view path, absl::string_view contents) {
   const std::string target(path);
-  std::string temp = absl::StrCat(target, ".tmp.XXXXXX");
+  std::string temp = absl::StrCat(target, kTemporaryInfix, "XXXXXX");
   const int fd = ::mkstemp(temp.data());
   if (fd < 0) return ErrnoError("cannot create a temporary file for", target, errno);
   auto fail = [&](absl::string_view what, int err) {

@@ -24,6 +24,12 @@ absl::StatusOr<std::string> ReadFile(absl::string_view path, int64_t max_bytes =
 // file is removed.
 absl::Status WriteFileAtomically(absl::string_view path, absl::string_view contents);
 
+// Removes the temporary files that WriteFileAtomically(`path`, ...) left when its process was
+// killed mid-write: the entries of path's directory named `<file name of path>.tmp.` and six
+// mkstemp characters, nothing else. Only for a directory that one process writes at a time (a
+// live writer's temporary would go too). Returns how many were removed.
+absl::StatusOr<int> RemoveStaleTemporaries(absl::string_view path);
+
 // Creates `path` and its missing parents.
 absl::Status MakeDirectories(absl::string_view path);
 

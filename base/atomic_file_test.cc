@@ -45,6 +45,23 @@ TEST(AtomicFileTest, ReadRefusesAFileOverItsLimitNamingTheSizes) {
   EXPECT_TRUE(ReadFile(path, 5).ok());
 }
 
+TEST(AtomicFileTest, RemovesOnlyItsOwnStaleTemporaries) {
+  const std::string dir = TempDir(), path = dir + "/checkpoint.pb";
+  for (const char* name : {"checkpoint.pb.tmp.a1B2c3", "checkpoint.pb.tmp.ZZZZZZ", "checkpoint.pb",
+                           "checkpoint.pb.tmp.short", "checkpoint.pb.tmp.a1B2c3d",
+                           "model.pb.tmp.a1B2c3", "checkpoint.pb.tmp.a-b_c."}) {
+    ASSERT_TRUE(WriteFileAtomically(dir + "/" + name, "x").ok());
+  }
+  auto removed = RemoveStaleTemporaries(path);
+  ASSERT_TRUE(removed.ok()) << removed.status();
+  EXPECT_EQ(*removed, 2);
+  EXPECT_EQ(CountEntries(dir), 5);
+  EXPECT_FALSE(ReadFile(dir + "/checkpoint.pb.tmp.a1B2c3").ok());
+  EXPECT_TRUE(ReadFile(dir + "/checkpoint.pb").ok());
+  EXPECT_TRUE(ReadFile(dir + "/model.pb.tmp.a1B2c3").ok());
+  EXPECT_TRUE(ReadFile(dir + "/checkpoint.pb.tmp.a1B2c3d").ok());
+}
+
 TEST(AtomicFileTest, MissingFileIsNotFoundAndNamesThePath) {
   auto read = ReadFile("/nonexistent/dir/x.pb");
   EXPECT_EQ(read.status().code(), absl::StatusCode::kNotFound);

@@ -58,6 +58,9 @@ absl::Status RunTrain(const TrainCommand& command) {
                                                              config.spec.timesteps));
   RETURN_IF_ERROR(MakeDirectories(command.out_dir));
   const std::string checkpoint_path = command.out_dir + "/checkpoint.pb";
+  // A run killed mid-write leaves its temporaries; this run is the directory's one writer.
+  for (const char* file : {"/checkpoint.pb", "/model.pb", "/config.textproto"})
+    RETURN_IF_ERROR(RemoveStaleTemporaries(command.out_dir + file).status());
 
   TrainingState state;
   double previous_wall_s = 0;

@@ -111,6 +111,22 @@ TEST(TrainCliTest, ResumeRefusesAChangedConfig) {
             1);
 }
 
+TEST(TrainCliTest, RemovesStaleTemporariesOfAKilledWrite) {
+  const std::string dir = TempDir();
+  ASSERT_EQ(::mkdir((dir + "/run").c_str(), 0755), 0);
+  // What a kill -9 during a checkpoint write leaves, and a file that is not ours.
+  for (const char* name : {"/run/checkpoint.pb.tmp.Ab12Cd", "/run/checkpoint.pb.tmp.xY98zW",
+                           "/run/notes.tmp.Ab12Cd"}) {
+    ASSERT_TRUE(WriteFileAtomically(dir + name, "partial").ok());
+  }
+  ASSERT_EQ(RunToExit({kGlean, "train", "--config", WriteConfig(dir, 200), "--out", dir + "/run"}),
+            0);
+  EXPECT_FALSE(Exists(dir + "/run/checkpoint.pb.tmp.Ab12Cd"));
+  EXPECT_FALSE(Exists(dir + "/run/checkpoint.pb.tmp.xY98zW"));
+  EXPECT_TRUE(Exists(dir + "/run/notes.tmp.Ab12Cd"));
+  EXPECT_TRUE(Exists(dir + "/run/model.pb"));
+}
+
 TEST(TrainCliTest, BadInputFailsCleanly) {
   const std::string dir = TempDir();
   EXPECT_EQ(
