@@ -207,4 +207,15 @@ TEST(ClosedLoopPlannerTest, FmCandidatesStartFromTheHeldInitialPoseWithSeededNoi
 }
 
 }  // namespace
+TEST_P(ClosedLoopPlannerTest, APlanThatIsNotFiniteIsAnError) {
+  Model overflowing = ModelOf(GetParam());
+  std::fill(overflowing.weights.begin(), overflowing.weights.end(), 3.4e38f);
+  const Request r = RequestOf(overflowing);
+  PlanOptions options = SmallOptions();
+  options.iterations = 2;
+  auto p = Plan(overflowing, r.initial, r.goal, options);
+  EXPECT_EQ(p.status().code(), absl::StatusCode::kInternal) << p.status();
+  EXPECT_NE(p.status().message().find("not finite"), std::string::npos) << p.status();
+}
+
 }  // namespace glean::models

@@ -19,6 +19,11 @@ inline constexpr int kMaxTimesteps = 100000;
 // Weights of one network: 2^28 floats are 1 GiB.
 inline constexpr int64_t kMaxParameters = int64_t{1} << 28;
 
+// The largest |value| of a weight or of A in a model file or a checkpoint. Trained weights are
+// of order 1 (every shipped model's are under 100); a value near float's maximum turns the first
+// product into Inf and the plan into NaN.
+inline constexpr double kMaxAbsWeight = 1e6;
+
 // File sizes, checked before a file is read. A model file or a checkpoint is one protobuf
 // message, which cannot exceed 2^31 - 1 bytes.
 inline constexpr int64_t kMaxModelFileBytes = 2147483647;

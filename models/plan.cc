@@ -1,6 +1,7 @@
 #include "models/plan.h"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -67,6 +68,17 @@ absl::Status CheckPlanOptions(const PlanOptions& o, const PlanLimits& limits, in
   return CheckHoldOptions(o, timesteps, dims);
 }
 
+absl::Status CheckPlanDefaults(const PlanDefaults& defaults) {
+  PlanOptions o;
+  o.iterations = defaults.iterations;
+  o.rate = defaults.rate;
+  o.candidates = defaults.candidates;
+  o.batch_shards = 1;  // not a default a model carries
+  const absl::Status s = CheckPlanOptions(o, PlanLimits(), 2, 1);
+  if (s.ok()) return s;
+  return absl::InvalidArgumentError(absl::StrCat("plan_defaults.", s.message()));
+}
+
 PlanOptions DefaultPlanOptions(const Model& model) {
   PlanOptions o;
   o.iterations = model.plan_defaults.iterations;
@@ -91,7 +103,13 @@ absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
       model.kind == ModelKind::kGlean ? MakePvrnnFamily(model, *frames, options)
                                       : MakeClosedLoopFamily(model, *frames, options);
   if (!family.ok()) return family.status();
-  return RunPlanLoop(**family, *frames, options, progress, cancelled);
+  absl::StatusOr<PlanResult> result = RunPlanLoop(**family, *frames, options, progress, cancelled);
+  // A plan of NaN or Inf is no plan: the model's numbers overflowed, and no caller can use it.
+  if (result.ok() && (!std::isfinite(result->loss) || !result->plan.allFinite())) {
+    return absl::InternalError(absl::StrCat("the plan is not finite (loss = ", result->loss,
+                                            "); the model '", model.name, "' overflows"));
+  }
+  return result;
 }
 
 absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,

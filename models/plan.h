@@ -50,6 +50,11 @@ struct PlanLimits {
 absl::Status CheckPlanOptions(const PlanOptions& options, const PlanLimits& limits, int timesteps,
                               int dims);
 
+// A model's plan defaults against the default PlanLimits (iterations, rate, candidates), so
+// that a model file never carries a plan no server would run. The error names
+// "plan_defaults.<field>" and the value.
+absl::Status CheckPlanDefaults(const PlanDefaults& defaults);
+
 // The options a model carries (PlanDefaults) as PlanOptions.
 PlanOptions DefaultPlanOptions(const Model& model);
 

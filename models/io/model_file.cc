@@ -10,6 +10,7 @@
 #include "models/closed_loop_kernel.h"
 #include "models/input_limits.h"
 #include "models/io/architecture_proto.h"
+#include "models/plan.h"
 #include "models/training.h"
 
 namespace glean::models {
@@ -43,8 +44,9 @@ absl::Status CheckTensor(const glean::v1::Tensor& t, const std::string& name,
                                 " values; its shape needs ", count));
   }
   for (int i = 0; i < t.values_size(); ++i) {
-    if (!std::isfinite(t.values(i))) {
-      return Corrupt(absl::StrCat("tensor '", name, "' value ", i, " is ", t.values(i)));
+    if (!(std::abs(t.values(i)) <= kMaxAbsWeight)) {
+      return Corrupt(absl::StrCat("tensor '", name, "' value ", i, " is ", t.values(i),
+                                  "; need a finite |value| <= ", kMaxAbsWeight));
     }
   }
   return absl::OkStatus();
@@ -144,6 +146,7 @@ absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
   m.provenance.wall_time_s = pv.wall_time_s();
   m.provenance.glean_version = pv.glean_version();
   m.plan_defaults = PlanDefaultsFromProto(p.plan_defaults());
+  if (absl::Status s = CheckPlanDefaults(m.plan_defaults); !s.ok()) return Corrupt(s.message());
   return m;
 }
 

@@ -1,9 +1,12 @@
 #include "models/io/model_file.h"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -309,6 +312,46 @@ TEST(ModelFileTest, RefusesAFileOverTheSizeLimitBeforeReadingIt) {
   EXPECT_EQ(m.status().code(), absl::StatusCode::kFailedPrecondition) << m.status();
   EXPECT_NE(m.status().message().find("2147483648 bytes"), std::string::npos) << m.status();
   EXPECT_NE(m.status().message().find(path), std::string::npos) << m.status();
+}
+
+TEST(ModelFileTest, RejectsHugeWeightsAndPlanDefaultsBeyondThePlanLimits) {
+  glean::v1::Model p;
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  glean::v1::Model huge = p;
+  huge.mutable_weights(2)->set_values(1, 3.4e38f);
+  ExpectDataLoss(ParseModel(huge.SerializeAsString()), "'Wcl1' value 1 is 3.4e+38");
+  glean::v1::Model negative = p;
+  negative.mutable_adaptation(0)->set_values(0, -2e6f);
+  ExpectDataLoss(ParseModel(negative.SerializeAsString()), "|value| <= 1e+06");
+  glean::v1::Model candidates = p;
+  candidates.mutable_plan_defaults()->set_candidates(100000);
+  ExpectDataLoss(ParseModel(candidates.SerializeAsString()), "plan_defaults.candidates = 100000");
+  glean::v1::Model iterations = p;
+  iterations.mutable_plan_defaults()->set_iterations(2000000000);
+  ExpectDataLoss(ParseModel(iterations.SerializeAsString()),
+                 "plan_defaults.iterations = 2000000000");
+}
+
+// Every model that ships loads, its weights and A well inside kMaxAbsWeight.
+TEST(ModelFileTest, EveryShippedModelLoadsWithinTheWeightBound) {
+  const std::string root = GLEAN_SOURCE_DIR "/model_repository";
+  DIR* d = ::opendir(root.c_str());
+  ASSERT_NE(d, nullptr) << root;
+  int models = 0;
+  float largest = 0;
+  while (const dirent* e = ::readdir(d)) {
+    if (e->d_name[0] == '.') continue;
+    const std::string path = root + "/" + e->d_name + "/1/model.pb";
+    auto m = ReadModelFile(path);
+    ASSERT_TRUE(m.ok()) << m.status();
+    ++models;
+    for (float w : m->weights) largest = std::max(largest, std::abs(w));
+    for (const MatR<float>& a : m->a) largest = std::max(largest, a.cwiseAbs().maxCoeff());
+  }
+  ::closedir(d);
+  EXPECT_GE(models, 19);
+  EXPECT_LT(largest, 100) << "the largest |value| of a shipped model";
+  std::printf("%d shipped models; the largest |weight or A| is %g\n", models, largest);
 }
 
 }  // namespace glean::models

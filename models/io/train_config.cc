@@ -12,6 +12,7 @@
 #include "google/protobuf/text_format.h"
 #include "models/input_limits.h"
 #include "models/io/architecture_proto.h"
+#include "models/plan.h"
 
 namespace glean::models {
 namespace {
@@ -82,8 +83,10 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::strin
     return Bad(absl::StrCat("learning_rate = ", p.learning_rate(), "; need (0, 10)"));
   }
   c.options.adam_epsilon = p.adam_epsilon();
-  if (p.adam_epsilon() < 0)
-    return Bad(absl::StrCat("adam_epsilon = ", p.adam_epsilon(), "; need >= 0"));
+  if (!(p.adam_epsilon() >= 0) || !std::isfinite(p.adam_epsilon())) {
+    return Bad(absl::StrCat("adam_epsilon = ", p.adam_epsilon(),
+                            "; need a finite value >= 0 (0: learning_rate / 10)"));
+  }
   c.epochs = p.epochs();
   if (c.epochs < 1 || c.epochs > 1000000000)
     return Bad(absl::StrCat("epochs = ", c.epochs, "; need 1..1e9"));
@@ -107,6 +110,7 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::strin
                      ? p.train_data()
                      : absl::StrCat(base_dir, "/", p.train_data());
   c.plan_defaults = PlanDefaultsFromProto(p.plan_defaults());
+  if (absl::Status s = CheckPlanDefaults(c.plan_defaults); !s.ok()) return Bad(s.message());
   return c;
 }
 

@@ -68,6 +68,17 @@ TEST(TrainConfigTest, RejectsBadFieldsNamingThem) {
   ExpectInvalid(With("timesteps: 30", "timesteps: 1"), "timesteps = 1");
 }
 
+TEST(TrainConfigTest, RejectsANonFiniteAdamEpsilonAndPlanDefaultsBeyondThePlanLimits) {
+  ExpectInvalid(With("learning_rate: 0.001", "learning_rate: 0.001 adam_epsilon: nan"),
+                "adam_epsilon = nan");
+  ExpectInvalid(With("learning_rate: 0.001", "learning_rate: 0.001 adam_epsilon: inf"),
+                "adam_epsilon = inf");
+  ExpectInvalid(With("dropout: 0.5", "dropout: 0.5 plan_defaults { candidates: 5000 }"),
+                "plan_defaults.candidates = 5000");
+  ExpectInvalid(With("dropout: 0.5", "dropout: 0.5 plan_defaults { rate: 7 }"),
+                "plan_defaults.rate = 7");
+}
+
 TEST(TrainConfigTest, RejectsAnArchitectureWithTooManyParameters) {
   std::string layers;
   for (int l = 0; l < 16; ++l) layers += "layers { neurons: 4096 z_units: 4096 tau: 2 }\n";
