@@ -3,7 +3,7 @@
 glean_library(model_io
   SOURCES architecture_proto.cc model_file.cc train_config.cc
   PUBLIC glean::models absl::status absl::statusor
-  PRIVATE glean::proto)
+  PRIVATE glean::proto OpenSSL::Crypto)
 
 glean_test(model_io_test
   SOURCES model_file_test.cc train_config_test.cc

@@ -1,5 +1,7 @@
 #include "models/io/model_file.h"
 
+#include <openssl/sha.h>
+
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
@@ -91,6 +93,10 @@ absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
     return Corrupt(absl::StrCat("format is '", p.format(), "', not '", kFormat,
                                 "' (not a glean model file?)"));
   }
+  // Every writer sets these; a file without one is cut short or not ours.
+  if (!p.has_architecture()) return Corrupt("architecture is missing");
+  if (!p.has_provenance()) return Corrupt("provenance is missing");
+  if (!p.has_plan_defaults()) return Corrupt("plan_defaults is missing");
   Model m;
   m.name = p.name();
   auto kind = ParseModelKind(p.kind(), "kind");
@@ -168,6 +174,30 @@ absl::Status AdamFromProto(const glean::v1::AdamState& p, absl::string_view what
   return absl::OkStatus();
 }
 
+std::string Sha256(absl::string_view bytes) {
+  unsigned char digest[SHA256_DIGEST_LENGTH];
+  ::SHA256(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), digest);
+  return std::string(reinterpret_cast<const char*>(digest), sizeof(digest));
+}
+
+// The serialized field content_sha256 alone: what a writer appends after the content.
+std::string DigestTrailer(absl::string_view content) {
+  glean::v1::Model trailer;
+  trailer.set_content_sha256(Sha256(content));
+  return trailer.SerializeAsString();
+}
+
+// A file with a digest must end with it, over every byte before it.
+absl::Status CheckDigest(absl::string_view bytes, const glean::v1::Model& p) {
+  if (p.content_sha256().empty()) return absl::OkStatus();
+  const size_t trailer = DigestTrailer("").size();
+  if (bytes.size() < trailer || bytes.substr(bytes.size() - trailer) !=
+                                    DigestTrailer(bytes.substr(0, bytes.size() - trailer))) {
+    return Corrupt("the content digest does not match (a partial or altered file)");
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::StatusOr<Model> ParseModel(absl::string_view bytes) {
@@ -180,13 +210,16 @@ absl::StatusOr<Model> ParseModel(absl::string_view bytes) {
     return Corrupt(
         absl::StrCat("cannot parse ", bytes.size(), " bytes (truncated or not a model file)"));
   }
+  RETURN_IF_ERROR(CheckDigest(bytes, p));
   return ModelFromProto(p);
 }
 
 std::string SerializeModel(const Model& model) {
   glean::v1::Model p;
   ModelToProto(model, &p);
-  return p.SerializeAsString();
+  // Messages concatenate: the digest, appended last, is the file's last field.
+  std::string bytes = p.SerializeAsString();
+  return bytes + DigestTrailer(bytes);
 }
 
 absl::StatusOr<Model> ReadModelFile(absl::string_view path) {

@@ -81,6 +81,7 @@ TEST(ModelFileTest, RejectsForeignFiles) {
 TEST(ModelFileTest, RejectsInconsistentFiles) {
   glean::v1::Model p;
   ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  p.clear_content_sha256();  // edited below, as files were before digests
 
   glean::v1::Model wrong_shape = p;
   wrong_shape.mutable_weights(0)->set_shape(0, 3);
@@ -143,6 +144,7 @@ TEST(ModelFileTest, RoundTripsFmAndSiModels) {
   }
   glean::v1::Model p;
   ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallClosedLoopModel(ModelKind::kSi))));
+  p.clear_content_sha256();  // edited below, as files were before digests
   EXPECT_EQ(p.weights(0).name(), "Win");
   EXPECT_EQ(p.weights(2).name(), "Wz1");
   EXPECT_EQ(p.adaptation(0).shape(0), 1);  // the initial latent only
@@ -152,8 +154,10 @@ TEST(ModelFileTest, RoundTripsFmAndSiModels) {
 TEST(ModelFileTest, RejectsInconsistentFmAndSiFiles) {
   glean::v1::Model si;
   ASSERT_TRUE(si.ParseFromString(SerializeModel(SmallClosedLoopModel(ModelKind::kSi))));
+  si.clear_content_sha256();  // edited below, as files were before digests
   glean::v1::Model fm;
   ASSERT_TRUE(fm.ParseFromString(SerializeModel(SmallClosedLoopModel(ModelKind::kFm))));
+  fm.clear_content_sha256();  // edited below, as files were before digests
 
   glean::v1::Model unknown = fm;
   unknown.set_kind("lstm");
@@ -225,6 +229,8 @@ glean::v1::Model HugeArchitectureModel() {
   glean::v1::Model p;
   p.set_format("glean.model.v1");
   p.set_kind("glean");
+  p.mutable_provenance()->set_sequences(1);
+  p.mutable_plan_defaults()->set_iterations(500);
   auto* arch = p.mutable_architecture();
   for (int l = 0; l < 16; ++l) {
     auto* layer = arch->add_layers();
@@ -253,6 +259,7 @@ TEST(ModelFileTest, RejectsAnArchitectureWithTooManyParametersNamingTheCount) {
 TEST(ModelFileTest, RejectsTooManyDimsNamingTheCount) {
   glean::v1::Model p;
   ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  p.clear_content_sha256();  // edited below, as files were before digests
   auto* arch = p.mutable_architecture();
   while (arch->dims_size() < 1025) *arch->add_dims() = arch->dims(0);
   ExpectDataLoss(ParseModel(p.SerializeAsString()), "1025 dims");
@@ -285,6 +292,7 @@ TEST(ModelFileDeathTest, ChecksEveryTensorBeforeAllocatingTheWeights) {
   spec.codec = Codec({{"x", "", 0, 1, 0.005, 10}, {"y", "", 0, 1, 0.005, 10}});
   glean::v1::Model p;
   ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  p.clear_content_sha256();  // edited below, as files were before digests
   p.clear_weights();
   p.mutable_architecture()->clear_layers();
   auto* layer = p.mutable_architecture()->add_layers();
@@ -317,6 +325,7 @@ TEST(ModelFileTest, RefusesAFileOverTheSizeLimitBeforeReadingIt) {
 TEST(ModelFileTest, RejectsHugeWeightsAndPlanDefaultsBeyondThePlanLimits) {
   glean::v1::Model p;
   ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  p.clear_content_sha256();  // edited below, as files were before digests
   glean::v1::Model huge = p;
   huge.mutable_weights(2)->set_values(1, 3.4e38f);
   ExpectDataLoss(ParseModel(huge.SerializeAsString()), "'Wcl1' value 1 is 3.4e+38");
@@ -352,6 +361,35 @@ TEST(ModelFileTest, EveryShippedModelLoadsWithinTheWeightBound) {
   EXPECT_GE(models, 19);
   EXPECT_LT(largest, 100) << "the largest |value| of a shipped model";
   std::printf("%d shipped models; the largest |weight or A| is %g\n", models, largest);
+}
+
+TEST(ModelFileTest, RefusesAFileWhoseContentDoesNotMatchItsDigest) {
+  std::string bytes = SerializeModel(SmallModel());
+  // One bit of one weight flipped: the file still parses and every value is finite.
+  glean::v1::Model p;
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  const float w = p.weights(2).values(3);
+  const std::string pattern(reinterpret_cast<const char*>(&w), sizeof(w));
+  const size_t at = bytes.find(pattern);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at] ^= 1;
+  ExpectDataLoss(ParseModel(bytes), "content digest");
+}
+
+TEST(ModelFileTest, AFileWithoutADigestLoadsOnlyWithEveryRequiredField) {
+  glean::v1::Model p;
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  p.clear_content_sha256();
+  ASSERT_TRUE(ParseModel(p.SerializeAsString()).ok()) << "a complete file without a digest";
+  // Cut exactly before its last field, plan_defaults: it parses, but a field is missing.
+  glean::v1::Model cut = p;
+  cut.clear_plan_defaults();
+  const std::string whole = p.SerializeAsString(), cut_bytes = cut.SerializeAsString();
+  ASSERT_EQ(whole.substr(0, cut_bytes.size()), cut_bytes) << "the cut file is a prefix";
+  ExpectDataLoss(ParseModel(cut_bytes), "plan_defaults is missing");
+  glean::v1::Model no_provenance = p;
+  no_provenance.clear_provenance();
+  ExpectDataLoss(ParseModel(no_provenance.SerializeAsString()), "provenance is missing");
 }
 
 }  // namespace glean::models
