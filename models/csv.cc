@@ -11,6 +11,7 @@
 #include "absl/strings/strip.h"
 #include "base/atomic_file.h"
 #include "base/status_macros.h"
+#include "models/input_limits.h"
 
 namespace glean::models {
 namespace {
@@ -36,8 +37,20 @@ absl::StatusOr<CsvTable> ParseCsv(absl::string_view text) {
     if (line.empty()) continue;
     std::vector<absl::string_view> fields = absl::StrSplit(line, ',');
     if (table.header.empty()) {
+      if (fields.size() > static_cast<size_t>(kMaxCsvColumns)) {
+        return absl::InvalidArgumentError(absl::StrCat("csv: the header has ", fields.size(),
+                                                       " columns; at most ", kMaxCsvColumns));
+      }
       for (absl::string_view f : fields) table.header.emplace_back(absl::StripAsciiWhitespace(f));
       continue;
+    }
+    // The header fixes the width, so rows times columns bounds the work before it is done.
+    if (rows.size() + 1 > static_cast<size_t>(kMaxCsvRows) ||
+        static_cast<int64_t>(rows.size() + 1) * static_cast<int64_t>(table.header.size()) >
+            kMaxDatasetValues) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "csv line ", line_number, ": more than ", rows.size(), " rows of ", table.header.size(),
+          " columns; at most ", kMaxCsvRows, " rows and ", kMaxDatasetValues, " values"));
     }
     if (fields.size() != table.header.size()) {
       return absl::InvalidArgumentError(absl::StrCat("csv line ", line_number, ": ", fields.size(),
@@ -131,7 +144,7 @@ std::string SequencesToCsv(const std::vector<Trajectory>& sequences) {
 }
 
 absl::StatusOr<std::vector<Trajectory>> ReadSequencesCsv(const std::string& path) {
-  ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  ASSIGN_OR_RETURN(std::string text, ReadFile(path, kMaxDatasetBytes));
   absl::StatusOr<CsvTable> table = ParseCsv(text);
   if (!table.ok()) {
     return absl::InvalidArgumentError(absl::StrCat(path, ": ", table.status().message()));

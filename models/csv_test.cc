@@ -253,4 +253,34 @@ TEST(CsvTest, ParsesTheReferenceTrainingSet) {
 }
 
 }  // namespace
+// A row of `columns` zeros.
+std::string ZeroRow(int columns) {
+  std::string row;
+  for (int c = 0; c < columns; ++c) row += c == 0 ? "0" : ",0";
+  return row + "\n";
+}
+
+TEST(CsvLimitsTest, RefusesTooManyColumnsAtTheHeader) {
+  EXPECT_TRUE(HasError(ParseCsv(ZeroRow(65537) + ZeroRow(65537)).status(),
+                       absl::StatusCode::kInvalidArgument,
+                       {"the header has 65537 columns; at most 65536"}));
+}
+
+TEST(CsvLimitsTest, RefusesTooManyRowsAtTheFirstRowBeyond) {
+  std::string text = "x\n";
+  for (int r = 0; r < 100001; ++r) text += "0\n";
+  EXPECT_TRUE(HasError(ParseCsv(text).status(), absl::StatusCode::kInvalidArgument,
+                       {"csv line 100002", "at most 100000 rows"}));
+}
+
+TEST(CsvLimitsTest, RefusesTooManyValuesBeforeParsingThem) {
+  // 4096 columns of 4097 rows: 2^24 + 4096 values, over the bound by one row.
+  std::string text;
+  const std::string row = ZeroRow(4096);
+  text.reserve(row.size() * 4098);
+  for (int r = 0; r < 4098; ++r) text += row;
+  EXPECT_TRUE(HasError(ParseCsv(text).status(), absl::StatusCode::kInvalidArgument,
+                       {"csv line 4098", "16777216 values"}));
+}
+
 }  // namespace glean::models

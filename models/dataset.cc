@@ -9,6 +9,7 @@
 #include "base/atomic_file.h"
 #include "base/status_macros.h"
 #include "models/csv.h"
+#include "models/input_limits.h"
 #include "models/npy.h"
 
 namespace glean::models {
@@ -113,7 +114,7 @@ absl::StatusOr<Dataset> ParseDataset(absl::string_view name, absl::string_view b
 }
 
 absl::StatusOr<Dataset> LoadDataset(absl::string_view path, const Codec& codec, int timesteps) {
-  ASSIGN_OR_RETURN(std::string bytes, ReadFile(path));
+  ASSIGN_OR_RETURN(std::string bytes, ReadFile(path, kMaxDatasetBytes));
   return ParseDataset(path, bytes, codec, timesteps);
 }
 

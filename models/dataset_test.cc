@@ -1,6 +1,9 @@
 // Tests of loading datasets from .npy and .csv files.
 #include "models/dataset.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstring>
 #include <initializer_list>
@@ -16,6 +19,7 @@
 #include "models/codec.h"
 #include "models/csv.h"
 #include "models/eigen_types.h"
+#include "models/input_limits.h"
 #include "models/npy.h"
 #include "models/reference_specs.h"
 #include "tests/testing/status_testing.h"
@@ -305,4 +309,16 @@ TEST(LoadDatasetTest, AMissingFileIsNotFound) {
 }
 
 }  // namespace
+TEST(DatasetLimitsTest, RefusesAFileOverTheSizeLimitBeforeReadingIt) {
+  const std::string path = ::testing::TempDir() + "/huge_dataset.npy";
+  const int fd = ::open(path.c_str(), O_CREAT | O_TRUNC | O_WRONLY, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::ftruncate(fd, kMaxDatasetBytes + 1), 0);  // sparse: no disk used
+  ::close(fd);
+  auto data = LoadDataset(path, Branching2dSpec(0, 0, 0).codec, 30);
+  ::unlink(path.c_str());
+  EXPECT_TRUE(HasError(data.status(), absl::StatusCode::kFailedPrecondition,
+                       {path, "268435457 bytes", "at most 268435456"}));
+}
+
 }  // namespace glean::models

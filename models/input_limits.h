@@ -24,6 +24,15 @@ inline constexpr int64_t kMaxParameters = int64_t{1} << 28;
 // product into Inf and the plan into NaN.
 inline constexpr double kMaxAbsWeight = 1e6;
 
+// Training configs: 100 times the longest shipped training (100,000 epochs).
+inline constexpr int64_t kMaxEpochs = 10000000;
+
+// Datasets (.csv and .npy). The shipped ones are about 2 MB and 3 * 10^5 values.
+inline constexpr int64_t kMaxDatasetBytes = int64_t{256} << 20;
+inline constexpr int kMaxCsvColumns = 65536;
+inline constexpr int kMaxCsvRows = kMaxTimesteps;  // one row per step, under the header
+inline constexpr int64_t kMaxDatasetValues = int64_t{1} << 24;
+
 // File sizes, checked before a file is read. A model file or a checkpoint is one protobuf
 // message, which cannot exceed 2^31 - 1 bytes.
 inline constexpr int64_t kMaxModelFileBytes = 2147483647;

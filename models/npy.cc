@@ -8,12 +8,13 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "models/input_limits.h"
 
 namespace glean::models {
 namespace {
 
 constexpr char kMagic[] = "\x93NUMPY";
-constexpr int64_t kMaxElements = int64_t{1} << 31;  // 16 GiB of doubles is no dataset of ours
+constexpr int64_t kMaxElements = kMaxDatasetValues;
 
 absl::Status Bad(absl::string_view what) {
   return absl::InvalidArgumentError(absl::StrCat("npy: ", what));

@@ -88,8 +88,8 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::strin
                             "; need a finite value >= 0 (0: learning_rate / 10)"));
   }
   c.epochs = p.epochs();
-  if (c.epochs < 1 || c.epochs > 1000000000)
-    return Bad(absl::StrCat("epochs = ", c.epochs, "; need 1..1e9"));
+  if (c.epochs < 1 || c.epochs > kMaxEpochs)
+    return Bad(absl::StrCat("epochs = ", c.epochs, "; need 1..", kMaxEpochs));
   c.options.dropout = p.dropout();
   if (!(p.dropout() >= 0 && p.dropout() < 1))
     return Bad(absl::StrCat("dropout = ", p.dropout(), "; need [0, 1)"));

@@ -58,6 +58,7 @@ TEST(TrainConfigTest, RejectsBadFieldsNamingThem) {
       "'y'");
   ExpectInvalid(With("learning_rate: 0.001", "learning_rate: 0"), "learning_rate = 0");
   ExpectInvalid(With("epochs: 100", "epochs: -5"), "epochs = -5");
+  ExpectInvalid(With("epochs: 100", "epochs: 500000000"), "epochs = 500000000; need 1..10000000");
   ExpectInvalid(With("dropout: 0.5", "dropout: 1"), "dropout = 1");
   ExpectInvalid(With("dropout: 0.5", "dropout: 0.5 initial_frame_weight: 0"),
                 "initial_frame_weight = 0");
