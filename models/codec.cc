@@ -1,6 +1,9 @@
 #include "models/codec.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "absl/strings/str_cat.h"
 #include "models/input_limits.h"
@@ -8,12 +11,16 @@
 namespace glean::models {
 
 Codec::Codec(std::vector<DimCodec> dims) : dims_(std::move(dims)) {
+  // The dims come from files before Validate has seen them: sum in 64 bits and saturate, so an
+  // absurd bin count cannot overflow; Validate then refuses it.
   offsets_.reserve(dims_.size());
+  int64_t channels = 0;
   for (const DimCodec& d : dims_) {
-    offsets_.push_back(channels_);
-    channels_ += d.bins;
+    offsets_.push_back(static_cast<int>(channels));
+    channels = std::min<int64_t>(channels + std::max(d.bins, 0), std::numeric_limits<int>::max());
     uniform_bins_ = uniform_bins_ && d.bins == dims_.front().bins;
   }
+  channels_ = static_cast<int>(channels);
 }
 
 absl::Status Codec::Validate() const {

@@ -246,6 +246,16 @@ TEST(CodecValidateTest, RejectsANonPositiveSigmaNamingTheDim) {
   }
 }
 
+TEST(CodecValidateTest, RejectsAnAbsurdBinCountWithoutOverflowingTheChannelCount) {
+  const Codec codec({{"a", "", 0, 1, 0.01, std::numeric_limits<int>::max()},
+                     {"b", "", 0, 1, 0.01, 10},
+                     {"c", "", 0, 1, 0.01, std::numeric_limits<int>::max()}});
+  EXPECT_GE(codec.channels(), 0);
+  EXPECT_GE(codec.offset(2), 0);
+  EXPECT_TRUE(HasError(codec.Validate(), absl::StatusCode::kInvalidArgument,
+                       {"codec dim 0 ('a'): bins = 2147483647"}));
+}
+
 TEST(CodecValidateTest, RejectsTooManyDimsNamingTheCount) {
   const Codec codec(std::vector<DimCodec>(1025, {"x", "", 0, 1, 0.01, 2}));
   EXPECT_TRUE(HasError(codec.Validate(), absl::StatusCode::kInvalidArgument, {"1025 dims"}));

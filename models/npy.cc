@@ -108,7 +108,9 @@ absl::StatusOr<NpyArray> ParseNpy(absl::string_view bytes) {
                             bytes.size() - data_start < expected ? " (truncated)" : ""));
   }
   out.values.resize(count);
-  std::memcpy(out.values.data(), bytes.data() + data_start, expected);  // x86-64 is little-endian
+  // An empty array's data() may be null, which memcpy must not be given even for 0 bytes.
+  if (expected > 0)
+    std::memcpy(out.values.data(), bytes.data() + data_start, expected);  // little-endian x86-64
   return out;
 }
 
@@ -127,8 +129,10 @@ std::string SerializeNpy(const NpyArray& array) {
   out.push_back(static_cast<char>(header.size() & 0xff));
   out.push_back(static_cast<char>(header.size() >> 8));
   out += header;
-  out.append(reinterpret_cast<const char*>(array.values.data()),
-             array.values.size() * sizeof(double));
+  if (!array.values.empty()) {
+    out.append(reinterpret_cast<const char*>(array.values.data()),
+               array.values.size() * sizeof(double));
+  }
   return out;
 }
 

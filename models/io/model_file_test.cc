@@ -392,4 +392,12 @@ TEST(ModelFileTest, AFileWithoutADigestLoadsOnlyWithEveryRequiredField) {
   ExpectDataLoss(ParseModel(no_provenance.SerializeAsString()), "provenance is missing");
 }
 
+TEST(ModelFileTest, RejectsAnAbsurdBinCountNamingIt) {
+  glean::v1::Model p;
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  p.clear_content_sha256();  // edited below, as files were before digests
+  p.mutable_architecture()->mutable_dims(0)->set_bins(2147483647);
+  ExpectDataLoss(ParseModel(p.SerializeAsString()), "bins = 2147483647");
+}
+
 }  // namespace glean::models
