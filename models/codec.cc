@@ -1,27 +1,40 @@
 #include "models/codec.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "models/input_limits.h"
 
 namespace glean::models {
 
 Codec::Codec(std::vector<DimCodec> dims) : dims_(std::move(dims)) {
+  // The dims come from files before Validate has seen them: sum in 64 bits and saturate, so an
+  // absurd bin count cannot overflow; Validate then refuses it.
   offsets_.reserve(dims_.size());
+  int64_t channels = 0;
   for (const DimCodec& d : dims_) {
-    offsets_.push_back(channels_);
-    channels_ += d.bins;
+    offsets_.push_back(static_cast<int>(channels));
+    channels = std::min<int64_t>(channels + std::max(d.bins, 0), std::numeric_limits<int>::max());
     uniform_bins_ = uniform_bins_ && d.bins == dims_.front().bins;
   }
+  channels_ = static_cast<int>(channels);
 }
 
 absl::Status Codec::Validate() const {
   if (dims_.empty()) return absl::InvalidArgumentError("codec: no dimensions");
+  if (dims_.size() > static_cast<size_t>(kMaxRawDims)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("codec: ", dims_.size(), " dims; at most ", kMaxRawDims));
+  }
   for (size_t j = 0; j < dims_.size(); ++j) {
     const DimCodec& d = dims_[j];
     const std::string where = absl::StrCat("codec dim ", j, " ('", d.name, "')");
-    if (d.bins < 2 || d.bins > 1000) {
-      return absl::InvalidArgumentError(absl::StrCat(where, ": bins = ", d.bins, ", need 2..1000"));
+    if (d.bins < 2 || d.bins > kMaxBins) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, ": bins = ", d.bins, ", need 2..", kMaxBins));
     }
     if (!std::isfinite(d.min) || !std::isfinite(d.max) || !(d.min < d.max)) {
       return absl::InvalidArgumentError(

@@ -8,12 +8,13 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "models/input_limits.h"
 
 namespace glean::models {
 namespace {
 
 constexpr char kMagic[] = "\x93NUMPY";
-constexpr int64_t kMaxElements = int64_t{1} << 31;  // 16 GiB of doubles is no dataset of ours
+constexpr int64_t kMaxElements = kMaxDatasetValues;
 
 absl::Status Bad(absl::string_view what) {
   return absl::InvalidArgumentError(absl::StrCat("npy: ", what));
@@ -107,7 +108,9 @@ absl::StatusOr<NpyArray> ParseNpy(absl::string_view bytes) {
                             bytes.size() - data_start < expected ? " (truncated)" : ""));
   }
   out.values.resize(count);
-  std::memcpy(out.values.data(), bytes.data() + data_start, expected);  // x86-64 is little-endian
+  // An empty array's data() may be null, which memcpy must not be given even for 0 bytes.
+  if (expected > 0)
+    std::memcpy(out.values.data(), bytes.data() + data_start, expected);  // little-endian x86-64
   return out;
 }
 
@@ -126,8 +129,10 @@ std::string SerializeNpy(const NpyArray& array) {
   out.push_back(static_cast<char>(header.size() & 0xff));
   out.push_back(static_cast<char>(header.size() >> 8));
   out += header;
-  out.append(reinterpret_cast<const char*>(array.values.data()),
-             array.values.size() * sizeof(double));
+  if (!array.values.empty()) {
+    out.append(reinterpret_cast<const char*>(array.values.data()),
+               array.values.size() * sizeof(double));
+  }
   return out;
 }
 

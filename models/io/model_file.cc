@@ -1,5 +1,7 @@
 #include "models/io/model_file.h"
 
+#include <openssl/sha.h>
+
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
@@ -8,7 +10,9 @@
 #include "base/status_macros.h"
 #include "glean/v1/model.pb.h"
 #include "models/closed_loop_kernel.h"
+#include "models/input_limits.h"
 #include "models/io/architecture_proto.h"
+#include "models/plan.h"
 #include "models/training.h"
 
 namespace glean::models {
@@ -42,8 +46,9 @@ absl::Status CheckTensor(const glean::v1::Tensor& t, const std::string& name,
                                 " values; its shape needs ", count));
   }
   for (int i = 0; i < t.values_size(); ++i) {
-    if (!std::isfinite(t.values(i))) {
-      return Corrupt(absl::StrCat("tensor '", name, "' value ", i, " is ", t.values(i)));
+    if (!(std::abs(t.values(i)) <= kMaxAbsWeight)) {
+      return Corrupt(absl::StrCat("tensor '", name, "' value ", i, " is ", t.values(i),
+                                  "; need a finite |value| <= ", kMaxAbsWeight));
     }
   }
   return absl::OkStatus();
@@ -88,6 +93,10 @@ absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
     return Corrupt(absl::StrCat("format is '", p.format(), "', not '", kFormat,
                                 "' (not a glean model file?)"));
   }
+  // Every writer sets these; a file without one is cut short or not ours.
+  if (!p.has_architecture()) return Corrupt("architecture is missing");
+  if (!p.has_provenance()) return Corrupt("provenance is missing");
+  if (!p.has_plan_defaults()) return Corrupt("plan_defaults is missing");
   Model m;
   m.name = p.name();
   auto kind = ParseModelKind(p.kind(), "kind");
@@ -101,14 +110,18 @@ absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
     return Corrupt(
         absl::StrCat(p.weights_size(), " weight tensors; the architecture needs ", slots.size()));
   }
-  m.weights.resize(slots.back().offset + slots.back().size());
+  // Every tensor is checked before the weights are allocated, so the memory asked for is bounded
+  // by the values the file really holds, not by what its architecture declares.
   for (size_t i = 0; i < slots.size(); ++i) {
     const TensorSlot& s = slots[i];
     std::vector<int64_t> shape =
         s.name[0] == 'b' ? std::vector<int64_t>{s.cols} : std::vector<int64_t>{s.rows, s.cols};
     RETURN_IF_ERROR(CheckTensor(p.weights(i), s.name, shape));
+  }
+  m.weights.resize(slots.back().offset + slots.back().size());
+  for (size_t i = 0; i < slots.size(); ++i) {
     std::copy(p.weights(i).values().begin(), p.weights(i).values().end(),
-              m.weights.begin() + s.offset);
+              m.weights.begin() + slots[i].offset);
   }
   m.sequences = p.provenance().sequences();
   if (m.sequences < 1 || m.sequences > 1000000) {
@@ -139,6 +152,7 @@ absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
   m.provenance.wall_time_s = pv.wall_time_s();
   m.provenance.glean_version = pv.glean_version();
   m.plan_defaults = PlanDefaultsFromProto(p.plan_defaults());
+  if (absl::Status s = CheckPlanDefaults(m.plan_defaults); !s.ok()) return Corrupt(s.message());
   return m;
 }
 
@@ -160,26 +174,56 @@ absl::Status AdamFromProto(const glean::v1::AdamState& p, absl::string_view what
   return absl::OkStatus();
 }
 
+std::string Sha256(absl::string_view bytes) {
+  unsigned char digest[SHA256_DIGEST_LENGTH];
+  ::SHA256(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), digest);
+  return std::string(reinterpret_cast<const char*>(digest), sizeof(digest));
+}
+
+// The serialized field content_sha256 alone: what a writer appends after the content.
+std::string DigestTrailer(absl::string_view content) {
+  glean::v1::Model trailer;
+  trailer.set_content_sha256(Sha256(content));
+  return trailer.SerializeAsString();
+}
+
+// A file with a digest must end with it, over every byte before it.
+absl::Status CheckDigest(absl::string_view bytes, const glean::v1::Model& p) {
+  if (p.content_sha256().empty()) return absl::OkStatus();
+  const size_t trailer = DigestTrailer("").size();
+  if (bytes.size() < trailer || bytes.substr(bytes.size() - trailer) !=
+                                    DigestTrailer(bytes.substr(0, bytes.size() - trailer))) {
+    return Corrupt("the content digest does not match (a partial or altered file)");
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::StatusOr<Model> ParseModel(absl::string_view bytes) {
   glean::v1::Model p;
   if (bytes.empty()) return Corrupt("empty file");
+  if (static_cast<int64_t>(bytes.size()) > kMaxModelFileBytes) {
+    return Corrupt(absl::StrCat(bytes.size(), " bytes; at most ", kMaxModelFileBytes));
+  }
   if (!p.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
     return Corrupt(
         absl::StrCat("cannot parse ", bytes.size(), " bytes (truncated or not a model file)"));
   }
+  RETURN_IF_ERROR(CheckDigest(bytes, p));
   return ModelFromProto(p);
 }
 
 std::string SerializeModel(const Model& model) {
   glean::v1::Model p;
   ModelToProto(model, &p);
-  return p.SerializeAsString();
+  // Messages concatenate: the digest, appended last, is the file's last field.
+  std::string bytes = p.SerializeAsString();
+  return bytes + DigestTrailer(bytes);
 }
 
 absl::StatusOr<Model> ReadModelFile(absl::string_view path) {
-  ASSIGN_OR_RETURN(std::string bytes, ReadFile(path));
+  ASSIGN_OR_RETURN(std::string bytes, ReadFile(path, kMaxModelFileBytes));
   auto model = ParseModel(bytes);
   if (!model.ok())
     return absl::Status(model.status().code(), absl::StrCat(path, ": ", model.status().message()));
@@ -192,6 +236,10 @@ absl::Status WriteModelFile(absl::string_view path, const Model& model) {
 
 absl::StatusOr<Checkpoint> ParseCheckpoint(absl::string_view bytes) {
   glean::v1::Checkpoint p;
+  if (static_cast<int64_t>(bytes.size()) > kMaxModelFileBytes) {
+    return absl::DataLossError(
+        absl::StrCat("checkpoint: ", bytes.size(), " bytes; at most ", kMaxModelFileBytes));
+  }
   if (bytes.empty() || !p.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
     return absl::DataLossError(absl::StrCat("checkpoint: cannot parse ", bytes.size(), " bytes"));
   }

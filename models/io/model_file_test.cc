@@ -1,11 +1,21 @@
 #include "models/io/model_file.h"
 
+#include <dirent.h>
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "glean/v1/model.pb.h"
 #include "gtest/gtest.h"
 #include "models/closed_loop_test_data.h"
 #include "models/closed_loop_trainer.h"
+#include "models/input_limits.h"
 #include "models/pvrnn_trainer.h"
 #include "models/reference_specs.h"
 
@@ -71,6 +81,7 @@ TEST(ModelFileTest, RejectsForeignFiles) {
 TEST(ModelFileTest, RejectsInconsistentFiles) {
   glean::v1::Model p;
   ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  p.clear_content_sha256();  // edited below, as files were before digests
 
   glean::v1::Model wrong_shape = p;
   wrong_shape.mutable_weights(0)->set_shape(0, 3);
@@ -133,6 +144,7 @@ TEST(ModelFileTest, RoundTripsFmAndSiModels) {
   }
   glean::v1::Model p;
   ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallClosedLoopModel(ModelKind::kSi))));
+  p.clear_content_sha256();  // edited below, as files were before digests
   EXPECT_EQ(p.weights(0).name(), "Win");
   EXPECT_EQ(p.weights(2).name(), "Wz1");
   EXPECT_EQ(p.adaptation(0).shape(0), 1);  // the initial latent only
@@ -142,8 +154,10 @@ TEST(ModelFileTest, RoundTripsFmAndSiModels) {
 TEST(ModelFileTest, RejectsInconsistentFmAndSiFiles) {
   glean::v1::Model si;
   ASSERT_TRUE(si.ParseFromString(SerializeModel(SmallClosedLoopModel(ModelKind::kSi))));
+  si.clear_content_sha256();  // edited below, as files were before digests
   glean::v1::Model fm;
   ASSERT_TRUE(fm.ParseFromString(SerializeModel(SmallClosedLoopModel(ModelKind::kFm))));
+  fm.clear_content_sha256();  // edited below, as files were before digests
 
   glean::v1::Model unknown = fm;
   unknown.set_kind("lstm");
@@ -209,4 +223,181 @@ TEST(CheckpointTest, RoundTripsTheOptimiserState) {
 }
 
 }  // namespace
+// 16 layers of 4096 units and 140 dims of 1000 bins: every size within its own bound, but the
+// weights would number over 2^31, which no int (and no memory here) holds.
+glean::v1::Model HugeArchitectureModel() {
+  glean::v1::Model p;
+  p.set_format("glean.model.v1");
+  p.set_kind("glean");
+  p.mutable_provenance()->set_sequences(1);
+  p.mutable_plan_defaults()->set_iterations(500);
+  auto* arch = p.mutable_architecture();
+  for (int l = 0; l < 16; ++l) {
+    auto* layer = arch->add_layers();
+    layer->set_neurons(4096);
+    layer->set_z_units(4096);
+    layer->set_tau(2);
+  }
+  arch->set_timesteps(30);
+  for (int d = 0; d < 140; ++d) {
+    auto* dim = arch->add_dims();
+    dim->set_name("d");
+    dim->set_min(0);
+    dim->set_max(1);
+    dim->set_sigma(0.01);
+    dim->set_bins(1000);
+  }
+  return p;
+}
+
+TEST(ModelFileTest, RejectsAnArchitectureWithTooManyParametersNamingTheCount) {
+  auto m = ParseModel(HugeArchitectureModel().SerializeAsString());
+  ExpectDataLoss(m, "parameters");
+  EXPECT_NE(m.status().message().find("268435456"), std::string::npos) << m.status();
+}
+
+TEST(ModelFileTest, RejectsTooManyDimsNamingTheCount) {
+  glean::v1::Model p;
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  p.clear_content_sha256();  // edited below, as files were before digests
+  auto* arch = p.mutable_architecture();
+  while (arch->dims_size() < 1025) *arch->add_dims() = arch->dims(0);
+  ExpectDataLoss(ParseModel(p.SerializeAsString()), "1025 dims");
+}
+
+// AddressSanitizer reserves terabytes of shadow memory, so an address-space limit cannot be set
+// under it.
+#if !defined(__SANITIZE_ADDRESS__)
+// Parses `bytes` with 128 MB more address space than is mapped now and exits 0 if the parse
+// fails with DATA_LOSS (an allocation past the limit aborts instead).
+void ParseUnderAnAddressSpaceLimit(const std::string& bytes) {
+  long pages = 0;
+  if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld", &pages) != 1) pages = 0;
+    std::fclose(f);
+  }
+  const rlim_t limit = static_cast<rlim_t>(pages) * ::sysconf(_SC_PAGESIZE) + (128 << 20);
+  const rlimit rl{limit, limit};
+  ::setrlimit(RLIMIT_AS, &rl);
+  auto m = ParseModel(bytes);
+  std::_Exit(!m.ok() && m.status().code() == absl::StatusCode::kDataLoss ? 0 : 1);
+}
+
+TEST(ModelFileDeathTest, ChecksEveryTensorBeforeAllocatingTheWeights) {
+  // One layer of 4096 neurons and 4096 z units: 84 million weights (335 MB) declared by a file
+  // of a few kilobytes whose tensors hold no values.
+  NetworkSpec spec;
+  spec.layers = {{4096, 4096, 2.0, 0.01}};
+  spec.timesteps = 30;
+  spec.codec = Codec({{"x", "", 0, 1, 0.005, 10}, {"y", "", 0, 1, 0.005, 10}});
+  glean::v1::Model p;
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  p.clear_content_sha256();  // edited below, as files were before digests
+  p.clear_weights();
+  p.mutable_architecture()->clear_layers();
+  auto* layer = p.mutable_architecture()->add_layers();
+  layer->set_neurons(4096);
+  layer->set_z_units(4096);
+  layer->set_tau(2);
+  const ParamLayout layout(spec);
+  for (const TensorSlot& s : layout.slots()) p.add_weights()->set_name(s.name);
+  const std::string bytes = p.SerializeAsString();
+  ASSERT_LT(bytes.size(), 4000u);
+  EXPECT_EXIT(ParseUnderAnAddressSpaceLimit(bytes), ::testing::ExitedWithCode(0), "");
+}
+#endif
+
+TEST(ModelFileTest, RefusesAFileOverTheSizeLimitBeforeReadingIt) {
+  const std::string path = ::testing::TempDir() + "/huge_model.pb";
+  const int fd = ::open(path.c_str(), O_CREAT | O_TRUNC | O_WRONLY, 0644);
+  ASSERT_GE(fd, 0);
+  // A sparse file of 2 GiB: no disk, and nothing read if the size is checked first.
+  ASSERT_EQ(::ftruncate(fd, kMaxModelFileBytes + 1), 0);
+  ::close(fd);
+  auto m = ReadModelFile(path);
+  ::unlink(path.c_str());
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.status().code(), absl::StatusCode::kFailedPrecondition) << m.status();
+  EXPECT_NE(m.status().message().find("2147483648 bytes"), std::string::npos) << m.status();
+  EXPECT_NE(m.status().message().find(path), std::string::npos) << m.status();
+}
+
+TEST(ModelFileTest, RejectsHugeWeightsAndPlanDefaultsBeyondThePlanLimits) {
+  glean::v1::Model p;
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  p.clear_content_sha256();  // edited below, as files were before digests
+  glean::v1::Model huge = p;
+  huge.mutable_weights(2)->set_values(1, 3.4e38f);
+  ExpectDataLoss(ParseModel(huge.SerializeAsString()), "'Wcl1' value 1 is 3.4e+38");
+  glean::v1::Model negative = p;
+  negative.mutable_adaptation(0)->set_values(0, -2e6f);
+  ExpectDataLoss(ParseModel(negative.SerializeAsString()), "|value| <= 1e+06");
+  glean::v1::Model candidates = p;
+  candidates.mutable_plan_defaults()->set_candidates(100000);
+  ExpectDataLoss(ParseModel(candidates.SerializeAsString()), "plan_defaults.candidates = 100000");
+  glean::v1::Model iterations = p;
+  iterations.mutable_plan_defaults()->set_iterations(2000000000);
+  ExpectDataLoss(ParseModel(iterations.SerializeAsString()),
+                 "plan_defaults.iterations = 2000000000");
+}
+
+// Every model that ships loads, its weights and A well inside kMaxAbsWeight.
+TEST(ModelFileTest, EveryShippedModelLoadsWithinTheWeightBound) {
+  const std::string root = GLEAN_SOURCE_DIR "/model_repository";
+  DIR* d = ::opendir(root.c_str());
+  ASSERT_NE(d, nullptr) << root;
+  int models = 0;
+  float largest = 0;
+  while (const dirent* e = ::readdir(d)) {
+    if (e->d_name[0] == '.') continue;
+    const std::string path = root + "/" + e->d_name + "/1/model.pb";
+    auto m = ReadModelFile(path);
+    ASSERT_TRUE(m.ok()) << m.status();
+    ++models;
+    for (float w : m->weights) largest = std::max(largest, std::abs(w));
+    for (const MatR<float>& a : m->a) largest = std::max(largest, a.cwiseAbs().maxCoeff());
+  }
+  ::closedir(d);
+  EXPECT_GE(models, 19);
+  EXPECT_LT(largest, 100) << "the largest |value| of a shipped model";
+  std::printf("%d shipped models; the largest |weight or A| is %g\n", models, largest);
+}
+
+TEST(ModelFileTest, RefusesAFileWhoseContentDoesNotMatchItsDigest) {
+  std::string bytes = SerializeModel(SmallModel());
+  // One bit of one weight flipped: the file still parses and every value is finite.
+  glean::v1::Model p;
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  const float w = p.weights(2).values(3);
+  const std::string pattern(reinterpret_cast<const char*>(&w), sizeof(w));
+  const size_t at = bytes.find(pattern);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at] ^= 1;
+  ExpectDataLoss(ParseModel(bytes), "content digest");
+}
+
+TEST(ModelFileTest, AFileWithoutADigestLoadsOnlyWithEveryRequiredField) {
+  glean::v1::Model p;
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  p.clear_content_sha256();
+  ASSERT_TRUE(ParseModel(p.SerializeAsString()).ok()) << "a complete file without a digest";
+  // Cut exactly before its last field, plan_defaults: it parses, but a field is missing.
+  glean::v1::Model cut = p;
+  cut.clear_plan_defaults();
+  const std::string whole = p.SerializeAsString(), cut_bytes = cut.SerializeAsString();
+  ASSERT_EQ(whole.substr(0, cut_bytes.size()), cut_bytes) << "the cut file is a prefix";
+  ExpectDataLoss(ParseModel(cut_bytes), "plan_defaults is missing");
+  glean::v1::Model no_provenance = p;
+  no_provenance.clear_provenance();
+  ExpectDataLoss(ParseModel(no_provenance.SerializeAsString()), "provenance is missing");
+}
+
+TEST(ModelFileTest, RejectsAnAbsurdBinCountNamingIt) {
+  glean::v1::Model p;
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallModel())));
+  p.clear_content_sha256();  // edited below, as files were before digests
+  p.mutable_architecture()->mutable_dims(0)->set_bins(2147483647);
+  ExpectDataLoss(ParseModel(p.SerializeAsString()), "bins = 2147483647");
+}
+
 }  // namespace glean::models

@@ -10,7 +10,9 @@
 #include "glean/v1/model.pb.h"
 #include "google/protobuf/io/tokenizer.h"
 #include "google/protobuf/text_format.h"
+#include "models/input_limits.h"
 #include "models/io/architecture_proto.h"
+#include "models/plan.h"
 
 namespace glean::models {
 namespace {
@@ -81,11 +83,13 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::strin
     return Bad(absl::StrCat("learning_rate = ", p.learning_rate(), "; need (0, 10)"));
   }
   c.options.adam_epsilon = p.adam_epsilon();
-  if (p.adam_epsilon() < 0)
-    return Bad(absl::StrCat("adam_epsilon = ", p.adam_epsilon(), "; need >= 0"));
+  if (!(p.adam_epsilon() >= 0) || !std::isfinite(p.adam_epsilon())) {
+    return Bad(absl::StrCat("adam_epsilon = ", p.adam_epsilon(),
+                            "; need a finite value >= 0 (0: learning_rate / 10)"));
+  }
   c.epochs = p.epochs();
-  if (c.epochs < 1 || c.epochs > 1000000000)
-    return Bad(absl::StrCat("epochs = ", c.epochs, "; need 1..1e9"));
+  if (c.epochs < 1 || c.epochs > kMaxEpochs)
+    return Bad(absl::StrCat("epochs = ", c.epochs, "; need 1..", kMaxEpochs));
   c.options.dropout = p.dropout();
   if (!(p.dropout() >= 0 && p.dropout() < 1))
     return Bad(absl::StrCat("dropout = ", p.dropout(), "; need [0, 1)"));
@@ -106,11 +110,12 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::strin
                      ? p.train_data()
                      : absl::StrCat(base_dir, "/", p.train_data());
   c.plan_defaults = PlanDefaultsFromProto(p.plan_defaults());
+  if (absl::Status s = CheckPlanDefaults(c.plan_defaults); !s.ok()) return Bad(s.message());
   return c;
 }
 
 absl::StatusOr<TrainConfig> ReadTrainConfig(absl::string_view path) {
-  ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  ASSIGN_OR_RETURN(std::string text, ReadFile(path, kMaxTrainConfigBytes));
   const size_t slash = path.rfind('/');
   const std::string dir =
       slash == absl::string_view::npos ? "." : std::string(path.substr(0, slash));

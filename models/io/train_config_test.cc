@@ -58,6 +58,7 @@ TEST(TrainConfigTest, RejectsBadFieldsNamingThem) {
       "'y'");
   ExpectInvalid(With("learning_rate: 0.001", "learning_rate: 0"), "learning_rate = 0");
   ExpectInvalid(With("epochs: 100", "epochs: -5"), "epochs = -5");
+  ExpectInvalid(With("epochs: 100", "epochs: 500000000"), "epochs = 500000000; need 1..10000000");
   ExpectInvalid(With("dropout: 0.5", "dropout: 1"), "dropout = 1");
   ExpectInvalid(With("dropout: 0.5", "dropout: 0.5 initial_frame_weight: 0"),
                 "initial_frame_weight = 0");
@@ -66,6 +67,28 @@ TEST(TrainConfigTest, RejectsBadFieldsNamingThem) {
   ExpectInvalid(With("train_data: \"data.npy\"", ""), "train_data is empty");
   ExpectInvalid(With("name: \"tiny\"", ""), "name is empty");
   ExpectInvalid(With("timesteps: 30", "timesteps: 1"), "timesteps = 1");
+}
+
+TEST(TrainConfigTest, RejectsANonFiniteAdamEpsilonAndPlanDefaultsBeyondThePlanLimits) {
+  ExpectInvalid(With("learning_rate: 0.001", "learning_rate: 0.001 adam_epsilon: nan"),
+                "adam_epsilon = nan");
+  ExpectInvalid(With("learning_rate: 0.001", "learning_rate: 0.001 adam_epsilon: inf"),
+                "adam_epsilon = inf");
+  ExpectInvalid(With("dropout: 0.5", "dropout: 0.5 plan_defaults { candidates: 5000 }"),
+                "plan_defaults.candidates = 5000");
+  ExpectInvalid(With("dropout: 0.5", "dropout: 0.5 plan_defaults { rate: 7 }"),
+                "plan_defaults.rate = 7");
+}
+
+TEST(TrainConfigTest, RejectsAnArchitectureWithTooManyParameters) {
+  std::string layers;
+  for (int l = 0; l < 16; ++l) layers += "layers { neurons: 4096 z_units: 4096 tau: 2 }\n";
+  std::string dims;
+  for (int d = 0; d < 140; ++d)
+    dims += "dims { name: \"d\" min: 0 max: 1 sigma: 0.01 bins: 1000 }\n";
+  ExpectInvalid("name: \"huge\"\narchitecture {\n" + layers + "timesteps: 30\n" + dims +
+                    "}\nlearning_rate: 0.001\nepochs: 10\ntrain_data: \"data.npy\"\n",
+                "parameters");
 }
 
 TEST(TrainConfigTest, ReportsTextFormatErrorsWithTheirPosition) {
