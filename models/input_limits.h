@@ -16,8 +16,9 @@ inline constexpr int kMaxZUnits = 4096;   // |z^l| per layer
 inline constexpr int kMaxRawDims = 1024;  // raw dims of a frame
 inline constexpr int kMaxBins = 1000;     // softmax bins per dim
 inline constexpr int kMaxTimesteps = 100000;
-// Weights of one network: 2^28 floats are 1 GiB.
-inline constexpr int64_t kMaxParameters = int64_t{1} << 28;
+// Weights of one network: 2^26 floats are 256 MiB, so that a checkpoint (the weights and both
+// Adam moments) stays far inside the 2 GiB a protobuf message may hold.
+inline constexpr int64_t kMaxParameters = int64_t{1} << 26;
 
 // The largest |value| of a weight or of A in a model file or a checkpoint. Trained weights are
 // of order 1 (every shipped model's are under 100); a value near float's maximum turns the first
