@@ -28,3 +28,35 @@ if(TARGET glean_sim)
     GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(glean-sim-step-bench glean-sim)
 endif()
+
+# glean-soak: a long run against a real glean-server or glean-sim it starts itself; RSS, threads
+# and outcomes per interval (docs/performance.md, "Soak"; scripts/soak.sh).
+if(TARGET glean_sim)
+  glean_library(soak_report
+    SOURCES soak/soak_recorder.cc soak/proc_status.cc soak/soak_report.cc
+    PUBLIC absl::status absl::statusor absl::synchronization
+    PRIVATE absl::strings absl::str_format)
+  glean_executable(glean-soak
+    SOURCES soak_main.cc soak/planner_streams.cc soak/sim_streams.cc
+    LIBS glean::soak_report glean::client glean::sim_tool glean::base absl::flags
+         absl::flags_parse absl::time)
+  target_compile_definitions(glean-soak PRIVATE
+    GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(glean-soak glean-server glean-sim)
+endif()
+
+# The soak tool itself: its verdict rules, and a few seconds of each target with 4 streams
+# (no timing thresholds; the RSS limit is loose because six seconds are mostly warm-up).
+if(TARGET glean-soak)
+  glean_test(soak_report_test SOURCES soak/soak_report_test.cc LIBS glean::soak_report
+             absl::strings)
+  if(GLEAN_BUILD_TESTS)
+    foreach(target planner sim)
+      add_test(NAME soak_${target}_smoke
+               COMMAND glean-soak --target=${target} --streams=4 --minutes=0.1
+                       --report_every=2s --rss_growth_limit=1)
+      set_tests_properties(soak_${target}_smoke PROPERTIES TIMEOUT 180)
+    endforeach()
+  endif()
+endif()
