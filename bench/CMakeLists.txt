@@ -18,11 +18,19 @@ target_compile_definitions(glean-load-bench PRIVATE
   GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(glean-load-bench glean-server)
 
+# The shipped arm test demonstrations as client scenes and plans, for the benches on glean-sim.
+if(TARGET glean_sim)
+  glean_library(bench_arm_episodes
+    SOURCES soak/arm_episodes.cc
+    PUBLIC glean::client absl::statusor
+    PRIVATE glean::sim_tool absl::strings)
+endif()
+
 # glean-sim-step-bench: stepped-episode step latency over loopback, unpaced and --real_time.
 if(TARGET glean_sim)
   glean_executable(glean-sim-step-bench
     SOURCES sim_step_bench.cc
-    LIBS glean::client glean::sim_tool glean::base absl::flags absl::flags_parse absl::time)
+    LIBS glean::bench_arm_episodes glean::client glean::sim_tool glean::base absl::flags absl::flags_parse absl::time)
   target_compile_definitions(glean-sim-step-bench PRIVATE
     GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
@@ -38,7 +46,7 @@ if(TARGET glean_sim)
     PRIVATE absl::strings absl::str_format)
   glean_executable(glean-soak
     SOURCES soak_main.cc soak/planner_streams.cc soak/sim_streams.cc
-    LIBS glean::soak_report glean::client glean::sim_tool glean::base absl::flags
+    LIBS glean::soak_report glean::bench_arm_episodes glean::client glean::base absl::flags
          absl::flags_parse absl::time)
   target_compile_definitions(glean-soak PRIVATE
     GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

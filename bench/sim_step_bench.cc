@@ -10,9 +10,9 @@
 #include "absl/flags/flag.h"
 #include "absl/time/clock.h"
 #include "base/parse_flags.h"
+#include "bench/soak/arm_episodes.h"
 #include "client/episode_session.h"
 #include "client/simulator_client.h"
-#include "sim/arm_dataset.h"
 #include "tests/testing/daemon_process.h"
 
 ABSL_FLAG(int, episodes, 5, "episodes per mode, each a shipped demonstration of 80 frames");
@@ -32,7 +32,7 @@ double Quantile(std::vector<double> v, double q) {
 }
 
 // Runs the episodes against a glean-sim started with `flags`; false when something failed.
-bool Run(const std::vector<glean::sim::ArmSequence>& demos, const std::vector<std::string>& flags,
+bool Run(const std::vector<glean::soak::ArmEpisode>& demos, const std::vector<std::string>& flags,
          Figures* out) {
   std::vector<std::string> args = {"serve"};
   args.insert(args.end(), flags.begin(), flags.end());
@@ -43,25 +43,15 @@ bool Run(const std::vector<glean::sim::ArmSequence>& demos, const std::vector<st
       glean::client::Simulator::Connect(daemon.address());
   if (!sim.ok()) return false;
   for (int e = 0; e < absl::GetFlag(FLAGS_episodes); ++e) {
-    const glean::sim::ArmSequence& d = demos[e % demos.size()];
-    glean::client::SimScene scene;
-    for (const auto& b : d.scene.block_xy_cm) scene.blocks_cm.emplace_back(b.x(), b.y());
-    for (const auto& c : d.scene.disc_xy_cm) scene.discs_cm.emplace_back(c.x(), c.y());
-    scene.task_block = d.scene.task.block;
-    scene.task_disc = d.scene.task.disc;
-    auto commands = [&](int k) {
-      std::vector<double> c(8);
-      for (int j = 0; j < 8; ++j) c[j] = d.frames(k, j);
-      return c;
-    };
+    const glean::soak::ArmEpisode& d = demos[e % demos.size()];
     glean::client::EpisodeSettings settings;
-    settings.first_command = commands(0);
+    settings.first_command = d.Commands(0);
     absl::StatusOr<std::unique_ptr<glean::client::EpisodeSession>> session =
-        (*sim)->StartEpisode(scene, settings);
+        (*sim)->StartEpisode(d.scene, settings);
     if (!session.ok()) return false;
-    for (int k = 1; k < d.frames.rows(); ++k) {
+    for (int k = 1; k < d.plan.steps; ++k) {
       const absl::Time sent = absl::Now();
-      if (!(*session)->Step(commands(k)).ok()) return false;
+      if (!(*session)->Step(d.Commands(k)).ok()) return false;
       out->step_ms.push_back(absl::ToDoubleMilliseconds(absl::Now() - sent));
     }
     absl::StatusOr<glean::client::EpisodeReport> report = (*session)->Finish();
@@ -76,8 +66,8 @@ bool Run(const std::vector<glean::sim::ArmSequence>& demos, const std::vector<st
 
 int main(int argc, char** argv) {
   glean::ParseFlags(argc, argv, "glean-sim-step-bench", "glean-sim-step-bench [--episodes 5]");
-  absl::StatusOr<std::vector<glean::sim::ArmSequence>> demos =
-      glean::sim::ReadArmDataset(absl::GetFlag(FLAGS_data), "test");
+  absl::StatusOr<std::vector<glean::soak::ArmEpisode>> demos =
+      glean::soak::LoadArmEpisodes(absl::GetFlag(FLAGS_data));
   if (!demos.ok() || demos->empty()) {
     std::fprintf(stderr, "glean-sim-step-bench: no demonstrations in %s\n",
                  absl::GetFlag(FLAGS_data).c_str());

@@ -92,14 +92,14 @@ bool ConnectStreams(const std::string& target, const std::string& address,
   absl::StatusOr<std::unique_ptr<glean::client::Simulator>> sim =
       glean::client::Simulator::Connect(address);
   if (!sim.ok()) return false;
-  absl::StatusOr<std::vector<glean::soak::SimEpisode>> episodes =
-      glean::soak::LoadSimEpisodes(absl::GetFlag(FLAGS_data));
+  absl::StatusOr<std::vector<glean::soak::ArmEpisode>> episodes =
+      glean::soak::LoadArmEpisodes(absl::GetFlag(FLAGS_data));
   if (!episodes.ok()) {
     std::fprintf(stderr, "glean-soak: --data: %s\n", episodes.status().ToString().c_str());
     return false;
   }
   auto state = std::make_shared<
-      std::pair<std::unique_ptr<glean::client::Simulator>, std::vector<glean::soak::SimEpisode>>>(
+      std::pair<std::unique_ptr<glean::client::Simulator>, std::vector<glean::soak::ArmEpisode>>>(
       std::move(*sim), std::move(*episodes));
   *keep = state;
   out->stream = [state](int s, const std::atomic<bool>& stop, Recorder* r) {
