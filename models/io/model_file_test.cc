@@ -253,7 +253,8 @@ glean::v1::Model HugeArchitectureModel() {
 TEST(ModelFileTest, RejectsAnArchitectureWithTooManyParametersNamingTheCount) {
   auto m = ParseModel(HugeArchitectureModel().SerializeAsString());
   ExpectDataLoss(m, "parameters");
-  EXPECT_NE(m.status().message().find("268435456"), std::string::npos) << m.status();
+  EXPECT_NE(m.status().message().find(std::to_string(kMaxParameters)), std::string::npos)
+      << m.status();
 }
 
 TEST(ModelFileTest, RejectsTooManyDimsNamingTheCount) {
