@@ -1,8 +1,5 @@
 // glean-server and glean-sim guarded as an operator would guard them: TLS, mutual TLS and bearer
 // tokens on the real daemons on loopback, the safe defaults, and what stays open.
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -30,6 +27,7 @@
 #include "grpcpp/security/credentials.h"
 #include "gtest/gtest.h"
 #include "tests/testing/daemon_process.h"
+#include "tests/testing/metric_value.h"
 
 namespace glean {
 namespace {
@@ -457,22 +455,7 @@ TEST_F(SecurityTest, TheSimulatorNeedsATokenOverTls) {
 
 // GET /metrics from 127.0.0.1:port with an optional Authorization header; the status line.
 std::string MetricsStatusLine(int port, const std::string& authorization) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  std::string text;
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0) {
-    std::string get = "GET /metrics HTTP/1.0\r\nHost: 127.0.0.1\r\n";
-    if (!authorization.empty()) absl::StrAppend(&get, "Authorization: ", authorization, "\r\n");
-    get += "\r\n";
-    if (::write(fd, get.data(), get.size()) == static_cast<ssize_t>(get.size())) {
-      char buf[4096];
-      for (ssize_t n; (n = ::read(fd, buf, sizeof(buf))) > 0;) text.append(buf, n);
-    }
-  }
-  ::close(fd);
+  const std::string text = ::glean::testing::GetMetrics(port, authorization);
   return text.substr(0, text.find("\r\n"));
 }
 
