@@ -31,6 +31,11 @@ find_package(gRPC REQUIRED)
 find_package(prometheus-cpp REQUIRED)
 find_package(OpenSSL REQUIRED)
 
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # GCC in ISO mode fuses no multiply-adds; clang would within an expression. The same rounding
+  # keeps results bit-identical across the two compilers.
+  add_compile_options(-ffp-contract=off)
+endif()
 if(GLEAN_SANITIZE)
   # Every target, ours and the tests', so that a report points into our code; UB stops the run.
   add_compile_options(-fsanitize=${GLEAN_SANITIZE} -fno-omit-frame-pointer
@@ -45,8 +50,10 @@ if(GLEAN_NATIVE)
   add_library(glean_native INTERFACE)
   # GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics
   # headers when Eigen inlines them (GCC bug 105593).
-  target_compile_options(glean_native INTERFACE -march=native -Wno-uninitialized
-                         -Wno-maybe-uninitialized)
+  target_compile_options(glean_native INTERFACE -march=native)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(glean_native INTERFACE -Wno-uninitialized -Wno-maybe-uninitialized)
+  endif()
 else()
   add_library(glean_native INTERFACE)
 endif()

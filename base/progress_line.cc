@@ -19,7 +19,8 @@ void ProgressLine::Update(int64_t done, const std::string& detail) {
   rate_ = elapsed > 0 ? (done - start_done_) / elapsed : 0;
   const double eta = rate_ > 0 ? (total_ - done) / rate_ : 0;
   // Slow work (seconds per unit) keeps two decimals, so its rate does not read 0.
-  const std::string rate = absl::StrFormat(rate_ >= 10 ? "%.0f" : "%.2f", rate_);
+  const std::string rate =
+      rate_ >= 10 ? absl::StrFormat("%.0f", rate_) : absl::StrFormat("%.2f", rate_);
   const std::string line = absl::StrFormat("%s %d/%d  %s %s/s  %s  ETA %.0fs", unit_, done, total_,
                                            rate, unit_, detail, eta);
   if (tty_) {
