@@ -14,6 +14,7 @@ option(GLEAN_NATIVE "Tune the numeric code for this machine's CPU (-march=native
 option(GLEAN_BUILD_TESTS "Build the tests" ON)
 option(GLEAN_BUILD_BENCHMARKS "Build glean-bench" ON)
 option(GLEAN_BUILD_SIM "Build the arm simulator glean-sim" ON)
+option(GLEAN_FUZZ "Link the fuzz targets with libFuzzer (clang; fuzz/README.md)" OFF)
 set(GLEAN_SANITIZE "" CACHE STRING
     "Sanitizers for every target, as -fsanitize takes them: address,undefined or thread")
 
@@ -42,6 +43,10 @@ if(GLEAN_SANITIZE)
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${GLEAN_SANITIZE})
 endif()
+if(GLEAN_FUZZ)
+  # Coverage for libFuzzer in every library a fuzz target reaches; only the targets link it.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Warnings as errors on our own targets only (docs/architecture.md sec. 5.9).
 add_library(glean_warnings INTERFACE)
@@ -60,8 +65,10 @@ endif()
 add_library(glean::warnings ALIAS glean_warnings)
 add_library(glean::native ALIAS glean_native)
 
-if(GLEAN_BUILD_TESTS)
+if(GLEAN_BUILD_TESTS OR GLEAN_FUZZ)
   enable_testing()
+endif()
+if(GLEAN_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
 endif()
@@ -77,6 +84,7 @@ add_subdirectory(sim)
 add_subdirectory(experiments)
 add_subdirectory(cli)
 add_subdirectory(server)
+add_subdirectory(fuzz)
 if(GLEAN_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

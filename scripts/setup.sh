@@ -12,6 +12,7 @@ packages=(
   python3-pip python3-venv python3-setuptools python3-wheel python3-yaml python3-kubernetes
   prometheus docker-compose
   clang-format openssl libssl-dev libcli11-dev
+  clang libclang-rt-14-dev libfuzzer-14-dev dpkg-dev  # the sanitizer builds and the fuzzers
 )
 # kubectl for deploy/k8s's offline checks: Debian's, unless one is installed already (another
 # kubectl package owns /usr/bin/kubectl, and a newer one checks more).

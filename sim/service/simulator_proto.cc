@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 
@@ -103,6 +104,27 @@ absl::StatusOr<EpisodeOptions> EpisodeStartFromProto(const ArmModel& arm,
     *first_command = *c;
   }
   return o;
+}
+
+absl::StatusOr<ExecuteInputs> ValidateExecutePlanRequest(const ArmModel& arm,
+                                                         const glean::v1::ExecutePlanRequest& p,
+                                                         const EpisodeOptions& defaults) {
+  ExecuteInputs in;
+  in.options = defaults;
+  if (p.frame_duration_s() != 0) in.options.frame_duration_s = p.frame_duration_s();
+  in.options.record_frames = p.record_frames();
+  if (absl::Status valid = ValidateEpisodeOptions(in.options); !valid.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("frame_duration_s: ", valid.message()));
+  }
+  in.options.perturbations = PerturbationsFromProto(p.perturbations());
+  if (absl::Status valid = ValidateEpisodeOptions(in.options); !valid.ok()) return valid;
+  absl::StatusOr<Scene> scene = SceneFromProto(p.scene());
+  if (!scene.ok()) return scene.status();
+  in.scene = *std::move(scene);
+  absl::StatusOr<FrameMatrix> plan = PlanFromProto(arm, p.plan(), in.options);
+  if (!plan.ok()) return plan.status();
+  in.plan = *std::move(plan);
+  return in;
 }
 
 void ObservedFrameToProto(int frame, const Frame& values, double simulated_time_s,

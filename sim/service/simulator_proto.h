@@ -45,6 +45,19 @@ absl::StatusOr<EpisodeOptions> EpisodeStartFromProto(const ArmModel& arm,
                                                      const EpisodeOptions& defaults,
                                                      Proprioception* first_command);
 
+// A validated ExecutePlan request in the simulator's terms.
+struct ExecuteInputs {
+  Scene scene;
+  FrameMatrix plan;
+  EpisodeOptions options;
+};
+
+// Every field of an ExecutePlan request over `defaults` (the daemon's episode options):
+// frame_duration_s, the perturbations, the scene and the plan; INVALID_ARGUMENT naming the field.
+absl::StatusOr<ExecuteInputs> ValidateExecutePlanRequest(const ArmModel& arm,
+                                                         const glean::v1::ExecutePlanRequest& p,
+                                                         const EpisodeOptions& defaults);
+
 void ObservedFrameToProto(int frame, const Frame& values, double simulated_time_s,
                           glean::v1::ObservedFrame* proto);
 void FramesToProto(const FrameMatrix& frames, glean::v1::Trajectory* proto);

@@ -153,21 +153,11 @@ grpc::ServerUnaryReactor* SimulatorService::ExecutePlan(
   };
   if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) return reject(s);
   if (shutting_down_.load()) return reject(absl::UnavailableError("glean-sim is shutting down"));
-  EpisodeOptions options = options_.demo.episode;
-  if (request->frame_duration_s() != 0) options.frame_duration_s = request->frame_duration_s();
-  options.record_frames = request->record_frames();
-  if (absl::Status valid = ValidateEpisodeOptions(options); !valid.ok()) {
-    return reject(absl::InvalidArgumentError(absl::StrCat("frame_duration_s: ", valid.message())));
-  }
-  options.perturbations = PerturbationsFromProto(request->perturbations());
-  if (absl::Status valid = ValidateEpisodeOptions(options); !valid.ok()) return reject(valid);
-  absl::StatusOr<Scene> scene = SceneFromProto(request->scene());
-  if (!scene.ok()) return reject(scene.status());
-  absl::StatusOr<FrameMatrix> plan = PlanFromProto(arm_, request->plan(), options);
-  if (!plan.ok()) return reject(plan.status());
+  absl::StatusOr<ExecuteInputs> inputs =
+      ValidateExecutePlanRequest(arm_, *request, options_.demo.episode);
+  if (!inputs.ok()) return reject(inputs.status());
   absl::StatusOr<int> queued =
-      queue_->Submit([this, context, reactor, response, scene = *std::move(scene),
-                      plan = *std::move(plan), options] {
+      queue_->Submit([this, context, reactor, response, in = *std::move(inputs)] {
         const absl::Time start = absl::Now();
         // Asked before every frame, the first included: a queued episode whose client has left,
         // or one still queued or running when the drain times out, stops instead of running on.
@@ -183,7 +173,7 @@ grpc::ServerUnaryReactor* SimulatorService::ExecutePlan(
           return absl::OkStatus();
         };
         absl::StatusOr<EpisodeReport> report =
-            sim::ExecutePlan(arm_, scene, plan, options, interrupted);
+            sim::ExecutePlan(arm_, in.scene, in.plan, in.options, interrupted);
         const double wall_s = absl::ToDoubleSeconds(absl::Now() - start);
         if (!report.ok()) {
           metrics_->EpisodeEnded(rpc::OutcomeLabel(report.status().code()));

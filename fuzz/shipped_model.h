@@ -1,0 +1,29 @@
+// The shipped models the fuzz targets check requests and datasets against, loaded once.
+#ifndef GLEAN_FUZZ_SHIPPED_MODEL_H_
+#define GLEAN_FUZZ_SHIPPED_MODEL_H_
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "models/io/model_file.h"
+
+namespace glean::fuzz {
+
+// The model in model_repository/<name>/1/model.pb; aborts when it does not load, since a
+// fuzz run without it checks nothing.
+inline const models::Model& ShippedModel(const std::string& name) {
+  const std::string path =
+      std::string(GLEAN_SOURCE_DIR) + "/model_repository/" + name + "/1/model.pb";
+  absl::StatusOr<models::Model> model = models::ReadModelFile(path);
+  if (!model.ok()) {
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), std::string(model.status().message()).c_str());
+    std::abort();
+  }
+  return *new models::Model(*std::move(model));  // lives for the whole run
+}
+
+}  // namespace glean::fuzz
+
+#endif  // GLEAN_FUZZ_SHIPPED_MODEL_H_
