@@ -1,6 +1,8 @@
 #include "cli/train_command.h"
 
+#include <atomic>
 #include <cstdio>
+#include <optional>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -49,6 +51,28 @@ std::string LossText(const models::EpochLoss& loss) {
   return absl::StrFormat("rec %.5f  kld [%s]", loss.reconstruction, absl::StrJoin(kld, " "));
 }
 
+// The checkpoint at `path`, if it is whole and was written by this config on this data.
+absl::StatusOr<models::Checkpoint> ReadResumableCheckpoint(const std::string& path,
+                                                           const std::string& config_path,
+                                                           const models::TrainConfig& config,
+                                                           const models::Dataset& data) {
+  ASSIGN_OR_RETURN(std::string bytes, ReadFile(path));
+  auto checkpoint = models::ParseCheckpoint(bytes);
+  if (!checkpoint.ok()) {
+    return absl::DataLossError(absl::StrCat(path, ": ", checkpoint.status().message()));
+  }
+  if (checkpoint->model.provenance.config_text != config.text) {
+    return absl::FailedPreconditionError(
+        absl::StrCat(path, " was written by a different config than ", config_path));
+  }
+  if (checkpoint->model.provenance.dataset_digest != data.digest) {
+    return absl::FailedPreconditionError(absl::StrCat(path, " was trained on other data (",
+                                                      checkpoint->model.provenance.dataset_digest,
+                                                      ", now ", data.digest, ")"));
+  }
+  return checkpoint;
+}
+
 }  // namespace
 
 absl::Status RunTrain(const TrainCommand& command) {
@@ -65,23 +89,10 @@ absl::Status RunTrain(const TrainCommand& command) {
   TrainingState state;
   double previous_wall_s = 0;
   if (command.resume) {
-    ASSIGN_OR_RETURN(std::string bytes, ReadFile(checkpoint_path));
-    auto checkpoint = models::ParseCheckpoint(bytes);
-    if (!checkpoint.ok()) {
-      return absl::DataLossError(
-          absl::StrCat(checkpoint_path, ": ", checkpoint.status().message()));
-    }
-    if (checkpoint->model.provenance.config_text != config.text) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          checkpoint_path, " was written by a different config than ", command.config_path));
-    }
-    if (checkpoint->model.provenance.dataset_digest != data.digest) {
-      return absl::FailedPreconditionError(
-          absl::StrCat(checkpoint_path, " was trained on other data (",
-                       checkpoint->model.provenance.dataset_digest, ", now ", data.digest, ")"));
-    }
-    state = std::move(checkpoint->state);
-    previous_wall_s = checkpoint->model.provenance.wall_time_s;
+    ASSIGN_OR_RETURN(models::Checkpoint checkpoint,
+                     ReadResumableCheckpoint(checkpoint_path, command.config_path, config, data));
+    state = std::move(checkpoint.state);
+    previous_wall_s = checkpoint.model.provenance.wall_time_s;
     std::fprintf(stderr, "resuming %s at epoch %lld\n", config.name.c_str(),
                  static_cast<long long>(state.epoch));
   } else {
@@ -93,15 +104,35 @@ absl::Status RunTrain(const TrainCommand& command) {
 
   const absl::Time start = absl::Now();
   auto wall = [&] { return previous_wall_s + absl::ToDoubleSeconds(absl::Now() - start); };
+
+  // The epoch of the checkpoint on disk (-1: none yet), so that a stop inside an epoch writes one
+  // only when the file does not already hold the state it keeps.
+  int64_t saved_epoch = command.resume ? trainer->state().epoch : -1;
   auto save_checkpoint = [&](const models::EpochLoss& loss) {
     const Model m = MakeModel(config, data, trainer->state(), loss, wall());
-    return WriteFileAtomically(checkpoint_path, models::SerializeCheckpoint(m, trainer->state()));
+    RETURN_IF_ERROR(
+        WriteFileAtomically(checkpoint_path, models::SerializeCheckpoint(m, trainer->state())));
+    saved_epoch = trainer->state().epoch;
+    return absl::OkStatus();
   };
+  const std::atomic<bool> never(false);
+  const std::atomic<bool>& stop_signal =
+      command.stop_requested != nullptr ? *command.stop_requested : never;
 
   ProgressLine progress(trainer->state().epoch, config.epochs, "epoch");
   models::EpochLoss loss;
   while (trainer->state().epoch < config.epochs) {
-    loss = trainer->RunEpoch();
+    std::optional<models::EpochLoss> ran = trainer->RunEpochUnlessStopped(stop_signal);
+    if (!ran.has_value()) {
+      // The interrupted epoch left the state as the last one ended: that is what is kept.
+      const int64_t kept = trainer->state().epoch;
+      if (saved_epoch != kept) RETURN_IF_ERROR(save_checkpoint(loss));
+      progress.Finish();
+      return absl::CancelledError(absl::StrCat(
+          "stopped during epoch ", kept + 1, ", which is not saved; checkpoint of epoch ", kept,
+          " in ", checkpoint_path, "; continue with --resume"));
+    }
+    loss = *std::move(ran);
     if (!std::isfinite(loss.total())) {
       return absl::InternalError(
           absl::StrCat("loss is ", loss.total(), " at epoch ", loss.epoch,
@@ -110,8 +141,8 @@ absl::Status RunTrain(const TrainCommand& command) {
     const int64_t epoch = trainer->state().epoch;
     if (epoch % config.progress_interval == 0 || epoch == config.epochs)
       progress.Update(epoch, LossText(loss));
-    const bool stop = (command.stop_requested && command.stop_requested->load()) ||
-                      (command.stop_after_epoch > 0 && epoch >= command.stop_after_epoch);
+    const bool stop =
+        stop_signal.load() || (command.stop_after_epoch > 0 && epoch >= command.stop_after_epoch);
     if ((config.checkpoint_interval > 0 && epoch % config.checkpoint_interval == 0) || stop) {
       RETURN_IF_ERROR(save_checkpoint(loss));
     }

@@ -206,6 +206,7 @@ void ClosedLoopKernel<S>::Forward(const S* w, const ClosedLoopFused<S>& fused,
   }
 
   for (int s = 0; s < steps_; ++s) {
+    if (StopRequested(in.stop)) return;
     auto hs = h_.middleRows(s * B, B);
     if (s > 0) {
       if (feedback && s > in.forced_steps) {
@@ -296,6 +297,7 @@ void ClosedLoopKernel<S>::Backward(const S* w, const ClosedLoopFused<S>& fused,
   // h_ becomes dL/dh, step by step from the last: the output (with what the fed-back output
   // contributes to the next input) and the recurrence.
   for (int s = steps_ - 1; s >= 0; --s) {
+    if (StopRequested(in.stop)) return;
     auto go = go_.middleCols(s * B, B);
     if (s + 1 < steps_ && s + 1 > in.forced_steps && feedback) {
       // dL/dY_s = alpha dL/dX_{s+1}, through the softmax of each dim:
@@ -324,6 +326,7 @@ void ClosedLoopKernel<S>::Backward(const S* w, const ClosedLoopFused<S>& fused,
   }
   h_.array().rowwise() *= fused.inv_tau.array();  // now dU = dL/du
 
+  if (StopRequested(in.stop)) return;
   if (wg != nullptr) AddWeightGradients(w, in, wg);
 
   if (kind_ != ModelKind::kSi || a_grad == nullptr) return;

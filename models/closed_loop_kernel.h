@@ -96,6 +96,8 @@ struct ClosedLoopInputs {
   int forced_steps = 0;      // steps 1..forced_steps read G only (alpha = 0): observed frames
   std::vector<MatR<S>> a;    // SI, per layer [2 Z_l, B]: sigma pre-activations, then mu
   std::vector<MatR<S>> eps;  // SI, per layer [Z_l, B]
+  // Once set, Forward and Backward may return between steps; their results are then unusable.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // Sets one target value (channel c, column r) and its logarithm; a zero target has no log.

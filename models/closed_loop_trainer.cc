@@ -201,7 +201,7 @@ absl::StatusOr<std::unique_ptr<ClosedLoopTrainer>> ClosedLoopTrainer::Create(
   return t;
 }
 
-EpochLoss ClosedLoopTrainer::Pass(bool train) {
+std::optional<EpochLoss> ClosedLoopTrainer::Pass(bool train, const std::atomic<bool>* stop) {
   const int T = spec_.timesteps, L = spec_.num_layers();
   const bool si = kind_ == ModelKind::kSi;
   const uint64_t epoch = static_cast<uint64_t>(state_.epoch);
@@ -215,12 +215,14 @@ EpochLoss ClosedLoopTrainer::Pass(bool train) {
         in.a[l] = state_.a[l].middleRows(shard.first, in.rows).transpose();
     }
     SetEpochDraws(kind_, spec_, options_, shard.first, sequences_, epoch, train, &in);
+    in.stop = stop;
     shard.kernel->Forward(state_.weights.data(), fused_, in);
     if (!train) return;
     shard.weight_grad.setZero();
     shard.kernel->Backward(state_.weights.data(), fused_, in, shard.weight_grad.data(),
                            si ? &shard.a_grad : nullptr);
   });
+  if (StopRequested(stop)) return std::nullopt;  // nothing is updated yet
 
   EpochLoss loss;
   loss.epoch = state_.epoch;

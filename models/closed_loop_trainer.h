@@ -70,7 +70,7 @@ class ClosedLoopTrainer : public EpochTrainer {
  private:
   ClosedLoopTrainer(ModelKind kind, const NetworkSpec& spec, const TrainOptions& options,
                     TrainingState state, int sequences);
-  EpochLoss Pass(bool train) override;
+  std::optional<EpochLoss> Pass(bool train, const std::atomic<bool>* stop) override;
 
   struct Shard {
     int first = 0;

@@ -1,5 +1,6 @@
 #include "models/closed_loop_trainer.h"
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -85,6 +86,22 @@ TEST_P(ClosedLoopTrainerTest, ContinuingFromAStateIsBitIdentical) {
   ASSERT_TRUE(second.ok()) << second.status();
   for (int e = 0; e < 15; ++e) (*second)->RunEpoch();
   EXPECT_TRUE(SameState(whole->state(), (*second)->state()));
+}
+
+// A stop seen inside an epoch drops it whole: the state is as before, Adam's step counts too.
+TEST_P(ClosedLoopTrainerTest, AStoppedEpochLeavesTheStateAsItWas) {
+  TrainOptions options;
+  options.seed = 5;
+  auto whole = MakeTrainer(GetParam(), options);
+  for (int e = 0; e < 3; ++e) whole->RunEpoch();
+  auto stopped = MakeTrainer(GetParam(), options);
+  for (int e = 0; e < 2; ++e) stopped->RunEpoch();
+  const std::atomic<bool> stop(true), go(false);
+  EXPECT_FALSE(stopped->RunEpochUnlessStopped(stop).has_value());
+  EXPECT_EQ(stopped->state().epoch, 2);
+  EXPECT_EQ(stopped->state().weights_adam.step(), 2);
+  EXPECT_TRUE(stopped->RunEpochUnlessStopped(go).has_value());
+  EXPECT_TRUE(SameState(whole->state(), stopped->state()));
 }
 
 // The gradient the trainer hands to Adam, clipped or not, against central finite differences in

@@ -120,6 +120,7 @@ void PvrnnKernel<S>::Forward(const S* w, const FusedWeights<S>& fused, const Sha
 
   // The recurrence: h_k = (1 - 1/tau) h_{k-1} + (1/tau) u_k, d_k = tanh(h_k); d_{-1} = h_{-1} = 0.
   for (int k = 0; k < T_; ++k) {
+    if (StopRequested(in.stop)) return;
     auto hk = h_.middleRows(k * B, B);
     if (k > 0) {
       AddStackedProduct<S>(d_.middleRows((k - 1) * B, B), fused.forward, hk);
@@ -265,6 +266,7 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
   // BPTT through the recurrence: dH_k = (dL/dd_k) (1 - d_k^2) + (1 - 1/tau) dH_{k+1}, where
   // dL/dd_k also gets dH_{k+1} diag(1/tau) M^T.
   for (int k = T_ - 1; k >= 0; --k) {
+    if (StopRequested(in.stop)) return;
     auto gk = h_.middleRows(k * B, B);
     if (k + 1 < T_) AddStackedProduct<S>(h_.middleRows((k + 1) * B, B), fused.backward, gk);
     gk.array() *= S(1) - d_.middleRows(k * B, B).array().square();
@@ -273,6 +275,7 @@ void PvrnnKernel<S>::Backward(const S* w, const FusedWeights<S>& fused, const Sh
   }
   h_.array().rowwise() *= fused.inv_tau.array();  // now dU = dL/du
 
+  if (StopRequested(in.stop)) return;
   if (wg != nullptr) AddWeightGradients(w, wg);
 
   // dL/dz = dU (Wz Wh)^T, then through z = mu_q + sigma_q eps to A.

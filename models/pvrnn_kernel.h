@@ -15,6 +15,7 @@
 
 #include "models/eigen_types.h"
 #include "models/network_spec.h"
+#include "models/stop_flag.h"
 
 namespace glean::models {
 
@@ -54,6 +55,8 @@ struct ShardInputs {
   MatR<S> log_target;             // [C, T*B]: ln(target), 0 where the target is 0
   VecX<S> frame_weight;           // [T*B]: the weight of e_{n,k}; steps never scored are 0
   std::vector<int> scored_steps;  // steps whose output the loss reads, ascending
+  // Once set, Forward and Backward may return between steps; their results are then unusable.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // Sets one target value (channel c, column r) and its logarithm; a zero target has no log.

@@ -101,15 +101,34 @@ absl::StatusOr<std::unique_ptr<PvrnnTrainer>> PvrnnTrainer::Create(
   return t;
 }
 
-EpochLoss PvrnnTrainer::Pass(bool train) {
+void PvrnnTrainer::StepAdaptation() {
+  const int T = spec_.timesteps, S = sequences_, L = spec_.num_layers();
+  const float a_step = state_.a_adam.BeginStep();
+  // Each shard owns its sequences' rows of A, so it applies their Adam update itself.
+  pool_->ParallelFor(static_cast<int>(shards_.size()), [&](int s) {
+    Shard& shard = shards_[s];
+    const int B = shard.inputs.rows;
+    int a_offset = 0;
+    for (int l = 0; l < L; ++l) {
+      const int cols = static_cast<int>(state_.a[l].cols());
+      for (int k = 0; k < T; ++k) {
+        const int row = k * S + shard.first;
+        shard.a_rows[l] = shard.a_grad[l].middleCols(k * B, B).transpose();
+        state_.a_adam.Update(state_.a[l].data() + static_cast<Eigen::Index>(row) * cols,
+                             shard.a_rows[l].data(), a_offset + row * cols, B * cols, a_step);
+      }
+      a_offset += static_cast<int>(state_.a[l].size());
+    }
+  });
+}
+
+std::optional<EpochLoss> PvrnnTrainer::Pass(bool train, const std::atomic<bool>* stop) {
   const int T = spec_.timesteps, S = sequences_, L = spec_.num_layers();
   const double inv_channels = 1.0 / spec_.codec.channels();
   const uint64_t epoch = static_cast<uint64_t>(state_.epoch);
   const CounterRng posterior = NoiseStream(options_.seed, NoisePurpose::kPosterior, epoch);
   const CounterRng dropout = NoiseStream(options_.seed, NoisePurpose::kDropout, epoch);
   fused_.Compute(spec_, layout_, state_.weights.data());
-  // Each shard owns its sequences' rows of A, so it applies their Adam update itself.
-  const float a_step = train ? state_.a_adam.BeginStep() : 0.0f;
 
   pool_->ParallelFor(static_cast<int>(shards_.size()), [&](int s) {
     Shard& shard = shards_[s];
@@ -131,23 +150,15 @@ EpochLoss PvrnnTrainer::Pass(bool train) {
             static_cast<float>(kept ? (train ? weight * inv_channels / keep : inv_channels) : 0.0);
       }
     }
+    in.stop = stop;
     shard.kernel->Forward(state_.weights.data(), fused_, in);
     if (!train) return;
     shard.weight_grad.setZero();
     shard.kernel->Backward(state_.weights.data(), fused_, in, shard.weight_grad.data(),
                            &shard.a_grad);
-    int a_offset = 0;
-    for (int l = 0; l < L; ++l) {
-      const int cols = static_cast<int>(state_.a[l].cols());
-      for (int k = 0; k < T; ++k) {
-        const int row = k * S + shard.first;
-        shard.a_rows[l] = shard.a_grad[l].middleCols(k * B, B).transpose();
-        state_.a_adam.Update(state_.a[l].data() + static_cast<Eigen::Index>(row) * cols,
-                             shard.a_rows[l].data(), a_offset + row * cols, B * cols, a_step);
-      }
-      a_offset += static_cast<int>(state_.a[l].size());
-    }
   });
+  // The updates wait for every shard's gradients, so that a stop leaves the state untouched.
+  if (StopRequested(stop)) return std::nullopt;
 
   EpochLoss loss;
   loss.epoch = state_.epoch;
@@ -158,6 +169,7 @@ EpochLoss PvrnnTrainer::Pass(bool train) {
   }
   if (!train) return loss;
 
+  StepAdaptation();
   weight_grad_.setZero();
   for (const Shard& shard : shards_) {
     weight_grad_ += shard.weight_grad;

@@ -36,7 +36,9 @@ class PvrnnTrainer : public EpochTrainer {
  private:
   PvrnnTrainer(const NetworkSpec& spec, const TrainOptions& options, TrainingState state,
                int sequences);
-  EpochLoss Pass(bool train) override;
+  std::optional<EpochLoss> Pass(bool train, const std::atomic<bool>* stop) override;
+  // The Adam step of A from the shards' gradients of the last training pass.
+  void StepAdaptation();
 
   struct Shard {
     int first = 0;  // first sequence

@@ -1,5 +1,6 @@
 #include "models/pvrnn_trainer.h"
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 
@@ -92,6 +93,27 @@ TEST(TrainerTest, ContinuingFromAStateIsBitIdentical) {
   ASSERT_TRUE(second.ok());
   for (int e = 0; e < 15; ++e) (*second)->RunEpoch();
   EXPECT_TRUE(SameState(whole->state(), (*second)->state()));
+}
+
+// A stop seen inside an epoch drops it whole: the state (Adam's step counts too) is as before,
+// so the next epoch is the one an uninterrupted run takes.
+TEST(TrainerTest, AStoppedEpochLeavesTheStateAsItWas) {
+  const NetworkSpec spec = Branching2dSpec(0.01, 0.005, 0.01);
+  const auto targets = TrainingTargets(spec);
+  TrainOptions options;
+  options.seed = 5;
+  auto whole = MakeTrainer(spec, options, targets);
+  for (int e = 0; e < 3; ++e) whole->RunEpoch();
+  auto stopped = MakeTrainer(spec, options, targets);
+  for (int e = 0; e < 2; ++e) stopped->RunEpoch();
+  const std::atomic<bool> stop(true), go(false);
+  EXPECT_FALSE(stopped->RunEpochUnlessStopped(stop).has_value());
+  EXPECT_EQ(stopped->state().epoch, 2);
+  EXPECT_EQ(stopped->state().a_adam.step(), 2);
+  EXPECT_EQ(stopped->state().weights_adam.step(), 2);
+  EXPECT_TRUE(stopped->RunEpochUnlessStopped(go).has_value());
+  EXPECT_TRUE(SameState(whole->state(), stopped->state()));
+  EXPECT_EQ(whole->state().a_adam.m(), stopped->state().a_adam.m());
 }
 
 TEST(TrainerTest, InitialFrameWeightScalesOnlyTheFirstFrameInTraining) {

@@ -5,8 +5,10 @@
 #ifndef GLEAN_MODELS_TRAINING_H_
 #define GLEAN_MODELS_TRAINING_H_
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -59,14 +61,20 @@ class EpochTrainer {
  public:
   virtual ~EpochTrainer() = default;
   // One epoch: forward, BPTT and an Adam step. Returns the loss before the step.
-  EpochLoss RunEpoch() { return Pass(true); }
+  EpochLoss RunEpoch() { return *Pass(true, nullptr); }
+  // As RunEpoch, but once `stop` is set (checked between BPTT steps) the epoch ends early: then
+  // nullopt, and the state is as it was before the epoch, so a checkpoint of it resumes exactly.
+  std::optional<EpochLoss> RunEpochUnlessStopped(const std::atomic<bool>& stop) {
+    return Pass(true, &stop);
+  }
   // The loss without dropout (the reference's test form) at the current weights.
-  EpochLoss Evaluate() { return Pass(false); }
+  EpochLoss Evaluate() { return *Pass(false, nullptr); }
   virtual const TrainingState& state() const = 0;
 
  protected:
   // One pass over every sequence: with `train` with dropout and then an update, else neither.
-  virtual EpochLoss Pass(bool train) = 0;
+  // nullopt when `stop` (nullptr: never) was set before the update; the state is then untouched.
+  virtual std::optional<EpochLoss> Pass(bool train, const std::atomic<bool>* stop) = 0;
 };
 
 // The Adam settings of a training run: its learning rate, and epsilon as configured or

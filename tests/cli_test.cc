@@ -1,5 +1,6 @@
 // The glean CLI as a user runs it, as real processes: train (stopped by SIGTERM and resumed, it
 // must end bit-identical to an uninterrupted run), generate, plan and the 2D experiment.
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -41,9 +42,14 @@ std::string WriteConfig(const std::string& dir, int epochs) {
   return path;
 }
 
-pid_t Spawn(const std::vector<std::string>& args) {
+// Runs `args` as a child process; with `stderr_path` its stderr goes to that file.
+pid_t Spawn(const std::vector<std::string>& args, const std::string& stderr_path = "") {
   const pid_t pid = ::fork();
   if (pid == 0) {
+    if (!stderr_path.empty()) {
+      const int fd = ::open(stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd < 0 || ::dup2(fd, 2) < 0) ::_exit(126);
+    }
     std::vector<char*> argv;
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -96,6 +102,77 @@ TEST(TrainCliTest, StoppedAndResumedEndsBitIdentical) {
   ASSERT_TRUE(whole.ok() && parts.ok());
   EXPECT_EQ(whole->provenance.epochs, 6000);
   EXPECT_EQ(parts->provenance.epochs, 6000);
+  EXPECT_EQ(whole->weights, parts->weights);
+  for (size_t l = 0; l < whole->a.size(); ++l)
+    EXPECT_EQ(whole->a[l], parts->a[l]) << "A of layer " << l + 1;
+  EXPECT_EQ(whole->provenance.final_reconstruction, parts->provenance.final_reconstruction);
+}
+
+// One wide layer, so that an epoch takes long enough (about a second) to be stopped inside.
+std::string WriteWideConfig(const std::string& dir, int epochs) {
+  const std::string path = dir + "/wide.textproto";
+  const std::string text =
+      "name: \"wide\"\n"
+      "architecture {\n"
+      "  layers { neurons: 1536 z_units: 2 tau: 4 meta_prior: 0.01 }\n"
+      "  w_init: 0.01\n"
+      "  timesteps: 30\n"
+      "  dims { name: \"x\" min: 0 max: 1 sigma: 0.005 bins: 10 }\n"
+      "  dims { name: \"y\" min: 0 max: 1 sigma: 0.005 bins: 10 }\n"
+      "}\n"
+      "learning_rate: 0.001\n"
+      "dropout: 0.5\n"
+      "seed: 5\n"
+      "checkpoint_interval: 1\n"
+      "progress_interval: 1\n"
+      "train_data: \"" GLEAN_SOURCE_DIR
+      "/data/branching_path/train/path_2g_60_softmax10.npy\"\n"
+      "epochs: " +
+      std::to_string(epochs) + "\n";
+  EXPECT_TRUE(WriteFileAtomically(path, text).ok());
+  return path;
+}
+
+// SIGTERM just after epoch 1's checkpoint lands inside epoch 2: the run stops there without
+// finishing it, keeps epoch 1's checkpoint as it is, and a resume repeats epoch 2 exactly.
+TEST(TrainCliTest, StoppedInsideAnEpochKeepsTheLastWholeOne) {
+  const std::string dir = TempDir();
+  const std::string config = WriteWideConfig(dir, 2);
+  ASSERT_EQ(
+      RunToExit({kGlean, "train", "--config", config, "--out", dir + "/whole", "--threads", "2"}),
+      0);
+
+  const std::string checkpoint = dir + "/parts/checkpoint.pb";
+  const pid_t pid =
+      Spawn({kGlean, "train", "--config", config, "--out", dir + "/parts", "--threads", "2"},
+            dir + "/stderr.txt");
+  for (int i = 0; i < 6000 && !Exists(checkpoint); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(Exists(checkpoint)) << "no checkpoint within 30 s";
+  ::kill(pid, SIGTERM);
+  const auto epoch_one = ReadFile(checkpoint);
+  EXPECT_EQ(Wait(pid), 130) << "a stopped run exits 130";
+  const auto log = ReadFile(dir + "/stderr.txt");
+  ASSERT_TRUE(log.ok());
+  EXPECT_NE(log->find("stopped during epoch 2, which is not saved; checkpoint of epoch 1"),
+            std::string::npos)
+      << *log;
+  const auto kept = ReadFile(checkpoint);
+  ASSERT_TRUE(epoch_one.ok() && kept.ok());
+  EXPECT_TRUE(*kept == *epoch_one) << "the checkpoint of epoch 1 is kept as it was";
+  auto stopped = models::ParseCheckpoint(*kept);
+  ASSERT_TRUE(stopped.ok()) << stopped.status();
+  EXPECT_EQ(stopped->state.epoch, 1);
+  EXPECT_FALSE(Exists(dir + "/parts/model.pb"));
+
+  ASSERT_EQ(RunToExit({kGlean, "train", "--config", config, "--out", dir + "/parts", "--resume",
+                       "--threads", "2"}),
+            0);
+  auto whole = models::ReadModelFile(dir + "/whole/model.pb");
+  auto parts = models::ReadModelFile(dir + "/parts/model.pb");
+  ASSERT_TRUE(whole.ok() && parts.ok());
+  EXPECT_EQ(parts->provenance.epochs, 2);
   EXPECT_EQ(whole->weights, parts->weights);
   for (size_t l = 0; l < whole->a.size(); ++l)
     EXPECT_EQ(whole->a[l], parts->a[l]) << "A of layer " << l + 1;
