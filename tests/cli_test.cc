@@ -179,6 +179,34 @@ TEST(TrainCliTest, StoppedInsideAnEpochKeepsTheLastWholeOne) {
   EXPECT_EQ(whole->provenance.final_reconstruction, parts->provenance.final_reconstruction);
 }
 
+// A checkpoint cut short or with one byte changed is refused, named, and left as it is.
+TEST(TrainCliTest, ResumeRefusesADamagedCheckpointAndLeavesIt) {
+  const std::string dir = TempDir();
+  const std::string config = WriteConfig(dir, 200);
+  const std::string checkpoint = dir + "/run/checkpoint.pb";
+  ASSERT_EQ(RunToExit({kGlean, "train", "--config", config, "--out", dir + "/run",
+                       "--stop_after_epoch", "100"}),
+            130);
+  const auto whole = ReadFile(checkpoint);
+  ASSERT_TRUE(whole.ok());
+  std::string flipped = *whole;
+  flipped[flipped.size() / 2] ^= 0x10;  // inside the weights or Adam's moments
+  const std::vector<std::string> damaged = {whole->substr(0, whole->size() - 3), flipped};
+  for (const std::string& bytes : damaged) {
+    ASSERT_TRUE(WriteFileAtomically(checkpoint, bytes).ok());
+    EXPECT_EQ(Wait(Spawn({kGlean, "train", "--config", config, "--out", dir + "/run", "--resume"},
+                         dir + "/stderr.txt")),
+              1);
+    const auto log = ReadFile(dir + "/stderr.txt");
+    ASSERT_TRUE(log.ok());
+    EXPECT_NE(log->find("glean: " + checkpoint + ": checkpoint: "), std::string::npos) << *log;
+    const auto after = ReadFile(checkpoint);
+    ASSERT_TRUE(after.ok());
+    EXPECT_TRUE(*after == bytes) << "the damaged checkpoint is left as it was";
+    EXPECT_FALSE(Exists(dir + "/run/model.pb"));
+  }
+}
+
 TEST(TrainCliTest, ResumeRefusesAChangedConfig) {
   const std::string dir = TempDir();
   ASSERT_EQ(RunToExit({kGlean, "train", "--config", WriteConfig(dir, 200), "--out", dir + "/run"}),

@@ -180,21 +180,42 @@ std::string Sha256(absl::string_view bytes) {
   return std::string(reinterpret_cast<const char*>(digest), sizeof(digest));
 }
 
-// The serialized field content_sha256 alone: what a writer appends after the content.
+// The serialized field content_sha256 of a Model or a Checkpoint alone: what a writer appends
+// after the content.
+template <typename Message>
 std::string DigestTrailer(absl::string_view content) {
-  glean::v1::Model trailer;
+  Message trailer;
   trailer.set_content_sha256(Sha256(content));
   return trailer.SerializeAsString();
 }
 
-// A file with a digest must end with it, over every byte before it.
+// A file with a digest must end with it, over every byte before it. OK for a file without one.
+template <typename Message>
+bool DigestMatches(absl::string_view bytes, const Message& p) {
+  if (p.content_sha256().empty()) return true;
+  const size_t trailer = DigestTrailer<Message>("").size();
+  return bytes.size() >= trailer &&
+         bytes.substr(bytes.size() - trailer) ==
+             DigestTrailer<Message>(bytes.substr(0, bytes.size() - trailer));
+}
+
+constexpr char kDigestMismatch[] = "the content digest does not match (a partial or altered file)";
+
 absl::Status CheckDigest(absl::string_view bytes, const glean::v1::Model& p) {
-  if (p.content_sha256().empty()) return absl::OkStatus();
-  const size_t trailer = DigestTrailer("").size();
-  if (bytes.size() < trailer || bytes.substr(bytes.size() - trailer) !=
-                                    DigestTrailer(bytes.substr(0, bytes.size() - trailer))) {
-    return Corrupt("the content digest does not match (a partial or altered file)");
-  }
+  return DigestMatches(bytes, p) ? absl::OkStatus() : Corrupt(kDigestMismatch);
+}
+
+absl::Status CheckpointCorrupt(absl::string_view what) {
+  return absl::DataLossError(absl::StrCat("checkpoint: ", what));
+}
+
+// A checkpoint's digest, or for one written before checkpoints had it, its every field.
+absl::Status CheckCheckpointWhole(absl::string_view bytes, const glean::v1::Checkpoint& p) {
+  if (!DigestMatches(bytes, p)) return CheckpointCorrupt(kDigestMismatch);
+  if (!p.content_sha256().empty()) return absl::OkStatus();
+  if (!p.has_model()) return CheckpointCorrupt("model is missing");
+  if (!p.has_weights_adam()) return CheckpointCorrupt("weights_adam is missing");
+  if (!p.has_adaptation_adam()) return CheckpointCorrupt("adaptation_adam is missing");
   return absl::OkStatus();
 }
 
@@ -219,7 +240,7 @@ std::string SerializeModel(const Model& model) {
   ModelToProto(model, &p);
   // Messages concatenate: the digest, appended last, is the file's last field.
   std::string bytes = p.SerializeAsString();
-  return bytes + DigestTrailer(bytes);
+  return bytes + DigestTrailer<glean::v1::Model>(bytes);
 }
 
 absl::StatusOr<Model> ReadModelFile(absl::string_view path) {
@@ -243,6 +264,7 @@ absl::StatusOr<Checkpoint> ParseCheckpoint(absl::string_view bytes) {
   if (bytes.empty() || !p.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
     return absl::DataLossError(absl::StrCat("checkpoint: cannot parse ", bytes.size(), " bytes"));
   }
+  RETURN_IF_ERROR(CheckCheckpointWhole(bytes, p));
   Checkpoint c;
   ASSIGN_OR_RETURN(c.model, ModelFromProto(p.model()));
   TrainOptions options;  // only the shapes matter here; the Adam options come from the config
@@ -263,7 +285,9 @@ std::string SerializeCheckpoint(const Model& model, const TrainingState& state) 
   p.set_epoch(state.epoch);
   AdamToProto(state.weights_adam, p.mutable_weights_adam());
   AdamToProto(state.a_adam, p.mutable_adaptation_adam());
-  return p.SerializeAsString();
+  // As in a model file, the digest appended last is the file's last field.
+  std::string bytes = p.SerializeAsString();
+  return bytes + DigestTrailer<glean::v1::Checkpoint>(bytes);
 }
 
 }  // namespace glean::models

@@ -26,7 +26,10 @@ struct Checkpoint {
   Model model;
   TrainingState state;
 };
+// DATA_LOSS for a checkpoint cut short or altered (its content digest does not match) and for one
+// without a digest that lacks a field.
 absl::StatusOr<Checkpoint> ParseCheckpoint(absl::string_view bytes);
+// The checkpoint's bytes, ending with the digest of the bytes before it.
 std::string SerializeCheckpoint(const Model& model, const TrainingState& state);
 
 }  // namespace glean::models

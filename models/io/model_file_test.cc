@@ -39,7 +39,8 @@ Model SmallModel() {
   return m;
 }
 
-void ExpectDataLoss(const absl::StatusOr<Model>& m, const std::string& needle) {
+template <typename T>
+void ExpectDataLoss(const absl::StatusOr<T>& m, const std::string& needle) {
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(m.status().code(), absl::StatusCode::kDataLoss) << m.status();
   EXPECT_NE(m.status().message().find(needle), std::string::npos) << m.status();
@@ -220,6 +221,48 @@ TEST(CheckpointTest, RoundTripsTheOptimiserState) {
   EXPECT_EQ(back->state.weights_adam.m(), s.weights_adam.m());
   EXPECT_EQ(back->state.weights_adam.v(), s.weights_adam.v());
   EXPECT_EQ(ParseCheckpoint("garbage").status().code(), absl::StatusCode::kDataLoss);
+}
+
+std::string SmallCheckpoint() {
+  const Model m = SmallModel();
+  TrainOptions options;
+  TrainingState s = InitialState(m.spec, m.sequences, options);
+  s.weights = Eigen::Map<const VecX<float>>(m.weights.data(), m.weights.size());
+  s.a = m.a;
+  return SerializeCheckpoint(m, s);
+}
+
+TEST(CheckpointTest, RefusesACheckpointCutShortOrAltered) {
+  const std::string bytes = SmallCheckpoint();
+  ASSERT_TRUE(ParseCheckpoint(bytes).ok());
+  for (size_t cut : {1, 3, 40, 1000}) {
+    EXPECT_EQ(ParseCheckpoint(bytes.substr(0, bytes.size() - cut)).status().code(),
+              absl::StatusCode::kDataLoss)
+        << "cut by " << cut << " bytes";
+  }
+  // One bit of one weight flipped: the file still parses.
+  glean::v1::Checkpoint p;
+  ASSERT_TRUE(p.ParseFromString(bytes));
+  const float w = p.model().weights(2).values(3);
+  const std::string pattern(reinterpret_cast<const char*>(&w), sizeof(w));
+  std::string flipped = bytes;
+  const size_t at = flipped.find(pattern);
+  ASSERT_NE(at, std::string::npos);
+  flipped[at] ^= 1;
+  ExpectDataLoss(ParseCheckpoint(flipped), "content digest");
+}
+
+TEST(CheckpointTest, ACheckpointWithoutADigestLoadsOnlyWithEveryField) {
+  glean::v1::Checkpoint p;
+  ASSERT_TRUE(p.ParseFromString(SmallCheckpoint()));
+  p.clear_content_sha256();
+  ASSERT_TRUE(ParseCheckpoint(p.SerializeAsString()).ok()) << "a complete checkpoint";
+  glean::v1::Checkpoint no_a_adam = p;
+  no_a_adam.clear_adaptation_adam();
+  ExpectDataLoss(ParseCheckpoint(no_a_adam.SerializeAsString()), "adaptation_adam is missing");
+  glean::v1::Checkpoint no_weights_adam = p;
+  no_weights_adam.clear_weights_adam();
+  ExpectDataLoss(ParseCheckpoint(no_weights_adam.SerializeAsString()), "weights_adam is missing");
 }
 
 }  // namespace
