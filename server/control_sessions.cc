@@ -36,7 +36,7 @@ ControlSessions::Open(grpc::CallbackServerContext* context) {
   {
     absl::MutexLock lock(&mu_);
     if (draining_) {
-      refused = absl::UnavailableError("the server is shutting down");
+      refused = absl::UnavailableError("glean-server is shutting down");
     } else if (static_cast<int>(calls_.size()) >= options_.max_sessions) {
       refused = absl::ResourceExhaustedError(
           absl::StrCat("the server holds --max_sessions = ", options_.max_sessions,

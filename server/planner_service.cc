@@ -76,7 +76,7 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
     grpc::CallbackServerContext* context, const glean::v1::PlanRequest* request) {
   if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) return Reject("", s);
   if (shutting_down_.load()) {
-    return Reject("", absl::UnavailableError("the server is shutting down"));
+    return Reject("", absl::UnavailableError("glean-server is shutting down"));
   }
   if (request->model().empty()) {
     return Reject("", absl::InvalidArgumentError("model: required (the served model's name)"));

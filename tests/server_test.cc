@@ -975,5 +975,73 @@ TEST_F(ServerTest, APlanStreamRefusedUnavailableIsStartedAgainOnlyWhenAsked) {
   EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
 }
 
+// Clients that send plan after plan while SIGTERM arrives: each call before the drain gets its
+// plan, each one after it UNAVAILABLE (so a client may retry elsewhere); none is CANCELLED, which
+// is what gRPC answers for a call its Shutdown finds not yet taken by a reactor.
+TEST_F(ServerTest, CallsArrivingAsTheDrainEndsGetAPlanOrUnavailable) {
+  constexpr int kTrials = 6, kClients = 8, kMaxCallsPerClient = 400;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Start({"--planner_threads=2"});
+    std::vector<std::shared_ptr<grpc::Channel>> channels;
+    for (int c = 0; c < kClients; ++c) {
+      channels.push_back(
+          grpc::CreateChannel(daemon_->address(), grpc::InsecureChannelCredentials()));
+      ASSERT_TRUE(channels.back()->WaitForConnected(std::chrono::system_clock::now() +
+                                                    std::chrono::seconds(10)));
+    }
+    std::atomic<int> planned{0}, unavailable{0}, running{0};
+    absl::Mutex mu;
+    std::vector<std::string> wrong;
+    std::vector<std::thread> clients;
+    const v1::PlanRequest request = Request(10, 4);
+    for (int c = 0; c < kClients; ++c) {
+      clients.emplace_back([&, c] {
+        auto stub = v1::Planner::NewStub(channels[c]);
+        running.fetch_add(1);
+        for (int i = 0; i < kMaxCallsPerClient; ++i) {
+          grpc::ClientContext context;
+          context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+          auto reader = stub->Plan(&context, request);
+          bool accepted = false, result = false;
+          v1::PlanEvent event;
+          while (reader->Read(&event)) {
+            accepted = accepted || event.has_accepted();
+            result = result || event.has_result();
+          }
+          const grpc::Status status = reader->Finish();
+          if (status.ok() && accepted && result) {
+            planned.fetch_add(1);
+            continue;
+          }
+          if (status.error_code() == grpc::StatusCode::UNAVAILABLE &&
+              absl::StrContains(status.error_message(), "glean-server is shutting down")) {
+            unavailable.fetch_add(1);
+            return;
+          }
+          absl::MutexLock lock(&mu);
+          wrong.push_back(absl::StrCat("code ", status.error_code(), " (", status.error_message(),
+                                       "), accepted ", accepted));
+          return;
+        }
+      });
+    }
+    for (int i = 0; i < 1000 && (running.load() < kClients || planned.load() < 2 * kClients); ++i)
+      std::this_thread::sleep_for(milliseconds(2));
+    daemon_->Signal(SIGTERM);
+    for (std::thread& t : clients) t.join();
+    EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
+    EXPECT_EQ(unavailable.load(), kClients) << "trial " << trial;
+    const std::string log = daemon_->log();
+    int logged = 0;
+    for (size_t at = log.find("outcome=unavailable"); at != std::string::npos;
+         at = log.find("outcome=unavailable", at + 1)) {
+      ++logged;
+    }
+    EXPECT_GE(logged, kClients) << "every refusal has its log line";
+    absl::MutexLock lock(&mu);
+    for (const std::string& w : wrong) ADD_FAILURE() << "trial " << trial << ": " << w;
+  }
+}
+
 }  // namespace
 }  // namespace glean
