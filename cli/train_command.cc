@@ -75,6 +75,8 @@ absl::StatusOr<models::Checkpoint> ReadResumableCheckpoint(const std::string& pa
 
 }  // namespace
 
+// A little over 80 lines, kept whole so that the order of the checkpoint writes and the two stop
+// checks (inside an epoch, between epochs) reads in one place.
 absl::Status RunTrain(const TrainCommand& command) {
   ASSIGN_OR_RETURN(models::TrainConfig config, models::ReadTrainConfig(command.config_path));
   config.options.threads = command.threads;

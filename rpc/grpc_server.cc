@@ -69,6 +69,8 @@ absl::StatusOr<std::unique_ptr<GrpcServer>> GrpcServer::Start(
   grpc::ServerBuilder builder;
   // A second daemon on a taken port must fail rather than share its calls.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  if (options.max_receive_message_bytes > 0)
+    builder.SetMaxReceiveMessageSize(options.max_receive_message_bytes);
   // An IPv6 literal ("::1") is bracketed so that its colons are not read as the port's.
   const bool bare_ipv6 = absl::StrContains(options.host, ':') && options.host.front() != '[';
   const std::string address =

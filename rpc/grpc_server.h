@@ -21,6 +21,8 @@ struct GrpcServerOptions {
   TlsServerOptions tls;
   // The services health reports on by name ("glean.v1.Planner"), besides the server ("").
   std::vector<std::string> health_services;
+  // The largest message a client may send; 0: gRPC's default (4 MiB).
+  int max_receive_message_bytes = 0;
 };
 
 // A started gRPC server; its health says SERVING for the server as a whole (service "") and for

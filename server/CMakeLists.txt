@@ -1,7 +1,8 @@
 # glean-server: the model repository, the Planner and PlannerAdmin services, scheduling and
 # metrics (glean::server), and the daemon.
 glean_library(server
-  SOURCES admin_service.cc control_call.cc control_sessions.cc model_repository.cc plan_call.cc planner_daemon.cc planner_proto.cc
+  SOURCES admin_service.cc control_call.cc control_sessions.cc memory_trimmer.cc model_repository.cc
+          plan_call.cc planner_daemon.cc planner_proto.cc
           planner_service.cc server_metrics.cc
   PUBLIC glean::models glean::model_io glean::grpc_services glean::rpc glean::base gRPC::grpc++
          prometheus-cpp::core absl::status absl::statusor absl::strings absl::synchronization

@@ -14,6 +14,10 @@
 namespace glean::server {
 namespace {
 
+// How often glean-server looks for freed heap memory to give back, and how much it lets lie.
+constexpr absl::Duration kTrimInterval = absl::Seconds(1);
+constexpr size_t kTrimThresholdBytes = size_t{16} << 20;
+
 int MaxPlansPerCaller(const DaemonOptions& options, int planner_threads, bool tokens) {
   if (options.max_plans_per_caller >= 0) return options.max_plans_per_caller;
   return tokens ? std::max(1, planner_threads - 1) : 0;
@@ -102,12 +106,14 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
   grpc_options.host = options.host;
   grpc_options.port = options.port;
   grpc_options.tls = options.security.tls;
+  grpc_options.max_receive_message_bytes = kMaxRequestBytes;
   grpc_options.health_services = {glean::v1::Planner::service_full_name(),
                                   glean::v1::PlannerAdmin::service_full_name()};
   absl::StatusOr<std::unique_ptr<rpc::GrpcServer>> server =
       rpc::GrpcServer::Start(grpc_options, {d->planner_.get(), d->admin_.get()});
   if (!server.ok()) return server.status();
   d->server_ = *std::move(server);
+  d->trimmer_ = std::make_unique<MemoryTrimmer>(kTrimInterval, kTrimThresholdBytes);
   if (options.poll_interval > absl::ZeroDuration()) {
     d->poll_thread_ = std::thread([raw] { raw->PollLoop(); });
   }

@@ -19,6 +19,7 @@
 #include "rpc/metrics.h"
 #include "server/admin_service.h"
 #include "server/control_sessions.h"
+#include "server/memory_trimmer.h"
 #include "server/model_repository.h"
 #include "server/planner_proto.h"
 #include "server/planner_service.h"
@@ -79,6 +80,7 @@ class PlannerDaemon {
   std::unique_ptr<AdminService> admin_;
   std::unique_ptr<rpc::MetricsEndpoint> metrics_endpoint_;
   std::unique_ptr<rpc::GrpcServer> server_;
+  std::unique_ptr<MemoryTrimmer> trimmer_;
   absl::Notification stop_polling_;
   std::thread poll_thread_;
   absl::Mutex shutdown_mu_;

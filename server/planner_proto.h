@@ -10,11 +10,22 @@
 #include "absl/status/status.h"
 #include "absl/time/time.h"
 #include "glean/v1/planner.pb.h"
+#include "models/input_limits.h"
 #include "models/online_planner.h"
 #include "models/plan.h"
 #include "server/model_repository.h"
 
 namespace glean::server {
+
+// The largest message glean-server receives (gRPC's max receive message size; larger ones end
+// RESOURCE_EXHAUSTED before any service sees them). The largest a valid call sends, a PlanRequest
+// or a ControlStart, holds three lists of at most kMaxRawDims numbers (a frame, a goal, hold_dims)
+// of at most 10 bytes each, and a model name (a directory name, <= 255 bytes) and scalar options:
+// about 31 KiB. The rest is room, so that a request with one oversized field (a 120 KB model name)
+// still reaches validation and gets the error naming that field.
+inline constexpr int kMaxRequestBytes = 256 << 10;
+static_assert(3 * models::kMaxRawDims * 10 + 4096 <= kMaxRequestBytes / 4,
+              "a valid plan request must fit with room");
 
 // A validated plan request in the planner's terms.
 struct PlanInputs {

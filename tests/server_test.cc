@@ -10,13 +10,17 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
 #include "absl/synchronization/notification.h"
 #include "base/atomic_file.h"
 #include "client/planner_client.h"
@@ -1041,6 +1045,44 @@ TEST_F(ServerTest, CallsArrivingAsTheDrainEndsGetAPlanOrUnavailable) {
     absl::MutexLock lock(&mu);
     for (const std::string& w : wrong) ADD_FAILURE() << "trial " << trial << ": " << w;
   }
+}
+
+// The resident set of process `pid` in KiB (VmRSS in /proc/<pid>/status); -1 if unreadable.
+int64_t ResidentKib(pid_t pid) {
+  absl::StatusOr<std::string> status = ReadFile(absl::StrCat("/proc/", pid, "/status"));
+  if (!status.ok()) return -1;
+  for (absl::string_view line : absl::StrSplit(*status, '\n')) {
+    if (!absl::ConsumePrefix(&line, "VmRSS:")) continue;
+    int64_t kib = -1;
+    return absl::SimpleAtoi(absl::StripSuffix(absl::StripAsciiWhitespace(line), " kB"), &kib) ? kib
+                                                                                              : -1;
+  }
+  return -1;
+}
+
+// Requests far past any plan's size are refused at the door, and the memory they passed through
+// goes back to the system: the daemon's resident set ends near where it started.
+TEST_F(ServerTest, LargeRequestsAreRefusedAndTheirMemoryIsGivenBack) {
+  Start();
+  ASSERT_TRUE(RunPlan(Request(20, 8)).status.ok());
+  const int64_t baseline = ResidentKib(daemon_->pid());
+  ASSERT_GT(baseline, 0);
+  v1::PlanRequest large = Request(20, 8);
+  large.mutable_initial()->Resize(100 << 17, 0.5);  // 100 MiB of doubles
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(RunPlan(large).status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  }
+  ASSERT_TRUE(RunPlan(Request(20, 8)).status.ok()) << "the server still plans";
+  // The daemon trims its heap every second; 10 s is ample.
+  const int64_t bound = baseline + 64 * 1024;
+  int64_t after = ResidentKib(daemon_->pid());
+  for (int i = 0; i < 100 && after >= bound; ++i) {
+    std::this_thread::sleep_for(milliseconds(100));
+    after = ResidentKib(daemon_->pid());
+  }
+  std::printf("VmRSS %lld KiB before, %lld KiB after four 100 MiB requests\n",
+              static_cast<long long>(baseline), static_cast<long long>(after));
+  EXPECT_LT(after, bound) << "within 64 MiB of the baseline";
 }
 
 }  // namespace

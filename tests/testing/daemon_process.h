@@ -86,6 +86,7 @@ class DaemonProcess {
   std::string log() const { return ReadFile(log_path_).value_or(""); }
 
   void Signal(int signal) { ::kill(pid_, signal); }
+  pid_t pid() const { return pid_; }
 
   // The exit code (128 + signal when killed), waiting at most `timeout`; -1 if it still runs.
   int Wait(std::chrono::milliseconds timeout) {
