@@ -10,13 +10,17 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
 #include "absl/synchronization/notification.h"
 #include "base/atomic_file.h"
 #include "client/planner_client.h"
@@ -973,6 +977,112 @@ TEST_F(ServerTest, APlanStreamRefusedUnavailableIsStartedAgainOnlyWhenAsked) {
   EXPECT_EQ(testing::MetricValue(daemon_->metrics_port(), refused), 4);
   running.Cancel();
   EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
+}
+
+// Clients that send plan after plan while SIGTERM arrives: each call before the drain gets its
+// plan, each one after it UNAVAILABLE (so a client may retry elsewhere); none is CANCELLED, which
+// is what gRPC answers for a call its Shutdown finds not yet taken by a reactor.
+TEST_F(ServerTest, CallsArrivingAsTheDrainEndsGetAPlanOrUnavailable) {
+  constexpr int kTrials = 6, kClients = 8, kMaxCallsPerClient = 400;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Start({"--planner_threads=2"});
+    std::vector<std::shared_ptr<grpc::Channel>> channels;
+    for (int c = 0; c < kClients; ++c) {
+      channels.push_back(
+          grpc::CreateChannel(daemon_->address(), grpc::InsecureChannelCredentials()));
+      ASSERT_TRUE(channels.back()->WaitForConnected(std::chrono::system_clock::now() +
+                                                    std::chrono::seconds(10)));
+    }
+    std::atomic<int> planned{0}, unavailable{0}, running{0};
+    absl::Mutex mu;
+    std::vector<std::string> wrong;
+    std::vector<std::thread> clients;
+    const v1::PlanRequest request = Request(10, 4);
+    for (int c = 0; c < kClients; ++c) {
+      clients.emplace_back([&, c] {
+        auto stub = v1::Planner::NewStub(channels[c]);
+        running.fetch_add(1);
+        for (int i = 0; i < kMaxCallsPerClient; ++i) {
+          grpc::ClientContext context;
+          context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+          auto reader = stub->Plan(&context, request);
+          bool accepted = false, result = false;
+          v1::PlanEvent event;
+          while (reader->Read(&event)) {
+            accepted = accepted || event.has_accepted();
+            result = result || event.has_result();
+          }
+          const grpc::Status status = reader->Finish();
+          if (status.ok() && accepted && result) {
+            planned.fetch_add(1);
+            continue;
+          }
+          if (status.error_code() == grpc::StatusCode::UNAVAILABLE &&
+              absl::StrContains(status.error_message(), "glean-server is shutting down")) {
+            unavailable.fetch_add(1);
+            return;
+          }
+          absl::MutexLock lock(&mu);
+          wrong.push_back(absl::StrCat("code ", status.error_code(), " (", status.error_message(),
+                                       "), accepted ", accepted));
+          return;
+        }
+      });
+    }
+    for (int i = 0; i < 1000 && (running.load() < kClients || planned.load() < 2 * kClients); ++i)
+      std::this_thread::sleep_for(milliseconds(2));
+    daemon_->Signal(SIGTERM);
+    for (std::thread& t : clients) t.join();
+    EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
+    EXPECT_EQ(unavailable.load(), kClients) << "trial " << trial;
+    const std::string log = daemon_->log();
+    int logged = 0;
+    for (size_t at = log.find("outcome=unavailable"); at != std::string::npos;
+         at = log.find("outcome=unavailable", at + 1)) {
+      ++logged;
+    }
+    EXPECT_GE(logged, kClients) << "every refusal has its log line";
+    absl::MutexLock lock(&mu);
+    for (const std::string& w : wrong) ADD_FAILURE() << "trial " << trial << ": " << w;
+  }
+}
+
+// The resident set of process `pid` in KiB (VmRSS in /proc/<pid>/status); -1 if unreadable.
+int64_t ResidentKib(pid_t pid) {
+  absl::StatusOr<std::string> status = ReadFile(absl::StrCat("/proc/", pid, "/status"));
+  if (!status.ok()) return -1;
+  for (absl::string_view line : absl::StrSplit(*status, '\n')) {
+    if (!absl::ConsumePrefix(&line, "VmRSS:")) continue;
+    int64_t kib = -1;
+    return absl::SimpleAtoi(absl::StripSuffix(absl::StripAsciiWhitespace(line), " kB"), &kib) ? kib
+                                                                                              : -1;
+  }
+  return -1;
+}
+
+// Requests far past any plan's size are refused at the door, and the memory they passed through
+// goes back to the system: the daemon's resident set ends near where it started.
+TEST_F(ServerTest, LargeRequestsAreRefusedAndTheirMemoryIsGivenBack) {
+  Start();
+  ASSERT_TRUE(RunPlan(Request(20, 8)).status.ok());
+  const int64_t baseline = ResidentKib(daemon_->pid());
+  ASSERT_GT(baseline, 0);
+  v1::PlanRequest large = Request(20, 8);
+  large.mutable_initial()->Resize(100 << 17, 0.5);  // 100 MiB of doubles
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(RunPlan(large).status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  }
+  ASSERT_TRUE(RunPlan(Request(20, 8)).status.ok()) << "the server still plans";
+  // The daemon trims its heap every second; 10 s is ample.
+  const int64_t bound = baseline + 64 * 1024;
+  int64_t after = ResidentKib(daemon_->pid());
+  for (int i = 0; i < 100 && after >= bound; ++i) {
+    std::this_thread::sleep_for(milliseconds(100));
+    after = ResidentKib(daemon_->pid());
+  }
+  std::printf("VmRSS %lld KiB before, %lld KiB after four 100 MiB requests\n",
+              static_cast<long long>(baseline), static_cast<long long>(after));
+  EXPECT_LT(after, bound) << "within 64 MiB of the baseline";
 }
 
 }  // namespace
