@@ -86,7 +86,7 @@ absl::Status ControlSession::Finish() {
 void ControlSession::Cancel() {
   if (impl_->ended) return;
   impl_->context.TryCancel();
-  impl_->Close().ok();  // CANCELLED; nothing to report
+  impl_->Close().IgnoreError();  // CANCELLED; nothing to report
 }
 
 absl::StatusOr<std::unique_ptr<ControlSession>> Planner::StartControl(

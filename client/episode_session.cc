@@ -43,7 +43,7 @@ absl::Status EpisodeSession::Close() {
 void EpisodeSession::Cancel() {
   if (impl_->ended) return;
   impl_->context.TryCancel();
-  Close().ok();  // CANCELLED
+  Close().IgnoreError();  // CANCELLED
 }
 
 absl::StatusOr<ObservedFrame> EpisodeSession::Step(const std::vector<double>& commands) {
@@ -58,7 +58,7 @@ absl::StatusOr<ObservedFrame> EpisodeSession::Step(const std::vector<double>& co
   }
   if (!response.has_frame()) {
     impl_->context.TryCancel();
-    Close().ok();
+    Close().IgnoreError();
     return absl::InternalError("glean-sim answered a step without a frame");
   }
   last_ = FromProto(response.frame());

@@ -11,6 +11,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "base/atomic_file.h"
+#include "base/format_number.h"
 #include "base/status_macros.h"
 #include "experiments/arm_closed_loop_plot.h"
 #include "experiments/arm_closed_loop_table.h"
@@ -75,7 +76,7 @@ ModelSummary Summarise(const client::ModelInfo& m, const std::vector<ArmRun>& ru
 std::string PlusMinus(const std::vector<double>& v, const char* format) {
   if (v.empty()) return "--";
   const MeanSd s = Stats(v);
-  return absl::StrCat(absl::StrFormat(format, s.mean), " +- ", absl::StrFormat(format, s.sd));
+  return absl::StrCat(FormatNumber(format, s.mean), " +- ", FormatNumber(format, s.sd));
 }
 
 std::string Percent(const ModelSummary& s) {

@@ -145,7 +145,7 @@ void WriteTables(const BranchingExperiment& ex, const std::vector<ModelResults>&
       absl::StrAppendFormat(&csv, "plan1,%s,%s,%.6g,%.6g\n", r.name, metric, s.mean, s.sd);
     }
   }
-  if (!centers == 0) {
+  if (centers != 0) {
     absl::StrAppendFormat(
         &md,
         "\n## Centre goals (untrained region), %zu sequences, %d runs (Fig. center1)\n\n"

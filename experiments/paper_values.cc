@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "base/format_number.h"
 
 namespace glean::experiments {
 namespace {
@@ -50,8 +51,8 @@ std::optional<Row> ByKind(const std::string& kind, const Row (&rows)[3]) {
 
 std::string PlusMinus(const char* format, double mean, const std::optional<double>& sd,
                       const char* sd_format) {
-  std::string cell = absl::StrFormat(format, mean);
-  if (sd.has_value()) absl::StrAppend(&cell, " +- ", absl::StrFormat(sd_format, *sd));
+  std::string cell = FormatNumber(format, mean);
+  if (sd.has_value()) absl::StrAppend(&cell, " +- ", FormatNumber(sd_format, *sd));
   return cell;
 }
 
