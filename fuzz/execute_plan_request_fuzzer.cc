@@ -7,6 +7,7 @@
 
 #include "absl/status/statusor.h"
 #include "fuzz/fuzz_check.h"
+#include "fuzz/shipped_model.h"
 #include "glean/v1/simulator.pb.h"
 #include "sim/arm_model.h"
 #include "sim/episode.h"
@@ -18,6 +19,7 @@ const glean::sim::ArmModel* arm = nullptr;
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv) {
+  glean::fuzz::SilenceProtobufLogs();
   arm = new glean::sim::ArmModel();  // lives for the whole run
   return 0;
 }

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <vector>
 
 #include "fuzz/fuzz_check.h"
 #include "fuzz/shipped_model.h"
@@ -15,7 +14,9 @@
 
 namespace {
 
-std::vector<const glean::models::Model*> models_;
+// A plain array: a global pointer keeps each model reachable to the leak checker, where a
+// vector's buffer would be freed by its destructor before the check.
+const glean::models::Model* models_[3] = {};
 
 bool Finite(const glean::models::VecX<double>& v) { return v.allFinite(); }
 
@@ -55,9 +56,10 @@ void CheckControl(const glean::v1::ControlRequest& request, const glean::models:
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv) {
-  for (const char* name : {"branching_strong", "arm_fm", "arm_si"}) {
-    models_.push_back(&glean::fuzz::ShippedModel(name));
-  }
+  glean::fuzz::SilenceProtobufLogs();
+  models_[0] = &glean::fuzz::ShippedModel("branching_strong");
+  models_[1] = &glean::fuzz::ShippedModel("arm_fm");
+  models_[2] = &glean::fuzz::ShippedModel("arm_si");
   return 0;
 }
 

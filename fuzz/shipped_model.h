@@ -1,4 +1,5 @@
-// The shipped models the fuzz targets check requests and datasets against, loaded once.
+// What the fuzz targets set up once: the shipped models they check requests and datasets
+// against, and quiet protobuf logs.
 #ifndef GLEAN_FUZZ_SHIPPED_MODEL_H_
 #define GLEAN_FUZZ_SHIPPED_MODEL_H_
 
@@ -7,6 +8,7 @@
 #include <string>
 
 #include "absl/status/statusor.h"
+#include "google/protobuf/stubs/logging.h"
 #include "models/io/model_file.h"
 
 namespace glean::fuzz {
@@ -21,7 +23,14 @@ inline const models::Model& ShippedModel(const std::string& name) {
     std::fprintf(stderr, "%s: %s\n", path.c_str(), std::string(model.status().message()).c_str());
     std::abort();
   }
-  return *new models::Model(*std::move(model));  // lives for the whole run
+  // Never freed: the fuzz targets keep it in a global pointer for the whole run.
+  return *new models::Model(*std::move(model));
+}
+
+// Protobuf logs every string field that is not UTF-8 as it parses; a fuzzer parses millions.
+inline void SilenceProtobufLogs() {
+  google::protobuf::SetLogHandler(
+      [](google::protobuf::LogLevel, const char*, int, const std::string&) {});
 }
 
 }  // namespace glean::fuzz

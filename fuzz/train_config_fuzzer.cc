@@ -6,8 +6,14 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "fuzz/fuzz_check.h"
+#include "fuzz/shipped_model.h"
 #include "models/io/train_config.h"
 #include "models/network_spec.h"
+
+extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv) {
+  glean::fuzz::SilenceProtobufLogs();
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   namespace m = glean::models;

@@ -17,6 +17,7 @@
 #include "models/csv.h"
 #include "models/io/model_file.h"
 #include "tests/testing/branching_config.h"
+#include "tests/testing/sanitized.h"
 
 namespace glean {
 namespace {
@@ -74,24 +75,27 @@ bool Exists(const std::string& path) {
 
 TEST(TrainCliTest, StoppedAndResumedEndsBitIdentical) {
   const std::string dir = TempDir();
-  const std::string config = WriteConfig(dir, 6000);
+  // Long enough that SIGTERM, sent at the first checkpoint (epoch 200), lands mid-run.
+  const int epochs = ::glean::testing::kSanitized ? 1200 : 6000;
+  const std::string config = WriteConfig(dir, epochs);
   ASSERT_EQ(
       RunToExit({kGlean, "train", "--config", config, "--out", dir + "/whole", "--threads", "2"}),
       0);
 
   const pid_t pid =
       Spawn({kGlean, "train", "--config", config, "--out", dir + "/parts", "--threads", "1"});
-  for (int i = 0; i < 3000 && !Exists(dir + "/parts/checkpoint.pb"); ++i) {
+  for (int i = 0; i < 3000 * ::glean::testing::kWaitFactor && !Exists(dir + "/parts/checkpoint.pb");
+       ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  ASSERT_TRUE(Exists(dir + "/parts/checkpoint.pb")) << "no checkpoint within 30 s";
+  ASSERT_TRUE(Exists(dir + "/parts/checkpoint.pb")) << "no first checkpoint";
   ::kill(pid, SIGTERM);
   EXPECT_EQ(Wait(pid), 130) << "a stopped run exits 130 after writing its checkpoint";
   auto bytes = ReadFile(dir + "/parts/checkpoint.pb");
   ASSERT_TRUE(bytes.ok());
   auto stopped = models::ParseCheckpoint(*bytes);
   ASSERT_TRUE(stopped.ok()) << stopped.status();
-  EXPECT_LT(stopped->state.epoch, 6000);
+  EXPECT_LT(stopped->state.epoch, epochs);
   EXPECT_FALSE(Exists(dir + "/parts/model.pb"));
 
   ASSERT_EQ(RunToExit({kGlean, "train", "--config", config, "--out", dir + "/parts", "--resume",
@@ -100,21 +104,25 @@ TEST(TrainCliTest, StoppedAndResumedEndsBitIdentical) {
   auto whole = models::ReadModelFile(dir + "/whole/model.pb");
   auto parts = models::ReadModelFile(dir + "/parts/model.pb");
   ASSERT_TRUE(whole.ok() && parts.ok());
-  EXPECT_EQ(whole->provenance.epochs, 6000);
-  EXPECT_EQ(parts->provenance.epochs, 6000);
+  EXPECT_EQ(whole->provenance.epochs, epochs);
+  EXPECT_EQ(parts->provenance.epochs, epochs);
   EXPECT_EQ(whole->weights, parts->weights);
   for (size_t l = 0; l < whole->a.size(); ++l)
     EXPECT_EQ(whole->a[l], parts->a[l]) << "A of layer " << l + 1;
   EXPECT_EQ(whole->provenance.final_reconstruction, parts->provenance.final_reconstruction);
 }
 
-// One wide layer, so that an epoch takes long enough (about a second) to be stopped inside.
+// One wide layer, so that an epoch takes long enough (about a second) to be stopped inside; a
+// third as wide (a ninth of the work) under a sanitizer.
 std::string WriteWideConfig(const std::string& dir, int epochs) {
   const std::string path = dir + "/wide.textproto";
+  const std::string neurons = ::glean::testing::kSanitized ? "512" : "1536";
   const std::string text =
       "name: \"wide\"\n"
       "architecture {\n"
-      "  layers { neurons: 1536 z_units: 2 tau: 4 meta_prior: 0.01 }\n"
+      "  layers { neurons: " +
+      neurons +
+      " z_units: 2 tau: 4 meta_prior: 0.01 }\n"
       "  w_init: 0.01\n"
       "  timesteps: 30\n"
       "  dims { name: \"x\" min: 0 max: 1 sigma: 0.005 bins: 10 }\n"
@@ -146,10 +154,10 @@ TEST(TrainCliTest, StoppedInsideAnEpochKeepsTheLastWholeOne) {
   const pid_t pid =
       Spawn({kGlean, "train", "--config", config, "--out", dir + "/parts", "--threads", "2"},
             dir + "/stderr.txt");
-  for (int i = 0; i < 6000 && !Exists(checkpoint); ++i) {
+  for (int i = 0; i < 6000 * ::glean::testing::kWaitFactor && !Exists(checkpoint); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  ASSERT_TRUE(Exists(checkpoint)) << "no checkpoint within 30 s";
+  ASSERT_TRUE(Exists(checkpoint)) << "no checkpoint of epoch 1";
   ::kill(pid, SIGTERM);
   const auto epoch_one = ReadFile(checkpoint);
   EXPECT_EQ(Wait(pid), 130) << "a stopped run exits 130";

@@ -37,6 +37,7 @@
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
 #include "tests/testing/metric_value.h"
+#include "tests/testing/sanitized.h"
 
 namespace glean {
 namespace {
@@ -636,7 +637,9 @@ TEST_F(ServerTest, FullQueueIsResourceExhausted) {
 TEST_F(ServerTest, SigtermDrainsRunningPlansAndExitsZero) {
   Start({"--planner_threads=1"});
   ASSERT_EQ(Health(), grpc::health::v1::HealthCheckResponse::SERVING);
-  BackgroundPlan plan(stub_.get(), Request(4000, 60));
+  // A plan that runs for seconds, and ends well inside the drain timeout (30 s).
+  const int iterations = ::glean::testing::kSanitized ? 400 : 4000;
+  BackgroundPlan plan(stub_.get(), Request(iterations, 60));
   ASSERT_TRUE(plan.WaitRunning());
   daemon_->Signal(SIGTERM);
   // While it drains: health says NOT_SERVING and new plans are turned away.
@@ -648,7 +651,7 @@ TEST_F(ServerTest, SigtermDrainsRunningPlansAndExitsZero) {
   EXPECT_EQ(health, grpc::health::v1::HealthCheckResponse::NOT_SERVING);
   EXPECT_EQ(PlanStatus(Request(10, 4)), grpc::StatusCode::UNAVAILABLE);
   EXPECT_TRUE(plan.Wait().ok());
-  EXPECT_EQ(plan.result().iterations(), 4000);
+  EXPECT_EQ(plan.result().iterations(), iterations);
   EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
 }
 
@@ -795,7 +798,9 @@ TEST_F(ServerTest, AKilledClientFreesItsWorker) {
   const pid_t client = SpawnGlean({"plan", "--server", daemon_->address(), "--model", "branching",
                                    "--init", kTest, "--goal", kTest, "--iterations", "20000"},
                                   log);
-  for (int i = 0; i < 3000 && !absl::StrContains(ReadFile(log).value_or(""), "iteration "); ++i) {
+  for (int i = 0; i < 3000 * ::glean::testing::kWaitFactor &&
+                  !absl::StrContains(ReadFile(log).value_or(""), "iteration ");
+       ++i) {
     std::this_thread::sleep_for(milliseconds(10));
   }
   ASSERT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "iteration "));

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "absl/base/config.h"
 #include "glean/v1/model.pb.h"
 #include "gtest/gtest.h"
 #include "models/closed_loop_test_data.h"
@@ -311,7 +312,7 @@ TEST(ModelFileTest, RejectsTooManyDimsNamingTheCount) {
 
 // AddressSanitizer reserves terabytes of shadow memory, so an address-space limit cannot be set
 // under it.
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(ABSL_HAVE_ADDRESS_SANITIZER)
 // Parses `bytes` with 128 MB more address space than is mapped now and exits 0 if the parse
 // fails with DATA_LOSS (an allocation past the limit aborts instead).
 void ParseUnderAnAddressSpaceLimit(const std::string& bytes) {
@@ -328,10 +329,10 @@ void ParseUnderAnAddressSpaceLimit(const std::string& bytes) {
 }
 
 TEST(ModelFileDeathTest, ChecksEveryTensorBeforeAllocatingTheWeights) {
-  // One layer of 4096 neurons and 4096 z units: 84 million weights (335 MB) declared by a file
-  // of a few kilobytes whose tensors hold no values.
+  // One layer of 4096 neurons and 2048 z units: 42 million weights (168 MB, inside the limit on
+  // weights) declared by a file of a few kilobytes whose tensors hold no values.
   NetworkSpec spec;
-  spec.layers = {{4096, 4096, 2.0, 0.01}};
+  spec.layers = {{4096, 2048, 2.0, 0.01}};
   spec.timesteps = 30;
   spec.codec = Codec({{"x", "", 0, 1, 0.005, 10}, {"y", "", 0, 1, 0.005, 10}});
   glean::v1::Model p;
@@ -341,8 +342,10 @@ TEST(ModelFileDeathTest, ChecksEveryTensorBeforeAllocatingTheWeights) {
   p.mutable_architecture()->clear_layers();
   auto* layer = p.mutable_architecture()->add_layers();
   layer->set_neurons(4096);
-  layer->set_z_units(4096);
+  layer->set_z_units(2048);
   layer->set_tau(2);
+  ASSERT_GT(spec.ParameterCount(ModelKind::kGlean) * 4, int64_t{128} << 20);
+  ASSERT_LE(spec.ParameterCount(ModelKind::kGlean), kMaxParameters);
   const ParamLayout layout(spec);
   for (const TensorSlot& s : layout.slots()) p.add_weights()->set_name(s.name);
   const std::string bytes = p.SerializeAsString();
