@@ -30,6 +30,7 @@
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
 #include "tests/testing/metric_value.h"
+#include "tests/testing/sanitized.h"
 #include "tests/testing/status_testing.h"
 
 namespace glean {
@@ -427,7 +428,9 @@ TEST_F(ControlTest, SigtermEndsSessionsAfterTheirStepAndExitsZero) {
   // A session whose first plan is still running when the signal comes.
   grpc::ClientContext context;
   auto stream = stub_->Control(&context);
-  ASSERT_TRUE(stream->Write(StartRequest(/*iterations=*/3000, /*candidates=*/60)));
+  // Seconds of planning, which end well inside the drain timeout (30 s).
+  const int iterations = ::glean::testing::kSanitized ? 300 : 3000;
+  ASSERT_TRUE(stream->Write(StartRequest(iterations, /*candidates=*/60)));
   ASSERT_TRUE(ReadToFirstProgress(*stream));
   v1::ControlResponse response;
   daemon_->Signal(SIGTERM);

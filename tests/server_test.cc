@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "absl/base/config.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
@@ -668,12 +669,13 @@ TEST_F(ServerTest, SigtermStopsPlansAtTheDrainTimeout) {
 
 TEST_F(ServerTest, NewVersionServesNewPlansWhileOldOnesFinish) {
   Start();
-  BackgroundPlan old_plan(stub_.get(), Request(3000, 60));
+  // A plan that runs for seconds, through the reload and the fresh plan.
+  BackgroundPlan old_plan(stub_.get(), Request(::glean::testing::kSanitized ? 300 : 3000, 60));
   ASSERT_TRUE(old_plan.WaitRunning());
   CopyFile(kWeak, dir_ + "/repo/branching/2/model.pb");
   daemon_->Signal(SIGHUP);
   int version = 0;
-  for (int i = 0; i < 500 && version != 2; ++i) {
+  for (int i = 0; i < 500 * ::glean::testing::kWaitFactor && version != 2; ++i) {
     grpc::ClientContext c;
     v1::GetModelRequest get;
     get.set_name("branching");
@@ -1068,6 +1070,10 @@ int64_t ResidentKib(pid_t pid) {
 // Requests far past any plan's size are refused at the door, and the memory they passed through
 // goes back to the system: the daemon's resident set ends near where it started.
 TEST_F(ServerTest, LargeRequestsAreRefusedAndTheirMemoryIsGivenBack) {
+  if (::glean::testing::kSanitized) {
+    GTEST_SKIP() << "a sanitizer's allocator holds freed memory (ASan in quarantine), and "
+                    "malloc_trim gives back only glibc's";
+  }
   Start();
   ASSERT_TRUE(RunPlan(Request(20, 8)).status.ok());
   const int64_t baseline = ResidentKib(daemon_->pid());
