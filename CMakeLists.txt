@@ -45,7 +45,8 @@ if(GLEAN_SANITIZE)
 endif()
 if(GLEAN_FUZZ)
   # Coverage for libFuzzer in every library a fuzz target reaches; only the targets link it.
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_compile_options(-fsanitize=fuzzer-no-link
+                      -fsanitize-coverage-ignorelist=${PROJECT_SOURCE_DIR}/fuzz/coverage_ignorelist.txt)
 endif()
 
 # Warnings as errors on our own targets only (docs/architecture.md sec. 5.9).

@@ -422,14 +422,14 @@ TEST_F(ControlTest, MaxSessionsRefusesOneMore) {
 }
 
 TEST_F(ControlTest, SigtermEndsSessionsAfterTheirStepAndExitsZero) {
-  Start();
+  Start({"--drain_timeout=300s"});
   absl::StatusOr<std::unique_ptr<client::ControlSession>> idle = planner_->StartControl(Settings());
   ASSERT_TRUE(idle.ok()) << idle.status();
   // A session whose first plan is still running when the signal comes.
   grpc::ClientContext context;
   auto stream = stub_->Control(&context);
-  // Seconds of planning, which end well inside the drain timeout (30 s).
-  const int iterations = ::glean::testing::kSanitized ? 300 : 3000;
+  // Seconds of planning (tens under a sanitizer), which end well inside the drain timeout.
+  const int iterations = ::glean::testing::kSanitized ? 150 : 3000;
   ASSERT_TRUE(stream->Write(StartRequest(iterations, /*candidates=*/60)));
   ASSERT_TRUE(ReadToFirstProgress(*stream));
   v1::ControlResponse response;
@@ -443,7 +443,8 @@ TEST_F(ControlTest, SigtermEndsSessionsAfterTheirStepAndExitsZero) {
   EXPECT_TRUE(absl::StrContains(running.error_message(), "ended after frame 0"));
   EXPECT_TRUE(HasError(ObserveCommanded(**idle).status(), absl::StatusCode::kUnavailable,
                        {"shutting down"}));
-  EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
+  EXPECT_EQ(daemon_->Wait(milliseconds(30000 * ::glean::testing::kWaitFactor)), 0)
+      << daemon_->log();
   EXPECT_TRUE(absl::StrContains(daemon_->log(), "outcome=drained")) << daemon_->log();
 }
 

@@ -636,10 +636,10 @@ TEST_F(ServerTest, FullQueueIsResourceExhausted) {
 }
 
 TEST_F(ServerTest, SigtermDrainsRunningPlansAndExitsZero) {
-  Start({"--planner_threads=1"});
+  // A plan that runs for seconds (tens under a sanitizer), well inside the drain timeout.
+  Start({"--planner_threads=1", "--drain_timeout=300s"});
   ASSERT_EQ(Health(), grpc::health::v1::HealthCheckResponse::SERVING);
-  // A plan that runs for seconds, and ends well inside the drain timeout (30 s).
-  const int iterations = ::glean::testing::kSanitized ? 400 : 4000;
+  const int iterations = ::glean::testing::kSanitized ? 200 : 4000;
   BackgroundPlan plan(stub_.get(), Request(iterations, 60));
   ASSERT_TRUE(plan.WaitRunning());
   daemon_->Signal(SIGTERM);
@@ -653,7 +653,8 @@ TEST_F(ServerTest, SigtermDrainsRunningPlansAndExitsZero) {
   EXPECT_EQ(PlanStatus(Request(10, 4)), grpc::StatusCode::UNAVAILABLE);
   EXPECT_TRUE(plan.Wait().ok());
   EXPECT_EQ(plan.result().iterations(), iterations);
-  EXPECT_EQ(daemon_->Wait(milliseconds(30000)), 0) << daemon_->log();
+  EXPECT_EQ(daemon_->Wait(milliseconds(30000 * ::glean::testing::kWaitFactor)), 0)
+      << daemon_->log();
 }
 
 TEST_F(ServerTest, SigtermStopsPlansAtTheDrainTimeout) {
