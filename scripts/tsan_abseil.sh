@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Builds ThreadSanitizer-instrumented copies of the abseil libraries that hold absl::Mutex
-# (libabsl_synchronization, _base, _malloc_internal, _spinlock_wait, _graphcycles_internal) from
-# Debian's source of the installed version, into DIR for LD_LIBRARY_PATH. Debian's libraries are
+# Builds a ThreadSanitizer-instrumented copy of the abseil library that holds absl::Mutex
+# (libabsl_synchronization) from Debian's source of the installed version, into DIR for
+# LD_LIBRARY_PATH. Debian's libraries are
 # not instrumented, so ThreadSanitizer would not see absl::Mutex, which both glean and gRPC lock
 # with, and would report every guarded access as a race (docs/reliability.md). Does nothing when
 # DIR already holds the build for the installed version.
@@ -12,7 +12,8 @@ mkdir -p "$dir"
 dir=$(cd "$dir" && pwd)
 package=$(dpkg-query -W -f='${Package}\n' 'libabsl2*' | head -1)
 version=$(dpkg-query -W -f='${Version}' "$package")
-if [ -f "$dir/stamp" ] && [ "$(cat "$dir/stamp")" = "$version" ]; then
+stamp="$version synchronization"
+if [ -f "$dir/stamp" ] && [ "$(cat "$dir/stamp")" = "$stamp" ]; then
   echo "tsan_abseil: $dir holds abseil $version"
   exit 0
 fi
@@ -54,19 +55,12 @@ build() {  # build NAME SOURCES... -- LIBS...
   clang++ -std=c++17 -O1 -g -fPIC -fsanitize=thread -shared -I"$src" -L"$dir" \
     "${sources[@]}" -Wl,-soname,"lib$name.so.$so" -o "$dir/lib$name.so.$so" "$@"
 }
-build absl_spinlock_wait base/internal/spinlock_wait.cc --
-build absl_base base/internal/{cycleclock,spinlock,sysinfo,thread_identity,unscaledcycleclock}.cc \
-  -- -l:libabsl_spinlock_wait.so.$so -labsl_raw_logging_internal
-build absl_malloc_internal base/internal/low_level_alloc.cc \
-  -- -l:libabsl_base.so.$so -l:libabsl_spinlock_wait.so.$so -labsl_raw_logging_internal
-build absl_graphcycles_internal synchronization/internal/graphcycles.cc \
-  -- -l:libabsl_malloc_internal.so.$so -l:libabsl_base.so.$so -l:libabsl_spinlock_wait.so.$so \
-  -labsl_raw_logging_internal
+# Only the mutex: Debian's SpinLock callers are inlined into Debian's other libraries without
+# annotations, and an annotated SpinLock under them trips TSan's own consistency check.
 build absl_synchronization \
   synchronization/{barrier,blocking_counter,mutex,notification}.cc \
   synchronization/internal/{create_thread_identity,per_thread_sem,waiter}.cc \
-  -- -l:libabsl_graphcycles_internal.so.$so -labsl_stacktrace -labsl_symbolize -labsl_time \
-  -l:libabsl_malloc_internal.so.$so -l:libabsl_base.so.$so -l:libabsl_spinlock_wait.so.$so \
-  -labsl_raw_logging_internal
-echo "$version" > "$dir/stamp"
+  -- -labsl_graphcycles_internal -labsl_stacktrace -labsl_symbolize -labsl_time \
+  -labsl_malloc_internal -labsl_base -labsl_spinlock_wait -labsl_raw_logging_internal
+echo "$stamp" > "$dir/stamp"
 echo "tsan_abseil: abseil $version instrumented in $dir"
