@@ -6,17 +6,12 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "fuzz/dataset_check.h"
 #include "fuzz/fuzz_check.h"
-#include "fuzz/shipped_model.h"
 #include "models/csv.h"
-#include "models/dataset.h"
-
-namespace {
-const glean::models::Model* model = nullptr;
-}  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv) {
-  model = &glean::fuzz::ShippedModel("branching_strong");
+  glean::fuzz::DatasetModel();
   return 0;
 }
 
@@ -29,10 +24,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                "one column per header name");
     (void)m::SequencesFromCsv(*table);
   }
-  if (absl::StatusOr<m::Dataset> dataset =
-          m::ParseDataset("fuzz.csv", text, model->spec.codec, model->spec.timesteps);
-      dataset.ok()) {
-    FUZZ_CHECK(dataset->raw.size() == dataset->encoded.size(), "both forms of every sequence");
-  }
+  glean::fuzz::CheckDataset("fuzz.csv", text);
   return 0;
 }

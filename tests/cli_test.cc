@@ -73,6 +73,23 @@ bool Exists(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0;
 }
 
+// Resumes the stopped run in <dir>/parts and expects it to end bit-identical to the run in
+// <dir>/whole that was never stopped: weights, A and the final loss, both after `epochs`.
+void ExpectResumeEndsAsTheWholeRun(const std::string& config, const std::string& dir, int epochs) {
+  ASSERT_EQ(RunToExit({kGlean, "train", "--config", config, "--out", dir + "/parts", "--resume",
+                       "--threads", "2"}),
+            0);
+  auto whole = models::ReadModelFile(dir + "/whole/model.pb");
+  auto parts = models::ReadModelFile(dir + "/parts/model.pb");
+  ASSERT_TRUE(whole.ok() && parts.ok());
+  EXPECT_EQ(whole->provenance.epochs, epochs);
+  EXPECT_EQ(parts->provenance.epochs, epochs);
+  EXPECT_EQ(whole->weights, parts->weights);
+  for (size_t l = 0; l < whole->a.size(); ++l)
+    EXPECT_EQ(whole->a[l], parts->a[l]) << "A of layer " << l + 1;
+  EXPECT_EQ(whole->provenance.final_reconstruction, parts->provenance.final_reconstruction);
+}
+
 TEST(TrainCliTest, StoppedAndResumedEndsBitIdentical) {
   const std::string dir = TempDir();
   // Long enough that SIGTERM, sent at the first checkpoint (epoch 200), lands mid-run.
@@ -98,18 +115,7 @@ TEST(TrainCliTest, StoppedAndResumedEndsBitIdentical) {
   EXPECT_LT(stopped->state.epoch, epochs);
   EXPECT_FALSE(Exists(dir + "/parts/model.pb"));
 
-  ASSERT_EQ(RunToExit({kGlean, "train", "--config", config, "--out", dir + "/parts", "--resume",
-                       "--threads", "2"}),
-            0);
-  auto whole = models::ReadModelFile(dir + "/whole/model.pb");
-  auto parts = models::ReadModelFile(dir + "/parts/model.pb");
-  ASSERT_TRUE(whole.ok() && parts.ok());
-  EXPECT_EQ(whole->provenance.epochs, epochs);
-  EXPECT_EQ(parts->provenance.epochs, epochs);
-  EXPECT_EQ(whole->weights, parts->weights);
-  for (size_t l = 0; l < whole->a.size(); ++l)
-    EXPECT_EQ(whole->a[l], parts->a[l]) << "A of layer " << l + 1;
-  EXPECT_EQ(whole->provenance.final_reconstruction, parts->provenance.final_reconstruction);
+  ExpectResumeEndsAsTheWholeRun(config, dir, epochs);
 }
 
 // One wide layer, so that an epoch takes long enough (about a second) to be stopped inside; a
@@ -174,17 +180,7 @@ TEST(TrainCliTest, StoppedInsideAnEpochKeepsTheLastWholeOne) {
   EXPECT_EQ(stopped->state.epoch, 1);
   EXPECT_FALSE(Exists(dir + "/parts/model.pb"));
 
-  ASSERT_EQ(RunToExit({kGlean, "train", "--config", config, "--out", dir + "/parts", "--resume",
-                       "--threads", "2"}),
-            0);
-  auto whole = models::ReadModelFile(dir + "/whole/model.pb");
-  auto parts = models::ReadModelFile(dir + "/parts/model.pb");
-  ASSERT_TRUE(whole.ok() && parts.ok());
-  EXPECT_EQ(parts->provenance.epochs, 2);
-  EXPECT_EQ(whole->weights, parts->weights);
-  for (size_t l = 0; l < whole->a.size(); ++l)
-    EXPECT_EQ(whole->a[l], parts->a[l]) << "A of layer " << l + 1;
-  EXPECT_EQ(whole->provenance.final_reconstruction, parts->provenance.final_reconstruction);
+  ExpectResumeEndsAsTheWholeRun(config, dir, 2);
 }
 
 // A checkpoint cut short or with one byte changed is refused, named, and left as it is.
