@@ -27,9 +27,9 @@ struct DrainOptions {
 
 // Health NOT_SERVING, then refuse_new_work, then `work` stops accepting and runs what it holds for
 // up to the timeout (on_timeout if that is not enough); once the lame duck time has passed too,
-// `server` stops listening, waits a
-// second for open calls (by now idle connections) and cancels them. Returns whether the work
-// finished within the timeout. Call once, from the thread that stops the daemon.
+// `server` stops listening, waits a second for open calls (by now idle connections) and cancels
+// them. Returns whether the work finished within the timeout. Call once, from the thread that
+// stops the daemon.
 bool DrainAndStop(GrpcServer& server, WorkQueue& work, const DrainOptions& options);
 
 }  // namespace glean::rpc
