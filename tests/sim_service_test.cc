@@ -23,6 +23,7 @@
 #include "models/csv.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/metric_value.h"
+#include "tests/testing/sanitized.h"
 
 namespace glean {
 namespace {
@@ -246,7 +247,7 @@ TEST_F(SimServiceTest, TheDrainTimeoutStopsQueuedAndRunningEpisodes) {
   }
   // The first episode runs, the other five wait for the one thread.
   bool running = false;
-  for (int i = 0; i < 1000 && !running; ++i) {
+  for (int i = 0; i < 1000 * ::glean::testing::kWaitFactor && !running; ++i) {
     running = ::glean::testing::MetricValue(slow.metrics_port(), "glean_sim_queue_length") == 5;
     if (!running) std::this_thread::sleep_for(milliseconds(10));
   }
@@ -286,7 +287,7 @@ TEST_F(SimServiceTest, AnEpisodeWhoseClientLeftIsNotSimulatedOn) {
   running.join();
   EXPECT_TRUE(first.ok()) << first;
   bool skipped = false;
-  for (int i = 0; i < 1000 && !skipped; ++i) {
+  for (int i = 0; i < 1000 * ::glean::testing::kWaitFactor && !skipped; ++i) {
     skipped = absl::StrContains(slow.log(), "the client left; the episode stopped before frame");
     if (!skipped) std::this_thread::sleep_for(milliseconds(10));
   }
@@ -313,7 +314,7 @@ TEST_F(SimServiceTest, ALongDemonstrationRequestLetsEpisodesThrough) {
           return !stop.load();
         });
   });
-  for (int i = 0; i < 3000 && received.load() == 0; ++i) {
+  for (int i = 0; i < 3000 * ::glean::testing::kWaitFactor && received.load() == 0; ++i) {
     std::this_thread::sleep_for(milliseconds(10));
   }
   ASSERT_GT(received.load(), 0);
@@ -331,7 +332,7 @@ TEST_F(SimServiceTest, ALongDemonstrationRequestLetsEpisodesThrough) {
 TEST_F(SimServiceTest, SighupLeavesItServing) {
   daemon_->Signal(SIGHUP);
   bool logged = false;
-  for (int i = 0; i < 500 && !logged; ++i) {
+  for (int i = 0; i < 500 * ::glean::testing::kWaitFactor && !logged; ++i) {
     logged = absl::StrContains(daemon_->log(), "SIGHUP");
     if (!logged) std::this_thread::sleep_for(milliseconds(10));
   }
