@@ -47,8 +47,11 @@ for preset in "${presets[@]}"; do
       export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:log_path=$reports/asan"
       export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:log_path=$reports/ubsan"
       export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp"
-      ctest --test-dir "$tree" --output-on-failure -j 2
+      # The reports are printed even when tests failed: they say why.
+      status=0
+      ctest --test-dir "$tree" --output-on-failure -j 2 || status=$?
       check_reports "$reports"
+      [ "$status" -eq 0 ] || exit "$status"
       bash scripts/fuzz.sh "${FUZZ_SECONDS:-20}"
       check_reports "$reports"
       unset ASAN_OPTIONS UBSAN_OPTIONS LSAN_OPTIONS
@@ -60,8 +63,10 @@ for preset in "${presets[@]}"; do
       export LD_LIBRARY_PATH="$PWD/$tree/tsan-abseil${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
       # Every race is collected (halt_on_error=0), and a process that saw one exits 66.
       export TSAN_OPTIONS="halt_on_error=0:exitcode=66:second_deadlock_stack=1:log_path=$reports/tsan:suppressions=$PWD/scripts/tsan.supp"
-      ctest --test-dir "$tree" --output-on-failure -j 2 -R "^($tsan_suites)\\."
+      status=0
+      ctest --test-dir "$tree" --output-on-failure -j 2 -R "^($tsan_suites)\\." || status=$?
       check_reports "$reports"
+      [ "$status" -eq 0 ] || exit "$status"
       unset LD_LIBRARY_PATH TSAN_OPTIONS
       ;;
     *)
