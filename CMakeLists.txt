@@ -83,6 +83,7 @@ add_subdirectory(client)
 # the simulator itself is built only with GLEAN_BUILD_SIM.
 add_subdirectory(sim)
 add_subdirectory(experiments)
+add_subdirectory(sweep)
 add_subdirectory(cli)
 add_subdirectory(server)
 add_subdirectory(fuzz)

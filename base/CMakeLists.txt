@@ -2,7 +2,7 @@
 # pool, the work queue, the counter RNG, the log and quoting of client strings, and the
 # binaries' --version line and absl --help set-up.
 glean_library(base
-  SOURCES atomic_file.cc log.cc parse_flags.cc progress_line.cc quote.cc thread_pool.cc
+  SOURCES atomic_file.cc log.cc parse_flags.cc progress_line.cc quote.cc subprocess.cc thread_pool.cc
           version.cc work_queue.cc
   PUBLIC absl::status absl::statusor absl::strings absl::synchronization absl::time
          Threads::Threads

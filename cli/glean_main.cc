@@ -53,7 +53,7 @@ int Refuse(const CLI::App& app, const CLI::ParseError& error) {
 int main(int argc, char** argv) {
   CLI::App app(
       "glean: GLean planning with PV-RNNs: train, generate, plan, the paper's "
-      "experiments, and health checks of the daemons",
+      "experiments, meta-prior sweeps, and health checks of the daemons",
       "glean");
   app.set_version_flag("--version", glean::VersionLine("glean"));
   app.require_subcommand(1);
@@ -66,6 +66,8 @@ int main(int argc, char** argv) {
       glean::cli::AddExperimentBranching(experiment),
       glean::cli::AddExperimentArm(experiment),
       glean::cli::AddHealth(&app),
+      glean::cli::AddSweep(&app),
+      glean::cli::AddSweepTrial(&app),
   };
   try {
     app.parse(argc, argv);

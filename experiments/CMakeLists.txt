@@ -1,7 +1,7 @@
 # The paper's experiments (glean::experiments): the 2D branching task on local model files, the
 # arm task against glean-server and glean-sim, their reports and SVG plots.
 glean_library(experiments
-  SOURCES arm_closed_loop.cc arm_closed_loop_plot.cc arm_closed_loop_table.cc arm_experiment.cc
+  SOURCES arm_cases.cc arm_closed_loop.cc arm_closed_loop_plot.cc arm_closed_loop_table.cc arm_experiment.cc
           arm_look_ahead.cc arm_perturbation.cc arm_plots.cc arm_report.cc arm_runs.cc
           arm_scoring.cc
           branching_experiment.cc branching_report.cc branching_task.cc paper_values.cc

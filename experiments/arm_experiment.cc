@@ -20,6 +20,7 @@
 #include "base/status_macros.h"
 #include "client/planner_client.h"
 #include "client/simulator_client.h"
+#include "experiments/arm_cases.h"
 #include "experiments/arm_closed_loop.h"
 #include "experiments/arm_job.h"
 #include "experiments/arm_plots.h"
@@ -53,59 +54,6 @@ absl::StatusOr<std::string> PlannerTarget(const std::vector<std::string>& planne
     }
   }
   return absl::StrCat("ipv4:", absl::StrJoin(planners, ","));
-}
-
-absl::StatusOr<std::vector<ArmTestCase>> LoadTests(const std::string& dir) {
-  const std::string csv_path = absl::StrCat(dir, "/test.csv");
-  const std::string scenes_path = absl::StrCat(dir, "/test_scenes.csv");
-  absl::StatusOr<std::vector<models::Trajectory>> sequences = models::ReadSequencesCsv(csv_path);
-  if (!sequences.ok()) return sequences.status();
-  ASSIGN_OR_RETURN(std::string scenes_text, ReadFile(scenes_path));
-  std::vector<absl::string_view> lines = absl::StrSplit(scenes_text, '\n', absl::SkipWhitespace());
-  if (lines.size() != sequences->size() + 1) {
-    return absl::InvalidArgumentError(absl::StrCat(scenes_path, ": ", lines.size() - 1,
-                                                   " scenes for ", sequences->size(),
-                                                   " sequences in ", csv_path));
-  }
-  std::vector<absl::string_view> header = absl::StrSplit(lines[0], ',');
-  std::map<std::string, int> column;
-  for (size_t i = 0; i < header.size(); ++i) column[std::string(header[i])] = i;
-  for (const char* name : {"task_block", "task_disc", "block0_x_cm", "block0_y_cm", "block1_x_cm",
-                           "block1_y_cm", "disc0_x_cm", "disc0_y_cm", "disc1_x_cm", "disc1_y_cm"}) {
-    if (column.count(name) == 0) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(scenes_path, ": the header has no column '", name, "'"));
-    }
-  }
-  std::vector<ArmTestCase> tests;
-  for (size_t i = 0; i < sequences->size(); ++i) {
-    if ((*sequences)[i].cols() != kFrameDims) {
-      return absl::InvalidArgumentError(absl::StrCat(csv_path, ": sequence ", i, " has ",
-                                                     (*sequences)[i].cols(), " dims, need 17"));
-    }
-    std::vector<absl::string_view> f = absl::StrSplit(lines[i + 1], ',');
-    auto number = [&](const char* name, double* out) -> absl::Status {
-      const size_t c = column[name];
-      if (c >= f.size() || !absl::SimpleAtod(f[c], out) || !std::isfinite(*out)) {
-        return absl::InvalidArgumentError(
-            absl::StrCat(scenes_path, ": line ", i + 2, ": ", name, " is not a number"));
-      }
-      return absl::OkStatus();
-    };
-    ArmTestCase t;
-    t.truth = (*sequences)[i];
-    double v[10];
-    const char* names[10] = {"task_block",  "task_disc",   "block0_x_cm", "block0_y_cm",
-                             "block1_x_cm", "block1_y_cm", "disc0_x_cm",  "disc0_y_cm",
-                             "disc1_x_cm",  "disc1_y_cm"};
-    for (int k = 0; k < 10; ++k) RETURN_IF_ERROR(number(names[k], &v[k]));
-    t.scene.task_block = static_cast<int>(v[0]);
-    t.scene.task_disc = static_cast<int>(v[1]);
-    t.scene.blocks_cm = {{v[2], v[3]}, {v[4], v[5]}};
-    t.scene.discs_cm = {{v[6], v[7]}, {v[8], v[9]}};
-    tests.push_back(std::move(t));
-  }
-  return tests;
 }
 
 // The plan settings the runs in an output directory were made with: --resume must not mix runs
@@ -366,7 +314,7 @@ absl::Status RunArmExperiment(const ArmExperiment& ex) {
   ASSIGN_OR_RETURN(std::vector<client::ModelInfo> served, daemons.planner->ListModels());
   ASSIGN_OR_RETURN(const std::vector<client::ModelInfo> models,
                    SelectModels(ex, served, daemons.sim_info, target));
-  ASSIGN_OR_RETURN(std::vector<ArmTestCase> tests, LoadTests(ex.test_dir));
+  ASSIGN_OR_RETURN(std::vector<ArmTestCase> tests, LoadArmCases(ex.test_dir + "/test.csv", ex.test_dir + "/test_scenes.csv"));
   if (ex.max_tests > 0 && static_cast<int>(tests.size()) > ex.max_tests) tests.resize(ex.max_tests);
 
   RETURN_IF_ERROR(MakeDirectories(absl::StrCat(ex.out_dir, "/runs")));

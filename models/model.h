@@ -18,6 +18,13 @@ struct PlanDefaults {
   int candidates = 60;
 };
 
+// Set when a meta-prior sweep chose the model (`glean sweep --install`); empty id otherwise.
+struct SweepOrigin {
+  std::string sweep_id;
+  int trial = 0;
+  std::string grid, criterion, why;
+};
+
 struct Provenance {
   int64_t epochs = 0;
   uint64_t seed = 0;
@@ -28,6 +35,7 @@ struct Provenance {
   std::string config_text;
   double wall_time_s = 0;
   std::string glean_version;
+  SweepOrigin sweep;
 };
 
 // Immutable once built; shared read-only between threads (e.g. as shared_ptr<const Model>).

@@ -4,6 +4,7 @@
 add_library(glean_proto
   glean/v1/model.proto
   glean/v1/report.proto
+  glean/v1/sweep.proto
 )
 add_library(glean::proto ALIAS glean_proto)
 target_include_directories(glean_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

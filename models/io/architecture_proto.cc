@@ -68,6 +68,15 @@ void ProvenanceToProto(const Model& m, glean::v1::TrainingProvenance* pv) {
   pv->set_config_text(m.provenance.config_text);
   pv->set_wall_time_s(m.provenance.wall_time_s);
   pv->set_glean_version(m.provenance.glean_version);
+  const SweepOrigin& sweep = m.provenance.sweep;
+  if (!sweep.sweep_id.empty()) {
+    glean::v1::SweepOrigin* s = pv->mutable_sweep();
+    s->set_sweep_id(sweep.sweep_id);
+    s->set_trial(sweep.trial);
+    s->set_grid(sweep.grid);
+    s->set_criterion(sweep.criterion);
+    s->set_why(sweep.why);
+  }
 }
 
 }  // namespace glean::models

@@ -8,27 +8,13 @@
 #include "base/atomic_file.h"
 #include "base/status_macros.h"
 #include "glean/v1/model.pb.h"
-#include "google/protobuf/io/tokenizer.h"
-#include "google/protobuf/text_format.h"
 #include "models/input_limits.h"
 #include "models/io/architecture_proto.h"
+#include "models/io/text_proto.h"
 #include "models/plan.h"
 
 namespace glean::models {
 namespace {
-
-// Collects the text-format parser's first error with its position.
-class FirstError : public google::protobuf::io::ErrorCollector {
- public:
-  void AddError(int line, int column, const std::string& message) override {
-    if (error_.empty())
-      error_ = absl::StrCat("line ", line + 1, " column ", column + 1, ": ", message);
-  }
-  const std::string& error() const { return error_; }
-
- private:
-  std::string error_;
-};
 
 absl::Status Bad(absl::string_view what) {
   return absl::InvalidArgumentError(absl::StrCat("training config: ", what));
@@ -38,10 +24,7 @@ absl::Status Bad(absl::string_view what) {
 
 absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::string_view base_dir) {
   glean::v1::TrainConfig p;
-  google::protobuf::TextFormat::Parser parser;
-  FirstError errors;
-  parser.RecordErrorsTo(&errors);
-  if (!parser.ParseFromString(std::string(text), &p)) return Bad(errors.error());
+  RETURN_IF_ERROR(ParseTextProto(text, "training config", &p));
 
   TrainConfig c;
   c.text = std::string(text);

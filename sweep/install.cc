@@ -1,0 +1,66 @@
+#include "sweep/install.h"
+
+#include <dirent.h>
+
+#include <cctype>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "base/atomic_file.h"
+#include "base/status_macros.h"
+#include "models/io/model_file.h"
+#include "models/io/text_proto.h"
+#include "sweep/sweep_grid.h"
+#include "sweep/sweep_layout.h"
+
+namespace glean::sweep {
+namespace {
+
+int64_t NextVersion(const std::string& model_dir) {
+  int64_t highest = 0;
+  if (DIR* d = ::opendir(model_dir.c_str())) {
+    while (dirent* e = ::readdir(d)) {
+      int64_t v;
+      if (absl::SimpleAtoi(e->d_name, &v) && v > highest) highest = v;
+    }
+    ::closedir(d);
+  }
+  return highest + 1;
+}
+
+}  // namespace
+
+absl::Status CheckInstallTarget(const std::string& target) {
+  const size_t slash = target.rfind('/');
+  const std::string name = slash == std::string::npos ? "" : target.substr(slash + 1);
+  bool valid = slash != std::string::npos && slash > 0 && !name.empty();
+  for (char c : name) {
+    valid = valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-');
+  }
+  if (valid) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrCat(
+      "--install = '", target, "'; need REPO/NAME, NAME of letters, digits, '_' and '-'"));
+}
+
+absl::StatusOr<std::string> InstallWinner(const std::string& dir, const glean::v1::SweepPlan& plan,
+                                          const Selection& selection, const std::string& target) {
+  RETURN_IF_ERROR(CheckInstallTarget(target));
+  const size_t slash = target.rfind('/');
+  const std::string repo = target.substr(0, slash), name = target.substr(slash + 1);
+  const std::string trial_dir = TrialDir(dir, selection.winner_trial);
+  ASSIGN_OR_RETURN(models::Model model, models::ReadModelFile(trial_dir + "/train/model.pb"));
+  ASSIGN_OR_RETURN(std::string config_text, ReadFile(trial_dir + "/config.textproto"));
+  glean::v1::TrainConfig base;
+  RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), "base config", &base));
+  model.name = name;
+  model.provenance.sweep = {plan.id(), selection.winner_trial, GridInWords(plan.config(), base),
+                            selection.criterion, selection.why};
+  const std::string version_dir = absl::StrCat(repo, "/", name, "/", NextVersion(repo + "/" + name));
+  RETURN_IF_ERROR(MakeDirectories(version_dir));
+  RETURN_IF_ERROR(WriteFileAtomically(version_dir + "/config.textproto", config_text));
+  const std::string path = version_dir + "/model.pb";
+  RETURN_IF_ERROR(models::WriteModelFile(path, model));
+  return path;
+}
+
+}  // namespace glean::sweep

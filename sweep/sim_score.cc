@@ -1,0 +1,80 @@
+#include "sweep/sim_score.h"
+
+#include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
+#include "client/simulator_client.h"
+#include "experiments/arm_cases.h"
+#include "experiments/arm_scoring.h"
+#include "models/plan.h"
+#include "sweep/validation_score.h"
+
+namespace glean::sweep {
+namespace {
+
+client::Trajectory ToClient(const models::Model& model, const models::Trajectory& t) {
+  client::Trajectory out;
+  out.steps = static_cast<int>(t.rows());
+  for (const models::DimCodec& d : model.spec.codec.dims()) {
+    out.names.push_back(d.name);
+    out.units.push_back(d.unit);
+  }
+  out.values.assign(t.data(), t.data() + t.size());
+  return out;
+}
+
+}  // namespace
+
+absl::StatusOr<glean::v1::SweepTrialResult> ScoreInSimulator(
+    const models::Model& model, const std::vector<models::Trajectory>& validation,
+    const std::string& scenes_path, const glean::v1::SweepScoring& scoring, int threads,
+    const std::string& sim_address) {
+  const std::string csv_path = scenes_path.substr(0, scenes_path.rfind("_scenes.csv")) + ".csv";
+  ASSIGN_OR_RETURN(std::vector<experiments::ArmTestCase> cases,
+                   experiments::LoadArmCases(csv_path, scenes_path));
+  if (cases.size() != validation.size()) {
+    return absl::FailedPreconditionError(absl::StrCat(scenes_path, ": ", cases.size(),
+                                                      " scenes for ", validation.size(),
+                                                      " validation sequences"));
+  }
+  ASSIGN_OR_RETURN(std::unique_ptr<client::Simulator> sim, client::Simulator::Connect(sim_address));
+  ASSIGN_OR_RETURN(client::SimulatorInfo info, sim->Describe());
+  if (model.spec.codec.raw_dims() != 17 || model.spec.timesteps != info.frames) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--sim: the model has ", model.spec.codec.raw_dims(), " dims and ", model.spec.timesteps,
+        " steps; glean-sim executes 17 dims and ", info.frames, " frames"));
+  }
+  std::vector<int> goal_dims = model.spec.goal_dims;
+  const int runs = scoring.runs() > 0 ? scoring.runs() : 1;
+  glean::v1::SweepTrialResult result;
+  double rmse = 0, gd = 0, kld = 0;
+  int plans = 0, successes = 0;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const models::Trajectory& truth = validation[i];
+    models::VecX<double> goal(goal_dims.size());
+    for (size_t g = 0; g < goal_dims.size(); ++g) goal(g) = truth(truth.rows() - 1, goal_dims[g]);
+    for (int run = 0; run < runs; ++run) {
+      models::PlanOptions options = models::DefaultPlanOptions(model);
+      if (scoring.iterations() > 0) options.iterations = scoring.iterations();
+      options.seed = run;
+      options.threads = threads;
+      ASSIGN_OR_RETURN(models::PlanResult plan,
+                       models::Plan(model, truth.row(0).transpose(), goal, options));
+      const PlanFigures f = ScorePlan(model, plan.plan, truth);
+      rmse += f.rmse, gd += f.gd, kld += plan.kld_sum;
+      ++plans;
+      client::Trajectory commands = ToClient(model, plan.plan);
+      experiments::ClampCommands(info, &commands);
+      ASSIGN_OR_RETURN(client::EpisodeReport report, sim->ExecutePlan(cases[i].scene, commands));
+      if (report.success) ++successes;
+    }
+  }
+  result.set_rmse(rmse / plans);
+  result.set_gd(gd / plans);
+  result.set_kld_pq(kld / plans);
+  result.set_plans(plans);
+  result.set_successes(successes);
+  result.set_episodes(plans);
+  return result;
+}
+
+}  // namespace glean::sweep

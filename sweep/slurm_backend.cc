@@ -1,0 +1,178 @@
+#include "sweep/slurm_backend.h"
+
+#include <algorithm>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "absl/time/clock.h"
+#include "base/atomic_file.h"
+#include "base/progress_line.h"
+#include "base/quote.h"
+#include "base/status_macros.h"
+#include "base/subprocess.h"
+#include "sweep/sweep_layout.h"
+#include "sweep/trial_runner.h"
+
+namespace glean::sweep {
+namespace {
+
+// A word safe inside single quotes in a POSIX shell.
+std::string ShellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+absl::StatusOr<std::string> WriteScript(const std::string& dir, const SlurmOptions& options) {
+  const std::string path = dir + "/slurm/trial.sh";
+  const std::vector<std::string> command =
+      TrialCommand(options.glean, dir, "-1", "-1");  // placeholders replaced below
+  std::vector<std::string> words;
+  for (const std::string& w : command) words.push_back(ShellQuote(w));
+  words[5] = "\"$SLURM_ARRAY_TASK_ID\"";
+  words[7] = "\"${SLURM_CPUS_PER_TASK:-1}\"";
+  const std::string script =
+      absl::StrCat("#!/bin/sh\n# One trial of a glean sweep, as a task of a Slurm array job.\n",
+                   "exec ", absl::StrJoin(words, " "), "\n");
+  RETURN_IF_ERROR(MakeDirectories(dir + "/slurm"));
+  RETURN_IF_ERROR(WriteFileAtomically(path, script));
+  return path;
+}
+
+// The job id from `sbatch --parsable` ("123" or "123;cluster").
+absl::StatusOr<std::string> JobId(const CommandOutput& out) {
+  std::string id = std::string(absl::StripAsciiWhitespace(out.out));
+  id = id.substr(0, id.find(';'));
+  int64_t number;
+  if (out.exit_code != 0 || !absl::SimpleAtoi(id, &number)) {
+    return absl::UnavailableError(absl::StrCat("sbatch failed (exit ", out.exit_code, "): ",
+                                               Quote(out.err + out.out, 400)));
+  }
+  return id;
+}
+
+// True while squeue still lists the job.
+absl::StatusOr<bool> JobQueued(const std::string& job) {
+  ASSIGN_OR_RETURN(CommandOutput out, RunCommand({"squeue", "-h", "-j", job, "-o", "%i"}));
+  if (out.exit_code != 0) {
+    // squeue refuses an id it no longer knows: the job ended and was purged.
+    if (absl::StrContains(out.err, "Invalid job id")) return false;
+    return absl::UnavailableError(
+        absl::StrCat("squeue -j ", job, " failed (exit ", out.exit_code, "): ", Quote(out.err, 400)));
+  }
+  return !absl::StripAsciiWhitespace(out.out).empty();
+}
+
+// A finished task's state and exit code: sacct's when accounting runs, else scontrol's while
+// the controller still holds the job.
+std::string TaskState(const std::string& task) {
+  absl::StatusOr<CommandOutput> sacct =
+      RunCommand({"sacct", "-n", "-P", "-X", "-j", task, "-o", "State,ExitCode"});
+  if (sacct.ok() && sacct->exit_code == 0) {
+    const std::string line(absl::StripAsciiWhitespace(sacct->out));
+    if (!line.empty()) {
+      std::vector<std::string> f = absl::StrSplit(line.substr(0, line.find('\n')), '|');
+      if (f.size() == 2) return absl::StrCat(f[0], ", exit ", f[1], " (sacct)");
+    }
+  }
+  absl::StatusOr<CommandOutput> show = RunCommand({"scontrol", "-o", "show", "job", task});
+  if (show.ok() && show->exit_code == 0) {
+    std::string state = "?", exit = "?";
+    for (absl::string_view field : absl::StrSplit(show->out, ' ')) {
+      if (absl::ConsumePrefix(&field, "JobState=")) state = std::string(field);
+      if (absl::ConsumePrefix(&field, "ExitCode=")) exit = std::string(field);
+    }
+    return absl::StrCat(state, ", exit ", exit, " (scontrol)");
+  }
+  return "ended without a result (its state is no longer known to Slurm)";
+}
+
+}  // namespace
+
+std::string ArraySpec(const std::vector<int>& trials) {
+  std::vector<int> sorted = trials;
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<std::string> parts;
+  for (size_t i = 0; i < sorted.size();) {
+    size_t j = i;
+    while (j + 1 < sorted.size() && sorted[j + 1] == sorted[j] + 1) ++j;
+    parts.push_back(j == i ? absl::StrCat(sorted[i]) : absl::StrCat(sorted[i], "-", sorted[j]));
+    i = j + 1;
+  }
+  return absl::StrJoin(parts, ",");
+}
+
+std::vector<std::string> SbatchCommand(const std::string& dir, const std::string& sweep_id,
+                                       const std::vector<int>& trials,
+                                       const SlurmOptions& options, const std::string& script) {
+  std::vector<std::string> argv = {
+      "sbatch",
+      "--parsable",
+      absl::StrCat("--job-name=glean-sweep-", sweep_id),
+      absl::StrCat("--array=", ArraySpec(trials)),
+      absl::StrCat("--cpus-per-task=", options.cpus_per_task),
+      absl::StrCat("--output=", dir, "/trials/%a/slurm-%A_%a.out"),
+      absl::StrCat("--chdir=", dir),
+  };
+  if (!options.partition.empty()) argv.push_back("--partition=" + options.partition);
+  if (!options.time.empty()) argv.push_back("--time=" + options.time);
+  argv.push_back(script);
+  return argv;
+}
+
+absl::Status RunTrialsOnSlurm(const std::string& dir, const std::string& sweep_id,
+                              const std::vector<int>& trials, const SlurmOptions& options) {
+  if (trials.empty()) return absl::OkStatus();
+  ASSIGN_OR_RETURN(std::string script, WriteScript(dir, options));
+  const std::vector<std::string> argv = SbatchCommand(dir, sweep_id, trials, options, script);
+  ASSIGN_OR_RETURN(CommandOutput submitted, RunCommand(argv));
+  ASSIGN_OR_RETURN(std::string job, JobId(submitted));
+  const std::string log_path = dir + "/slurm/jobs.tsv";
+  std::string jobs = ReadFile(log_path).value_or("job\tarray\tsubmitted\tcommand\n");
+  absl::StrAppend(&jobs, job, "\t", ArraySpec(trials), "\t",
+                  absl::FormatTime(absl::RFC3339_sec, absl::Now(), absl::UTCTimeZone()), "\t",
+                  absl::StrJoin(argv, " "), "\n");
+  RETURN_IF_ERROR(WriteFileAtomically(log_path, jobs));
+  std::fprintf(stderr, "submitted Slurm job %s: array %s (%zu tasks)\n", job.c_str(),
+               ArraySpec(trials).c_str(), trials.size());
+
+  const absl::Time start = absl::Now();
+  ProgressLine progress(0, static_cast<int64_t>(trials.size()), "trials");
+  for (;;) {
+    ASSIGN_OR_RETURN(bool queued, JobQueued(job));
+    const int done = static_cast<int>(trials.size() - UnscoredTrials(dir, trials).size());
+    progress.Update(done, absl::StrCat("Slurm job ", job));
+    if (!queued) break;
+    const bool stop = options.stop_requested != nullptr && options.stop_requested->load();
+    const bool late = options.timeout > absl::ZeroDuration() && absl::Now() - start > options.timeout;
+    if (stop || late) {
+      (void)RunCommand({"scancel", job});
+      progress.Finish();
+      return stop ? absl::CancelledError(absl::StrCat("stopped; cancelled Slurm job ", job,
+                                                      "; --resume resubmits the unfinished trials"))
+                  : absl::DeadlineExceededError(absl::StrCat(
+                        "Slurm job ", job, " still queued or running after ",
+                        absl::FormatDuration(options.timeout), "; cancelled it"));
+    }
+    absl::SleepFor(options.poll);
+  }
+  progress.Finish();
+  const std::vector<int> failed = UnscoredTrials(dir, trials);
+  if (failed.empty()) return absl::OkStatus();
+  std::vector<std::string> lines;
+  for (int trial : failed) {
+    const std::string task = absl::StrCat(job, "_", trial);
+    const std::string log = absl::StrCat(TrialDir(dir, trial), "/slurm-", task, ".out");
+    lines.push_back(absl::StrCat("trial ", trial, " (task ", task, "): ", TaskState(task), "; ",
+                                 log, " ends:\n", TailOfFile(log, 5)));
+  }
+  return absl::AbortedError(absl::StrCat(failed.size(), " of ", trials.size(),
+                                         " tasks failed (--resume resubmits only those):\n",
+                                         absl::StrJoin(lines, "\n")));
+}
+
+}  // namespace glean::sweep

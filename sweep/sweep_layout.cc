@@ -1,0 +1,305 @@
+#include "sweep/sweep_layout.h"
+
+#include <openssl/sha.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <cmath>
+#include <numeric>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "base/atomic_file.h"
+#include "base/counter_rng.h"
+#include "base/status_macros.h"
+#include "google/protobuf/text_format.h"
+#include "models/csv.h"
+#include "models/dataset.h"
+#include "models/io/text_proto.h"
+#include "models/io/train_config.h"
+#include "models/npy.h"
+#include "sweep/sweep_grid.h"
+
+namespace glean::sweep {
+namespace {
+
+using glean::v1::SweepConfig;
+using glean::v1::SweepPlan;
+
+std::string DirOf(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+std::string Resolve(const std::string& base_dir, const std::string& path) {
+  return !path.empty() && path[0] == '/' ? path : absl::StrCat(base_dir, "/", path);
+}
+
+// The path without "..": how the report names the data.
+std::string Canonical(const std::string& path) {
+  char* resolved = ::realpath(path.c_str(), nullptr);
+  if (resolved == nullptr) return path;
+  std::string out(resolved);
+  std::free(resolved);
+  return out;
+}
+
+std::string Hex(const unsigned char* bytes, int n) {
+  static const char kDigits[] = "0123456789abcdef";
+  std::string out;
+  for (int i = 0; i < n; ++i) {
+    out.push_back(kDigits[bytes[i] >> 4]);
+    out.push_back(kDigits[bytes[i] & 15]);
+  }
+  return out;
+}
+
+std::string TextOf(const google::protobuf::Message& m) {
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(m, &text);
+  return text;
+}
+
+// The number held out: `sequences` or `fraction` of them (rounded, at least 1), leaving at least
+// one to train on.
+absl::StatusOr<int> HeldOutCount(const glean::v1::ValidationSplit& v, int total) {
+  if (v.sequences() != 0 && v.fraction() != 0) {
+    return absl::InvalidArgumentError("sweep config: validation: gives both sequences and "
+                                      "fraction; give one");
+  }
+  int count = v.sequences();
+  if (count == 0) {
+    const double fraction = v.fraction() == 0 ? 0.2 : v.fraction();
+    if (!(fraction > 0 && fraction < 1)) {
+      return absl::InvalidArgumentError(absl::StrCat("sweep config: validation.fraction = ",
+                                                     v.fraction(), "; need (0, 1)"));
+    }
+    count = std::max(1, static_cast<int>(std::lround(fraction * total)));
+  }
+  if (count < 1 || count >= total) {
+    return absl::InvalidArgumentError(absl::StrCat("sweep config: validation holds out ", count,
+                                                   " of ", total, " sequences; need 1..",
+                                                   total - 1));
+  }
+  return count;
+}
+
+// The scene lines of the held-out sequences, from <stem>_scenes.csv beside the training data
+// ("" when there is none).
+absl::StatusOr<std::string> HeldOutScenes(const std::string& train_data, int sequences,
+                                          const std::vector<int>& held_out) {
+  const size_t dot = train_data.rfind('.');
+  const std::string path = absl::StrCat(train_data.substr(0, dot), "_scenes.csv");
+  if (::access(path.c_str(), R_OK) != 0) return std::string();
+  ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  std::vector<std::string> lines = absl::StrSplit(text, '\n', absl::SkipWhitespace());
+  if (static_cast<int>(lines.size()) != sequences + 1) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": ", lines.size() - 1, " scenes for ",
+                                                   sequences, " sequences in ", train_data));
+  }
+  std::string out = lines[0] + "\n";
+  for (int i : held_out) absl::StrAppend(&out, lines[i + 1], "\n");
+  return out;
+}
+
+absl::StatusOr<SweepConfig> ReadSweepConfig(const std::string& path, std::string* text) {
+  ASSIGN_OR_RETURN(*text, ReadFile(path));
+  SweepConfig config;
+  RETURN_IF_ERROR(models::ParseTextProto(*text, absl::StrCat("sweep config ", path), &config));
+  if (config.name().empty()) return absl::InvalidArgumentError("sweep config: name is empty");
+  for (char c : config.name()) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "sweep config: name '", config.name(), "' may hold letters, digits, '_' and '-' only"));
+    }
+  }
+  if (config.base_config().empty()) {
+    return absl::InvalidArgumentError("sweep config: base_config is empty");
+  }
+  if (config.epochs() < 0 || config.epochs() > 100000000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("sweep config: epochs = ", config.epochs(), "; need 0..100000000"));
+  }
+  const glean::v1::SweepScoring& s = config.scoring();
+  if (s.runs() < 0 || s.runs() > 100) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("sweep config: scoring.runs = ", s.runs(), "; need 0..100"));
+  }
+  if (s.iterations() < 0 || s.iterations() > 20000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("sweep config: scoring.iterations = ", s.iterations(), "; need 0..20000"));
+  }
+  for (const auto& mark : config.marks()) {
+    if (!(std::isfinite(mark.meta_prior()) && mark.meta_prior() > 0)) {
+      return absl::InvalidArgumentError(absl::StrCat("sweep config: marks '", mark.label(),
+                                                     "': meta_prior = ", mark.meta_prior(),
+                                                     "; need > 0"));
+    }
+  }
+  return config;
+}
+
+// Trial i's training config: the base with the trial's meta-priors, w_I, seed and epochs, trained
+// on the sweep's training split.
+std::string TrialConfigText(const glean::v1::TrainConfig& base, const SweepConfig& config,
+                            const glean::v1::SweepTrial& trial) {
+  glean::v1::TrainConfig c = base;
+  c.set_name(absl::StrCat(base.name(), "_", config.name(), "_t", trial.index()));
+  for (int l = 0; l < trial.meta_prior_size(); ++l) {
+    c.mutable_architecture()->mutable_layers(l)->set_meta_prior(trial.meta_prior(l));
+  }
+  c.mutable_architecture()->set_w_init(trial.w_init());
+  c.set_seed(trial.seed());
+  if (config.epochs() > 0) c.set_epochs(config.epochs());
+  if (c.checkpoint_interval() > c.epochs()) c.set_checkpoint_interval(c.epochs());
+  c.set_train_data("../../data/train.npy");
+  return absl::StrCat("# Trial ", trial.index(), " of sweep ", config.name(),
+                      " (written by glean sweep).\n", TextOf(c));
+}
+
+absl::Status WriteLayout(const std::string& dir, const SweepPlan& plan,
+                         const std::string& config_text, const models::Dataset& data) {
+  RETURN_IF_ERROR(MakeDirectories(dir + "/data"));
+  RETURN_IF_ERROR(WriteFileAtomically(dir + "/sweep.textproto", config_text));
+  RETURN_IF_ERROR(WriteFileAtomically(dir + "/base_config.textproto", plan.base_config_text()));
+  std::vector<bool> held(data.encoded.size(), false);
+  for (int i : plan.validation_sequences()) held[i] = true;
+  models::NpyArray train;
+  std::vector<models::Trajectory> validation;
+  for (size_t i = 0; i < data.encoded.size(); ++i) {
+    if (held[i]) {
+      validation.push_back(data.raw[i]);
+      continue;
+    }
+    const models::MatR<double>& e = data.encoded[i];
+    train.values.insert(train.values.end(), e.data(), e.data() + e.size());
+  }
+  const int64_t rows = data.encoded[0].rows(), cols = data.encoded[0].cols();
+  train.shape = {static_cast<int64_t>(data.encoded.size() - validation.size()), rows, cols};
+  RETURN_IF_ERROR(WriteFileAtomically(dir + "/data/train.npy", models::SerializeNpy(train)));
+  RETURN_IF_ERROR(
+      WriteFileAtomically(dir + "/data/validation.csv", models::SequencesToCsv(validation)));
+  std::vector<int> held_out(plan.validation_sequences().begin(),
+                            plan.validation_sequences().end());
+  ASSIGN_OR_RETURN(std::string scenes,
+                   HeldOutScenes(plan.train_data(), plan.sequences(), held_out));
+  if (!scenes.empty()) {
+    RETURN_IF_ERROR(WriteFileAtomically(dir + "/data/validation_scenes.csv", scenes));
+  }
+  glean::v1::TrainConfig base;
+  RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), "base config", &base));
+  for (const glean::v1::SweepTrial& t : plan.trials()) {
+    const std::string trial_dir = TrialDir(dir, t.index());
+    RETURN_IF_ERROR(MakeDirectories(trial_dir));
+    RETURN_IF_ERROR(WriteFileAtomically(trial_dir + "/config.textproto",
+                                        TrialConfigText(base, plan.config(), t)));
+  }
+  return WriteFileAtomically(dir + "/plan.textproto", TextOf(plan));
+}
+
+}  // namespace
+
+std::vector<int> ValidationIndices(int sequences, int count, uint64_t seed) {
+  std::vector<int> order(sequences);
+  std::iota(order.begin(), order.end(), 0);
+  const CounterRng rng(seed, /*stream=*/0x5357454550ULL);  // "SWEEP"
+  for (int i = sequences - 1; i > 0; --i) {
+    std::swap(order[i], order[rng.Bits(i) % static_cast<uint64_t>(i + 1)]);
+  }
+  order.resize(count);
+  std::sort(order.begin(), order.end());
+  return order;
+}
+
+std::string TrialDir(const std::string& dir, int index) {
+  return absl::StrCat(dir, "/trials/", index);
+}
+
+std::string TrialResultPath(const std::string& dir, int index) {
+  return absl::StrCat(TrialDir(dir, index), "/result.textproto");
+}
+
+absl::StatusOr<SweepPlan> ReadSweepPlan(const std::string& dir) {
+  const std::string path = dir + "/plan.textproto";
+  ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  SweepPlan plan;
+  RETURN_IF_ERROR(models::ParseTextProto(text, path, &plan));
+  if (plan.id().empty() || plan.trials_size() == 0) {
+    return absl::DataLossError(absl::StrCat(path, ": no sweep id or no trials"));
+  }
+  return plan;
+}
+
+absl::StatusOr<SweepPlan> PrepareSweep(const SweepRequest& request) {
+  std::string config_text;
+  ASSIGN_OR_RETURN(SweepConfig config, ReadSweepConfig(request.config_path, &config_text));
+  const std::string base_path = Resolve(DirOf(request.config_path), config.base_config());
+  ASSIGN_OR_RETURN(std::string base_text, ReadFile(base_path));
+  ASSIGN_OR_RETURN(models::TrainConfig base, models::ReadTrainConfig(base_path));
+  if (base.kind != models::ModelKind::kGlean) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        base_path, ": kind is not 'glean'; a meta-prior sweep trains PV-RNNs (GLean)"));
+  }
+  glean::v1::TrainConfig base_proto;
+  RETURN_IF_ERROR(models::ParseTextProto(base_text, base_path, &base_proto));
+  ASSIGN_OR_RETURN(std::vector<glean::v1::SweepTrial> trials, ExpandTrials(config, base_proto));
+  ASSIGN_OR_RETURN(models::Dataset data,
+                   models::LoadDataset(base.train_data, base.spec.codec, base.spec.timesteps));
+  const int total = static_cast<int>(data.encoded.size());
+  ASSIGN_OR_RETURN(int held_out, HeldOutCount(config.validation(), total));
+
+  SweepPlan plan;
+  plan.set_name(config.name());
+  *plan.mutable_config() = config;
+  plan.set_base_config_text(base_text);
+  plan.set_train_data(Canonical(base.train_data));
+  plan.set_sequences(total);
+  for (int i : ValidationIndices(total, held_out, config.validation().seed())) {
+    plan.add_validation_sequences(i);
+  }
+  for (auto& t : trials) *plan.add_trials() = std::move(t);
+  glean::v1::SweepCriterion criterion = config.scoring().criterion();
+  if (criterion == glean::v1::SWEEP_CRITERION_UNSPECIFIED) {
+    criterion = request.sim_address.empty() ? glean::v1::LOWEST_RMSE : glean::v1::HIGHEST_SUCCESS;
+  }
+  if (criterion == glean::v1::HIGHEST_SUCCESS && request.sim_address.empty()) {
+    return absl::InvalidArgumentError(
+        "sweep config: scoring.criterion HIGHEST_SUCCESS needs --sim (a glean-sim to score in)");
+  }
+  plan.set_criterion(criterion);
+  plan.set_sim_address(request.sim_address);
+  // The id covers what decides the results: the config, the base config and the data.
+  const std::string digest_input =
+      absl::StrCat(TextOf(config), "\n", base_text, "\n", data.digest, "\n",
+                   request.sim_address.empty() ? "offline" : "in glean-sim");
+  unsigned char sha[SHA256_DIGEST_LENGTH];
+  ::SHA256(reinterpret_cast<const unsigned char*>(digest_input.data()), digest_input.size(), sha);
+  plan.set_id(absl::StrCat(config.name(), "-", Hex(sha, 6)));
+
+  absl::StatusOr<SweepPlan> existing = ReadSweepPlan(request.out_dir);
+  if (existing.ok()) {
+    if (!request.resume) {
+      return absl::AlreadyExistsError(absl::StrCat(request.out_dir, " holds sweep ",
+                                                   existing->id(), "; --resume continues it"));
+    }
+    if (existing->id() != plan.id()) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          request.out_dir, " holds sweep ", existing->id(), ", but ", request.config_path,
+          " makes sweep ", plan.id(), " (the config, its base config or the data changed)"));
+    }
+    // The simulator may listen elsewhere now; the trials still to run score there.
+    if (existing->sim_address() != request.sim_address) {
+      existing->set_sim_address(request.sim_address);
+      RETURN_IF_ERROR(WriteFileAtomically(request.out_dir + "/plan.textproto", TextOf(*existing)));
+    }
+    return *existing;
+  }
+  if (!absl::IsNotFound(existing.status())) return existing.status();
+  RETURN_IF_ERROR(WriteLayout(request.out_dir, plan, config_text, data));
+  return plan;
+}
+
+}  // namespace glean::sweep

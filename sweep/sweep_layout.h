@@ -1,0 +1,45 @@
+// A sweep's directory: the plan every trial runner reads, the validation split and each trial's
+// training config.
+//
+//   DIR/plan.textproto               the SweepPlan (written last: its presence means laid out)
+//   DIR/sweep.textproto              the sweep config as given; DIR/base_config.textproto
+//   DIR/data/train.npy               the training sequences minus the held-out ones (encoded)
+//   DIR/data/validation.csv          the held-out sequences, raw; validation_scenes.csv beside
+//                                    them when the training data has a <stem>_scenes.csv
+//   DIR/trials/<i>/config.textproto  trial i's training config; train/ its `glean train` output;
+//                                    result.textproto its validation figures; log.txt
+#ifndef GLEAN_SWEEP_SWEEP_LAYOUT_H_
+#define GLEAN_SWEEP_SWEEP_LAYOUT_H_
+
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "glean/v1/sweep.pb.h"
+
+namespace glean::sweep {
+
+struct SweepRequest {
+  std::string config_path;  // the sweep config (protobuf text)
+  std::string out_dir;
+  std::string sim_address;  // glean-sim for 17-dim models; empty: not scored in it
+  bool resume = false;      // out_dir may hold this same sweep
+};
+
+// Reads and checks the sweep config and its base config, splits the training data and lays out
+// out_dir. A directory that holds a sweep already is refused unless `resume` is set and it holds
+// this same sweep (the same id). Errors name the file, the field and the value.
+absl::StatusOr<glean::v1::SweepPlan> PrepareSweep(const SweepRequest& request);
+
+// DIR/plan.textproto as written by PrepareSweep.
+absl::StatusOr<glean::v1::SweepPlan> ReadSweepPlan(const std::string& dir);
+
+std::string TrialDir(const std::string& dir, int index);
+std::string TrialResultPath(const std::string& dir, int index);
+
+// The held-out sequences of `count` out of `sequences`, chosen by a shuffle with `seed`, sorted.
+std::vector<int> ValidationIndices(int sequences, int count, uint64_t seed);
+
+}  // namespace glean::sweep
+
+#endif  // GLEAN_SWEEP_SWEEP_LAYOUT_H_

@@ -1,0 +1,36 @@
+// A tiny meta-prior sweep of the paper's 2D network for tests: two meta-priors x two seeds, a few
+// hundred epochs, short plans; it runs in seconds and still gives four different networks.
+#ifndef GLEAN_TESTS_TESTING_TINY_SWEEP_H_
+#define GLEAN_TESTS_TESTING_TINY_SWEEP_H_
+
+#include <string>
+
+#include "base/atomic_file.h"
+#include "tests/testing/branching_config.h"
+
+namespace glean::testing {
+
+// Writes dir/base.textproto and dir/sweep.textproto; returns the sweep config's path.
+inline std::string WriteTinySweep(const std::string& dir, int epochs = 300) {
+  const std::string base = std::string(kBranchingConfigHead) +
+                           "seed: 0\nepochs: 1000\ncheckpoint_interval: 100\n"
+                           "progress_interval: 100\nbatch_shards: 2\n"
+                           "train_data: \"" GLEAN_SOURCE_DIR
+                           "/data/branching_path/train/path_2g_60_softmax10.npy\"\n"
+                           "plan_defaults { iterations: 40 rate: 0.05 candidates: 8 }\n";
+  const std::string sweep = "name: \"tiny\"\nbase_config: \"base.textproto\"\n"
+                            "meta_prior { grid { values: [0.001, 0.1] } }\n"
+                            "meta_prior { times_layer_1: 0.5 }\n"
+                            "seeds: [0, 1]\nepochs: " +
+                            std::to_string(epochs) +
+                            "\nvalidation { sequences: 6 seed: 3 }\n"
+                            "scoring { runs: 2 }\n"
+                            "marks { label: \"paper intermediate\" meta_prior: 0.01 }\n";
+  (void)WriteFileAtomically(dir + "/base.textproto", base);
+  (void)WriteFileAtomically(dir + "/sweep.textproto", sweep);
+  return dir + "/sweep.textproto";
+}
+
+}  // namespace glean::testing
+
+#endif  // GLEAN_TESTS_TESTING_TINY_SWEEP_H_
