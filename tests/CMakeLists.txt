@@ -78,6 +78,12 @@ add_test(NAME include_rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_rul
 # Every relative link in README.md and docs/ points at a file and anchor that exist.
 add_test(NAME doc_links COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_links.sh)
 
+# scripts/slurm_cluster.sh: a real single-node Slurm cluster in a temporary directory runs job
+# arrays, reports failed tasks and leaves nothing running. Needs root and scripts/setup.sh's
+# slurm-wlm and munge; `ctest -L slurm` selects it.
+add_test(NAME slurm_cluster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.sh)
+set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 300 LABELS slurm)
+
 # glean-sim serve on loopback, through the client library.
 if(GLEAN_BUILD_SIM)
   # The binaries' command lines: --help, --version, refused flags.
