@@ -19,7 +19,7 @@
 set -euo pipefail
 
 readonly start_timeout_s=60 # until sinfo shows the node idle
-readonly stop_timeout_s=15  # per daemon, SIGTERM then SIGKILL
+readonly stop_timeout_s=15  # SIGTERM, then SIGKILL
 readonly daemons=(slurmd slurmctld munged)
 
 usage() {
@@ -179,24 +179,34 @@ start() {
   echo "export SLURM_CONF=$dir/slurm.conf"
 }
 
-# SIGTERM, then SIGKILL after stop_timeout_s, for each daemon start recorded; then the job steps
-# slurmd left (slurmstepd outlives slurmd, and holds its log file in DIR open).
+# SIGTERM to every daemon start recorded, all at once (each takes ~2 s to exit), then SIGKILL to
+# those left after stop_timeout_s; then to the job steps slurmd left (slurmstepd outlives slurmd,
+# and holds slurmd's log file in DIR open).
 stop_daemons() {
-  local d pid _
+  local d pid _ pids=()
   for d in "${daemons[@]}"; do
     pid=$(pid_of "$d") || continue
+    pids+=("$pid")
     kill -TERM "$pid" 2> /dev/null || true
-    for _ in $(seq $((stop_timeout_s * 10))); do
-      [ -d "/proc/$pid" ] || break
-      sleep 0.1
-    done
+  done
+  for _ in $(seq $((stop_timeout_s * 10))); do
+    alive "${pids[@]}" || break
+    sleep 0.1
+  done
+  for pid in "${pids[@]}"; do
     if [ -d "/proc/$pid" ]; then
-      echo "slurm_cluster: $d (pid $pid) ignored SIGTERM for ${stop_timeout_s}s: SIGKILL" >&2
+      echo "slurm_cluster: pid $pid ignored SIGTERM for ${stop_timeout_s}s: SIGKILL" >&2
       kill -KILL "$pid" 2> /dev/null || true
     fi
-    rm -f "$dir/run/$d.pid"
   done
+  for d in "${daemons[@]}"; do rm -f "$dir/run/$d.pid"; done
   for pid in $(stepd_pids); do kill -KILL "$pid" 2> /dev/null || true; done
+}
+
+alive() { # whether any of the pids "$@" still runs
+  local pid
+  for pid in "$@"; do [ -d "/proc/$pid" ] && return 0; done
+  return 1
 }
 
 # slurmstepd processes with a file under DIR open.
