@@ -15,7 +15,8 @@
 # that, and the daemons run as root here (SlurmUser=root), which munged allows only with --force.
 #
 # Environment: GLEAN_SLURM_MIN_JOB_AGE (seconds a finished job stays in `scontrol show job`,
-# default 60), GLEAN_SLURM_CPUS (the node's CPUs, default `slurmd -C`'s, i.e. nproc).
+# default 60), GLEAN_SLURM_CPUS (the node's CPUs, default and at most `slurmd -C`'s: more drains
+# the node).
 set -euo pipefail
 
 readonly start_timeout_s=60 # until sinfo shows the node idle
@@ -160,7 +161,8 @@ start() {
   launch slurmctld slurmctld -D -f "$dir/slurm.conf"
   launch slurmd slurmd -D -f "$dir/slurm.conf" -N localhost
 
-  for _ in $(seq $((start_timeout_s * 4))); do
+  local deadline=$((SECONDS + start_timeout_s))
+  while [ "$SECONDS" -lt "$deadline" ]; do
     node_idle && break
     for d in "${daemons[@]}"; do
       pid_of "$d" > /dev/null || {
@@ -173,8 +175,10 @@ start() {
   done
   node_idle || {
     log_tails
+    local state
+    state=$(SLURM_CONF=$dir/slurm.conf sinfo -h -n localhost -o '%t (%E)' 2>&1 || true)
     stop_daemons
-    fail "node localhost not idle after ${start_timeout_s}s"
+    fail "node localhost not idle after ${start_timeout_s}s: $state"
   }
   echo "export SLURM_CONF=$dir/slurm.conf"
 }
