@@ -9,14 +9,16 @@
 # DIR gets its own munge key and munged (it neither needs nor touches a system munge), a generated
 # slurm.conf (free loopback ports picked at start, one partition `glean` holding node `localhost`
 # with this machine's CPUs and memory, no accounting storage, no cgroups), the daemons' state,
-# spool, logs and pid files. DIR must be an absolute path short enough for a socket (< ~90 chars).
+# spool, logs (DIR/log: the daemons' logs, and jobcomp.log with a line per finished job or array
+# task, its JobState and ExitCode) and pid files. DIR's path must be short enough for a socket
+# (< ~90 characters).
 #
 # Run it as root: slurmd starts every job as its submitting user and slurmstepd needs root for
 # that, and the daemons run as root here (SlurmUser=root), which munged allows only with --force.
 #
-# Environment: GLEAN_SLURM_MIN_JOB_AGE (seconds a finished job stays in `scontrol show job`,
-# default 60), GLEAN_SLURM_CPUS (the node's CPUs, default and at most `slurmd -C`'s: more drains
-# the node).
+# Environment: GLEAN_SLURM_MIN_JOB_AGE (MinJobAge, default 60: a finished job stays in
+# `scontrol show job` that long and up to a minute more, until the next purge), GLEAN_SLURM_CPUS
+# (the node's CPUs, default and at most `slurmd -C`'s: more drains the node).
 set -euo pipefail
 
 readonly start_timeout_s=60 # until sinfo shows the node idle
