@@ -28,7 +28,8 @@ function(glean_library name)
   add_library(glean::${name} ALIAS ${target})
 endfunction()
 
-# glean_test(<name> SOURCES <files...> LIBS <deps...> [DEPENDS <targets...>] [TIMEOUT <s>])
+# glean_test(<name> SOURCES <files...> LIBS <deps...> [DEPENDS <targets...>] [TIMEOUT <s>]
+#            [LABELS <labels...>] [RESOURCE_LOCK <name>])
 # A GoogleTest executable linked with gtest_main, compiled with GLEAN_SOURCE_DIR and
 # GLEAN_BIN_DIR (where the project's binaries are built), each test case a CTest test. DEPENDS
 # names the binaries it runs, so that they are built first.
@@ -36,7 +37,7 @@ function(glean_test name)
   if(NOT GLEAN_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS;DEPENDS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} glean::warnings GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -48,7 +49,14 @@ function(glean_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
-  gtest_discover_tests(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} DISCOVERY_TIMEOUT 60)
+  set(properties TIMEOUT ${ARG_TIMEOUT})
+  if(ARG_LABELS)
+    list(APPEND properties LABELS "${ARG_LABELS}")
+  endif()
+  if(ARG_RESOURCE_LOCK)
+    list(APPEND properties RESOURCE_LOCK ${ARG_RESOURCE_LOCK})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES ${properties} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # glean_executable(<name> SOURCES <files...> LIBS <deps...>): a binary of the project, with

@@ -83,7 +83,10 @@ add_test(NAME doc_links COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_links.s
 # arrays, reports failed tasks and leaves nothing running. Needs root and scripts/setup.sh's
 # slurm-wlm and munge; `ctest -L slurm` selects it.
 add_test(NAME slurm_cluster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.sh)
-set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 300 LABELS slurm)
+set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 300 LABELS slurm RESOURCE_LOCK slurm_cluster)
+# `glean sweep --backend slurm` on such a cluster, against the local backend's report.
+glean_test(sweep_slurm_test SOURCES sweep_slurm_test.cc LIBS glean::base absl::strings
+           DEPENDS glean LABELS slurm RESOURCE_LOCK slurm_cluster)
 
 # glean-sim serve on loopback, through the client library.
 if(GLEAN_BUILD_SIM)

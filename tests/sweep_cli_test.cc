@@ -4,6 +4,7 @@
 // what is left.
 #include <unistd.h>
 
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -22,9 +23,13 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
+// Canonical (the sweep names its directory by its real path in messages).
 std::string TempDir() {
   std::string templ = std::string(::testing::TempDir()) + "/sweep_cli_XXXXXX";
-  return ::mkdtemp(templ.data());
+  char* real = ::realpath(::mkdtemp(templ.data()), nullptr);
+  std::string dir(real);
+  std::free(real);
+  return dir;
 }
 
 testing::Finished Sweep(const std::string& dir, std::vector<std::string> args) {
@@ -155,7 +160,8 @@ TEST(SweepCliTest, RefusesBadFlagsNamingTheFlagAndTheValue) {
   auto install = Sweep(dir, {"--config", config, "--out", dir + "/o2", "--install", "noslash"});
   EXPECT_EQ(install.exit_code, 1);
   EXPECT_THAT(install.output, HasSubstr("--install = 'noslash'; need REPO/NAME"));
-  auto trial = testing::RunBinary("glean", {"sweep-trial", "--out", dir + "/o2", "--trial", "9"},
+  ASSERT_EQ(Sweep(dir, {"--config", config, "--out", dir + "/o3"}).exit_code, 0);
+  auto trial = testing::RunBinary("glean", {"sweep-trial", "--out", dir + "/o3", "--trial", "9"},
                                   dir + "/trial.log");
   EXPECT_EQ(trial.exit_code, 1);
   EXPECT_THAT(trial.output, HasSubstr("--trial = 9; sweep tiny-"));
