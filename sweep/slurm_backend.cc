@@ -142,10 +142,12 @@ absl::Status RunTrialsOnSlurm(const std::string& dir, const std::string& sweep_i
 
   const absl::Time start = absl::Now();
   ProgressLine progress(0, static_cast<int64_t>(trials.size()), "trials");
+  int reported = -1;
   for (;;) {
     ASSIGN_OR_RETURN(bool queued, JobQueued(job));
     const int done = static_cast<int>(trials.size() - UnscoredTrials(dir, trials).size());
-    progress.Update(done, absl::StrCat("Slurm job ", job));
+    if (done != reported) progress.Update(done, absl::StrCat("Slurm job ", job));
+    reported = done;
     if (!queued) break;
     const bool stop = options.stop_requested != nullptr && options.stop_requested->load();
     const bool late = options.timeout > absl::ZeroDuration() && absl::Now() - start > options.timeout;

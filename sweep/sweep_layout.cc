@@ -246,6 +246,9 @@ absl::StatusOr<SweepPlan> PrepareSweep(const SweepRequest& request) {
   glean::v1::TrainConfig base_proto;
   RETURN_IF_ERROR(models::ParseTextProto(base_text, base_path, &base_proto));
   ASSIGN_OR_RETURN(std::vector<glean::v1::SweepTrial> trials, ExpandTrials(config, base_proto));
+  if (!config.train_data().empty()) {
+    base.train_data = Resolve(DirOf(request.config_path), config.train_data());
+  }
   ASSIGN_OR_RETURN(models::Dataset data,
                    models::LoadDataset(base.train_data, base.spec.codec, base.spec.timesteps));
   const int total = static_cast<int>(data.encoded.size());

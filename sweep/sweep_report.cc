@@ -73,8 +73,11 @@ std::string Markdown(const SweepPlan& plan, const std::vector<SweepTrialResult>&
   std::string md = absl::StrCat("# Sweep ", plan.id(), "\n\n");
   absl::StrAppend(&md, "Grid: ", GridInWords(plan.config(), base), " (", plan.trials_size(),
                   " trials).\n\n");
-  absl::StrAppend(&md, "Trained on ", plan.sequences() - plan.validation_sequences_size(),
-                  " of the ", plan.sequences(), " sequences of `", plan.train_data(),
+  absl::StrAppend(&md, "Base config `", plan.config().base_config(), "`, trained on ",
+                  plan.sequences() - plan.validation_sequences_size(), " of the ",
+                  plan.sequences(), " sequences of `",
+                  plan.config().train_data().empty() ? base.train_data()
+                                                      : plan.config().train_data(),
                   "`; validated on the other ", plan.validation_sequences_size(), " (sequences ",
                   absl::StrJoin(plan.validation_sequences(), ", "), ", held out with seed ",
                   plan.config().validation().seed(), "). Each trial plans ",
@@ -174,15 +177,31 @@ std::string Svg(const SweepPlan& plan, const std::vector<SweepTrialResult>& resu
     gd.series.push_back(mean_gd);
     ++line;
   }
+  const char* const kMarkColors[] = {"#7f7f7f", "#8c564b", "#e377c2", "#17becf"};
+  double x_lo = 1e300, x_hi = -1e300;
+  for (const SweepSettingSummary& s : sel.settings) {
+    x_lo = std::min(x_lo, std::log10(s.meta_prior(0))), x_hi = std::max(x_hi, std::log10(s.meta_prior(0)));
+  }
+  int m = 0;
   for (const auto& mark : plan.config().marks()) {
     const double x = std::log10(mark.meta_prior());
+    x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x);
     experiments::PlotSeries r;
     r.x = {x, x}, r.y = {rmse_lo, rmse_hi};
-    r.color = "#555555", r.label = mark.label(), r.dashed = true;
+    r.color = kMarkColors[m++ % 4], r.label = mark.label(), r.dashed = true;
     experiments::PlotSeries g = r;
     g.y = {gd_lo, gd_hi}, g.label.clear();
     rmse.series.push_back(r);
     gd.series.push_back(g);
+  }
+  // Marks at the grid's ends stay visible off the frame's edge.
+  const double pad = 0.05 * std::max(x_hi - x_lo, 1.0);
+  rmse.x_lo = gd.x_lo = x_lo - pad;
+  rmse.x_hi = gd.x_hi = x_hi + pad;
+  for (const SweepSettingSummary& s : sel.settings) {
+    if (s.setting() != sel.winner_setting) continue;
+    const std::string winner = absl::StrFormat(" (winner: w1 = %g)", s.meta_prior(0));
+    rmse.title += winner, gd.title += winner;
   }
   return experiments::RenderSvg({rmse, gd}, 2, 420, 340);
 }
