@@ -142,7 +142,8 @@ absl::StatusOr<bool> ProcessEnded(pid_t pid, int* exit_code) {
 absl::StatusOr<std::string> SelfExecutable() {
   char path[4096];
   const ssize_t n = ::readlink("/proc/self/exe", path, sizeof(path) - 1);
-  if (n <= 0) return absl::InternalError(absl::StrCat("readlink /proc/self/exe: ", std::strerror(errno)));
+  if (n <= 0)
+    return absl::InternalError(absl::StrCat("readlink /proc/self/exe: ", std::strerror(errno)));
   return std::string(path, n);
 }
 

@@ -1,6 +1,6 @@
 // The subcommands of `glean`, each declaring its own flags (one file each: train_flags.cc,
-// generate_flags.cc, plan_flags.cc, experiment_flags.cc, health_flags.cc, sweep_flags.cc). Each adds itself to
-// `parent` and returns the function that runs it once the command line has parsed.
+// generate_flags.cc, plan_flags.cc, experiment_flags.cc, health_flags.cc, sweep_flags.cc). Each
+// adds itself to `parent` and returns the function that runs it once the command line has parsed.
 #ifndef GLEAN_CLI_SUBCOMMANDS_H_
 #define GLEAN_CLI_SUBCOMMANDS_H_
 

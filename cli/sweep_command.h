@@ -17,9 +17,9 @@ struct SweepCommand {
   std::string out_dir;
   std::string backend = "local";  // "local" or "slurm"
   bool resume = false;
-  std::string sim_address;  // glean-sim, for 17-dim models
-  std::string install;      // REPO/NAME; empty: no install
-  int jobs = 0;             // local: trials at a time (0: the cores)
+  std::string sim_address;      // glean-sim, for 17-dim models
+  std::string install;          // REPO/NAME; empty: no install
+  int jobs = 0;                 // local: trials at a time (0: the cores)
   std::string partition, time;  // slurm: passed to sbatch
   int cpus_per_task = 1;
   absl::Duration poll = absl::Seconds(5);

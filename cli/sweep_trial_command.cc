@@ -51,13 +51,12 @@ absl::Status RunSweepTrial(const SweepTrialCommand& c) {
   const absl::Time start = absl::Now();
   glean::v1::SweepTrialResult result;
   if (plan.sim_address().empty()) {
-    ASSIGN_OR_RETURN(result, sweep::ScoreOnValidation(model, validation,
-                                                      plan.config().scoring(), c.threads));
+    ASSIGN_OR_RETURN(
+        result, sweep::ScoreOnValidation(model, validation, plan.config().scoring(), c.threads));
   } else {
-    ASSIGN_OR_RETURN(result, sweep::ScoreInSimulator(model, validation,
-                                                     c.dir + "/data/validation_scenes.csv",
-                                                     plan.config().scoring(), c.threads,
-                                                     plan.sim_address()));
+    ASSIGN_OR_RETURN(
+        result, sweep::ScoreInSimulator(model, validation, c.dir + "/data/validation_scenes.csv",
+                                        plan.config().scoring(), c.threads, plan.sim_address()));
   }
   result.set_index(c.trial);
   result.set_final_reconstruction(model.provenance.final_reconstruction);

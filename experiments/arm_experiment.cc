@@ -314,7 +314,8 @@ absl::Status RunArmExperiment(const ArmExperiment& ex) {
   ASSIGN_OR_RETURN(std::vector<client::ModelInfo> served, daemons.planner->ListModels());
   ASSIGN_OR_RETURN(const std::vector<client::ModelInfo> models,
                    SelectModels(ex, served, daemons.sim_info, target));
-  ASSIGN_OR_RETURN(std::vector<ArmTestCase> tests, LoadArmCases(ex.test_dir + "/test.csv", ex.test_dir + "/test_scenes.csv"));
+  ASSIGN_OR_RETURN(std::vector<ArmTestCase> tests,
+                   LoadArmCases(ex.test_dir + "/test.csv", ex.test_dir + "/test_scenes.csv"));
   if (ex.max_tests > 0 && static_cast<int>(tests.size()) > ex.max_tests) tests.resize(ex.max_tests);
 
   RETURN_IF_ERROR(MakeDirectories(absl::StrCat(ex.out_dir, "/runs")));

@@ -55,9 +55,17 @@ absl::StatusOr<std::string> InstallWinner(const std::string& dir, const glean::v
   model.name = name;
   model.provenance.sweep = {plan.id(), selection.winner_trial, GridInWords(plan.config(), base),
                             selection.criterion, selection.why};
-  const std::string version_dir = absl::StrCat(repo, "/", name, "/", NextVersion(repo + "/" + name));
+  const std::string version_dir =
+      absl::StrCat(repo, "/", name, "/", NextVersion(repo + "/" + name));
   RETURN_IF_ERROR(MakeDirectories(version_dir));
-  RETURN_IF_ERROR(WriteFileAtomically(version_dir + "/config.textproto", config_text));
+  // The config's train_data names the sweep's own training split, relative to the trial.
+  RETURN_IF_ERROR(WriteFileAtomically(
+      version_dir + "/config.textproto",
+      absl::StrCat("# Installed by glean sweep: sweep ", plan.id(), ", trial ",
+                   selection.winner_trial, ". train_data is the sweep's training split (",
+                   plan.sequences() - plan.validation_sequences_size(), " of the ",
+                   plan.sequences(), " sequences), relative to the trial's directory.\n",
+                   config_text)));
   const std::string path = version_dir + "/model.pb";
   RETURN_IF_ERROR(models::WriteModelFile(path, model));
   return path;

@@ -21,10 +21,10 @@ int ThreadsPerTrial(int cores, int jobs) { return std::max(1, cores / std::max(1
 
 absl::Status RunTrialsLocally(const std::string& dir, const std::vector<int>& trials,
                               const LocalOptions& options) {
-  const int cores = options.cores > 0 ? options.cores
-                                      : std::max(1u, std::thread::hardware_concurrency());
-  const int jobs = std::min<int>(options.jobs > 0 ? options.jobs : cores,
-                                 std::max<size_t>(1, trials.size()));
+  const int cores =
+      options.cores > 0 ? options.cores : std::max(1u, std::thread::hardware_concurrency());
+  const int jobs =
+      std::min<int>(options.jobs > 0 ? options.jobs : cores, std::max<size_t>(1, trials.size()));
   const std::string threads = absl::StrCat(ThreadsPerTrial(cores, jobs));
   std::fprintf(stderr, "running %zu trials, %d at a time with %s threads each\n", trials.size(),
                jobs, threads.c_str());
@@ -40,18 +40,18 @@ absl::Status RunTrialsLocally(const std::string& dir, const std::vector<int>& tr
     while (!stopping() && next < trials.size() && static_cast<int>(running.size()) < jobs) {
       const int trial = trials[next++];
       const std::string log = TrialDir(dir, trial) + "/log.txt";
-      ASSIGN_OR_RETURN(pid_t pid, StartProcess(TrialCommand(options.glean, dir,
-                                                            absl::StrCat(trial), threads),
-                                               log));
+      ASSIGN_OR_RETURN(
+          pid_t pid,
+          StartProcess(TrialCommand(options.glean, dir, absl::StrCat(trial), threads), log));
       running[pid] = trial;
     }
     if (stopping()) {
       for (const auto& [pid, trial] : running) ::kill(pid, SIGTERM);
       for (const auto& [pid, trial] : running) (void)WaitProcess(pid);
       progress.Finish();
-      return absl::CancelledError(absl::StrCat(
-          "stopped with ", trials.size() - finished, " trials unfinished (each keeps its "
-          "checkpoint); --resume continues the sweep"));
+      return absl::CancelledError(absl::StrCat("stopped with ", trials.size() - finished,
+                                               " trials unfinished (each keeps its "
+                                               "checkpoint); --resume continues the sweep"));
     }
     absl::SleepFor(absl::Milliseconds(100));
     for (auto it = running.begin(); it != running.end();) {

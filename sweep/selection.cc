@@ -44,12 +44,13 @@ double TrialSuccess(const SweepTrialResult& r) {
 std::string Setting(const SweepSettingSummary& s) {
   std::vector<std::string> w;
   for (double v : s.meta_prior()) w.push_back(absl::StrFormat("%g", v));
-  return absl::StrCat("w = (", absl::StrJoin(w, ", "), "), w_I = ", absl::StrFormat("%g", s.w_init()));
+  return absl::StrCat("w = (", absl::StrJoin(w, ", "),
+                      "), w_I = ", absl::StrFormat("%g", s.w_init()));
 }
 
 std::string Figures(SweepCriterion c, const SweepSettingSummary& s) {
-  std::string out = absl::StrFormat("RMSE %.4f +- %.4f, GD %.2e", s.rmse_mean(), s.rmse_sd(),
-                                    s.gd_mean());
+  std::string out =
+      absl::StrFormat("RMSE %.4f +- %.4f, GD %.2e", s.rmse_mean(), s.rmse_sd(), s.gd_mean());
   if (c == glean::v1::HIGHEST_SUCCESS) {
     out = absl::StrFormat("success %.1f %%, %s", 100 * s.success_rate(), out);
   }
@@ -105,9 +106,9 @@ absl::StatusOr<Selection> SelectWinner(const glean::v1::SweepPlan& plan,
       kld += r.kld_pq();
       successes += r.successes(), episodes += r.episodes();
       if (best == nullptr ||
-          Key(c, r.rmse(), r.gd(), TrialSuccess(r)) <
-              Key(c, by_trial[best->index()]->rmse(), by_trial[best->index()]->gd(),
-                  TrialSuccess(*by_trial[best->index()]))) {
+          Key(c, r.rmse(), r.gd(), TrialSuccess(r)) < Key(c, by_trial[best->index()]->rmse(),
+                                                          by_trial[best->index()]->gd(),
+                                                          TrialSuccess(*by_trial[best->index()]))) {
         best = t;
       }
     }
@@ -133,17 +134,16 @@ absl::StatusOr<Selection> SelectWinner(const glean::v1::SweepPlan& plan,
   }
   sel.winner_setting = winner->setting();
   sel.winner_trial = winner->best_trial();
-  sel.why = absl::StrCat("setting ", winner->setting(), " (", Setting(*winner), "): ",
-                         Figures(c, *winner), " over ", winner->trials(), " seeds");
+  sel.why = absl::StrCat("setting ", winner->setting(), " (", Setting(*winner),
+                         "): ", Figures(c, *winner), " over ", winner->trials(), " seeds");
   if (runner_up != nullptr) {
     absl::StrAppend(&sel.why, "; next best setting ", runner_up->setting(), " (",
                     Setting(*runner_up), "): ", Figures(c, *runner_up));
   }
   const SweepTrialResult& w = *by_trial[sel.winner_trial];
-  absl::StrAppend(&sel.why, absl::StrFormat("; its trial %d (seed %d): RMSE %.4f, GD %.2e",
-                                            sel.winner_trial,
-                                            plan.trials(sel.winner_trial).seed(), w.rmse(),
-                                            w.gd()));
+  absl::StrAppend(&sel.why,
+                  absl::StrFormat("; its trial %d (seed %d): RMSE %.4f, GD %.2e", sel.winner_trial,
+                                  plan.trials(sel.winner_trial).seed(), w.rmse(), w.gd()));
   return sel;
 }
 

@@ -49,8 +49,8 @@ absl::StatusOr<std::string> JobId(const CommandOutput& out) {
   id = id.substr(0, id.find(';'));
   int64_t number;
   if (out.exit_code != 0 || !absl::SimpleAtoi(id, &number)) {
-    return absl::UnavailableError(absl::StrCat("sbatch failed (exit ", out.exit_code, "): ",
-                                               Quote(out.err + out.out, 400)));
+    return absl::UnavailableError(
+        absl::StrCat("sbatch failed (exit ", out.exit_code, "): ", Quote(out.err + out.out, 400)));
   }
   return id;
 }
@@ -61,8 +61,8 @@ absl::StatusOr<bool> JobQueued(const std::string& job) {
   if (out.exit_code != 0) {
     // squeue refuses an id it no longer knows: the job ended and was purged.
     if (absl::StrContains(out.err, "Invalid job id")) return false;
-    return absl::UnavailableError(
-        absl::StrCat("squeue -j ", job, " failed (exit ", out.exit_code, "): ", Quote(out.err, 400)));
+    return absl::UnavailableError(absl::StrCat("squeue -j ", job, " failed (exit ", out.exit_code,
+                                               "): ", Quote(out.err, 400)));
   }
   return !absl::StripAsciiWhitespace(out.out).empty();
 }
@@ -107,8 +107,8 @@ std::string ArraySpec(const std::vector<int>& trials) {
 }
 
 std::vector<std::string> SbatchCommand(const std::string& dir, const std::string& sweep_id,
-                                       const std::vector<int>& trials,
-                                       const SlurmOptions& options, const std::string& script) {
+                                       const std::vector<int>& trials, const SlurmOptions& options,
+                                       const std::string& script) {
   std::vector<std::string> argv = {
       "sbatch",
       "--parsable",
@@ -150,15 +150,16 @@ absl::Status RunTrialsOnSlurm(const std::string& dir, const std::string& sweep_i
     reported = done;
     if (!queued) break;
     const bool stop = options.stop_requested != nullptr && options.stop_requested->load();
-    const bool late = options.timeout > absl::ZeroDuration() && absl::Now() - start > options.timeout;
+    const bool late =
+        options.timeout > absl::ZeroDuration() && absl::Now() - start > options.timeout;
     if (stop || late) {
       (void)RunCommand({"scancel", job});
       progress.Finish();
       return stop ? absl::CancelledError(absl::StrCat("stopped; cancelled Slurm job ", job,
                                                       "; --resume resubmits the unfinished trials"))
-                  : absl::DeadlineExceededError(absl::StrCat(
-                        "Slurm job ", job, " still queued or running after ",
-                        absl::FormatDuration(options.timeout), "; cancelled it"));
+                  : absl::DeadlineExceededError(
+                        absl::StrCat("Slurm job ", job, " still queued or running after ",
+                                     absl::FormatDuration(options.timeout), "; cancelled it"));
     }
     absl::SleepFor(options.poll);
   }

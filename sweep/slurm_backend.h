@@ -22,7 +22,7 @@ struct SlurmOptions {
   std::string time;       // --time per task; empty: the partition's default
   int cpus_per_task = 1;  // --cpus-per-task, and the trial's training threads
   absl::Duration poll = absl::Seconds(5);
-  absl::Duration timeout = absl::ZeroDuration();  // waiting longer cancels the job; 0: no limit
+  absl::Duration timeout = absl::ZeroDuration();      // waiting longer cancels the job; 0: no limit
   const std::atomic<bool>* stop_requested = nullptr;  // scancels the job
 };
 
@@ -33,8 +33,8 @@ absl::Status RunTrialsOnSlurm(const std::string& dir, const std::string& sweep_i
 
 // The sbatch argv for `trials` (the script is the last argument).
 std::vector<std::string> SbatchCommand(const std::string& dir, const std::string& sweep_id,
-                                       const std::vector<int>& trials,
-                                       const SlurmOptions& options, const std::string& script);
+                                       const std::vector<int>& trials, const SlurmOptions& options,
+                                       const std::string& script);
 
 // "0-3,5,7-8" for {0, 1, 2, 3, 5, 7, 8}.
 std::string ArraySpec(const std::vector<int>& trials);

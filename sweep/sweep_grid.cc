@@ -29,8 +29,10 @@ absl::StatusOr<std::vector<LayerRule>> LayerRules(const SweepConfig& config,
   const int layers = base.architecture().layers_size();
   if (config.meta_prior_size() == 0) return Bad("meta_prior", "no layer given; need layer 1's");
   if (config.meta_prior_size() > layers) {
-    return Bad("meta_prior", absl::StrCat(config.meta_prior_size(), " layers given; the base "
-                                          "config has ", layers));
+    return Bad("meta_prior", absl::StrCat(config.meta_prior_size(),
+                                          " layers given; the base "
+                                          "config has ",
+                                          layers));
   }
   std::vector<LayerRule> rules(layers);
   for (int l = 0; l < layers; ++l) {
@@ -56,8 +58,9 @@ absl::StatusOr<std::vector<LayerRule>> LayerRules(const SweepConfig& config,
       const double w1 = base.architecture().layers(0).meta_prior();
       const double wl = base.architecture().layers(l).meta_prior();
       if (!(w1 > 0)) {
-        return Bad(field, "not given, and the base config's layer 1 meta-prior is 0, so it has "
-                          "no ratio to keep; give a grid or times_layer_1");
+        return Bad(field,
+                   "not given, and the base config's layer 1 meta-prior is 0, so it has "
+                   "no ratio to keep; give a grid or times_layer_1");
       }
       rules[l].times_layer_1 = wl / w1;
     }
@@ -67,8 +70,7 @@ absl::StatusOr<std::vector<LayerRule>> LayerRules(const SweepConfig& config,
 
 std::string ValuesInWords(const std::vector<double>& v) {
   if (v.size() <= 4) return absl::StrCat("{", absl::StrJoin(v, ", "), "}");
-  return absl::StrCat("{", v.front(), ", ", v[1], ", ..., ", v.back(), "} (", v.size(),
-                      " values)");
+  return absl::StrCat("{", v.front(), ", ", v[1], ", ..., ", v.back(), "} (", v.size(), " values)");
 }
 
 }  // namespace
@@ -92,8 +94,8 @@ absl::StatusOr<std::vector<double>> GridValues(const glean::v1::ValueGrid& grid,
       return Bad(field, absl::StrCat("log_range.count = ", r.count(), "; need 1..1000"));
     }
     if (r.count() > 1 && r.from() == r.to()) {
-      return Bad(field, absl::StrCat("log_range from = to = ", r.from(), " with count ",
-                                     r.count(), "; the values would repeat"));
+      return Bad(field, absl::StrCat("log_range from = to = ", r.from(), " with count ", r.count(),
+                                     "; the values would repeat"));
     }
     const double a = std::log(r.from()), b = std::log(r.to());
     for (int i = 0; i < r.count(); ++i) {
@@ -143,8 +145,8 @@ absl::StatusOr<std::vector<SweepTrial>> ExpandTrials(const SweepConfig& config,
   int64_t settings = 1;
   for (const auto& axis : axes) settings *= static_cast<int64_t>(axis.size());
   if (settings * static_cast<int64_t>(seeds.size()) > kMaxTrials) {
-    return Bad("grid", absl::StrCat(settings, " settings x ", seeds.size(), " seeds = ",
-                                    settings * static_cast<int64_t>(seeds.size()),
+    return Bad("grid", absl::StrCat(settings, " settings x ", seeds.size(),
+                                    " seeds = ", settings * static_cast<int64_t>(seeds.size()),
                                     " trials; at most ", kMaxTrials));
   }
   std::vector<SweepTrial> trials;

@@ -26,8 +26,8 @@ glean::v1::TrainConfig TwoLayerBase() {
 }
 
 TEST(GridValuesTest, ALogRangeKeepsItsEndsAndSpacesThePointsBetweenEvenly) {
-  auto v = GridValues(Parse<glean::v1::ValueGrid>("log_range { from: 1e-5 to: 0.2 count: 6 }"),
-                      "g");
+  auto v =
+      GridValues(Parse<glean::v1::ValueGrid>("log_range { from: 1e-5 to: 0.2 count: 6 }"), "g");
   ASSERT_TRUE(v.ok()) << v.status();
   ASSERT_EQ(v->size(), 6u);
   EXPECT_EQ(v->front(), 1e-5);
@@ -39,19 +39,16 @@ TEST(GridValuesTest, ALogRangeKeepsItsEndsAndSpacesThePointsBetweenEvenly) {
 TEST(GridValuesTest, RefusesWhatIsNotAGridNamingTheField) {
   EXPECT_THAT(GridValues(glean::v1::ValueGrid(), "meta_prior[0].grid").status().message(),
               HasSubstr("meta_prior[0].grid: empty"));
-  EXPECT_THAT(GridValues(Parse<glean::v1::ValueGrid>("values: 0.1 values: -1"), "g")
-                  .status()
-                  .message(),
-              HasSubstr("value 1 = -1"));
-  EXPECT_THAT(GridValues(Parse<glean::v1::ValueGrid>("values: 0.1 values: 0.1"), "g")
-                  .status()
-                  .message(),
-              HasSubstr("listed twice"));
   EXPECT_THAT(
-      GridValues(Parse<glean::v1::ValueGrid>("log_range { from: 0 to: 1 count: 3 }"), "g")
-          .status()
-          .message(),
-      HasSubstr("log_range.from = 0"));
+      GridValues(Parse<glean::v1::ValueGrid>("values: 0.1 values: -1"), "g").status().message(),
+      HasSubstr("value 1 = -1"));
+  EXPECT_THAT(
+      GridValues(Parse<glean::v1::ValueGrid>("values: 0.1 values: 0.1"), "g").status().message(),
+      HasSubstr("listed twice"));
+  EXPECT_THAT(GridValues(Parse<glean::v1::ValueGrid>("log_range { from: 0 to: 1 count: 3 }"), "g")
+                  .status()
+                  .message(),
+              HasSubstr("log_range.from = 0"));
   EXPECT_THAT(
       GridValues(Parse<glean::v1::ValueGrid>("log_range { from: 1 to: 2 count: 1001 }"), "g")
           .status()
@@ -80,8 +77,8 @@ TEST(ExpandTrialsTest, TiedLayersFollowLayerOneAndSeedsAreInnermost) {
 
 TEST(ExpandTrialsTest, UnnamedLayersKeepTheBaseRatioAndOwnGridsCross) {
   auto base = TwoLayerBase();
-  auto kept = ExpandTrials(Parse<glean::v1::SweepConfig>("meta_prior { grid { values: 0.2 } }"),
-                           base);
+  auto kept =
+      ExpandTrials(Parse<glean::v1::SweepConfig>("meta_prior { grid { values: 0.2 } }"), base);
   ASSERT_TRUE(kept.ok()) << kept.status();
   ASSERT_EQ(kept->size(), 1u);
   EXPECT_THAT((*kept)[0].meta_prior(), ElementsAre(0.2, 0.1));

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <numeric>
 
 #include "absl/strings/match.h"
@@ -67,15 +67,16 @@ std::string TextOf(const google::protobuf::Message& m) {
 // one to train on.
 absl::StatusOr<int> HeldOutCount(const glean::v1::ValidationSplit& v, int total) {
   if (v.sequences() != 0 && v.fraction() != 0) {
-    return absl::InvalidArgumentError("sweep config: validation: gives both sequences and "
-                                      "fraction; give one");
+    return absl::InvalidArgumentError(
+        "sweep config: validation: gives both sequences and "
+        "fraction; give one");
   }
   int count = v.sequences();
   if (count == 0) {
     const double fraction = v.fraction() == 0 ? 0.2 : v.fraction();
     if (!(fraction > 0 && fraction < 1)) {
-      return absl::InvalidArgumentError(absl::StrCat("sweep config: validation.fraction = ",
-                                                     v.fraction(), "; need (0, 1)"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("sweep config: validation.fraction = ", v.fraction(), "; need (0, 1)"));
     }
     count = std::max(1, static_cast<int>(std::lround(fraction * total)));
   }
@@ -182,8 +183,7 @@ absl::Status WriteLayout(const std::string& dir, const SweepPlan& plan,
   RETURN_IF_ERROR(WriteFileAtomically(dir + "/data/train.npy", models::SerializeNpy(train)));
   RETURN_IF_ERROR(
       WriteFileAtomically(dir + "/data/validation.csv", models::SequencesToCsv(validation)));
-  std::vector<int> held_out(plan.validation_sequences().begin(),
-                            plan.validation_sequences().end());
+  std::vector<int> held_out(plan.validation_sequences().begin(), plan.validation_sequences().end());
   ASSIGN_OR_RETURN(std::string scenes,
                    HeldOutScenes(plan.train_data(), plan.sequences(), held_out));
   if (!scenes.empty()) {
@@ -285,8 +285,8 @@ absl::StatusOr<SweepPlan> PrepareSweep(const SweepRequest& request) {
   absl::StatusOr<SweepPlan> existing = ReadSweepPlan(request.out_dir);
   if (existing.ok()) {
     if (!request.resume) {
-      return absl::AlreadyExistsError(absl::StrCat(request.out_dir, " holds sweep ",
-                                                   existing->id(), "; --resume continues it"));
+      return absl::AlreadyExistsError(absl::StrCat(request.out_dir, " holds sweep ", existing->id(),
+                                                   "; --resume continues it"));
     }
     if (existing->id() != plan.id()) {
       return absl::FailedPreconditionError(absl::StrCat(

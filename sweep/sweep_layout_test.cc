@@ -11,6 +11,7 @@
 #include "gtest/gtest.h"
 #include "models/csv.h"
 #include "models/dataset.h"
+#include "models/io/model_file.h"
 #include "models/io/train_config.h"
 
 namespace glean::sweep {
@@ -24,8 +25,8 @@ class SweepLayoutTest : public ::testing::Test {
     char tmpl[] = "/tmp/sweep_layout_test.XXXXXX";
     ASSERT_NE(::mkdtemp(tmpl), nullptr);
     dir_ = tmpl;
-    const std::string base = absl::StrCat(GLEAN_SOURCE_DIR,
-                                          "/models/configs/branching_intermediate.textproto");
+    const std::string base =
+        absl::StrCat(GLEAN_SOURCE_DIR, "/models/configs/branching_intermediate.textproto");
     ASSERT_TRUE(WriteFileAtomically(dir_ + "/sweep.textproto",
                                     absl::StrCat("name: 'tiny'\nbase_config: '", base,
                                                  "'\nmeta_prior { grid { values: 0.001 values: "
@@ -120,6 +121,26 @@ TEST_F(SweepLayoutTest, RefusesAConfigThatCannotBeSweptNamingTheField) {
                                   *text + "scoring { criterion: HIGHEST_SUCCESS }\n")
                   .ok());
   EXPECT_THAT(PrepareSweep(Request()).status().message(), HasSubstr("needs --sim"));
+}
+
+TEST(ShippedSweepTest, TheShippedWinnerRecordsTheSweepItsConfigMakes) {
+  char tmpl[] = "/tmp/sweep_shipped_test.XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const std::string dir = tmpl;
+  auto plan = PrepareSweep(
+      {GLEAN_SOURCE_DIR "/models/configs/sweeps/branching_meta_prior.textproto", dir, "", false});
+  ASSERT_TRUE(plan.ok()) << plan.status();
+  EXPECT_EQ(plan->trials_size(), 21);
+  auto model =
+      models::ReadModelFile(GLEAN_SOURCE_DIR "/model_repository/branching_swept/1/model.pb");
+  ASSERT_TRUE(model.ok()) << model.status();
+  EXPECT_EQ(model->provenance.sweep.sweep_id, plan->id());
+  const glean::v1::SweepTrial& trial = plan->trials(model->provenance.sweep.trial);
+  EXPECT_EQ(model->spec.layers[0].w, trial.meta_prior(0));
+  EXPECT_EQ(model->spec.layers[1].w, trial.meta_prior(1));
+  EXPECT_EQ(model->provenance.seed, trial.seed());
+  EXPECT_EQ(model->sequences, 48);
+  (void)std::system(absl::StrCat("rm -rf ", dir).c_str());
 }
 
 }  // namespace

@@ -73,17 +73,17 @@ std::string Markdown(const SweepPlan& plan, const std::vector<SweepTrialResult>&
   std::string md = absl::StrCat("# Sweep ", plan.id(), "\n\n");
   absl::StrAppend(&md, "Grid: ", GridInWords(plan.config(), base), " (", plan.trials_size(),
                   " trials).\n\n");
-  absl::StrAppend(&md, "Base config `", plan.config().base_config(), "`, trained on ",
-                  plan.sequences() - plan.validation_sequences_size(), " of the ",
-                  plan.sequences(), " sequences of `",
-                  plan.config().train_data().empty() ? base.train_data()
-                                                      : plan.config().train_data(),
-                  "`; validated on the other ", plan.validation_sequences_size(), " (sequences ",
-                  absl::StrJoin(plan.validation_sequences(), ", "), ", held out with seed ",
-                  plan.config().validation().seed(), "). Each trial plans ",
-                  runs == 1 ? "once (seed 0)" : absl::StrCat(runs, " times (seeds 0..", runs - 1, ")"),
-                  " per validation sequence, from its first frame to its last frame's goal dims",
-                  sim ? ", and executes each plan in glean-sim" : "", ".\n\n");
+  absl::StrAppend(
+      &md, "Base config `", plan.config().base_config(), "`, trained on ",
+      plan.sequences() - plan.validation_sequences_size(), " of the ", plan.sequences(),
+      " sequences of `",
+      plan.config().train_data().empty() ? base.train_data() : plan.config().train_data(),
+      "`; validated on the other ", plan.validation_sequences_size(), " (sequences ",
+      absl::StrJoin(plan.validation_sequences(), ", "), ", held out with seed ",
+      plan.config().validation().seed(), "). Each trial plans ",
+      runs == 1 ? "once (seed 0)" : absl::StrCat(runs, " times (seeds 0..", runs - 1, ")"),
+      " per validation sequence, from its first frame to its last frame's goal dims",
+      sim ? ", and executes each plan in glean-sim" : "", ".\n\n");
   absl::StrAppend(&md, "**Criterion**: ", sel.criterion, ".\n\n");
   absl::StrAppend(&md, "**Winner**: trial ", sel.winner_trial, ", ", sel.why, ".\n\n");
   absl::StrAppend(&md, "![validation figures against the meta-prior](validation.svg)\n\n");
@@ -95,22 +95,24 @@ std::string Markdown(const SweepPlan& plan, const std::vector<SweepTrialResult>&
     }
     absl::StrAppend(&md, "\n");
   }
-  absl::StrAppend(&md, "## Settings (mean +- sd over seeds)\n\n| setting | w per layer | w_I | "
-                       "seeds | RMSE | GD | KLD_pq |",
+  absl::StrAppend(&md,
+                  "## Settings (mean +- sd over seeds)\n\n| setting | w per layer | w_I | "
+                  "seeds | RMSE | GD | KLD_pq |",
                   sim ? " success |" : "", " best trial |\n|---|---|---|---|---|---|---|",
                   sim ? "---|" : "", "---|\n");
   for (const SweepSettingSummary& s : sel.settings) {
     const bool won = s.setting() == sel.winner_setting;
-    absl::StrAppend(
-        &md, "| ", won ? "**" : "", s.setting(), won ? "**" : "", " | ", Ws(s.meta_prior()), " | ",
-        absl::StrFormat("%g", s.w_init()), " | ", s.trials(), " | ",
-        absl::StrFormat("%.4f +- %.4f | %.2e +- %.1e | %.2f |", s.rmse_mean(), s.rmse_sd(),
-                        s.gd_mean(), s.gd_sd(), s.kld_pq_mean()),
-        sim ? absl::StrFormat(" %.1f %% |", 100 * s.success_rate()) : "", " ", s.best_trial(),
-        " |\n");
+    absl::StrAppend(&md, "| ", won ? "**" : "", s.setting(), won ? "**" : "", " | ",
+                    Ws(s.meta_prior()), " | ", absl::StrFormat("%g", s.w_init()), " | ", s.trials(),
+                    " | ",
+                    absl::StrFormat("%.4f +- %.4f | %.2e +- %.1e | %.2f |", s.rmse_mean(),
+                                    s.rmse_sd(), s.gd_mean(), s.gd_sd(), s.kld_pq_mean()),
+                    sim ? absl::StrFormat(" %.1f %% |", 100 * s.success_rate()) : "", " ",
+                    s.best_trial(), " |\n");
   }
-  absl::StrAppend(&md, "\n## Trials\n\n| trial | setting | w per layer | w_I | seed | RMSE | GD | "
-                       "KLD_pq |",
+  absl::StrAppend(&md,
+                  "\n## Trials\n\n| trial | setting | w per layer | w_I | seed | RMSE | GD | "
+                  "KLD_pq |",
                   sim ? " successes |" : "",
                   " REC/T (training) | training s | scoring s |\n|---|---|---|---|---|---|---|---|",
                   sim ? "---|" : "", "---|---|---|\n");
@@ -137,7 +139,8 @@ std::string Svg(const SweepPlan& plan, const std::vector<SweepTrialResult>& resu
   for (const SweepSettingSummary& s : sel.settings) {
     std::string key = absl::StrFormat("w_I %g", s.w_init());
     for (int l = 1; l < s.meta_prior_size(); ++l)
-      absl::StrAppend(&key, absl::StrFormat(" w%d/w1 %.6g", l + 1, s.meta_prior(l) / s.meta_prior(0)));
+      absl::StrAppend(&key,
+                      absl::StrFormat(" w%d/w1 %.6g", l + 1, s.meta_prior(l) / s.meta_prior(0)));
     lines[key].push_back(&s);
   }
   experiments::Plot rmse, gd;
@@ -180,7 +183,8 @@ std::string Svg(const SweepPlan& plan, const std::vector<SweepTrialResult>& resu
   const char* const kMarkColors[] = {"#7f7f7f", "#8c564b", "#e377c2", "#17becf"};
   double x_lo = 1e300, x_hi = -1e300;
   for (const SweepSettingSummary& s : sel.settings) {
-    x_lo = std::min(x_lo, std::log10(s.meta_prior(0))), x_hi = std::max(x_hi, std::log10(s.meta_prior(0)));
+    x_lo = std::min(x_lo, std::log10(s.meta_prior(0))),
+    x_hi = std::max(x_hi, std::log10(s.meta_prior(0)));
   }
   int m = 0;
   for (const auto& mark : plan.config().marks()) {
@@ -214,17 +218,18 @@ std::string SweepCsv(const SweepPlan& plan, const std::vector<SweepTrialResult>&
   std::string csv = "trial,setting";
   const int layers = plan.trials(0).meta_prior_size();
   for (int l = 0; l < layers; ++l) absl::StrAppend(&csv, ",w", l + 1);
-  absl::StrAppend(&csv, ",w_init,seed,rmse,gd,kld_pq,plans,successes,episodes,"
-                        "final_reconstruction,winner\n");
+  absl::StrAppend(&csv,
+                  ",w_init,seed,rmse,gd,kld_pq,plans,successes,episodes,"
+                  "final_reconstruction,winner\n");
   for (const auto& t : plan.trials()) {
     const SweepTrialResult& r = *by_trial.at(t.index());
     absl::StrAppend(&csv, t.index(), ",", t.setting());
     for (double w : t.meta_prior()) absl::StrAppend(&csv, absl::StrFormat(",%.17g", w));
-    absl::StrAppend(&csv,
-                    absl::StrFormat(",%.17g,%d,%.17g,%.17g,%.17g,%d,%d,%d,%.17g,%d\n", t.w_init(),
-                                    t.seed(), r.rmse(), r.gd(), r.kld_pq(), r.plans(),
-                                    r.successes(), r.episodes(), r.final_reconstruction(),
-                                    t.index() == winner_trial ? 1 : 0));
+    absl::StrAppend(
+        &csv,
+        absl::StrFormat(",%.17g,%d,%.17g,%.17g,%.17g,%d,%d,%d,%.17g,%d\n", t.w_init(), t.seed(),
+                        r.rmse(), r.gd(), r.kld_pq(), r.plans(), r.successes(), r.episodes(),
+                        r.final_reconstruction(), t.index() == winner_trial ? 1 : 0));
   }
   return csv;
 }
@@ -249,8 +254,8 @@ absl::Status WriteSweepReport(const std::string& dir, const SweepPlan& plan,
   report.set_why(selection.why);
   ASSIGN_OR_RETURN(std::string json, experiments::ReportJson(report));
   RETURN_IF_ERROR(WriteFileAtomically(dir + "/report.json", json));
-  RETURN_IF_ERROR(WriteFileAtomically(dir + "/report.csv",
-                                      SweepCsv(plan, sorted, selection.winner_trial)));
+  RETURN_IF_ERROR(
+      WriteFileAtomically(dir + "/report.csv", SweepCsv(plan, sorted, selection.winner_trial)));
   RETURN_IF_ERROR(WriteFileAtomically(dir + "/validation.svg", Svg(plan, sorted, selection)));
   return WriteFileAtomically(dir + "/report.md", Markdown(plan, sorted, selection));
 }

@@ -53,8 +53,7 @@ TEST(SweepCliTest, RunsEveryTrialReportsAndInstallsTheWinnerWithItsProvenance) {
   const std::string dir = TempDir();
   const std::string config = testing::WriteTinySweep(dir);
   const std::string repo = dir + "/repo";
-  auto run = Sweep(dir, {"--config", config, "--out", dir + "/out", "--install",
-                         repo + "/chosen"});
+  auto run = Sweep(dir, {"--config", config, "--out", dir + "/out", "--install", repo + "/chosen"});
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("4 trials, 0 scored, 4 to run"));
   EXPECT_THAT(run.output, HasSubstr("trials 4/4"));  // the progress line
@@ -86,8 +85,8 @@ TEST(SweepCliTest, RunsEveryTrialReportsAndInstallsTheWinnerWithItsProvenance) {
   auto again = Sweep(dir, {"--config", config, "--out", dir + "/out"});
   EXPECT_EQ(again.exit_code, 1);
   EXPECT_THAT(again.output, HasSubstr("--resume continues it"));
-  auto resumed = Sweep(dir, {"--config", config, "--out", dir + "/out", "--resume", "--install",
-                             repo + "/chosen"});
+  auto resumed = Sweep(
+      dir, {"--config", config, "--out", dir + "/out", "--resume", "--install", repo + "/chosen"});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_THAT(resumed.output, HasSubstr("4 scored, 0 to run"));
   EXPECT_TRUE(Exists(repo + "/chosen/2/model.pb"));
@@ -151,8 +150,8 @@ TEST(SweepCliTest, RefusesBadFlagsNamingTheFlagAndTheValue) {
   auto backend = Sweep(dir, {"--config", config, "--out", dir + "/o", "--backend", "pbs"});
   EXPECT_EQ(backend.exit_code, 1);
   EXPECT_THAT(backend.output, HasSubstr("--backend = 'pbs'; need 'local' or 'slurm'"));
-  auto cpus = Sweep(dir, {"--config", config, "--out", dir + "/o", "--backend", "slurm",
-                          "--cpus-per-task", "0"});
+  auto cpus = Sweep(
+      dir, {"--config", config, "--out", dir + "/o", "--backend", "slurm", "--cpus-per-task", "0"});
   EXPECT_THAT(cpus.output, HasSubstr("--cpus-per-task = 0"));
   auto missing = Sweep(dir, {"--config", dir + "/none.textproto", "--out", dir + "/o"});
   EXPECT_EQ(missing.exit_code, 1);

@@ -18,14 +18,15 @@ inline std::string WriteTinySweep(const std::string& dir, int epochs = 300) {
                            "train_data: \"" GLEAN_SOURCE_DIR
                            "/data/branching_path/train/path_2g_60_softmax10.npy\"\n"
                            "plan_defaults { iterations: 40 rate: 0.05 candidates: 8 }\n";
-  const std::string sweep = "name: \"tiny\"\nbase_config: \"base.textproto\"\n"
-                            "meta_prior { grid { values: [0.001, 0.1] } }\n"
-                            "meta_prior { times_layer_1: 0.5 }\n"
-                            "seeds: [0, 1]\nepochs: " +
-                            std::to_string(epochs) +
-                            "\nvalidation { sequences: 6 seed: 3 }\n"
-                            "scoring { runs: 2 }\n"
-                            "marks { label: \"paper intermediate\" meta_prior: 0.01 }\n";
+  const std::string sweep =
+      "name: \"tiny\"\nbase_config: \"base.textproto\"\n"
+      "meta_prior { grid { values: [0.001, 0.1] } }\n"
+      "meta_prior { times_layer_1: 0.5 }\n"
+      "seeds: [0, 1]\nepochs: " +
+      std::to_string(epochs) +
+      "\nvalidation { sequences: 6 seed: 3 }\n"
+      "scoring { runs: 2 }\n"
+      "marks { label: \"paper intermediate\" meta_prior: 0.01 }\n";
   (void)WriteFileAtomically(dir + "/base.textproto", base);
   (void)WriteFileAtomically(dir + "/sweep.textproto", sweep);
   return dir + "/sweep.textproto";
