@@ -1,6 +1,7 @@
 # Integration tests: they run the real binaries from build/bin.
 glean_test(cli_test SOURCES cli_test.cc LIBS glean::model_io glean::base DEPENDS glean)
-glean_test(sweep_cli_test SOURCES sweep_cli_test.cc LIBS glean::model_io glean::base DEPENDS glean)
+glean_test(sweep_cli_test SOURCES sweep_cli_test.cc LIBS glean::model_io glean::base absl::strings
+           DEPENDS glean glean-sim)
 
 # GLean planning with the shipped 2D models.
 glean_test(planner_test SOURCES planner_test.cc LIBS glean::model_io)

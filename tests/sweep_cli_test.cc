@@ -2,10 +2,13 @@
 // and scored, the report, the winner installed with its provenance, results that do not depend on
 // how many trials run at a time, failed trials named with their logs, and --resume running only
 // what is left.
+#include <signal.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -14,6 +17,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "models/io/model_file.h"
+#include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
 #include "tests/testing/tiny_sweep.h"
 
@@ -142,6 +146,72 @@ TEST(SweepCliTest, AFailedTrialIsNamedWithItsLogAndResumeRunsOnlyWhatIsLeft) {
   EXPECT_EQ(ReadFile(out + "/trials/0/log.txt").value(), log0);  // trial 0 never ran again
   // Retrained and resumed trials give the figures of the first run, bit for bit.
   EXPECT_EQ(ReadFile(out + "/report.csv").value(), csv);
+}
+
+TEST(SweepCliTest, AStoppedSweepKeepsItsCheckpointsAndResumesToTheUninterruptedReport) {
+  const std::string dir = TempDir();
+  const std::string config = testing::WriteTinySweep(dir, /*epochs=*/2000);
+  auto whole = Sweep(dir, {"--config", config, "--out", dir + "/whole"});
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+
+  const std::string out = dir + "/stopped";
+  const pid_t sweep =
+      testing::SpawnGlean({"sweep", "--config", config, "--out", out}, dir + "/stopped.log");
+  // Stop it once both running trials have written a checkpoint (every 100 epochs).
+  bool checkpointed = false;
+  for (int i = 0; i < 600 && !checkpointed; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    checkpointed = Exists(out + "/trials/0/train/checkpoint.pb") &&
+                   Exists(out + "/trials/1/train/checkpoint.pb");
+  }
+  ASSERT_TRUE(checkpointed) << ReadFile(dir + "/stopped.log").value_or("");
+  ASSERT_EQ(::kill(sweep, SIGTERM), 0);
+  EXPECT_EQ(testing::WaitExit(sweep), 130) << ReadFile(dir + "/stopped.log").value_or("");
+  EXPECT_THAT(ReadFile(dir + "/stopped.log").value_or(""), HasSubstr("--resume continues"));
+  EXPECT_FALSE(Exists(out + "/trials/0/result.textproto"));
+
+  auto resumed = Sweep(dir, {"--config", config, "--out", out, "--resume"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_THAT(ReadFile(out + "/trials/0/log.txt").value(), HasSubstr("resuming"));
+  EXPECT_EQ(ReadFile(out + "/report.csv").value(), ReadFile(dir + "/whole/report.csv").value());
+}
+
+// Arm networks are scored by success in a real glean-sim: each held-out demonstration's plan
+// runs in its scene. A few epochs and short plans: the figures are poor, the path is the real one.
+TEST(SweepCliTest, ArmTrialsAreScoredBySuccessInGleanSim) {
+  const std::string dir = TempDir();
+  testing::DaemonProcess sim(GLEAN_BIN_DIR "/glean-sim", {"serve"}, dir);
+  ASSERT_TRUE(sim.ok());
+  const std::string config = dir + "/arm.textproto";
+  ASSERT_TRUE(WriteFileAtomically(config,
+                                  "name: 'arm'\n"
+                                  "base_config: '" GLEAN_SOURCE_DIR
+                                  "/models/configs/arm_refspread_intermediate.textproto'\n"
+                                  "train_data: '" GLEAN_SOURCE_DIR
+                                  "/data/arm_refspread/train.csv'\n"
+                                  "meta_prior { grid { values: [0.0004, 0.002] } }\n"
+                                  "epochs: 20\n"
+                                  "validation { sequences: 2 seed: 1 }\n"
+                                  "scoring { runs: 1 iterations: 5 }\n")
+                  .ok());
+  auto run = Sweep(dir, {"--config", config, "--out", dir + "/out", "--sim", sim.address()});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string md = ReadFile(dir + "/out/report.md").value();
+  EXPECT_THAT(md, HasSubstr("executes each plan in glean-sim"));
+  EXPECT_THAT(md, HasSubstr("**Criterion**: highest validation success in glean-sim"));
+  EXPECT_THAT(md, ::testing::AnyOf(HasSubstr("| 0 of 2 |"), HasSubstr("| 1 of 2 |"),
+                                   HasSubstr("| 2 of 2 |")));
+  const std::string scenes = ReadFile(dir + "/out/data/validation_scenes.csv").value();
+  EXPECT_EQ(std::count(scenes.begin(), scenes.end(), '\n'), 3) << scenes;  // header + 2
+  // Two trials of one plan each, every plan executed: episodes = plans = 1 per validation scene.
+  const std::string csv = ReadFile(dir + "/out/report.csv").value();
+  for (absl::string_view line : absl::StrSplit(csv, '\n', absl::SkipEmpty())) {
+    if (absl::StartsWith(line, "trial")) continue;
+    std::vector<std::string> f = absl::StrSplit(line, ',');
+    ASSERT_EQ(f.size(), 15u) << line;
+    EXPECT_EQ(f[10], "2") << line;  // plans
+    EXPECT_EQ(f[12], "2") << line;  // episodes
+  }
 }
 
 TEST(SweepCliTest, RefusesBadFlagsNamingTheFlagAndTheValue) {
