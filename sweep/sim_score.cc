@@ -5,7 +5,6 @@
 #include "client/simulator_client.h"
 #include "experiments/arm_cases.h"
 #include "experiments/arm_scoring.h"
-#include "models/plan.h"
 #include "sweep/validation_score.h"
 
 namespace glean::sweep {
@@ -43,37 +42,19 @@ absl::StatusOr<glean::v1::SweepTrialResult> ScoreInSimulator(
         "--sim: the model has ", model.spec.codec.raw_dims(), " dims and ", model.spec.timesteps,
         " steps; glean-sim executes 17 dims and ", info.frames, " frames"));
   }
-  std::vector<int> goal_dims = model.spec.goal_dims;
-  const int runs = scoring.runs() > 0 ? scoring.runs() : 1;
-  glean::v1::SweepTrialResult result;
-  double rmse = 0, gd = 0, kld = 0;
-  int plans = 0, successes = 0;
-  for (size_t i = 0; i < cases.size(); ++i) {
-    const models::Trajectory& truth = validation[i];
-    models::VecX<double> goal(goal_dims.size());
-    for (size_t g = 0; g < goal_dims.size(); ++g) goal(g) = truth(truth.rows() - 1, goal_dims[g]);
-    for (int run = 0; run < runs; ++run) {
-      models::PlanOptions options = models::DefaultPlanOptions(model);
-      if (scoring.iterations() > 0) options.iterations = scoring.iterations();
-      options.seed = run;
-      options.threads = threads;
-      ASSIGN_OR_RETURN(models::PlanResult plan,
-                       models::Plan(model, truth.row(0).transpose(), goal, options));
-      const PlanFigures f = ScorePlan(model, plan.plan, truth);
-      rmse += f.rmse, gd += f.gd, kld += plan.kld_sum;
-      ++plans;
-      client::Trajectory commands = ToClient(model, plan.plan);
-      experiments::ClampCommands(info, &commands);
-      ASSIGN_OR_RETURN(client::EpisodeReport report, sim->ExecutePlan(cases[i].scene, commands));
-      if (report.success) ++successes;
-    }
-  }
-  result.set_rmse(rmse / plans);
-  result.set_gd(gd / plans);
-  result.set_kld_pq(kld / plans);
-  result.set_plans(plans);
+  int successes = 0;
+  auto execute = [&](int sequence, const models::PlanResult& plan) -> absl::Status {
+    client::Trajectory commands = ToClient(model, plan.plan);
+    experiments::ClampCommands(info, &commands);
+    ASSIGN_OR_RETURN(client::EpisodeReport report,
+                     sim->ExecutePlan(cases[sequence].scene, commands));
+    if (report.success) ++successes;
+    return absl::OkStatus();
+  };
+  ASSIGN_OR_RETURN(glean::v1::SweepTrialResult result,
+                   ScoreOnValidation(model, validation, scoring, threads, execute));
   result.set_successes(successes);
-  result.set_episodes(plans);
+  result.set_episodes(result.plans());
   return result;
 }
 

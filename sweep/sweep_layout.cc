@@ -268,6 +268,11 @@ absl::StatusOr<SweepPlan> PrepareSweep(const SweepRequest& request) {
   if (criterion == glean::v1::SWEEP_CRITERION_UNSPECIFIED) {
     criterion = request.sim_address.empty() ? glean::v1::LOWEST_RMSE : glean::v1::HIGHEST_SUCCESS;
   }
+  if (!request.sim_address.empty() && base.spec.codec.raw_dims() != 17) {
+    return absl::InvalidArgumentError(absl::StrCat("--sim: ", base_path, " declares ",
+                                                   base.spec.codec.raw_dims(),
+                                                   " dims; glean-sim executes the arm's 17"));
+  }
   if (criterion == glean::v1::HIGHEST_SUCCESS && request.sim_address.empty()) {
     return absl::InvalidArgumentError(
         "sweep config: scoring.criterion HIGHEST_SUCCESS needs --sim (a glean-sim to score in)");

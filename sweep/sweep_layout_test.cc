@@ -121,6 +121,11 @@ TEST_F(SweepLayoutTest, RefusesAConfigThatCannotBeSweptNamingTheField) {
                                   *text + "scoring { criterion: HIGHEST_SUCCESS }\n")
                   .ok());
   EXPECT_THAT(PrepareSweep(Request()).status().message(), HasSubstr("needs --sim"));
+  SweepRequest with_sim = Request();
+  with_sim.sim_address = "127.0.0.1:1";
+  ASSERT_TRUE(WriteFileAtomically(dir_ + "/sweep.textproto", *text).ok());
+  EXPECT_THAT(PrepareSweep(with_sim).status().message(),
+              HasSubstr("declares 2 dims; glean-sim executes the arm's 17"));
 }
 
 TEST(ShippedSweepTest, TheShippedWinnerRecordsTheSweepItsConfigMakes) {

@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "base/status_macros.h"
-#include "models/plan.h"
 
 namespace glean::sweep {
 namespace {
@@ -36,13 +35,14 @@ PlanFigures ScorePlan(const models::Model& model, const models::Trajectory& plan
 
 absl::StatusOr<glean::v1::SweepTrialResult> ScoreOnValidation(
     const models::Model& model, const std::vector<models::Trajectory>& validation,
-    const glean::v1::SweepScoring& scoring, int threads) {
+    const glean::v1::SweepScoring& scoring, int threads, const PlanVisitor& visit) {
   const int runs = scoring.runs() > 0 ? scoring.runs() : 1;
   const std::vector<int> dims = GoalDims(model);
   glean::v1::SweepTrialResult result;
   double rmse = 0, gd = 0, kld = 0;
   int plans = 0;
-  for (const models::Trajectory& truth : validation) {
+  for (size_t i = 0; i < validation.size(); ++i) {
+    const models::Trajectory& truth = validation[i];
     models::VecX<double> goal(dims.size());
     for (size_t i = 0; i < dims.size(); ++i) goal(i) = truth(truth.rows() - 1, dims[i]);
     for (int run = 0; run < runs; ++run) {
@@ -55,6 +55,7 @@ absl::StatusOr<glean::v1::SweepTrialResult> ScoreOnValidation(
       const PlanFigures f = ScorePlan(model, plan.plan, truth);
       rmse += f.rmse, gd += f.gd, kld += plan.kld_sum;
       ++plans;
+      if (visit) RETURN_IF_ERROR(visit(static_cast<int>(i), plan));
     }
   }
   result.set_rmse(rmse / plans);

@@ -3,12 +3,14 @@
 #ifndef GLEAN_SWEEP_VALIDATION_SCORE_H_
 #define GLEAN_SWEEP_VALIDATION_SCORE_H_
 
+#include <functional>
 #include <vector>
 
 #include "absl/status/statusor.h"
 #include "glean/v1/sweep.pb.h"
 #include "models/eigen_types.h"
 #include "models/model.h"
+#include "models/plan.h"
 
 namespace glean::sweep {
 
@@ -21,11 +23,15 @@ struct PlanFigures {
 PlanFigures ScorePlan(const models::Model& model, const models::Trajectory& plan,
                       const models::Trajectory& truth);
 
+// Called with each plan as it is made and the index of its validation sequence; an error stops
+// the scoring.
+using PlanVisitor = std::function<absl::Status(int sequence, const models::PlanResult& plan)>;
+
 // Plans `scoring.runs` times (seeds 0..runs-1) for every validation sequence and averages the
 // figures: rmse, gd, kld_pq and plans of the result (the training fields are the caller's).
 absl::StatusOr<glean::v1::SweepTrialResult> ScoreOnValidation(
     const models::Model& model, const std::vector<models::Trajectory>& validation,
-    const glean::v1::SweepScoring& scoring, int threads);
+    const glean::v1::SweepScoring& scoring, int threads, const PlanVisitor& visit = nullptr);
 
 }  // namespace glean::sweep
 
