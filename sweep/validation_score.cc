@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "absl/strings/str_format.h"
+#include "base/progress_line.h"
 #include "base/status_macros.h"
 
 namespace glean::sweep {
@@ -41,6 +43,7 @@ absl::StatusOr<glean::v1::SweepTrialResult> ScoreOnValidation(
   glean::v1::SweepTrialResult result;
   double rmse = 0, gd = 0, kld = 0;
   int plans = 0;
+  ProgressLine progress(0, static_cast<int64_t>(validation.size()) * runs, "validation plans");
   for (size_t i = 0; i < validation.size(); ++i) {
     const models::Trajectory& truth = validation[i];
     models::VecX<double> goal(dims.size());
@@ -56,8 +59,10 @@ absl::StatusOr<glean::v1::SweepTrialResult> ScoreOnValidation(
       rmse += f.rmse, gd += f.gd, kld += plan.kld_sum;
       ++plans;
       if (visit) RETURN_IF_ERROR(visit(static_cast<int>(i), plan));
+      progress.Update(plans, absl::StrFormat("mean RMSE %.4f", rmse / plans));
     }
   }
+  progress.Finish();
   result.set_rmse(rmse / plans);
   result.set_gd(gd / plans);
   result.set_kld_pq(kld / plans);
