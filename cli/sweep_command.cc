@@ -56,6 +56,7 @@ absl::Status RunBackend(const SweepCommand& c, const std::string& dir,
   o.partition = c.partition;
   o.time = c.time;
   o.cpus_per_task = c.cpus_per_task;
+  o.sbatch_args = c.sbatch_args;
   o.poll = c.poll;
   o.timeout = c.timeout;
   o.stop_requested = c.stop_requested;
@@ -77,6 +78,7 @@ absl::Status RunSweep(const SweepCommand& c) {
     return absl::InvalidArgumentError(absl::StrCat("--jobs = ", c.jobs, "; need 0..1024"));
   }
   if (!c.install.empty()) RETURN_IF_ERROR(sweep::CheckInstallTarget(c.install));
+  RETURN_IF_ERROR(sweep::CheckSbatchArgs(c.sbatch_args));
   RETURN_IF_ERROR(MakeDirectories(c.out_dir));
   ASSIGN_OR_RETURN(std::string dir, AbsolutePath(c.out_dir));
   ASSIGN_OR_RETURN(glean::v1::SweepPlan plan,

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/time/time.h"
@@ -22,6 +23,7 @@ struct SweepCommand {
   int jobs = 0;                 // local: trials at a time (0: the cores)
   std::string partition, time;  // slurm: passed to sbatch
   int cpus_per_task = 1;
+  std::vector<std::string> sbatch_args;  // more sbatch options, as given
   absl::Duration poll = absl::Seconds(5);
   absl::Duration timeout = absl::ZeroDuration();
   const std::atomic<bool>* stop_requested = nullptr;

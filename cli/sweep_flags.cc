@@ -36,6 +36,9 @@ Subcommand AddSweep(CLI::App* parent) {
                   "sbatch --cpus-per-task, and each trial's threads")
       ->capture_default_str()
       ->group(slurm);
+  app->add_option("--sbatch-arg", c->sbatch_args,
+                  "another sbatch option, as given (--account=lab, --mem=4G); repeatable")
+      ->group(slurm);
   AddDuration(app, "--poll", &c->poll, "how often squeue is asked (default 5s)")->group(slurm);
   AddDuration(app, "--timeout", &c->timeout,
               "cancel the job when it runs longer than this (default: no limit)")

@@ -93,6 +93,24 @@ std::string TaskState(const std::string& task) {
 
 }  // namespace
 
+absl::Status CheckSbatchArgs(const std::vector<std::string>& args) {
+  for (const std::string& a : args) {
+    if (a.rfind("--", 0) != 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--sbatch-arg = ", Quote(a), "; need a long option such as --mem=4G"));
+    }
+    const std::string name = a.substr(0, a.find('='));
+    for (const char* owned :
+         {"--array", "--output", "--error", "--parsable", "--chdir", "--wrap"}) {
+      if (name == owned) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("--sbatch-arg = ", Quote(a), "; the sweep sets ", owned, " itself"));
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
 std::string ArraySpec(const std::vector<int>& trials) {
   std::vector<int> sorted = trials;
   std::sort(sorted.begin(), sorted.end());
@@ -120,6 +138,7 @@ std::vector<std::string> SbatchCommand(const std::string& dir, const std::string
   };
   if (!options.partition.empty()) argv.push_back("--partition=" + options.partition);
   if (!options.time.empty()) argv.push_back("--time=" + options.time);
+  argv.insert(argv.end(), options.sbatch_args.begin(), options.sbatch_args.end());
   argv.push_back(script);
   return argv;
 }
@@ -127,6 +146,7 @@ std::vector<std::string> SbatchCommand(const std::string& dir, const std::string
 absl::Status RunTrialsOnSlurm(const std::string& dir, const std::string& sweep_id,
                               const std::vector<int>& trials, const SlurmOptions& options) {
   if (trials.empty()) return absl::OkStatus();
+  RETURN_IF_ERROR(CheckSbatchArgs(options.sbatch_args));
   ASSIGN_OR_RETURN(std::string script, WriteScript(dir, options));
   const std::vector<std::string> argv = SbatchCommand(dir, sweep_id, trials, options, script);
   ASSIGN_OR_RETURN(CommandOutput submitted, RunCommand(argv));

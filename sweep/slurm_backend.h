@@ -21,6 +21,9 @@ struct SlurmOptions {
   std::string partition;  // --partition; empty: the cluster's default
   std::string time;       // --time per task; empty: the partition's default
   int cpus_per_task = 1;  // --cpus-per-task, and the trial's training threads
+  // More sbatch options as given (--account=lab, --mem=4G, --qos=...); not the ones the backend
+  // sets itself (CheckSbatchArgs).
+  std::vector<std::string> sbatch_args;
   absl::Duration poll = absl::Seconds(5);
   absl::Duration timeout = absl::ZeroDuration();      // waiting longer cancels the job; 0: no limit
   const std::atomic<bool>* stop_requested = nullptr;  // scancels the job
@@ -35,6 +38,10 @@ absl::Status RunTrialsOnSlurm(const std::string& dir, const std::string& sweep_i
 std::vector<std::string> SbatchCommand(const std::string& dir, const std::string& sweep_id,
                                        const std::vector<int>& trials, const SlurmOptions& options,
                                        const std::string& script);
+
+// INVALID_ARGUMENT naming the option when `args` holds one the backend sets itself (--array,
+// --output, --error, --parsable, --chdir, --wrap) or one that is not an option.
+absl::Status CheckSbatchArgs(const std::vector<std::string>& args);
 
 // "0-3,5,7-8" for {0, 1, 2, 3, 5, 7, 8}.
 std::string ArraySpec(const std::vector<int>& trials);

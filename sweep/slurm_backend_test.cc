@@ -19,6 +19,7 @@ TEST(SbatchCommandTest, PassesTheUsersOptionsThroughAndLogsEachTaskInItsTrial) {
   o.partition = "gpu";
   o.time = "00:30:00";
   o.cpus_per_task = 4;
+  o.sbatch_args = {"--mem=4G", "--account=lab"};
   const auto argv = SbatchCommand("/s", "x-1", {1, 3}, o, "/s/slurm/trial.sh");
   EXPECT_EQ(argv.front(), "sbatch");
   EXPECT_EQ(argv.back(), "/s/slurm/trial.sh");
@@ -28,11 +29,23 @@ TEST(SbatchCommandTest, PassesTheUsersOptionsThroughAndLogsEachTaskInItsTrial) {
   EXPECT_THAT(argv, Contains("--cpus-per-task=4"));
   EXPECT_THAT(argv, Contains("--output=/s/trials/%a/slurm-%A_%a.out"));
   EXPECT_THAT(argv, Contains("--job-name=glean-sweep-x-1"));
+  EXPECT_THAT(argv, Contains("--mem=4G"));
+  EXPECT_THAT(argv, Contains("--account=lab"));
   const auto plain = SbatchCommand("/s", "x-1", {0}, SlurmOptions(), "/s/slurm/trial.sh");
   for (const std::string& a : plain) {
     EXPECT_NE(a.rfind("--partition", 0), 0u) << a;
     EXPECT_NE(a.rfind("--time", 0), 0u) << a;
   }
+}
+
+TEST(CheckSbatchArgsTest, RefusesWhatTheBackendSetsAndWhatIsNotAnOption) {
+  EXPECT_TRUE(CheckSbatchArgs({"--mem=4G", "--qos=short"}).ok());
+  EXPECT_THAT(std::string(CheckSbatchArgs({"--array=0-3"}).message()),
+              ::testing::HasSubstr("the sweep sets --array itself"));
+  EXPECT_THAT(std::string(CheckSbatchArgs({"--output=x"}).message()),
+              ::testing::HasSubstr("--output"));
+  EXPECT_THAT(std::string(CheckSbatchArgs({"mem"}).message()),
+              ::testing::HasSubstr("--sbatch-arg = 'mem'; need a long option"));
 }
 
 }  // namespace

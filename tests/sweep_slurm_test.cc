@@ -53,8 +53,9 @@ class SweepSlurmTest : public ::testing::Test {
 
   // Slurm's flags for a test: poll often, never wait past the test's own timeout.
   static std::vector<std::string> OnSlurm(std::vector<std::string> args) {
-    for (const char* a : {"--backend", "slurm", "--partition", "glean", "--time", "00:10:00",
-                          "--cpus-per-task", "1", "--poll", "200ms", "--timeout", "4m"}) {
+    for (const char* a :
+         {"--backend", "slurm", "--partition", "glean", "--time", "00:10:00", "--cpus-per-task",
+          "1", "--sbatch-arg", "--mem=200M", "--poll", "200ms", "--timeout", "4m"}) {
       args.push_back(a);
     }
     return args;
@@ -80,6 +81,7 @@ TEST_F(SweepSlurmTest, AnArrayJobGivesTheLocalReportAndResubmitsOnlyFailedTasks)
   ASSERT_EQ(lines.size(), 2u) << jobs;
   const std::string job = lines[1].substr(0, lines[1].find('\t'));
   EXPECT_THAT(lines[1], HasSubstr("--partition=glean"));
+  EXPECT_THAT(lines[1], HasSubstr("--mem=200M"));
   for (int t = 0; t < 4; ++t) {
     const std::string log = absl::StrCat(out, "/trials/", t, "/slurm-", job, "_", t, ".out");
     EXPECT_THAT(ReadFile(log).value_or(""), HasSubstr("validation RMSE")) << log;
