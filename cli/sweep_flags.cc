@@ -39,9 +39,9 @@ Subcommand AddSweep(CLI::App* parent) {
   app->add_option("--sbatch-arg", c->sbatch_args,
                   "another sbatch option, as given (--account=lab, --mem=4G); repeatable")
       ->group(slurm);
-  AddDuration(app, "--poll", &c->poll, "how often squeue is asked (default 5s)")->group(slurm);
+  AddDuration(app, "--poll", &c->poll, "how often squeue is asked")->group(slurm);
   AddDuration(app, "--timeout", &c->timeout,
-              "cancel the job when it runs longer than this (default: no limit)")
+              "cancel the job when it runs longer than this (0: no limit)")
       ->group(slurm);
   return {app, [c] {
             c->stop_requested = StopOnSignals();

@@ -19,6 +19,7 @@
 #include "models/io/model_file.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
+#include "tests/testing/sanitized.h"
 #include "tests/testing/tiny_sweep.h"
 
 namespace glean {
@@ -150,7 +151,8 @@ TEST(SweepCliTest, AFailedTrialIsNamedWithItsLogAndResumeRunsOnlyWhatIsLeft) {
 
 TEST(SweepCliTest, AStoppedSweepKeepsItsCheckpointsAndResumesToTheUninterruptedReport) {
   const std::string dir = TempDir();
-  const std::string config = testing::WriteTinySweep(dir, /*epochs=*/2000);
+  // Long enough to be stopped after the first checkpoint (every 100 epochs), well before the end.
+  const std::string config = testing::WriteTinySweep(dir, testing::kSanitized ? 400 : 2000);
   auto whole = Sweep(dir, {"--config", config, "--out", dir + "/whole"});
   ASSERT_EQ(whole.exit_code, 0) << whole.output;
 

@@ -7,11 +7,15 @@
 
 #include "base/atomic_file.h"
 #include "tests/testing/branching_config.h"
+#include "tests/testing/sanitized.h"
 
 namespace glean::testing {
 
+// The epochs of a tiny sweep's trials: fewer under the sanitizers, which train 10-30 times slower.
+inline constexpr int kTinySweepEpochs = kSanitized ? 40 : 300;
+
 // Writes dir/base.textproto and dir/sweep.textproto; returns the sweep config's path.
-inline std::string WriteTinySweep(const std::string& dir, int epochs = 300) {
+inline std::string WriteTinySweep(const std::string& dir, int epochs = kTinySweepEpochs) {
   const std::string base = std::string(kBranchingConfigHead) +
                            "seed: 0\nepochs: 1000\ncheckpoint_interval: 100\n"
                            "progress_interval: 100\nbatch_shards: 2\n"
