@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 
 #include "absl/strings/str_cat.h"
@@ -129,12 +130,16 @@ std::string Markdown(const SweepPlan& plan, const std::vector<SweepTrialResult>&
   return md;
 }
 
-// Two panels against log10 of layer 1's meta-prior: validation RMSE and log10 GD; per seed thin
-// lines, the settings' mean thick, the marks dashed.
-std::string Svg(const SweepPlan& plan, const std::vector<SweepTrialResult>& results,
-                const Selection& sel) {
+using TrialFigure = std::function<double(const SweepTrialResult&)>;
+using SettingFigure = std::function<double(const SweepSettingSummary&)>;
+
+// One panel of a figure against log10 of layer 1's meta-prior: a thin line per seed, the
+// settings' mean thick (one line per group of settings that share everything but w1).
+experiments::Plot FigurePanel(const SweepPlan& plan, const std::vector<SweepTrialResult>& results,
+                              const Selection& sel, const std::string& name,
+                              const TrialFigure& trial_figure,
+                              const SettingFigure& setting_figure) {
   const auto by_trial = ByTrial(results);
-  // Settings that share everything but w1 form one line.
   std::map<std::string, std::vector<const SweepSettingSummary*>> lines;
   for (const SweepSettingSummary& s : sel.settings) {
     std::string key = absl::StrFormat("w_I %g", s.w_init());
@@ -143,71 +148,86 @@ std::string Svg(const SweepPlan& plan, const std::vector<SweepTrialResult>& resu
                       absl::StrFormat(" w%d/w1 %.6g", l + 1, s.meta_prior(l) / s.meta_prior(0)));
     lines[key].push_back(&s);
   }
-  experiments::Plot rmse, gd;
-  rmse.title = "validation RMSE", rmse.x_label = "log10 w1", rmse.y_label = "RMSE";
-  gd.title = "validation GD", gd.x_label = "log10 w1", gd.y_label = "log10 GD";
-  double rmse_lo = 1e300, rmse_hi = -1e300, gd_lo = 1e300, gd_hi = -1e300;
+  experiments::Plot plot;
+  plot.title = "validation " + name, plot.x_label = "log10 w1", plot.y_label = name;
   const char* const kMeanColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd"};
   int line = 0;
   for (const auto& [key, settings] : lines) {
-    experiments::PlotSeries mean_rmse, mean_gd;
-    mean_rmse.color = mean_gd.color = kMeanColors[line % 4];
-    mean_rmse.width = mean_gd.width = 2.5;
-    mean_rmse.label = mean_gd.label = lines.size() > 1 ? key : "mean over seeds";
-    std::map<uint64_t, experiments::PlotSeries> seed_rmse, seed_gd;
+    experiments::PlotSeries mean;
+    mean.color = kMeanColors[line % 4];
+    mean.width = 2.5;
+    mean.label = lines.size() > 1 ? key : "mean over seeds";
+    std::map<uint64_t, experiments::PlotSeries> seeds;
     for (const SweepSettingSummary* s : settings) {
       const double x = std::log10(std::max(s->meta_prior(0), 1e-300));
-      mean_rmse.x.push_back(x), mean_rmse.y.push_back(s->rmse_mean());
-      mean_gd.x.push_back(x), mean_gd.y.push_back(std::log10(std::max(s->gd_mean(), 1e-300)));
+      mean.x.push_back(x), mean.y.push_back(setting_figure(*s));
       for (const auto& t : plan.trials()) {
         if (t.setting() != s->setting()) continue;
-        const SweepTrialResult& r = *by_trial.at(t.index());
-        const double lg = std::log10(std::max(r.gd(), 1e-300));
-        seed_rmse[t.seed()].x.push_back(x), seed_rmse[t.seed()].y.push_back(r.rmse());
-        seed_gd[t.seed()].x.push_back(x), seed_gd[t.seed()].y.push_back(lg);
-        rmse_lo = std::min(rmse_lo, r.rmse()), rmse_hi = std::max(rmse_hi, r.rmse());
-        gd_lo = std::min(gd_lo, lg), gd_hi = std::max(gd_hi, lg);
+        seeds[t.seed()].x.push_back(x);
+        seeds[t.seed()].y.push_back(trial_figure(*by_trial.at(t.index())));
       }
     }
     int c = 0;
-    for (auto& [seed, series] : seed_rmse) {
-      series.color = seed_gd[seed].color = kSeedColors[c++ % 5];
-      series.label = seed_gd[seed].label = line == 0 ? absl::StrCat("seed ", seed) : "";
-      rmse.series.push_back(series);
-      gd.series.push_back(seed_gd[seed]);
+    for (auto& [seed, series] : seeds) {
+      series.color = kSeedColors[c++ % 5];
+      if (line == 0) series.label = absl::StrCat("seed ", seed);
+      plot.series.push_back(series);
     }
-    rmse.series.push_back(mean_rmse);
-    gd.series.push_back(mean_gd);
+    plot.series.push_back(mean);
     ++line;
   }
-  const char* const kMarkColors[] = {"#7f7f7f", "#8c564b", "#e377c2", "#17becf"};
-  double x_lo = 1e300, x_hi = -1e300;
-  for (const SweepSettingSummary& s : sel.settings) {
-    x_lo = std::min(x_lo, std::log10(s.meta_prior(0))),
-    x_hi = std::max(x_hi, std::log10(s.meta_prior(0)));
+  return plot;
+}
+
+// The marks as dashed verticals over the panel's data, the x range padded so that marks at the
+// grid's ends stay visible, and the winner in the title.
+void MarkPanel(const SweepPlan& plan, const Selection& sel, bool legend, experiments::Plot* plot) {
+  double y_lo = 1e300, y_hi = -1e300, x_lo = 1e300, x_hi = -1e300;
+  for (const auto& series : plot->series) {
+    for (double y : series.y) y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
+    for (double x : series.x) x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x);
   }
+  const char* const kMarkColors[] = {"#7f7f7f", "#8c564b", "#e377c2", "#17becf"};
   int m = 0;
   for (const auto& mark : plan.config().marks()) {
     const double x = std::log10(mark.meta_prior());
     x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x);
     experiments::PlotSeries r;
-    r.x = {x, x}, r.y = {rmse_lo, rmse_hi};
-    r.color = kMarkColors[m++ % 4], r.label = mark.label(), r.dashed = true;
-    experiments::PlotSeries g = r;
-    g.y = {gd_lo, gd_hi}, g.label.clear();
-    rmse.series.push_back(r);
-    gd.series.push_back(g);
+    r.x = {x, x}, r.y = {y_lo, y_hi};
+    r.color = kMarkColors[m++ % 4], r.dashed = true;
+    if (legend) r.label = mark.label();
+    plot->series.push_back(r);
   }
-  // Marks at the grid's ends stay visible off the frame's edge.
   const double pad = 0.05 * std::max(x_hi - x_lo, 1.0);
-  rmse.x_lo = gd.x_lo = x_lo - pad;
-  rmse.x_hi = gd.x_hi = x_hi + pad;
+  plot->x_lo = x_lo - pad, plot->x_hi = x_hi + pad;
   for (const SweepSettingSummary& s : sel.settings) {
-    if (s.setting() != sel.winner_setting) continue;
-    const std::string winner = absl::StrFormat(" (winner: w1 = %g)", s.meta_prior(0));
-    rmse.title += winner, gd.title += winner;
+    if (s.setting() == sel.winner_setting) {
+      plot->title += absl::StrFormat(" (winner: w1 = %g)", s.meta_prior(0));
+    }
   }
-  return experiments::RenderSvg({rmse, gd}, 2, 420, 340);
+}
+
+// Validation RMSE, log10 GD and, scored in glean-sim, success against log10 w1.
+std::string Svg(const SweepPlan& plan, const std::vector<SweepTrialResult>& results,
+                const Selection& sel) {
+  auto log_gd = [](double gd) { return std::log10(std::max(gd, 1e-300)); };
+  std::vector<experiments::Plot> plots = {
+      FigurePanel(
+          plan, results, sel, "RMSE", [](const SweepTrialResult& r) { return r.rmse(); },
+          [](const SweepSettingSummary& s) { return s.rmse_mean(); }),
+      FigurePanel(
+          plan, results, sel, "log10 GD", [&](const SweepTrialResult& r) { return log_gd(r.gd()); },
+          [&](const SweepSettingSummary& s) { return log_gd(s.gd_mean()); })};
+  if (Simulated(plan)) {
+    plots.push_back(FigurePanel(
+        plan, results, sel, "success %",
+        [](const SweepTrialResult& r) {
+          return r.episodes() > 0 ? 100.0 * r.successes() / r.episodes() : 0.0;
+        },
+        [](const SweepSettingSummary& s) { return 100 * s.success_rate(); }));
+  }
+  for (size_t i = 0; i < plots.size(); ++i) MarkPanel(plan, sel, i == 0, &plots[i]);
+  return experiments::RenderSvg(plots, static_cast<int>(plots.size()), 420, 340);
 }
 
 }  // namespace
