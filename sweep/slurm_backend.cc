@@ -91,6 +91,21 @@ std::string TaskState(const std::string& task) {
   return "ended without a result (its state is no longer known to Slurm)";
 }
 
+// The sweep's last submitted job must have left the queue: two jobs would train the same trials
+// into the same directories.
+absl::Status CheckNoJobRunning(const std::string& dir) {
+  absl::StatusOr<std::string> jobs = ReadFile(dir + "/slurm/jobs.tsv");
+  if (!jobs.ok()) return absl::OkStatus();
+  std::vector<std::string> lines = absl::StrSplit(*jobs, '\n', absl::SkipEmpty());
+  if (lines.size() < 2) return absl::OkStatus();
+  const std::string job = lines.back().substr(0, lines.back().find('\t'));
+  ASSIGN_OR_RETURN(bool queued, JobQueued(job));
+  if (!queued) return absl::OkStatus();
+  return absl::FailedPreconditionError(absl::StrCat(
+      "Slurm job ", job, " of this sweep is still queued or running; wait for it or scancel ", job,
+      ", then --resume"));
+}
+
 }  // namespace
 
 absl::Status CheckSbatchArgs(const std::vector<std::string>& args) {
@@ -147,6 +162,7 @@ absl::Status RunTrialsOnSlurm(const std::string& dir, const std::string& sweep_i
                               const std::vector<int>& trials, const SlurmOptions& options) {
   if (trials.empty()) return absl::OkStatus();
   RETURN_IF_ERROR(CheckSbatchArgs(options.sbatch_args));
+  RETURN_IF_ERROR(CheckNoJobRunning(dir));
   ASSIGN_OR_RETURN(std::string script, WriteScript(dir, options));
   const std::vector<std::string> argv = SbatchCommand(dir, sweep_id, trials, options, script);
   ASSIGN_OR_RETURN(CommandOutput submitted, RunCommand(argv));
@@ -163,8 +179,22 @@ absl::Status RunTrialsOnSlurm(const std::string& dir, const std::string& sweep_i
   const absl::Time start = absl::Now();
   ProgressLine progress(0, static_cast<int64_t>(trials.size()), "trials");
   int reported = -1;
+  int squeue_failures = 0;  // in a row: a controller restarting is not the job's end
   for (;;) {
-    ASSIGN_OR_RETURN(bool queued, JobQueued(job));
+    absl::StatusOr<bool> asked = JobQueued(job);
+    if (!asked.ok()) {
+      if (++squeue_failures >= 5) {
+        return absl::UnavailableError(absl::StrCat(asked.status().message(),
+                                                   " (5 times in a row; Slurm job ", job,
+                                                   " may still run: wait for it or scancel it, "
+                                                   "then --resume)"));
+      }
+      std::fprintf(stderr, "%s; asking again\n", std::string(asked.status().message()).c_str());
+      absl::SleepFor(options.poll);
+      continue;
+    }
+    squeue_failures = 0;
+    const bool queued = *asked;
     const int done = static_cast<int>(trials.size() - UnscoredTrials(dir, trials).size());
     if (done != reported) progress.Update(done, absl::StrCat("Slurm job ", job));
     reported = done;

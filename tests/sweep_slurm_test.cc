@@ -2,10 +2,14 @@
 // 127.0.0.1 for the test (scripts/slurm_cluster.sh: Debian's slurm-wlm and munge): the array job
 // gives the local backend's report byte for byte, a failed task is named with its state and its
 // log, and --resume resubmits only the failed tasks.
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -108,6 +112,27 @@ TEST_F(SweepSlurmTest, AnArrayJobGivesTheLocalReportAndResubmitsOnlyFailedTasks)
   ASSERT_EQ(fixed.exit_code, 0) << fixed.output;
   EXPECT_THAT(fixed.output, HasSubstr("array 1 (1 tasks)"));
   EXPECT_EQ(ReadFile(out + "/report.csv").value(), local_csv);
+}
+
+TEST_F(SweepSlurmTest, ASecondSubmissionWaitsForTheFirstAndAStopCancelsTheJob) {
+  const std::string config = testing::WriteTinySweep(dir_, /*epochs=*/1000000);
+  const std::string out = dir_ + "/long";
+  const pid_t first = testing::SpawnGlean(OnSlurm({"sweep", "--config", config, "--out", out}),
+                                          dir_ + "/first.log");
+  bool submitted = false;
+  for (int i = 0; i < 600 && !submitted; ++i) {  // at most 60 s
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const std::string jobs = ReadFile(out + "/slurm/jobs.tsv").value_or("");
+    submitted = std::count(jobs.begin(), jobs.end(), '\n') >= 2;  // the header and the job
+  }
+  ASSERT_TRUE(submitted) << ReadFile(dir_ + "/first.log").value_or("");
+  auto second = Sweep(OnSlurm({"--config", config, "--out", out, "--resume"}));
+  EXPECT_EQ(second.exit_code, 1) << second.output;
+  EXPECT_THAT(second.output, HasSubstr("of this sweep is still queued or running"));
+
+  ASSERT_EQ(::kill(first, SIGTERM), 0);
+  EXPECT_EQ(testing::WaitExit(first), 130) << ReadFile(dir_ + "/first.log").value_or("");
+  EXPECT_THAT(ReadFile(dir_ + "/first.log").value_or(""), HasSubstr("cancelled Slurm job"));
 }
 
 TEST_F(SweepSlurmTest, ASubmissionSlurmRefusesIsReportedWithSlurmsWords) {
