@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 
 #include "absl/strings/ascii.h"
@@ -140,6 +141,15 @@ absl::Status WriteFileAtomically(absl::string_view path, absl::string_view conte
     ::close(dir_fd);
   }
   return absl::OkStatus();
+}
+
+absl::StatusOr<std::string> RealPath(absl::string_view path) {
+  const std::string p(path);
+  char* resolved = ::realpath(p.c_str(), nullptr);
+  if (resolved == nullptr) return ErrnoError("cannot resolve", p, errno);
+  std::string out(resolved);
+  std::free(resolved);
+  return out;
 }
 
 absl::Status MakeDirectories(absl::string_view path) {

@@ -33,6 +33,10 @@ absl::StatusOr<int> RemoveStaleTemporaries(absl::string_view path);
 // Creates `path` and its missing parents.
 absl::Status MakeDirectories(absl::string_view path);
 
+// The absolute path of an existing `path`, without "." or ".." or symbolic links; NOT_FOUND
+// naming it when it does not resolve.
+absl::StatusOr<std::string> RealPath(absl::string_view path);
+
 }  // namespace glean
 
 #endif  // GLEAN_BASE_ATOMIC_FILE_H_

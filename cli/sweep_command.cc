@@ -1,7 +1,6 @@
 #include "cli/sweep_command.h"
 
 #include <cstdio>
-#include <cstdlib>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -19,14 +18,6 @@
 
 namespace glean::cli {
 namespace {
-
-absl::StatusOr<std::string> AbsolutePath(const std::string& path) {
-  char* resolved = ::realpath(path.c_str(), nullptr);
-  if (resolved == nullptr) return absl::NotFoundError(absl::StrCat("cannot resolve ", path));
-  std::string out(resolved);
-  std::free(resolved);
-  return out;
-}
 
 absl::StatusOr<std::vector<glean::v1::SweepTrialResult>> ReadResults(
     const std::string& dir, const glean::v1::SweepPlan& plan) {
@@ -80,7 +71,7 @@ absl::Status RunSweep(const SweepCommand& c) {
   if (!c.install.empty()) RETURN_IF_ERROR(sweep::CheckInstallTarget(c.install));
   RETURN_IF_ERROR(sweep::CheckSbatchArgs(c.sbatch_args));
   RETURN_IF_ERROR(MakeDirectories(c.out_dir));
-  ASSIGN_OR_RETURN(std::string dir, AbsolutePath(c.out_dir));
+  ASSIGN_OR_RETURN(std::string dir, RealPath(c.out_dir));
   ASSIGN_OR_RETURN(glean::v1::SweepPlan plan,
                    sweep::PrepareSweep({c.config_path, dir, c.sim_address, c.resume}));
   std::vector<int> all;

@@ -2,8 +2,6 @@
 
 #include <dirent.h>
 
-#include <cctype>
-
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "base/atomic_file.h"
@@ -32,12 +30,9 @@ int64_t NextVersion(const std::string& model_dir) {
 
 absl::Status CheckInstallTarget(const std::string& target) {
   const size_t slash = target.rfind('/');
-  const std::string name = slash == std::string::npos ? "" : target.substr(slash + 1);
-  bool valid = slash != std::string::npos && slash > 0 && !name.empty();
-  for (char c : name) {
-    valid = valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-');
+  if (slash != std::string::npos && slash > 0 && IsPlainName(target.substr(slash + 1))) {
+    return absl::OkStatus();
   }
-  if (valid) return absl::OkStatus();
   return absl::InvalidArgumentError(absl::StrCat(
       "--install = '", target, "'; need REPO/NAME, NAME of letters, digits, '_' and '-'"));
 }

@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdlib>
 #include <numeric>
 
+#include "absl/strings/escaping.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
@@ -36,25 +36,6 @@ std::string DirOf(const std::string& path) {
 
 std::string Resolve(const std::string& base_dir, const std::string& path) {
   return !path.empty() && path[0] == '/' ? path : absl::StrCat(base_dir, "/", path);
-}
-
-// The path without "..": how the report names the data.
-std::string Canonical(const std::string& path) {
-  char* resolved = ::realpath(path.c_str(), nullptr);
-  if (resolved == nullptr) return path;
-  std::string out(resolved);
-  std::free(resolved);
-  return out;
-}
-
-std::string Hex(const unsigned char* bytes, int n) {
-  static const char kDigits[] = "0123456789abcdef";
-  std::string out;
-  for (int i = 0; i < n; ++i) {
-    out.push_back(kDigits[bytes[i] >> 4]);
-    out.push_back(kDigits[bytes[i] & 15]);
-  }
-  return out;
 }
 
 std::string TextOf(const google::protobuf::Message& m) {
@@ -111,11 +92,9 @@ absl::StatusOr<SweepConfig> ReadSweepConfig(const std::string& path, std::string
   SweepConfig config;
   RETURN_IF_ERROR(models::ParseTextProto(*text, absl::StrCat("sweep config ", path), &config));
   if (config.name().empty()) return absl::InvalidArgumentError("sweep config: name is empty");
-  for (char c : config.name()) {
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "sweep config: name '", config.name(), "' may hold letters, digits, '_' and '-' only"));
-    }
+  if (!IsPlainName(config.name())) {
+    return absl::InvalidArgumentError(absl::StrCat("sweep config: name '", config.name(),
+                                                   "' may hold letters, digits, '_' and '-' only"));
   }
   if (config.base_config().empty()) {
     return absl::InvalidArgumentError("sweep config: base_config is empty");
@@ -162,7 +141,8 @@ std::string TrialConfigText(const glean::v1::TrainConfig& base, const SweepConfi
 }
 
 absl::Status WriteLayout(const std::string& dir, const SweepPlan& plan,
-                         const std::string& config_text, const models::Dataset& data) {
+                         const std::string& config_text, const glean::v1::TrainConfig& base,
+                         const models::Dataset& data) {
   RETURN_IF_ERROR(MakeDirectories(dir + "/data"));
   RETURN_IF_ERROR(WriteFileAtomically(dir + "/sweep.textproto", config_text));
   RETURN_IF_ERROR(WriteFileAtomically(dir + "/base_config.textproto", plan.base_config_text()));
@@ -189,8 +169,6 @@ absl::Status WriteLayout(const std::string& dir, const SweepPlan& plan,
   if (!scenes.empty()) {
     RETURN_IF_ERROR(WriteFileAtomically(dir + "/data/validation_scenes.csv", scenes));
   }
-  glean::v1::TrainConfig base;
-  RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), "base config", &base));
   for (const glean::v1::SweepTrial& t : plan.trials()) {
     const std::string trial_dir = TrialDir(dir, t.index());
     RETURN_IF_ERROR(MakeDirectories(trial_dir));
@@ -201,6 +179,14 @@ absl::Status WriteLayout(const std::string& dir, const SweepPlan& plan,
 }
 
 }  // namespace
+
+bool IsPlainName(absl::string_view name) {
+  if (name.empty()) return false;
+  for (char c : name) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) return false;
+  }
+  return true;
+}
 
 std::vector<int> ValidationIndices(int sequences, int count, uint64_t seed) {
   std::vector<int> order(sequences);
@@ -258,7 +244,7 @@ absl::StatusOr<SweepPlan> PrepareSweep(const SweepRequest& request) {
   plan.set_name(config.name());
   *plan.mutable_config() = config;
   plan.set_base_config_text(base_text);
-  plan.set_train_data(Canonical(base.train_data));
+  plan.set_train_data(RealPath(base.train_data).value_or(base.train_data));
   plan.set_sequences(total);
   for (int i : ValidationIndices(total, held_out, config.validation().seed())) {
     plan.add_validation_sequences(i);
@@ -285,7 +271,9 @@ absl::StatusOr<SweepPlan> PrepareSweep(const SweepRequest& request) {
                    request.sim_address.empty() ? "offline" : "in glean-sim");
   unsigned char sha[SHA256_DIGEST_LENGTH];
   ::SHA256(reinterpret_cast<const unsigned char*>(digest_input.data()), digest_input.size(), sha);
-  plan.set_id(absl::StrCat(config.name(), "-", Hex(sha, 6)));
+  plan.set_id(absl::StrCat(
+      config.name(), "-",
+      absl::BytesToHexString(absl::string_view(reinterpret_cast<const char*>(sha), 6))));
 
   absl::StatusOr<SweepPlan> existing = ReadSweepPlan(request.out_dir);
   if (existing.ok()) {
@@ -306,7 +294,7 @@ absl::StatusOr<SweepPlan> PrepareSweep(const SweepRequest& request) {
     return *existing;
   }
   if (!absl::IsNotFound(existing.status())) return existing.status();
-  RETURN_IF_ERROR(WriteLayout(request.out_dir, plan, config_text, data));
+  RETURN_IF_ERROR(WriteLayout(request.out_dir, plan, config_text, base_proto, data));
   return plan;
 }
 

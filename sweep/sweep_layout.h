@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "glean/v1/sweep.pb.h"
 
 namespace glean::sweep {
@@ -36,6 +37,9 @@ absl::StatusOr<glean::v1::SweepPlan> ReadSweepPlan(const std::string& dir);
 
 std::string TrialDir(const std::string& dir, int index);
 std::string TrialResultPath(const std::string& dir, int index);
+
+// Letters, digits, '_' and '-' only, and not empty: a sweep's or an installed model's name.
+bool IsPlainName(absl::string_view name);
 
 // The held-out sequences of `count` out of `sequences`, chosen by a shuffle with `seed`, sorted.
 std::vector<int> ValidationIndices(int sequences, int count, uint64_t seed);

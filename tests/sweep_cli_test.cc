@@ -31,10 +31,7 @@ using ::testing::Not;
 // Canonical (the sweep names its directory by its real path in messages).
 std::string TempDir() {
   std::string templ = std::string(::testing::TempDir()) + "/sweep_cli_XXXXXX";
-  char* real = ::realpath(::mkdtemp(templ.data()), nullptr);
-  std::string dir(real);
-  std::free(real);
-  return dir;
+  return RealPath(::mkdtemp(templ.data())).value();
 }
 
 testing::Finished Sweep(const std::string& dir, std::vector<std::string> args) {
