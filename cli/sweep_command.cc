@@ -84,10 +84,24 @@ absl::Status RunSweep(const SweepCommand& c) {
   ASSIGN_OR_RETURN(std::vector<glean::v1::SweepTrialResult> results, ReadResults(dir, plan));
   ASSIGN_OR_RETURN(sweep::Selection selection, sweep::SelectWinner(plan, results));
   RETURN_IF_ERROR(sweep::WriteSweepReport(dir, plan, results, selection));
-  std::printf("winner: trial %d, %s\nreport: %s/report.md\n", selection.winner_trial,
-              selection.why.c_str(), dir.c_str());
+  std::printf("winner: trial %d, %s\n", selection.winner_trial, selection.why.c_str());
+  if (c.refit) {
+    const int index = sweep::RefitIndex(plan);
+    RETURN_IF_ERROR(sweep::PrepareRefit(dir, plan, selection.winner_trial));
+    if (!sweep::UnscoredTrials(dir, {index}).empty()) {
+      std::fprintf(stderr, "refit of trial %d on all %d sequences (trial %d)\n",
+                   selection.winner_trial, plan.sequences(), index);
+      RETURN_IF_ERROR(RunBackend(c, dir, plan, {index}));
+    }
+    ASSIGN_OR_RETURN(std::string text, ReadFile(sweep::TrialResultPath(dir, index)));
+    glean::v1::SweepTrialResult refit;
+    RETURN_IF_ERROR(models::ParseTextProto(text, sweep::TrialResultPath(dir, index), &refit));
+    RETURN_IF_ERROR(sweep::WriteSweepReport(dir, plan, results, selection, &refit));
+  }
+  std::printf("report: %s/report.md\n", dir.c_str());
   if (!c.install.empty()) {
-    ASSIGN_OR_RETURN(std::string path, sweep::InstallWinner(dir, plan, selection, c.install));
+    ASSIGN_OR_RETURN(std::string path,
+                     sweep::InstallWinner(dir, plan, selection, c.install, c.refit));
     std::printf("installed: %s\n", path.c_str());
   }
   return absl::OkStatus();

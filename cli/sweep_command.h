@@ -20,6 +20,7 @@ struct SweepCommand {
   bool resume = false;
   std::string sim_address;      // glean-sim, for 17-dim models
   std::string install;          // REPO/NAME; empty: no install
+  bool refit = false;           // train the winner's setting again on all the data; install that
   int jobs = 0;                 // local: trials at a time (0: the cores)
   std::string partition, time;  // slurm: passed to sbatch
   int cpus_per_task = 1;

@@ -21,6 +21,9 @@ Subcommand AddSweep(CLI::App* parent) {
                 "continue the sweep in --out: run (or resubmit) only the trials without a result");
   app->add_option("--sim", c->sim_address,
                   "glean-sim (host:port) to score 17-dim models' plans in (success)");
+  app->add_flag("--refit", c->refit,
+                "then train the winner's setting again on all the sequences (validation ones "
+                "too) for the base config's epochs, on the same backend; --install installs that");
   app->add_option("--install", c->install,
                   "put the winner into a model repository as REPO/NAME/<next version>/model.pb");
   const char* local = "Local backend";

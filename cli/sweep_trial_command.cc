@@ -21,20 +21,36 @@ namespace {
 
 bool Exists(const std::string& path) { return ::access(path.c_str(), F_OK) == 0; }
 
+// `result` (the validation figures; none for a refit) with the trial's training figures, written
+// to `path`: the mark that the trial is done.
+absl::Status WriteTrainingFigures(const models::Model& model, int trial,
+                                  glean::v1::SweepTrialResult result, const std::string& path) {
+  result.set_index(trial);
+  result.set_final_reconstruction(model.provenance.final_reconstruction);
+  for (double k : model.provenance.final_kld) result.add_final_kld(k);
+  result.set_train_wall_s(model.provenance.wall_time_s);
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(result, &text);
+  return WriteFileAtomically(path, text);
+}
+
 }  // namespace
 
 absl::Status RunSweepTrial(const SweepTrialCommand& c) {
   ASSIGN_OR_RETURN(glean::v1::SweepPlan plan, sweep::ReadSweepPlan(c.dir));
-  if (c.trial < 0 || c.trial >= plan.trials_size()) {
-    return absl::InvalidArgumentError(absl::StrCat("--trial = ", c.trial, "; sweep ", plan.id(),
-                                                   " has trials 0..", plan.trials_size() - 1));
+  const bool refit = c.trial == sweep::RefitIndex(plan);
+  const std::string trial_dir = sweep::TrialDir(c.dir, c.trial);
+  if (c.trial < 0 || c.trial > plan.trials_size() ||
+      (refit && !Exists(trial_dir + "/config.textproto"))) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--trial = ", c.trial, "; sweep ", plan.id(), " has trials 0..", plan.trials_size() - 1,
+        refit ? " (its refit is laid out by glean sweep --refit)" : ""));
   }
   const std::string result_path = sweep::TrialResultPath(c.dir, c.trial);
   if (Exists(result_path)) {
     std::fprintf(stderr, "trial %d of sweep %s is scored already\n", c.trial, plan.id().c_str());
     return absl::OkStatus();
   }
-  const std::string trial_dir = sweep::TrialDir(c.dir, c.trial);
   const std::string train_dir = trial_dir + "/train";
   if (!Exists(train_dir + "/model.pb")) {
     TrainCommand train;
@@ -46,6 +62,12 @@ absl::Status RunSweepTrial(const SweepTrialCommand& c) {
     RETURN_IF_ERROR(RunTrain(train));
   }
   ASSIGN_OR_RETURN(models::Model model, models::ReadModelFile(train_dir + "/model.pb"));
+  if (refit) {
+    RETURN_IF_ERROR(WriteTrainingFigures(model, c.trial, {}, result_path));
+    std::fprintf(stderr, "refit (trial %d) of sweep %s: trained, REC/T %.4f\n", c.trial,
+                 plan.id().c_str(), model.provenance.final_reconstruction);
+    return absl::OkStatus();
+  }
   ASSIGN_OR_RETURN(std::vector<models::Trajectory> validation,
                    models::ReadSequencesCsv(c.dir + "/data/validation.csv"));
   const absl::Time start = absl::Now();
@@ -58,14 +80,8 @@ absl::Status RunSweepTrial(const SweepTrialCommand& c) {
         result, sweep::ScoreInSimulator(model, validation, c.dir + "/data/validation_scenes.csv",
                                         plan.config().scoring(), c.threads, plan.sim_address()));
   }
-  result.set_index(c.trial);
-  result.set_final_reconstruction(model.provenance.final_reconstruction);
-  for (double k : model.provenance.final_kld) result.add_final_kld(k);
-  result.set_train_wall_s(model.provenance.wall_time_s);
   result.set_score_wall_s(absl::ToDoubleSeconds(absl::Now() - start));
-  std::string text;
-  google::protobuf::TextFormat::PrintToString(result, &text);
-  RETURN_IF_ERROR(WriteFileAtomically(result_path, text));
+  RETURN_IF_ERROR(WriteTrainingFigures(model, c.trial, result, result_path));
   std::fprintf(stderr, "trial %d of sweep %s: validation RMSE %.4f, GD %.2e over %d plans\n",
                c.trial, plan.id().c_str(), result.rmse(), result.gd(), result.plans());
   return absl::OkStatus();

@@ -23,6 +23,7 @@ struct SweepOrigin {
   std::string sweep_id;
   int trial = 0;
   std::string grid, criterion, why;
+  bool refit = false;  // the winner's setting trained again on all the sweep's data
 };
 
 struct Provenance {

@@ -38,29 +38,34 @@ absl::Status CheckInstallTarget(const std::string& target) {
 }
 
 absl::StatusOr<std::string> InstallWinner(const std::string& dir, const glean::v1::SweepPlan& plan,
-                                          const Selection& selection, const std::string& target) {
+                                          const Selection& selection, const std::string& target,
+                                          bool refit) {
   RETURN_IF_ERROR(CheckInstallTarget(target));
   const size_t slash = target.rfind('/');
   const std::string repo = target.substr(0, slash), name = target.substr(slash + 1);
-  const std::string trial_dir = TrialDir(dir, selection.winner_trial);
+  const int index = refit ? RefitIndex(plan) : selection.winner_trial;
+  const std::string trial_dir = TrialDir(dir, index);
   ASSIGN_OR_RETURN(models::Model model, models::ReadModelFile(trial_dir + "/train/model.pb"));
   ASSIGN_OR_RETURN(std::string config_text, ReadFile(trial_dir + "/config.textproto"));
   glean::v1::TrainConfig base;
   RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), "base config", &base));
   model.name = name;
-  model.provenance.sweep = {plan.id(), selection.winner_trial, GridInWords(plan.config(), base),
-                            selection.criterion, selection.why};
+  model.provenance.sweep = {
+      plan.id(),           selection.winner_trial, GridInWords(plan.config(), base),
+      selection.criterion, selection.why,          refit};
   const std::string version_dir =
       absl::StrCat(repo, "/", name, "/", NextVersion(repo + "/" + name));
   RETURN_IF_ERROR(MakeDirectories(version_dir));
-  // The config's train_data names the sweep's own training split, relative to the trial.
+  // The config's train_data names the sweep's own data, relative to the trial's directory.
+  const int sequences =
+      refit ? plan.sequences() : plan.sequences() - plan.validation_sequences_size();
   RETURN_IF_ERROR(WriteFileAtomically(
       version_dir + "/config.textproto",
-      absl::StrCat("# Installed by glean sweep: sweep ", plan.id(), ", trial ",
-                   selection.winner_trial, ". train_data is the sweep's training split (",
-                   plan.sequences() - plan.validation_sequences_size(), " of the ",
-                   plan.sequences(), " sequences), relative to the trial's directory.\n",
-                   config_text)));
+      absl::StrCat("# Installed by glean sweep: sweep ", plan.id(), ", trial ", index,
+                   refit ? absl::StrCat(" (the refit of trial ", selection.winner_trial, ")") : "",
+                   ". train_data is the sweep's ", refit ? "data" : "training split", " (",
+                   sequences, " of the ", plan.sequences(),
+                   " sequences), relative to the trial's directory.\n", config_text)));
   const std::string path = version_dir + "/model.pb";
   RETURN_IF_ERROR(models::WriteModelFile(path, model));
   return path;

@@ -16,8 +16,10 @@ absl::Status CheckInstallTarget(const std::string& target);
 
 // Writes REPO/NAME/<version>/model.pb (named NAME) and config.textproto, the version one past
 // the highest there; returns the model file's path. NAME may hold letters, digits, '_', '-'.
+// With `refit`, the model is the winner's refit (trials/<RefitIndex>) rather than its trial.
 absl::StatusOr<std::string> InstallWinner(const std::string& dir, const glean::v1::SweepPlan& plan,
-                                          const Selection& selection, const std::string& target);
+                                          const Selection& selection, const std::string& target,
+                                          bool refit = false);
 
 }  // namespace glean::sweep
 

@@ -26,8 +26,8 @@ absl::Status RunTrialsLocally(const std::string& dir, const std::vector<int>& tr
   const int jobs =
       std::min<int>(options.jobs > 0 ? options.jobs : cores, std::max<size_t>(1, trials.size()));
   const std::string threads = absl::StrCat(ThreadsPerTrial(cores, jobs));
-  std::fprintf(stderr, "running %zu trials, %d at a time with %s threads each\n", trials.size(),
-               jobs, threads.c_str());
+  std::fprintf(stderr, "running %zu trial%s, %d at a time with %s threads each\n", trials.size(),
+               trials.size() == 1 ? "" : "s", jobs, threads.c_str());
   std::map<pid_t, int> running;  // pid -> trial
   std::vector<std::string> failures;
   size_t next = 0;

@@ -173,8 +173,8 @@ absl::Status RunTrialsOnSlurm(const std::string& dir, const std::string& sweep_i
                   absl::FormatTime(absl::RFC3339_sec, absl::Now(), absl::UTCTimeZone()), "\t",
                   absl::StrJoin(argv, " "), "\n");
   RETURN_IF_ERROR(WriteFileAtomically(log_path, jobs));
-  std::fprintf(stderr, "submitted Slurm job %s: array %s (%zu tasks)\n", job.c_str(),
-               ArraySpec(trials).c_str(), trials.size());
+  std::fprintf(stderr, "submitted Slurm job %s: array %s (%zu task%s)\n", job.c_str(),
+               ArraySpec(trials).c_str(), trials.size(), trials.size() == 1 ? "" : "s");
 
   const absl::Time start = absl::Now();
   ProgressLine progress(0, static_cast<int64_t>(trials.size()), "trials");

@@ -122,22 +122,56 @@ absl::StatusOr<SweepConfig> ReadSweepConfig(const std::string& path, std::string
   return config;
 }
 
-// Trial i's training config: the base with the trial's meta-priors, w_I, seed and epochs, trained
-// on the sweep's training split.
-std::string TrialConfigText(const glean::v1::TrainConfig& base, const SweepConfig& config,
-                            const glean::v1::SweepTrial& trial) {
+// Trial i's training config: the base with the trial's meta-priors, w_I and seed, trained on the
+// sweep's training split for the sweep's epochs; or, for its refit, on every sequence for the
+// base config's epochs.
+glean::v1::TrainConfig TrialConfig(const glean::v1::TrainConfig& base, const SweepConfig& config,
+                                   const glean::v1::SweepTrial& trial, bool refit) {
   glean::v1::TrainConfig c = base;
-  c.set_name(absl::StrCat(base.name(), "_", config.name(), "_t", trial.index()));
+  c.set_name(
+      absl::StrCat(base.name(), "_", config.name(), refit ? "_refit_t" : "_t", trial.index()));
   for (int l = 0; l < trial.meta_prior_size(); ++l) {
     c.mutable_architecture()->mutable_layers(l)->set_meta_prior(trial.meta_prior(l));
   }
   c.mutable_architecture()->set_w_init(trial.w_init());
   c.set_seed(trial.seed());
-  if (config.epochs() > 0) c.set_epochs(config.epochs());
+  if (config.epochs() > 0 && !refit) c.set_epochs(config.epochs());
   if (c.checkpoint_interval() > c.epochs()) c.set_checkpoint_interval(c.epochs());
-  c.set_train_data("../../data/train.npy");
+  c.set_train_data(refit ? "../../data/all.npy" : "../../data/train.npy");
+  return c;
+}
+
+std::string TrialConfigText(const glean::v1::TrainConfig& base, const SweepConfig& config,
+                            const glean::v1::SweepTrial& trial) {
   return absl::StrCat("# Trial ", trial.index(), " of sweep ", config.name(),
-                      " (written by glean sweep).\n", TextOf(c));
+                      " (written by glean sweep).\n",
+                      TextOf(TrialConfig(base, config, trial, false)));
+}
+
+// The id covers what decides the results: the config, the base config and the data.
+std::string SweepId(const SweepConfig& config, const std::string& base_text,
+                    const std::string& data_digest, bool simulated) {
+  const std::string digest_input = absl::StrCat(TextOf(config), "\n", base_text, "\n", data_digest,
+                                                "\n", simulated ? "in glean-sim" : "offline");
+  unsigned char sha[SHA256_DIGEST_LENGTH];
+  ::SHA256(reinterpret_cast<const unsigned char*>(digest_input.data()), digest_input.size(), sha);
+  return absl::StrCat(
+      config.name(), "-",
+      absl::BytesToHexString(absl::string_view(reinterpret_cast<const char*>(sha), 6)));
+}
+
+models::NpyArray Stack(const std::vector<models::MatR<double>>& sequences,
+                       const std::vector<bool>& skip) {
+  models::NpyArray out;
+  int64_t kept = 0;
+  for (size_t i = 0; i < sequences.size(); ++i) {
+    if (skip[i]) continue;
+    const models::MatR<double>& e = sequences[i];
+    out.values.insert(out.values.end(), e.data(), e.data() + e.size());
+    ++kept;
+  }
+  out.shape = {kept, sequences[0].rows(), sequences[0].cols()};
+  return out;
 }
 
 absl::Status WriteLayout(const std::string& dir, const SweepPlan& plan,
@@ -147,20 +181,13 @@ absl::Status WriteLayout(const std::string& dir, const SweepPlan& plan,
   RETURN_IF_ERROR(WriteFileAtomically(dir + "/sweep.textproto", config_text));
   RETURN_IF_ERROR(WriteFileAtomically(dir + "/base_config.textproto", plan.base_config_text()));
   std::vector<bool> held(data.encoded.size(), false);
-  for (int i : plan.validation_sequences()) held[i] = true;
-  models::NpyArray train;
   std::vector<models::Trajectory> validation;
-  for (size_t i = 0; i < data.encoded.size(); ++i) {
-    if (held[i]) {
-      validation.push_back(data.raw[i]);
-      continue;
-    }
-    const models::MatR<double>& e = data.encoded[i];
-    train.values.insert(train.values.end(), e.data(), e.data() + e.size());
+  for (int i : plan.validation_sequences()) {
+    held[i] = true;
+    validation.push_back(data.raw[i]);
   }
-  const int64_t rows = data.encoded[0].rows(), cols = data.encoded[0].cols();
-  train.shape = {static_cast<int64_t>(data.encoded.size() - validation.size()), rows, cols};
-  RETURN_IF_ERROR(WriteFileAtomically(dir + "/data/train.npy", models::SerializeNpy(train)));
+  RETURN_IF_ERROR(WriteFileAtomically(dir + "/data/train.npy",
+                                      models::SerializeNpy(Stack(data.encoded, held))));
   RETURN_IF_ERROR(
       WriteFileAtomically(dir + "/data/validation.csv", models::SequencesToCsv(validation)));
   std::vector<int> held_out(plan.validation_sequences().begin(), plan.validation_sequences().end());
@@ -202,6 +229,44 @@ std::vector<int> ValidationIndices(int sequences, int count, uint64_t seed) {
 
 std::string TrialDir(const std::string& dir, int index) {
   return absl::StrCat(dir, "/trials/", index);
+}
+
+int RefitIndex(const SweepPlan& plan) { return plan.trials_size(); }
+
+absl::Status PrepareRefit(const std::string& dir, const SweepPlan& plan, int winner) {
+  if (winner < 0 || winner >= plan.trials_size() || plan.trials(winner).index() != winner) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--refit: sweep ", plan.id(), " has no trial ", winner));
+  }
+  glean::v1::TrainConfig base;
+  RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), dir + "/plan.textproto", &base));
+  ASSIGN_OR_RETURN(models::TrainConfig parsed,
+                   models::ParseTrainConfig(plan.base_config_text(), dir));
+  ASSIGN_OR_RETURN(models::Dataset data, models::LoadDataset(plan.train_data(), parsed.spec.codec,
+                                                             parsed.spec.timesteps));
+  if (SweepId(plan.config(), plan.base_config_text(), data.digest, !plan.sim_address().empty()) !=
+      plan.id()) {
+    return absl::FailedPreconditionError(absl::StrCat("--refit: ", plan.train_data(),
+                                                      " is not the data sweep ", plan.id(),
+                                                      " was made from (it changed since)"));
+  }
+  const std::string text =
+      absl::StrCat("# The refit of trial ", winner, " of sweep ", plan.id(),
+                   " on all its sequences (written by glean sweep --refit).\n",
+                   TextOf(TrialConfig(base, plan.config(), plan.trials(winner), true)));
+  const std::string refit_dir = TrialDir(dir, RefitIndex(plan));
+  const std::string config_path = refit_dir + "/config.textproto";
+  if (absl::StatusOr<std::string> existing = ReadFile(config_path);
+      existing.ok() && *existing != text) {
+    return absl::FailedPreconditionError(absl::StrCat(config_path, " is not the refit of trial ",
+                                                      winner, " (the winner changed); remove ",
+                                                      refit_dir, " to refit it"));
+  }
+  RETURN_IF_ERROR(WriteFileAtomically(
+      dir + "/data/all.npy",
+      models::SerializeNpy(Stack(data.encoded, std::vector<bool>(data.encoded.size(), false)))));
+  RETURN_IF_ERROR(MakeDirectories(refit_dir));
+  return WriteFileAtomically(config_path, text);
 }
 
 std::string TrialResultPath(const std::string& dir, int index) {
@@ -265,15 +330,7 @@ absl::StatusOr<SweepPlan> PrepareSweep(const SweepRequest& request) {
   }
   plan.set_criterion(criterion);
   plan.set_sim_address(request.sim_address);
-  // The id covers what decides the results: the config, the base config and the data.
-  const std::string digest_input =
-      absl::StrCat(TextOf(config), "\n", base_text, "\n", data.digest, "\n",
-                   request.sim_address.empty() ? "offline" : "in glean-sim");
-  unsigned char sha[SHA256_DIGEST_LENGTH];
-  ::SHA256(reinterpret_cast<const unsigned char*>(digest_input.data()), digest_input.size(), sha);
-  plan.set_id(absl::StrCat(
-      config.name(), "-",
-      absl::BytesToHexString(absl::string_view(reinterpret_cast<const char*>(sha), 6))));
+  plan.set_id(SweepId(config, base_text, data.digest, !request.sim_address.empty()));
 
   absl::StatusOr<SweepPlan> existing = ReadSweepPlan(request.out_dir);
   if (existing.ok()) {

@@ -8,6 +8,9 @@
 //                                    them when the training data has a <stem>_scenes.csv
 //   DIR/trials/<i>/config.textproto  trial i's training config; train/ its `glean train` output;
 //                                    result.textproto its validation figures; log.txt
+//   DIR/trials/<n>/                  with --refit, n the number of trials: the winner's setting
+//                                    trained again on DIR/data/all.npy (every sequence) for the
+//                                    base config's epochs; result.textproto its training figures
 #ifndef GLEAN_SWEEP_SWEEP_LAYOUT_H_
 #define GLEAN_SWEEP_SWEEP_LAYOUT_H_
 
@@ -36,6 +39,14 @@ absl::StatusOr<glean::v1::SweepPlan> PrepareSweep(const SweepRequest& request);
 absl::StatusOr<glean::v1::SweepPlan> ReadSweepPlan(const std::string& dir);
 
 std::string TrialDir(const std::string& dir, int index);
+
+// The refit's trial index: one past the last trial.
+int RefitIndex(const glean::v1::SweepPlan& plan);
+
+// Lays out the refit of trial `winner`: DIR/data/all.npy, once the plan's training data is checked
+// to be what the sweep id was made from, and trials/<RefitIndex>/config.textproto. A refit of
+// another trial there already is FAILED_PRECONDITION.
+absl::Status PrepareRefit(const std::string& dir, const glean::v1::SweepPlan& plan, int winner);
 std::string TrialResultPath(const std::string& dir, int index);
 
 // Letters, digits, '_' and '-' only, and not empty: a sweep's or an installed model's name.

@@ -65,6 +65,21 @@ std::string PlaceMark(const glean::v1::MarkedMetaPrior& mark, const Selection& s
   return "no setting to compare with";
 }
 
+// Refit figures are training ones only: the refit trains on the validation sequences too.
+std::string RefitMarkdown(const SweepPlan& plan, const Selection& sel, const SweepTrialResult& r,
+                          int64_t epochs) {
+  const glean::v1::SweepTrial& t = plan.trials(sel.winner_trial);
+  return absl::StrCat(
+      "## Refit\n\nTrial ", r.index(), " is the winner's setting (trial ", sel.winner_trial, ": w ",
+      Ws(t.meta_prior()), ", w_I ", absl::StrFormat("%g", t.w_init()), ", seed ", t.seed(),
+      ") trained again on all ", plan.sequences(), " sequences, the validation ones included, for ",
+      epochs, " epochs (the base config's): REC/T ",
+      absl::StrFormat("%.4f, %.1f s", r.final_reconstruction(), r.train_wall_s()),
+      ". It has no validation figures, having trained on those sequences; `--install` installs it "
+      "in place of trial ",
+      sel.winner_trial, ".\n\n");
+}
+
 std::string Markdown(const SweepPlan& plan, const std::vector<SweepTrialResult>& results,
                      const Selection& sel) {
   glean::v1::TrainConfig base;
@@ -256,7 +271,7 @@ std::string SweepCsv(const SweepPlan& plan, const std::vector<SweepTrialResult>&
 
 absl::Status WriteSweepReport(const std::string& dir, const SweepPlan& plan,
                               const std::vector<SweepTrialResult>& results,
-                              const Selection& selection) {
+                              const Selection& selection, const SweepTrialResult* refit) {
   glean::v1::SweepReport report;
   report.set_id(plan.id());
   report.set_name(plan.name());
@@ -272,12 +287,20 @@ absl::Status WriteSweepReport(const std::string& dir, const SweepPlan& plan,
   report.set_winner_setting(selection.winner_setting);
   report.set_winner_trial(selection.winner_trial);
   report.set_why(selection.why);
+  std::string md = Markdown(plan, sorted, selection);
+  if (refit != nullptr) {
+    glean::v1::TrainConfig base;
+    RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), "base config", &base));
+    *report.mutable_refit() = *refit;
+    report.set_refit_epochs(base.epochs());
+    md = absl::StrCat(md, "\n", RefitMarkdown(plan, selection, *refit, base.epochs()));
+  }
   ASSIGN_OR_RETURN(std::string json, experiments::ReportJson(report));
   RETURN_IF_ERROR(WriteFileAtomically(dir + "/report.json", json));
   RETURN_IF_ERROR(
       WriteFileAtomically(dir + "/report.csv", SweepCsv(plan, sorted, selection.winner_trial)));
   RETURN_IF_ERROR(WriteFileAtomically(dir + "/validation.svg", Svg(plan, sorted, selection)));
-  return WriteFileAtomically(dir + "/report.md", Markdown(plan, sorted, selection));
+  return WriteFileAtomically(dir + "/report.md", md);
 }
 
 }  // namespace glean::sweep

@@ -13,9 +13,11 @@
 
 namespace glean::sweep {
 
+// `refit`, when given, is the winner's refit (its training figures), reported in its own section.
 absl::Status WriteSweepReport(const std::string& dir, const glean::v1::SweepPlan& plan,
                               const std::vector<glean::v1::SweepTrialResult>& results,
-                              const Selection& selection);
+                              const Selection& selection,
+                              const glean::v1::SweepTrialResult* refit = nullptr);
 
 // report.csv's text: a header and one line per trial in index order, every figure printed with
 // 17 significant digits.

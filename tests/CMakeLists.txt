@@ -1,6 +1,6 @@
 # Integration tests: they run the real binaries from build/bin.
 glean_test(cli_test SOURCES cli_test.cc LIBS glean::model_io glean::base DEPENDS glean)
-glean_test(sweep_cli_test SOURCES sweep_cli_test.cc LIBS glean::model_io glean::base absl::strings
+glean_test(sweep_cli_test SOURCES sweep_cli_test.cc LIBS glean::model_io glean::base glean::proto absl::strings
            DEPENDS glean glean-sim)
 
 # GLean planning with the shipped 2D models.
@@ -86,7 +86,7 @@ add_test(NAME doc_links COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_links.s
 add_test(NAME slurm_cluster COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.sh)
 set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 300 LABELS slurm RESOURCE_LOCK slurm_cluster)
 # `glean sweep --backend slurm` on such a cluster, against the local backend's report.
-glean_test(sweep_slurm_test SOURCES sweep_slurm_test.cc LIBS glean::base absl::strings
+glean_test(sweep_slurm_test SOURCES sweep_slurm_test.cc LIBS glean::model_io glean::base absl::strings
            DEPENDS glean LABELS slurm RESOURCE_LOCK slurm_cluster)
 
 # glean-sim serve on loopback, through the client library.

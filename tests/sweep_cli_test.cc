@@ -14,9 +14,11 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "base/atomic_file.h"
+#include "glean/v1/model.pb.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "models/io/model_file.h"
+#include "models/io/text_proto.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
 #include "tests/testing/sanitized.h"
@@ -93,6 +95,78 @@ TEST(SweepCliTest, RunsEveryTrialReportsAndInstallsTheWinnerWithItsProvenance) {
   EXPECT_THAT(resumed.output, HasSubstr("4 scored, 0 to run"));
   EXPECT_TRUE(Exists(repo + "/chosen/2/model.pb"));
   EXPECT_EQ(ReadFile(dir + "/out/report.csv").value(), csv);
+}
+
+TEST(SweepCliTest, RefitTrainsTheWinnersSettingOnAllTheDataAndInstallsThat) {
+  const std::string dir = TempDir();
+  const std::string config = testing::WriteTinySweep(dir);
+  const std::string out = dir + "/out", repo = dir + "/repo";
+  auto first = Sweep(dir, {"--config", config, "--out", out});
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  // The refit is laid out by the sweep only, once it knows the winner.
+  auto early = testing::RunBinary("glean", {"sweep-trial", "--out", out, "--trial", "4"},
+                                  dir + "/early.log");
+  EXPECT_EQ(early.exit_code, 1);
+  EXPECT_THAT(early.output, HasSubstr("its refit is laid out by glean sweep --refit"));
+
+  auto run = Sweep(dir, {"--config", config, "--out", out, "--resume", "--refit", "--install",
+                         repo + "/chosen"});
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("4 scored, 0 to run"));
+  const std::string csv = ReadFile(out + "/report.csv").value();
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5) << csv;  // the trials only
+  ASSERT_EQ(Winners(csv).size(), 1u) << csv;
+  const std::string winner = Winners(csv)[0].substr(0, Winners(csv)[0].find(','));
+  EXPECT_THAT(run.output, HasSubstr("refit of trial " + winner + " on all 60 sequences (trial 4)"));
+
+  // Trial 4 is the winner's setting with the base config's epochs on every sequence.
+  const std::string refit_config = ReadFile(out + "/trials/4/config.textproto").value();
+  EXPECT_THAT(refit_config, HasSubstr("The refit of trial " + winner));
+  EXPECT_THAT(refit_config, HasSubstr("epochs: 1000\n"));
+  EXPECT_THAT(refit_config, HasSubstr("train_data: \"../../data/all.npy\""));
+  glean::v1::TrainConfig refit_proto, winner_proto;
+  ASSERT_TRUE(models::ParseTextProto(refit_config, "refit", &refit_proto).ok());
+  ASSERT_TRUE(models::ParseTextProto(
+                  ReadFile(absl::StrCat(out, "/trials/", winner, "/config.textproto")).value(),
+                  "winner", &winner_proto)
+                  .ok());
+  EXPECT_EQ(refit_proto.seed(), winner_proto.seed());
+  for (int l = 0; l < 2; ++l) {
+    EXPECT_EQ(refit_proto.architecture().layers(l).meta_prior(),
+              winner_proto.architecture().layers(l).meta_prior());
+  }
+  auto trial = models::ReadModelFile(absl::StrCat(out, "/trials/", winner, "/train/model.pb"));
+  auto model = models::ReadModelFile(repo + "/chosen/1/model.pb");
+  ASSERT_TRUE(trial.ok() && model.ok()) << trial.status() << model.status();
+  EXPECT_EQ(trial->sequences, 54);
+  EXPECT_EQ(model->sequences, 60);
+  EXPECT_EQ(model->provenance.epochs, 1000);
+  EXPECT_EQ(model->provenance.seed, trial->provenance.seed);
+  EXPECT_TRUE(model->provenance.sweep.refit);
+  EXPECT_EQ(absl::StrCat(model->provenance.sweep.trial), winner);
+  EXPECT_NE(model->weights, trial->weights);
+  EXPECT_THAT(ReadFile(repo + "/chosen/1/config.textproto").value(),
+              HasSubstr("(the refit of trial " + winner + ")"));
+
+  const std::string md = ReadFile(out + "/report.md").value();
+  EXPECT_THAT(md, HasSubstr("## Refit\n\nTrial 4 is the winner's setting (trial " + winner));
+  EXPECT_THAT(md, HasSubstr("all 60 sequences, the validation ones included, for 1000 epochs"));
+  EXPECT_THAT(ReadFile(out + "/report.json").value(), HasSubstr("\"refit_epochs\": \"1000\""));
+
+  // Done once: a resumed sweep neither trains it again nor changes it.
+  auto resumed = Sweep(dir, {"--config", config, "--out", out, "--resume", "--refit", "--install",
+                             repo + "/chosen"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_THAT(resumed.output, Not(HasSubstr("refit of trial")));
+  auto again = models::ReadModelFile(repo + "/chosen/2/model.pb");
+  ASSERT_TRUE(again.ok()) << again.status();
+  EXPECT_EQ(again->weights, model->weights);
+
+  // A refit laid out for another winner is not silently replaced.
+  ASSERT_TRUE(WriteFileAtomically(out + "/trials/4/config.textproto", "# another\n").ok());
+  auto other = Sweep(dir, {"--config", config, "--out", out, "--resume", "--refit"});
+  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_THAT(other.output, HasSubstr("is not the refit of trial " + winner));
 }
 
 TEST(SweepCliTest, TheResultsDoNotDependOnHowManyTrialsRunAtATime) {

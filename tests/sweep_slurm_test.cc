@@ -17,6 +17,7 @@
 #include "base/atomic_file.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "models/io/model_file.h"
 #include "tests/testing/glean_process.h"
 #include "tests/testing/tiny_sweep.h"
 
@@ -110,8 +111,23 @@ TEST_F(SweepSlurmTest, AnArrayJobGivesTheLocalReportAndResubmitsOnlyFailedTasks)
   ASSERT_TRUE(WriteFileAtomically(trial1 + "/config.textproto", good).ok());
   auto fixed = Sweep(OnSlurm({"--config", config, "--out", out, "--resume"}));
   ASSERT_EQ(fixed.exit_code, 0) << fixed.output;
-  EXPECT_THAT(fixed.output, HasSubstr("array 1 (1 tasks)"));
+  EXPECT_THAT(fixed.output, HasSubstr("array 1 (1 task)"));
   EXPECT_EQ(ReadFile(out + "/report.csv").value(), local_csv);
+
+  // The refit is one more task, and the network it trains is the local backend's.
+  auto refit_slurm = Sweep(OnSlurm(
+      {"--config", config, "--out", out, "--resume", "--refit", "--install", dir_ + "/repo/s"}));
+  ASSERT_EQ(refit_slurm.exit_code, 0) << refit_slurm.output;
+  EXPECT_THAT(refit_slurm.output, HasSubstr("array 4 (1 task)"));
+  auto refit_local = Sweep({"--config", config, "--out", dir_ + "/local", "--resume", "--refit",
+                            "--install", dir_ + "/repo/l"});
+  ASSERT_EQ(refit_local.exit_code, 0) << refit_local.output;
+  auto on_slurm = models::ReadModelFile(dir_ + "/repo/s/1/model.pb");
+  auto on_local = models::ReadModelFile(dir_ + "/repo/l/1/model.pb");
+  ASSERT_TRUE(on_slurm.ok() && on_local.ok()) << on_slurm.status() << on_local.status();
+  EXPECT_TRUE(on_slurm->provenance.sweep.refit);
+  EXPECT_EQ(on_slurm->sequences, 60);
+  EXPECT_EQ(on_slurm->weights, on_local->weights);
 }
 
 TEST_F(SweepSlurmTest, ASecondSubmissionWaitsForTheFirstAndAStopCancelsTheJob) {

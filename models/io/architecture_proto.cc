@@ -76,6 +76,7 @@ void ProvenanceToProto(const Model& m, glean::v1::TrainingProvenance* pv) {
     s->set_grid(sweep.grid);
     s->set_criterion(sweep.criterion);
     s->set_why(sweep.why);
+    s->set_refit(sweep.refit);
   }
 }
 

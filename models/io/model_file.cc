@@ -152,8 +152,8 @@ absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
   m.provenance.wall_time_s = pv.wall_time_s();
   m.provenance.glean_version = pv.glean_version();
   if (pv.has_sweep()) {
-    m.provenance.sweep = {pv.sweep().sweep_id(), pv.sweep().trial(), pv.sweep().grid(),
-                          pv.sweep().criterion(), pv.sweep().why()};
+    m.provenance.sweep = {pv.sweep().sweep_id(),  pv.sweep().trial(), pv.sweep().grid(),
+                          pv.sweep().criterion(), pv.sweep().why(),   pv.sweep().refit()};
   }
   m.plan_defaults = PlanDefaultsFromProto(p.plan_defaults());
   if (absl::Status s = CheckPlanDefaults(m.plan_defaults); !s.ok()) return Corrupt(s.message());
