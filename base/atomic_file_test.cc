@@ -7,14 +7,12 @@
 #include <string>
 
 #include "gtest/gtest.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean {
 namespace {
 
-std::string TempDir() {
-  std::string templ = std::string(::testing::TempDir()) + "/atomic_file_XXXXXX";
-  return ::mkdtemp(templ.data());
-}
+using ::glean::testing::MakeTempDir;
 
 int CountEntries(const std::string& dir) {
   DIR* d = ::opendir(dir.c_str());
@@ -26,7 +24,7 @@ int CountEntries(const std::string& dir) {
 }
 
 TEST(AtomicFileTest, WritesAndReplaces) {
-  const std::string dir = TempDir(), path = dir + "/f.bin";
+  const std::string dir = MakeTempDir("atomic_file_"), path = dir + "/f.bin";
   ASSERT_TRUE(WriteFileAtomically(path, "first").ok());
   ASSERT_TRUE(WriteFileAtomically(path, std::string("sec\0ond", 7)).ok());
   auto read = ReadFile(path);
@@ -36,7 +34,7 @@ TEST(AtomicFileTest, WritesAndReplaces) {
 }
 
 TEST(AtomicFileTest, ReadRefusesAFileOverItsLimitNamingTheSizes) {
-  const std::string dir = TempDir(), path = dir + "/f.bin";
+  const std::string dir = MakeTempDir("atomic_file_"), path = dir + "/f.bin";
   ASSERT_TRUE(WriteFileAtomically(path, "first").ok());
   auto read = ReadFile(path, 4);
   EXPECT_EQ(read.status().code(), absl::StatusCode::kFailedPrecondition) << read.status();
@@ -46,7 +44,7 @@ TEST(AtomicFileTest, ReadRefusesAFileOverItsLimitNamingTheSizes) {
 }
 
 TEST(AtomicFileTest, RemovesOnlyItsOwnStaleTemporaries) {
-  const std::string dir = TempDir(), path = dir + "/checkpoint.pb";
+  const std::string dir = MakeTempDir("atomic_file_"), path = dir + "/checkpoint.pb";
   for (const char* name : {"checkpoint.pb.tmp.a1B2c3", "checkpoint.pb.tmp.ZZZZZZ", "checkpoint.pb",
                            "checkpoint.pb.tmp.short", "checkpoint.pb.tmp.a1B2c3d",
                            "model.pb.tmp.a1B2c3", "checkpoint.pb.tmp.a-b_c."}) {
@@ -75,14 +73,14 @@ TEST(AtomicFileTest, UnwritableDirectoryFailsAndKeepsNothing) {
 }
 
 TEST(AtomicFileTest, FailedRenameLeavesNoTemporaryFile) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("atomic_file_");
   ASSERT_TRUE(MakeDirectories(dir + "/target").ok());
   EXPECT_FALSE(WriteFileAtomically(dir + "/target", "data").ok()) << "cannot replace a directory";
   EXPECT_EQ(CountEntries(dir), 1);
 }
 
 TEST(AtomicFileTest, MakeDirectoriesCreatesParents) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("atomic_file_");
   ASSERT_TRUE(MakeDirectories(dir + "/a/b/c").ok());
   EXPECT_TRUE(MakeDirectories(dir + "/a/b/c").ok()) << "existing directories are fine";
   ASSERT_TRUE(WriteFileAtomically(dir + "/file", "x").ok());

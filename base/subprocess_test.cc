@@ -4,16 +4,17 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <thread>
 
 #include "base/atomic_file.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean {
 namespace {
 
+using ::glean::testing::MakeTempDir;
 using ::testing::HasSubstr;
 
 TEST(RunCommandTest, CapturesBothStreamsAndTheExitCode) {
@@ -43,9 +44,8 @@ TEST(RunCommandTest, ASignalGivesOneTwentyEightPlusItsNumber) {
 }
 
 TEST(StartProcessTest, AppendsToTheLogAndReportsTheEnd) {
-  char tmpl[] = "/tmp/subprocess_test.XXXXXX";
-  ASSERT_NE(::mkdtemp(tmpl), nullptr);
-  const std::string log = std::string(tmpl) + "/log.txt";
+  const std::string dir = MakeTempDir("subprocess_test.");
+  const std::string log = dir + "/log.txt";
   ASSERT_TRUE(WriteFileAtomically(log, "before\n").ok());
   auto pid = StartProcess({"/bin/sh", "-c", "echo one; echo two >&2; exit 4"}, log);
   ASSERT_TRUE(pid.ok()) << pid.status();
@@ -61,8 +61,7 @@ TEST(StartProcessTest, AppendsToTheLogAndReportsTheEnd) {
   EXPECT_EQ(code, 4);
   EXPECT_EQ(ReadFile(log).value(), "before\none\ntwo\n");
   EXPECT_EQ(TailOfFile(log, 2), "one\ntwo");
-  EXPECT_EQ(TailOfFile(std::string(tmpl) + "/none", 2), "");
-  (void)std::system((std::string("rm -rf ") + tmpl).c_str());
+  EXPECT_EQ(TailOfFile(dir + "/none", 2), "");
 }
 
 }  // namespace

@@ -23,6 +23,7 @@
 #include "models/npy.h"
 #include "models/reference_specs.h"
 #include "tests/testing/status_testing.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean::models {
 namespace {
@@ -35,6 +36,7 @@ constexpr int kTimesteps = 30;
 Codec Codec2d() { return Branching2dSpec(0.01, 0.005, 0.01).codec; }
 
 using ::glean::testing::HasError;
+using ::glean::testing::MakeTempDir;
 
 // `steps` raw steps of a 2-D path from (0, 0) toward (1, 1).
 Trajectory RawPath(int steps) {
@@ -310,7 +312,7 @@ TEST(LoadDatasetTest, AMissingFileIsNotFound) {
 
 }  // namespace
 TEST(DatasetLimitsTest, RefusesAFileOverTheSizeLimitBeforeReadingIt) {
-  const std::string path = ::testing::TempDir() + "/huge_dataset.npy";
+  const std::string path = MakeTempDir("dataset_test_") + "/huge_dataset.npy";
   const int fd = ::open(path.c_str(), O_CREAT | O_TRUNC | O_WRONLY, 0644);
   ASSERT_GE(fd, 0);
   ASSERT_EQ(::ftruncate(fd, kMaxDatasetBytes + 1), 0);  // sparse: no disk used

@@ -9,6 +9,7 @@
 #include "gtest/gtest.h"
 #include "rpc/grpc_server.h"
 #include "rpc/rpc_testing.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean::rpc {
 namespace {
@@ -19,8 +20,10 @@ constexpr char kAlice[] = "alice-token-0123456789";
 constexpr char kBob[] = "bob-token-0123456789ab";
 constexpr char kRoot[] = "root-token-0123456789ab";
 
+// `name` in this test process's own directory.
 std::string TempPath(const std::string& name) {
-  return absl::StrCat(::testing::TempDir(), "/auth_test_", name);
+  static const std::string dir = ::glean::testing::MakeTempDir("auth_test_");
+  return absl::StrCat(dir, "/", name);
 }
 
 std::string WriteTokens(const std::string& name, const std::string& text) {

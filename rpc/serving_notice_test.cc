@@ -1,30 +1,21 @@
 #include "rpc/serving_notice.h"
 
-#include <unistd.h>
-
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 
 #include "base/atomic_file.h"
 #include "gtest/gtest.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean::rpc {
 namespace {
 
-std::string TempPath(const std::string& name) {
-  const char* dir = std::getenv("TEST_TMPDIR");
-  return std::string(dir != nullptr ? dir : "/tmp") + "/" + name;
-}
-
 TEST(ServingNoticeTest, ThePortFileHoldsBothPorts) {
-  const std::string path = TempPath("rpc_test_ports_" + std::to_string(getpid()));
+  const std::string path = ::glean::testing::MakeTempDir("serving_notice_test_") + "/ports";
   ServingNotice notice{"glean-test", "0.1.0", "127.0.0.1", 50123, "127.0.0.1:0", 9123, path};
   ASSERT_TRUE(AnnounceServing(notice).ok());
   absl::StatusOr<std::string> contents = ReadFile(path);
   ASSERT_TRUE(contents.ok()) << contents.status();
   EXPECT_EQ(*contents, "grpc_port=50123\nmetrics_port=9123\n");
-  std::remove(path.c_str());
 }
 
 TEST(ServingNoticeTest, APortFileItCannotWriteIsNamed) {

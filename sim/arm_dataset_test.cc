@@ -1,7 +1,5 @@
 #include "sim/arm_dataset.h"
 
-#include <filesystem>
-
 #include "base/atomic_file.h"
 #include "gtest/gtest.h"
 #include "models/dataset.h"
@@ -10,17 +8,13 @@
 #include "sim/render_command.h"
 #include "sim/replay_command.h"
 #include "tests/testing/status_testing.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean::sim {
 namespace {
 
 using ::glean::testing::HasError;
-
-std::string TempDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/" + name;
-  std::filesystem::remove_all(dir);
-  return dir;
-}
+using ::glean::testing::MakeTempDir;
 
 TEST(ArmDatasetTest, GeneratedSplitsAreBalancedReproducibleAndRoundTrip) {
   const ArmModel arm;
@@ -33,7 +27,7 @@ TEST(ArmDatasetTest, GeneratedSplitsAreBalancedReproducibleAndRoundTrip) {
     EXPECT_EQ((*a)[i].scene.task.block, TaskByIndex(i).block);
     EXPECT_EQ((*a)[i].scene.task.disc, TaskByIndex(i).disc);
   }
-  const std::string dir = TempDir("arm_dataset");
+  const std::string dir = MakeTempDir("arm_dataset_");
   ASSERT_TRUE(WriteArmDataset(dir, "test", *a).ok());
   absl::StatusOr<std::vector<ArmSequence>> b = ReadArmDataset(dir, "test");
   ASSERT_TRUE(b.ok()) << b.status();
@@ -66,7 +60,7 @@ TEST(ArmDatasetTest, GeneratedSplitsAreBalancedReproducibleAndRoundTrip) {
 }
 
 TEST(ArmDatasetTest, GenerateReplayAndRenderCommands) {
-  const std::string dir = TempDir("arm_commands");
+  const std::string dir = MakeTempDir("arm_commands_");
   GenerateCommand g;
   g.train = 4;
   g.test = 0;

@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <cstdlib>
 #include <set>
 
 #include "absl/strings/str_cat.h"
@@ -13,18 +12,18 @@
 #include "models/dataset.h"
 #include "models/io/model_file.h"
 #include "models/io/train_config.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean::sweep {
 namespace {
 
+using ::glean::testing::MakeTempDir;
 using ::testing::HasSubstr;
 
 class SweepLayoutTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    char tmpl[] = "/tmp/sweep_layout_test.XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
+    dir_ = MakeTempDir("sweep_layout_test.");
     const std::string base =
         absl::StrCat(GLEAN_SOURCE_DIR, "/models/configs/branching_intermediate.textproto");
     ASSERT_TRUE(WriteFileAtomically(dir_ + "/sweep.textproto",
@@ -34,8 +33,6 @@ class SweepLayoutTest : public ::testing::Test {
                                                  "validation { sequences: 12 seed: 5 }\n"))
                     .ok());
   }
-  void TearDown() override { (void)std::system(absl::StrCat("rm -rf ", dir_).c_str()); }
-
   SweepRequest Request() const { return {dir_ + "/sweep.textproto", dir_ + "/out", "", false}; }
 
   std::string dir_;
@@ -129,9 +126,7 @@ TEST_F(SweepLayoutTest, RefusesAConfigThatCannotBeSweptNamingTheField) {
 }
 
 TEST(ShippedSweepTest, TheShippedWinnerRecordsTheSweepItsConfigMakes) {
-  char tmpl[] = "/tmp/sweep_shipped_test.XXXXXX";
-  ASSERT_NE(::mkdtemp(tmpl), nullptr);
-  const std::string dir = tmpl;
+  const std::string dir = MakeTempDir("sweep_shipped_test.");
   auto plan = PrepareSweep(
       {GLEAN_SOURCE_DIR "/models/configs/sweeps/branching_meta_prior.textproto", dir, "", false});
   ASSERT_TRUE(plan.ok()) << plan.status();
@@ -145,7 +140,6 @@ TEST(ShippedSweepTest, TheShippedWinnerRecordsTheSweepItsConfigMakes) {
   EXPECT_EQ(model->spec.layers[1].w, trial.meta_prior(1));
   EXPECT_EQ(model->provenance.seed, trial.seed());
   EXPECT_EQ(model->sequences, 48);
-  (void)std::system(absl::StrCat("rm -rf ", dir).c_str());
 }
 
 }  // namespace

@@ -3,6 +3,9 @@ glean_test(cli_test SOURCES cli_test.cc LIBS glean::model_io glean::base DEPENDS
 glean_test(sweep_cli_test SOURCES sweep_cli_test.cc LIBS glean::model_io glean::base absl::strings
            DEPENDS glean glean-sim)
 
+# tests/testing/temp_dir.h: the directories tests make go when the process that made them exits.
+glean_test(temp_dir_test SOURCES temp_dir_test.cc LIBS glean::base)
+
 # GLean planning with the shipped 2D models.
 glean_test(planner_test SOURCES planner_test.cc LIBS glean::model_io)
 glean_test(look_ahead_test SOURCES look_ahead_test.cc LIBS glean::model_io)

@@ -18,11 +18,13 @@
 #include "gtest/gtest.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean {
 namespace {
 
 using ::glean::testing::DaemonProcess;
+using ::glean::testing::MakeTempDir;
 using ::glean::testing::RunGlean;
 
 // results.json as the message it prints; a file that is not that message's JSON fails the test.
@@ -32,11 +34,6 @@ v1::ArmResults ReadResults(const std::string& path) {
       google::protobuf::util::JsonStringToMessage(ReadFile(path).value_or(""), &results);
   EXPECT_TRUE(status.ok()) << path << ": " << status.ToString();
   return results;
-}
-
-std::string TempDir() {
-  std::string templ = std::string(::testing::TempDir()) + "/arm_experiment_test_XXXXXX";
-  return ::mkdtemp(templ.data());
 }
 
 // <dir>/repo serving the shipped arm_intermediate as version 1, and the daemons' work dirs;
@@ -71,7 +68,7 @@ struct Daemons {
 // One scenario end to end (over 80 lines): both daemons, a short experiment, every file it
 // writes, then a resume that must find nothing left to do.
 TEST(ArmExperimentTest, ShortRunWritesTheReportAndResumes) {
-  const Daemons daemons(TempDir());
+  const Daemons daemons(MakeTempDir("arm_experiment_test_"));
   ASSERT_TRUE(daemons.ok()) << daemons.log();
   const std::string& dir = daemons.dir;
   const DaemonProcess &server = daemons.server, &sim = daemons.sim;
@@ -184,7 +181,7 @@ std::map<std::string, experiments::ArmRun> RunsByMode(const std::string& path) {
 // both perturbed, the closed one stepped over every frame; the tables, results.json and the plot
 // say so, --resume finds nothing left, and runs made with other loop settings are not mixed in.
 TEST(ArmExperimentTest, ClosedLoopRunsBesideOpenLoopWithAMovedBlock) {
-  const Daemons daemons(TempDir());
+  const Daemons daemons(MakeTempDir("arm_experiment_test_"));
   ASSERT_TRUE(daemons.ok()) << daemons.log();
   const std::string& dir = daemons.dir;
   const DaemonProcess &server = daemons.server, &sim = daemons.sim;

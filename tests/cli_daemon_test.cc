@@ -15,22 +15,19 @@
 #include "gtest/gtest.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean {
 namespace {
 
 using ::glean::testing::DaemonProcess;
 using ::glean::testing::Finished;
+using ::glean::testing::MakeTempDir;
 
 const std::string kIntermediate =
     GLEAN_SOURCE_DIR "/model_repository/branching_intermediate/1/model.pb";
 const std::string kTest0 =
     GLEAN_SOURCE_DIR "/data/branching_path/test/path_2g_test_0_softmax10.csv";
-
-std::string TempDir() {
-  std::string templ = std::string(::testing::TempDir()) + "/cli_daemon_XXXXXX";
-  return ::mkdtemp(templ.data());
-}
 
 // `glean args...`, its output in a log file of its own in `dir`.
 Finished Glean(const std::string& dir, const std::vector<std::string>& args) {
@@ -80,7 +77,7 @@ int UnusedPort() {
 class CliDaemonTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::string(TempDir());
+    dir_ = new std::string(MakeTempDir("cli_daemon_"));
     ASSERT_TRUE(MakeRepository(*dir_ + "/repo"));
     ASSERT_TRUE(MakeDirectories(*dir_ + "/server").ok());
     server_ = new DaemonProcess(GLEAN_BIN_DIR "/glean-server",
@@ -115,7 +112,7 @@ TEST_F(CliDaemonTest, HealthOfAServingServer) {
 }
 
 TEST_F(CliDaemonTest, HealthOfAServingSim) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("cli_daemon_");
   DaemonProcess sim(GLEAN_BIN_DIR "/glean-sim", {"serve"}, dir);
   ASSERT_TRUE(sim.ok()) << sim.log();
   const Finished run = Glean(dir, {"health", sim.address(), "--timeout", "5s"});
@@ -179,7 +176,7 @@ TEST_F(CliDaemonTest, LocalAndServedPlansRefuseBadOptionsInTheSameWords) {
 class CliTlsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = TempDir();
+    dir_ = MakeTempDir("cli_daemon_");
     const Finished certs = ::glean::testing::RunToEnd(
         {"/bin/bash", GLEAN_SOURCE_DIR "/scripts/make_test_certs.sh", dir_ + "/certs"},
         dir_ + "/certs.log");

@@ -1,14 +1,13 @@
 // The command lines of the project's binaries as a user types them: --help lists each binary's
 // (and each glean subcommand's) own flags, --version names the version and the revision, and a
 // flag a subcommand does not declare is refused with exit code 2, named.
-#include <stdlib.h>
-
 #include <string>
 #include <vector>
 
 #include "absl/strings/match.h"
 #include "gtest/gtest.h"
 #include "tests/testing/glean_process.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean {
 namespace {
@@ -18,10 +17,7 @@ using ::glean::testing::Finished;
 // `binary args...`, its output in a log file of its own, in a directory of this process's (ctest
 // runs the tests of this file in parallel processes).
 Finished RunCommand(const std::string& binary, const std::vector<std::string>& args) {
-  static const std::string dir = [] {
-    std::string templ = std::string(::testing::TempDir()) + "/cli_flags_XXXXXX";
-    return std::string(::mkdtemp(templ.data()));
-  }();
+  static const std::string dir = ::glean::testing::MakeTempDir("cli_flags_");
   static int n = 0;
   return ::glean::testing::RunBinary(binary, args, dir + "/" + std::to_string(n++) + ".log");
 }

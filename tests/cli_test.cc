@@ -18,16 +18,14 @@
 #include "models/io/model_file.h"
 #include "tests/testing/branching_config.h"
 #include "tests/testing/sanitized.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean {
 namespace {
 
-const std::string kGlean = GLEAN_BIN_DIR "/glean";
+using ::glean::testing::MakeTempDir;
 
-std::string TempDir() {
-  std::string templ = std::string(::testing::TempDir()) + "/train_cli_XXXXXX";
-  return ::mkdtemp(templ.data());
-}
+const std::string kGlean = GLEAN_BIN_DIR "/glean";
 
 std::string WriteConfig(const std::string& dir, int epochs) {
   const std::string path = dir + "/tiny.textproto";
@@ -91,7 +89,7 @@ void ExpectResumeEndsAsTheWholeRun(const std::string& config, const std::string&
 }
 
 TEST(TrainCliTest, StoppedAndResumedEndsBitIdentical) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("train_cli_");
   // Long enough that SIGTERM, sent at the first checkpoint (epoch 200), lands mid-run.
   const int epochs = ::glean::testing::kSanitized ? 1200 : 6000;
   const std::string config = WriteConfig(dir, epochs);
@@ -150,7 +148,7 @@ std::string WriteWideConfig(const std::string& dir, int epochs) {
 // SIGTERM just after epoch 1's checkpoint lands inside epoch 2: the run stops there without
 // finishing it, keeps epoch 1's checkpoint as it is, and a resume repeats epoch 2 exactly.
 TEST(TrainCliTest, StoppedInsideAnEpochKeepsTheLastWholeOne) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("train_cli_");
   const std::string config = WriteWideConfig(dir, 2);
   ASSERT_EQ(
       RunToExit({kGlean, "train", "--config", config, "--out", dir + "/whole", "--threads", "2"}),
@@ -185,7 +183,7 @@ TEST(TrainCliTest, StoppedInsideAnEpochKeepsTheLastWholeOne) {
 
 // A checkpoint cut short or with one byte changed is refused, named, and left as it is.
 TEST(TrainCliTest, ResumeRefusesADamagedCheckpointAndLeavesIt) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("train_cli_");
   const std::string config = WriteConfig(dir, 200);
   const std::string checkpoint = dir + "/run/checkpoint.pb";
   ASSERT_EQ(RunToExit({kGlean, "train", "--config", config, "--out", dir + "/run",
@@ -212,7 +210,7 @@ TEST(TrainCliTest, ResumeRefusesADamagedCheckpointAndLeavesIt) {
 }
 
 TEST(TrainCliTest, ResumeRefusesAChangedConfig) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("train_cli_");
   ASSERT_EQ(RunToExit({kGlean, "train", "--config", WriteConfig(dir, 200), "--out", dir + "/run"}),
             0);
   EXPECT_EQ(RunToExit({kGlean, "train", "--config", WriteConfig(dir, 400), "--out", dir + "/run",
@@ -221,7 +219,7 @@ TEST(TrainCliTest, ResumeRefusesAChangedConfig) {
 }
 
 TEST(TrainCliTest, RemovesStaleTemporariesOfAKilledWrite) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("train_cli_");
   ASSERT_EQ(::mkdir((dir + "/run").c_str(), 0755), 0);
   // What a kill -9 during a checkpoint write leaves, and a file that is not ours.
   for (const char* name : {"/run/checkpoint.pb.tmp.Ab12Cd", "/run/checkpoint.pb.tmp.xY98zW",
@@ -237,7 +235,7 @@ TEST(TrainCliTest, RemovesStaleTemporariesOfAKilledWrite) {
 }
 
 TEST(TrainCliTest, BadInputFailsCleanly) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("train_cli_");
   EXPECT_EQ(
       RunToExit({kGlean, "train", "--config", dir + "/missing.textproto", "--out", dir + "/x"}), 1);
   ASSERT_TRUE(WriteFileAtomically(dir + "/bad.pb", "not a model").ok());
@@ -247,7 +245,7 @@ TEST(TrainCliTest, BadInputFailsCleanly) {
 }
 
 TEST(TrainCliTest, GeneratesFromATrainedModel) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("train_cli_");
   ASSERT_EQ(RunToExit({kGlean, "train", "--config", WriteConfig(dir, 200), "--out", dir + "/run"}),
             0);
   for (const char* mode : {"prior", "posterior", "target"}) {
@@ -273,7 +271,7 @@ const std::string kTest0 =
     GLEAN_SOURCE_DIR "/data/branching_path/test/path_2g_test_0_softmax10.csv";
 
 TEST(PlanCliTest, WritesAPlanThatReachesTheGoal) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("train_cli_");
   ASSERT_EQ(RunToExit({kGlean, "plan", "--model", kIntermediate, "--init", kTest0, "--goal", kTest0,
                        "--out", dir + "/plan.csv"}),
             0);
@@ -289,7 +287,7 @@ TEST(PlanCliTest, WritesAPlanThatReachesTheGoal) {
 }
 
 TEST(PlanCliTest, RejectsBadInput) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("train_cli_");
   ASSERT_TRUE(WriteFileAtomically(dir + "/three.csv", "a,b,c\n0.1,0.2,0.3\n").ok());
   EXPECT_EQ(RunToExit({kGlean, "plan", "--model", kIntermediate, "--init", dir + "/three.csv",
                        "--goal", kTest0}),
@@ -307,7 +305,7 @@ TEST(PlanCliTest, RejectsBadInput) {
 }
 
 TEST(ExperimentCliTest, WritesTablesResultsAndPlots) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("train_cli_");
   ASSERT_TRUE(MakeDirectories(dir + "/tests").ok());
   for (const char* name : {"path_2g_test_1_softmax10.csv", "path_2g_test_12_softmax10.csv"}) {
     auto text = ReadFile(std::string(GLEAN_SOURCE_DIR "/data/branching_path/test/") + name);

@@ -32,6 +32,7 @@
 #include "tests/testing/metric_value.h"
 #include "tests/testing/sanitized.h"
 #include "tests/testing/status_testing.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean {
 namespace {
@@ -39,6 +40,7 @@ namespace {
 namespace v1 = glean::v1;
 using ::glean::testing::DaemonProcess;
 using ::glean::testing::HasError;
+using ::glean::testing::MakeTempDir;
 using ::glean::testing::MetricValue;
 using std::chrono::milliseconds;
 
@@ -47,11 +49,6 @@ const std::string kClient = GLEAN_BIN_DIR "/control_test_client";
 const std::string kModel = GLEAN_SOURCE_DIR "/model_repository/branching_intermediate/1/model.pb";
 const std::string kTest = GLEAN_SOURCE_DIR "/data/branching_path/test/path_2g_test_0_softmax10.csv";
 constexpr int kT = 30;
-
-std::string TempDir() {
-  std::string templ = std::string(::testing::TempDir()) + "/control_test_XXXXXX";
-  return ::mkdtemp(templ.data());
-}
 
 // The status that ended a stream of the generated stub, as the client library reports it.
 absl::Status FromGrpc(const grpc::Status& s) {
@@ -67,7 +64,7 @@ std::vector<double> Row(const client::Trajectory& t, int k) {
 class ControlTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = TempDir();
+    dir_ = MakeTempDir("control_test_");
     absl::StatusOr<std::string> bytes = ReadFile(kModel);
     ASSERT_TRUE(bytes.ok()) << bytes.status();
     ASSERT_TRUE(MakeDirectories(dir_ + "/repo/branching/1").ok());

@@ -28,12 +28,14 @@
 #include "gtest/gtest.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/metric_value.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean {
 namespace {
 
 namespace v1 = glean::v1;
 using ::glean::testing::DaemonProcess;
+using ::glean::testing::MakeTempDir;
 using Health = grpc::health::v1::HealthCheckResponse;
 using std::chrono::milliseconds;
 
@@ -44,11 +46,6 @@ const std::string kMakeCerts = GLEAN_SOURCE_DIR "/scripts/make_test_certs.sh";
 
 constexpr char kUserToken[] = "user-token-0123456789abcdef";
 constexpr char kAdminToken[] = "admin-token-0123456789abcdef";
-
-std::string TempDir() {
-  std::string templ = std::string(::testing::TempDir()) + "/security_test_XXXXXX";
-  return ::mkdtemp(templ.data());
-}
 
 // Runs a shell command; its exit code and its stdout and stderr together.
 int RunShell(const std::string& command, std::string* output) {
@@ -64,7 +61,7 @@ int RunShell(const std::string& command, std::string* output) {
 class SecurityTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = TempDir();
+    dir_ = MakeTempDir("security_test_");
     std::string out;
     ASSERT_EQ(RunShell(kMakeCerts + " " + dir_ + "/certs", &out), 0) << out;
     ASSERT_TRUE(MakeDirectories(dir_ + "/repo/branching/1").ok());

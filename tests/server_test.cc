@@ -39,12 +39,14 @@
 #include "tests/testing/glean_process.h"
 #include "tests/testing/metric_value.h"
 #include "tests/testing/sanitized.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean {
 namespace {
 
 namespace v1 = glean::v1;
 using ::glean::testing::DaemonProcess;
+using ::glean::testing::MakeTempDir;
 using ::glean::testing::RunGlean;
 using ::glean::testing::SpawnGlean;
 using ::glean::testing::WaitExit;
@@ -54,11 +56,6 @@ const std::string kServer = GLEAN_BIN_DIR "/glean-server";
 const std::string kStrong = GLEAN_SOURCE_DIR "/model_repository/branching_strong/1/model.pb";
 const std::string kWeak = GLEAN_SOURCE_DIR "/model_repository/branching_weak/1/model.pb";
 const std::string kTest = GLEAN_SOURCE_DIR "/data/branching_path/test/path_2g_test_0_softmax10.csv";
-
-std::string TempDir() {
-  std::string templ = std::string(::testing::TempDir()) + "/server_test_XXXXXX";
-  return ::mkdtemp(templ.data());
-}
 
 void CopyFile(const std::string& from, const std::string& to) {
   const size_t slash = to.rfind('/');
@@ -81,7 +78,7 @@ struct PlanStream {
 class ServerTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = TempDir();
+    dir_ = MakeTempDir("server_test_");
     CopyFile(kStrong, dir_ + "/repo/branching/1/model.pb");
     absl::StatusOr<models::Model> model = models::ReadModelFile(kStrong);
     ASSERT_TRUE(model.ok()) << model.status();

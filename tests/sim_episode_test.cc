@@ -20,21 +20,18 @@
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/metric_value.h"
 #include "tests/testing/status_testing.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean {
 namespace {
 
 using ::glean::testing::DaemonProcess;
 using ::glean::testing::HasError;
+using ::glean::testing::MakeTempDir;
 using ::glean::testing::MetricValue;
 using std::chrono::milliseconds;
 
 const std::string kSim = GLEAN_BIN_DIR "/glean-sim";
-
-std::string TempDir() {
-  std::string templ = std::string(::testing::TempDir()) + "/sim_episode_test_XXXXXX";
-  return ::mkdtemp(templ.data());
-}
 
 // The shipped demonstrations of the authors' spread, as client types.
 struct Demo {
@@ -80,7 +77,7 @@ class SimEpisodeTest : public ::testing::Test {
   // Starts glean-sim serve with `flags` and connects to it.
   void Serve(std::vector<std::string> flags) {
     flags.insert(flags.begin(), "serve");
-    daemon_ = std::make_unique<DaemonProcess>(kSim, flags, TempDir());
+    daemon_ = std::make_unique<DaemonProcess>(kSim, flags, MakeTempDir("sim_episode_test_"));
     ASSERT_TRUE(daemon_->ok()) << daemon_->log();
     absl::StatusOr<std::unique_ptr<client::Simulator>> sim =
         client::Simulator::Connect(daemon_->address());

@@ -24,20 +24,17 @@
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/metric_value.h"
 #include "tests/testing/sanitized.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean {
 namespace {
 
 using ::glean::testing::DaemonProcess;
+using ::glean::testing::MakeTempDir;
 using std::chrono::milliseconds;
 
 const std::string kSim = GLEAN_BIN_DIR "/glean-sim";
 const std::string kData = GLEAN_SOURCE_DIR "/data/arm";
-
-std::string TempDir() {
-  std::string templ = std::string(::testing::TempDir()) + "/sim_service_test_XXXXXX";
-  return ::mkdtemp(templ.data());
-}
 
 // The shipped test demonstrations and their scenes.
 struct TestSet {
@@ -81,7 +78,7 @@ client::Trajectory AsPlan(const models::Trajectory& m) {
 class SimServiceTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = TempDir();
+    dir_ = MakeTempDir("sim_service_test_");
     daemon_ = std::make_unique<DaemonProcess>(kSim, std::vector<std::string>{"serve"}, dir_);
     ASSERT_TRUE(daemon_->ok()) << daemon_->log();
     absl::StatusOr<std::unique_ptr<client::Simulator>> sim =
@@ -231,7 +228,7 @@ TEST_F(SimServiceTest, SigtermStopsCleanly) {
 // At the drain timeout, episodes still queued or running stop (before their next frame) instead
 // of holding the process until every one has run: six slow episodes on one thread, a 1 s drain.
 TEST_F(SimServiceTest, TheDrainTimeoutStopsQueuedAndRunningEpisodes) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("sim_service_test_");
   DaemonProcess slow(
       kSim, {"serve", "--frame_duration_s=10", "--episode_threads=1", "--drain_timeout=1s"}, dir);
   ASSERT_TRUE(slow.ok()) << slow.log();
@@ -269,7 +266,7 @@ TEST_F(SimServiceTest, TheDrainTimeoutStopsQueuedAndRunningEpisodes) {
 // An episode whose client gave up (its deadline passed) is not simulated on: queued, it never
 // starts; running (should it have come first), it stops before its next frame.
 TEST_F(SimServiceTest, AnEpisodeWhoseClientLeftIsNotSimulatedOn) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("sim_service_test_");
   DaemonProcess slow(kSim, {"serve", "--frame_duration_s=2", "--episode_threads=1"}, dir);
   ASSERT_TRUE(slow.ok()) << slow.log();
   absl::StatusOr<std::unique_ptr<client::Simulator>> patient =
@@ -297,7 +294,7 @@ TEST_F(SimServiceTest, AnEpisodeWhoseClientLeftIsNotSimulatedOn) {
 // A long GenerateDemonstrations shares the episode thread: an ExecutePlan sent meanwhile runs
 // after the demonstration in progress, not after all of them.
 TEST_F(SimServiceTest, ALongDemonstrationRequestLetsEpisodesThrough) {
-  const std::string dir = TempDir();
+  const std::string dir = MakeTempDir("sim_service_test_");
   DaemonProcess one_thread(kSim, {"serve", "--episode_threads=1"}, dir);
   ASSERT_TRUE(one_thread.ok()) << one_thread.log();
   absl::StatusOr<std::unique_ptr<client::Simulator>> sim =

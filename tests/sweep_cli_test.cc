@@ -20,6 +20,7 @@
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
 #include "tests/testing/sanitized.h"
+#include "tests/testing/temp_dir.h"
 #include "tests/testing/tiny_sweep.h"
 
 namespace glean {
@@ -29,10 +30,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 
 // Canonical (the sweep names its directory by its real path in messages).
-std::string TempDir() {
-  std::string templ = std::string(::testing::TempDir()) + "/sweep_cli_XXXXXX";
-  return RealPath(::mkdtemp(templ.data())).value();
-}
+std::string TempDir() { return testing::MakeTempDir("sweep_cli_"); }
 
 testing::Finished Sweep(const std::string& dir, std::vector<std::string> args) {
   args.insert(args.begin(), "sweep");

@@ -18,6 +18,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/glean_process.h"
+#include "tests/testing/temp_dir.h"
 #include "tests/testing/tiny_sweep.h"
 
 namespace glean {
@@ -27,10 +28,8 @@ using ::testing::HasSubstr;
 
 const std::string kClusterScript = GLEAN_SOURCE_DIR "/scripts/slurm_cluster.sh";
 
-std::string TempDir() {
-  std::string templ = "/tmp/sweep_slurm_XXXXXX";  // short: the munge socket lives under it
-  return ::mkdtemp(templ.data());
-}
+// Under /tmp whatever TMPDIR says: short, for the munge socket lives under it.
+std::string TempDir() { return testing::MakeTempDirIn("/tmp", "sweep_slurm_"); }
 
 class SweepSlurmTest : public ::testing::Test {
  protected:

@@ -19,6 +19,7 @@
 #include "models/input_limits.h"
 #include "models/pvrnn_trainer.h"
 #include "models/reference_specs.h"
+#include "tests/testing/temp_dir.h"
 
 namespace glean::models {
 namespace {
@@ -355,7 +356,7 @@ TEST(ModelFileDeathTest, ChecksEveryTensorBeforeAllocatingTheWeights) {
 #endif
 
 TEST(ModelFileTest, RefusesAFileOverTheSizeLimitBeforeReadingIt) {
-  const std::string path = ::testing::TempDir() + "/huge_model.pb";
+  const std::string path = ::glean::testing::MakeTempDir("model_file_test_") + "/huge_model.pb";
   const int fd = ::open(path.c_str(), O_CREAT | O_TRUNC | O_WRONLY, 0644);
   ASSERT_GE(fd, 0);
   // A sparse file of 2 GiB: no disk, and nothing read if the size is checked first.
