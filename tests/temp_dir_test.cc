@@ -1,6 +1,6 @@
 // tests/testing/temp_dir.h: fresh canonical directories, removed with their contents when the
 // process that made them exits, kept (and named) under GLEAN_KEEP_TEST_DIRS, and never removed by
-// a forked child that exits.
+// a forked child that exits; a directory it cannot make aborts the test, named.
 #include "tests/testing/temp_dir.h"
 
 #include <fcntl.h>
@@ -112,6 +112,12 @@ TEST(TempDirTest, KeptAndNamedOnStderrWhenGLEAN_KEEP_TEST_DIRSIsSet) {
   EXPECT_TRUE(IsDirectory(dir)) << dir << " was removed";
   EXPECT_EQ(ReadFile(log).value_or(""), "GLEAN_KEEP_TEST_DIRS: kept " + dir + "\n");
   std::filesystem::remove_all(dir);  // kept by the child; this process did not register it
+}
+
+TEST(TempDirDeathTest, AbortsNamingTheDirectoryItCannotMake) {
+  EXPECT_DEATH(MakeTempDirIn("/nonexistent-dir", "temp_dir_test_"),
+               "MakeTempDir: mkdtemp '/nonexistent-dir/temp_dir_test_XXXXXX' failed: No such file "
+               "or directory");
 }
 
 }  // namespace

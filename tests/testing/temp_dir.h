@@ -90,9 +90,10 @@ inline std::string MakeTempDirIn(absl::string_view parent, absl::string_view pre
   if (templ.empty() || templ.back() != '/') templ += '/';
   templ.append(prefix.data(), prefix.size());
   templ += "XXXXXX";
-  if (::mkdtemp(templ.data()) == nullptr) temp_dir_internal::Fail("mkdtemp", templ);
+  std::string made = templ;  // mkdtemp fills in the X's, even when it fails
+  if (::mkdtemp(made.data()) == nullptr) temp_dir_internal::Fail("mkdtemp", templ);
   char real[PATH_MAX];
-  if (::realpath(templ.c_str(), real) == nullptr) temp_dir_internal::Fail("realpath", templ);
+  if (::realpath(made.c_str(), real) == nullptr) temp_dir_internal::Fail("realpath", made);
   temp_dir_internal::Registry().Add(real);
   return real;
 }
