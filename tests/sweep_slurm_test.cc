@@ -19,6 +19,7 @@
 #include "gtest/gtest.h"
 #include "models/io/model_file.h"
 #include "tests/testing/glean_process.h"
+#include "tests/testing/temp_dir.h"
 #include "tests/testing/tiny_sweep.h"
 
 namespace glean {
@@ -28,10 +29,8 @@ using ::testing::HasSubstr;
 
 const std::string kClusterScript = GLEAN_SOURCE_DIR "/scripts/slurm_cluster.sh";
 
-std::string TempDir() {
-  std::string templ = "/tmp/sweep_slurm_XXXXXX";  // short: the munge socket lives under it
-  return ::mkdtemp(templ.data());
-}
+// Under /tmp whatever TMPDIR says: short, for the munge socket lives under it.
+std::string TempDir() { return testing::MakeTempDirIn("/tmp", "sweep_slurm_"); }
 
 class SweepSlurmTest : public ::testing::Test {
  protected:
