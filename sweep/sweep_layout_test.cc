@@ -142,5 +142,25 @@ TEST(ShippedSweepTest, TheShippedWinnerRecordsTheSweepItsConfigMakes) {
   EXPECT_EQ(model->sequences, 48);
 }
 
+TEST(ShippedSweepTest, TheShippedArmRefitRecordsTheSweepAndTheTrialItRefits) {
+  const std::string dir = MakeTempDir("sweep_shipped_test.");
+  // Scored in glean-sim: the id says so, wherever the simulator listened.
+  auto plan =
+      PrepareSweep({GLEAN_SOURCE_DIR "/models/configs/sweeps/arm_refspread_meta_prior.textproto",
+                    dir, "127.0.0.1:1", false});
+  ASSERT_TRUE(plan.ok()) << plan.status();
+  EXPECT_EQ(plan->trials_size(), 4);
+  auto model =
+      models::ReadModelFile(GLEAN_SOURCE_DIR "/model_repository/arm_refspread_swept/1/model.pb");
+  ASSERT_TRUE(model.ok()) << model.status();
+  EXPECT_EQ(model->provenance.sweep.sweep_id, plan->id());
+  EXPECT_TRUE(model->provenance.sweep.refit);
+  const glean::v1::SweepTrial& trial = plan->trials(model->provenance.sweep.trial);
+  for (int l = 0; l < 3; ++l) EXPECT_EQ(model->spec.layers[l].w, trial.meta_prior(l));
+  EXPECT_EQ(model->provenance.seed, trial.seed());
+  EXPECT_EQ(model->sequences, plan->sequences());
+  EXPECT_EQ(model->provenance.epochs, 100000);
+}
+
 }  // namespace
 }  // namespace glean::sweep

@@ -74,7 +74,7 @@ std::string RefitMarkdown(const SweepPlan& plan, const Selection& sel, const Swe
       Ws(t.meta_prior()), ", w_I ", absl::StrFormat("%g", t.w_init()), ", seed ", t.seed(),
       ") trained again on all ", plan.sequences(), " sequences, the validation ones included, for ",
       epochs, " epochs (the base config's): REC/T ",
-      absl::StrFormat("%.4f, %.1f s", r.final_reconstruction(), r.train_wall_s()),
+      absl::StrFormat("%.4f after %.1f s of training", r.final_reconstruction(), r.train_wall_s()),
       ". It has no validation figures, having trained on those sequences; `--install` installs it "
       "in place of trial ",
       sel.winner_trial, ".\n\n");
