@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <thread>
 #include <vector>
@@ -182,5 +183,7 @@ int main(int argc, char** argv) {
     daemon.Wait(std::chrono::milliseconds(60000));
     failed += errors.load();
   }
+  // Kept after a failure: the daemons' logs are in it.
+  if (failed == 0) std::filesystem::remove_all(dir);
   return failed == 0 ? 0 : 1;
 }

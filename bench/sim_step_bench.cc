@@ -4,6 +4,7 @@
 // Prints the median, p99 and max per mode and the late steps the daemon counted.
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -31,13 +32,26 @@ double Quantile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
 }
 
+bool RunIn(const std::string& dir, const std::vector<glean::soak::ArmEpisode>& demos,
+           const std::vector<std::string>& args, Figures* out);
+
 // Runs the episodes against a glean-sim started with `flags`; false when something failed.
 bool Run(const std::vector<glean::soak::ArmEpisode>& demos, const std::vector<std::string>& flags,
          Figures* out) {
   std::vector<std::string> args = {"serve"};
   args.insert(args.end(), flags.begin(), flags.end());
   char dir[] = "/tmp/sim_step_bench_XXXXXX";
-  glean::testing::DaemonProcess daemon(GLEAN_BIN_DIR "/glean-sim", args, ::mkdtemp(dir));
+  if (::mkdtemp(dir) == nullptr) return false;
+  const bool ok = RunIn(dir, demos, args, out);
+  // Kept after a failure: the daemon's log is in it.
+  if (ok) std::filesystem::remove_all(dir);
+  return ok;
+}
+
+// Run's episodes, against a glean-sim started with `args` that logs into `dir`.
+bool RunIn(const std::string& dir, const std::vector<glean::soak::ArmEpisode>& demos,
+           const std::vector<std::string>& args, Figures* out) {
+  glean::testing::DaemonProcess daemon(GLEAN_BIN_DIR "/glean-sim", args, dir);
   if (!daemon.ok()) return false;
   absl::StatusOr<std::unique_ptr<glean::client::Simulator>> sim =
       glean::client::Simulator::Connect(daemon.address());
