@@ -338,6 +338,12 @@ absl::StatusOr<SweepPlan> PrepareSweep(const SweepRequest& request) {
       return absl::AlreadyExistsError(absl::StrCat(request.out_dir, " holds sweep ", existing->id(),
                                                    "; --resume continues it"));
     }
+    if (existing->sim_address().empty() != request.sim_address.empty()) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          request.out_dir, " holds sweep ", existing->id(), ", scored ",
+          existing->sim_address().empty() ? "offline; resume it without --sim"
+                                          : "in glean-sim; resume it with --sim HOST:PORT"));
+    }
     if (existing->id() != plan.id()) {
       return absl::FailedPreconditionError(absl::StrCat(
           request.out_dir, " holds sweep ", existing->id(), ", but ", request.config_path,

@@ -103,6 +103,32 @@ TEST_F(SweepLayoutTest, ADirectoryWithASweepIsContinuedOnlyWithResumeAndOnlyTheS
   EXPECT_THAT(changed.status().message(), HasSubstr(absl::StrCat("holds sweep ", first->id())));
 }
 
+TEST(SweepResumeTest, ASweepScoredInGleanSimResumesOnlyWithSim) {
+  const std::string dir = MakeTempDir("sweep_resume_test.");
+  // The default criterion: success in glean-sim with --sim, RMSE without.
+  const std::string config = dir + "/arm.textproto";
+  ASSERT_TRUE(WriteFileAtomically(config,
+                                  "name: 'arm'\n"
+                                  "base_config: '" GLEAN_SOURCE_DIR
+                                  "/models/configs/arm_refspread_intermediate.textproto'\n"
+                                  "train_data: '" GLEAN_SOURCE_DIR
+                                  "/data/arm_refspread/train.csv'\n"
+                                  "meta_prior { grid { values: [0.0008] } }\n"
+                                  "validation { sequences: 20 }\n")
+                  .ok());
+  const std::string out = dir + "/out";
+  auto first = PrepareSweep({config, out, "127.0.0.1:1", false});
+  ASSERT_TRUE(first.ok()) << first.status();
+  auto offline = PrepareSweep({config, out, "", true});
+  EXPECT_EQ(offline.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(offline.status().message(),
+              HasSubstr("scored in glean-sim; resume it with --sim HOST:PORT"));
+  auto elsewhere = PrepareSweep({config, out, "127.0.0.1:2", true});
+  ASSERT_TRUE(elsewhere.ok()) << elsewhere.status();
+  EXPECT_EQ(elsewhere->id(), first->id());
+  EXPECT_EQ(ReadSweepPlan(out)->sim_address(), "127.0.0.1:2");
+}
+
 TEST_F(SweepLayoutTest, RefusesAConfigThatCannotBeSweptNamingTheField) {
   auto text = ReadFile(dir_ + "/sweep.textproto");
   std::string all_held_out = *text;
