@@ -148,6 +148,13 @@ std::string TrialConfigText(const glean::v1::TrainConfig& base, const SweepConfi
                       TextOf(TrialConfig(base, config, trial, false)));
 }
 
+// The values of the training data as its file holds them: raw for a CSV, encoded for an .npy.
+// Values computed from them (a CSV's encoding, an .npy's decoding) may differ in the last bit
+// from one build or CPU to another, and the id must not.
+std::string DataDigest(const std::string& path, const models::Dataset& data) {
+  return models::DigestOf(absl::EndsWith(path, ".csv") ? data.raw : data.encoded);
+}
+
 // The id covers what decides the results: the config, the base config and the data.
 std::string SweepId(const SweepConfig& config, const std::string& base_text,
                     const std::string& data_digest, bool simulated) {
@@ -244,14 +251,14 @@ absl::Status PrepareRefit(const std::string& dir, const SweepPlan& plan, int win
                    models::ParseTrainConfig(plan.base_config_text(), dir));
   ASSIGN_OR_RETURN(models::Dataset data, models::LoadDataset(plan.train_data(), parsed.spec.codec,
                                                              parsed.spec.timesteps));
-  if (SweepId(plan.config(), plan.base_config_text(), data.digest, !plan.sim_address().empty()) !=
-      plan.id()) {
+  if (SweepId(plan.config(), plan.base_config_text(), DataDigest(plan.train_data(), data),
+              !plan.sim_address().empty()) != plan.id()) {
     return absl::FailedPreconditionError(absl::StrCat("--refit: ", plan.train_data(),
                                                       " is not the data sweep ", plan.id(),
                                                       " was made from (it changed since)"));
   }
   const std::string text =
-      absl::StrCat("# The refit of trial ", winner, " of sweep ", plan.id(),
+      absl::StrCat("# The refit of trial ", winner, " of sweep ", plan.name(),
                    " on all its sequences (written by glean sweep --refit).\n",
                    TextOf(TrialConfig(base, plan.config(), plan.trials(winner), true)));
   const std::string refit_dir = TrialDir(dir, RefitIndex(plan));
@@ -330,7 +337,8 @@ absl::StatusOr<SweepPlan> PrepareSweep(const SweepRequest& request) {
   }
   plan.set_criterion(criterion);
   plan.set_sim_address(request.sim_address);
-  plan.set_id(SweepId(config, base_text, data.digest, !request.sim_address.empty()));
+  plan.set_id(
+      SweepId(config, base_text, DataDigest(base.train_data, data), !request.sim_address.empty()));
 
   absl::StatusOr<SweepPlan> existing = ReadSweepPlan(request.out_dir);
   if (existing.ok()) {
