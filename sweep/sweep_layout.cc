@@ -269,9 +269,14 @@ absl::Status PrepareRefit(const std::string& dir, const SweepPlan& plan, int win
                                                       winner, " (the winner changed); remove ",
                                                       refit_dir, " to refit it"));
   }
-  RETURN_IF_ERROR(WriteFileAtomically(
-      dir + "/data/all.npy",
-      models::SerializeNpy(Stack(data.encoded, std::vector<bool>(data.encoded.size(), false)))));
+  // Written once, as the trials' split is: a refit resumed by another build trains on the same
+  // bits.
+  const std::string all = dir + "/data/all.npy";
+  if (::access(all.c_str(), F_OK) != 0) {
+    RETURN_IF_ERROR(WriteFileAtomically(
+        all,
+        models::SerializeNpy(Stack(data.encoded, std::vector<bool>(data.encoded.size(), false)))));
+  }
   RETURN_IF_ERROR(MakeDirectories(refit_dir));
   return WriteFileAtomically(config_path, text);
 }
