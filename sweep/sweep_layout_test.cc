@@ -13,6 +13,7 @@
 #include "models/io/model_file.h"
 #include "models/io/train_config.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/tiny_sweep.h"
 
 namespace glean::sweep {
 namespace {
@@ -107,14 +108,9 @@ TEST(SweepResumeTest, ASweepScoredInGleanSimResumesOnlyWithSim) {
   const std::string dir = MakeTempDir("sweep_resume_test.");
   // The default criterion: success in glean-sim with --sim, RMSE without.
   const std::string config = dir + "/arm.textproto";
-  ASSERT_TRUE(WriteFileAtomically(config,
-                                  "name: 'arm'\n"
-                                  "base_config: '" GLEAN_SOURCE_DIR
-                                  "/models/configs/arm_refspread_intermediate.textproto'\n"
-                                  "train_data: '" GLEAN_SOURCE_DIR
-                                  "/data/arm_refspread/train.csv'\n"
-                                  "meta_prior { grid { values: [0.0008] } }\n"
-                                  "validation { sequences: 20 }\n")
+  ASSERT_TRUE(WriteFileAtomically(config, std::string(testing::kArmSweepHead) +
+                                              "meta_prior { grid { values: [0.0008] } }\n"
+                                              "validation { sequences: 20 }\n")
                   .ok());
   const std::string out = dir + "/out";
   auto first = PrepareSweep({config, out, "127.0.0.1:1", false});

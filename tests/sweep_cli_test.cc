@@ -254,16 +254,11 @@ TEST(SweepCliTest, ArmTrialsAreScoredBySuccessInGleanSim) {
   testing::DaemonProcess sim(GLEAN_BIN_DIR "/glean-sim", {"serve"}, dir);
   ASSERT_TRUE(sim.ok());
   const std::string config = dir + "/arm.textproto";
-  ASSERT_TRUE(WriteFileAtomically(config,
-                                  "name: 'arm'\n"
-                                  "base_config: '" GLEAN_SOURCE_DIR
-                                  "/models/configs/arm_refspread_intermediate.textproto'\n"
-                                  "train_data: '" GLEAN_SOURCE_DIR
-                                  "/data/arm_refspread/train.csv'\n"
-                                  "meta_prior { grid { values: [0.0004, 0.002] } }\n"
-                                  "epochs: 20\n"
-                                  "validation { sequences: 2 seed: 1 }\n"
-                                  "scoring { runs: 1 iterations: 5 }\n")
+  ASSERT_TRUE(WriteFileAtomically(config, std::string(testing::kArmSweepHead) +
+                                              "meta_prior { grid { values: [0.0004, 0.002] } }\n"
+                                              "epochs: 20\n"
+                                              "validation { sequences: 2 seed: 1 }\n"
+                                              "scoring { runs: 1 iterations: 5 }\n")
                   .ok());
   auto run = Sweep(dir, {"--config", config, "--out", dir + "/out", "--sim", sim.address()});
   ASSERT_EQ(run.exit_code, 0) << run.output;

@@ -14,6 +14,14 @@ namespace glean::testing {
 // The epochs of a tiny sweep's trials: fewer under the sanitizers, which train 10-30 times slower.
 inline constexpr int kTinySweepEpochs = kSanitized ? 40 : 300;
 
+// The head of an arm sweep config: the shipped intermediate arm network as the base, trained on
+// data/arm_refspread; a test adds its grid, split and scoring.
+inline constexpr char kArmSweepHead[] =
+    "name: 'arm'\n"
+    "base_config: '" GLEAN_SOURCE_DIR
+    "/models/configs/arm_refspread_intermediate.textproto'\n"
+    "train_data: '" GLEAN_SOURCE_DIR "/data/arm_refspread/train.csv'\n";
+
 // Writes dir/base.textproto and dir/sweep.textproto; returns the sweep config's path.
 inline std::string WriteTinySweep(const std::string& dir, int epochs = kTinySweepEpochs) {
   const std::string base = std::string(kBranchingConfigHead) +
