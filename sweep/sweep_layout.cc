@@ -167,6 +167,7 @@ std::string SweepId(const SweepConfig& config, const std::string& base_text,
       absl::BytesToHexString(absl::string_view(reinterpret_cast<const char*>(sha), 6)));
 }
 
+// The sequences not marked in `skip`, as one [S, T, C] array.
 models::NpyArray Stack(const std::vector<models::MatR<double>>& sequences,
                        const std::vector<bool>& skip) {
   models::NpyArray out;
@@ -247,16 +248,6 @@ absl::Status PrepareRefit(const std::string& dir, const SweepPlan& plan, int win
   }
   glean::v1::TrainConfig base;
   RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), dir + "/plan.textproto", &base));
-  ASSIGN_OR_RETURN(models::TrainConfig parsed,
-                   models::ParseTrainConfig(plan.base_config_text(), dir));
-  ASSIGN_OR_RETURN(models::Dataset data, models::LoadDataset(plan.train_data(), parsed.spec.codec,
-                                                             parsed.spec.timesteps));
-  if (SweepId(plan.config(), plan.base_config_text(), DataDigest(plan.train_data(), data),
-              !plan.sim_address().empty()) != plan.id()) {
-    return absl::FailedPreconditionError(absl::StrCat("--refit: ", plan.train_data(),
-                                                      " is not the data sweep ", plan.id(),
-                                                      " was made from (it changed since)"));
-  }
   const std::string text =
       absl::StrCat("# The refit of trial ", winner, " of sweep ", plan.name(),
                    " on all its sequences (written by glean sweep --refit).\n",
@@ -270,9 +261,19 @@ absl::Status PrepareRefit(const std::string& dir, const SweepPlan& plan, int win
                                                       refit_dir, " to refit it"));
   }
   // Written once, as the trials' split is: a refit resumed by another build trains on the same
-  // bits.
+  // bits. The data is read only then, and checked against the id as it is.
   const std::string all = dir + "/data/all.npy";
   if (::access(all.c_str(), F_OK) != 0) {
+    ASSIGN_OR_RETURN(models::TrainConfig parsed,
+                     models::ParseTrainConfig(plan.base_config_text(), dir));
+    ASSIGN_OR_RETURN(models::Dataset data, models::LoadDataset(plan.train_data(), parsed.spec.codec,
+                                                               parsed.spec.timesteps));
+    if (SweepId(plan.config(), plan.base_config_text(), DataDigest(plan.train_data(), data),
+                !plan.sim_address().empty()) != plan.id()) {
+      return absl::FailedPreconditionError(absl::StrCat("--refit: ", plan.train_data(),
+                                                        " is not the data sweep ", plan.id(),
+                                                        " was made from (it changed since)"));
+    }
     RETURN_IF_ERROR(WriteFileAtomically(
         all,
         models::SerializeNpy(Stack(data.encoded, std::vector<bool>(data.encoded.size(), false)))));

@@ -43,9 +43,9 @@ std::string TrialDir(const std::string& dir, int index);
 // The refit's trial index: one past the last trial.
 int RefitIndex(const glean::v1::SweepPlan& plan);
 
-// Lays out the refit of trial `winner`: DIR/data/all.npy, once the plan's training data is checked
-// to be what the sweep id was made from, and trials/<RefitIndex>/config.textproto. A refit of
-// another trial there already is FAILED_PRECONDITION.
+// Lays out the refit of trial `winner`: trials/<RefitIndex>/config.textproto and, unless it is
+// there, DIR/data/all.npy, once the plan's training data is checked to be what the sweep id was
+// made from. A refit of another trial there already is FAILED_PRECONDITION.
 absl::Status PrepareRefit(const std::string& dir, const glean::v1::SweepPlan& plan, int winner);
 std::string TrialResultPath(const std::string& dir, int index);
 
