@@ -47,7 +47,6 @@ class SweepSlurmTest : public ::testing::Test {
                                      dir_ + "/cluster_stop.log");
     EXPECT_EQ(stopped.exit_code, 0) << stopped.output;
     ::unsetenv("SLURM_CONF");
-    (void)std::system(("rm -rf " + dir_).c_str());
   }
 
   testing::Finished Sweep(std::vector<std::string> args) {
