@@ -11,6 +11,9 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(GLEAN_NATIVE "Tune the numeric code for this machine's CPU (-march=native)" ON)
+# The instruction set of that tuning. Shipped models are trained with one pinned set
+# (x86-64-v3, the "pinned" preset) so that any x86-64-v3 machine reproduces them bit for bit.
+set(GLEAN_MARCH "native" CACHE STRING "-march of the numeric code when GLEAN_NATIVE is on")
 option(GLEAN_BUILD_TESTS "Build the tests" ON)
 option(GLEAN_BUILD_BENCHMARKS "Build glean-bench" ON)
 option(GLEAN_BUILD_SIM "Build the arm simulator glean-sim" ON)
@@ -56,7 +59,7 @@ if(GLEAN_NATIVE)
   add_library(glean_native INTERFACE)
   # GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics
   # headers when Eigen inlines them (GCC bug 105593).
-  target_compile_options(glean_native INTERFACE -march=native)
+  target_compile_options(glean_native INTERFACE -march=${GLEAN_MARCH})
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(glean_native INTERFACE -Wno-uninitialized -Wno-maybe-uninitialized)
   endif()

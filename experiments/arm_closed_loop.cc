@@ -29,9 +29,11 @@ struct LoopRecord {
   std::vector<client::Trajectory> plans;  // the first plan, then every step's
 };
 
-// The commands of the step's first command row, clamped into the joint limits.
+// The commands of the step's first command row with the job's actuation noise, clamped into
+// the joint limits.
 absl::StatusOr<std::vector<double>> NextCommand(const client::SimulatorInfo& sim,
                                                 const client::ControlStep& step,
+                                                const PerturbSpec& perturb, const ArmJob& job,
                                                 LoopRecord* record) {
   if (step.commands.steps < 1 || step.commands.dims() != sim::kFrameDims) {
     return absl::InternalError(absl::StrCat("control step ", step.frame, ": ", step.commands.steps,
@@ -41,6 +43,7 @@ absl::StatusOr<std::vector<double>> NextCommand(const client::SimulatorInfo& sim
   client::Trajectory row = step.commands;
   row.steps = 1;
   row.values.resize(row.dims());
+  AddJointNoise(perturb, job.test, job.run, step.frame + 1, &row);
   record->clamped_values += ClampCommands(sim, &row);
   std::vector<double> command;
   for (int d : sim.command_dims) command.push_back(row.at(0, d));
@@ -62,11 +65,12 @@ int ClampObservation(const client::ModelInfo& m, std::vector<double>* frame) {
 // t = 0..T-2: the last reply's next command goes to the episode, and the frame it yields to the
 // session.
 absl::Status DriveEpisode(const client::SimulatorInfo& sim, const client::ModelInfo& m,
-                          int timesteps, client::ControlSession* session,
-                          client::EpisodeSession* episode, LoopRecord* record) {
+                          const PerturbSpec& perturb, const ArmJob& job, int timesteps,
+                          client::ControlSession* session, client::EpisodeSession* episode,
+                          LoopRecord* record) {
   for (int t = 0; t + 1 < timesteps; ++t) {
     ASSIGN_OR_RETURN(const std::vector<double> command,
-                     NextCommand(sim, session->last_step(), record));
+                     NextCommand(sim, session->last_step(), perturb, job, record));
     ASSIGN_OR_RETURN(const client::ObservedFrame frame, episode->Step(command));
     record->observed.insert(record->observed.end(), frame.values.begin(), frame.values.end());
     std::vector<double> observation = frame.values;
@@ -176,8 +180,8 @@ absl::StatusOr<ArmRun> ClosedRun(const ArmExperiment& ex, const ArmDaemons& daem
   LoopRecord record;
   record.observed = frame_zero;
   record.plans.push_back(first->plan);
-  RETURN_IF_ERROR(
-      DriveEpisode(daemons.sim_info, m, timesteps, session.get(), episode.get(), &record));
+  RETURN_IF_ERROR(DriveEpisode(daemons.sim_info, m, ex.perturb, job, timesteps, session.get(),
+                               episode.get(), &record));
   ASSIGN_OR_RETURN(const client::EpisodeReport report, episode->Finish());
   const client::ControlStep last = session->last_step();
   RETURN_IF_ERROR(session->Finish());
@@ -204,6 +208,7 @@ absl::StatusOr<ArmRun> OpenRun(const ArmExperiment& ex, const ArmDaemons& daemon
                                const ArmTestCase& test, const ArmJob& job,
                                const client::ControlStep& first) {
   client::Trajectory commands = first.plan;
+  AddJointNoise(ex.perturb, job.test, job.run, 0, &commands);
   const int clamped = ClampCommands(daemons.sim_info, &commands);
   ASSIGN_OR_RETURN(
       const client::EpisodeReport report,

@@ -72,6 +72,9 @@ absl::Status CheckPlanSettings(const ArmExperiment& ex) {
   if (ex.perturb.frame > 0) {
     absl::StrAppend(&settings, "perturb\t", ex.perturb.frame, ":", ex.perturb.cm, "\n");
   }
+  if (ex.perturb.joint_noise_deg > 0) {
+    absl::StrAppend(&settings, "joint_noise_deg\t", ex.perturb.joint_noise_deg, "\n");
+  }
   if (ex.resume) {
     absl::StatusOr<std::string> kept = ReadFile(path);
     if (kept.ok() && *kept != settings) {
@@ -189,6 +192,7 @@ absl::StatusOr<std::vector<ArmRun>> RunOpenLoopJob(const ArmExperiment& ex,
   run.kld_pq_mean = plan->kld_pq_mean;
   run.plan_s = plan->wall_time_s;
   client::Trajectory commands = plan->plan;
+  AddJointNoise(ex.perturb, job.test, job.run, 0, &commands);
   run.clamped_values = ClampCommands(daemons.sim_info, &commands);
   absl::StatusOr<client::EpisodeReport> episode =
       daemons.sim->ExecutePlan(test.scene, commands, /*record_frames=*/true,

@@ -336,6 +336,14 @@ std::string Notes(const ArmExperiment& ex, const std::vector<ModelSummary>& summ
         "not yet grasped.\n",
         ex.perturb.frame, ex.perturb.cm, ex.perturb.cm, ex.perturb.frame);
   }
+  if (ex.perturb.joint_noise_deg > 0) {
+    absl::StrAppendFormat(&md,
+                          "\nActuation noise (`--perturb joints:%g`): every joint command the arm "
+                          "executes, from frame 1 on, gets Gaussian noise of %g deg sd, drawn per "
+                          "joint and frame from the test and run (the same in the open and the "
+                          "closed run).\n",
+                          ex.perturb.joint_noise_deg, ex.perturb.joint_noise_deg);
+  }
   return md;
 }
 

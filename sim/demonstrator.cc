@@ -1,21 +1,26 @@
 #include "sim/demonstrator.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "base/counter_rng.h"
 #include "base/status_macros.h"
 #include "sim/ik.h"
 
 namespace glean::sim {
 namespace {
 
-// One straight segment of the gripper centre (m) with its gripper command.
+// One straight segment of the gripper centre (m) between two waypoints, with its gripper command.
+enum Waypoint { kHome, kAboveBlock, kAtBlock, kLifted, kAboveDisc, kAtDisc, kWaypoints };
 struct Segment {
-  Eigen::Vector3d from_m, to_m;
+  Waypoint from, to;
   double duration_s;
   double gripper;
 };
@@ -28,33 +33,43 @@ Eigen::Matrix3d PointingDown() {
   return r;
 }
 
-// The gripper's path from home over the block, down, closed, lifted, over the disc and down
-// (and open, with open_at_disc), its segments' durations fitted with the tail into the frames.
-// Sets *total_s to the path's duration.
-std::vector<Segment> GraspAndPlacePath(const ArmModel& arm, const Scene& scene,
-                                       const DemoOptions& options, double* total_s) {
-  const EpisodeOptions& eo = options.episode;
+// Where the gripper centre goes: over the block (at `block_xy_m`, where the grasp aims), down to
+// it, lifted, over the disc at `disc_xy_m` (where the gripper must be for the block to land on
+// the disc) and down.
+using Waypoints = std::array<Eigen::Vector3d, kWaypoints>;
+Waypoints MakeWaypoints(const ArmModel& arm, const DemoOptions& options,
+                        const Eigen::Vector2d& block_xy_m, const Eigen::Vector2d& lift_xy_m,
+                        const Eigen::Vector2d& disc_xy_m) {
   const double block_z_m = (Table().top_z_cm + kBlockSizeCm / 2) / 100;
-  const Eigen::Vector2d b = scene.block_xy_cm[scene.task.block] / 100;
-  const Eigen::Vector2d d = scene.disc_xy_cm[scene.task.disc] / 100;
-  const Eigen::Vector3d home = arm.GripperPose(DegToRad(arm.home_deg())).position_m;
-  const Eigen::Vector3d above_block(b.x(), b.y(), block_z_m + options.approach_height_cm / 100);
-  const Eigen::Vector3d at_block(b.x(), b.y(), block_z_m);
-  const Eigen::Vector3d lifted(b.x(), b.y(), block_z_m + options.carry_height_cm / 100);
-  const Eigen::Vector3d above_disc(d.x(), d.y(), lifted.z());
-  const Eigen::Vector3d at_disc(d.x(), d.y(), block_z_m + options.place_clearance_cm / 100);
-  auto horizontal_s = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
-    return std::max(options.min_move_s, (q - p).norm() / options.speed_m_s);
+  const double lifted_z_m = block_z_m + options.carry_height_cm / 100;
+  Waypoints w;
+  w[kHome] = arm.GripperPose(DegToRad(arm.home_deg())).position_m;
+  w[kAboveBlock] = {block_xy_m.x(), block_xy_m.y(), block_z_m + options.approach_height_cm / 100};
+  w[kAtBlock] = {block_xy_m.x(), block_xy_m.y(), block_z_m};
+  w[kLifted] = {lift_xy_m.x(), lift_xy_m.y(), lifted_z_m};
+  w[kAboveDisc] = {disc_xy_m.x(), disc_xy_m.y(), lifted_z_m};
+  w[kAtDisc] = {disc_xy_m.x(), disc_xy_m.y(), block_z_m + options.place_clearance_cm / 100};
+  return w;
+}
+
+// The path from home over the block, down, closed, lifted, over the disc and down (and open,
+// with open_at_disc), its segments' durations fitted with the tail into the frames. Sets
+// *total_s to the path's duration.
+std::vector<Segment> GraspAndPlacePath(const Waypoints& w, const DemoOptions& options,
+                                       double* total_s) {
+  const EpisodeOptions& eo = options.episode;
+  auto horizontal_s = [&](Waypoint p, Waypoint q) {
+    return std::max(options.min_move_s, (w[q] - w[p]).norm() / options.speed_m_s);
   };
   std::vector<Segment> path = {
-      {home, above_block, horizontal_s(home, above_block), 100},
-      {above_block, at_block, options.vertical_s, 100},
-      {at_block, at_block, options.close_s, 0},
-      {at_block, lifted, options.vertical_s, 0},
-      {lifted, above_disc, horizontal_s(lifted, above_disc), 0},
-      {above_disc, at_disc, options.vertical_s, 0},
+      {kHome, kAboveBlock, horizontal_s(kHome, kAboveBlock), 100},
+      {kAboveBlock, kAtBlock, options.vertical_s, 100},
+      {kAtBlock, kAtBlock, options.close_s, 0},
+      {kAtBlock, kLifted, options.vertical_s, 0},
+      {kLifted, kAboveDisc, horizontal_s(kLifted, kAboveDisc), 0},
+      {kAboveDisc, kAtDisc, options.vertical_s, 0},
   };
-  if (options.open_at_disc) path.push_back({at_disc, at_disc, options.open_s, 100});
+  if (options.open_at_disc) path.push_back({kAtDisc, kAtDisc, options.open_s, 100});
   // Fit the movement and its tail into the frames, leaving a few for padding.
   *total_s = 0;
   for (const Segment& s : path) *total_s += s.duration_s;
@@ -66,38 +81,96 @@ std::vector<Segment> GraspAndPlacePath(const ArmModel& arm, const Scene& scene,
   return path;
 }
 
-// The joint angles and gripper command at IK knots every ik_step_s along the path, with the
-// gripper pointing down; FAILED_PRECONDITION where the arm cannot reach a point.
-absl::Status SolveKnots(const ArmModel& arm, const std::vector<Segment>& path, double total_s,
-                        const DemoOptions& options, std::vector<JointVector>* q,
-                        std::vector<double>* gripper) {
-  const int knots = static_cast<int>(std::ceil(total_s / options.ik_step_s)) + 1;
-  q->resize(knots);
-  gripper->resize(knots);
-  IkOptions ik;
-  ik.rest_rad = DegToRad(arm.home_deg());
-  JointVector guess = ik.rest_rad;
-  Pose target;
-  target.rotation = PointingDown();
-  for (int i = 0; i < knots; ++i) {
-    double t = std::min(i * options.ik_step_s, total_s);
-    size_t k = 0;
-    while (k + 1 < path.size() && t > path[k].duration_s) t -= path[k++].duration_s;
-    const Segment& s = path[k];
-    const double a = MinimumJerk(std::clamp(t / s.duration_s, 0.0, 1.0));
-    target.position_m = s.from_m + a * (s.to_m - s.from_m);
-    const IkResult r = SolveIk(arm, target, guess, ik);
-    if (r.position_error_m > 5e-4 || r.orientation_error_rad > 5e-3) {
-      return absl::FailedPreconditionError(absl::StrFormat(
-          "the gripper cannot reach (%.1f, %.1f, %.1f) cm pointing down (IK error %.2f mm, %.3f "
-          "rad)",
-          100 * target.position_m.x(), 100 * target.position_m.y(), 100 * target.position_m.z(),
-          1000 * r.position_error_m, r.orientation_error_rad));
-    }
-    (*q)[i] = guess = r.q_rad;
-    (*gripper)[i] = s.gripper;
+// The joint noise of a demonstration: per frame k a Gaussian draw per joint (none at frame 0),
+// linear in between, as a plan's commands are interpolated.
+class JointNoise {
+ public:
+  JointNoise(const DemoVariation& v, double frame_duration_s)
+      : rng_(v.seed, /*stream=*/7),
+        sd_rad_(v.joint_noise_deg / kDegPerRad),
+        frame_s_(frame_duration_s) {}
+
+  JointVector At(double t_s) const {
+    if (sd_rad_ == 0) return JointVector::Zero();
+    const double f = t_s / frame_s_;
+    const int k = static_cast<int>(std::floor(f));
+    const double a = f - k;
+    return (1 - a) * Draw(k) + a * Draw(k + 1);
   }
-  return absl::OkStatus();
+
+ private:
+  JointVector Draw(int frame) const {
+    JointVector out = JointVector::Zero();
+    if (frame <= 0) return out;
+    for (int j = 0; j < kJoints; ++j) {
+      // Box-Muller on two counter-based uniforms: the same draws wherever it runs.
+      const uint64_t i = 2 * (static_cast<uint64_t>(frame) * kJoints + j);
+      out[j] = sd_rad_ * std::sqrt(-2 * std::log(rng_.Uniform(i))) *
+               std::cos(2 * M_PI * rng_.Uniform(i + 1));
+    }
+    return out;
+  }
+
+  CounterRng rng_;
+  double sd_rad_;
+  double frame_s_;
+};
+
+// What the demonstrator knows of the world at a knot, with a variation: the task block where it
+// is, and once it is held, where it sits against the gripper.
+struct Watch {
+  Eigen::Vector2d block_xy_m;
+  Eigen::Vector2d lift_xy_m;
+  Eigen::Vector2d disc_xy_m;
+};
+
+// The path's point at knot time t along segment `k`, re-solved when its waypoint moved: from the
+// point the path had reached, to the new waypoint, over the segment's remaining time.
+class PathFollower {
+ public:
+  PathFollower(std::vector<Segment> path, const Waypoints& w) : path_(std::move(path)), w_(w) {
+    from_ = w_[path_[0].from];
+    to_ = w_[path_[0].to];
+  }
+
+  // The segment of the last point (0: the move over the block, 1: the descent, 2: the close).
+  size_t segment() const { return k_; }
+
+  // The point at path time t (ascending over calls); `w` the waypoints as now known.
+  Eigen::Vector3d At(double t, const Waypoints& w, double* gripper) {
+    size_t k = 0;
+    while (k + 1 < path_.size() && t > path_[k].duration_s) t -= path_[k++].duration_s;
+    const Segment& s = path_[k];
+    if (k != k_) {  // entering a segment: it starts where the last one was to end
+      from_ = to_;
+      to_ = w[s.to];
+      k_ = k;
+      last_a_ = 0;
+    }
+    const double a = MinimumJerk(std::clamp(t / s.duration_s, 0.0, 1.0));
+    if (w[s.to] != to_ && a < 1) {
+      const Eigen::Vector3d here = from_ + last_a_ * (to_ - from_);
+      to_ = w[s.to];
+      from_ = (here - last_a_ * to_) / (1 - last_a_);
+    }
+    last_a_ = a;
+    *gripper = s.gripper;
+    return from_ + a * (to_ - from_);
+  }
+
+ private:
+  std::vector<Segment> path_;
+  Waypoints w_;
+  size_t k_ = 0;
+  Eigen::Vector3d from_, to_;
+  double last_a_ = 0;
+};
+
+absl::Status IkFailure(const Pose& target, const IkResult& r) {
+  return absl::FailedPreconditionError(absl::StrFormat(
+      "the gripper cannot reach (%.1f, %.1f, %.1f) cm pointing down (IK error %.2f mm, %.3f rad)",
+      100 * target.position_m.x(), 100 * target.position_m.y(), 100 * target.position_m.z(),
+      1000 * r.position_error_m, r.orientation_error_rad));
 }
 
 }  // namespace
@@ -110,16 +183,56 @@ absl::StatusOr<Demonstration> Demonstrate(const ArmModel& arm, const Scene& scen
     return absl::InvalidArgumentError("scene.task: a demonstration needs a task (block and disc)");
   }
   const EpisodeOptions& eo = options.episode;
+  const DemoVariation& v = options.variation;
+  const int task_block = scene.task.block;
+  Watch watch;
+  watch.block_xy_m =
+      scene.block_xy_cm[task_block] / 100 + Eigen::Vector2d(v.grasp_offset_cm / 100, 0);
+  watch.lift_xy_m = watch.block_xy_m;
+  watch.disc_xy_m = scene.disc_xy_cm[scene.task.disc] / 100;
+  auto waypoints = [&] {
+    return MakeWaypoints(arm, options, watch.block_xy_m, watch.lift_xy_m, watch.disc_xy_m);
+  };
   double total_s = 0;
-  const std::vector<Segment> path = GraspAndPlacePath(arm, scene, options, &total_s);
-  std::vector<JointVector> q;
-  std::vector<double> gripper;
-  RETURN_IF_ERROR(SolveKnots(arm, path, total_s, options, &q, &gripper));
-  const int knots = static_cast<int>(q.size());
+  PathFollower follower(GraspAndPlacePath(waypoints(), options, &total_s), waypoints());
+  const int knots = static_cast<int>(std::ceil(total_s / options.ik_step_s)) + 1;
+  IkOptions ik;
+  ik.rest_rad = DegToRad(arm.home_deg());
+  Pose target;
+  target.rotation = PointingDown();
+  const JointNoise noise(v, eo.frame_duration_s);
+
+  ASSIGN_OR_RETURN(std::unique_ptr<Simulation> sim,
+                   Simulation::Create(arm, scene, eo.physics_dt_s, eo.contact_rule));
+  // Knot i's command, solved when the arm reaches knot i - 1 from the world as it then is.
+  JointVector clean = ik.rest_rad;  // the last knot's joints before the noise: the IK's guess
+  double gripper = 100;
+  auto solve_knot = [&](int i, JointVector* q) -> absl::Status {
+    const double t = std::min(i * options.ik_step_s, total_s);
+    if (v.any()) {
+      const Frame f = sim->Observe();
+      if (sim->held_block() == task_block) {
+        // The carry aims the held block, not the gripper, at the disc.
+        const Eigen::Vector2d held =
+            (f.segment<2>(BlockXyzDim(task_block)) - f.segment<2>(kGripperXyzDim)) / 100;
+        watch.disc_xy_m = scene.disc_xy_cm[scene.task.disc] / 100 - held;
+      } else if (sim->grasps().empty() && follower.segment() < 2) {
+        // Until the gripper closes: once it does, the fingers push the block, and following
+        // that push would chase it.
+        watch.block_xy_m = f.segment<2>(BlockXyzDim(task_block)) / 100 +
+                           Eigen::Vector2d(v.grasp_offset_cm / 100, 0);
+        watch.lift_xy_m = watch.block_xy_m;
+      }
+    }
+    target.position_m = follower.At(t, waypoints(), &gripper);
+    const IkResult r = SolveIk(arm, target, clean, ik);
+    if (r.position_error_m > 5e-4 || r.orientation_error_rad > 5e-3) return IkFailure(target, r);
+    clean = r.q_rad;
+    *q = v.joint_noise_deg == 0 ? clean : arm.ClampToLimits(clean + noise.At(t));
+    return absl::OkStatus();
+  };
 
   // Execute and record once per frame.
-  ASSIGN_OR_RETURN(std::unique_ptr<Simulation> sim,
-                   Simulation::Create(arm, scene, eo.physics_dt_s));
   const int steps_per_knot = static_cast<int>(std::lround(options.ik_step_s / eo.physics_dt_s));
   const int steps_per_frame = static_cast<int>(std::lround(eo.frame_duration_s / eo.physics_dt_s));
   const int64_t move_steps = static_cast<int64_t>(knots - 1) * steps_per_knot;
@@ -129,27 +242,42 @@ absl::StatusOr<Demonstration> Demonstrate(const ArmModel& arm, const Scene& scen
   demo.frames.resize(eo.frames, kFrameDims);
   demo.frames.row(0) = sim->Observe().transpose();
   int recorded = 1;
+  JointVector q0, q1;
+  RETURN_IF_ERROR(solve_knot(0, &q0));
+  RETURN_IF_ERROR(solve_knot(1, &q1));
+  int knot = 0;  // the interval q0 -> q1 is knot..knot+1
   ArmCommand cmd;
   for (int64_t step = 1; step <= record_steps && recorded < eo.frames; ++step) {
     const int64_t i = std::min<int64_t>((step - 1) / steps_per_knot, knots - 2);
+    if (i != knot) {
+      q0 = q1;
+      RETURN_IF_ERROR(solve_knot(static_cast<int>(i) + 1, &q1));
+      knot = static_cast<int>(i);
+    }
     const double a = std::min(1.0, static_cast<double>(step - i * steps_per_knot) / steps_per_knot);
-    cmd.q_rad = q[i] + a * (q[i + 1] - q[i]);
+    cmd.q_rad = q0 + a * (q1 - q0);
     if (step <= move_steps) {
-      cmd.qd_rad_s = (q[i + 1] - q[i]) / options.ik_step_s;
+      cmd.qd_rad_s = (q1 - q0) / options.ik_step_s;
     } else {
-      cmd.q_rad = q.back();
+      cmd.q_rad = q1;
       cmd.qd_rad_s.setZero();
     }
-    cmd.gripper = gripper[i + 1];
+    cmd.gripper = gripper;
     sim->Step(cmd);
-    if (step % steps_per_frame == 0) demo.frames.row(recorded++) = sim->Observe().transpose();
+    if (step % steps_per_frame == 0) {
+      if (v.move_dy_cm != 0 && recorded == v.move_frame) {
+        std::string why;
+        demo.move_applied = sim->MoveBlock(task_block, {0, v.move_dy_cm / 100}, &why);
+      }
+      demo.frames.row(recorded++) = sim->Observe().transpose();
+    }
   }
   demo.last_moving_frame = recorded - 1;
   for (int k = recorded; k < eo.frames; ++k) demo.frames.row(k) = demo.frames.row(recorded - 1);
   if (!sim->grasps().empty()) {
     demo.grasp_frame = static_cast<int>(sim->grasps().front().time_s / eo.frame_duration_s);
   }
-  demo.report = FinishEpisode(scene, q.back(), eo, FrameMatrix(), sim.get());
+  demo.report = FinishEpisode(scene, q1, eo, FrameMatrix(), sim.get());
   return demo;
 }
 

@@ -1,6 +1,10 @@
 #include "sim/demonstrator.h"
 
+#include <cmath>
+
 #include "gtest/gtest.h"
+#include "sim/episode.h"
+#include "sim/sequence_generator.h"
 #include "tests/testing/status_testing.h"
 
 namespace glean::sim {
@@ -71,6 +75,88 @@ TEST(DemonstratorTest, GripperClosedToTheEndLeavesTheReleaseToTheEpisode) {
     ASSERT_TRUE(replay.ok()) << replay.status();
     EXPECT_TRUE(replay->success) << ReportToText(*replay);
   }
+}
+
+// Demonstrations that recover: noise on every joint command, a grasp aimed off centre, the task
+// block moved before the grasp. Each is the same twice, succeeds, replays as a plan (with its
+// block move) and carries the block at the offset it aimed for.
+TEST(DemonstratorTest, RecoveringDemonstrationsAreReproducibleSucceedAndReplay) {
+  const ArmModel arm;
+  DemoVariationRanges ranges;
+  ranges.joint_noise_deg = 1;
+  ranges.grasp_offset_cm = 1.5;
+  ranges.move_fraction = 0.5;
+  ranges.move_cm = 4;
+  ASSERT_TRUE(ValidateDemoVariationRanges(ranges, kPlanFrames).ok());
+  int moved = 0, offset_far = 0;
+  for (int i = 0; i < 8; ++i) {
+    int rejected = 0;
+    absl::StatusOr<GeneratedSequence> g =
+        GenerateSequence(arm, 2020, 0, i, SceneSpread(), DemoOptions(), &rejected, ranges);
+    ASSERT_TRUE(g.ok()) << g.status();
+    const ArmSequence& s = g->sequence;
+    EXPECT_TRUE(g->report.success) << ReportToText(g->report);
+    EXPECT_GT(s.variation.joint_noise_deg, 0);
+    // The same demonstration again, bit for bit.
+    DemoOptions options;
+    options.variation = s.variation;
+    absl::StatusOr<Demonstration> again = Demonstrate(arm, s.scene, options);
+    ASSERT_TRUE(again.ok()) << again.status();
+    EXPECT_EQ(again->frames, s.frames) << "sequence " << i;
+    // Its frames executed as a plan, with the same block move, succeed.
+    absl::StatusOr<EpisodeReport> replay =
+        ExecutePlan(arm, s.scene, s.frames, ReplayOptions(options, s.scene, s.move_applied));
+    ASSERT_TRUE(replay.ok()) << replay.status();
+    EXPECT_TRUE(replay->success) << "sequence " << i << "\n" << ReportToText(*replay);
+    if (std::abs(s.variation.grasp_offset_cm) > 0.75) ++offset_far;
+    // Without the noise, the block sits where the grasp aimed along the fingers (the gripper's
+    // x is the world's -x, and the grasp aims the gripper off the block).
+    options.variation.joint_noise_deg = 0;
+    absl::StatusOr<Demonstration> aimed = Demonstrate(arm, s.scene, options);
+    ASSERT_TRUE(aimed.ok()) << aimed.status();
+    ASSERT_EQ(aimed->report.grasps.size(), 1u) << ReportToText(aimed->report);
+    EXPECT_NEAR(aimed->report.grasps[0].offset_cm.x(), s.variation.grasp_offset_cm, 0.3)
+        << "sequence " << i;
+    if (s.move_applied) {
+      ++moved;
+      // The block jumps at the move's frame, by the move, and is grasped all the same.
+      const int b = s.scene.task.block, f = s.variation.move_frame;
+      EXPECT_NEAR(s.frames(f, BlockXyzDim(b) + 1) - s.frames(f - 1, BlockXyzDim(b) + 1),
+                  s.variation.move_dy_cm, 0.05);
+      ASSERT_FALSE(g->report.grasps.empty());
+      EXPECT_EQ(g->report.grasps[0].block, b);
+    }
+  }
+  EXPECT_GT(moved, 0);
+  EXPECT_GT(offset_far, 0);
+}
+
+TEST(DemonstratorTest, NoVariationIsTheNominalDemonstration) {
+  const ArmModel arm;
+  absl::StatusOr<Scene> scene = SampleScene(arm, 7, TaskByIndex(2));
+  ASSERT_TRUE(scene.ok());
+  DemoOptions options;
+  options.variation.seed = 99;  // a seed alone changes nothing
+  absl::StatusOr<Demonstration> a = Demonstrate(arm, *scene, DemoOptions());
+  absl::StatusOr<Demonstration> b = Demonstrate(arm, *scene, options);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->frames, b->frames);
+  EXPECT_EQ(DrawDemoVariation(DemoVariationRanges(), 5).any(), false);
+}
+
+TEST(DemonstratorTest, VariationRangesAreChecked) {
+  DemoVariationRanges r;
+  r.joint_noise_deg = 6;
+  EXPECT_TRUE(HasError(ValidateDemoVariationRanges(r, kPlanFrames),
+                       absl::StatusCode::kInvalidArgument, {"--demo_joint_noise_deg = 6"}));
+  r = DemoVariationRanges();
+  r.move_fraction = 0.5;
+  EXPECT_TRUE(HasError(ValidateDemoVariationRanges(r, kPlanFrames),
+                       absl::StatusCode::kInvalidArgument, {"--demo_move_cm = 0"}));
+  r.move_cm = 3;
+  r.move_last_frame = 80;
+  EXPECT_TRUE(HasError(ValidateDemoVariationRanges(r, kPlanFrames),
+                       absl::StatusCode::kInvalidArgument, {"--demo_move_frames = 2-80"}));
 }
 
 TEST(DemonstratorTest, NeedsATask) {

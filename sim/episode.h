@@ -39,7 +39,8 @@ struct EpisodeOptions {
   double min_settle_s = 0.2;  // then the blocks settle: at least this long,
   double max_settle_s = 1.5;  // at most this long, ending once they are at rest
   bool record_frames = false;
-  std::vector<Perturbation> perturbations;  // any order; several at one frame apply in order
+  ContactRule contact_rule = ContactRule::kSlide;  // a press down onto a block's top
+  std::vector<Perturbation> perturbations;         // any order; several at one frame apply in order
 };
 
 inline constexpr double kMaxPerturbationCm = 10;  // per axis

@@ -200,6 +200,74 @@ TEST_F(EpisodeTest, SweepingThroughABlockPushesItAndSaysSo) {
   EXPECT_FALSE(Has(*r, FailureKind::kUnstable)) << ReportToText(*r);
 }
 
+// A plan that brings the closed gripper down to 0.3 cm over block 1's top near its -x edge, then
+// sweeps it 9 cm along +x while sinking 1 cm: the fingertips graze the top face, more sideways
+// than down.
+FrameMatrix GrazePlan(const ArmModel& arm, const Scene& scene) {
+  FrameMatrix plan = FrameMatrix::Zero(kPlanFrames, kFrameDims);
+  IkOptions ik;
+  ik.rest_rad = DegToRad(arm.home_deg());
+  JointVector q = ik.rest_rad;
+  const Pose home = arm.GripperPose(q);
+  const Eigen::Vector2d b = scene.block_xy_cm[1] / 100;
+  const GripperSpec& g = arm.gripper();
+  const double top_m = (Table().top_z_cm + kBlockSizeCm) / 100;
+  const Eigen::Vector3d start(b.x() - 0.01, b.y(), top_m + g.tip_below_centre_m + 0.003);
+  const Eigen::Vector3d end = start + Eigen::Vector3d(0.09, 0, -0.01);
+  const Eigen::Vector3d above_start = start + Eigen::Vector3d(0, 0, 0.08);
+  for (int k = 0; k < kPlanFrames; ++k) {
+    Pose target;
+    target.rotation = home.rotation;
+    if (k < 20) {
+      target.position_m = home.position_m + (k / 19.0) * (above_start - home.position_m);
+    } else if (k < 30) {
+      target.position_m = above_start + ((k - 19) / 10.0) * (start - above_start);
+    } else {
+      target.position_m = start + std::min(1.0, (k - 30) / 30.0) * (end - start);
+    }
+    q = SolveIk(arm, target, q, ik).q_rad;
+    plan.row(k).head<kJoints>() = RadToDeg(q).transpose();
+    plan(k, kGripperDim) = 0;
+  }
+  return plan;
+}
+
+TEST_F(EpisodeTest, AGrazeSlidesOverTheBlockWhereTheOldRuleStalls) {
+  const FrameMatrix plan = GrazePlan(arm_, scene_);
+  const double block_x_cm = scene_.block_xy_cm[1].x();
+  const double top_cm = Table().top_z_cm + kBlockSizeCm;
+  const double tip_cm = 100 * arm_.gripper().tip_below_centre_m;
+  EpisodeOptions o;
+  o.record_frames = true;
+  o.contact_rule = ContactRule::kStall;
+  absl::StatusOr<EpisodeReport> stalled = ExecutePlan(arm_, scene_, plan, o);
+  ASSERT_TRUE(stalled.ok()) << stalled.status();
+  EXPECT_TRUE(Has(*stalled, FailureKind::kHitBlock)) << ReportToText(*stalled);
+  // Stopped where the fingertips first met the top face, over the block.
+  EXPECT_LT(stalled->frames(kPlanFrames - 1, kGripperXyzDim) - block_x_cm, 2.5);
+
+  o.contact_rule = ContactRule::kSlide;
+  absl::StatusOr<EpisodeReport> slid = ExecutePlan(arm_, scene_, plan, o);
+  ASSERT_TRUE(slid.ok()) << slid.status();
+  ExpectFinite(*slid);
+  EXPECT_FALSE(Has(*slid, FailureKind::kHitBlock)) << ReportToText(*slid);
+  EXPECT_FALSE(Has(*slid, FailureKind::kUnstable)) << ReportToText(*slid);
+  EXPECT_FALSE(Has(*slid, FailureKind::kKnockedOver)) << ReportToText(*slid);
+  // Past the block, at the end of the sweep.
+  EXPECT_GT(slid->frames(kPlanFrames - 1, kGripperXyzDim) - block_x_cm, 7.0);
+  // While over the top face the fingertips stayed on it, not in it.
+  int over_top = 0;
+  for (int k = 30; k < kPlanFrames; ++k) {
+    const double x = slid->frames(k, kGripperXyzDim);
+    if (std::abs(x - slid->frames(k, BlockXyzDim(1))) > kBlockSizeCm / 2 - 1) continue;
+    ++over_top;
+    EXPECT_GT(slid->frames(k, kGripperXyzDim + 2) - tip_cm, top_cm - 0.1) << "frame " << k;
+  }
+  EXPECT_GT(over_top, 5);
+  // The block is where it was, give or take the drag of the fingers.
+  EXPECT_LT((slid->blocks[1].position_cm.head<2>() - scene_.block_xy_cm[1]).norm(), 1.5);
+}
+
 TEST_F(EpisodeTest, PlansOffByACentimetreAndAHalfStillPlaceTheBlock) {
   // Planned for the block 1.5 cm off: along the fingers the block is carried with that offset;
   // across them the closing fingers centre it.

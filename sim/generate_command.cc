@@ -2,23 +2,64 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
+#include "base/atomic_file.h"
 #include "base/status_macros.h"
 
 namespace glean::sim {
+namespace {
+
+// The glean-sim generate command line that makes this dataset again.
+std::string GenerationRecipe(const GenerateCommand& c) {
+  std::string out = absl::StrFormat(
+      "# glean-sim generate: the command that made this dataset; run again, it gives the same "
+      "files\nglean-sim generate --train %d --test %d --seed %d --spread_block_x_cm %.17g "
+      "--spread_block_y_cm %.17g --spread_disc_cm %.17g --open_at_disc=%s --contact_rule %s",
+      c.train, c.test, c.seed, c.spread.block_x_cm, c.spread.block_y_cm, c.spread.disc_cm,
+      c.demo.open_at_disc ? "true" : "false", ContactRuleName(c.demo.episode.contact_rule));
+  const DemoVariationRanges& v = c.variation;
+  if (v.any()) {
+    absl::StrAppendFormat(
+        &out,
+        " --demo_joint_noise_deg %.17g --demo_grasp_offset_cm %.17g "
+        "--demo_move_fraction %.17g --demo_move_cm %.17g --demo_move_frames %d-%d",
+        v.joint_noise_deg, v.grasp_offset_cm, v.move_fraction, v.move_cm, v.move_first_frame,
+        v.move_last_frame);
+  }
+  absl::StrAppend(&out, " --out DIR\n");
+  return out;
+}
+
+std::string VariationsToCsv(const std::vector<ArmSequence>& seqs) {
+  std::string out =
+      "index,joint_noise_deg,grasp_aim_cm,move_frame,move_dy_cm,move_applied,grasp_offset_x_cm,"
+      "grasp_offset_y_cm,grasp_offset_z_cm\n";
+  for (size_t i = 0; i < seqs.size(); ++i) {
+    const ArmSequence& s = seqs[i];
+    absl::StrAppendFormat(&out, "%d,%.17g,%.17g,%d,%.17g,%d,%.17g,%.17g,%.17g\n", i,
+                          s.variation.joint_noise_deg, s.variation.grasp_offset_cm,
+                          s.variation.move_frame, s.variation.move_dy_cm, s.move_applied ? 1 : 0,
+                          s.grasp_offset_cm.x(), s.grasp_offset_cm.y(), s.grasp_offset_cm.z());
+  }
+  return out;
+}
+
+}  // namespace
 
 absl::StatusOr<std::vector<ArmSequence>> GenerateSplit(const ArmModel& arm, uint64_t seed,
                                                        int split, int count,
                                                        const SceneSpread& spread,
-                                                       const DemoOptions& demo, int* rejected) {
+                                                       const DemoOptions& demo, int* rejected,
+                                                       const DemoVariationRanges& variation) {
   std::vector<ArmSequence> out;
   const absl::Time start = absl::Now();
   for (int i = 0; i < count; ++i) {
     ASSIGN_OR_RETURN(GeneratedSequence g,
-                     GenerateSequence(arm, seed, split, i, spread, demo, rejected));
+                     GenerateSequence(arm, seed, split, i, spread, demo, rejected, variation));
     out.push_back(std::move(g.sequence));
     if ((i + 1) % 10 == 0 || i + 1 == count) {
       const double s = absl::ToDoubleSeconds(absl::Now() - start);
@@ -37,15 +78,21 @@ absl::Status RunGenerate(const GenerateCommand& c) {
   }
   if (c.out_dir.empty()) return absl::InvalidArgumentError("--out is required");
   RETURN_IF_ERROR(ValidateSceneSpread(c.spread));
+  RETURN_IF_ERROR(ValidateDemoVariationRanges(c.variation, c.demo.episode.frames));
   const ArmModel arm;
   const std::pair<const char*, int> splits[] = {{"train", c.train}, {"test", c.test}};
   for (int split = 0; split < 2; ++split) {
     if (splits[split].second == 0) continue;
     int rejected = 0;
-    ASSIGN_OR_RETURN(
-        std::vector<ArmSequence> seqs,
-        GenerateSplit(arm, c.seed, split, splits[split].second, c.spread, c.demo, &rejected));
+    ASSIGN_OR_RETURN(std::vector<ArmSequence> seqs,
+                     GenerateSplit(arm, c.seed, split, splits[split].second, c.spread, c.demo,
+                                   &rejected, c.variation));
     RETURN_IF_ERROR(WriteArmDataset(c.out_dir, splits[split].first, seqs));
+    if (c.variation.any()) {
+      RETURN_IF_ERROR(
+          WriteFileAtomically(absl::StrCat(c.out_dir, "/", splits[split].first, "_variations.csv"),
+                              VariationsToCsv(seqs)));
+    }
     int grasp_lo = 1 << 30, grasp_hi = -1, end_lo = 1 << 30, end_hi = -1;
     for (const ArmSequence& s : seqs) {
       grasp_lo = std::min(grasp_lo, s.grasp_frame), grasp_hi = std::max(grasp_hi, s.grasp_frame);
@@ -58,7 +105,7 @@ absl::Status RunGenerate(const GenerateCommand& c) {
         splits[split].first, seqs.size(), c.out_dir.c_str(), splits[split].first,
         splits[split].first, grasp_lo, grasp_hi, end_lo, end_hi, rejected);
   }
-  return absl::OkStatus();
+  return WriteFileAtomically(c.out_dir + "/generation.txt", GenerationRecipe(c));
 }
 
 }  // namespace glean::sim

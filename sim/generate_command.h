@@ -23,6 +23,7 @@ struct GenerateCommand {
   std::string out_dir;
   SceneSpread spread;
   DemoOptions demo;
+  DemoVariationRanges variation;
 };
 
 // `count` demonstrations of split `split` (0 train, 1 test) from `seed`, the tasks cycling
@@ -32,9 +33,12 @@ struct GenerateCommand {
 absl::StatusOr<std::vector<ArmSequence>> GenerateSplit(const ArmModel& arm, uint64_t seed,
                                                        int split, int count,
                                                        const SceneSpread& spread,
-                                                       const DemoOptions& demo, int* rejected);
+                                                       const DemoOptions& demo, int* rejected,
+                                                       const DemoVariationRanges& variation = {});
 
 // Writes train and test into out_dir, printing a progress line to stderr and a summary to stdout.
+// With variation, each split also gets <split>_variations.csv (what each demonstration drew and
+// how its grasp sat), and every dataset gets generation.txt, the flags that make it again.
 absl::Status RunGenerate(const GenerateCommand& command);
 
 }  // namespace glean::sim

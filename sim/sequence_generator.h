@@ -15,6 +15,30 @@
 
 namespace glean::sim {
 
+// How far demonstrations depart from the nominal one (DemoVariation), each drawn per sequence
+// from its scene seed. All zero: nominal demonstrations, bit for bit as before.
+struct DemoVariationRanges {
+  double joint_noise_deg = 0;  // each demonstration's joint noise sd, uniform in [0, this]
+  double grasp_offset_cm = 0;  // the grasp's aim along the fingers, uniform in [-this, this]
+  double move_fraction = 0;    // the share of demonstrations whose task block is moved,
+  double move_cm = 0;          // by a distance uniform in [this / 3, this] along +y or -y,
+  int move_first_frame = 2;    // before a frame uniform in [move_first_frame, move_last_frame]
+  int move_last_frame = 10;
+
+  bool any() const { return joint_noise_deg != 0 || grasp_offset_cm != 0 || move_fraction != 0; }
+};
+
+// INVALID_ARGUMENT naming the flag and the value for a range out of bounds (noise 0..5 deg,
+// offset 0..3 cm, fraction 0..1, move 0..kMaxPerturbationCm, frames 1..frames-1 in order).
+absl::Status ValidateDemoVariationRanges(const DemoVariationRanges& ranges, int frames);
+
+// The episode that replays a demonstration made with `demo` in `scene`: its block move, if it
+// was applied, as a perturbation.
+EpisodeOptions ReplayOptions(const DemoOptions& demo, const Scene& scene, bool move_applied);
+
+// Sequence `scene_seed`'s variation drawn from `ranges`.
+DemoVariation DrawDemoVariation(const DemoVariationRanges& ranges, uint64_t scene_seed);
+
 // One demonstration as a dataset keeps it.
 struct ArmSequence {
   Scene scene;
@@ -22,6 +46,11 @@ struct ArmSequence {
   int grasp_frame = -1;
   int last_moving_frame = -1;
   FrameMatrix frames;  // [80, 17]
+  // With variation: what was drawn, whether the block move happened, and where the grasped
+  // block sat in the gripper frame (cm).
+  DemoVariation variation;
+  bool move_applied = false;
+  Eigen::Vector3d grasp_offset_cm = Eigen::Vector3d::Zero();
 };
 
 // One demonstration and its own execution's report.
@@ -31,11 +60,14 @@ struct GeneratedSequence {
 };
 
 // Sequence `index` of split `split` (0 train, 1 test) from `seed`: the task TaskByIndex(index),
-// the scene seed a hash of (seed, split, index, attempt), redrawn with the next attempt (at most
-// 20) while the demonstration fails; `rejected` counts the redraws. Deterministic.
+// the scene seed a hash of (seed, split, index, attempt), its variation drawn from `variation`
+// with that seed, redrawn with the next attempt (at most 20) while the demonstration fails (with
+// a variation: or its frames, replayed as a plan with its block move, fail);
+// `rejected` counts the redraws. Deterministic.
 absl::StatusOr<GeneratedSequence> GenerateSequence(const ArmModel& arm, uint64_t seed, int split,
                                                    int index, const SceneSpread& spread,
-                                                   const DemoOptions& demo, int* rejected);
+                                                   const DemoOptions& demo, int* rejected,
+                                                   const DemoVariationRanges& variation = {});
 
 }  // namespace glean::sim
 

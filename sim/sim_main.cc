@@ -9,11 +9,14 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/reflection.h"
 #include "absl/status/status.h"
+#include "absl/strings/escaping.h"
 #include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/time/time.h"
 #include "base/parse_flags.h"
+#include "base/status_macros.h"
 #include "rpc/daemon_security.h"
 #include "sim/generate_command.h"
 #include "sim/render_command.h"
@@ -32,6 +35,19 @@ ABSL_FLAG(double, spread_disc_cm, 3.0,
 ABSL_FLAG(bool, open_at_disc, true,
           "generate: the demonstrations open the gripper at the disc; false: it stays closed to "
           "the end, as in the reference's demonstrations, and the episode's end releases it");
+ABSL_FLAG(double, demo_joint_noise_deg, 0,
+          "generate: each demonstration's joint noise sd is uniform in [0, this] deg: noise on "
+          "every joint command, drawn per frame, that the next commands recover from");
+ABSL_FLAG(double, demo_grasp_offset_cm, 0,
+          "generate: each grasp aims off the block's centre along the fingers (x) by a uniform "
+          "amount in [-this, this] cm; the carry corrects for the offset it measures");
+ABSL_FLAG(double, demo_move_fraction, 0,
+          "generate: the share of demonstrations whose task block is moved before the grasp "
+          "(the demonstrator follows it)");
+ABSL_FLAG(double, demo_move_cm, 0,
+          "generate: such a move is uniform in [this/3, this] cm along +y or -y");
+ABSL_FLAG(std::string, demo_move_frames, "2-10",
+          "generate: the move happens before a frame uniform in this range FIRST-LAST");
 ABSL_FLAG(std::string, out, "", "generate: the output directory; render: the SVG to write");
 ABSL_FLAG(std::string, data, "", "replay, render: the dataset directory (train.csv, ...)");
 ABSL_FLAG(std::string, split, "train", "render: train or test");
@@ -40,6 +56,11 @@ ABSL_FLAG(bool, through_codec, false,
           "replay: pass each plan through the arm codec (encode, decode by expectation) first");
 ABSL_FLAG(double, frame_duration_s, 0.1,
           "generate, replay, render, serve: seconds per plan frame (serve: the default)");
+ABSL_FLAG(
+    std::string, contact_rule, "slide",
+    "generate, replay, render, serve: a step pressing the gripper or a held block down onto a "
+    "block's top: slide (lifted onto the top, sideways motion kept) or stall (not taken, "
+    "the rule of earlier results; serve: the default of requests that name none)");
 ABSL_FLAG(std::string, host, "127.0.0.1",
           "serve: address the gRPC service listens on; beyond loopback it needs TLS and tokens");
 ABSL_FLAG(int, port, 50052, "serve: gRPC port (0: any free port)");
@@ -61,9 +82,11 @@ ABSL_FLAG(std::string, port_file, "",
 
 namespace {
 
-glean::sim::EpisodeOptions EpisodeFromFlags() {
+absl::StatusOr<glean::sim::EpisodeOptions> EpisodeFromFlags() {
   glean::sim::EpisodeOptions o;
   o.frame_duration_s = absl::GetFlag(FLAGS_frame_duration_s);
+  ASSIGN_OR_RETURN(o.contact_rule, glean::sim::ParseContactRule(absl::GetFlag(FLAGS_contact_rule),
+                                                                "--contact_rule"));
   return o;
 }
 
@@ -100,7 +123,7 @@ const std::vector<Subcommand>& Commands() {
       {"generate",
        "--train 120 --test 20 --seed S --out DIR [--spread_block_x_cm 3 --spread_block_y_cm 3 "
        "--spread_disc_cm 3] [--open_at_disc=false]",
-       [] {
+       []() -> absl::Status {
          glean::sim::GenerateCommand c;
          c.train = absl::GetFlag(FLAGS_train);
          c.test = absl::GetFlag(FLAGS_test);
@@ -109,32 +132,44 @@ const std::vector<Subcommand>& Commands() {
          c.spread.block_x_cm = absl::GetFlag(FLAGS_spread_block_x_cm);
          c.spread.block_y_cm = absl::GetFlag(FLAGS_spread_block_y_cm);
          c.spread.disc_cm = absl::GetFlag(FLAGS_spread_disc_cm);
-         c.demo.episode = EpisodeFromFlags();
+         ASSIGN_OR_RETURN(c.demo.episode, EpisodeFromFlags());
          c.demo.open_at_disc = absl::GetFlag(FLAGS_open_at_disc);
+         c.variation.joint_noise_deg = absl::GetFlag(FLAGS_demo_joint_noise_deg);
+         c.variation.grasp_offset_cm = absl::GetFlag(FLAGS_demo_grasp_offset_cm);
+         c.variation.move_fraction = absl::GetFlag(FLAGS_demo_move_fraction);
+         c.variation.move_cm = absl::GetFlag(FLAGS_demo_move_cm);
+         const std::string frames = absl::GetFlag(FLAGS_demo_move_frames);
+         const std::vector<std::string> range = absl::StrSplit(frames, '-');
+         if (range.size() != 2 || !absl::SimpleAtoi(range[0], &c.variation.move_first_frame) ||
+             !absl::SimpleAtoi(range[1], &c.variation.move_last_frame)) {
+           return absl::InvalidArgumentError(absl::StrCat(
+               "--demo_move_frames = \"", absl::CEscape(frames), "\"; need FIRST-LAST, e.g. 2-10"));
+         }
          return glean::sim::RunGenerate(c);
        }},
       {"replay", "--data DIR [--through_codec]",
-       [] {
+       []() -> absl::Status {
          glean::sim::ReplayCommand c;
          c.data_dir = absl::GetFlag(FLAGS_data);
-         c.episode = EpisodeFromFlags();
+         ASSIGN_OR_RETURN(c.episode, EpisodeFromFlags());
          c.through_codec = absl::GetFlag(FLAGS_through_codec);
          return glean::sim::RunReplay(c);
        }},
       {"render", "--data DIR [--split train|test] --index N --out FILE.svg",
-       [] {
+       []() -> absl::Status {
          glean::sim::RenderCommand c;
          c.data_dir = absl::GetFlag(FLAGS_data);
          c.split = absl::GetFlag(FLAGS_split);
          c.index = absl::GetFlag(FLAGS_index);
          c.out_path = absl::GetFlag(FLAGS_out);
-         c.episode = EpisodeFromFlags();
+         ASSIGN_OR_RETURN(c.episode, EpisodeFromFlags());
          return glean::sim::RunRender(c);
        }},
       {"serve",
        "[--port 50052] [--metrics_address 127.0.0.1:9465] [--episode_threads N] "
-       "[--max_episodes 16] [--episode_idle_timeout 30s] [--real_time]",
-       [] {
+       "[--max_episodes 16] [--episode_idle_timeout 30s] [--real_time] [--contact_rule "
+       "slide|stall]",
+       []() -> absl::Status {
          glean::sim::SimDaemonOptions o;
          o.host = absl::GetFlag(FLAGS_host);
          o.port = absl::GetFlag(FLAGS_port);
@@ -146,7 +181,7 @@ const std::vector<Subcommand>& Commands() {
          o.max_episodes = absl::GetFlag(FLAGS_max_episodes);
          o.service.episode_idle_timeout = absl::GetFlag(FLAGS_episode_idle_timeout);
          o.service.real_time = absl::GetFlag(FLAGS_real_time);
-         o.service.demo.episode = EpisodeFromFlags();
+         ASSIGN_OR_RETURN(o.service.demo.episode, EpisodeFromFlags());
          o.security = glean::rpc::DaemonSecurityFromFlags();
          o.version = GLEAN_VERSION;
          return glean::sim::RunServe(o);

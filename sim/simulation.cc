@@ -1,9 +1,12 @@
 #include "sim/simulation.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
+#include "absl/strings/escaping.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "sim/ik.h"
 
@@ -60,19 +63,32 @@ double FrictionOf(int a, int b) {
 
 }  // namespace
 
+absl::StatusOr<ContactRule> ParseContactRule(absl::string_view text, absl::string_view field) {
+  if (text == "slide") return ContactRule::kSlide;
+  if (text == "stall") return ContactRule::kStall;
+  return absl::InvalidArgumentError(
+      absl::StrCat(field, " = \"", absl::CEscape(text), "\"; need slide or stall"));
+}
+
+const char* ContactRuleName(ContactRule rule) {
+  return rule == ContactRule::kSlide ? "slide" : "stall";
+}
+
 absl::StatusOr<std::unique_ptr<Simulation>> Simulation::Create(const ArmModel& arm,
-                                                               const Scene& scene, double dt_s) {
+                                                               const Scene& scene, double dt_s,
+                                                               ContactRule contact_rule) {
   absl::Status s = ValidateScene(scene);
   if (!s.ok()) return s;
   if (!(dt_s > 0 && dt_s <= 0.01)) {
     return absl::InvalidArgumentError("physics dt_s must be in (0, 0.01]");
   }
   EnsureOdeThread();
-  return std::unique_ptr<Simulation>(new Simulation(arm, scene, dt_s));
+  return std::unique_ptr<Simulation>(new Simulation(arm, scene, dt_s, contact_rule));
 }
 
-Simulation::Simulation(const ArmModel& arm, const Scene& scene, double dt_s)
-    : arm_(arm), dt_s_(dt_s), width_m_(arm.gripper().open_width_m) {
+Simulation::Simulation(const ArmModel& arm, const Scene& scene, double dt_s,
+                       ContactRule contact_rule)
+    : arm_(arm), dt_s_(dt_s), contact_rule_(contact_rule), width_m_(arm.gripper().open_width_m) {
   ode_messages_at_start_ = OdeMessageCount();
   servo_.q_rad = DegToRad(arm_.home_deg());
   frames_ = arm_.Frames(servo_.q_rad);
@@ -268,7 +284,7 @@ Probes GripperProbes(const GripperSpec& g, const Pose& gp, double width_m, bool 
 
 }  // namespace
 
-int Simulation::PressedBlock(const ChainFrames& next, double next_width_m) const {
+Simulation::Press Simulation::PressedBlock(const ChainFrames& next, double next_width_m) const {
   // Every probe lies within 0.075 m of the gripper centre and a block within 0.045 m of its
   // centre: blocks farther than kNear from the gripper, now and next, cannot be pressed.
   constexpr double kNear = 0.16;
@@ -282,7 +298,8 @@ int Simulation::PressedBlock(const ChainFrames& next, double next_width_m) const
               (next.gripper.position_m - c).norm() < kNear;
     any = any || near[b];
   }
-  if (!any) return -1;
+  Press press;
+  if (!any) return press;
   const GripperSpec& g = arm_.gripper();
   const bool holding = held_block_ >= 0;
   const Probes now =
@@ -308,10 +325,55 @@ int Simulation::PressedBlock(const ChainFrames& next, double next_width_m) const
       const bool over_top = std::abs(pn[a1]) < h && std::abs(pn[a2]) < h && z_now >= h - 1e-4;
       const bool into_top = std::abs(pt[a1]) < h && std::abs(pt[a2]) < h &&
                             z_then < h + clearance_m && z_then < z_now;
-      if (over_top && into_top) return b;
+      if (over_top && into_top) {
+        // The first block pressed is the one reported; its deepest probe sets the lift.
+        if (press.block < 0) press.block = b;
+        if (press.block == b) press.depth_m = std::max(press.depth_m, h + clearance_m - z_then);
+      }
+    }
+    if (press.block >= 0) return press;
+  }
+  return press;
+}
+
+bool Simulation::LiftOntoTop(Press press, double next_width_m, ServoState* next,
+                             ChainFrames* next_frames) const {
+  // Only a graze slides: a step that hardly moves sideways (under 1 cm/s: a descent onto the
+  // top, the servo settling there) presses on the block, and the arm stalls on it as before.
+  // How fast it goes down does not matter: the servo, lifted at every step, pulls down hard.
+  const Eigen::Vector3d move = next_frames->gripper.position_m - frames_.gripper.position_m;
+  if (move.head<2>().norm() < 0.01 * dt_s_) return false;
+  // A few rounds: the lift also turns the gripper a little, which may bring another probe down.
+  constexpr int kRounds = 4;
+  constexpr double kMaxLiftM = 0.02;  // a graze, not a climb: deeper presses stall as before
+  constexpr double kDamping = 1e-3;
+  double lifted_m = 0;
+  ServoState trial = *next;
+  for (int round = 0; round < kRounds; ++round) {
+    const double lift_m = press.depth_m + 1e-4;
+    lifted_m += lift_m;
+    if (lifted_m > kMaxLiftM) return false;
+    // The least joint motion that raises the gripper centre by lift_m and keeps its
+    // orientation and its sideways place (damped least squares on the geometric Jacobian).
+    const Jacobian6 j = arm_.GeometricJacobian(trial.q_rad);
+    Eigen::Matrix<double, 6, 1> twist = Eigen::Matrix<double, 6, 1>::Zero();
+    twist[2] = lift_m;
+    const Eigen::Matrix<double, 6, 6> jjt =
+        j * j.transpose() + kDamping * kDamping * Eigen::Matrix<double, 6, 6>::Identity();
+    const JointVector dq = j.transpose() * jjt.ldlt().solve(twist);
+    const JointVector q = arm_.ClampToLimits(trial.q_rad + dq);
+    if (!(q - (trial.q_rad + dq)).isZero(1e-12)) return false;
+    trial.q_rad = q;
+    const ChainFrames f = arm_.Frames(q);
+    if (BelowTable(f, next_width_m)) return false;
+    press = PressedBlock(f, next_width_m);
+    if (press.block < 0) {
+      *next = trial;
+      *next_frames = f;
+      return true;
     }
   }
-  return -1;
+  return false;
 }
 
 void Simulation::NearCallback(void* data, dGeomID a, dGeomID b) {
@@ -450,10 +512,17 @@ void Simulation::Step(const ArmCommand& command) {
     if (first_table_stall_s_ < 0) first_table_stall_s_ = time_s_;
     ++table_stall_steps_;
     stall = true;
-  } else if (const int b = PressedBlock(next_frames, next_width_m); b >= 0) {
-    if (first_block_stall_s_[b] < 0) first_block_stall_s_[b] = time_s_;
-    ++block_stall_steps_[b];
-    stall = true;
+  } else if (const Press press = PressedBlock(next_frames, next_width_m); press.block >= 0) {
+    const int b = press.block;
+    if (contact_rule_ == ContactRule::kSlide &&
+        LiftOntoTop(press, next_width_m, &next, &next_frames)) {
+      if (first_block_slide_s_[b] < 0) first_block_slide_s_[b] = time_s_;
+      ++block_slide_steps_[b];
+    } else {
+      if (first_block_stall_s_[b] < 0) first_block_stall_s_[b] = time_s_;
+      ++block_stall_steps_[b];
+      stall = true;
+    }
   }
   if (stall) {
     next = servo_;

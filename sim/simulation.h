@@ -5,10 +5,15 @@
 // joint servos (sim/servo.h), and forward kinematics places the gripper bodies every physics step.
 // Only the gripper collides with the blocks; the arm cannot pass through the table (a step that
 // would put a fingertip, the wrist, the elbow or a held block below the table top is not taken:
-// the arm stalls against it, and the stall is recorded), nor press down through a block (a step
+// the arm stalls against it, and the stall is recorded), nor press down through a block. A step
 // that would take the underside of the gripper, or a held block, down into another block's top
-// face is not taken either). Sideways, the gripper pushes blocks. Blocks are full rigid bodies:
-// contacts with the table, each other, the fingers and the palm, friction, gravity.
+// face is, by the default contact rule (kSlide) and when the step moves sideways at 1 cm/s or more
+// (a graze), lifted by the least joint motion that keeps the underside on the top face, so the
+// gripper slides over the block as a compliant arm would; a step slower sideways (a press), or
+// one the lift cannot mend (more than 2 cm, into the table, past the joint limits), is not taken.
+// The old rule (kStall) never takes such a step. Sideways, the gripper pushes blocks. Blocks are
+// full rigid bodies: contacts with the table, each other, the fingers and the palm, friction,
+// gravity.
 //
 // Grasping: while the gripper is closing, it grasps a block when both fingers touch it (ODE
 // contacts); a fixed joint then holds the block to the palm with the offset it had, and the
@@ -29,6 +34,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "sim/arm_model.h"
 #include "sim/layout.h"
 #include "sim/ode_handles.h"
@@ -36,6 +42,16 @@
 #include "sim/servo.h"
 
 namespace glean::sim {
+
+// What happens to a step that would press the gripper, or a held block, down into a block's top.
+enum class ContactRule {
+  kSlide,  // a graze is lifted onto the top face, sideways motion kept; a press stalls
+  kStall,  // not taken: the arm stalls on the block (the rule of earlier results)
+};
+
+// "slide" or "stall", and back; INVALID_ARGUMENT naming `field` and the value.
+absl::StatusOr<ContactRule> ParseContactRule(absl::string_view text, absl::string_view field);
+const char* ContactRuleName(ContactRule rule);
 
 // What the arm is told at one physics step.
 struct ArmCommand {
@@ -65,8 +81,9 @@ struct BlockState {
 class Simulation {
  public:
   // Validates the scene; starts at the arm's home pose, gripper open, blocks at rest.
-  static absl::StatusOr<std::unique_ptr<Simulation>> Create(const ArmModel& arm, const Scene& scene,
-                                                            double dt_s);
+  static absl::StatusOr<std::unique_ptr<Simulation>> Create(
+      const ArmModel& arm, const Scene& scene, double dt_s,
+      ContactRule contact_rule = ContactRule::kSlide);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -102,6 +119,10 @@ class Simulation {
   // such steps.
   double first_block_stall_s(int b) const { return first_block_stall_s_[b]; }
   int64_t block_stall_steps(int b) const { return block_stall_steps_[b]; }
+  // The first time a step was lifted onto block b's top to slide over it (kSlide; -1: never)
+  // and the number of such steps.
+  double first_block_slide_s(int b) const { return first_block_slide_s_[b]; }
+  int64_t block_slide_steps(int b) const { return block_slide_steps_[b]; }
   // ODE solver messages during this simulation (a degenerate contact set; ODE carries on).
   int64_t solver_messages() const { return OdeMessageCount() - ode_messages_at_start_; }
   // (time, block) of every step where a block's state was insane and was restored.
@@ -112,11 +133,20 @@ class Simulation {
     dContact contact;
     int id_a, id_b;  // geom ids (GeomId in simulation.cc)
   };
-  Simulation(const ArmModel& arm, const Scene& scene, double dt_s);
+  // A step that would press down on a block: the block and how far below its top face (plus
+  // the clearance) the deepest probe would go.
+  struct Press {
+    int block = -1;
+    double depth_m = 0;
+  };
+  Simulation(const ArmModel& arm, const Scene& scene, double dt_s, ContactRule contact_rule);
   static void NearCallback(void* data, dGeomID a, dGeomID b);
   void Collide();
   bool BelowTable(const ChainFrames& f, double width_m) const;
-  int PressedBlock(const ChainFrames& next, double next_width_m) const;
+  Press PressedBlock(const ChainFrames& next, double next_width_m) const;
+  // kSlide: lifts `next` (joints and frames) until it no longer presses; false if it cannot.
+  bool LiftOntoTop(Press press, double next_width_m, ServoState* next,
+                   ChainFrames* next_frames) const;
   void PlaceGripperBodies(const Pose& gripper, double width_m);
   void SetGripperVelocities(const Pose& from, double from_width_m, const Pose& to,
                             double to_width_m);
@@ -126,6 +156,7 @@ class Simulation {
 
   const ArmModel arm_;
   const double dt_s_;
+  const ContactRule contact_rule_;
   double time_s_ = 0;
   int64_t steps_ = 0;
   ServoState servo_;
@@ -162,6 +193,8 @@ class Simulation {
   int64_t ode_messages_at_start_ = 0;
   std::array<double, kBlocks> first_block_stall_s_ = {-1, -1};
   std::array<int64_t, kBlocks> block_stall_steps_ = {0, 0};
+  std::array<double, kBlocks> first_block_slide_s_ = {-1, -1};
+  std::array<int64_t, kBlocks> block_slide_steps_ = {0, 0};
 };
 
 }  // namespace glean::sim

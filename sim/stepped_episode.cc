@@ -15,7 +15,7 @@ absl::StatusOr<std::unique_ptr<SteppedEpisode>> SteppedEpisode::Start(
   RETURN_IF_ERROR(ValidateEpisodeOptions(options));
   RETURN_IF_ERROR(ValidateCommand(arm, first_command, "command"));
   ASSIGN_OR_RETURN(std::unique_ptr<Simulation> sim,
-                   Simulation::Create(arm, scene, options.physics_dt_s));
+                   Simulation::Create(arm, scene, options.physics_dt_s, options.contact_rule));
   return std::unique_ptr<SteppedEpisode>(
       new SteppedEpisode(arm, scene, options, first_command, std::move(sim)));
 }

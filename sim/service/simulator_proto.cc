@@ -5,8 +5,24 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 
 namespace glean::sim {
+
+absl::StatusOr<ContactRule> ContactRuleFromProto(int rule, ContactRule default_rule,
+                                                 absl::string_view field) {
+  switch (rule) {
+    case glean::v1::CONTACT_RULE_UNSPECIFIED:
+      return default_rule;
+    case glean::v1::CONTACT_RULE_SLIDE:
+      return ContactRule::kSlide;
+    case glean::v1::CONTACT_RULE_STALL:
+      return ContactRule::kStall;
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, " = ", rule, "; need CONTACT_RULE_SLIDE or CONTACT_RULE_STALL"));
+  }
+}
 
 absl::StatusOr<Scene> SceneFromProto(const glean::v1::Scene& p) {
   if (p.blocks_size() != kBlocks) {
@@ -91,6 +107,8 @@ absl::StatusOr<EpisodeOptions> EpisodeStartFromProto(const ArmModel& arm,
   if (p.frames() != 0) o.frames = p.frames();
   if (p.frame_duration_s() != 0) o.frame_duration_s = p.frame_duration_s();
   o.record_frames = p.record_frames();
+  ASSIGN_OR_RETURN(o.contact_rule, ContactRuleFromProto(p.contact_rule(), defaults.contact_rule,
+                                                        "start.contact_rule"));
   o.perturbations = PerturbationsFromProto(p.perturbations());
   if (absl::Status valid = ValidateEpisodeOptions(o); !valid.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("start.", valid.message()));
@@ -113,6 +131,8 @@ absl::StatusOr<ExecuteInputs> ValidateExecutePlanRequest(const ArmModel& arm,
   in.options = defaults;
   if (p.frame_duration_s() != 0) in.options.frame_duration_s = p.frame_duration_s();
   in.options.record_frames = p.record_frames();
+  ASSIGN_OR_RETURN(in.options.contact_rule,
+                   ContactRuleFromProto(p.contact_rule(), defaults.contact_rule, "contact_rule"));
   if (absl::Status valid = ValidateEpisodeOptions(in.options); !valid.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("frame_duration_s: ", valid.message()));
   }

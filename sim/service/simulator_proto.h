@@ -21,6 +21,11 @@ namespace glean::sim {
 // INVALID_ARGUMENT naming the field: not exactly two blocks and two discs, a coordinate that is
 // not finite, objects off the table or overlapping, a task naming no such block or disc.
 absl::StatusOr<Scene> SceneFromProto(const glean::v1::Scene& proto);
+
+// A request's contact rule (UNSPECIFIED: `default_rule`); an unknown value is INVALID_ARGUMENT
+// naming `field`.
+absl::StatusOr<ContactRule> ContactRuleFromProto(int rule, ContactRule default_rule,
+                                                 absl::string_view field);
 void SceneToProto(const Scene& scene, glean::v1::Scene* proto);
 
 // INVALID_ARGUMENT naming the field: a shape other than [options.frames, 17], values that are not
