@@ -111,6 +111,15 @@ class ClosedLoopShard final : public PlanShard {
     kernel_->Forward(f_.model_.weights.data(), f_.fused_, inputs_);
   }
 
+  void ForwardAtMean() override {
+    if (f_.si_) {
+      for (MatR<float>& eps : inputs_.eps) eps.setZero();
+    } else {
+      SetMotorInputs(f_.model_.spec.codec, f_.motor_dims_, motor_, inputs_.rows, &inputs_.given);
+    }
+    kernel_->Forward(f_.model_.weights.data(), f_.fused_, inputs_);
+  }
+
   const VecX<float>& row_loss() const override { return kernel_->loss().row_loss; }
 
   Trajectory Decode(int row, int first_frame) const override {
@@ -154,12 +163,12 @@ class ClosedLoopShard final : public PlanShard {
     if (f_.si_) {
       for (int k = fr.window_first; k <= t; ++k) score(k, fr.ObservedFrameWeight(), observed(k));
       for (int k = std::max(t + 1, 1); k <= fr.hold_frames; ++k) score(k, fr.frame_weight, held);
-      if (t < T - 1) score(S - 1, fr.frame_weight, goal);
+      if (t < T - 1) score(S - 1, fr.GoalFrameWeight(), goal);
       return;
     }
     for (int k = std::max(t + 1, 1); k <= fr.hold_frames; ++k) score(k - 1, fr.frame_weight, held);
     if (t < T - 1) {
-      score(S - 1, fr.frame_weight, goal);
+      score(S - 1, fr.GoalFrameWeight(), goal);
     } else {
       score(S - 1, fr.ObservedFrameWeight(), observed(T - 1));
     }

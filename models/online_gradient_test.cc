@@ -1,7 +1,7 @@
 // The online planner's objective for GLean (online_planner.h): the targets SetPvrnnPlanTargets
-// lays out for observed frames in a window and a goal, and the A gradients of that objective
-// against central finite differences in float64, over the window, the future and the steps
-// before the window.
+// lays out for observed frames in a window, held frames and a goal with its weight schedule, and
+// the A gradients of that objective against central finite differences in float64, over the
+// window, the future and the steps before the window.
 #include <cmath>
 #include <random>
 #include <string>
@@ -25,8 +25,9 @@ struct OnlineSetup {
   PlanFrames frames;
   ShardInputs<double> inputs;
 
-  // Frames 1..observed observed after the initial one, the last `window` of them scored.
-  OnlineSetup(int observed, int window) {
+  // Frames 1..observed observed after the initial one, the last `window` of them scored;
+  // frames 1..hold_frames hold dim 0 ("a") at its initial value until observed.
+  OnlineSetup(int observed, int window, int hold_frames = 0) {
     spec.layers = {{5, 2, 2.0, 0.1}, {4, 1, 3.0, 0.05}, {3, 2, 5.0, 0.02}};
     spec.w_init = 0.03;
     spec.timesteps = kSteps;
@@ -45,7 +46,7 @@ struct OnlineSetup {
     };
     VecX<double> goal(1);
     goal << 7.5;
-    auto encoded = EncodePlanFrames(spec, frame(), goal, 0, {});
+    auto encoded = EncodePlanFrames(spec, frame(), goal, hold_frames, {0});
     EXPECT_TRUE(encoded.ok()) << encoded.status();
     frames = *std::move(encoded);
     for (int k = 1; k <= observed; ++k) {
@@ -107,9 +108,105 @@ TEST(OnlineTargetsTest, ScoreTheWindowAndTheGoalOnly) {
             last.frames.observed_enc(kSteps - 2, 0));
 }
 
-void CheckAGradients(int observed, int window, double observed_weight = 1) {
-  OnlineSetup s(observed, window);
+// The goal's weight: the first plan's until a frame is observed, then goal_weight times it, or
+// that times observed_weight and the observed frames scored.
+TEST(OnlineTargetsTest, TheGoalWeighsAsItsScheduleSays) {
+  const int goal_col = (kSteps - 1) * kRows;
+  OnlineSetup first(0, 0);
+  first.frames.goal_weight = 4;
+  first.frames.goal_weight_schedule = GoalWeightSchedule::kPerObservedFrame;
+  SetPvrnnPlanTargets(first.frames, kSteps, &first.inputs);
+  EXPECT_EQ(first.inputs.frame_weight[goal_col], first.frames.frame_weight);  // as offline
+
+  OnlineSetup constant(3, 2);
+  constant.frames.observed_weight = 3;
+  constant.frames.goal_weight = 4;
+  SetPvrnnPlanTargets(constant.frames, kSteps, &constant.inputs);
+  EXPECT_DOUBLE_EQ(constant.inputs.frame_weight[goal_col], 4 * constant.frames.frame_weight);
+  EXPECT_DOUBLE_EQ(constant.inputs.frame_weight[goal_col + 1], 4 * constant.frames.frame_weight);
+  EXPECT_DOUBLE_EQ(constant.inputs.frame_weight[2 * kRows], 3 * constant.frames.frame_weight);
+
+  // Frames 2 and 3 are in the window: n = 2.
+  OnlineSetup per_frame(3, 2);
+  per_frame.frames.observed_weight = 3;
+  per_frame.frames.goal_weight = 0.5;
+  per_frame.frames.goal_weight_schedule = GoalWeightSchedule::kPerObservedFrame;
+  SetPvrnnPlanTargets(per_frame.frames, kSteps, &per_frame.inputs);
+  EXPECT_DOUBLE_EQ(per_frame.inputs.frame_weight[goal_col],
+                   0.5 * 3 * 2 * per_frame.frames.frame_weight);
+  // With no window frame 0 counts too: n = 4.
+  OnlineSetup whole(3, 0);
+  whole.frames.goal_weight_schedule = GoalWeightSchedule::kPerObservedFrame;
+  whole.frames.observed_weight = 10;
+  SetPvrnnPlanTargets(whole.frames, kSteps, &whole.inputs);
+  EXPECT_DOUBLE_EQ(whole.inputs.frame_weight[goal_col], 10 * 4 * whole.frames.frame_weight);
+}
+
+// Frames 1..hold_frames not yet observed score the held dim at frame 0's value with the first
+// plan's weight; the observed ones are scored as observed, on every channel, with theirs.
+TEST(OnlineTargetsTest, ObservedFramesTakeOverHeldOnes) {
+  OnlineSetup s(/*observed=*/2, /*window=*/0, /*hold_frames=*/4);
+  s.frames.observed_weight = 10;
+  SetPvrnnPlanTargets(s.frames, kSteps, &s.inputs);
+  EXPECT_EQ(s.inputs.scored_steps, (std::vector<int>{0, 1, 2, 3, 4, kSteps - 1}));
+  const int C = s.spec.codec.channels();
+  for (int k = 1; k <= 4; ++k) {
+    const bool observed = k <= 2;
+    EXPECT_DOUBLE_EQ(s.inputs.frame_weight[k * kRows],
+                     observed ? 10 * s.frames.frame_weight : s.frames.frame_weight)
+        << "frame " << k;
+    for (int c = 0; c < C; ++c) {
+      // Dim "a" is channels 0..4.
+      const double held = c < 5 ? s.frames.initial_enc(0, c) : 0.0;
+      EXPECT_EQ(s.inputs.weighted_target(c, k * kRows + 1),
+                observed ? s.frames.observed_enc(k - 1, c) : held)
+          << "frame " << k << " channel " << c;
+    }
+  }
+  // Frame 0 alone: every held frame is the initial frame's, as offline.
+  OnlineSetup first(0, 0, 4);
+  EXPECT_EQ(first.inputs.scored_steps, (std::vector<int>{0, 1, 2, 3, 4, kSteps - 1}));
+  EXPECT_EQ(first.inputs.weighted_target(0, 2 * kRows), first.frames.initial_enc(0, 0));
+}
+
+// The loss moves by exactly the change of the goal's weight times its unweighted error: the
+// weight scales the goal term and nothing else.
+TEST(OnlineTargetsTest, TheGoalWeightScalesTheGoalTerm) {
+  OnlineSetup s(3, 0);
+  s.frames.observed_weight = 2;
+  SetPvrnnPlanTargets(s.frames, kSteps, &s.inputs);
+  const double base = s.Loss();
+  const double base_weight = s.frames.GoalFrameWeight();
+  EXPECT_DOUBLE_EQ(base_weight, s.frames.frame_weight);
+  // The goal's unweighted error summed over the rows: the loss with only the goal scored, at
+  // weight 1, less the loss with nothing scored (the complexity alone).
+  const VecX<double> weights = s.inputs.frame_weight;
+  s.inputs.frame_weight.setZero();
+  const double complexity_only = s.Loss();
+  s.inputs.frame_weight.segment((kSteps - 1) * kRows, kRows).setOnes();
+  const double goal_error = s.Loss() - complexity_only;
+  s.inputs.frame_weight = weights;
+  ASSERT_GT(goal_error, 0);
+  for (GoalWeightSchedule schedule :
+       {GoalWeightSchedule::kConstant, GoalWeightSchedule::kPerObservedFrame}) {
+    s.frames.goal_weight = 3;
+    s.frames.goal_weight_schedule = schedule;
+    SetPvrnnPlanTargets(s.frames, kSteps, &s.inputs);
+    const double weight = s.frames.GoalFrameWeight();
+    EXPECT_DOUBLE_EQ(weight, schedule == GoalWeightSchedule::kConstant
+                                 ? 3 * s.frames.frame_weight
+                                 : 3 * 2 * 4 * s.frames.frame_weight);
+    EXPECT_NEAR(s.Loss() - base, (weight - base_weight) * goal_error, 1e-9 * std::abs(base));
+  }
+}
+
+void CheckAGradients(int observed, int window, double observed_weight = 1, double goal_weight = 1,
+                     GoalWeightSchedule schedule = GoalWeightSchedule::kConstant,
+                     int hold_frames = 0) {
+  OnlineSetup s(observed, window, hold_frames);
   s.frames.observed_weight = observed_weight;
+  s.frames.goal_weight = goal_weight;
+  s.frames.goal_weight_schedule = schedule;
   SetPvrnnPlanTargets(s.frames, kSteps, &s.inputs);
   FusedWeights<double> fused;
   fused.Compute(s.spec, *s.layout, s.weights.data());
@@ -150,8 +247,12 @@ void CheckAGradients(int observed, int window, double observed_weight = 1) {
   if (s.frames.window_first > 0) {
     EXPECT_GT(nonzero_before_window, 0);
   }
-  std::printf("observed %d, window %d: max relative error %.2e (|gradient| > 1e-3)\n", observed,
-              window, worst);
+  std::printf(
+      "observed %d, window %d, goal weight %g (%s), hold %d: max relative error %.2e "
+      "(|gradient| > 1e-3)\n",
+      observed, window, goal_weight,
+      schedule == GoalWeightSchedule::kConstant ? "constant" : "per observed frame", hold_frames,
+      worst);
 }
 
 TEST(OnlineGradientTest, WholePastMatchesFiniteDifferences) { CheckAGradients(3, 0); }
@@ -159,6 +260,18 @@ TEST(OnlineGradientTest, WholePastMatchesFiniteDifferences) { CheckAGradients(3,
 TEST(OnlineGradientTest, SlidingWindowMatchesFiniteDifferences) { CheckAGradients(4, 2); }
 
 TEST(OnlineGradientTest, HeavyObservationsMatchFiniteDifferences) { CheckAGradients(3, 0, 10); }
+
+TEST(OnlineGradientTest, ConstantGoalWeightMatchesFiniteDifferences) {
+  CheckAGradients(3, 0, 10, 4, GoalWeightSchedule::kConstant);
+}
+
+TEST(OnlineGradientTest, PerObservedFrameGoalWeightMatchesFiniteDifferences) {
+  CheckAGradients(4, 2, 3, 0.5, GoalWeightSchedule::kPerObservedFrame);
+}
+
+TEST(OnlineGradientTest, HeldFramesMatchFiniteDifferences) {
+  CheckAGradients(2, 0, 10, 2, GoalWeightSchedule::kPerObservedFrame, /*hold_frames=*/4);
+}
 
 }  // namespace
 }  // namespace glean::models

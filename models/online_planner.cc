@@ -1,6 +1,7 @@
 #include "models/online_planner.h"
 
 #include <cmath>
+#include <deque>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -16,6 +17,10 @@ namespace {
 // Beyond this an observed frame outweighs the goal and the prior so far that the plan stops
 // planning; the bound keeps the float sums far from overflow.
 constexpr double kMaxObservedWeight = 1000;
+// The same for the goal against the observed frames and the prior.
+constexpr double kMaxGoalWeight = 1000;
+// T-GLean blends its last 3 plans; beyond a few the commands lag what was observed.
+constexpr int kMaxCommandSmoothing = 10;
 
 // Root-mean-square error of `plan` on the scored observed frames, over every dim.
 double ObservedRmse(const PlanFrames& frames, const Trajectory& plan) {
@@ -32,16 +37,21 @@ double ObservedRmse(const PlanFrames& frames, const Trajectory& plan) {
   return n > 0 ? std::sqrt(se / n) : 0.0;
 }
 
+// Frames t+1..T-1 of `plans` (the latest last, every one [T, D]), their mean frame by frame,
+// summed from the oldest; one plan's rows as they are.
+Trajectory MeanCommands(const std::deque<Trajectory>& plans, int t) {
+  const int n = static_cast<int>(plans.back().rows()) - 1 - t;
+  if (plans.size() == 1) return plans.back().bottomRows(n);
+  Trajectory sum = plans.front().bottomRows(n);
+  for (size_t i = 1; i < plans.size(); ++i) sum += plans[i].bottomRows(n);
+  return sum / static_cast<double>(plans.size());
+}
+
 }  // namespace
 
 absl::Status CheckOnlinePlanOptions(const OnlinePlanOptions& o, const PlanLimits& limits,
                                     int timesteps, int dims) {
   if (absl::Status s = CheckPlanOptions(o.first, limits, timesteps, dims); !s.ok()) return s;
-  if (o.first.hold_frames != 0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("hold_frames = ", o.first.hold_frames,
-                     "; online planning scores the observed frames instead, so it must be 0"));
-  }
   if (o.step_iterations < 1 || o.step_iterations > limits.max_iterations) {
     return absl::InvalidArgumentError(
         absl::StrCat("step_iterations = ", o.step_iterations, "; need 1..", limits.max_iterations));
@@ -59,6 +69,21 @@ absl::Status CheckOnlinePlanOptions(const OnlinePlanOptions& o, const PlanLimits
     return absl::InvalidArgumentError(
         absl::StrCat("window = ", o.window, "; need 0..", timesteps, " (0: every observed frame)"));
   }
+  if (!(o.goal_weight > 0 && o.goal_weight <= kMaxGoalWeight)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("goal_weight = ", o.goal_weight, "; need (0, ", kMaxGoalWeight, "]"));
+  }
+  if (o.goal_weight_schedule != GoalWeightSchedule::kConstant &&
+      o.goal_weight_schedule != GoalWeightSchedule::kPerObservedFrame) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("goal_weight_schedule = ", static_cast<int>(o.goal_weight_schedule),
+                     "; need constant or per observed frame"));
+  }
+  if (o.command_smoothing < 1 || o.command_smoothing > kMaxCommandSmoothing) {
+    return absl::InvalidArgumentError(absl::StrCat("command_smoothing = ", o.command_smoothing,
+                                                   "; need 1..", kMaxCommandSmoothing,
+                                                   " (1: the current plan only)"));
+  }
   return absl::OkStatus();
 }
 
@@ -71,9 +96,19 @@ struct OnlinePlanner::State {
   PlanFrames frames;
   std::unique_ptr<PlanFamily> family;
   std::unique_ptr<PlanLoop> loop;
-  uint64_t next_iteration = 0;  // every iteration of every step draws its own noise
+  uint64_t next_iteration = 0;   // every iteration of every step draws its own noise
+  std::deque<Trajectory> plans;  // the last command_smoothing steps' plans, the latest last
   OnlineStep last;
   bool spent = false;  // a step was cancelled
+
+  // After last.result and last.frame are set: the plan joins `plans`, and the commands and the
+  // observed RMSE follow.
+  void RecordPlan() {
+    plans.push_back(last.result.plan);
+    if (static_cast<int>(plans.size()) > options.command_smoothing) plans.pop_front();
+    last.commands = MeanCommands(plans, last.frame);
+    last.observed_rmse = ObservedRmse(frames, last.result.plan);
+  }
 };
 
 OnlinePlanner::OnlinePlanner(std::unique_ptr<State> state) : state_(std::move(state)) {}
@@ -90,10 +125,13 @@ absl::StatusOr<std::unique_ptr<OnlinePlanner>> OnlinePlanner::Start(
     return s;
   }
   auto state = std::make_unique<State>(model, options);
-  absl::StatusOr<PlanFrames> frames = EncodePlanFrames(spec, first_frame, goal, 0, {});
+  absl::StatusOr<PlanFrames> frames =
+      EncodePlanFrames(spec, first_frame, goal, options.first.hold_frames, options.first.hold_dims);
   if (!frames.ok()) return frames.status();
   state->frames = *std::move(frames);
   state->frames.observed_weight = options.observed_weight;
+  state->frames.goal_weight = options.goal_weight;
+  state->frames.goal_weight_schedule = options.goal_weight_schedule;
   const PlanOptions& first = state->options.first;
   if (model.kind == ModelKind::kGlean) {
     state->family = MakePvrnnFamily(model, state->frames, first);
@@ -115,7 +153,7 @@ absl::StatusOr<std::unique_ptr<OnlinePlanner>> OnlinePlanner::Start(
   state->loop->Score(first.iterations);
   state->last.frame = 0;
   state->last.result = state->loop->Result(first.iterations, first.all_candidates);
-  state->last.observed_rmse = ObservedRmse(state->frames, state->last.result.plan);
+  state->RecordPlan();
   state->next_iteration = first.iterations + 1;
   // Later steps refine the best few: each has only a few iterations, too few to carry many
   // candidates, and the first step's ranking already says which are worth it.
@@ -155,7 +193,11 @@ absl::StatusOr<OnlineStep> OnlinePlanner::Observe(const VecX<double>& frame,
   s.loop->Score(s.next_iteration++);
   s.last.frame = s.frames.last_observed();
   s.last.result = s.loop->Result(iterations, false);
-  s.last.observed_rmse = ObservedRmse(s.frames, s.last.result.plan);
+  if (s.options.decode_posterior_mean) {
+    s.last.result.plan = s.loop->DecodeBestAtMean();
+    s.last.result.goal_error = GoalError(s.frames, s.last.result.plan);
+  }
+  s.RecordPlan();
   return s.last;
 }
 

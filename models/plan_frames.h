@@ -11,6 +11,13 @@
 
 namespace glean::models {
 
+// How the goal frame's weight goes on in online planning once frames have been observed
+// (docs/numerics.md sec. 14).
+enum class GoalWeightSchedule {
+  kConstant,         // frame_weight * goal_weight in every later step
+  kPerObservedFrame  // frame_weight * goal_weight * observed_weight * (the scored observed frames)
+};
+
 // A value type, built once per plan and read by every shard.
 struct PlanFrames {
   VecX<double> initial;        // [D] raw
@@ -24,16 +31,26 @@ struct PlanFrames {
   VecX<float> hold_mask;       // ...channels where this is 1 (hold_dims)
   // Online planning: frames 1..t as observed after the initial one, raw [t, D] and encoded
   // [t, C]. Frames window_first..t (frame 0 is the initial frame) are scored on every channel,
-  // with frame_weight times observed_weight once t > 0; once frame T-1 is observed it takes the
-  // goal's place.
+  // with frame_weight times observed_weight once t > 0, and the goal with GoalFrameWeight();
+  // once frame T-1 is observed it takes the goal's place.
   Trajectory observed;
   MatR<double> observed_enc;
   int window_first = 0;
   double observed_weight = 1;
+  double goal_weight = 1;
+  GoalWeightSchedule goal_weight_schedule = GoalWeightSchedule::kConstant;
 
   // The weight of each observed frame in the window.
   double ObservedFrameWeight() const {
     return last_observed() > 0 ? frame_weight * observed_weight : frame_weight;
+  }
+  // The weight of the goal frame: frame_weight while only frame 0 is observed (the offline
+  // plan's), then as goal_weight_schedule says.
+  double GoalFrameWeight() const {
+    if (last_observed() == 0) return frame_weight;
+    if (goal_weight_schedule == GoalWeightSchedule::kConstant) return frame_weight * goal_weight;
+    const int scored = last_observed() - window_first + 1;
+    return frame_weight * goal_weight * observed_weight * scored;
   }
 
   int last_observed() const { return static_cast<int>(observed.rows()); }  // t

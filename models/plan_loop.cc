@@ -122,6 +122,13 @@ PlanResult PlanLoop::Result(int iterations, bool all_candidates) const {
   return result;
 }
 
+Trajectory PlanLoop::DecodeBestAtMean() {
+  double best_loss, mean_loss;
+  const CandidateIndex b = BestOf(shards_, candidates_, &best_loss, &mean_loss);
+  shards_[b.shard]->ForwardAtMean();
+  return shards_[b.shard]->Decode(b.row, 0);
+}
+
 void PlanLoop::Narrow(int keep) {
   // Every candidate by its last loss, the first of equals in candidate order first.
   std::vector<std::pair<float, CandidateIndex>> ranked;

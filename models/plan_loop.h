@@ -31,6 +31,9 @@ class PlanShard {
   // A forward pass only, with the draws of `iteration` and the current variables; with
   // `every_frame` the output of every frame is computed, so that Decode may read all of it.
   virtual void Forward(uint64_t iteration, bool every_frame) = 0;
+  // A forward pass computing every frame with the current variables and the posterior at its
+  // mean (every eps 0); FM, which draws no noise, makes its Forward pass.
+  virtual void ForwardAtMean() = 0;
   // Per row (candidate of this shard), the loss of the last forward pass.
   virtual const VecX<float>& row_loss() const = 0;
   // Row `row`'s plan from the last forward pass, raw, frames first_frame..T-1. Frames before
@@ -85,6 +88,10 @@ class PlanLoop {
   void Score(uint64_t iteration);
   // The result from the last Score; `iterations` is reported as done.
   PlanResult Result(int iterations, bool all_candidates) const;
+  // The whole plan of the candidate of lowest loss in the last pass, decoded from one more
+  // forward pass of its shard with the posterior at its mean (PlanShard::ForwardAtMean). That
+  // shard's losses are then the mean pass's: call it after Result, before Narrow.
+  Trajectory DecodeBestAtMean();
   // Keeps the `keep` candidates of lowest loss in the last pass, best first, in
   // min(keep, shards) shards on at most that many threads. REQUIRES: 1 <= keep <= candidates().
   void Narrow(int keep);

@@ -90,6 +90,14 @@ class PvrnnShard final : public PlanShard {
     if (every_frame) inputs_.scored_steps = scored;
   }
 
+  void ForwardAtMean() override {
+    for (MatR<float>& eps : inputs_.eps) eps.setZero();
+    const std::vector<int> scored = inputs_.scored_steps;
+    inputs_.scored_steps = f_.every_step_;
+    kernel_->Forward(f_.model_.weights.data(), f_.fused_, inputs_);
+    inputs_.scored_steps = scored;
+  }
+
   void Retarget() override {
     SetPvrnnPlanTargets(f_.frames_, f_.model_.spec.timesteps, &inputs_);
     // A of the steps before the window keeps what was inferred while they were in it.
@@ -195,7 +203,7 @@ void SetPvrnnPlanTargets(const PlanFrames& fr, int timesteps, ShardInputs<S>* in
           [&](int c) { return static_cast<S>(fr.initial_enc(0, c)) * fr.hold_mask[c]; });
   }
   if (t < T - 1) {
-    score(T - 1, fr.frame_weight,
+    score(T - 1, fr.GoalFrameWeight(),
           [&](int c) { return static_cast<S>(fr.goal_enc(0, c)) * fr.goal_mask[c]; });
   }
 }

@@ -18,7 +18,8 @@ namespace glean::models {
 
 // Lays the request's scored frames onto a shard's targets: the observed frames in the window
 // (the initial frame alone offline), the held frames not yet observed, and the goal frame until
-// it is observed, each weighted frames.frame_weight; every other step is unscored.
+// it is observed, weighted frames.ObservedFrameWeight(), frames.frame_weight and
+// frames.GoalFrameWeight(); every other step is unscored.
 // REQUIRES: in->rows set; `frames` encoded for a spec of `timesteps` steps.
 template <typename S>
 void SetPvrnnPlanTargets(const PlanFrames& frames, int timesteps, ShardInputs<S>* in);
