@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,13 @@
 #include "client/planner_client.h"
 
 namespace glean::client {
+
+// How the goal frame's weight goes on after the first plan (docs/numerics.md sec. 14).
+enum class GoalWeightSchedule {
+  kServerDefault,
+  kConstant,         // the first plan's goal weight times goal_weight in every later step
+  kPerObservedFrame  // that times observed_weight and the observed frames scored
+};
 
 // Options left at 0 take the model's defaults (the first plan) or the server's (the steps).
 struct ControlSettings {
@@ -28,13 +36,24 @@ struct ControlSettings {
   int candidates = 0;
   double rate = 0;
   uint64_t seed = 0;
+  // The first plan, and every later step until those frames are observed, also scores
+  // hold_dims at their frame-0 values over frames 1..hold_frames (0: none).
+  int hold_frames = 0;
+  std::vector<int> hold_dims;
   // Every later step.
   int step_iterations = 0;
   int step_candidates = 0;
   double observed_weight = 0;  // each observed frame's weight against the goal (0: the server's)
-  int window = 0;              // observed frames scored: 0 every one, else the last `window`
-  int commands_ahead = 1;      // frames of commands in each reply
-  bool include_plan = false;   // each reply carries the whole current plan
+  // The goal's weight, a multiple of the first plan's (0: the server's), and how it grows.
+  double goal_weight = 0;
+  GoalWeightSchedule goal_weight_schedule = GoalWeightSchedule::kServerDefault;
+  // The commands are the mean of the last N plans' frames (0: the server's; 1: this plan's).
+  int command_smoothing = 0;
+  // The plans of later steps decoded with the posterior at its mean (unset: the server's).
+  std::optional<bool> decode_posterior_mean;
+  int window = 0;             // observed frames scored: 0 every one, else the last `window`
+  int commands_ahead = 1;     // frames of commands in each reply
+  bool include_plan = false;  // each reply carries the whole current plan
   // The time a step may take, from the observation's arrival to the reply; a later reply still
   // comes, and counts as a deadline miss. 0: no step deadline.
   absl::Duration step_deadline = absl::ZeroDuration();
@@ -44,8 +63,9 @@ struct ControlSettings {
 // The server's answer to the opening (frame 0) or to one observed frame.
 struct ControlStep {
   int frame = 0;  // t, the last observed frame
-  // The plan's frames t+1..t+commands_ahead (fewer near the end; none after the last frame),
-  // every dim raw, row-major [n, D]: a robot executes their motor dims.
+  // Frames t+1..t+commands_ahead (fewer near the end; none after the last frame): the plan's,
+  // or with command_smoothing the mean of the last plans'; every dim raw, row-major [n, D]: a
+  // robot executes their motor dims.
   Trajectory commands;
   Trajectory plan;  // [T, D]: frames 0..t reconstructed, t+1.. planned; only with include_plan
   int iterations = 0;

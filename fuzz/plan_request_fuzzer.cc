@@ -42,6 +42,10 @@ void CheckControl(const glean::v1::ControlRequest& request, const glean::models:
     FUZZ_CHECK(in.first_frame.size() == model.spec.codec.raw_dims(), "frame 0 has every dim");
     FUZZ_CHECK(Finite(in.first_frame) && Finite(in.goal), "the frames are finite");
     FUZZ_CHECK(in.commands_ahead >= 1, "at least one command ahead");
+    FUZZ_CHECK(m::CheckOnlinePlanOptions(in.options, limits, model.spec.timesteps,
+                                         model.spec.codec.raw_dims())
+                   .ok(),
+               "the online options are inside the limits");
   }
   if (request.has_observation()) {
     m::VecX<double> frame;

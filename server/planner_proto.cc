@@ -119,6 +119,24 @@ absl::Status ValidateControlStart(const glean::v1::ControlStart& start, const mo
   if (start.step_candidates() != 0) o.step_candidates = start.step_candidates();
   o.window = start.window();
   if (start.observed_weight() != 0) o.observed_weight = start.observed_weight();
+  if (start.goal_weight() != 0) o.goal_weight = start.goal_weight();
+  switch (static_cast<int>(start.goal_weight_schedule())) {
+    case glean::v1::GOAL_WEIGHT_SCHEDULE_UNSPECIFIED:
+      break;
+    case glean::v1::GOAL_WEIGHT_SCHEDULE_CONSTANT:
+      o.goal_weight_schedule = models::GoalWeightSchedule::kConstant;
+      break;
+    case glean::v1::GOAL_WEIGHT_SCHEDULE_PER_OBSERVED_FRAME:
+      o.goal_weight_schedule = models::GoalWeightSchedule::kPerObservedFrame;
+      break;
+    default:
+      return OutOfRange("start.goal_weight_schedule", start.goal_weight_schedule(),
+                        "0..2 (0: the server's, 1: constant, 2: per observed frame)");
+  }
+  if (start.command_smoothing() != 0) o.command_smoothing = start.command_smoothing();
+  if (start.has_decode_posterior_mean()) o.decode_posterior_mean = start.decode_posterior_mean();
+  o.first.hold_frames = start.hold_frames();
+  o.first.hold_dims.assign(start.hold_dims().begin(), start.hold_dims().end());
   if (absl::Status s = models::CheckOnlinePlanOptions(o, limits, T, spec.codec.raw_dims());
       !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("start.", s.message()));
@@ -151,13 +169,10 @@ absl::Status ValidateObservationValues(const glean::v1::ControlObservation& obse
 
 void ControlStepToProto(const models::OnlineStep& step, const models::NetworkSpec& spec,
                         int commands_ahead, bool include_plan, glean::v1::ControlStep* proto) {
-  const models::Trajectory& plan = step.result.plan;
-  const int first = step.frame + 1;
-  const int n = std::max(0, std::min<int>(commands_ahead, static_cast<int>(plan.rows()) - first));
-  const models::Trajectory commands = plan.middleRows(std::min<int>(first, plan.rows()), n);
+  const int n = std::min<int>(commands_ahead, static_cast<int>(step.commands.rows()));
   proto->set_frame(step.frame);
-  TrajectoryToProto(commands, spec, proto->mutable_commands());
-  if (include_plan) TrajectoryToProto(plan, spec, proto->mutable_plan());
+  TrajectoryToProto(step.commands.topRows(n), spec, proto->mutable_commands());
+  if (include_plan) TrajectoryToProto(step.result.plan, spec, proto->mutable_plan());
   proto->set_iterations(step.result.iterations);
   proto->set_loss(step.result.loss);
   proto->set_reconstruction(step.result.reconstruction);

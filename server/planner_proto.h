@@ -53,7 +53,9 @@ struct ControlInputs {
 };
 
 // Checks every field of a session's start as ValidatePlanRequest does ("start.first_frame",
-// "start.goal"), and the online options with models::CheckOnlinePlanOptions against `limits`.
+// "start.goal"), and the online options with models::CheckOnlinePlanOptions against `limits`
+// ("start.goal_weight = -1; need (0, 1000]", "start.hold_frames = 40; need 0..28 ..."). Options
+// left at 0 (decode_posterior_mean: unset) take models::OnlinePlanOptions' defaults.
 absl::Status ValidateControlStart(const glean::v1::ControlStart& start, const models::Model& model,
                                   const models::PlanLimits& limits, ControlInputs* inputs);
 
@@ -62,9 +64,9 @@ absl::Status ValidateControlStart(const glean::v1::ControlStart& start, const mo
 absl::Status ValidateObservationValues(const glean::v1::ControlObservation& observation,
                                        const models::Model& model, models::VecX<double>* frame);
 
-// One online step as the client sees it: the plan's frames t+1..t+commands_ahead as commands,
-// the whole plan when asked, and the step's figures. The caller sets step_time_s and
-// deadline_missed.
+// One online step as the client sees it: the step's commands for frames t+1..t+commands_ahead
+// (models::OnlineStep::commands), the whole plan when asked, and the step's figures. The caller
+// sets step_time_s and deadline_missed.
 void ControlStepToProto(const models::OnlineStep& step, const models::NetworkSpec& spec,
                         int commands_ahead, bool include_plan, glean::v1::ControlStep* proto);
 

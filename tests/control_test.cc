@@ -285,6 +285,98 @@ TEST_F(ControlTest, SameSeedAndObservationsGiveTheSameCommands) {
   EXPECT_EQ(Metric("glean_control_sessions_total{outcome=\"finished\"}"), 3);
 }
 
+// The goal weight and its schedule, the command smoothing, the decoding and the held frames of
+// a start reach the session's planner: the same observations, the steps they should change.
+TEST_F(ControlTest, TheStepOptionsReachThePlanner) {
+  Start();
+  constexpr int kSteps = 4;  // the opening and three observations
+  client::ControlSettings base = Settings(/*seed=*/5);
+  base.include_plan = true;
+  base.commands_ahead = 3;
+  std::vector<std::vector<double>> observed;
+  auto run = [&](const client::ControlSettings& settings) {
+    std::vector<client::ControlStep> steps;
+    absl::StatusOr<std::unique_ptr<client::ControlSession>> session =
+        planner_->StartControl(settings);
+    EXPECT_TRUE(session.ok()) << session.status();
+    if (!session.ok()) return steps;
+    steps.push_back((*session)->last_step());
+    for (int t = 1; t < kSteps; ++t) {
+      // The frames the default session commanded, for every session.
+      if (observed.size() < static_cast<size_t>(t))
+        observed.push_back(Row(steps.back().commands, 0));
+      absl::StatusOr<client::ControlStep> step = (*session)->Observe(observed[t - 1]);
+      EXPECT_TRUE(step.ok()) << step.status();
+      if (!step.ok()) break;
+      steps.push_back(*step);
+    }
+    EXPECT_TRUE((*session)->Finish().ok());
+    EXPECT_EQ(steps.size(), static_cast<size_t>(kSteps));
+    return steps;
+  };
+  const std::vector<client::ControlStep> plain = run(base);
+  ASSERT_EQ(plain.size(), static_cast<size_t>(kSteps));
+
+  client::ControlSettings s = base;
+  s.goal_weight = 5;
+  std::vector<client::ControlStep> steps = run(s);
+  ASSERT_EQ(steps.size(), static_cast<size_t>(kSteps));
+  EXPECT_EQ(steps[0].plan.values, plain[0].plan.values);  // the first plan is the offline one
+  EXPECT_NE(steps[1].loss, plain[1].loss);
+
+  s = base;
+  s.goal_weight_schedule = client::GoalWeightSchedule::kPerObservedFrame;
+  steps = run(s);
+  ASSERT_EQ(steps.size(), static_cast<size_t>(kSteps));
+  EXPECT_EQ(steps[0].plan.values, plain[0].plan.values);
+  EXPECT_NE(steps[1].loss, plain[1].loss);
+  s.goal_weight_schedule = client::GoalWeightSchedule::kConstant;  // the server's, said aloud
+  steps = run(s);
+  ASSERT_EQ(steps.size(), static_cast<size_t>(kSteps));
+  EXPECT_EQ(steps[kSteps - 1].loss, plain[kSteps - 1].loss);
+
+  // Smoothing changes the commands only: each is the mean of the last three plans' frames.
+  s = base;
+  s.command_smoothing = 3;
+  steps = run(s);
+  ASSERT_EQ(steps.size(), static_cast<size_t>(kSteps));
+  for (int t = 0; t < kSteps; ++t) {
+    EXPECT_EQ(steps[t].plan.values, plain[t].plan.values) << "frame " << t;
+    ASSERT_EQ(steps[t].commands.steps, 3);
+    const int n = std::min(t + 1, 3);
+    for (int r = 0; r < 3; ++r) {
+      for (int d = 0; d < 2; ++d) {
+        double mean = 0;
+        for (int p = t - n + 1; p <= t; ++p) mean += steps[p].plan.at(t + 1 + r, d);
+        EXPECT_NEAR(steps[t].commands.at(r, d), mean / n, 1e-12) << "frame " << t;
+      }
+    }
+  }
+  EXPECT_NE(steps[2].commands.values, plain[2].commands.values);
+
+  // The posterior-mean decoding changes the plans, not the optimisation; false is the default.
+  s = base;
+  s.decode_posterior_mean = true;
+  steps = run(s);
+  ASSERT_EQ(steps.size(), static_cast<size_t>(kSteps));
+  EXPECT_EQ(steps[0].plan.values, plain[0].plan.values);
+  EXPECT_EQ(steps[1].loss, plain[1].loss);
+  EXPECT_NE(steps[1].plan.values, plain[1].plan.values);
+  s.decode_posterior_mean = false;
+  steps = run(s);
+  ASSERT_EQ(steps.size(), static_cast<size_t>(kSteps));
+  EXPECT_EQ(steps[kSteps - 1].plan.values, plain[kSteps - 1].plan.values);
+
+  // Held frames change the first plan (it holds frames 1..5 at frame 0's values).
+  s = base;
+  s.hold_frames = 5;
+  s.hold_dims = {0, 1};
+  steps = run(s);
+  ASSERT_EQ(steps.size(), static_cast<size_t>(kSteps));
+  EXPECT_NE(steps[0].plan.values, plain[0].plan.values);
+  ASSERT_TRUE(AllSessionsClose());
+}
+
 TEST_F(ControlTest, ASessionKeepsItsModelThroughAnUnload) {
   Start();
   absl::StatusOr<std::unique_ptr<client::ControlSession>> session =
@@ -564,6 +656,37 @@ TEST_F(ControlTest, EveryBadMessageIsRefusedNamingTheField) {
   r = start;
   r.mutable_start()->set_observed_weight(-1);
   cases.push_back({{r}, absl::StatusCode::kInvalidArgument, {"start.observed_weight = -1"}});
+  r = start;
+  r.mutable_start()->set_goal_weight(-1);
+  cases.push_back(
+      {{r}, absl::StatusCode::kInvalidArgument, {"start.goal_weight = -1; need (0, 1000]"}});
+  r = start;
+  r.mutable_start()->set_goal_weight_schedule(static_cast<v1::GoalWeightSchedule>(7));
+  cases.push_back({{r},
+                   absl::StatusCode::kInvalidArgument,
+                   {"start.goal_weight_schedule = 7; need 0..2 (0: the server's"}});
+  r = start;
+  r.mutable_start()->set_command_smoothing(11);
+  cases.push_back(
+      {{r}, absl::StatusCode::kInvalidArgument, {"start.command_smoothing = 11; need 1..10"}});
+  r = start;
+  r.mutable_start()->set_command_smoothing(-1);
+  cases.push_back(
+      {{r}, absl::StatusCode::kInvalidArgument, {"start.command_smoothing = -1; need 1..10"}});
+  r = start;
+  r.mutable_start()->set_hold_frames(40);
+  r.mutable_start()->add_hold_dims(0);
+  cases.push_back(
+      {{r}, absl::StatusCode::kInvalidArgument, {"start.hold_frames = 40; need 0..28"}});
+  r = start;
+  r.mutable_start()->set_hold_frames(3);
+  cases.push_back({{r},
+                   absl::StatusCode::kInvalidArgument,
+                   {"start.hold_dims is empty; hold_frames = 3 needs the dims to hold"}});
+  r = start;
+  r.mutable_start()->set_hold_frames(3);
+  r.mutable_start()->add_hold_dims(2);
+  cases.push_back({{r}, absl::StatusCode::kInvalidArgument, {"start.hold_dims[0] = 2; need 0..1"}});
   r = start;
   r.mutable_start()->set_commands_ahead(30);
   cases.push_back({{r}, absl::StatusCode::kInvalidArgument, {"start.commands_ahead = 30"}});

@@ -15,6 +15,22 @@ void ToProto(const ControlSettings& s, glean::v1::ControlStart* p) {
   p->set_step_candidates(s.step_candidates);
   p->set_window(s.window);
   p->set_observed_weight(s.observed_weight);
+  p->set_goal_weight(s.goal_weight);
+  switch (s.goal_weight_schedule) {
+    case GoalWeightSchedule::kServerDefault:
+      p->set_goal_weight_schedule(glean::v1::GOAL_WEIGHT_SCHEDULE_UNSPECIFIED);
+      break;
+    case GoalWeightSchedule::kConstant:
+      p->set_goal_weight_schedule(glean::v1::GOAL_WEIGHT_SCHEDULE_CONSTANT);
+      break;
+    case GoalWeightSchedule::kPerObservedFrame:
+      p->set_goal_weight_schedule(glean::v1::GOAL_WEIGHT_SCHEDULE_PER_OBSERVED_FRAME);
+      break;
+  }
+  p->set_command_smoothing(s.command_smoothing);
+  if (s.decode_posterior_mean.has_value()) p->set_decode_posterior_mean(*s.decode_posterior_mean);
+  p->set_hold_frames(s.hold_frames);
+  p->mutable_hold_dims()->Add(s.hold_dims.begin(), s.hold_dims.end());
   p->set_commands_ahead(s.commands_ahead);
   p->set_include_plan(s.include_plan);
   p->set_step_deadline_s(absl::ToDoubleSeconds(s.step_deadline));
