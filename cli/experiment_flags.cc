@@ -20,6 +20,7 @@ struct ArmFlags {
   std::string planners;
   std::string models;
   int step_deadline_ms = 100;
+  std::string goal_weight_schedule;
   std::string perturb;
   ConnectionFlags connection;
 };
@@ -29,6 +30,10 @@ int RunArm(ArmFlags& f) {
   e.planners = CommaList(f.planners);
   e.models = CommaList(f.models);
   e.step_deadline = absl::Milliseconds(f.step_deadline_ms);
+  absl::StatusOr<client::GoalWeightSchedule> schedule =
+      experiments::ParseGoalWeightSchedule(f.goal_weight_schedule);
+  if (!schedule.ok()) return Report(schedule.status());
+  e.goal_weight_schedule = *schedule;
   absl::StatusOr<experiments::PerturbSpec> perturb = experiments::ParsePerturb(f.perturb);
   if (!perturb.ok()) return Report(perturb.status());
   e.perturb = *perturb;
@@ -63,6 +68,25 @@ void AddClosedLoopFlags(CLI::App* app, ArmFlags* f) {
                   "each observed frame's weight against the goal, as a multiple of the first "
                   "frame's (0: the server's)")
       ->capture_default_str()
+      ->group(group);
+  app->add_option("--goal_weight", e.goal_weight,
+                  "the goal's weight in every control step after the first, as a multiple of "
+                  "its weight in the first plan (0: the server's)")
+      ->capture_default_str()
+      ->group(group);
+  app->add_option("--goal_weight_schedule", f->goal_weight_schedule,
+                  "constant: the goal weighs goal_weight times its first weight; "
+                  "per_observed_frame: that times observed_weight and the observed frames "
+                  "scored (none: the server's)")
+      ->group(group);
+  app->add_option("--command_smoothing", e.command_smoothing,
+                  "the commands are the mean of the last N control steps' plans (0: the "
+                  "server's; 1: the current plan)")
+      ->capture_default_str()
+      ->group(group);
+  app->add_flag("--decode_posterior_mean", e.decode_posterior_mean,
+                "decode each control step's plan with the posterior at its mean, not the "
+                "scoring pass's noise draw (unset: the server's)")
       ->group(group);
   app->add_option("--step_deadline_ms", f->step_deadline_ms,
                   "the time a control step may take; later is a deadline miss (0: none)")

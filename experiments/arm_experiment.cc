@@ -62,12 +62,22 @@ absl::Status CheckPlanSettings(const ArmExperiment& ex) {
   const std::string path = absl::StrCat(ex.out_dir, "/plan_settings.txt");
   std::string settings =
       absl::StrCat("iterations\t", ex.iterations, "\nhold_frames\t", ex.hold_frames, "\n");
-  // Open-loop runs without a perturbation keep the settings file they always had.
+  // Open-loop runs without a perturbation keep the settings file they always had; so do
+  // closed-loop runs that leave the goal weight, the smoothing and the decoding to the server.
   if (ex.closed_loop) {
     absl::StrAppend(&settings, "closed_loop\t1\nstep_iterations\t", ex.step_iterations,
                     "\nstep_candidates\t", ex.step_candidates, "\nwindow\t", ex.window,
                     "\nobserved_weight\t", ex.observed_weight, "\nstep_deadline_ms\t",
                     absl::ToInt64Milliseconds(ex.step_deadline), "\n");
+    if (ex.goal_weight != 0 ||
+        ex.goal_weight_schedule != client::GoalWeightSchedule::kServerDefault) {
+      absl::StrAppend(&settings, "goal_weight\t", ex.goal_weight, "\ngoal_weight_schedule\t",
+                      GoalWeightScheduleName(ex.goal_weight_schedule), "\n");
+    }
+    if (ex.command_smoothing != 0) {
+      absl::StrAppend(&settings, "command_smoothing\t", ex.command_smoothing, "\n");
+    }
+    if (ex.decode_posterior_mean) absl::StrAppend(&settings, "decode_posterior_mean\t1\n");
   }
   if (ex.perturb.frame > 0) {
     absl::StrAppend(&settings, "perturb\t", ex.perturb.frame, ":", ex.perturb.cm, "\n");
@@ -254,18 +264,14 @@ absl::Status RunJobs(const ArmExperiment& ex, const ArmDaemons& daemons,
 
 // The closed loop's and the perturbation's settings against each other and the simulator.
 absl::Status CheckLoopSettings(const ArmExperiment& ex, const client::SimulatorInfo& sim) {
-  if (ex.closed_loop && ex.hold_frames > 0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("hold_frames = ", ex.hold_frames,
-                     " with closed_loop: the observed frames take the place of held ones; use 0"));
-  }
   if (ex.perturb.frame >= sim.frames) {
     return absl::InvalidArgumentError(absl::StrCat("perturb frame = ", ex.perturb.frame,
                                                    "; the episode has frames 0..", sim.frames - 1));
   }
   const std::pair<const char*, int> counts[] = {{"step_iterations", ex.step_iterations},
                                                 {"step_candidates", ex.step_candidates},
-                                                {"window", ex.window}};
+                                                {"window", ex.window},
+                                                {"command_smoothing", ex.command_smoothing}};
   for (const auto& [name, value] : counts) {
     if (value < 0) {
       return absl::InvalidArgumentError(absl::StrCat(name, " = ", value, "; need >= 0"));
@@ -274,6 +280,10 @@ absl::Status CheckLoopSettings(const ArmExperiment& ex, const client::SimulatorI
   if (!std::isfinite(ex.observed_weight) || ex.observed_weight < 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("observed_weight = ", ex.observed_weight, "; need >= 0 (0: the server's)"));
+  }
+  if (!std::isfinite(ex.goal_weight) || ex.goal_weight < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("goal_weight = ", ex.goal_weight, "; need >= 0 (0: the server's)"));
   }
   if (ex.step_deadline < absl::ZeroDuration()) {
     return absl::InvalidArgumentError(
@@ -295,6 +305,29 @@ std::vector<int> ArmHeldDims() {
     for (int j = 0; j < 3; ++j) dims.push_back(sim::BlockXyzDim(b) + j);
   }
   return dims;
+}
+
+absl::StatusOr<client::GoalWeightSchedule> ParseGoalWeightSchedule(absl::string_view name) {
+  for (client::GoalWeightSchedule s :
+       {client::GoalWeightSchedule::kServerDefault, client::GoalWeightSchedule::kConstant,
+        client::GoalWeightSchedule::kPerObservedFrame}) {
+    if (name == GoalWeightScheduleName(s)) return s;
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat("goal_weight_schedule = '", name,
+                   "'; need constant or per_observed_frame (none: the server's)"));
+}
+
+const char* GoalWeightScheduleName(client::GoalWeightSchedule schedule) {
+  switch (schedule) {
+    case client::GoalWeightSchedule::kServerDefault:
+      return "";
+    case client::GoalWeightSchedule::kConstant:
+      return "constant";
+    case client::GoalWeightSchedule::kPerObservedFrame:
+      return "per_observed_frame";
+  }
+  return "";
 }
 
 absl::Status RunArmExperiment(const ArmExperiment& ex) {

@@ -9,7 +9,10 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "absl/time/time.h"
+#include "client/control_session.h"
 #include "client/planner_client.h"
 #include "experiments/arm_perturbation.h"
 
@@ -31,18 +34,23 @@ struct ArmExperiment {
   int max_tests = 0;   // 0: every test sequence
   int iterations = 0;  // 0: each model's default
   // Beyond the paper: plans also score the blocks' xyz (dims 11-16) at their initial values over
-  // frames 1..hold_frames, since the blocks stay put until the arm reaches them. 0: the paper's.
+  // frames 1..hold_frames, since the blocks stay put until the arm reaches them; closed loop,
+  // the control session holds them too until they are observed. 0: the paper's.
   int hold_frames = 0;
   int in_flight = 4;  // plans requested at once (closed loop: episodes driven at once)
   // Beyond the paper: every job also runs closed loop, replanning at every frame from what the
   // simulator observed (a control session on glean-server driving a stepped episode), beside
-  // the open-loop execution of its first plan. Needs hold_frames 0.
+  // the open-loop execution of its first plan.
   bool closed_loop = false;
   // The control session's later steps; 0: the server's defaults.
   int step_iterations = 0;
   int step_candidates = 0;
   int window = 0;
   double observed_weight = 0;
+  double goal_weight = 0;
+  client::GoalWeightSchedule goal_weight_schedule = client::GoalWeightSchedule::kServerDefault;
+  int command_smoothing = 0;
+  bool decode_posterior_mean = false;                      // false: the server's decoding
   absl::Duration step_deadline = absl::Milliseconds(100);  // a frame; 0: none
   // The task block moved perturb.cm cm just before frame perturb.frame is observed, in the open
   // and in the closed run (arm_perturbation.h says which way). 0: no perturbation.
@@ -57,6 +65,12 @@ struct ArmExperiment {
 
 // The dims that ArmExperiment::hold_frames holds: both blocks' xyz.
 std::vector<int> ArmHeldDims();
+
+// A goal weight schedule as --goal_weight_schedule spells it: "constant", "per_observed_frame"
+// ("": the server's default). INVALID_ARGUMENT names the value.
+absl::StatusOr<client::GoalWeightSchedule> ParseGoalWeightSchedule(absl::string_view name);
+// The inverse: "", "constant" or "per_observed_frame".
+const char* GoalWeightScheduleName(client::GoalWeightSchedule schedule);
 
 // Writes <out>/runs.tsv (one line per run, as it finishes; a closed-loop job writes its open and
 // its closed run), look_ahead.tsv (with a model repository), tables.md, tables.csv,

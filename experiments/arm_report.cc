@@ -362,6 +362,10 @@ void AddClosedLoopResults(const ArmExperiment& ex, const std::vector<LoopSummary
   out->set_step_candidates(ex.step_candidates);
   out->set_window(ex.window);
   out->set_observed_weight(ex.observed_weight);
+  out->set_goal_weight(ex.goal_weight);
+  out->set_goal_weight_schedule(GoalWeightScheduleName(ex.goal_weight_schedule));
+  out->set_command_smoothing(ex.command_smoothing);
+  out->set_decode_posterior_mean(ex.decode_posterior_mean);
   out->set_step_deadline_s(absl::ToDoubleSeconds(ex.step_deadline));
   out->set_perturb_frame(ex.perturb.frame);
   out->set_perturb_cm(ex.perturb.cm);

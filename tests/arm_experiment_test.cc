@@ -278,12 +278,41 @@ TEST(ArmExperimentTest, ClosedLoopRunsBesideOpenLoopWithAMovedBlock) {
   EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "closed_loop\t1"))
       << ReadFile(log).value_or("");
 
-  // Held frames have no place in a control session.
+  // Held frames go to the control session too, and the goal weight, the command smoothing and
+  // the decoding reach it, the settings file and results.json.
   std::vector<std::string> held = args;
   *(std::find(held.begin(), held.end(), "--out") + 1) = dir + "/held";
-  held.push_back("--hold_frames=5");
-  EXPECT_EQ(RunGlean(held, log), 1);
-  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "hold_frames = 5 with closed_loop"))
+  for (const char* flag :
+       {"--hold_frames=5", "--goal_weight=3", "--goal_weight_schedule=per_observed_frame",
+        "--command_smoothing=3", "--decode_posterior_mean"}) {
+    held.push_back(flag);
+  }
+  ASSERT_EQ(RunGlean(held, log), 0) << ReadFile(log).value_or("");
+  const std::string settings = ReadFile(dir + "/held/plan_settings.txt").value_or("");
+  EXPECT_TRUE(absl::StrContains(settings, "hold_frames\t5\n")) << settings;
+  EXPECT_TRUE(absl::StrContains(settings,
+                                "goal_weight\t3\ngoal_weight_schedule\tper_observed_frame\n"
+                                "command_smoothing\t3\ndecode_posterior_mean\t1\n"))
+      << settings;
+  const v1::ArmResults held_results = ReadResults(dir + "/held/results.json");
+  EXPECT_EQ(held_results.hold_frames(), 5);
+  EXPECT_EQ(held_results.goal_weight(), 3);
+  EXPECT_EQ(held_results.goal_weight_schedule(), "per_observed_frame");
+  EXPECT_EQ(held_results.command_smoothing(), 3);
+  EXPECT_TRUE(held_results.decode_posterior_mean());
+  std::map<std::string, experiments::ArmRun> held_runs = RunsByMode(dir + "/held/runs.tsv");
+  EXPECT_EQ(held_runs["closed"].steps, 79);
+  // --resume with another goal weight is refused; a schedule of no known name too.
+  std::vector<std::string> reweighted = held;
+  *std::find(reweighted.begin(), reweighted.end(), "--goal_weight=3") = "--goal_weight=4";
+  reweighted.push_back("--resume");
+  EXPECT_EQ(RunGlean(reweighted, log), 1);
+  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "goal_weight\t4"))
+      << ReadFile(log).value_or("");
+  std::vector<std::string> unknown = args;
+  unknown.push_back("--goal_weight_schedule=sometimes");
+  EXPECT_EQ(RunGlean(unknown, log), 1);
+  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "goal_weight_schedule = 'sometimes'"))
       << ReadFile(log).value_or("");
 }
 
