@@ -60,6 +60,7 @@ struct BlockOutcome {
 struct GraspEvent {
   int frame = 0;
   int block = -1;
+  double offset_x_cm = 0, offset_y_cm = 0, offset_z_cm = 0;  // block centre in the gripper frame
 };
 
 struct EpisodeFailure {

@@ -13,7 +13,8 @@ namespace {
 
 // The fields of runs.tsv before the closed loop, and now.
 constexpr int kOpenLoopFields = 14;
-constexpr int kFields = 26;
+constexpr int kBeforeGraspFields = 26;
+constexpr int kFields = 29;
 
 constexpr char kOpenLoopHeader[] =
     "model\tversion\tkind\ttest\trun\trmse\tgd\tkld_pq_sum\tkld_pq_mean\tplan_s\tsuccess\t"
@@ -31,7 +32,8 @@ std::string ArmRunsHeader() {
   return absl::StrCat(kOpenLoopHeader,
                       "\tmode\texecuted_rmse\texecuted_gd\tsteps\tstep_s_median\tstep_s_p99\t"
                       "round_trip_s_median\tround_trip_s_p99\tdeadline_misses\tlate_frames\t"
-                      "perturbations_applied\tperturbations_not_applied");
+                      "perturbations_applied\tperturbations_not_applied\tgrasp_frame\t"
+                      "grasp_offset_x_cm\tgrasp_offset_y_cm");
 }
 
 std::string ArmRunToLine(const ArmRun& r) {
@@ -43,15 +45,17 @@ std::string ArmRunToLine(const ArmRun& r) {
       absl::StrFormat("\t%s\t%.17g\t%.17g\t%d\t%.6g\t%.6g\t%.6g\t%.6g\t%d\t%d\t%d\t%d", r.mode,
                       r.executed_rmse, r.executed_gd, r.steps, r.step_s_median, r.step_s_p99,
                       r.round_trip_s_median, r.round_trip_s_p99, r.deadline_misses, r.late_frames,
-                      r.perturbations_applied, r.perturbations_not_applied));
+                      r.perturbations_applied, r.perturbations_not_applied),
+      absl::StrFormat("\t%d\t%.6g\t%.6g", r.grasp_frame, r.grasp_offset_x_cm, r.grasp_offset_y_cm));
 }
 
 absl::StatusOr<ArmRun> ArmRunFromLine(absl::string_view line) {
   std::vector<absl::string_view> f = absl::StrSplit(line, '\t');
-  if (f.size() != kFields && f.size() != kOpenLoopFields) {
-    return absl::InvalidArgumentError(absl::StrCat("runs.tsv: a line has ", f.size(),
-                                                   " fields, need ", kFields, " (or ",
-                                                   kOpenLoopFields, " before the mode column)"));
+  if (f.size() != kFields && f.size() != kBeforeGraspFields && f.size() != kOpenLoopFields) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("runs.tsv: a line has ", f.size(), " fields, need ", kFields, " (or ",
+                     kBeforeGraspFields, " before the grasp columns, ", kOpenLoopFields,
+                     " before the mode column)"));
   }
   ArmRun r;
   r.model = std::string(f[0]);
@@ -92,6 +96,10 @@ absl::StatusOr<ArmRun> ArmRunFromLine(absl::string_view line) {
   if (!absl::SimpleAtoi(f[25], &r.perturbations_not_applied)) {
     return BadField("perturbations_not_applied", f[25]);
   }
+  if (f.size() == kBeforeGraspFields) return r;
+  if (!absl::SimpleAtoi(f[26], &r.grasp_frame)) return BadField("grasp_frame", f[26]);
+  if (!absl::SimpleAtod(f[27], &r.grasp_offset_x_cm)) return BadField("grasp_offset_x_cm", f[27]);
+  if (!absl::SimpleAtod(f[28], &r.grasp_offset_y_cm)) return BadField("grasp_offset_y_cm", f[28]);
   return r;
 }
 

@@ -43,13 +43,17 @@ struct ArmRun {
   // --perturb: perturbations the simulator applied, and those it did not (the block was held).
   int perturbations_applied = 0;
   int perturbations_not_applied = 0;
+  // The first grasp: its frame (-1: none) and where the block sat along (x) and across (y) the
+  // fingers, in the gripper frame, cm.
+  int grasp_frame = -1;
+  double grasp_offset_x_cm = 0, grasp_offset_y_cm = 0;
 
   std::string Key() const;  // model, version, test and run: the job, whatever its mode
 };
 
 // The header line of runs.tsv, and one run as a line (no newline) and back. Parse errors name
 // the field. Lines and files written before the mode column existed (14 fields) read as open
-// runs.
+// runs; those written before the grasp columns (26 fields) read with no grasp.
 std::string ArmRunsHeader();
 std::string ArmRunToLine(const ArmRun& run);
 absl::StatusOr<ArmRun> ArmRunFromLine(absl::string_view line);

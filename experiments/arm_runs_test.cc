@@ -68,6 +68,9 @@ ArmRun ClosedExample() {
   r.late_frames = 2;
   r.perturbations_applied = 1;
   r.perturbations_not_applied = 0;
+  r.grasp_frame = 21;
+  r.grasp_offset_x_cm = -1.25;
+  r.grasp_offset_y_cm = 0.0625;
   return r;
 }
 
@@ -88,6 +91,16 @@ TEST(ArmRunsTest, ClosedLoopFieldsRoundTrip) {
   EXPECT_EQ(back->late_frames, 2);
   EXPECT_EQ(back->perturbations_applied, 1);
   EXPECT_EQ(back->perturbations_not_applied, 0);
+  EXPECT_EQ(back->grasp_frame, 21);
+  EXPECT_EQ(back->grasp_offset_x_cm, -1.25);
+  EXPECT_EQ(back->grasp_offset_y_cm, 0.0625);
+  // A line written before the grasp columns reads with no grasp.
+  std::string before = ArmRunToLine(r);
+  for (int k = 0; k < 3; ++k) before.erase(before.rfind('\t'));
+  absl::StatusOr<ArmRun> no_grasp = ArmRunFromLine(before);
+  ASSERT_TRUE(no_grasp.ok()) << no_grasp.status();
+  EXPECT_EQ(no_grasp->grasp_frame, -1);
+  EXPECT_EQ(no_grasp->perturbations_applied, 1);
   // The mode is not part of the job's key: one job has an open and a closed run.
   EXPECT_EQ(back->Key(), Example().Key());
 
@@ -119,7 +132,7 @@ TEST(ArmRunsTest, OpenLoopOnlyFilesStillRead) {
       ParseArmRuns(old_header + "\n" + ArmRunToLine(ClosedExample()) + "\n");
   EXPECT_FALSE(mixed.ok());
   EXPECT_TRUE(absl::StrContains(mixed.status().message(),
-                                "line 2: runs.tsv: 26 fields under a "
+                                "line 2: runs.tsv: 29 fields under a "
                                 "header of 14"))
       << mixed.status();
   EXPECT_FALSE(ParseArmRuns(ArmRunsHeader() + "\n" + old_line + "\n").ok());

@@ -67,6 +67,12 @@ void RecordEpisode(const client::EpisodeReport& report, ArmRun* run) {
     ++(p.applied ? run->perturbations_applied : run->perturbations_not_applied);
   }
   run->late_frames = report.late_steps;
+  if (!report.grasps.empty()) {
+    const client::GraspEvent& g = report.grasps.front();
+    run->grasp_frame = g.frame;
+    run->grasp_offset_x_cm = g.offset_x_cm;
+    run->grasp_offset_y_cm = g.offset_y_cm;
+  }
 }
 
 double Quantile(std::vector<double> values, double q) {

@@ -7,22 +7,38 @@
 #    intermediate, strong and weak, SI and FM, and the intermediate and strong ones weighted as
 #    above;
 #  * on data/arm_refspread_closed (the same scenes; the gripper stays closed to the end of each
-#    demonstration, as in the reference's): GLean intermediate, plain and weighted as above.
+#    demonstration, as in the reference's): GLean intermediate, plain and weighted as above;
+#  * on data/arm_recover (those scenes, closed to the end, with demonstrations that recover from
+#    joint noise, off-centre grasps and moved blocks): GLean intermediate weighted as above, SI
+#    and FM.
 # Resumable: rerun after an interruption and each training continues from its last checkpoint.
-# MODELS="arm_intermediate" bash scripts/train_arm_models.sh trains only the named ones; GLEAN names
-# the glean binary (default build/bin/glean).
+# MODELS="arm_intermediate" bash scripts/train_arm_models.sh trains only the named ones. Training
+# and data generation use the build pinned to x86-64-v3 (the "pinned" preset, built here when
+# missing), so any such CPU gives the same weights; GLEAN and GLEAN_SIM name other binaries.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 version=${VERSION:-1}
-glean=${GLEAN:-./build/bin/glean}
+glean=${GLEAN:-./build-pinned/bin/glean}
+glean_sim=${GLEAN_SIM:-./build-pinned/bin/glean-sim}
+if [ -z "${GLEAN:-}" ] || [ -z "${GLEAN_SIM:-}" ]; then
+  [ -d build-pinned ] || cmake --preset pinned -DGLEAN_BUILD_TESTS=OFF > /dev/null
+  cmake --build build-pinned --target glean glean-sim
+fi
 models=${MODELS:-arm_intermediate arm_weak arm_strong arm_stronger arm_fm arm_si \
   arm_refspread_intermediate arm_refspread_strong arm_refspread_si arm_refspread_fm \
   arm_refspread_weak arm_refspread_intermediate_init20 arm_intermediate_init20 \
   arm_refspread_strong_init20 arm_refspread_closed_intermediate \
-  arm_refspread_closed_intermediate_init20}
+  arm_refspread_closed_intermediate_init20 arm_recover_intermediate_init20 arm_recover_si \
+  arm_recover_fm}
 
-# The scene spread each dataset was generated with (glean-sim generate flags).
+# The flags each dataset was generated with: its generation.txt where it has one (glean-sim
+# generate writes it), else the recipes of the datasets made before it did.
 spread_flags() {
+  if [ -f "$1/generation.txt" ]; then
+    sed -n 's/^glean-sim generate --train [0-9]* --test [0-9]* --seed [0-9]* \(.*\) --out DIR$/\1/p' \
+      "$1/generation.txt"
+    return
+  fi
   case "$1" in
     data/arm) echo "" ;;
     data/arm_refspread) echo "--spread_block_x_cm 1.2 --spread_block_y_cm 2.2 --spread_disc_cm 2.3" ;;
@@ -39,7 +55,7 @@ ensure_train_npy() {
   flags=$(spread_flags "$dir")
   tmp=$(mktemp -d)
   # shellcheck disable=SC2086  # the flags are separate words
-  ./build/bin/glean-sim generate --train 120 --test 20 --seed 2020 $flags --out "$tmp" > /dev/null
+  "$glean_sim" generate --train 120 --test 20 --seed 2020 $flags --out "$tmp" > /dev/null 2>&1
   cmp -s "$tmp/train.csv" "$dir/train.csv" ||
     { echo "train_arm_models: regenerated data differ from $dir/train.csv" >&2; return 1; }
   mv "$tmp/train.npy" "$dir/train.npy"

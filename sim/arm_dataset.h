@@ -4,6 +4,9 @@
 //                      reference datasets
 //   <name>_scenes.csv  one row per sequence: its task, object positions (cm), scene seed,
 //                      grasp frame and last moving frame
+//   <name>_variations.csv  only for demonstrations that recover (DemoVariation): per sequence
+//                      the variation drawn (seed, joint noise, grasp aim, block move), whether
+//                      the move was applied, and where the grasped block sat in the gripper
 // Part of the glean-sim tool (it uses glean::models for the codec and the file formats).
 #ifndef GLEAN_SIM_ARM_DATASET_H_
 #define GLEAN_SIM_ARM_DATASET_H_
@@ -25,13 +28,18 @@ namespace glean::sim {
 // (models/configs/arm_*.textproto).
 models::Codec ArmCodec();
 
-// Writes the three files of `name` into `dir` (created if missing), each atomically.
+// Writes the files of `name` into `dir` (created if missing), each atomically.
 absl::Status WriteArmDataset(const std::string& dir, const std::string& name,
                              const std::vector<ArmSequence>& sequences);
 
 // Reads <name>.csv and <name>_scenes.csv back; errors name the file, the line and the field.
 absl::StatusOr<std::vector<ArmSequence>> ReadArmDataset(const std::string& dir,
                                                         const std::string& name);
+
+// The text of a variations file, and its parser (into sequences read already).
+std::string VariationsToCsv(const std::vector<ArmSequence>& sequences);
+absl::Status ParseVariationsCsv(absl::string_view name, absl::string_view text,
+                                std::vector<ArmSequence>* sequences);
 
 // The text of a scenes file, and its parser.
 std::string ScenesToCsv(const std::vector<ArmSequence>& sequences);

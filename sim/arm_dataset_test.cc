@@ -16,6 +16,44 @@ namespace {
 using ::glean::testing::HasError;
 using ::glean::testing::MakeTempDir;
 
+TEST(ArmDatasetTest, RecoveringDemonstrationsKeepTheirVariationsAndReplay) {
+  const ArmModel arm;
+  DemoVariationRanges ranges;
+  ranges.joint_noise_deg = 1;
+  ranges.grasp_offset_cm = 1.5;
+  ranges.move_fraction = 1;
+  ranges.move_cm = 4;
+  int rejected = 0;
+  absl::StatusOr<std::vector<ArmSequence>> a =
+      GenerateSplit(arm, 8, 0, 4, SceneSpread(), DemoOptions(), &rejected, ranges);
+  ASSERT_TRUE(a.ok()) << a.status();
+  const std::string dir = MakeTempDir("arm_dataset_variation_");
+  ASSERT_TRUE(WriteArmDataset(dir, "train", *a).ok());
+  absl::StatusOr<std::vector<ArmSequence>> b = ReadArmDataset(dir, "train");
+  ASSERT_TRUE(b.ok()) << b.status();
+  int moved = 0;
+  for (size_t i = 0; i < a->size(); ++i) {
+    const ArmSequence &x = (*a)[i], &y = (*b)[i];
+    EXPECT_EQ(x.variation.seed, y.variation.seed);
+    EXPECT_EQ(x.variation.joint_noise_deg, y.variation.joint_noise_deg);
+    EXPECT_EQ(x.variation.grasp_offset_cm, y.variation.grasp_offset_cm);
+    EXPECT_EQ(x.variation.move_frame, y.variation.move_frame);
+    EXPECT_EQ(x.variation.move_dy_cm, y.variation.move_dy_cm);
+    EXPECT_EQ(x.move_applied, y.move_applied);
+    EXPECT_EQ(x.grasp_offset_cm, y.grasp_offset_cm);
+    moved += y.move_applied ? 1 : 0;
+  }
+  EXPECT_GT(moved, 0);
+  // Replayed from the files, with their block moves, every demonstration succeeds.
+  absl::StatusOr<ReplaySummary> replay = ReplaySplit(dir, "train", EpisodeOptions(), false);
+  ASSERT_TRUE(replay.ok()) << replay.status();
+  EXPECT_EQ(replay->successes, 4);
+  // A torn variations file is named.
+  ASSERT_TRUE(WriteFileAtomically(dir + "/train_variations.csv", "index,seed\n0,1\n").ok());
+  EXPECT_TRUE(HasError(ReadArmDataset(dir, "train").status(), absl::StatusCode::kInvalidArgument,
+                       {"train_variations.csv: line 1 is not the variations header"}));
+}
+
 TEST(ArmDatasetTest, GeneratedSplitsAreBalancedReproducibleAndRoundTrip) {
   const ArmModel arm;
   int rejected = 0;

@@ -17,34 +17,20 @@ namespace {
 std::string GenerationRecipe(const GenerateCommand& c) {
   std::string out = absl::StrFormat(
       "# glean-sim generate: the command that made this dataset; run again, it gives the same "
-      "files\nglean-sim generate --train %d --test %d --seed %d --spread_block_x_cm %.17g "
-      "--spread_block_y_cm %.17g --spread_disc_cm %.17g --open_at_disc=%s --contact_rule %s",
+      "files\nglean-sim generate --train %d --test %d --seed %d --spread_block_x_cm %.15g "
+      "--spread_block_y_cm %.15g --spread_disc_cm %.15g --open_at_disc=%s --contact_rule %s",
       c.train, c.test, c.seed, c.spread.block_x_cm, c.spread.block_y_cm, c.spread.disc_cm,
       c.demo.open_at_disc ? "true" : "false", ContactRuleName(c.demo.episode.contact_rule));
   const DemoVariationRanges& v = c.variation;
   if (v.any()) {
     absl::StrAppendFormat(
         &out,
-        " --demo_joint_noise_deg %.17g --demo_grasp_offset_cm %.17g "
-        "--demo_move_fraction %.17g --demo_move_cm %.17g --demo_move_frames %d-%d",
+        " --demo_joint_noise_deg %.15g --demo_grasp_offset_cm %.15g "
+        "--demo_move_fraction %.15g --demo_move_cm %.15g --demo_move_frames %d-%d",
         v.joint_noise_deg, v.grasp_offset_cm, v.move_fraction, v.move_cm, v.move_first_frame,
         v.move_last_frame);
   }
   absl::StrAppend(&out, " --out DIR\n");
-  return out;
-}
-
-std::string VariationsToCsv(const std::vector<ArmSequence>& seqs) {
-  std::string out =
-      "index,joint_noise_deg,grasp_aim_cm,move_frame,move_dy_cm,move_applied,grasp_offset_x_cm,"
-      "grasp_offset_y_cm,grasp_offset_z_cm\n";
-  for (size_t i = 0; i < seqs.size(); ++i) {
-    const ArmSequence& s = seqs[i];
-    absl::StrAppendFormat(&out, "%d,%.17g,%.17g,%d,%.17g,%d,%.17g,%.17g,%.17g\n", i,
-                          s.variation.joint_noise_deg, s.variation.grasp_offset_cm,
-                          s.variation.move_frame, s.variation.move_dy_cm, s.move_applied ? 1 : 0,
-                          s.grasp_offset_cm.x(), s.grasp_offset_cm.y(), s.grasp_offset_cm.z());
-  }
   return out;
 }
 
@@ -88,11 +74,6 @@ absl::Status RunGenerate(const GenerateCommand& c) {
                      GenerateSplit(arm, c.seed, split, splits[split].second, c.spread, c.demo,
                                    &rejected, c.variation));
     RETURN_IF_ERROR(WriteArmDataset(c.out_dir, splits[split].first, seqs));
-    if (c.variation.any()) {
-      RETURN_IF_ERROR(
-          WriteFileAtomically(absl::StrCat(c.out_dir, "/", splits[split].first, "_variations.csv"),
-                              VariationsToCsv(seqs)));
-    }
     int grasp_lo = 1 << 30, grasp_hi = -1, end_lo = 1 << 30, end_hi = -1;
     for (const ArmSequence& s : seqs) {
       grasp_lo = std::min(grasp_lo, s.grasp_frame), grasp_hi = std::max(grasp_hi, s.grasp_frame);

@@ -37,8 +37,7 @@ absl::StatusOr<std::vector<ArmSequence>> GenerateSplit(const ArmModel& arm, uint
                                                        const DemoVariationRanges& variation = {});
 
 // Writes train and test into out_dir, printing a progress line to stderr and a summary to stdout.
-// With variation, each split also gets <split>_variations.csv (what each demonstration drew and
-// how its grasp sat), and every dataset gets generation.txt, the flags that make it again.
+// Every dataset also gets generation.txt, the command line that makes it again.
 absl::Status RunGenerate(const GenerateCommand& command);
 
 }  // namespace glean::sim

@@ -42,7 +42,12 @@ absl::StatusOr<ReplaySummary> ReplaySplit(const std::string& data_dir, const std
         plan(k, kGripperDim) = std::clamp(plan(k, kGripperDim), 0.0, 100.0);
       }
     }
-    absl::StatusOr<EpisodeReport> r = ExecutePlan(arm, seqs[i].scene, plan, options);
+    // A demonstration that recovered from a moved block replays with the same move.
+    DemoOptions demo;
+    demo.episode = options;
+    demo.variation = seqs[i].variation;
+    absl::StatusOr<EpisodeReport> r = ExecutePlan(
+        arm, seqs[i].scene, plan, ReplayOptions(demo, seqs[i].scene, seqs[i].move_applied));
     if (!r.ok()) {
       return absl::Status(r.status().code(),
                           absl::StrCat(split, " sequence ", i, ": ", r.status().message()));

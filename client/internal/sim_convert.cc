@@ -42,7 +42,9 @@ EpisodeReport FromProto(const v1::EpisodeReport& p) {
     r.blocks.push_back({b.x_cm(), b.y_cm(), b.z_cm(), b.tilt_deg(), b.nearest_disc(),
                         b.placement_error_cm(), b.on_disc()});
   }
-  for (const v1::GraspEvent& g : p.grasps()) r.grasps.push_back({g.frame(), g.block()});
+  for (const v1::GraspEvent& g : p.grasps()) {
+    r.grasps.push_back({g.frame(), g.block(), g.offset_x_cm(), g.offset_y_cm(), g.offset_z_cm()});
+  }
   for (const v1::Failure& f : p.failures()) {
     r.failures.push_back({f.kind(), f.frame(), f.block(), f.description()});
   }
