@@ -135,6 +135,7 @@ class PathFollower {
 
   // The segment of the last point (0: the move over the block, 1: the descent, 2: the close).
   size_t segment() const { return k_; }
+  const std::vector<Segment>& path() const { return path_; }
 
   // The point at path time t (ascending over calls); `w` the waypoints as now known.
   Eigen::Vector3d At(double t, const Waypoints& w, double* gripper) {
@@ -201,6 +202,19 @@ absl::StatusOr<Demonstration> Demonstrate(const ArmModel& arm, const Scene& scen
   Pose target;
   target.rotation = PointingDown();
   const JointNoise noise(v, eo.frame_duration_s);
+  // The noise fades out over the descent at the disc: a demonstration always ends with its
+  // recovery complete and the block placed as aimed.
+  double place_from_s = 0, place_s = 1;
+  for (const Segment& segment : follower.path()) {
+    if (segment.to == kAtDisc) {
+      place_s = segment.duration_s;
+      break;
+    }
+    place_from_s += segment.duration_s;
+  }
+  auto noise_scale = [&](double t) {
+    return std::clamp(1 - (t - place_from_s) / place_s, 0.0, 1.0);
+  };
 
   ASSIGN_OR_RETURN(std::unique_ptr<Simulation> sim,
                    Simulation::Create(arm, scene, eo.physics_dt_s, eo.contact_rule));
@@ -228,7 +242,8 @@ absl::StatusOr<Demonstration> Demonstrate(const ArmModel& arm, const Scene& scen
     const IkResult r = SolveIk(arm, target, clean, ik);
     if (r.position_error_m > 5e-4 || r.orientation_error_rad > 5e-3) return IkFailure(target, r);
     clean = r.q_rad;
-    *q = v.joint_noise_deg == 0 ? clean : arm.ClampToLimits(clean + noise.At(t));
+    *q = v.joint_noise_deg == 0 ? clean
+                                : arm.ClampToLimits(clean + noise_scale(t) * noise.At(t));
     return absl::OkStatus();
   };
 

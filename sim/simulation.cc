@@ -368,6 +368,9 @@ bool Simulation::LiftOntoTop(Press press, double next_width_m, ServoState* next,
     if (BelowTable(f, next_width_m)) return false;
     press = PressedBlock(f, next_width_m);
     if (press.block < 0) {
+      // The joints move as the lifted step moves them: the servo's velocity towards the block
+      // goes, or it would build up step by step against the top face.
+      trial.qd_rad_s = (trial.q_rad - servo_.q_rad) / dt_s_;
       *next = trial;
       *next_frames = f;
       return true;
