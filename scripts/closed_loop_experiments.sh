@@ -8,7 +8,7 @@
 #   scenes from another dataset (default data/arm_refspread), PERTURBS="8:3 joints:1" names the
 #   disturbed runs (default 8:3; each writes <model>_perturb[_N]), FLAGS="--goal_weight 3 ..."
 #   passes more `glean experiment arm` flags (the step options), CONTACT_RULE=stall runs glean-sim
-#   with the old contact rule.
+#   with the old contact rule, NOMINAL=0 runs only the disturbed ones.
 # Writes build/experiment_closed_loop/<model>[_perturb]/. Needs a built tree (scripts/build.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,7 +24,8 @@ source scripts/start_daemons.sh
 
 IFS=, read -r -a model_list <<< "$models"
 for model in "${model_list[@]}"; do
-  variants=("")
+  variants=()
+  [ "${NOMINAL:-1}" = 1 ] && variants+=("")
   [ "${PERTURB:-1}" = 1 ] && variants+=("${perturbs[@]}")
   for perturb in "${variants[@]}"; do
     case "$perturb" in

@@ -27,6 +27,7 @@
 #include "gtest/gtest.h"
 #include "models/dataset.h"
 #include "models/io/model_file.h"
+#include "models/online_planner.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
 #include "tests/testing/metric_value.h"
@@ -248,6 +249,7 @@ TEST_F(ControlTest, SameSeedAndObservationsGiveTheSameCommands) {
   client::ControlSettings settings = Settings(/*seed=*/11);
   settings.include_plan = true;
   settings.commands_ahead = 3;
+  settings.command_smoothing = 1;  // each step's commands are its plan's rows
   absl::StatusOr<std::unique_ptr<client::ControlSession>> first = planner_->StartControl(settings);
   ASSERT_TRUE(first.ok()) << first.status();
   const ExecutedRun a = PerfectExecutor(**first);
@@ -293,6 +295,10 @@ TEST_F(ControlTest, TheStepOptionsReachThePlanner) {
   client::ControlSettings base = Settings(/*seed=*/5);
   base.include_plan = true;
   base.commands_ahead = 3;
+  // The steps as they were before these options: the goal once, each plan's own rows.
+  base.goal_weight = 1;
+  base.goal_weight_schedule = client::GoalWeightSchedule::kConstant;
+  base.command_smoothing = 1;
   std::vector<std::vector<double>> observed;
   auto run = [&](const client::ControlSettings& settings) {
     std::vector<client::ControlStep> steps;
@@ -330,10 +336,21 @@ TEST_F(ControlTest, TheStepOptionsReachThePlanner) {
   ASSERT_EQ(steps.size(), static_cast<size_t>(kSteps));
   EXPECT_EQ(steps[0].plan.values, plain[0].plan.values);
   EXPECT_NE(steps[1].loss, plain[1].loss);
-  s.goal_weight_schedule = client::GoalWeightSchedule::kConstant;  // the server's, said aloud
+  // A session that names none of them gets the server's defaults, those of OnlinePlanOptions.
+  s = base;
+  s.goal_weight = 0;
+  s.goal_weight_schedule = client::GoalWeightSchedule::kServerDefault;
+  s.command_smoothing = 0;
+  const std::vector<client::ControlStep> defaults = run(s);
+  s.goal_weight = models::kDefaultGoalWeight;
+  s.goal_weight_schedule = client::GoalWeightSchedule::kPerObservedFrame;
+  s.command_smoothing = models::kDefaultCommandSmoothing;
   steps = run(s);
   ASSERT_EQ(steps.size(), static_cast<size_t>(kSteps));
-  EXPECT_EQ(steps[kSteps - 1].loss, plain[kSteps - 1].loss);
+  ASSERT_EQ(defaults.size(), static_cast<size_t>(kSteps));
+  EXPECT_EQ(steps[kSteps - 1].loss, defaults[kSteps - 1].loss);
+  EXPECT_EQ(steps[kSteps - 1].commands.values, defaults[kSteps - 1].commands.values);
+  EXPECT_NE(steps[kSteps - 1].loss, plain[kSteps - 1].loss);
 
   // Smoothing changes the commands only: each is the mean of the last three plans' frames.
   s = base;

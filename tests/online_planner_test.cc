@@ -32,6 +32,7 @@ OnlinePlanOptions Quick(const Model& model) {
   o.first.seed = 4;
   o.step_iterations = 10;
   o.step_candidates = 2;
+  o.command_smoothing = 1;  // each step's commands are its plan's rows
   return o;
 }
 
