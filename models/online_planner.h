@@ -36,12 +36,13 @@ namespace glean::models {
 // What a session gets for the goal weighting, the command smoothing and the decoding when it
 // asks for none (OnlinePlanOptions' defaults, and so glean-server's), chosen by measurement on
 // the arm task (docs/experiments/arm.md, "Keeping the goal in view"): the goal keeps half the
-// weight of the observed frames as they accumulate, and the commands are the mean of the last
-// three plans. goal_weight 1, kConstant and smoothing 1 are the behaviour before these options.
+// weight of the observed frames as they accumulate, and the commands are the newest plan's (the
+// mean of the last plans lags a world that changes). goal_weight 1 and kConstant are the
+// behaviour before these options.
 inline constexpr double kDefaultGoalWeight = 0.5;
 inline constexpr GoalWeightSchedule kDefaultGoalWeightSchedule =
     GoalWeightSchedule::kPerObservedFrame;
-inline constexpr int kDefaultCommandSmoothing = 3;
+inline constexpr int kDefaultCommandSmoothing = 1;
 inline constexpr bool kDefaultDecodePosteriorMean = false;
 
 struct OnlinePlanOptions {

@@ -6,7 +6,9 @@
 #     the arm experiment against them on each arm dataset: plans from the server executed in the
 #     simulator, and the one-step look-ahead comparison on the served model files;
 #  3. the arm experiment's plans again with the blocks held over the first frames (beyond the
-#     paper).
+#     paper);
+#  4. the served `arm` network in closed loop (beyond the paper): replanned at every frame while
+#     glean-sim executes, beside the same plans executed blind.
 # Tables are printed beside the paper's. RUNS=10 ARM_TESTS=20 ARM_RUNS=10 gives the full
 # experiments (the arm one takes hours on 2 cores).
 set -euo pipefail
@@ -25,14 +27,15 @@ run=build/main_job
 source scripts/start_daemons.sh
 
 # One experiment per dataset, each with the models trained on it: data/arm (the paper's sigma =
-# 3 cm scene spread), data/arm_refspread (the spread of the authors' published test files) and
+# 3 cm scene spread), data/arm_refspread (the spread of the authors' published test files),
 # data/arm_refspread_closed (those scenes; the gripper stays closed to the end of each
-# demonstration, as in the reference's).
+# demonstration, as in the reference's) and data/arm_recover (those scenes with demonstrations
+# that recover from joint noise, off-centre grasps and moved blocks).
 served_on() {  # the shipped models whose config trains on data/$1
   grep -l "train_data: \"../../data/$1/train.npy\"" model_repository/*/*/config.textproto |
     cut -d/ -f2 | sort -u | paste -sd, - || true
 }
-for data in arm arm_refspread arm_refspread_closed; do
+for data in arm arm_refspread arm_refspread_closed arm_recover; do
   models=$(served_on "$data")
   [ -n "$models" ] || continue
   echo
@@ -51,3 +54,11 @@ echo "== arm experiment on data/arm_refspread, blocks held over frames 1..17: $m
 ./build/bin/glean experiment arm --planner "$server" --sim "$sim" --test data/arm_refspread \
   --max_tests "${ARM_TESTS:-4}" --runs "${ARM_RUNS:-1}" --in_flight 2 --hold_frames 17 \
   --out build/experiment_arm_refspread_hold --models "$models"
+
+# Beyond the paper: online planning in closed loop with the served `arm` network and the
+# server's step defaults (docs/experiments/arm.md, "Closed loop").
+echo
+echo "== arm experiment in closed loop on data/arm_refspread: arm"
+./build/bin/glean experiment arm --planner "$server" --sim "$sim" --test data/arm_refspread \
+  --max_tests "${ARM_TESTS:-4}" --runs "${ARM_RUNS:-1}" --in_flight 2 --closed_loop \
+  --out build/experiment_arm_closed_loop_main --models arm

@@ -151,27 +151,25 @@ TEST_F(EpisodeTest, GraspingTheOtherBlockIsNamed) {
   EXPECT_TRUE(r->blocks[0].on_disc);  // block 0 is on disc 0 all the same
 }
 
-// A plan sweeping the closed gripper through block 1 at `height_cm` above the table, from 8 cm in
-// front of it to 8 cm behind it, solved by IK frame by frame.
-FrameMatrix SweepPlan(const ArmModel& arm, const Scene& scene, double height_cm) {
-  FrameMatrix plan(kPlanFrames, kFrameDims);
-  plan.setZero();
+// A plan of the closed gripper pointing down: from home over to 8 cm above `start` (frames
+// 0-19), down to it (20-29), then in a straight line to `end` (30-59) and held there, solved by
+// IK frame by frame.
+FrameMatrix ClosedGripperLinePlan(const ArmModel& arm, const Eigen::Vector3d& start,
+                                  const Eigen::Vector3d& end) {
+  FrameMatrix plan = FrameMatrix::Zero(kPlanFrames, kFrameDims);
   IkOptions ik;
   ik.rest_rad = DegToRad(arm.home_deg());
   JointVector q = ik.rest_rad;
   const Pose home = arm.GripperPose(q);
-  const Eigen::Vector2d b = scene.block_xy_cm[1] / 100;
-  const double z = (Table().top_z_cm + height_cm) / 100;
-  const Eigen::Vector3d start(b.x() - 0.08, b.y(), z), end(b.x() + 0.08, b.y(), z);
+  const Eigen::Vector3d above_start = start + Eigen::Vector3d(0, 0, 0.08);
   for (int k = 0; k < kPlanFrames; ++k) {
     Pose target;
     target.rotation = home.rotation;
-    const Eigen::Vector3d above_start = start + Eigen::Vector3d(0, 0, 0.08);
-    if (k < 20) {  // over to 8 cm above the start, in front of the block
+    if (k < 20) {
       target.position_m = home.position_m + (k / 19.0) * (above_start - home.position_m);
-    } else if (k < 30) {  // down
+    } else if (k < 30) {
       target.position_m = above_start + ((k - 19) / 10.0) * (start - above_start);
-    } else {  // through the block
+    } else {
       target.position_m = start + std::min(1.0, (k - 30) / 30.0) * (end - start);
     }
     q = SolveIk(arm, target, q, ik).q_rad;
@@ -179,6 +177,14 @@ FrameMatrix SweepPlan(const ArmModel& arm, const Scene& scene, double height_cm)
     plan(k, kGripperDim) = 0;
   }
   return plan;
+}
+
+// A plan sweeping the closed gripper through block 1 at `height_cm` above the table, from 8 cm in
+// front of it to 8 cm behind it.
+FrameMatrix SweepPlan(const ArmModel& arm, const Scene& scene, double height_cm) {
+  const Eigen::Vector2d b = scene.block_xy_cm[1] / 100;
+  const double z = (Table().top_z_cm + height_cm) / 100;
+  return ClosedGripperLinePlan(arm, {b.x() - 0.08, b.y(), z}, {b.x() + 0.08, b.y(), z});
 }
 
 TEST_F(EpisodeTest, SweepingThroughABlockPushesItAndSaysSo) {
@@ -204,32 +210,11 @@ TEST_F(EpisodeTest, SweepingThroughABlockPushesItAndSaysSo) {
 // sweeps it 9 cm along +x while sinking 1 cm: the fingertips graze the top face, more sideways
 // than down.
 FrameMatrix GrazePlan(const ArmModel& arm, const Scene& scene) {
-  FrameMatrix plan = FrameMatrix::Zero(kPlanFrames, kFrameDims);
-  IkOptions ik;
-  ik.rest_rad = DegToRad(arm.home_deg());
-  JointVector q = ik.rest_rad;
-  const Pose home = arm.GripperPose(q);
   const Eigen::Vector2d b = scene.block_xy_cm[1] / 100;
-  const GripperSpec& g = arm.gripper();
   const double top_m = (Table().top_z_cm + kBlockSizeCm) / 100;
-  const Eigen::Vector3d start(b.x() - 0.01, b.y(), top_m + g.tip_below_centre_m + 0.003);
-  const Eigen::Vector3d end = start + Eigen::Vector3d(0.09, 0, -0.01);
-  const Eigen::Vector3d above_start = start + Eigen::Vector3d(0, 0, 0.08);
-  for (int k = 0; k < kPlanFrames; ++k) {
-    Pose target;
-    target.rotation = home.rotation;
-    if (k < 20) {
-      target.position_m = home.position_m + (k / 19.0) * (above_start - home.position_m);
-    } else if (k < 30) {
-      target.position_m = above_start + ((k - 19) / 10.0) * (start - above_start);
-    } else {
-      target.position_m = start + std::min(1.0, (k - 30) / 30.0) * (end - start);
-    }
-    q = SolveIk(arm, target, q, ik).q_rad;
-    plan.row(k).head<kJoints>() = RadToDeg(q).transpose();
-    plan(k, kGripperDim) = 0;
-  }
-  return plan;
+  const Eigen::Vector3d start(b.x() - 0.01, b.y(),
+                              top_m + arm.gripper().tip_below_centre_m + 0.003);
+  return ClosedGripperLinePlan(arm, start, start + Eigen::Vector3d(0.09, 0, -0.01));
 }
 
 TEST_F(EpisodeTest, AGrazeSlidesOverTheBlockWhereTheOldRuleStalls) {
