@@ -52,10 +52,9 @@ std::string ArmRunToLine(const ArmRun& r) {
 absl::StatusOr<ArmRun> ArmRunFromLine(absl::string_view line) {
   std::vector<absl::string_view> f = absl::StrSplit(line, '\t');
   if (f.size() != kFields && f.size() != kBeforeGraspFields && f.size() != kOpenLoopFields) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("runs.tsv: a line has ", f.size(), " fields, need ", kFields, " (or ",
-                     kBeforeGraspFields, " before the grasp columns, ", kOpenLoopFields,
-                     " before the mode column)"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "runs.tsv: a line has ", f.size(), " fields, need ", kFields, " (or ", kBeforeGraspFields,
+        " before the grasp columns, ", kOpenLoopFields, " before the mode column)"));
   }
   ArmRun r;
   r.model = std::string(f[0]);

@@ -48,9 +48,8 @@ absl::Status ParseVariationsCsv(absl::string_view name, absl::string_view text,
     return absl::InvalidArgumentError(absl::StrCat(name, ": line 1 is not the variations header"));
   }
   if (lines.size() - 1 != sequences->size()) {
-    return absl::InvalidArgumentError(absl::StrCat(name, ": ", lines.size() - 1,
-                                                   " variations for ", sequences->size(),
-                                                   " sequences"));
+    return absl::InvalidArgumentError(absl::StrCat(name, ": ", lines.size() - 1, " variations for ",
+                                                   sequences->size(), " sequences"));
   }
   for (size_t i = 1; i < lines.size(); ++i) {
     std::vector<absl::string_view> f = absl::StrSplit(absl::StripSuffix(lines[i], "\r"), ',');

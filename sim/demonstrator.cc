@@ -242,8 +242,7 @@ absl::StatusOr<Demonstration> Demonstrate(const ArmModel& arm, const Scene& scen
     const IkResult r = SolveIk(arm, target, clean, ik);
     if (r.position_error_m > 5e-4 || r.orientation_error_rad > 5e-3) return IkFailure(target, r);
     clean = r.q_rad;
-    *q = v.joint_noise_deg == 0 ? clean
-                                : arm.ClampToLimits(clean + noise_scale(t) * noise.At(t));
+    *q = v.joint_noise_deg == 0 ? clean : arm.ClampToLimits(clean + noise_scale(t) * noise.At(t));
     return absl::OkStatus();
   };
 
