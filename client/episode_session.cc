@@ -94,6 +94,10 @@ absl::StatusOr<std::unique_ptr<EpisodeSession>> Simulator::StartEpisode(
   start->set_frames(settings.frames);
   start->set_frame_duration_s(settings.frame_duration_s);
   start->set_record_frames(settings.record_frames);
+  start->set_contact_rule(settings.contact_rule == ContactRule::kSlide ? v1::CONTACT_RULE_SLIDE
+                          : settings.contact_rule == ContactRule::kStall
+                              ? v1::CONTACT_RULE_STALL
+                              : v1::CONTACT_RULE_UNSPECIFIED);
   for (const Perturbation& p : settings.perturbations) {
     internal::ToProto(p, start->add_perturbations());
   }

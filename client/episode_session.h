@@ -14,6 +14,10 @@
 
 namespace glean::client {
 
+// What glean-sim does with a step that would press the gripper, or a held block, down onto a
+// block's top (sim/README.md): kSlide lets a graze slide over it, kStall stalls the arm there.
+enum class ContactRule { kServerDefault, kSlide, kStall };
+
 struct EpisodeSettings {
   // The commands of frame 0 (8 values: joint_0..joint_6 in deg, gripper 0 closed .. 100 open);
   // empty: the home pose, gripper open.
@@ -22,6 +26,7 @@ struct EpisodeSettings {
   double frame_duration_s = 0;  // 0: glean-sim's default (0.1 s)
   bool record_frames = false;   // the report carries every observed frame
   std::vector<Perturbation> perturbations;
+  ContactRule contact_rule = ContactRule::kServerDefault;
   absl::Duration deadline = absl::ZeroDuration();  // the whole episode's; 0: the connection's
 };
 

@@ -7,8 +7,10 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/match.h"
@@ -17,6 +19,7 @@
 #include "client/simulator_client.h"
 #include "gtest/gtest.h"
 #include "sim/arm_dataset.h"
+#include "sim/ik.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/metric_value.h"
 #include "tests/testing/status_testing.h"
@@ -66,6 +69,30 @@ std::vector<Demo> LoadDemos() {
   }
   return demos;
 }
+
+// The 8 commands (joints, gripper closed) that put the gripper, pointing down as at home, at a
+// point: IK from the last solution.
+class JointVectorCommand {
+ public:
+  JointVectorCommand(const sim::ArmModel& arm, const sim::IkOptions& ik)
+      : arm_(arm), ik_(ik), q_(ik.rest_rad), rotation_(arm.GripperPose(ik.rest_rad).rotation) {}
+  std::vector<double> At(const Eigen::Vector3d& position_m) {
+    sim::Pose target;
+    target.position_m = position_m;
+    target.rotation = rotation_;
+    q_ = sim::SolveIk(arm_, target, q_, ik_).q_rad;
+    const sim::JointVector deg = sim::RadToDeg(q_);
+    std::vector<double> command(deg.data(), deg.data() + deg.size());
+    command.push_back(0);  // the gripper closed
+    return command;
+  }
+
+ private:
+  const sim::ArmModel& arm_;
+  const sim::IkOptions ik_;
+  sim::JointVector q_;
+  const Eigen::Matrix3d rotation_;
+};
 
 class SimEpisodeTest : public ::testing::Test {
  protected:
@@ -157,6 +184,65 @@ TEST_F(SimEpisodeTest, SteppingADemonstrationReachesExecutePlansReportBitForBit)
   EXPECT_EQ(
       MetricValue(daemon_->metrics_port(), "glean_sim_stepped_episodes_total{outcome=\"success\"}"),
       2);
+}
+
+// A controller in closed loop with the real glean-sim: it brings the closed gripper down to 0.3
+// cm over block 1's top near its -x edge, then at every frame commands a point 0.3 cm further
+// along +x from where it observes the gripper, sinking 1 cm over 9 cm, so the fingertips graze
+// the top. With the slide rule the gripper gets past the block; with the old rule (asked for on
+// the request) it stalls on the top face and never does.
+TEST_F(SimEpisodeTest, AClosedLoopGrazeSlidesOverABlockWhereTheOldRuleStalls) {
+  Serve({"--port=0", "--metrics_address=127.0.0.1:0"});
+  const sim::ArmModel arm;
+  const Demo& d = demos_[0];
+  const double top_m = (sim::Table().top_z_cm + sim::kBlockSizeCm) / 100;
+  const Eigen::Vector3d start(d.scene.blocks_cm[1].first / 100 - 0.01,
+                              d.scene.blocks_cm[1].second / 100,
+                              top_m + arm.gripper().tip_below_centre_m + 0.003);
+  const double end_x = start.x() + 0.09;
+  auto run = [&](client::ContactRule rule) {
+    client::EpisodeSettings settings;
+    settings.contact_rule = rule;
+    sim::IkOptions ik;
+    ik.rest_rad = sim::DegToRad(arm.home_deg());
+    JointVectorCommand command(arm, ik);
+    settings.first_command = command.At(arm.GripperPose(ik.rest_rad).position_m);
+    absl::StatusOr<std::unique_ptr<client::EpisodeSession>> episode =
+        sim_->StartEpisode(d.scene, settings);
+    EXPECT_TRUE(episode.ok()) << episode.status();
+    const Eigen::Vector3d home = arm.GripperPose(ik.rest_rad).position_m;
+    const Eigen::Vector3d above = start + Eigen::Vector3d(0, 0, 0.08);
+    double last_x = 0;
+    for (int k = 1; k < sim::kPlanFrames && episode.ok(); ++k) {
+      Eigen::Vector3d target;
+      if (k < 20) {
+        target = home + (k / 19.0) * (above - home);
+      } else if (k < 30) {
+        target = above + ((k - 19) / 10.0) * (start - above);
+      } else {  // closed loop: from where the gripper is observed
+        const double x = std::min(end_x, last_x + 0.003);
+        target = {x, start.y(), start.z() - 0.01 * (x - start.x()) / 0.09};
+      }
+      absl::StatusOr<client::ObservedFrame> frame = (*episode)->Step(command.At(target));
+      EXPECT_TRUE(frame.ok()) << frame.status();
+      if (!frame.ok()) break;
+      last_x = frame->values[sim::kGripperXyzDim] / 100;
+    }
+    absl::StatusOr<client::EpisodeReport> report = (*episode)->Finish();
+    EXPECT_TRUE(report.ok()) << report.status();
+    bool hit_block = false;
+    for (const client::EpisodeFailure& f :
+         report.ok() ? report->failures : std::vector<client::EpisodeFailure>{}) {
+      hit_block = hit_block || f.kind == "hit_block";
+    }
+    return std::make_pair(last_x, hit_block);
+  };
+  const auto [slid_x, slid_hit] = run(client::ContactRule::kSlide);
+  EXPECT_GT(slid_x, end_x - 0.01);
+  EXPECT_FALSE(slid_hit);
+  const auto [stalled_x, stalled_hit] = run(client::ContactRule::kStall);
+  EXPECT_LT(stalled_x, start.x() + 0.035);  // still over the block's top
+  EXPECT_TRUE(stalled_hit);
 }
 
 TEST_F(SimEpisodeTest, APerturbationAppliesIdenticallyInBothWays) {
