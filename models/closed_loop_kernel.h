@@ -5,12 +5,15 @@
 // layer; its own output is fed back as the next input. The forward pass, the loss and a
 // hand-written BPTT for one shard of batch rows, batched so that every weight is a GEMM operand.
 //
+// The formatter leaves the equations line by line:
+// clang-format off
 // Steps s = 0..S-1, each with an input X_s and an output Y_s (C channels, encoded):
 //   s^l_s = [l = 1] (X_s Win + bin) + [SI, s = 0] (z^l Wz^l + bz^l) + d^l_{s-1} Wcl^l + bcl^l
 //           + [l < L] (d^{l+1}_{s-1} Whl^l + bhl^l)
-//   u^l_s = s^l_s Wh^l + bh^l,  h^l_s = (1 - 1/tau_l) h^l_{s-1} + u^l_s / tau_l,  d^l_s =
-//   tanh(h^l_s) Y_s = softmax per dim (d^1_s Wout + bout);  d_{-1} = h_{-1} = 0 X_s = G_s + alpha
-//   (.) Y_{s-1}   (elementwise per channel; X_0 = G_0)
+//   u^l_s = s^l_s Wh^l + bh^l
+//   h^l_s = (1 - 1/tau_l) h^l_{s-1} + u^l_s / tau_l,  d^l_s = tanh(h^l_s)
+//   Y_s   = softmax per dim (d^1_s Wout + bout);  d_{-1} = h_{-1} = 0
+//   X_s   = G_s + alpha (.) Y_{s-1}   (elementwise per channel; X_0 = G_0)
 // G ("given") and alpha (per channel) say where the inputs come from:
 //   FM training, S = T - 1, Y_s predicts frame s + 1: G_0 = frame 0; on the sensory channels
 //     G_s = (1 - r) frame s, alpha = r (the partially closed loop, r = 0.9 in the paper); on the
@@ -22,6 +25,7 @@
 //   FM online planning: as FM planning, but steps 1..forced_steps read the observed frames as G
 //     with no feedback (the senses and the commands as they were).
 // The gradient flows through the fed-back outputs (full BPTT through the loop).
+// clang-format on
 //
 // SI's z: at s = 0 only, |z^l| = |d^l| units per layer, z = mu + sigma eps with
 // sigma = exp(A[0:Z]), mu = tanh(A[Z:2Z]) from the adaptation variables of the initial latent

@@ -10,7 +10,10 @@
 #    demonstration, as in the reference's): GLean intermediate, plain and weighted as above;
 #  * on data/arm_recover (those scenes, closed to the end, with demonstrations that recover from
 #    joint noise, off-centre grasps and moved blocks): GLean intermediate weighted as above, SI
-#    and FM.
+#    and FM;
+#  * on data/arm_moves (those scenes, closed to the end, 240 demonstrations, in three of four the
+#    task block moved 1.5-4.5 cm away from the other block before the grasp): GLean intermediate
+#    weighted as above.
 # Resumable: rerun after an interruption and each training continues from its last checkpoint.
 # MODELS="arm_intermediate" bash scripts/train_arm_models.sh trains only the named ones. Training
 # and data generation use the build pinned to x86-64-v3 (the "pinned" preset, built here when
@@ -29,33 +32,33 @@ models=${MODELS:-arm_intermediate arm_weak arm_strong arm_stronger arm_fm arm_si
   arm_refspread_weak arm_refspread_intermediate_init20 arm_intermediate_init20 \
   arm_refspread_strong_init20 arm_refspread_closed_intermediate \
   arm_refspread_closed_intermediate_init20 arm_recover_intermediate_init20 arm_recover_si \
-  arm_recover_fm}
+  arm_recover_fm arm_moves_intermediate_init20}
 
-# The flags each dataset was generated with: its generation.txt where it has one (glean-sim
+# The arguments each dataset was generated with: its generation.txt where it has one (glean-sim
 # generate writes it), else the recipes of the datasets made before it did.
-spread_flags() {
+generation_args() {
   if [ -f "$1/generation.txt" ]; then
-    sed -n 's/^glean-sim generate --train [0-9]* --test [0-9]* --seed [0-9]* \(.*\) --out DIR$/\1/p' \
-      "$1/generation.txt"
+    sed -n 's/^glean-sim generate \(.*\) --out DIR$/\1/p' "$1/generation.txt"
     return
   fi
+  local counts="--train 120 --test 20 --seed 2020"
   case "$1" in
-    data/arm) echo "" ;;
-    data/arm_refspread) echo "--spread_block_x_cm 1.2 --spread_block_y_cm 2.2 --spread_disc_cm 2.3" ;;
+    data/arm) echo "$counts" ;;
+    data/arm_refspread) echo "$counts --spread_block_x_cm 1.2 --spread_block_y_cm 2.2 --spread_disc_cm 2.3" ;;
     data/arm_refspread_closed)
-      echo "--spread_block_x_cm 1.2 --spread_block_y_cm 2.2 --spread_disc_cm 2.3 --open_at_disc=false" ;;
+      echo "$counts --spread_block_x_cm 1.2 --spread_block_y_cm 2.2 --spread_disc_cm 2.3 --open_at_disc=false" ;;
     *) echo "train_arm_models: no generation recipe for $1" >&2; return 1 ;;
   esac
 }
 
-# train.npy is not tracked (13 MB); glean-sim regenerates it bit for bit from seed 2020.
+# train.npy is not tracked (13-26 MB); glean-sim regenerates it bit for bit.
 ensure_train_npy() {
-  local dir=$1 flags tmp
+  local dir=$1 args tmp
   [ -f "$dir/train.npy" ] && return 0
-  flags=$(spread_flags "$dir")
+  args=$(generation_args "$dir")
   tmp=$(mktemp -d)
-  # shellcheck disable=SC2086  # the flags are separate words
-  "$glean_sim" generate --train 120 --test 20 --seed 2020 $flags --out "$tmp" > /dev/null 2>&1
+  # shellcheck disable=SC2086  # the arguments are separate words
+  "$glean_sim" generate $args --out "$tmp" > /dev/null 2>&1
   cmp -s "$tmp/train.csv" "$dir/train.csv" ||
     { echo "train_arm_models: regenerated data differ from $dir/train.csv" >&2; return 1; }
   mv "$tmp/train.npy" "$dir/train.npy"

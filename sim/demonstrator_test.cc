@@ -141,7 +141,28 @@ TEST(DemonstratorTest, NoVariationIsTheNominalDemonstration) {
   absl::StatusOr<Demonstration> b = Demonstrate(arm, *scene, options);
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_EQ(a->frames, b->frames);
-  EXPECT_EQ(DrawDemoVariation(DemoVariationRanges(), 5).any(), false);
+  EXPECT_EQ(DrawDemoVariation(DemoVariationRanges(), 5, *scene).any(), false);
+}
+
+TEST(DemonstratorTest, MovesAwayFromTheOtherBlockWhenAsked) {
+  const ArmModel arm;
+  DemoVariationRanges r;
+  r.move_fraction = 1;
+  r.move_cm = 3;
+  r.move_away = true;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    absl::StatusOr<Scene> scene = SampleScene(arm, seed, TaskByIndex(static_cast<int>(seed) % 4));
+    ASSERT_TRUE(scene.ok());
+    const DemoVariation v = DrawDemoVariation(r, seed, *scene);
+    ASSERT_NE(v.move_dy_cm, 0);
+    const int task = scene->task.block;
+    const double away = scene->block_xy_cm[task].y() - scene->block_xy_cm[1 - task].y();
+    // Every sampled scene keeps the moved block on the table, so the sign is away's.
+    EXPECT_GT(v.move_dy_cm * away, 0) << "seed " << seed;
+    r.move_away = false;
+    EXPECT_EQ(std::abs(DrawDemoVariation(r, seed, *scene).move_dy_cm), std::abs(v.move_dy_cm));
+    r.move_away = true;
+  }
 }
 
 TEST(DemonstratorTest, VariationRangesAreChecked) {

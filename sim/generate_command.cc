@@ -29,6 +29,7 @@ std::string GenerationRecipe(const GenerateCommand& c) {
         "--demo_move_fraction %.15g --demo_move_cm %.15g --demo_move_frames %d-%d",
         v.joint_noise_deg, v.grasp_offset_cm, v.move_fraction, v.move_cm, v.move_first_frame,
         v.move_last_frame);
+    if (v.move_away) absl::StrAppend(&out, " --demo_move_away");
   }
   absl::StrAppend(&out, " --out DIR\n");
   return out;

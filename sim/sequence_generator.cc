@@ -48,7 +48,25 @@ absl::Status ValidateDemoVariationRanges(const DemoVariationRanges& r, int frame
   return absl::OkStatus();
 }
 
-DemoVariation DrawDemoVariation(const DemoVariationRanges& r, uint64_t scene_seed) {
+namespace {
+
+// +1 or -1: the y direction that takes the task block away from the other one, reversed where a
+// move of `cm` that way would put its footprint off the table.
+double AwayFromOtherBlock(const Scene& scene, double cm) {
+  const Eigen::Vector2d& task = scene.block_xy_cm[scene.task.block];
+  const Eigen::Vector2d& other = scene.block_xy_cm[1 - scene.task.block];
+  double sign = task.y() >= other.y() ? 1 : -1;
+  const double y = task.y() + sign * cm;
+  if (y - kBlockSizeCm / 2 < Table().y_min_cm || y + kBlockSizeCm / 2 > Table().y_max_cm) {
+    sign = -sign;
+  }
+  return sign;
+}
+
+}  // namespace
+
+DemoVariation DrawDemoVariation(const DemoVariationRanges& r, uint64_t scene_seed,
+                                const Scene& scene) {
   DemoVariation v;
   if (!r.any()) return v;
   const CounterRng rng(scene_seed, /*stream=*/11);
@@ -57,7 +75,9 @@ DemoVariation DrawDemoVariation(const DemoVariationRanges& r, uint64_t scene_see
   v.grasp_offset_cm = r.grasp_offset_cm * (2 * rng.Uniform(2) - 1);
   if (rng.Uniform(3) <= r.move_fraction) {
     const double size = r.move_cm * (1 + 2 * rng.Uniform(4)) / 3;
-    v.move_dy_cm = rng.Uniform(5) <= 0.5 ? size : -size;
+    const double drawn_sign = rng.Uniform(5) <= 0.5 ? 1 : -1;
+    v.move_dy_cm = size * (r.move_away && scene.task.given() ? AwayFromOtherBlock(scene, size)
+                                                              : drawn_sign);
     const int span = r.move_last_frame - r.move_first_frame + 1;
     v.move_frame = r.move_first_frame + std::min(span - 1, static_cast<int>(rng.Uniform(6) * span));
   }
@@ -74,7 +94,7 @@ absl::StatusOr<GeneratedSequence> GenerateSequence(const ArmModel& arm, uint64_t
         Mix64(Mix64(Mix64(seed) ^ static_cast<uint64_t>(split)) ^ Mix64(index * 64 + attempt));
     ASSIGN_OR_RETURN(Scene scene, SampleScene(arm, scene_seed, task, spread));
     DemoOptions options = demo;
-    options.variation = DrawDemoVariation(variation, scene_seed);
+    options.variation = DrawDemoVariation(variation, scene_seed, scene);
     absl::StatusOr<Demonstration> d = Demonstrate(arm, scene, options);
     if (!d.ok() && d.status().code() != absl::StatusCode::kFailedPrecondition) return d.status();
     if (!d.ok() || !d->report.success) {

@@ -24,6 +24,10 @@ struct DemoVariationRanges {
   double move_cm = 0;          // by a distance uniform in [this / 3, this] along +y or -y,
   int move_first_frame = 2;    // before a frame uniform in [move_first_frame, move_last_frame]
   int move_last_frame = 10;
+  // The move's sign: false, drawn (+y or -y alike); true, away from the other block along y
+  // (+y when they share a y), the other way where the block would leave the table, as
+  // `glean experiment arm --perturb` moves it.
+  bool move_away = false;
 
   bool any() const { return joint_noise_deg != 0 || grasp_offset_cm != 0 || move_fraction != 0; }
 };
@@ -36,8 +40,10 @@ absl::Status ValidateDemoVariationRanges(const DemoVariationRanges& ranges, int 
 // was applied, as a perturbation.
 EpisodeOptions ReplayOptions(const DemoOptions& demo, const Scene& scene, bool move_applied);
 
-// Sequence `scene_seed`'s variation drawn from `ranges`.
-DemoVariation DrawDemoVariation(const DemoVariationRanges& ranges, uint64_t scene_seed);
+// Sequence `scene_seed`'s variation drawn from `ranges` for `scene` (whose blocks give the move's
+// sign under `move_away`).
+DemoVariation DrawDemoVariation(const DemoVariationRanges& ranges, uint64_t scene_seed,
+                                const Scene& scene);
 
 // One demonstration as a dataset keeps it.
 struct ArmSequence {

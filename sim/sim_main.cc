@@ -46,6 +46,10 @@ ABSL_FLAG(double, demo_move_fraction, 0,
           "(the demonstrator follows it)");
 ABSL_FLAG(double, demo_move_cm, 0,
           "generate: such a move is uniform in [this/3, this] cm along +y or -y");
+ABSL_FLAG(bool, demo_move_away, false,
+          "generate: such a move goes along y away from the other block (the other way where it "
+          "would leave the table), as glean experiment arm --perturb moves it; false: +y or -y "
+          "alike");
 ABSL_FLAG(std::string, demo_move_frames, "2-10",
           "generate: the move happens before a frame uniform in this range FIRST-LAST");
 ABSL_FLAG(std::string, out, "", "generate: the output directory; render: the SVG to write");
@@ -138,6 +142,7 @@ const std::vector<Subcommand>& Commands() {
          c.variation.grasp_offset_cm = absl::GetFlag(FLAGS_demo_grasp_offset_cm);
          c.variation.move_fraction = absl::GetFlag(FLAGS_demo_move_fraction);
          c.variation.move_cm = absl::GetFlag(FLAGS_demo_move_cm);
+         c.variation.move_away = absl::GetFlag(FLAGS_demo_move_away);
          const std::string frames = absl::GetFlag(FLAGS_demo_move_frames);
          const std::vector<std::string> range = absl::StrSplit(frames, '-');
          if (range.size() != 2 || !absl::SimpleAtoi(range[0], &c.variation.move_first_frame) ||

@@ -988,7 +988,9 @@ TEST_F(ServerTest, APlanStreamRefusedUnavailableIsStartedAgainOnlyWhenAsked) {
 // plan, each one after it UNAVAILABLE (so a client may retry elsewhere); none is CANCELLED, which
 // is what gRPC answers for a call its Shutdown finds not yet taken by a reactor.
 TEST_F(ServerTest, CallsArrivingAsTheDrainEndsGetAPlanOrUnavailable) {
-  constexpr int kTrials = 6, kClients = 8, kMaxCallsPerClient = 400;
+  // Each client plans until the drain refuses it; the bound on its calls only keeps the loop
+  // finite, far above what a client of a slow, busy machine sends before its SIGTERM lands.
+  constexpr int kTrials = 6, kClients = 8, kMaxCallsPerClient = 100000;
   for (int trial = 0; trial < kTrials; ++trial) {
     Start({"--planner_threads=2"});
     std::vector<std::shared_ptr<grpc::Channel>> channels;

@@ -250,8 +250,10 @@ TEST_F(SimServiceTest, TheDrainTimeoutStopsQueuedAndRunningEpisodes) {
   }
   EXPECT_TRUE(running);
   slow.Signal(SIGTERM);
-  // Six episodes of 800,000 physics steps each would hold it for many seconds.
-  EXPECT_EQ(slow.Wait(milliseconds(8000)), 0) << slow.log();
+  // Six episodes of 800,000 physics steps each would hold it for many seconds; what tells a drain
+  // that stopped them from one that ran them all is the statuses below, not how long it took,
+  // so the wait is as generous as a busy machine needs.
+  EXPECT_EQ(slow.Wait(milliseconds(60000 * ::glean::testing::kWaitFactor)), 0) << slow.log();
   for (std::thread& t : clients) t.join();
   // An episode may still end within the drain; the queued ones cannot all have.
   int stopped = 0;
