@@ -39,8 +39,9 @@
 #include <vector>
 
 #include "models/eigen_types.h"
+#include "models/kernel_shards.h"
 #include "models/network_spec.h"
-#include "models/pvrnn_kernel.h"
+#include "models/stop_flag.h"
 
 namespace glean::models {
 

@@ -14,9 +14,9 @@
 #include "absl/status/statusor.h"
 #include "base/thread_pool.h"
 #include "models/eigen_types.h"
+#include "models/kernel_shards.h"
 #include "models/plan.h"
 #include "models/plan_frames.h"
-#include "models/pvrnn_kernel.h"
 
 namespace glean::models {
 

@@ -22,11 +22,6 @@ void ForScoredRanges(const std::vector<int>& steps, int rows_per_step, F&& f) {
 
 }  // namespace
 
-int StackedWidth(const NetworkSpec& spec) {
-  const int n = spec.total_neurons();
-  return n <= 32 ? 32 : n <= 64 ? 64 : n;
-}
-
 template <typename S>
 void FusedWeights<S>::Compute(const NetworkSpec& spec, const ParamLayout& layout, const S* w) {
   const int N = StackedWidth(spec), L = spec.num_layers();

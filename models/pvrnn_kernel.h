@@ -14,14 +14,11 @@
 #include <vector>
 
 #include "models/eigen_types.h"
+#include "models/kernel_shards.h"
 #include "models/network_spec.h"
 #include "models/stop_flag.h"
 
 namespace glean::models {
-
-// The width of the stacked state of all layers: the total neurons, padded to 32 or 64 where
-// that fits, so that the per-step products run on fixed-size rows. Padding units stay 0.
-int StackedWidth(const NetworkSpec& spec);
 
 // Products of weights that the passes use, computed once per weight update and shared by every
 // shard. Owned by the caller; read-only during a pass.
@@ -65,23 +62,6 @@ void SetTarget(ShardInputs<S>* in, int c, int r, S value) {
   in->weighted_target(c, r) = value;
   in->log_target(c, r) = value > 0 ? std::log(value) : S(0);
 }
-
-// The fixed split of `total` batch rows into `shards`: shard s holds [first, first + rows).
-struct ShardRange {
-  int first, rows;
-};
-inline ShardRange ShardOf(int s, int shards, int total) {
-  const int first = s * total / shards;
-  return {first, (s + 1) * total / shards - first};
-}
-
-// Loss terms of one pass over a shard.
-template <typename S>
-struct ShardLoss {
-  double reconstruction = 0;       // sum of frame_weight * e
-  std::vector<double> complexity;  // per layer: REG_l = sum of w * kappa (<= 0)
-  VecX<S> row_loss;                // per batch row: its reconstruction - sum_l its REG_l
-};
 
 // Workspace and results of one shard. Owned by one thread at a time; not thread-safe.
 template <typename S>
