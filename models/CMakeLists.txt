@@ -6,7 +6,7 @@ glean_library(models
           dataset.cc generator.cc look_ahead.cc motor_inputs.cc network_spec.cc noise.cc npy.cc
           online_planner.cc plan_request.cc
           plan.cc plan_frames.cc plan_loop.cc pvrnn_kernel.cc pvrnn_planner.cc pvrnn_trainer.cc
-          training.cc
+          train_loop.cc training.cc
   # PUBLIC: every user of Eigen types must be compiled for the same vector width, or Eigen's
   # aligned allocations and struct layouts differ between translation units.
   PUBLIC glean::base Eigen3::Eigen absl::status absl::statusor absl::strings glean::native

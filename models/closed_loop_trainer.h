@@ -5,8 +5,8 @@
 // PV-RNN (docs/numerics.md sec. 3.1: KL of the softmax outputs with clipping, / C, error-signal
 // dropout when configured), for SI plus the weighted KL of the initial latent, and TF1-form Adam
 // (sec. 4) on the weights and, for SI, on the per-sequence A of the initial latent. With
-// gradient_clip_norm > 0 every gradient (weights and A together) is scaled by clip / max(global
-// norm, clip), as TF's clip_by_global_norm.
+// gradient_clip_norm > 0 the epoch loop (train_loop.h) scales every gradient (weights and A
+// together) by clip / max(global norm, clip), as TF's clip_by_global_norm.
 #ifndef GLEAN_MODELS_CLOSED_LOOP_TRAINER_H_
 #define GLEAN_MODELS_CLOSED_LOOP_TRAINER_H_
 
@@ -19,6 +19,7 @@
 #include "base/thread_pool.h"
 #include "models/closed_loop_kernel.h"
 #include "models/network_spec.h"
+#include "models/train_loop.h"
 #include "models/training.h"
 
 namespace glean::models {
@@ -45,13 +46,9 @@ template <typename S>
 void SetEpochDraws(ModelKind kind, const NetworkSpec& spec, const TrainOptions& options, int first,
                    int total, uint64_t epoch, bool train, ClosedLoopInputs<S>* in);
 
-// Scales every group (pointer, size) by clip / max(norm, clip) when clip > 0; returns the global
-// L2 norm before scaling (accumulated in double, in group order).
-template <typename S>
-double ClipByGlobalNorm(double clip, const std::vector<std::pair<S*, Eigen::Index>>& groups);
-
-// Owns the state and the per-shard workspaces; not thread-safe (one caller drives it).
-class ClosedLoopTrainer : public EpochTrainer {
+// Owns the training loop and, as its family, the per-shard workspaces and SI's A step; not
+// thread-safe (one caller drives it).
+class ClosedLoopTrainer : public EpochTrainer, private TrainFamily {
  public:
   // `targets`: per sequence, the encoded [T, C] training sequence. Takes `state` as the start (a
   // fresh ClosedLoopInitialState or a restored checkpoint); checks that its shapes fit.
@@ -59,24 +56,36 @@ class ClosedLoopTrainer : public EpochTrainer {
       ModelKind kind, const NetworkSpec& spec, const TrainOptions& options,
       const std::vector<MatR<double>>& targets, TrainingState state);
 
-  const TrainingState& state() const override { return state_; }
+  const TrainingState& state() const override { return loop_->state(); }
 
   // Of the last RunEpoch: the global gradient norm before clipping, and the gradients Adam got
   // (after clipping): the weights (flat) and, for SI, A per layer [sequences, 2 Z_l].
-  double last_gradient_norm() const { return last_norm_; }
-  const VecX<float>& weight_gradient() const { return weight_grad_; }
+  double last_gradient_norm() const { return loop_->last_gradient_norm(); }
+  const VecX<float>& weight_gradient() const { return loop_->weight_gradient(); }
   const std::vector<MatR<float>>& a_gradient() const { return a_grad_; }
 
  private:
   ClosedLoopTrainer(ModelKind kind, const NetworkSpec& spec, const TrainOptions& options,
-                    TrainingState state, int sequences);
-  std::optional<EpochLoss> Pass(bool train, const std::atomic<bool>* stop) override;
+                    int sequences);
+  std::optional<EpochLoss> Pass(bool train, const std::atomic<bool>* stop) override {
+    return loop_->Pass(train, stop);
+  }
+
+  // TrainFamily.
+  const WeightLayout& layout() const override { return layout_; }
+  std::vector<AdaptationShape> adaptation_shapes() const override;
+  void AddShard(ShardRange range, const std::vector<MatR<double>>& targets) override;
+  void BeginPass(const TrainingState& state) override;
+  void RunShard(int s, const TrainingState& state, bool train, const std::atomic<bool>* stop,
+                float* weight_grad) override;
+  const ShardLoss<float>& shard_loss(int s) const override { return shards_[s].kernel->loss(); }
+  void AdaptationGradients(std::vector<GradientGroup>* groups) override;
+  void StepAdaptation(ThreadPool* pool, TrainingState* state) override;
 
   struct Shard {
     int first = 0;
     ClosedLoopInputs<float> inputs;
     std::unique_ptr<ClosedLoopKernel<float>> kernel;
-    VecX<float> weight_grad;
     std::vector<MatR<float>> a_grad;  // SI, per layer [2Z, B]
   };
 
@@ -84,14 +93,13 @@ class ClosedLoopTrainer : public EpochTrainer {
   NetworkSpec spec_;
   ClosedLoopLayout layout_;
   TrainOptions options_;
-  TrainingState state_;
   int sequences_;
   std::vector<Shard> shards_;
   ClosedLoopFused<float> fused_;
-  std::unique_ptr<ThreadPool> pool_;
-  VecX<float> weight_grad_;
+  // SI: every shard's A gradients gathered, per layer [sequences, 2 Z_l], so that the clip and
+  // the A step see one matrix per layer.
   std::vector<MatR<float>> a_grad_;
-  double last_norm_ = 0;
+  std::unique_ptr<TrainLoop> loop_;
 };
 
 }  // namespace glean::models

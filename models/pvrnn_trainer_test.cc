@@ -143,6 +143,33 @@ TEST(TrainerTest, InitialFrameWeightScalesOnlyTheFirstFrameInTraining) {
       << t.status();
 }
 
+// The PV-RNN clips as every family does, in the training loop: a bound above the gradient's
+// norm changes nothing, a tiny one all but stops the first step.
+TEST(TrainerTest, ClipsByTheGlobalNormWhenAsked) {
+  const NetworkSpec spec = Branching2dSpec(0.01, 0.005, 0.01);
+  const auto targets = TrainingTargets(spec);
+  TrainOptions options;
+  options.seed = 5;
+  auto first_step = [&](double clip) {
+    options.gradient_clip_norm = clip;
+    auto t = MakeTrainer(spec, options, targets);
+    t->RunEpoch();
+    return t;
+  };
+  const auto plain = first_step(0), loose = first_step(1e9), tight = first_step(1e-6);
+  EXPECT_TRUE(SameState(plain->state(), loose->state()));
+  const VecX<float> start = InitialState(spec, 60, options).weights;
+  const double plain_step = (plain->state().weights - start).norm();
+  const double tight_step = (tight->state().weights - start).norm();
+  EXPECT_GT(plain_step, 0);
+  EXPECT_LT(tight_step, 0.01 * plain_step);
+
+  options.gradient_clip_norm = -1;
+  auto bad = PvrnnTrainer::Create(spec, options, targets, InitialState(spec, 60, options));
+  EXPECT_NE(bad.status().message().find("gradient_clip_norm = -1"), std::string::npos)
+      << bad.status();
+}
+
 TEST(TrainerTest, RejectsAStateThatDoesNotFit) {
   const NetworkSpec spec = Branching2dSpec(0.01, 0.005, 0.01);
   const auto targets = TrainingTargets(spec);

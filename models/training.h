@@ -1,7 +1,7 @@
 // The training API for any model kind: its options, the state a checkpoint holds, the losses of
 // an epoch and the EpochTrainer interface that glean train drives, with the PV-RNN's trainer
 // (pvrnn_trainer.h) for GLean and ClosedLoopTrainer (closed_loop_trainer.h) for FM and SI behind
-// it.
+// it, both on the one epoch loop of train_loop.h.
 #ifndef GLEAN_MODELS_TRAINING_H_
 #define GLEAN_MODELS_TRAINING_H_
 
@@ -29,10 +29,11 @@ struct TrainOptions {
   int batch_shards = 2;  // fixed split of the batch; results do not depend on `threads`
   int threads = 0;       // 0: the hardware threads
   // FM and SI only (closed_loop_trainer.h): the weight of the network's own prediction in its
-  // next sensory input, r in X = r predicted + (1 - r) ground truth (the paper's 0.9), and the
-  // global gradient norm above which gradients are scaled down (0: no clipping; the paper's SI:
-  // 50).
+  // next sensory input, r in X = r predicted + (1 - r) ground truth (the paper's 0.9).
   double closed_loop_ratio = 0.9;
+  // The global gradient norm above which every gradient is scaled down (train_loop.h; 0: no
+  // clipping, as the reference PV-RNN; the paper's SI: 50). Training configs give it for FM and
+  // SI only.
   double gradient_clip_norm = 0;
 };
 
@@ -77,14 +78,14 @@ class EpochTrainer {
   virtual std::optional<EpochLoss> Pass(bool train, const std::atomic<bool>* stop) = 0;
 };
 
-// The Adam settings of a training run: its learning rate, and epsilon as configured or
-// learning_rate / 10 (the reference's).
-// What both trainers check first: at least one training sequence, each T x C (encoded);
-// learning_rate > 0; dropout in [0, 1); batch_shards in 1..sequences. The error names the field
-// and the value.
+// What the training loop checks first (TrainLoop::Create): at least one training sequence, each
+// T x C (encoded); learning_rate > 0; dropout in [0, 1); batch_shards in 1..sequences. The error
+// names the field and the value.
 absl::Status CheckTrainingInputs(const NetworkSpec& spec, const TrainOptions& options,
                                  const std::vector<MatR<double>>& targets);
 
+// The Adam settings of a training run: its learning rate, and epsilon as configured or
+// learning_rate / 10 (the reference's).
 AdamOptions MakeAdamOptions(const TrainOptions& options);
 
 // Glorot-normal kernels (TF's glorot_normal, truncated at two standard deviations, TF >= 1.13)
