@@ -39,9 +39,8 @@ absl::Status WriteTrainingFigures(const models::Model& model, int trial,
 absl::Status RunSweepTrial(const SweepTrialCommand& c) {
   ASSIGN_OR_RETURN(glean::v1::SweepPlan plan, sweep::ReadSweepPlan(c.dir));
   const bool refit = c.trial == sweep::RefitIndex(plan);
-  const std::string trial_dir = sweep::TrialDir(c.dir, c.trial);
-  if (c.trial < 0 || c.trial > plan.trials_size() ||
-      (refit && !Exists(trial_dir + "/config.textproto"))) {
+  const std::string config_path = sweep::TrialConfigPath(c.dir, c.trial);
+  if (c.trial < 0 || c.trial > plan.trials_size() || (refit && !Exists(config_path))) {
     return absl::InvalidArgumentError(absl::StrCat(
         "--trial = ", c.trial, "; sweep ", plan.id(), " has trials 0..", plan.trials_size() - 1,
         refit ? " (its refit is laid out by glean sweep --refit)" : ""));
@@ -51,10 +50,10 @@ absl::Status RunSweepTrial(const SweepTrialCommand& c) {
     std::fprintf(stderr, "trial %d of sweep %s is scored already\n", c.trial, plan.id().c_str());
     return absl::OkStatus();
   }
-  const std::string train_dir = trial_dir + "/train";
+  const std::string train_dir = sweep::TrialTrainDir(c.dir, c.trial);
   if (!Exists(train_dir + "/model.pb")) {
     TrainCommand train;
-    train.config_path = trial_dir + "/config.textproto";
+    train.config_path = config_path;
     train.out_dir = train_dir;
     train.resume = Exists(train_dir + "/checkpoint.pb");
     train.threads = c.threads;
@@ -69,7 +68,7 @@ absl::Status RunSweepTrial(const SweepTrialCommand& c) {
     return absl::OkStatus();
   }
   ASSIGN_OR_RETURN(std::vector<models::Trajectory> validation,
-                   models::ReadSequencesCsv(c.dir + "/data/validation.csv"));
+                   models::ReadSequencesCsv(sweep::ValidationPath(c.dir)));
   const absl::Time start = absl::Now();
   glean::v1::SweepTrialResult result;
   if (plan.sim_address().empty()) {
@@ -77,7 +76,7 @@ absl::Status RunSweepTrial(const SweepTrialCommand& c) {
         result, sweep::ScoreOnValidation(model, validation, plan.config().scoring(), c.threads));
   } else {
     ASSIGN_OR_RETURN(
-        result, sweep::ScoreInSimulator(model, validation, c.dir + "/data/validation_scenes.csv",
+        result, sweep::ScoreInSimulator(model, validation, sweep::ValidationScenesPath(c.dir),
                                         plan.config().scoring(), c.threads, plan.sim_address()));
   }
   result.set_score_wall_s(absl::ToDoubleSeconds(absl::Now() - start));

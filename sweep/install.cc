@@ -44,9 +44,9 @@ absl::StatusOr<std::string> InstallWinner(const std::string& dir, const glean::v
   const size_t slash = target.rfind('/');
   const std::string repo = target.substr(0, slash), name = target.substr(slash + 1);
   const int index = refit ? RefitIndex(plan) : selection.winner_trial;
-  const std::string trial_dir = TrialDir(dir, index);
-  ASSIGN_OR_RETURN(models::Model model, models::ReadModelFile(trial_dir + "/train/model.pb"));
-  ASSIGN_OR_RETURN(std::string config_text, ReadFile(trial_dir + "/config.textproto"));
+  ASSIGN_OR_RETURN(models::Model model,
+                   models::ReadModelFile(TrialTrainDir(dir, index) + "/model.pb"));
+  ASSIGN_OR_RETURN(std::string config_text, ReadFile(TrialConfigPath(dir, index)));
   glean::v1::TrainConfig base;
   RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), "base config", &base));
   model.name = name;

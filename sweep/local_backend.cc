@@ -39,7 +39,7 @@ absl::Status RunTrialsLocally(const std::string& dir, const std::vector<int>& tr
   while (next < trials.size() || !running.empty()) {
     while (!stopping() && next < trials.size() && static_cast<int>(running.size()) < jobs) {
       const int trial = trials[next++];
-      const std::string log = TrialDir(dir, trial) + "/log.txt";
+      const std::string log = TrialLogPath(dir, trial);
       ASSIGN_OR_RETURN(
           pid_t pid,
           StartProcess(TrialCommand(options.glean, dir, absl::StrCat(trial), threads), log));
@@ -66,7 +66,7 @@ absl::Status RunTrialsLocally(const std::string& dir, const std::vector<int>& tr
       ++finished;
       progress.Update(finished, absl::StrCat("trial ", trial, code == 0 ? " done" : " failed"));
       if (code != 0) {
-        const std::string log = TrialDir(dir, trial) + "/log.txt";
+        const std::string log = TrialLogPath(dir, trial);
         failures.push_back(absl::StrCat("trial ", trial, ": exit ", code, "; ", log, " ends:\n",
                                         TailOfFile(log, 5)));
       }

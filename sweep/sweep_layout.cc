@@ -29,6 +29,8 @@ namespace {
 using glean::v1::SweepConfig;
 using glean::v1::SweepPlan;
 
+std::string PlanPath(const std::string& dir) { return dir + "/plan.textproto"; }
+
 std::string DirOf(const std::string& path) {
   const size_t slash = path.rfind('/');
   return slash == std::string::npos ? "." : path.substr(0, slash);
@@ -196,21 +198,19 @@ absl::Status WriteLayout(const std::string& dir, const SweepPlan& plan,
   }
   RETURN_IF_ERROR(WriteFileAtomically(dir + "/data/train.npy",
                                       models::SerializeNpy(Stack(data.encoded, held))));
-  RETURN_IF_ERROR(
-      WriteFileAtomically(dir + "/data/validation.csv", models::SequencesToCsv(validation)));
+  RETURN_IF_ERROR(WriteFileAtomically(ValidationPath(dir), models::SequencesToCsv(validation)));
   std::vector<int> held_out(plan.validation_sequences().begin(), plan.validation_sequences().end());
   ASSIGN_OR_RETURN(std::string scenes,
                    HeldOutScenes(plan.train_data(), plan.sequences(), held_out));
   if (!scenes.empty()) {
-    RETURN_IF_ERROR(WriteFileAtomically(dir + "/data/validation_scenes.csv", scenes));
+    RETURN_IF_ERROR(WriteFileAtomically(ValidationScenesPath(dir), scenes));
   }
   for (const glean::v1::SweepTrial& t : plan.trials()) {
-    const std::string trial_dir = TrialDir(dir, t.index());
-    RETURN_IF_ERROR(MakeDirectories(trial_dir));
-    RETURN_IF_ERROR(WriteFileAtomically(trial_dir + "/config.textproto",
+    RETURN_IF_ERROR(MakeDirectories(TrialDir(dir, t.index())));
+    RETURN_IF_ERROR(WriteFileAtomically(TrialConfigPath(dir, t.index()),
                                         TrialConfigText(base, plan.config(), t)));
   }
-  return WriteFileAtomically(dir + "/plan.textproto", TextOf(plan));
+  return WriteFileAtomically(PlanPath(dir), TextOf(plan));
 }
 
 }  // namespace
@@ -238,6 +238,22 @@ std::vector<int> ValidationIndices(int sequences, int count, uint64_t seed) {
 std::string TrialDir(const std::string& dir, int index) {
   return absl::StrCat(dir, "/trials/", index);
 }
+std::string TrialConfigPath(const std::string& dir, int index) {
+  return TrialDir(dir, index) + "/config.textproto";
+}
+std::string TrialTrainDir(const std::string& dir, int index) {
+  return TrialDir(dir, index) + "/train";
+}
+std::string TrialResultPath(const std::string& dir, int index) {
+  return TrialDir(dir, index) + "/result.textproto";
+}
+std::string TrialLogPath(const std::string& dir, int index) {
+  return TrialDir(dir, index) + "/log.txt";
+}
+std::string ValidationPath(const std::string& dir) { return dir + "/data/validation.csv"; }
+std::string ValidationScenesPath(const std::string& dir) {
+  return dir + "/data/validation_scenes.csv";
+}
 
 int RefitIndex(const SweepPlan& plan) { return plan.trials_size(); }
 
@@ -247,13 +263,13 @@ absl::Status PrepareRefit(const std::string& dir, const SweepPlan& plan, int win
         absl::StrCat("--refit: sweep ", plan.id(), " has no trial ", winner));
   }
   glean::v1::TrainConfig base;
-  RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), dir + "/plan.textproto", &base));
+  RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), PlanPath(dir), &base));
   const std::string text =
       absl::StrCat("# The refit of trial ", winner, " of sweep ", plan.name(),
                    " on all its sequences (written by glean sweep --refit).\n",
                    TextOf(TrialConfig(base, plan.config(), plan.trials(winner), true)));
   const std::string refit_dir = TrialDir(dir, RefitIndex(plan));
-  const std::string config_path = refit_dir + "/config.textproto";
+  const std::string config_path = TrialConfigPath(dir, RefitIndex(plan));
   if (absl::StatusOr<std::string> existing = ReadFile(config_path);
       existing.ok() && *existing != text) {
     return absl::FailedPreconditionError(absl::StrCat(config_path, " is not the refit of trial ",
@@ -282,12 +298,8 @@ absl::Status PrepareRefit(const std::string& dir, const SweepPlan& plan, int win
   return WriteFileAtomically(config_path, text);
 }
 
-std::string TrialResultPath(const std::string& dir, int index) {
-  return absl::StrCat(TrialDir(dir, index), "/result.textproto");
-}
-
 absl::StatusOr<SweepPlan> ReadSweepPlan(const std::string& dir) {
-  const std::string path = dir + "/plan.textproto";
+  const std::string path = PlanPath(dir);
   ASSIGN_OR_RETURN(std::string text, ReadFile(path));
   SweepPlan plan;
   RETURN_IF_ERROR(models::ParseTextProto(text, path, &plan));
@@ -366,7 +378,7 @@ absl::StatusOr<SweepPlan> PrepareSweep(const SweepRequest& request) {
     // The simulator may listen elsewhere now; the trials still to run score there.
     if (existing->sim_address() != request.sim_address) {
       existing->set_sim_address(request.sim_address);
-      RETURN_IF_ERROR(WriteFileAtomically(request.out_dir + "/plan.textproto", TextOf(*existing)));
+      RETURN_IF_ERROR(WriteFileAtomically(PlanPath(request.out_dir), TextOf(*existing)));
     }
     return *existing;
   }

@@ -38,7 +38,14 @@ absl::StatusOr<glean::v1::SweepPlan> PrepareSweep(const SweepRequest& request);
 // DIR/plan.textproto as written by PrepareSweep.
 absl::StatusOr<glean::v1::SweepPlan> ReadSweepPlan(const std::string& dir);
 
+// The paths of the layout above, for the files more than one step reads or writes.
 std::string TrialDir(const std::string& dir, int index);
+std::string TrialConfigPath(const std::string& dir, int index);
+std::string TrialTrainDir(const std::string& dir, int index);  // the trial's TrainJob out_dir
+std::string TrialResultPath(const std::string& dir, int index);
+std::string TrialLogPath(const std::string& dir, int index);  // the local backend's
+std::string ValidationPath(const std::string& dir);
+std::string ValidationScenesPath(const std::string& dir);
 
 // The refit's trial index: one past the last trial.
 int RefitIndex(const glean::v1::SweepPlan& plan);
@@ -47,7 +54,6 @@ int RefitIndex(const glean::v1::SweepPlan& plan);
 // there, DIR/data/all.npy, once the plan's training data is checked to be what the sweep id was
 // made from. A refit of another trial there already is FAILED_PRECONDITION.
 absl::Status PrepareRefit(const std::string& dir, const glean::v1::SweepPlan& plan, int winner);
-std::string TrialResultPath(const std::string& dir, int index);
 
 // Letters, digits, '_' and '-' only, and not empty: a sweep's or an installed model's name.
 bool IsPlainName(absl::string_view name);

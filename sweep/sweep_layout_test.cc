@@ -60,7 +60,7 @@ TEST_F(SweepLayoutTest, HoldsOutTheValidationSequencesAndWritesEachTrialsConfig)
   EXPECT_THAT(plan->id(), ::testing::StartsWith("tiny-"));
 
   const std::string out = dir_ + "/out";
-  auto trial = models::ReadTrainConfig(TrialDir(out, 3) + "/config.textproto");
+  auto trial = models::ReadTrainConfig(TrialConfigPath(out, 3));
   ASSERT_TRUE(trial.ok()) << trial.status();
   EXPECT_EQ(trial->epochs, 20);
   EXPECT_EQ(trial->options.seed, 1u);
@@ -73,7 +73,7 @@ TEST_F(SweepLayoutTest, HoldsOutTheValidationSequencesAndWritesEachTrialsConfig)
   // The held-out sequences are the original ones, and none of them is in the training split.
   auto all = models::LoadDataset(plan->train_data(), trial->spec.codec, trial->spec.timesteps);
   ASSERT_TRUE(all.ok());
-  auto validation = models::ReadSequencesCsv(out + "/data/validation.csv");
+  auto validation = models::ReadSequencesCsv(ValidationPath(out));
   ASSERT_TRUE(validation.ok()) << validation.status();
   ASSERT_EQ(validation->size(), 12u);
   for (int v = 0; v < 12; ++v) {
