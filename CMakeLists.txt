@@ -80,6 +80,7 @@ endif()
 add_subdirectory(base)
 add_subdirectory(proto)
 add_subdirectory(models)
+add_subdirectory(train)
 add_subdirectory(rpc)
 add_subdirectory(client)
 # sim/ always: the arm frame layout (glean::sim_layout) is a data convention the experiments use;

@@ -1,6 +1,7 @@
 // `glean sweep`: trains a network per trial of a meta-prior sweep (locally or as a Slurm array
 // job), scores each on the validation split, picks the winner, writes the report and optionally
-// installs the winner. `glean sweep-trial` runs one trial (what both backends start).
+// installs the winner. Each trial is a `glean sweep-trial` (sweep/trial_job.h) that a backend
+// starts.
 #ifndef GLEAN_CLI_SWEEP_COMMAND_H_
 #define GLEAN_CLI_SWEEP_COMMAND_H_
 
@@ -31,17 +32,6 @@ struct SweepCommand {
 };
 
 absl::Status RunSweep(const SweepCommand& command);
-
-struct SweepTrialCommand {
-  std::string dir;
-  int trial = 0;
-  int threads = 0;
-  const std::atomic<bool>* stop_requested = nullptr;
-};
-
-// Trains trial `trial` (resuming its checkpoint), scores it and writes its result; a trial with
-// a result already does nothing.
-absl::Status RunSweepTrial(const SweepTrialCommand& command);
 
 }  // namespace glean::cli
 

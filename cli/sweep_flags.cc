@@ -1,8 +1,9 @@
-// `glean sweep` and `glean sweep-trial`: their flags and runs.
+// `glean sweep` and `glean sweep-trial`: their flags and runs (a trial is sweep/trial_job.h's).
 #include <memory>
 
 #include "cli/subcommands.h"
 #include "cli/sweep_command.h"
+#include "sweep/trial_job.h"
 
 namespace glean::cli {
 
@@ -53,7 +54,7 @@ Subcommand AddSweep(CLI::App* parent) {
 }
 
 Subcommand AddSweepTrial(CLI::App* parent) {
-  auto c = std::make_shared<SweepTrialCommand>();
+  auto c = std::make_shared<sweep::TrialJob>();
   CLI::App* app = parent->add_subcommand(
       "sweep-trial",
       "Run one trial of a sweep laid out by `glean sweep` (what its backends start): train, "
@@ -64,7 +65,7 @@ Subcommand AddSweepTrial(CLI::App* parent) {
       ->capture_default_str();
   return {app, [c] {
             c->stop_requested = StopOnSignals();
-            return Report(RunSweepTrial(*c));
+            return Report(sweep::RunTrialJob(*c));
           }};
 }
 

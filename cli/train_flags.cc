@@ -1,13 +1,13 @@
-// `glean train`: its flags and run.
+// `glean train`: its flags, running the training job of train/train_job.h.
 #include <memory>
 
 #include "cli/subcommands.h"
-#include "cli/train_command.h"
+#include "train/train_job.h"
 
 namespace glean::cli {
 
 Subcommand AddTrain(CLI::App* parent) {
-  auto c = std::make_shared<TrainCommand>();
+  auto c = std::make_shared<train::TrainJob>();
   CLI::App* app = parent->add_subcommand(
       "train", "Train a model from a config, with checkpoints; --resume continues one");
   app->add_option("--config", c->config_path, "the training config (protobuf text format)")
@@ -23,7 +23,7 @@ Subcommand AddTrain(CLI::App* parent) {
       ->capture_default_str();
   return {app, [c] {
             c->stop_requested = StopOnSignals();
-            return Report(RunTrain(*c));
+            return Report(train::RunTrainJob(*c));
           }};
 }
 

@@ -10,6 +10,7 @@
 #include "models/io/text_proto.h"
 #include "sweep/sweep_grid.h"
 #include "sweep/sweep_layout.h"
+#include "train/train_outputs.h"
 
 namespace glean::sweep {
 namespace {
@@ -45,7 +46,7 @@ absl::StatusOr<std::string> InstallWinner(const std::string& dir, const glean::v
   const std::string repo = target.substr(0, slash), name = target.substr(slash + 1);
   const int index = refit ? RefitIndex(plan) : selection.winner_trial;
   ASSIGN_OR_RETURN(models::Model model,
-                   models::ReadModelFile(TrialTrainDir(dir, index) + "/model.pb"));
+                   models::ReadModelFile(train::ModelPath(TrialTrainDir(dir, index))));
   ASSIGN_OR_RETURN(std::string config_text, ReadFile(TrialConfigPath(dir, index)));
   glean::v1::TrainConfig base;
   RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), "base config", &base));

@@ -1,6 +1,8 @@
-// `glean train`: trains a model from a config, with progress, checkpoints and resume.
-#ifndef GLEAN_CLI_TRAIN_COMMAND_H_
-#define GLEAN_CLI_TRAIN_COMMAND_H_
+// A training job, as `glean train` and a sweep's trials run one: a config and its data in, the
+// epochs with a progress line, checkpoints and resume, and the model file at the end
+// (train_outputs.h lays out the output directory).
+#ifndef GLEAN_TRAIN_TRAIN_JOB_H_
+#define GLEAN_TRAIN_TRAIN_JOB_H_
 
 #include <atomic>
 #include <cstdint>
@@ -8,9 +10,9 @@
 
 #include "absl/status/status.h"
 
-namespace glean::cli {
+namespace glean::train {
 
-struct TrainCommand {
+struct TrainJob {
   std::string config_path;
   std::string out_dir;
   bool resume = false;
@@ -24,8 +26,8 @@ struct TrainCommand {
 // Writes <out>/checkpoint.pb every checkpoint_interval epochs and when stopped (unless it already
 // holds the last whole epoch), and at the end
 // <out>/model.pb and <out>/config.textproto. CANCELLED when stopped before the last epoch.
-absl::Status RunTrain(const TrainCommand& command);
+absl::Status RunTrainJob(const TrainJob& job);
 
-}  // namespace glean::cli
+}  // namespace glean::train
 
-#endif  // GLEAN_CLI_TRAIN_COMMAND_H_
+#endif  // GLEAN_TRAIN_TRAIN_JOB_H_

@@ -1,8 +1,11 @@
-#include "cli/train_command.h"
+#include "train/train_job.h"
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -15,35 +18,10 @@
 #include "models/io/model_file.h"
 #include "models/io/train_config.h"
 #include "models/training.h"
+#include "train/train_outputs.h"
 
-namespace glean::cli {
+namespace glean::train {
 namespace {
-
-using models::Model;
-using models::TrainingState;
-
-Model MakeModel(const models::TrainConfig& config, const models::Dataset& data,
-                const TrainingState& state, const models::EpochLoss& final_loss,
-                double wall_time_s) {
-  Model m;
-  m.name = config.name;
-  m.kind = config.kind;
-  m.spec = config.spec;
-  m.weights.assign(state.weights.data(), state.weights.data() + state.weights.size());
-  m.sequences = static_cast<int>(data.encoded.size());
-  m.a = state.a;
-  m.plan_defaults = config.plan_defaults;
-  m.provenance.epochs = state.epoch;
-  m.provenance.seed = config.options.seed;
-  m.provenance.final_reconstruction = final_loss.reconstruction;
-  m.provenance.final_kld = final_loss.complexity;
-  m.provenance.dataset_path = config.train_data;
-  m.provenance.dataset_digest = data.digest;
-  m.provenance.config_text = config.text;
-  m.provenance.wall_time_s = wall_time_s;
-  m.provenance.glean_version = GLEAN_VERSION;
-  return m;
-}
 
 std::string LossText(const models::EpochLoss& loss) {
   std::vector<std::string> kld;
@@ -51,48 +29,26 @@ std::string LossText(const models::EpochLoss& loss) {
   return absl::StrFormat("rec %.5f  kld [%s]", loss.reconstruction, absl::StrJoin(kld, " "));
 }
 
-// The checkpoint at `path`, if it is whole and was written by this config on this data.
-absl::StatusOr<models::Checkpoint> ReadResumableCheckpoint(const std::string& path,
-                                                           const std::string& config_path,
-                                                           const models::TrainConfig& config,
-                                                           const models::Dataset& data) {
-  ASSIGN_OR_RETURN(std::string bytes, ReadFile(path));
-  auto checkpoint = models::ParseCheckpoint(bytes);
-  if (!checkpoint.ok()) {
-    return absl::DataLossError(absl::StrCat(path, ": ", checkpoint.status().message()));
-  }
-  if (checkpoint->model.provenance.config_text != config.text) {
-    return absl::FailedPreconditionError(
-        absl::StrCat(path, " was written by a different config than ", config_path));
-  }
-  if (checkpoint->model.provenance.dataset_digest != data.digest) {
-    return absl::FailedPreconditionError(absl::StrCat(path, " was trained on other data (",
-                                                      checkpoint->model.provenance.dataset_digest,
-                                                      ", now ", data.digest, ")"));
-  }
-  return checkpoint;
-}
-
 }  // namespace
 
 // A little over 80 lines, kept whole so that the order of the checkpoint writes and the two stop
 // checks (inside an epoch, between epochs) reads in one place.
-absl::Status RunTrain(const TrainCommand& command) {
-  ASSIGN_OR_RETURN(models::TrainConfig config, models::ReadTrainConfig(command.config_path));
-  config.options.threads = command.threads;
+absl::Status RunTrainJob(const TrainJob& job) {
+  ASSIGN_OR_RETURN(models::TrainConfig config, models::ReadTrainConfig(job.config_path));
+  config.options.threads = job.threads;
   ASSIGN_OR_RETURN(models::Dataset data, models::LoadDataset(config.train_data, config.spec.codec,
                                                              config.spec.timesteps));
-  RETURN_IF_ERROR(MakeDirectories(command.out_dir));
-  const std::string checkpoint_path = command.out_dir + "/checkpoint.pb";
+  RETURN_IF_ERROR(MakeDirectories(job.out_dir));
+  const std::string checkpoint_path = CheckpointPath(job.out_dir);
   // A run killed mid-write leaves its temporaries; this run is the directory's one writer.
-  for (const char* file : {"/checkpoint.pb", "/model.pb", "/config.textproto"})
-    RETURN_IF_ERROR(RemoveStaleTemporaries(command.out_dir + file).status());
+  for (const std::string& file : {checkpoint_path, ModelPath(job.out_dir), ConfigPath(job.out_dir)})
+    RETURN_IF_ERROR(RemoveStaleTemporaries(file).status());
 
-  TrainingState state;
+  models::TrainingState state;
   double previous_wall_s = 0;
-  if (command.resume) {
+  if (job.resume) {
     ASSIGN_OR_RETURN(models::Checkpoint checkpoint,
-                     ReadResumableCheckpoint(checkpoint_path, command.config_path, config, data));
+                     ReadResumableCheckpoint(checkpoint_path, job.config_path, config, data));
     state = std::move(checkpoint.state);
     previous_wall_s = checkpoint.model.provenance.wall_time_s;
     std::fprintf(stderr, "resuming %s at epoch %lld\n", config.name.c_str(),
@@ -109,9 +65,9 @@ absl::Status RunTrain(const TrainCommand& command) {
 
   // The epoch of the checkpoint on disk (-1: none yet), so that a stop inside an epoch writes one
   // only when the file does not already hold the state it keeps.
-  int64_t saved_epoch = command.resume ? trainer->state().epoch : -1;
+  int64_t saved_epoch = job.resume ? trainer->state().epoch : -1;
   auto save_checkpoint = [&](const models::EpochLoss& loss) {
-    const Model m = MakeModel(config, data, trainer->state(), loss, wall());
+    const models::Model m = TrainedModel(config, data, trainer->state(), loss, wall());
     RETURN_IF_ERROR(
         WriteFileAtomically(checkpoint_path, models::SerializeCheckpoint(m, trainer->state())));
     saved_epoch = trainer->state().epoch;
@@ -119,7 +75,7 @@ absl::Status RunTrain(const TrainCommand& command) {
   };
   const std::atomic<bool> never(false);
   const std::atomic<bool>& stop_signal =
-      command.stop_requested != nullptr ? *command.stop_requested : never;
+      job.stop_requested != nullptr ? *job.stop_requested : never;
 
   ProgressLine progress(trainer->state().epoch, config.epochs, "epoch");
   models::EpochLoss loss;
@@ -144,7 +100,7 @@ absl::Status RunTrain(const TrainCommand& command) {
     if (epoch % config.progress_interval == 0 || epoch == config.epochs)
       progress.Update(epoch, LossText(loss));
     const bool stop =
-        stop_signal.load() || (command.stop_after_epoch > 0 && epoch >= command.stop_after_epoch);
+        stop_signal.load() || (job.stop_after_epoch > 0 && epoch >= job.stop_after_epoch);
     if ((config.checkpoint_interval > 0 && epoch % config.checkpoint_interval == 0) || stop) {
       RETURN_IF_ERROR(save_checkpoint(loss));
     }
@@ -156,14 +112,14 @@ absl::Status RunTrain(const TrainCommand& command) {
   }
   progress.Finish();
   const models::EpochLoss final_loss = trainer->Evaluate();
-  const Model model = MakeModel(config, data, trainer->state(), final_loss, wall());
+  const models::Model model = TrainedModel(config, data, trainer->state(), final_loss, wall());
   RETURN_IF_ERROR(save_checkpoint(final_loss));
-  RETURN_IF_ERROR(models::WriteModelFile(command.out_dir + "/model.pb", model));
-  RETURN_IF_ERROR(WriteFileAtomically(command.out_dir + "/config.textproto", config.text));
+  RETURN_IF_ERROR(models::WriteModelFile(ModelPath(job.out_dir), model));
+  RETURN_IF_ERROR(WriteFileAtomically(ConfigPath(job.out_dir), config.text));
   std::fprintf(stderr, "trained %s: %lld epochs in %.1f s; final (no dropout) %s\n",
                config.name.c_str(), static_cast<long long>(trainer->state().epoch), wall(),
                LossText(final_loss).c_str());
   return absl::OkStatus();
 }
 
-}  // namespace glean::cli
+}  // namespace glean::train
