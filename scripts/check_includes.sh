@@ -3,7 +3,8 @@
 #  * models/ (outside models/io/) and sim/ (outside sim/service/) see no gRPC and no generated
 #    proto header: the numerics and the physics stay free of the wire;
 #  * base/ includes nothing of the project's but base/;
-#  * models/ includes nothing from the daemons, the client side or the simulator;
+#  * models/ includes nothing from the daemons, the client side, the simulator or the training
+#    job above it (train/);
 #  * rpc/ includes nothing from models/ or sim/;
 #  * the client library's public headers (outside client/internal/) carry no gRPC types.
 # Usage: check_includes.sh [ROOT] (default: the repository this script is in).
@@ -28,12 +29,12 @@ rule() {
 }
 
 wire='grpc|grpcpp/|grpc\+\+/|google/protobuf/|[^">]*\.pb\.h|glean/v1/'
-ours='models/|server/|sim/|client/|cli/|experiments/|rpc/|proto/|glean/v1/'
+ours='models/|train/|server/|sim/|client/|cli/|experiments/|rpc/|proto/|glean/v1/'
 rule "models/ sees no gRPC or proto" models models/io '*.[ch]*' "$wire"
 rule "sim/ physics sees no gRPC or proto" sim sim/service '*.[ch]*' "$wire"
 rule "base/ includes only base/" base "" '*.[ch]*' "$ours"
-rule "models/ includes no daemon, client or simulator code" models "" '*.[ch]*' \
-  'server/|sim/|client/|cli/|experiments/|rpc/'
+rule "models/ includes no daemon, client, simulator or training-job code" models "" '*.[ch]*' \
+  'train/|server/|sim/|client/|cli/|experiments/|rpc/'
 rule "rpc/ includes no models/ or sim/" rpc "" '*.[ch]*' 'models/|sim/'
 rule "client/ headers carry no gRPC types" client client/internal '*.h' "$wire"
 

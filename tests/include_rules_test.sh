@@ -27,6 +27,7 @@ expect_broken models/codec.cc '#include "glean/v1/model.pb.h"'
 expect_broken sim/scene.h '#include <google/protobuf/message.h>'
 expect_broken base/thread_pool.h '#include "models/plan.h"'
 expect_broken models/plan_loop.cc '#include "server/plan_call.h"'
+expect_broken models/train_loop.cc '#include "train/train_job.h"'
 expect_broken rpc/server_builder.h '#include "sim/scene.h"'
 expect_broken client/planner_client.h '#include "grpcpp/channel.h"'
 
@@ -37,4 +38,4 @@ echo '#include "glean/v1/model.pb.h"' > "$tree/models/io/model_file.cc"
 echo '#include "grpcpp/grpcpp.h"' > "$tree/sim/service/simulator_service.h"
 echo '#include "grpcpp/channel.h"' > "$tree/client/internal/grpc_call_util.h"
 bash "$check" "$tree"
-echo "include rules test: 9 passed, 0 failed"
+echo "include rules test: 10 passed, 0 failed"
