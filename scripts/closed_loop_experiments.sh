@@ -9,7 +9,8 @@
 #   disturbed runs (default 8:3; each writes <model>_perturb[_N]), FLAGS="--goal_weight 3 ..."
 #   passes more `glean experiment arm` flags (the step options), CONTACT_RULE=stall runs glean-sim
 #   with the old contact rule, NOMINAL=0 runs only the disturbed ones.
-# Writes build/experiment_closed_loop/<model>[_perturb]/. Needs a built tree (scripts/build.sh).
+# Writes build/experiment_closed_loop/<model>[_perturb]/. Needs a built tree (scripts/build.sh;
+# BIN=DIR takes the binaries from another, e.g. BIN=build-pinned/bin).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 models=${MODELS:-arm_refspread_intermediate,arm_refspread_weak,arm_refspread_strong,arm_refspread_si,arm_refspread_fm}
@@ -35,7 +36,7 @@ for model in "${model_list[@]}"; do
     esac
     echo
     echo "== closed loop: $model${perturb:+, --perturb $perturb} -> $out"
-    ./build/bin/glean experiment arm --planner "$server" --sim "$sim" --test "$test_data" \
+    "${BIN:-./build/bin}"/glean experiment arm --planner "$server" --sim "$sim" --test "$test_data" \
       --max_tests "${ARM_TESTS:-20}" --runs "${ARM_RUNS:-10}" --in_flight 2 --closed_loop \
       ${perturb:+--perturb "$perturb"} ${extra_flags[@]+"${extra_flags[@]}"} --models "$model" \
       --out "$out" --resume

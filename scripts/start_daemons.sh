@@ -4,10 +4,10 @@
 # sim_flags (more glean-sim serve flags). Sets $server and $sim (host:port).
 mkdir -p "$run"
 rm -f "$run"/server.ports "$run"/sim.ports
-./build/bin/glean-server --model_repository model_repository --host 127.0.0.1 --port 0 \
+"${BIN:-./build/bin}"/glean-server --model_repository model_repository --host 127.0.0.1 --port 0 \
   --metrics_address 127.0.0.1:0 --port_file "$run/server.ports" 2> "$run/server.log" &
 server_pid=$!
-./build/bin/glean-sim serve --host 127.0.0.1 --port 0 --metrics_address 127.0.0.1:0 \
+"${BIN:-./build/bin}"/glean-sim serve --host 127.0.0.1 --port 0 --metrics_address 127.0.0.1:0 \
   --port_file "$run/sim.ports" ${sim_flags[@]+"${sim_flags[@]}"} 2> "$run/sim.log" &
 sim_pid=$!
 trap 'kill -TERM $server_pid $sim_pid 2>/dev/null; wait $server_pid $sim_pid 2>/dev/null || true' EXIT
