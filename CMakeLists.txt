@@ -55,6 +55,11 @@ endif()
 # Warnings as errors on our own targets only (docs/architecture.md sec. 5.9).
 add_library(glean_warnings INTERFACE)
 target_compile_options(glean_warnings INTERFACE -Wall -Wextra -Werror -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # The ABSL_GUARDED_BY / ABSL_EXCLUSIVE_LOCKS_REQUIRED annotations, checked: the sanitizer builds
+  # (clang) of the test command fail on a member touched without its mutex.
+  target_compile_options(glean_warnings INTERFACE -Wthread-safety)
+endif()
 if(GLEAN_NATIVE)
   add_library(glean_native INTERFACE)
   # GCC 12 reports false (maybe-)uninitialized warnings inside its own AVX-512 intrinsics
