@@ -10,6 +10,6 @@ glean_library(rpc
 
 glean_test(rpc_test
   SOURCES auth_test.cc drain_test.cc grpc_server_test.cc metrics_test.cc serving_notice_test.cc
-          status_test.cc stop_signals_test.cc
+          status_test.cc stop_signals_test.cc stream_outbox_test.cc
   LIBS glean::rpc glean::grpc_services glean::base absl::strings absl::synchronization
   TIMEOUT 120)

@@ -16,10 +16,10 @@
 #include "base/work_queue.h"
 #include "glean/v1/planner.grpc.pb.h"
 #include "models/online_planner.h"
+#include "rpc/stream_outbox.h"
 #include "server/model_repository.h"
 #include "server/planner_proto.h"
 #include "server/server_metrics.h"
-#include "server/stream_outbox.h"
 
 namespace glean::server {
 
@@ -91,7 +91,7 @@ class ControlCall {
   std::weak_ptr<ControlCall> self_;
   std::atomic<bool> stop_{false};   // the step in flight should stop
   std::atomic<bool> ended_{false};  // End has run
-  StreamOutbox<ControlReactor, glean::v1::ControlResponse> outbox_;
+  rpc::StreamOutbox<ControlReactor, glean::v1::ControlResponse> outbox_;
   glean::v1::ControlRequest request_;  // the read in flight; touched only by its reader
 
   // Set by HandleStart before the first job; then touched only by the jobs, one at a time.

@@ -13,9 +13,9 @@
 #include "absl/synchronization/notification.h"
 #include "absl/time/time.h"
 #include "glean/v1/planner.grpc.pb.h"
+#include "rpc/stream_outbox.h"
 #include "server/model_repository.h"
 #include "server/planner_proto.h"
-#include "server/stream_outbox.h"
 
 namespace glean::server {
 
@@ -76,7 +76,7 @@ class PlanCall {
   const absl::Time accepted_at_;
   absl::Notification accepted_;
   std::atomic<StopReason> stop_reason_{StopReason::kNone};
-  StreamOutbox<PlanStreamReactor, glean::v1::PlanEvent> outbox_;
+  rpc::StreamOutbox<PlanStreamReactor, glean::v1::PlanEvent> outbox_;
 };
 
 // The server-streaming reactor of one Plan RPC. It only moves events from the PlanCall's outbox

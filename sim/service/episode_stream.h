@@ -2,6 +2,11 @@
 // runs on one episode thread from start to end (Run), so the episode's ODE world never changes
 // threads; the reactor callbacks only record what arrived. One read and one write are in flight
 // at most, and each message is answered before the next is read.
+//
+// It blocks where the other streams use rpc::StreamOutbox (reactor-driven, fed from any thread):
+// ODE's world is pinned to the thread that created it, so the one thread that steps the episode
+// must also wait for each message and for each answer's write; an outbox would add a second
+// driver to a stream this thread already sequences.
 #ifndef GLEAN_SIM_SERVICE_EPISODE_STREAM_H_
 #define GLEAN_SIM_SERVICE_EPISODE_STREAM_H_
 

@@ -6,9 +6,9 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
-#include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
 #include "rpc/status.h"
+#include "rpc/stream_outbox.h"
 #include "sim/sequence_generator.h"
 #include "sim/service/episode_log.h"
 #include "sim/service/episode_stream.h"
@@ -17,64 +17,52 @@
 namespace glean::sim {
 namespace {
 
-// The stream of one GenerateDemonstrations call. The generating job (a queue thread) writes one
-// event at a time and waits for it to complete, so at most one write is in flight and a slow
-// reader slows the job rather than filling memory. Deletes itself in OnDone.
-class DemonstrationStream final : public grpc::ServerWriteReactor<glean::v1::DemonstrationEvent> {
- public:
-  // Blocks until the write is done; false when the client is gone.
-  bool Write(glean::v1::DemonstrationEvent event) {
-    {
-      absl::MutexLock lock(&mu_);
-      if (cancelled_) return false;
-      event_ = std::move(event);
-      write_done_ = false;
-    }
-    StartWrite(&event_);
-    absl::MutexLock lock(&mu_);
-    mu_.Await(absl::Condition(&write_done_));
-    return write_ok_ && !cancelled_;
-  }
-  bool cancelled() {
-    absl::MutexLock lock(&mu_);
-    return cancelled_;
-  }
-
-  void OnWriteDone(bool ok) override {
-    absl::MutexLock lock(&mu_);
-    write_ok_ = ok;
-    write_done_ = true;
-  }
-  void OnCancel() override {
-    absl::MutexLock lock(&mu_);
-    cancelled_ = true;
-  }
-  void OnDone() override { delete this; }
-
- private:
-  absl::Mutex mu_;
-  glean::v1::DemonstrationEvent event_;
-  bool write_done_ ABSL_GUARDED_BY(mu_) = true;
-  bool write_ok_ ABSL_GUARDED_BY(mu_) = true;
-  bool cancelled_ ABSL_GUARDED_BY(mu_) = false;
-};
-
-// One GenerateDemonstrations call: what generating its demonstrations needs. Shared by the jobs
-// that generate them, one demonstration each.
+// What generating the demonstrations of one GenerateDemonstrations call needs.
 struct DemonstrationJob {
   const ArmModel* arm;
   const DemoOptions* demo;
   WorkQueue* queue;
   SimMetrics* metrics;
   const std::atomic<bool>* shutting_down;
-  DemonstrationStream* stream;
   int count;
   uint64_t seed;
 };
 
+class DemonstrationReactor;
+
+// One GenerateDemonstrations call, shared by its reactor and the jobs that generate its
+// demonstrations (one each). Thread-safe (the outbox is; the job is constant).
+struct DemonstrationCall {
+  explicit DemonstrationCall(const DemonstrationJob& job) : job(job) {}
+
+  const DemonstrationJob job;
+  // Nothing is coalesced: each job waits until its events are written (WaitWritten), so a slow
+  // reader slows the job rather than filling memory.
+  rpc::StreamOutbox<DemonstrationReactor, glean::v1::DemonstrationEvent> outbox{nullptr};
+};
+
+// The write reactor of one GenerateDemonstrations call: it only moves the call's events to the
+// wire. Created by the service, deletes itself in OnDone.
+class DemonstrationReactor final : public grpc::ServerWriteReactor<glean::v1::DemonstrationEvent> {
+ public:
+  explicit DemonstrationReactor(std::shared_ptr<DemonstrationCall> call) : call_(std::move(call)) {
+    call_->outbox.Attach(this);
+  }
+
+  void OnWriteDone(bool ok) override { call_->outbox.OnWriteDone(ok); }
+  void OnDone() override {
+    call_->outbox.Detach();
+    delete this;
+  }
+
+ private:
+  const std::shared_ptr<DemonstrationCall> call_;
+};
+
 // Generates demonstration i and writes it with its progress event. CANCELLED when the client
 // has left.
-absl::Status SendDemonstration(const DemonstrationJob& job, int i) {
+absl::Status SendDemonstration(DemonstrationCall& call, int i) {
+  const DemonstrationJob& job = call.job;
   int rejected = 0;
   absl::StatusOr<GeneratedSequence> generated =
       GenerateSequence(*job.arm, job.seed, /*split=*/0, i, SceneSpread(), *job.demo, &rejected);
@@ -92,7 +80,8 @@ absl::Status SendDemonstration(const DemonstrationJob& job, int i) {
   glean::v1::DemonstrationEvent progress;
   progress.mutable_progress()->set_done(i + 1);
   progress.mutable_progress()->set_total(job.count);
-  if (!job.stream->Write(std::move(event)) || !job.stream->Write(std::move(progress))) {
+  if (!call.outbox.Push(std::move(event)) || !call.outbox.Push(std::move(progress)) ||
+      !call.outbox.WaitWritten()) {
     return absl::CancelledError(absl::StrCat("the client left after ", i + 1, " of ", job.count));
   }
   return absl::OkStatus();
@@ -101,22 +90,23 @@ absl::Status SendDemonstration(const DemonstrationJob& job, int i) {
 // Generates and sends demonstration i; then demonstration i + 1 goes to the back of the queue, so
 // a long request shares the episode threads with the ExecutePlan calls that arrive meanwhile
 // (when the queue is full it goes on here). Finishes the stream after the last one or an error.
-void GenerateDemonstrationsFrom(const std::shared_ptr<DemonstrationJob>& job, int i) {
+void GenerateDemonstrationsFrom(const std::shared_ptr<DemonstrationCall>& call, int i) {
+  const DemonstrationJob& job = call->job;
   for (;; ++i) {
     absl::Status status;
-    if (job->shutting_down->load()) {
+    if (job.shutting_down->load()) {
       status = absl::UnavailableError(
-          absl::StrCat("glean-sim is shutting down; ", i, " of ", job->count, " were sent"));
+          absl::StrCat("glean-sim is shutting down; ", i, " of ", job.count, " were sent"));
     } else {
-      status = SendDemonstration(*job, i);
+      status = SendDemonstration(*call, i);
     }
-    if (!status.ok() || i + 1 == job->count) {
-      job->stream->Finish(rpc::ToGrpcStatus(status));
+    if (!status.ok() || i + 1 == job.count) {
+      call->outbox.Finish(status);
       return;
     }
     const absl::StatusOr<int> queued =
-        job->queue->Submit([job, i] { GenerateDemonstrationsFrom(job, i + 1); });
-    job->metrics->SetQueueLength(job->queue->queued());
+        job.queue->Submit([call, i] { GenerateDemonstrationsFrom(call, i + 1); });
+    job.metrics->SetQueueLength(job.queue->queued());
     if (queued.ok()) return;
   }
 }
@@ -196,27 +186,27 @@ grpc::ServerUnaryReactor* SimulatorService::ExecutePlan(
 
 grpc::ServerWriteReactor<glean::v1::DemonstrationEvent>* SimulatorService::GenerateDemonstrations(
     grpc::CallbackServerContext* context, const glean::v1::GenerateDemonstrationsRequest* request) {
-  auto* stream = new DemonstrationStream();
+  auto call = std::make_shared<DemonstrationCall>(DemonstrationJob{
+      &arm_, &options_.demo, queue_, metrics_, &shutting_down_, request->count(), request->seed()});
+  auto* reactor = new DemonstrationReactor(call);
   if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) {
-    stream->Finish(rpc::ToGrpcStatus(s));
-    return stream;
+    call->outbox.Finish(s);
+    return reactor;
   }
   const int count = request->count();
   if (count < 1 || count > options_.max_demonstrations) {
-    stream->Finish(rpc::ToGrpcStatus(absl::InvalidArgumentError(
-        absl::StrCat("count = ", count, "; need 1..", options_.max_demonstrations))));
-    return stream;
+    call->outbox.Finish(absl::InvalidArgumentError(
+        absl::StrCat("count = ", count, "; need 1..", options_.max_demonstrations)));
+    return reactor;
   }
   if (shutting_down_.load()) {
-    stream->Finish(rpc::ToGrpcStatus(absl::UnavailableError("glean-sim is shutting down")));
-    return stream;
+    call->outbox.Finish(absl::UnavailableError("glean-sim is shutting down"));
+    return reactor;
   }
-  auto job = std::make_shared<DemonstrationJob>(DemonstrationJob{
-      &arm_, &options_.demo, queue_, metrics_, &shutting_down_, stream, count, request->seed()});
-  absl::StatusOr<int> queued = queue_->Submit([job] { GenerateDemonstrationsFrom(job, 0); });
+  absl::StatusOr<int> queued = queue_->Submit([call] { GenerateDemonstrationsFrom(call, 0); });
   metrics_->SetQueueLength(queue_->queued());
-  if (!queued.ok()) stream->Finish(rpc::ToGrpcStatus(queued.status()));
-  return stream;
+  if (!queued.ok()) call->outbox.Finish(queued.status());
+  return reactor;
 }
 
 grpc::ServerBidiReactor<glean::v1::EpisodeRequest, glean::v1::EpisodeResponse>*

@@ -1,8 +1,8 @@
-// The outgoing side of one server stream (a Plan's or a Control session's): the messages waiting
-// to be written, one write in flight, reads started on request, and exactly one Finish once every
-// waiting message is written.
-#ifndef GLEAN_SERVER_STREAM_OUTBOX_H_
-#define GLEAN_SERVER_STREAM_OUTBOX_H_
+// The outgoing side of one server stream of either daemon (a Plan's, a Control session's, a
+// GenerateDemonstrations call's): the messages waiting to be written, one write in flight, reads
+// started on request, and exactly one Finish once every waiting message is written.
+#ifndef GLEAN_RPC_STREAM_OUTBOX_H_
+#define GLEAN_RPC_STREAM_OUTBOX_H_
 
 #include <cstddef>
 #include <deque>
@@ -16,7 +16,7 @@
 #include "grpcpp/support/status.h"
 #include "rpc/status.h"
 
-namespace glean::server {
+namespace glean::rpc {
 
 // `Reactor` is a gRPC server write or bidi reactor for `Message`. The reactor calls Attach once it
 // exists, OnWriteDone from its reaction and Detach from OnDone; anything else may Push, Finish
@@ -68,10 +68,22 @@ class StreamOutbox {
     {
       absl::MutexLock lock(&mu_);
       if (final_status_.has_value()) return false;
-      final_status_ = rpc::ToGrpcStatus(status);
+      final_status_ = ToGrpcStatus(status);
     }
     Pump();
     return true;
+  }
+
+  // Blocks until every message pushed so far is written, or the client is gone; returns whether
+  // they were all written. For a producer on a thread of its own that must not run ahead of a
+  // slow reader; never call it from a reaction, which the writes it waits for may need.
+  bool WaitWritten() ABSL_LOCKS_EXCLUDED(mu_) {
+    absl::MutexLock lock(&mu_);
+    auto written = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+      return client_gone_ || (pending_.empty() && !write_in_flight_);
+    };
+    mu_.Await(absl::Condition(&written));
+    return !client_gone_;
   }
 
   // Starts one read into `*into` (bidi streams only) unless the stream is finishing.
@@ -157,6 +169,6 @@ class StreamOutbox {
   bool finish_called_ ABSL_GUARDED_BY(mu_) = false;
 };
 
-}  // namespace glean::server
+}  // namespace glean::rpc
 
-#endif  // GLEAN_SERVER_STREAM_OUTBOX_H_
+#endif  // GLEAN_RPC_STREAM_OUTBOX_H_
