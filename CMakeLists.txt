@@ -34,6 +34,7 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 find_package(gRPC REQUIRED)
 find_package(prometheus-cpp REQUIRED)
 find_package(OpenSSL REQUIRED)
+find_package(CLI11 REQUIRED)
 
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   # GCC in ISO mode fuses no multiply-adds; clang would within an expression. The same rounding
@@ -78,6 +79,7 @@ if(GLEAN_BUILD_TESTS)
 endif()
 
 add_subdirectory(base)
+add_subdirectory(flags)
 add_subdirectory(proto)
 add_subdirectory(models)
 add_subdirectory(train)

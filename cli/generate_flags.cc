@@ -3,6 +3,7 @@
 
 #include "cli/generate_command.h"
 #include "cli/subcommands.h"
+#include "flags/flag_types.h"
 
 namespace glean::cli {
 
@@ -17,7 +18,9 @@ Subcommand AddGenerate(CLI::App* parent) {
       ->capture_default_str();
   app->add_option("--samples", c->samples, "number of samples (prior and target modes)")
       ->capture_default_str();
-  app->add_option("--seed", c->seed, "noise seed")->check(NotNegative())->capture_default_str();
+  app->add_option("--seed", c->seed, "noise seed")
+      ->check(flags::NotNegative())
+      ->capture_default_str();
   app->add_option("--out", c->out_path, "the CSV to write (default: generated_<mode>.csv)");
   return {app, [c] { return Report(RunGenerate(*c)); }};
 }

@@ -8,6 +8,7 @@
 #include "cli/connection_flags.h"
 #include "cli/subcommands.h"
 #include "client/health_client.h"
+#include "flags/flag_types.h"
 
 namespace glean::cli {
 namespace {
@@ -49,7 +50,7 @@ Subcommand AddHealth(CLI::App* parent) {
       "--service", f->service,
       "the service to check by its full name, e.g. glean.v1.Planner (default: the daemon "
       "as a whole)");
-  AddDuration(app, "--timeout", &f->timeout, "how long the check may take");
+  flags::AddDuration(app, "--timeout", &f->timeout, "how long the check may take");
   AddConnectionFlags(app, &f->connection);
   return {app, [f] { return RunHealth(*f); }};
 }

@@ -7,6 +7,7 @@
 #include "cli/plan_command.h"
 #include "cli/remote_plan_backend.h"
 #include "cli/subcommands.h"
+#include "flags/flag_types.h"
 
 namespace glean::cli {
 namespace {
@@ -56,7 +57,9 @@ Subcommand AddPlan(CLI::App* parent) {
   app->add_option("--out", c.out_csv,
                   "the plan's CSV (default: none; with --server: plan.csv, with its .json and "
                   ".svg beside it)");
-  app->add_option("--seed", c.seed, "noise seed")->check(NotNegative())->capture_default_str();
+  app->add_option("--seed", c.seed, "noise seed")
+      ->check(flags::NotNegative())
+      ->capture_default_str();
   app->add_option("--iterations", c.iterations, "optimiser iterations (0: the model's default)")
       ->capture_default_str();
   app->add_option("--rate", c.rate, "plan adaptation rate (0: the model's default)")
@@ -76,7 +79,7 @@ Subcommand AddPlan(CLI::App* parent) {
                   "--server: the served model's version (0: the highest)")
       ->capture_default_str()
       ->group("Served plan");
-  AddDuration(app, "--deadline", &f->deadline, "--server: the deadline of the plan")
+  flags::AddDuration(app, "--deadline", &f->deadline, "--server: the deadline of the plan")
       ->group("Served plan");
   AddConnectionFlags(app, &f->connection);
   return {app, [f] { return RunPlanFlags(*f); }};

@@ -3,6 +3,7 @@
 
 #include "cli/subcommands.h"
 #include "cli/sweep_command.h"
+#include "flags/flag_types.h"
 #include "sweep/trial_job.h"
 
 namespace glean::cli {
@@ -43,9 +44,9 @@ Subcommand AddSweep(CLI::App* parent) {
   app->add_option("--sbatch-arg", c->sbatch_args,
                   "another sbatch option, as given (--account=lab, --mem=4G); repeatable")
       ->group(slurm);
-  AddDuration(app, "--poll", &c->poll, "how often squeue is asked")->group(slurm);
-  AddDuration(app, "--timeout", &c->timeout,
-              "cancel the job when it runs longer than this (0: no limit)")
+  flags::AddDuration(app, "--poll", &c->poll, "how often squeue is asked")->group(slurm);
+  flags::AddDuration(app, "--timeout", &c->timeout,
+                     "cancel the job when it runs longer than this (0: no limit)")
       ->group(slurm);
   return {app, [c] {
             c->stop_requested = StopOnSignals();
