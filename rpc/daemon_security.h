@@ -12,6 +12,7 @@
 
 namespace glean::rpc {
 
+// The flags that set it: rpc/daemon_flags.h.
 struct DaemonSecurity {
   TlsServerOptions tls;
   TokenAuthOptions tokens;
@@ -27,11 +28,6 @@ bool IsLoopbackHost(absl::string_view host);
 // with `insecure` OK after a WARNING log line instead.
 absl::Status CheckExposure(absl::string_view host, absl::string_view metrics_address,
                            const DaemonSecurity& security);
-
-// The DaemonSecurity of the flags --tls_cert, --tls_key, --tls_client_ca, --auth_token_file,
-// --metrics_auth_file and --insecure (rpc/daemon_security_flags.cc). tokens.admin_token_file is
-// left empty: only glean-server has that flag.
-DaemonSecurity DaemonSecurityFromFlags();
 
 }  // namespace glean::rpc
 

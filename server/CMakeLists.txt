@@ -11,4 +11,4 @@ glean_library(server
 
 glean_executable(glean-server
   SOURCES server_main.cc
-  LIBS glean::server absl::flags absl::flags_parse)
+  LIBS glean::server glean::rpc glean::flags CLI11::CLI11)

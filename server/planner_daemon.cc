@@ -64,14 +64,13 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
     return absl::NotFoundError(absl::StrCat("model_repository = ", Quote(options.model_repository),
                                             ": no such directory"));
   }
-  if (absl::Status s = rpc::CheckExposure(options.host, options.metrics_address, options.security);
-      !s.ok()) {
-    return s;
-  }
-  absl::StatusOr<rpc::TokenAuth> auth = rpc::TokenAuth::Load(options.security.tokens);
-  if (!auth.ok()) return auth.status();
+  rpc::DaemonPortsOptions ports = options.ports;
+  ports.max_receive_message_bytes = kMaxRequestBytes;
+  absl::StatusOr<std::unique_ptr<rpc::DaemonPorts>> opened = rpc::DaemonPorts::Open(ports);
+  if (!opened.ok()) return opened.status();
   std::unique_ptr<PlannerDaemon> d(new PlannerDaemon(options));
-  d->auth_ = *std::move(auth);
+  d->ports_ = *std::move(opened);
+  const rpc::TokenAuth* auth = d->ports_->auth();
   d->OnScan(d->repository_.Scan());
   if (d->repository_.loaded_models() == 0) {
     LogWarning(absl::StrCat("the model repository ", Quote(options.model_repository),
@@ -90,29 +89,18 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
   service.limits = options.limits;
   service.threads_per_plan = options.threads_per_plan;
   service.max_plan_time = options.max_plan_time;
-  service.max_plans_per_caller = MaxPlansPerCaller(options, threads, d->auth_.enabled());
-  d->planner_ = std::make_unique<PlannerService>(
-      &d->repository_, d->scheduler_.get(), d->control_.get(), &d->metrics_, service, &d->auth_);
+  service.max_plans_per_caller = MaxPlansPerCaller(options, threads, auth->enabled());
+  d->planner_ = std::make_unique<PlannerService>(&d->repository_, d->scheduler_.get(),
+                                                 d->control_.get(), &d->metrics_, service, auth);
   PlannerDaemon* raw = d.get();
   d->admin_ = std::make_unique<AdminService>(
-      &d->repository_, [raw](const ScanReport& report) { raw->OnScan(report); }, &d->auth_);
-
-  absl::StatusOr<std::unique_ptr<rpc::MetricsEndpoint>> metrics_endpoint =
-      rpc::MetricsEndpoint::Start(options.metrics_address, d->metrics_.shared_registry(),
-                                  options.security.metrics_auth_file);
-  if (!metrics_endpoint.ok()) return metrics_endpoint.status();
-  d->metrics_endpoint_ = *std::move(metrics_endpoint);
-  rpc::GrpcServerOptions grpc_options;
-  grpc_options.host = options.host;
-  grpc_options.port = options.port;
-  grpc_options.tls = options.security.tls;
-  grpc_options.max_receive_message_bytes = kMaxRequestBytes;
-  grpc_options.health_services = {glean::v1::Planner::service_full_name(),
-                                  glean::v1::PlannerAdmin::service_full_name()};
-  absl::StatusOr<std::unique_ptr<rpc::GrpcServer>> server =
-      rpc::GrpcServer::Start(grpc_options, {d->planner_.get(), d->admin_.get()});
-  if (!server.ok()) return server.status();
-  d->server_ = *std::move(server);
+      &d->repository_, [raw](const ScanReport& report) { raw->OnScan(report); }, auth);
+  if (absl::Status s = d->ports_->Listen(
+          d->metrics_.shared_registry(), {d->planner_.get(), d->admin_.get()},
+          {glean::v1::Planner::service_full_name(), glean::v1::PlannerAdmin::service_full_name()});
+      !s.ok()) {
+    return s;
+  }
   d->trimmer_ = std::make_unique<MemoryTrimmer>(kTrimInterval, kTrimThresholdBytes);
   if (options.poll_interval > absl::ZeroDuration()) {
     d->poll_thread_ = std::thread([raw] { raw->PollLoop(); });
@@ -136,13 +124,18 @@ void PlannerDaemon::OnScan(const ScanReport& report) {
 
 void PlannerDaemon::Reload() { OnScan(repository_.Scan()); }
 
+void PlannerDaemon::OnReloadSignal() {
+  LogInfo("SIGHUP, rescanning the repository");
+  Reload();
+}
+
 void PlannerDaemon::PollLoop() {
   while (!stop_polling_.WaitForNotificationWithTimeout(options_.poll_interval)) Reload();
 }
 
 void PlannerDaemon::Shutdown() {
   absl::MutexLock lock(&shutdown_mu_);
-  if (shut_down_ || server_ == nullptr) return;
+  if (shut_down_ || ports_ == nullptr || !ports_->listening()) return;
   shut_down_ = true;
   LogInfo(absl::StrCat("shutting down, ", planner_->in_flight(), " plans in flight, ",
                        control_->open(), " control sessions"));
@@ -161,7 +154,7 @@ void PlannerDaemon::Shutdown() {
     // Plans stop within one iteration.
     scheduler_->WaitIdle(absl::Seconds(30));
   };
-  rpc::DrainAndStop(*server_, *scheduler_, drain);
+  rpc::DrainAndStop(ports_->server(), *scheduler_, drain);
   LogInfo("stopped");
 }
 

@@ -13,10 +13,8 @@
 #include "absl/synchronization/notification.h"
 #include "absl/time/time.h"
 #include "base/work_queue.h"
-#include "rpc/auth.h"
-#include "rpc/daemon_security.h"
-#include "rpc/grpc_server.h"
-#include "rpc/metrics.h"
+#include "rpc/daemon_ports.h"
+#include "rpc/run_daemon.h"
 #include "server/admin_service.h"
 #include "server/control_sessions.h"
 #include "server/memory_trimmer.h"
@@ -28,11 +26,10 @@
 namespace glean::server {
 
 struct DaemonOptions {
-  std::string model_repository;
-  std::string host = "127.0.0.1";
-  int port = 50051;                                // 0: any free port
-  std::string metrics_address = "127.0.0.1:9464";  // port 0: any free port
-  int planner_threads = 0;                         // plans at once; 0: the hardware threads
+  std::string model_repository = "model_repository";
+  // host, gRPC port, metrics address; TLS and tokens (admin tokens too), the port file.
+  rpc::DaemonPortsOptions ports = rpc::LoopbackPorts(50051, "127.0.0.1:9464");
+  int planner_threads = 0;   // plans at once; 0: the hardware threads
   int threads_per_plan = 1;  // threads inside one plan (its candidates are split in two shards)
   int queue_capacity = 64;
   absl::Duration poll_interval = absl::Seconds(10);  // 0: no polling
@@ -44,26 +41,26 @@ struct DaemonOptions {
   // threads (at least 1), so no caller holds them all; without tokens, no limit. 0: no limit.
   int max_plans_per_caller = -1;
   absl::Duration max_plan_time = absl::Minutes(10);  // one plan's planning; longer is stopped
-  rpc::DaemonSecurity security;                      // beyond loopback: TLS and tokens, or insecure
   std::string version;
 };
 
 // The running daemon. Start returns once every service answers; Shutdown drains and stops.
 // Thread-safe: Reload and Shutdown may be called from any thread (a signal-waiting main).
-class PlannerDaemon {
+class PlannerDaemon final : public rpc::Daemon {
  public:
   static absl::StatusOr<std::unique_ptr<PlannerDaemon>> Start(const DaemonOptions& options);
-  ~PlannerDaemon();
+  ~PlannerDaemon() override;
 
-  int grpc_port() const { return server_->port(); }
-  int metrics_port() const { return metrics_endpoint_->port(); }
+  const rpc::DaemonPorts& ports() const override { return *ports_; }
 
-  // Rescans the repository now (SIGHUP).
+  // Rescans the repository now (and on each poll).
   void Reload();
+  // SIGHUP: logs it and rescans.
+  void OnReloadSignal() override;
   // Health turns NOT_SERVING and new plans and sessions get UNAVAILABLE; open Control sessions
   // end after their step in flight; accepted plans run until `drain_timeout`, then are stopped;
   // then the server stops. Idempotent.
-  void Shutdown();
+  void Shutdown() override;
 
  private:
   explicit PlannerDaemon(const DaemonOptions& options);
@@ -71,15 +68,13 @@ class PlannerDaemon {
   void PollLoop();
 
   const DaemonOptions options_;
-  rpc::TokenAuth auth_;
   ServerMetrics metrics_;
   ModelRepository repository_;
   std::unique_ptr<WorkQueue> scheduler_;
   std::unique_ptr<ControlSessions> control_;
   std::unique_ptr<PlannerService> planner_;
   std::unique_ptr<AdminService> admin_;
-  std::unique_ptr<rpc::MetricsEndpoint> metrics_endpoint_;
-  std::unique_ptr<rpc::GrpcServer> server_;
+  std::unique_ptr<rpc::DaemonPorts> ports_;  // after the services: the server stops first
   std::unique_ptr<MemoryTrimmer> trimmer_;
   absl::Notification stop_polling_;
   std::thread poll_thread_;

@@ -1,100 +1,85 @@
-// glean-server: holds trained models and streams GLean plans over gRPC.
+// glean-server: holds trained models and streams GLean plans over gRPC. Parses its flags (CLI11,
+// as every glean binary) and runs the daemon with the wiring both daemons share.
 #include <memory>
-#include <string>
+#include <optional>
 
-#include "absl/flags/flag.h"
-#include "absl/time/time.h"
-#include "base/log.h"
-#include "base/parse_flags.h"
-#include "rpc/daemon_security.h"
-#include "rpc/serving_notice.h"
-#include "rpc/stop_signals.h"
+#include "CLI/CLI.hpp"
+#include "base/version.h"
+#include "flags/flag_types.h"
+#include "flags/parse_command_line.h"
+#include "rpc/daemon_flags.h"
+#include "rpc/run_daemon.h"
 #include "server/planner_daemon.h"
 
-ABSL_FLAG(std::string, model_repository, "model_repository",
-          "directory of <model>/<version>/model.pb");
-ABSL_FLAG(std::string, host, "127.0.0.1",
-          "address the gRPC services listen on; beyond loopback it needs TLS and tokens");
-ABSL_FLAG(int, port, 50051, "gRPC port (0: any free port)");
-ABSL_FLAG(std::string, metrics_address, "127.0.0.1:9464",
-          "host:port of the Prometheus /metrics endpoint (port 0: any free port)");
-ABSL_FLAG(int, planner_threads, 0, "plans run at once, one thread each (0: the cores)");
-ABSL_FLAG(int, threads_per_plan, 1,
-          "threads inside one plan, 1 or 2: 2 halves an idle server's latency, 1 gives the most "
-          "plans per second under load; plans do not depend on it");
-ABSL_FLAG(int, queue_capacity, 64, "plans that may wait for a planner thread");
-ABSL_FLAG(absl::Duration, poll_interval, absl::Seconds(10),
-          "how often the repository is rescanned for new and removed versions (0: never)");
-ABSL_FLAG(absl::Duration, drain_timeout, absl::Seconds(30),
-          "on SIGTERM/SIGINT, how long accepted plans may still run");
-ABSL_FLAG(int, max_plans_per_caller, -1,
-          "plans one caller may have queued or running; -1: with tokens one less than the planner "
-          "threads (at least 1), without tokens no limit; 0: no limit");
-ABSL_FLAG(absl::Duration, max_plan_time, absl::Minutes(10),
-          "the longest one plan may plan (queue time aside); longer ends DEADLINE_EXCEEDED");
-ABSL_FLAG(int, max_sessions, 8,
-          "Control sessions open at once; one more is refused RESOURCE_EXHAUSTED");
-ABSL_FLAG(absl::Duration, control_idle_timeout, absl::Seconds(30),
-          "a Control session that sends no message for this long ends DEADLINE_EXCEEDED");
-ABSL_FLAG(int, max_iterations, 20000, "the most optimiser iterations a request may ask for");
-ABSL_FLAG(int, max_candidates, 1024, "the most candidate plans a request may ask for");
-ABSL_FLAG(double, max_rate, 1.0, "the highest plan adaptation rate a request may ask for");
-ABSL_FLAG(std::string, admin_token_file, "",
-          "file of admin bearer tokens (as --auth_token_file) for glean.v1.PlannerAdmin; without "
-          "it admin calls need a loopback caller");
-ABSL_FLAG(std::string, port_file, "",
-          "once serving, write 'grpc_port=N' and 'metrics_port=N' lines to this file");
+namespace {
+
+void AddServerFlags(CLI::App* app, glean::server::DaemonOptions* o) {
+  app->add_option("--model_repository", o->model_repository,
+                  "directory of <model>/<version>/model.pb")
+      ->capture_default_str();
+  app->add_option("--planner_threads", o->planner_threads,
+                  "plans run at once, one thread each (0: the cores)")
+      ->capture_default_str();
+  app->add_option("--threads_per_plan", o->threads_per_plan,
+                  "threads inside one plan, 1 or 2: 2 halves an idle server's latency, 1 gives the "
+                  "most plans per second under load; plans do not depend on it")
+      ->capture_default_str();
+  app->add_option("--queue_capacity", o->queue_capacity, "plans that may wait for a planner thread")
+      ->capture_default_str();
+  glean::flags::AddDuration(
+      app, "--poll_interval", &o->poll_interval,
+      "how often the repository is rescanned for new and removed versions (0: never)");
+  glean::flags::AddDuration(app, "--drain_timeout", &o->drain_timeout,
+                            "on SIGTERM/SIGINT, how long accepted plans may still run");
+  app->add_option("--max_plans_per_caller", o->max_plans_per_caller,
+                  "plans one caller may have queued or running; -1: with tokens one less than the "
+                  "planner threads (at least 1), without tokens no limit; 0: no limit")
+      ->capture_default_str();
+  glean::flags::AddDuration(
+      app, "--max_plan_time", &o->max_plan_time,
+      "the longest one plan may plan (queue time aside); longer ends DEADLINE_EXCEEDED");
+  app->add_option("--max_sessions", o->max_sessions,
+                  "Control sessions open at once; one more is refused RESOURCE_EXHAUSTED")
+      ->capture_default_str();
+  glean::flags::AddDuration(
+      app, "--control_idle_timeout", &o->control_idle_timeout,
+      "a Control session that sends no message for this long ends DEADLINE_EXCEEDED");
+  const char* kLimits = "Plan limits";
+  app->add_option("--max_iterations", o->limits.max_iterations,
+                  "the most optimiser iterations a request may ask for")
+      ->capture_default_str()
+      ->group(kLimits);
+  app->add_option("--max_candidates", o->limits.max_candidates,
+                  "the most candidate plans a request may ask for")
+      ->capture_default_str()
+      ->group(kLimits);
+  app->add_option("--max_rate", o->limits.max_rate,
+                  "the highest plan adaptation rate a request may ask for")
+      ->capture_default_str()
+      ->group(kLimits);
+  glean::rpc::AddDaemonFlags(app, &o->ports);
+  app->add_option("--admin_token_file", o->ports.security.tokens.admin_token_file,
+                  "file of admin bearer tokens (as --auth_token_file) for glean.v1.PlannerAdmin; "
+                  "without it admin calls need a loopback caller")
+      ->group("Security");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  glean::ParseFlags(
-      argc, argv, "glean-server",
-      "glean-server --model_repository DIR [--port 50051] [--metrics_address 127.0.0.1:9464]");
-  glean::SetLogProgram("glean-server");
-
-  // Before any thread starts, so that every thread leaves the signals to signals.Wait().
-  std::unique_ptr<glean::server::PlannerDaemon> daemon;
-  glean::rpc::StopSignals signals([&daemon] {
-    glean::LogInfo("SIGHUP, rescanning the repository");
-    daemon->Reload();
-  });
-
   glean::server::DaemonOptions options;
-  options.model_repository = absl::GetFlag(FLAGS_model_repository);
-  options.host = absl::GetFlag(FLAGS_host);
-  options.port = absl::GetFlag(FLAGS_port);
-  options.metrics_address = absl::GetFlag(FLAGS_metrics_address);
-  options.planner_threads = absl::GetFlag(FLAGS_planner_threads);
-  options.threads_per_plan = absl::GetFlag(FLAGS_threads_per_plan);
-  options.queue_capacity = absl::GetFlag(FLAGS_queue_capacity);
-  options.poll_interval = absl::GetFlag(FLAGS_poll_interval);
-  options.drain_timeout = absl::GetFlag(FLAGS_drain_timeout);
-  options.max_plans_per_caller = absl::GetFlag(FLAGS_max_plans_per_caller);
-  options.max_plan_time = absl::GetFlag(FLAGS_max_plan_time);
-  options.max_sessions = absl::GetFlag(FLAGS_max_sessions);
-  options.control_idle_timeout = absl::GetFlag(FLAGS_control_idle_timeout);
-  options.limits.max_iterations = absl::GetFlag(FLAGS_max_iterations);
-  options.limits.max_candidates = absl::GetFlag(FLAGS_max_candidates);
-  options.limits.max_rate = absl::GetFlag(FLAGS_max_rate);
-  options.security = glean::rpc::DaemonSecurityFromFlags();
-  options.security.tokens.admin_token_file = absl::GetFlag(FLAGS_admin_token_file);
   options.version = GLEAN_VERSION;
-
-  absl::StatusOr<std::unique_ptr<glean::server::PlannerDaemon>> started =
-      glean::server::PlannerDaemon::Start(options);
-  if (!started.ok()) {
-    glean::LogError(started.status().message());
-    return 1;
+  CLI::App app("glean-server: holds trained models and streams GLean plans over gRPC",
+               "glean-server");
+  app.set_version_flag("--version", glean::VersionLine("glean-server"));
+  // A flag given twice takes its last value, so that arguments override an image's entrypoint.
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  AddServerFlags(&app, &options);
+  if (std::optional<int> exit_code = glean::flags::ParseCommandLine(app, argc, argv)) {
+    return *exit_code;
   }
-  daemon = *std::move(started);
-  const absl::Status announced = glean::rpc::AnnounceServing(
-      {"glean-server", GLEAN_VERSION, options.host, daemon->grpc_port(), options.metrics_address,
-       daemon->metrics_port(), absl::GetFlag(FLAGS_port_file)});
-  if (!announced.ok()) {
-    glean::LogError(announced.message());
-    return 1;
-  }
-  const int signal = signals.Wait();
-  glean::LogInfo(glean::rpc::StopSignals::Name(signal));
-  daemon->Shutdown();
-  return 0;
+  return glean::rpc::RunDaemon("glean-server", options.version,
+                               [&options]() -> absl::StatusOr<std::unique_ptr<glean::rpc::Daemon>> {
+                                 return glean::server::PlannerDaemon::Start(options);
+                               });
 }

@@ -6,8 +6,6 @@ endif()
 
 # The ODE simulation of the paper's arm task (physics: ODE + Eigen + abseil + base, no gRPC, no
 # proto, no models) and the glean-sim tool.
-find_package(absl REQUIRED COMPONENTS flags flags_parse)
-
 glean_library(sim
   SOURCES arm_model.cc demonstrator.cc episode.cc ik.cc ode_handles.cc render.cc report.cc stepped_episode.cc
           scene.cc sequence_generator.cc servo.cc simulation.cc
@@ -25,9 +23,11 @@ glean_library(sim_tool
 
 add_subdirectory(service)
 
+# Each subcommand declares its own flags: dataset_flags.cc (generate, replay, render) and
+# serve_flags.cc (serve, with the flags both daemons share).
 glean_executable(glean-sim
-  SOURCES sim_main.cc
-  LIBS glean::sim_tool glean::sim_service absl::flags absl::flags_parse absl::flags_reflection)
+  SOURCES sim_main.cc sim_flags.cc dataset_flags.cc serve_flags.cc
+  LIBS glean::sim_tool glean::sim_service glean::rpc glean::flags CLI11::CLI11)
 
 glean_test(sim_test
   SOURCES arm_dataset_test.cc arm_model_test.cc concurrency_test.cc demonstrator_test.cc

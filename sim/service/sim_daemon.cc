@@ -8,8 +8,6 @@
 #include "base/log.h"
 #include "base/thread_pool.h"
 #include "rpc/drain.h"
-#include "rpc/serving_notice.h"
-#include "rpc/stop_signals.h"
 
 namespace glean::sim {
 
@@ -37,43 +35,31 @@ absl::StatusOr<std::unique_ptr<SimDaemon>> SimDaemon::Start(const SimDaemonOptio
   if (absl::Status valid = ValidateEpisodeOptions(options.service.demo.episode); !valid.ok()) {
     return valid;
   }
-  if (absl::Status s = rpc::CheckExposure(options.host, options.metrics_address, options.security);
-      !s.ok()) {
-    return s;
-  }
-  absl::StatusOr<rpc::TokenAuth> auth = rpc::TokenAuth::Load(options.security.tokens);
-  if (!auth.ok()) return auth.status();
+  absl::StatusOr<std::unique_ptr<rpc::DaemonPorts>> ports = rpc::DaemonPorts::Open(options.ports);
+  if (!ports.ok()) return ports.status();
   std::unique_ptr<SimDaemon> d(new SimDaemon(options));
-  d->auth_ = *std::move(auth);
+  d->ports_ = *std::move(ports);
   const int threads =
       options.episode_threads > 0 ? options.episode_threads : ThreadPool::HardwareThreads();
   d->queue_ = std::make_unique<WorkQueue>(threads, options.queue_capacity);
   d->episodes_ = std::make_unique<WorkQueue>(options.max_episodes, /*queue_capacity=*/0);
-  d->service_ = std::make_unique<SimulatorService>(d->queue_.get(), d->episodes_.get(),
-                                                   &d->metrics_, options.service, &d->auth_);
-
-  absl::StatusOr<std::unique_ptr<rpc::MetricsEndpoint>> metrics_endpoint =
-      rpc::MetricsEndpoint::Start(options.metrics_address, d->metrics_.registry(),
-                                  options.security.metrics_auth_file);
-  if (!metrics_endpoint.ok()) return metrics_endpoint.status();
-  d->metrics_endpoint_ = *std::move(metrics_endpoint);
-  rpc::GrpcServerOptions grpc_options;
-  grpc_options.host = options.host;
-  grpc_options.port = options.port;
-  grpc_options.tls = options.security.tls;
-  grpc_options.health_services = {glean::v1::Simulator::service_full_name()};
-  absl::StatusOr<std::unique_ptr<rpc::GrpcServer>> server =
-      rpc::GrpcServer::Start(grpc_options, {d->service_.get()});
-  if (!server.ok()) return server.status();
-  d->server_ = *std::move(server);
+  d->service_ = std::make_unique<SimulatorService>(
+      d->queue_.get(), d->episodes_.get(), &d->metrics_, options.service, d->ports_->auth());
+  if (absl::Status s = d->ports_->Listen(d->metrics_.registry(), {d->service_.get()},
+                                         {glean::v1::Simulator::service_full_name()});
+      !s.ok()) {
+    return s;
+  }
   return d;
 }
 
 SimDaemon::~SimDaemon() { Shutdown(); }
 
+void SimDaemon::OnReloadSignal() { LogInfo("SIGHUP: nothing to reload; serving on"); }
+
 void SimDaemon::Shutdown() {
   absl::MutexLock lock(&shutdown_mu_);
-  if (shut_down_ || server_ == nullptr) return;
+  if (shut_down_ || ports_ == nullptr || !ports_->listening()) return;
   shut_down_ = true;
   // Stepped episodes first: they may run to the drain timeout, then end with UNAVAILABLE.
   const absl::Time drain_end = absl::Now() + options_.drain_timeout;
@@ -93,27 +79,8 @@ void SimDaemon::Shutdown() {
     LogWarning(absl::StrCat("drain timeout; ", queue_->queued() + queue_->running(),
                             " episodes still queued or running"));
   };
-  rpc::DrainAndStop(*server_, *queue_, drain);
+  rpc::DrainAndStop(ports_->server(), *queue_, drain);
   LogInfo("stopped");
-}
-
-absl::Status RunServe(const SimDaemonOptions& options) {
-  SetLogProgram("glean-sim");
-  // Before the daemon's threads start, so that they leave the signals to it. glean-sim has
-  // nothing to reload, but SIGHUP's default action would kill it without a drain.
-  rpc::StopSignals signals([] { LogInfo("SIGHUP: nothing to reload; serving on"); });
-  absl::StatusOr<std::unique_ptr<SimDaemon>> daemon = SimDaemon::Start(options);
-  if (!daemon.ok()) return daemon.status();
-  if (absl::Status announced = rpc::AnnounceServing(
-          {"glean-sim", options.version, options.host, (*daemon)->grpc_port(),
-           options.metrics_address, (*daemon)->metrics_port(), options.port_file});
-      !announced.ok()) {
-    return announced;
-  }
-  const int signal = signals.Wait();
-  LogInfo(rpc::StopSignals::Name(signal));
-  (*daemon)->Shutdown();
-  return absl::OkStatus();
 }
 
 }  // namespace glean::sim

@@ -1,0 +1,52 @@
+#include "rpc/daemon_ports.h"
+
+#include <utility>
+
+#include "rpc/serving_notice.h"
+
+namespace glean::rpc {
+
+DaemonPortsOptions LoopbackPorts(int port, const std::string& metrics_address) {
+  DaemonPortsOptions options;
+  options.port = port;
+  options.metrics_address = metrics_address;
+  return options;
+}
+
+absl::StatusOr<std::unique_ptr<DaemonPorts>> DaemonPorts::Open(const DaemonPortsOptions& options) {
+  if (absl::Status s = CheckExposure(options.host, options.metrics_address, options.security);
+      !s.ok()) {
+    return s;
+  }
+  absl::StatusOr<TokenAuth> auth = TokenAuth::Load(options.security.tokens);
+  if (!auth.ok()) return auth.status();
+  std::unique_ptr<DaemonPorts> ports(new DaemonPorts(options));
+  ports->auth_ = *std::move(auth);
+  return ports;
+}
+
+absl::Status DaemonPorts::Listen(std::shared_ptr<prometheus::Registry> registry,
+                                 const std::vector<grpc::Service*>& services,
+                                 const std::vector<std::string>& health_services) {
+  absl::StatusOr<std::unique_ptr<MetricsEndpoint>> metrics = MetricsEndpoint::Start(
+      options_.metrics_address, std::move(registry), options_.security.metrics_auth_file);
+  if (!metrics.ok()) return metrics.status();
+  metrics_ = *std::move(metrics);
+  GrpcServerOptions grpc;
+  grpc.host = options_.host;
+  grpc.port = options_.port;
+  grpc.tls = options_.security.tls;
+  grpc.health_services = health_services;
+  grpc.max_receive_message_bytes = options_.max_receive_message_bytes;
+  absl::StatusOr<std::unique_ptr<GrpcServer>> server = GrpcServer::Start(grpc, services);
+  if (!server.ok()) return server.status();
+  server_ = *std::move(server);
+  return absl::OkStatus();
+}
+
+absl::Status DaemonPorts::Announce(const std::string& program, const std::string& version) const {
+  return AnnounceServing({program, version, options_.host, grpc_port(), options_.metrics_address,
+                          metrics_port(), options_.port_file});
+}
+
+}  // namespace glean::rpc
