@@ -9,7 +9,7 @@
 #define GLEAN_CONCAT_(a, b) GLEAN_CONCAT_INNER_(a, b)
 
 // Returns from the enclosing function if `expr` (an absl::Status) is not OK.
-#define RETURN_IF_ERROR(expr)                      \
+#define GLEAN_RETURN_IF_ERROR(expr)                \
   do {                                             \
     const ::absl::Status glean_status_ = (expr);   \
     if (!glean_status_.ok()) return glean_status_; \
@@ -17,7 +17,7 @@
 
 // Evaluates `rexpr` (an absl::StatusOr<T>); on error returns its status, else moves the value
 // into `lhs`, which may be a declaration.
-#define ASSIGN_OR_RETURN(lhs, rexpr) \
+#define GLEAN_ASSIGN_OR_RETURN(lhs, rexpr) \
   GLEAN_ASSIGN_OR_RETURN_IMPL_(GLEAN_CONCAT_(glean_statusor_, __LINE__), lhs, rexpr)
 
 #define GLEAN_ASSIGN_OR_RETURN_IMPL_(statusor, lhs, rexpr) \

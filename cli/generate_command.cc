@@ -27,13 +27,14 @@ absl::Status RunGenerate(const GenerateCommand& command) {
   request.samples = command.samples;
   request.target_sequence = command.sequence;
   request.seed = command.seed;
-  ASSIGN_OR_RETURN(models::Model model, models::ReadModelFile(command.model_path));
-  ASSIGN_OR_RETURN(models::Generation gen,
-                   models::Generate(model.spec, model.weights, model.a, model.sequences, request));
+  GLEAN_ASSIGN_OR_RETURN(models::Model model, models::ReadModelFile(command.model_path));
+  GLEAN_ASSIGN_OR_RETURN(
+      models::Generation gen,
+      models::Generate(model.spec, model.weights, model.a, model.sequences, request));
   const std::string out = command.out_path.empty()
                               ? absl::StrCat("generated_", command.mode, ".csv")
                               : command.out_path;
-  RETURN_IF_ERROR(WriteFileAtomically(out, models::SequencesToCsv(gen.trajectories)));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(out, models::SequencesToCsv(gen.trajectories)));
   const auto& dims = model.spec.codec.dims();
   if (dims.size() == 2 && dims[0].name == "x" && dims[1].name == "y") {
     const experiments::GoalSplit split = experiments::CountGoals(gen.trajectories);

@@ -51,7 +51,7 @@ LocalPlanBackend::LocalPlanBackend(models::Model model, int threads)
 
 absl::StatusOr<std::unique_ptr<LocalPlanBackend>> LocalPlanBackend::Open(
     const std::string& model_path, int threads) {
-  ASSIGN_OR_RETURN(models::Model model, models::ReadModelFile(model_path));
+  GLEAN_ASSIGN_OR_RETURN(models::Model model, models::ReadModelFile(model_path));
   return std::unique_ptr<LocalPlanBackend>(new LocalPlanBackend(std::move(model), threads));
 }
 
@@ -67,8 +67,8 @@ absl::StatusOr<client::PlanResult> LocalPlanBackend::Plan(
   requested.progress_interval = request.progress_interval;
   requested.hold_frames = request.hold_frames;
   requested.hold_dims = request.hold_dims;
-  ASSIGN_OR_RETURN(models::PlanOptions options,
-                   models::RequestedPlanOptions(model_, requested, models::PlanLimits()));
+  GLEAN_ASSIGN_OR_RETURN(models::PlanOptions options,
+                         models::RequestedPlanOptions(model_, requested, models::PlanLimits()));
   options.threads = threads_;
   const models::VecX<double> initial =
       Eigen::Map<const models::VecX<double>>(request.initial.data(), request.initial.size());
@@ -76,12 +76,12 @@ absl::StatusOr<client::PlanResult> LocalPlanBackend::Plan(
       Eigen::Map<const models::VecX<double>>(request.goal.data(), request.goal.size());
 
   const absl::Time start = absl::Now();
-  ASSIGN_OR_RETURN(models::PlanResult plan,
-                   models::Plan(model_, initial, goal, options, [&](const models::PlanProgress& p) {
-                     return progress == nullptr ||
-                            progress({p.iteration, p.best_loss, p.mean_loss, p.goal_error, p.kld,
-                                      client::Trajectory()});
-                   }));
+  GLEAN_ASSIGN_OR_RETURN(
+      models::PlanResult plan,
+      models::Plan(model_, initial, goal, options, [&](const models::PlanProgress& p) {
+        return progress == nullptr || progress({p.iteration, p.best_loss, p.mean_loss, p.goal_error,
+                                                p.kld, client::Trajectory()});
+      }));
   client::PlanResult result;
   result.plan = ToClientTrajectory(plan.plan, info_);
   result.loss = plan.loss;

@@ -36,8 +36,8 @@ absl::StatusOr<models::Trajectory> ReadOneSequence(const std::string& path, int 
 absl::StatusOr<client::PlanRequest> MakeRequest(const PlanCommand& command,
                                                 const client::ModelInfo& info) {
   const int D = static_cast<int>(info.dims.size());
-  ASSIGN_OR_RETURN(models::Trajectory init, ReadOneSequence(command.init_csv, D));
-  ASSIGN_OR_RETURN(models::Trajectory goal, ReadOneSequence(command.goal_csv, D));
+  GLEAN_ASSIGN_OR_RETURN(models::Trajectory init, ReadOneSequence(command.init_csv, D));
+  GLEAN_ASSIGN_OR_RETURN(models::Trajectory goal, ReadOneSequence(command.goal_csv, D));
   client::PlanRequest request;
   request.model = info.name;
   request.version = info.version;
@@ -50,7 +50,7 @@ absl::StatusOr<client::PlanRequest> MakeRequest(const PlanCommand& command,
   std::vector<std::string> names;
   for (const client::DimensionInfo& d : info.dims) names.push_back(d.name);
   request.hold_frames = command.hold_frames;
-  ASSIGN_OR_RETURN(request.hold_dims, ParseDimList(command.hold_dims, names, "hold_dims"));
+  GLEAN_ASSIGN_OR_RETURN(request.hold_dims, ParseDimList(command.hold_dims, names, "hold_dims"));
   const int iterations = command.iterations > 0 ? command.iterations : info.default_iterations;
   request.progress_interval = std::max(1, iterations / 50);
   return request;
@@ -70,21 +70,22 @@ absl::StatusOr<std::vector<std::string>> WritePlanFiles(const PlanCommand& comma
   if (command.out_csv.empty()) return std::vector<std::string>();
   const size_t slash = command.out_csv.rfind('/');
   if (slash != std::string::npos && slash > 0) {
-    RETURN_IF_ERROR(MakeDirectories(command.out_csv.substr(0, slash)));
+    GLEAN_RETURN_IF_ERROR(MakeDirectories(command.out_csv.substr(0, slash)));
   }
   const client::Trajectory& p = result.plan;
   models::Trajectory plan(p.steps, p.dims());
   for (int k = 0; k < plan.rows(); ++k) {
     for (int d = 0; d < plan.cols(); ++d) plan(k, d) = p.at(k, d);
   }
-  RETURN_IF_ERROR(WriteFileAtomically(command.out_csv, models::TrajectoryToCsv(plan, p.names)));
+  GLEAN_RETURN_IF_ERROR(
+      WriteFileAtomically(command.out_csv, models::TrajectoryToCsv(plan, p.names)));
   std::vector<std::string> written = {command.out_csv};
   if (!command.json_and_svg) return written;
   written.push_back(SiblingPath(command.out_csv, ".json"));
   written.push_back(SiblingPath(command.out_csv, ".svg"));
-  ASSIGN_OR_RETURN(const std::string json, PlanJson(result));
-  RETURN_IF_ERROR(WriteFileAtomically(written[1], json));
-  RETURN_IF_ERROR(
+  GLEAN_ASSIGN_OR_RETURN(const std::string json, PlanJson(result));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(written[1], json));
+  GLEAN_RETURN_IF_ERROR(
       WriteFileAtomically(written[2], PlanSvg(info, result, request.initial, request.goal)));
   return written;
 }
@@ -93,7 +94,7 @@ absl::StatusOr<std::vector<std::string>> WritePlanFiles(const PlanCommand& comma
 
 absl::Status RunPlan(const PlanCommand& command, PlanBackend* backend) {
   const client::ModelInfo& info = backend->model();
-  ASSIGN_OR_RETURN(const client::PlanRequest request, MakeRequest(command, info));
+  GLEAN_ASSIGN_OR_RETURN(const client::PlanRequest request, MakeRequest(command, info));
   const int iterations = command.iterations > 0 ? command.iterations : info.default_iterations;
   ProgressLine line(0, iterations, "iteration");
   absl::StatusOr<client::PlanResult> result =
@@ -104,8 +105,8 @@ absl::Status RunPlan(const PlanCommand& command, PlanBackend* backend) {
       });
   line.Finish();
   if (!result.ok()) return result.status();
-  ASSIGN_OR_RETURN(const std::vector<std::string> written,
-                   WritePlanFiles(command, info, request, *result));
+  GLEAN_ASSIGN_OR_RETURN(const std::vector<std::string> written,
+                         WritePlanFiles(command, info, request, *result));
   std::printf("%s\n", backend->Summary(request, *result).c_str());
   if (command.json_and_svg) std::printf("wrote %s\n", absl::StrJoin(written, ", ").c_str());
   return absl::OkStatus();

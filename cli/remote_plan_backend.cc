@@ -15,9 +15,9 @@ RemotePlanBackend::RemotePlanBackend(std::string server, std::unique_ptr<client:
 absl::StatusOr<std::unique_ptr<RemotePlanBackend>> RemotePlanBackend::Connect(
     const std::string& server, const std::string& model, int64_t version,
     const client::ConnectionOptions& connection) {
-  ASSIGN_OR_RETURN(std::unique_ptr<client::Planner> planner,
-                   client::Planner::Connect(server, connection));
-  ASSIGN_OR_RETURN(client::ModelInfo info, planner->GetModel(model, version));
+  GLEAN_ASSIGN_OR_RETURN(std::unique_ptr<client::Planner> planner,
+                         client::Planner::Connect(server, connection));
+  GLEAN_ASSIGN_OR_RETURN(client::ModelInfo info, planner->GetModel(model, version));
   return std::unique_ptr<RemotePlanBackend>(
       new RemotePlanBackend(server, std::move(planner), std::move(info)));
 }

@@ -24,9 +24,9 @@ absl::StatusOr<std::vector<glean::v1::SweepTrialResult>> ReadResults(
   std::vector<glean::v1::SweepTrialResult> results;
   for (const auto& t : plan.trials()) {
     const std::string path = sweep::TrialResultPath(dir, t.index());
-    ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+    GLEAN_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
     glean::v1::SweepTrialResult r;
-    RETURN_IF_ERROR(models::ParseTextProto(text, path, &r));
+    GLEAN_RETURN_IF_ERROR(models::ParseTextProto(text, path, &r));
     results.push_back(std::move(r));
   }
   return results;
@@ -34,7 +34,7 @@ absl::StatusOr<std::vector<glean::v1::SweepTrialResult>> ReadResults(
 
 absl::Status RunBackend(const SweepCommand& c, const std::string& dir,
                         const glean::v1::SweepPlan& plan, const std::vector<int>& pending) {
-  ASSIGN_OR_RETURN(std::string glean, SelfExecutable());
+  GLEAN_ASSIGN_OR_RETURN(std::string glean, SelfExecutable());
   if (c.backend == "local") {
     sweep::LocalOptions o;
     o.glean = glean;
@@ -68,40 +68,40 @@ absl::Status RunSweep(const SweepCommand& c) {
   if (c.jobs < 0 || c.jobs > 1024) {
     return absl::InvalidArgumentError(absl::StrCat("--jobs = ", c.jobs, "; need 0..1024"));
   }
-  if (!c.install.empty()) RETURN_IF_ERROR(sweep::CheckInstallTarget(c.install));
-  RETURN_IF_ERROR(sweep::CheckSbatchArgs(c.sbatch_args));
-  RETURN_IF_ERROR(MakeDirectories(c.out_dir));
-  ASSIGN_OR_RETURN(std::string dir, RealPath(c.out_dir));
-  ASSIGN_OR_RETURN(glean::v1::SweepPlan plan,
-                   sweep::PrepareSweep({c.config_path, dir, c.sim_address, c.resume}));
+  if (!c.install.empty()) GLEAN_RETURN_IF_ERROR(sweep::CheckInstallTarget(c.install));
+  GLEAN_RETURN_IF_ERROR(sweep::CheckSbatchArgs(c.sbatch_args));
+  GLEAN_RETURN_IF_ERROR(MakeDirectories(c.out_dir));
+  GLEAN_ASSIGN_OR_RETURN(std::string dir, RealPath(c.out_dir));
+  GLEAN_ASSIGN_OR_RETURN(glean::v1::SweepPlan plan,
+                         sweep::PrepareSweep({c.config_path, dir, c.sim_address, c.resume}));
   std::vector<int> all;
   for (const auto& t : plan.trials()) all.push_back(t.index());
   const std::vector<int> pending = sweep::UnscoredTrials(dir, all);
   std::fprintf(stderr, "sweep %s: %d trials, %zu scored, %zu to run (%s backend)\n",
                plan.id().c_str(), plan.trials_size(), all.size() - pending.size(), pending.size(),
                c.backend.c_str());
-  if (!pending.empty()) RETURN_IF_ERROR(RunBackend(c, dir, plan, pending));
-  ASSIGN_OR_RETURN(std::vector<glean::v1::SweepTrialResult> results, ReadResults(dir, plan));
-  ASSIGN_OR_RETURN(sweep::Selection selection, sweep::SelectWinner(plan, results));
-  RETURN_IF_ERROR(sweep::WriteSweepReport(dir, plan, results, selection));
+  if (!pending.empty()) GLEAN_RETURN_IF_ERROR(RunBackend(c, dir, plan, pending));
+  GLEAN_ASSIGN_OR_RETURN(std::vector<glean::v1::SweepTrialResult> results, ReadResults(dir, plan));
+  GLEAN_ASSIGN_OR_RETURN(sweep::Selection selection, sweep::SelectWinner(plan, results));
+  GLEAN_RETURN_IF_ERROR(sweep::WriteSweepReport(dir, plan, results, selection));
   std::printf("winner: trial %d, %s\n", selection.winner_trial, selection.why.c_str());
   if (c.refit) {
     const int index = sweep::RefitIndex(plan);
-    RETURN_IF_ERROR(sweep::PrepareRefit(dir, plan, selection.winner_trial));
+    GLEAN_RETURN_IF_ERROR(sweep::PrepareRefit(dir, plan, selection.winner_trial));
     if (!sweep::UnscoredTrials(dir, {index}).empty()) {
       std::fprintf(stderr, "refit of trial %d on all %d sequences (trial %d)\n",
                    selection.winner_trial, plan.sequences(), index);
-      RETURN_IF_ERROR(RunBackend(c, dir, plan, {index}));
+      GLEAN_RETURN_IF_ERROR(RunBackend(c, dir, plan, {index}));
     }
-    ASSIGN_OR_RETURN(std::string text, ReadFile(sweep::TrialResultPath(dir, index)));
+    GLEAN_ASSIGN_OR_RETURN(std::string text, ReadFile(sweep::TrialResultPath(dir, index)));
     glean::v1::SweepTrialResult refit;
-    RETURN_IF_ERROR(models::ParseTextProto(text, sweep::TrialResultPath(dir, index), &refit));
-    RETURN_IF_ERROR(sweep::WriteSweepReport(dir, plan, results, selection, &refit));
+    GLEAN_RETURN_IF_ERROR(models::ParseTextProto(text, sweep::TrialResultPath(dir, index), &refit));
+    GLEAN_RETURN_IF_ERROR(sweep::WriteSweepReport(dir, plan, results, selection, &refit));
   }
   std::printf("report: %s/report.md\n", dir.c_str());
   if (!c.install.empty()) {
-    ASSIGN_OR_RETURN(std::string path,
-                     sweep::InstallWinner(dir, plan, selection, c.install, c.refit));
+    GLEAN_ASSIGN_OR_RETURN(std::string path,
+                           sweep::InstallWinner(dir, plan, selection, c.install, c.refit));
     std::printf("installed: %s\n", path.c_str());
   }
   return absl::OkStatus();

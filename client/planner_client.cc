@@ -123,7 +123,7 @@ Planner::~Planner() = default;
 absl::StatusOr<std::unique_ptr<Planner>> Planner::Connect(const std::string& target,
                                                           const ConnectionOptions& options) {
   auto impl = std::make_unique<Impl>();
-  RETURN_IF_ERROR(impl->Open(target, options, "server"));
+  GLEAN_RETURN_IF_ERROR(impl->Open(target, options, "server"));
   return std::unique_ptr<Planner>(new Planner(std::move(impl)));
 }
 

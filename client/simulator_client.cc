@@ -50,7 +50,7 @@ Simulator::~Simulator() = default;
 absl::StatusOr<std::unique_ptr<Simulator>> Simulator::Connect(const std::string& target,
                                                               const ConnectionOptions& options) {
   auto impl = std::make_unique<Impl>();
-  RETURN_IF_ERROR(impl->Open(target, options, "sim"));
+  GLEAN_RETURN_IF_ERROR(impl->Open(target, options, "sim"));
   return std::unique_ptr<Simulator>(new Simulator(std::move(impl)));
 }
 

@@ -19,7 +19,7 @@ absl::StatusOr<std::vector<ArmTestCase>> LoadArmCases(const std::string& csv_pat
                                                       const std::string& scenes_path) {
   absl::StatusOr<std::vector<models::Trajectory>> sequences = models::ReadSequencesCsv(csv_path);
   if (!sequences.ok()) return sequences.status();
-  ASSIGN_OR_RETURN(std::string scenes_text, ReadFile(scenes_path));
+  GLEAN_ASSIGN_OR_RETURN(std::string scenes_text, ReadFile(scenes_path));
   std::vector<absl::string_view> lines = absl::StrSplit(scenes_text, '\n', absl::SkipWhitespace());
   if (lines.size() != sequences->size() + 1) {
     return absl::InvalidArgumentError(absl::StrCat(scenes_path, ": ", lines.size() - 1,
@@ -57,7 +57,7 @@ absl::StatusOr<std::vector<ArmTestCase>> LoadArmCases(const std::string& csv_pat
     const char* names[10] = {"task_block",  "task_disc",   "block0_x_cm", "block0_y_cm",
                              "block1_x_cm", "block1_y_cm", "disc0_x_cm",  "disc0_y_cm",
                              "disc1_x_cm",  "disc1_y_cm"};
-    for (int k = 0; k < 10; ++k) RETURN_IF_ERROR(number(names[k], &v[k]));
+    for (int k = 0; k < 10; ++k) GLEAN_RETURN_IF_ERROR(number(names[k], &v[k]));
     t.scene.task_block = static_cast<int>(v[0]);
     t.scene.task_disc = static_cast<int>(v[1]);
     t.scene.blocks_cm = {{v[2], v[3]}, {v[4], v[5]}};

@@ -69,14 +69,14 @@ absl::Status DriveEpisode(const client::SimulatorInfo& sim, const client::ModelI
                           client::ControlSession* session, client::EpisodeSession* episode,
                           LoopRecord* record) {
   for (int t = 0; t + 1 < timesteps; ++t) {
-    ASSIGN_OR_RETURN(const std::vector<double> command,
-                     NextCommand(sim, session->last_step(), perturb, job, record));
-    ASSIGN_OR_RETURN(const client::ObservedFrame frame, episode->Step(command));
+    GLEAN_ASSIGN_OR_RETURN(const std::vector<double> command,
+                           NextCommand(sim, session->last_step(), perturb, job, record));
+    GLEAN_ASSIGN_OR_RETURN(const client::ObservedFrame frame, episode->Step(command));
     record->observed.insert(record->observed.end(), frame.values.begin(), frame.values.end());
     std::vector<double> observation = frame.values;
     record->clamped_values += ClampObservation(m, &observation);
     const absl::Time sent = absl::Now();
-    ASSIGN_OR_RETURN(const client::ControlStep reply, session->Observe(observation));
+    GLEAN_ASSIGN_OR_RETURN(const client::ControlStep reply, session->Observe(observation));
     record->round_trip_s.push_back(absl::ToDoubleSeconds(absl::Now() - sent));
     record->step_s.push_back(reply.step_time_s);
     if (reply.deadline_missed) ++record->deadline_misses;
@@ -150,8 +150,8 @@ client::ControlSettings SessionSettings(const ArmExperiment& ex, const client::M
 // simulation is deterministic; ClosedRun checks that both start from the same frame.
 absl::StatusOr<std::vector<double>> FrameZero(const ArmDaemons& daemons, const ArmTestCase& test,
                                               const client::EpisodeSettings& settings) {
-  ASSIGN_OR_RETURN(std::unique_ptr<client::EpisodeSession> probe,
-                   daemons.sim->StartEpisode(test.scene, settings));
+  GLEAN_ASSIGN_OR_RETURN(std::unique_ptr<client::EpisodeSession> probe,
+                         daemons.sim->StartEpisode(test.scene, settings));
   std::vector<double> frame = probe->last_frame().values;
   probe->Cancel();
   return frame;
@@ -170,17 +170,18 @@ absl::StatusOr<ArmRun> ClosedRun(const ArmExperiment& ex, const ArmDaemons& daem
   }
   episode_settings.frames = timesteps;
   episode_settings.perturbations = TaskBlockPerturbations(ex.perturb, test.scene, daemons.sim_info);
-  ASSIGN_OR_RETURN(const std::vector<double> frame_zero,
-                   FrameZero(daemons, test, episode_settings));
-  ASSIGN_OR_RETURN(std::unique_ptr<client::ControlSession> session,
-                   daemons.planner->StartControl(SessionSettings(ex, m, test, job, frame_zero)));
+  GLEAN_ASSIGN_OR_RETURN(const std::vector<double> frame_zero,
+                         FrameZero(daemons, test, episode_settings));
+  GLEAN_ASSIGN_OR_RETURN(
+      std::unique_ptr<client::ControlSession> session,
+      daemons.planner->StartControl(SessionSettings(ex, m, test, job, frame_zero)));
   *first = session->last_step();
   if (first->plan.steps != timesteps) {
     return absl::InternalError(absl::StrCat("the first control step carries a plan of ",
                                             first->plan.steps, " frames; need ", timesteps));
   }
-  ASSIGN_OR_RETURN(std::unique_ptr<client::EpisodeSession> episode,
-                   daemons.sim->StartEpisode(test.scene, episode_settings));
+  GLEAN_ASSIGN_OR_RETURN(std::unique_ptr<client::EpisodeSession> episode,
+                         daemons.sim->StartEpisode(test.scene, episode_settings));
   if (episode->last_frame().values != frame_zero) {
     return absl::InternalError(
         "glean-sim observed another frame 0 in the same scene with the same first command");
@@ -188,11 +189,11 @@ absl::StatusOr<ArmRun> ClosedRun(const ArmExperiment& ex, const ArmDaemons& daem
   LoopRecord record;
   record.observed = frame_zero;
   record.plans.push_back(first->plan);
-  RETURN_IF_ERROR(DriveEpisode(daemons.sim_info, m, ex.perturb, job, timesteps, session.get(),
-                               episode.get(), &record));
-  ASSIGN_OR_RETURN(const client::EpisodeReport report, episode->Finish());
+  GLEAN_RETURN_IF_ERROR(DriveEpisode(daemons.sim_info, m, ex.perturb, job, timesteps, session.get(),
+                                     episode.get(), &record));
+  GLEAN_ASSIGN_OR_RETURN(const client::EpisodeReport report, episode->Finish());
   const client::ControlStep last = session->last_step();
-  RETURN_IF_ERROR(session->Finish());
+  GLEAN_RETURN_IF_ERROR(session->Finish());
 
   const client::Trajectory executed = ObservedTrajectory(daemons.sim_info, record.observed);
   ArmRun run = MeasuredRun(m, test, job, "closed", last, executed, report);
@@ -205,7 +206,7 @@ absl::StatusOr<ArmRun> ClosedRun(const ArmExperiment& ex, const ArmDaemons& daem
   run.round_trip_s_p99 = Quantile(record.round_trip_s, 0.99);
   run.deadline_misses = record.deadline_misses;
   if (job.run == 0 && job.test < kClosedLoopPlottedTests) {
-    RETURN_IF_ERROR(SaveClosedLoopTrajectories(ex.out_dir, run, executed, record.plans));
+    GLEAN_RETURN_IF_ERROR(SaveClosedLoopTrajectories(ex.out_dir, run, executed, record.plans));
   }
   return run;
 }
@@ -218,7 +219,7 @@ absl::StatusOr<ArmRun> OpenRun(const ArmExperiment& ex, const ArmDaemons& daemon
   client::Trajectory commands = first.plan;
   AddJointNoise(ex.perturb, job.test, job.run, 0, &commands);
   const int clamped = ClampCommands(daemons.sim_info, &commands);
-  ASSIGN_OR_RETURN(
+  GLEAN_ASSIGN_OR_RETURN(
       const client::EpisodeReport report,
       daemons.sim->ExecutePlan(test.scene, commands, /*record_frames=*/true,
                                TaskBlockPerturbations(ex.perturb, test.scene, daemons.sim_info)));
@@ -226,7 +227,7 @@ absl::StatusOr<ArmRun> OpenRun(const ArmExperiment& ex, const ArmDaemons& daemon
   run.plan_s = first.step_time_s;
   run.clamped_values = clamped;
   if (job.run == 0)
-    RETURN_IF_ERROR(SaveRunTrajectories(ex.out_dir, run, first.plan, report.frames));
+    GLEAN_RETURN_IF_ERROR(SaveRunTrajectories(ex.out_dir, run, first.plan, report.frames));
   return run;
 }
 

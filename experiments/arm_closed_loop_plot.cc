@@ -73,7 +73,7 @@ Plot ClosedLoopPanel(const std::string& title, const std::vector<models::Traject
 absl::Status SaveClosedLoopTrajectories(const std::string& out_dir, const ArmRun& run,
                                         const client::Trajectory& executed,
                                         const std::vector<client::Trajectory>& plans) {
-  RETURN_IF_ERROR(WriteFileAtomically(
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(
       RunTrajectoryPath(out_dir, run.model, run.version, run.test, "closedloop_executed"),
       models::TrajectoryToCsv(ToMatrix(executed), executed.names)));
   std::vector<models::Trajectory> matrices;
@@ -101,7 +101,8 @@ absl::StatusOr<bool> WriteClosedLoopPlot(const std::string& out_dir,
     }
   }
   if (plots.empty()) return false;
-  RETURN_IF_ERROR(WriteFileAtomically(out_dir + "/closed_loop.svg", RenderSvg(plots, 2, 420, 360)));
+  GLEAN_RETURN_IF_ERROR(
+      WriteFileAtomically(out_dir + "/closed_loop.svg", RenderSvg(plots, 2, 420, 360)));
   return true;
 }
 

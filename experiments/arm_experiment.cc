@@ -135,7 +135,7 @@ absl::StatusOr<std::FILE*> OpenRunLog(const ArmExperiment& ex, const std::string
   if (ex.resume) {
     absl::StatusOr<std::string> text = ReadFile(runs_path);
     if (text.ok()) {
-      ASSIGN_OR_RETURN(*done, ParseArmRuns(*text));
+      GLEAN_ASSIGN_OR_RETURN(*done, ParseArmRuns(*text));
     }
   }
   if (ex.closed_loop) {
@@ -149,7 +149,7 @@ absl::StatusOr<std::FILE*> OpenRunLog(const ArmExperiment& ex, const std::string
   }
   std::string log_text = ArmRunsHeader() + "\n";
   for (const ArmRun& r : *done) absl::StrAppend(&log_text, ArmRunToLine(r), "\n");
-  RETURN_IF_ERROR(WriteFileAtomically(runs_path, log_text));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(runs_path, log_text));
   std::FILE* log = std::fopen(runs_path.c_str(), "a");
   if (log == nullptr) return absl::InternalError(absl::StrCat("cannot append to ", runs_path));
   return log;
@@ -340,26 +340,26 @@ absl::Status RunArmExperiment(const ArmExperiment& ex) {
   if (ex.in_flight < 1) {
     return absl::InvalidArgumentError(absl::StrCat("in_flight = ", ex.in_flight, "; need >= 1"));
   }
-  ASSIGN_OR_RETURN(const std::string target, PlannerTarget(ex.planners));
+  GLEAN_ASSIGN_OR_RETURN(const std::string target, PlannerTarget(ex.planners));
   ArmDaemons daemons;
   client::ConnectionOptions connection = ex.connection;
   connection.retry_plan_streams = true;
-  ASSIGN_OR_RETURN(daemons.planner, client::Planner::Connect(target, connection));
-  ASSIGN_OR_RETURN(daemons.sim, client::Simulator::Connect(ex.sim, connection));
-  ASSIGN_OR_RETURN(daemons.sim_info, daemons.sim->Describe());
-  RETURN_IF_ERROR(CheckLoopSettings(ex, daemons.sim_info));
-  ASSIGN_OR_RETURN(std::vector<client::ModelInfo> served, daemons.planner->ListModels());
-  ASSIGN_OR_RETURN(const std::vector<client::ModelInfo> models,
-                   SelectModels(ex, served, daemons.sim_info, target));
-  ASSIGN_OR_RETURN(std::vector<ArmTestCase> tests,
-                   LoadArmCases(ex.test_dir + "/test.csv", ex.test_dir + "/test_scenes.csv"));
+  GLEAN_ASSIGN_OR_RETURN(daemons.planner, client::Planner::Connect(target, connection));
+  GLEAN_ASSIGN_OR_RETURN(daemons.sim, client::Simulator::Connect(ex.sim, connection));
+  GLEAN_ASSIGN_OR_RETURN(daemons.sim_info, daemons.sim->Describe());
+  GLEAN_RETURN_IF_ERROR(CheckLoopSettings(ex, daemons.sim_info));
+  GLEAN_ASSIGN_OR_RETURN(std::vector<client::ModelInfo> served, daemons.planner->ListModels());
+  GLEAN_ASSIGN_OR_RETURN(const std::vector<client::ModelInfo> models,
+                         SelectModels(ex, served, daemons.sim_info, target));
+  GLEAN_ASSIGN_OR_RETURN(std::vector<ArmTestCase> tests,
+                         LoadArmCases(ex.test_dir + "/test.csv", ex.test_dir + "/test_scenes.csv"));
   if (ex.max_tests > 0 && static_cast<int>(tests.size()) > ex.max_tests) tests.resize(ex.max_tests);
 
-  RETURN_IF_ERROR(MakeDirectories(absl::StrCat(ex.out_dir, "/runs")));
-  RETURN_IF_ERROR(CheckPlanSettings(ex));
+  GLEAN_RETURN_IF_ERROR(MakeDirectories(absl::StrCat(ex.out_dir, "/runs")));
+  GLEAN_RETURN_IF_ERROR(CheckPlanSettings(ex));
   const std::string runs_path = absl::StrCat(ex.out_dir, "/runs.tsv");
   std::vector<ArmRun> done;
-  ASSIGN_OR_RETURN(std::FILE * log, OpenRunLog(ex, runs_path, &done));
+  GLEAN_ASSIGN_OR_RETURN(std::FILE * log, OpenRunLog(ex, runs_path, &done));
   const std::vector<ArmJob> jobs = JobsToDo(models, tests.size(), ex.runs, ex.closed_loop, done);
   std::fprintf(stderr, "arm experiment%s: %zu models x %zu tests x %d runs; %zu to do, %zu done\n",
                ex.closed_loop ? " (open and closed loop)" : "", models.size(), tests.size(),
@@ -374,8 +374,9 @@ absl::Status RunArmExperiment(const ArmExperiment& ex) {
   }
   std::vector<LookAheadRun> look_ahead;
   if (!ex.model_repository.empty()) {
-    ASSIGN_OR_RETURN(look_ahead, RunLookAhead(ex.model_repository, ComparisonSet(ex, models), tests,
-                                              ex.look_ahead_iterations, ex.out_dir, ex.resume));
+    GLEAN_ASSIGN_OR_RETURN(look_ahead,
+                           RunLookAhead(ex.model_repository, ComparisonSet(ex, models), tests,
+                                        ex.look_ahead_iterations, ex.out_dir, ex.resume));
   }
   return WriteArmReport(ex, models, tests, daemons.sim_info, results, look_ahead);
 }

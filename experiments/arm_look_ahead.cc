@@ -77,12 +77,12 @@ absl::StatusOr<std::FILE*> OpenLog(const std::string& path, bool resume,
   if (resume) {
     absl::StatusOr<std::string> text = ReadFile(path);
     if (text.ok()) {
-      ASSIGN_OR_RETURN(*done, ParseRuns(path, *text));
+      GLEAN_ASSIGN_OR_RETURN(*done, ParseRuns(path, *text));
     }
   }
   std::string log_text = absl::StrCat(kHeader, "\n");
   for (const LookAheadRun& r : *done) absl::StrAppend(&log_text, ToLine(r), "\n");
-  RETURN_IF_ERROR(WriteFileAtomically(path, log_text));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(path, log_text));
   std::FILE* log = std::fopen(path.c_str(), "a");
   if (log == nullptr) return absl::InternalError(absl::StrCat("cannot append to ", path));
   return log;
@@ -114,12 +114,12 @@ absl::StatusOr<std::vector<LookAheadRun>> RunLookAhead(const std::string& reposi
                                                        bool resume) {
   std::vector<models::Model> files;
   for (const client::ModelInfo& m : models) {
-    ASSIGN_OR_RETURN(models::Model model, LoadServedModel(repository, m));
+    GLEAN_ASSIGN_OR_RETURN(models::Model model, LoadServedModel(repository, m));
     files.push_back(std::move(model));
   }
   const std::string path = out_dir + "/look_ahead.tsv";
   std::vector<LookAheadRun> done;
-  ASSIGN_OR_RETURN(std::FILE * log_file, OpenLog(path, resume, &done));
+  GLEAN_ASSIGN_OR_RETURN(std::FILE * log_file, OpenLog(path, resume, &done));
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> log(log_file, &std::fclose);
   std::set<std::string> have;
   for (const LookAheadRun& r : done) have.insert(Key(r.model, r.version, r.test));

@@ -114,11 +114,11 @@ models::Trajectory ToMatrix(const client::Trajectory& t) {
 absl::Status SaveRunTrajectories(const std::string& out_dir, const ArmRun& run,
                                  const client::Trajectory& plan,
                                  const client::Trajectory& executed) {
-  RETURN_IF_ERROR(
+  GLEAN_RETURN_IF_ERROR(
       WriteFileAtomically(RunTrajectoryPath(out_dir, run.model, run.version, run.test, "plan"),
                           models::TrajectoryToCsv(ToMatrix(plan), plan.names)));
   if (executed.steps > 0) {
-    RETURN_IF_ERROR(WriteFileAtomically(
+    GLEAN_RETURN_IF_ERROR(WriteFileAtomically(
         RunTrajectoryPath(out_dir, run.model, run.version, run.test, "executed"),
         models::TrajectoryToCsv(ToMatrix(executed), executed.names)));
   }
@@ -153,12 +153,12 @@ absl::Status WriteArmPlots(const std::string& out_dir, const std::vector<client:
     if (!episodes.empty()) executed.push_back({m.name, episodes});
   }
   if (!plans.empty()) {
-    RETURN_IF_ERROR(WriteFileAtomically(out_dir + "/plan_generation.svg",
-                                        PlanGenerationSvg(plans, tests[0].truth)));
+    GLEAN_RETURN_IF_ERROR(WriteFileAtomically(out_dir + "/plan_generation.svg",
+                                              PlanGenerationSvg(plans, tests[0].truth)));
   }
   if (!executed.empty()) {
-    RETURN_IF_ERROR(WriteFileAtomically(out_dir + "/executed_top_view.svg",
-                                        ExecutedTopViewSvg(executed, tests, sim)));
+    GLEAN_RETURN_IF_ERROR(WriteFileAtomically(out_dir + "/executed_top_view.svg",
+                                              ExecutedTopViewSvg(executed, tests, sim)));
   }
   return absl::OkStatus();
 }

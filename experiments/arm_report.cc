@@ -482,13 +482,13 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
   AddClosedLoopResults(ex, loops, &results);
   absl::StrAppend(&tables.md, ClosedLoopTableMd(loops), MissTable(ex, summaries, tests, runs),
                   Notes(ex, summaries, tests.size()));
-  ASSIGN_OR_RETURN(const std::string json, ReportJson(results));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/tables.md", tables.md));
-  RETURN_IF_ERROR(
+  GLEAN_ASSIGN_OR_RETURN(const std::string json, ReportJson(results));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/tables.md", tables.md));
+  GLEAN_RETURN_IF_ERROR(
       WriteFileAtomically(ex.out_dir + "/tables.csv", WithClosedLoopRows(tables.csv, loops)));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/results.json", json));
-  RETURN_IF_ERROR(WriteArmPlots(ex.out_dir, ordered, tests, sim));
-  RETURN_IF_ERROR(WriteClosedLoopPlot(ex.out_dir, ordered, tests).status());
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/results.json", json));
+  GLEAN_RETURN_IF_ERROR(WriteArmPlots(ex.out_dir, ordered, tests, sim));
+  GLEAN_RETURN_IF_ERROR(WriteClosedLoopPlot(ex.out_dir, ordered, tests).status());
   std::printf("%s\nwritten to %s: tables.md, tables.csv, results.json, runs.tsv, *.svg\n",
               tables.md.c_str(), ex.out_dir.c_str());
   return absl::OkStatus();

@@ -44,8 +44,8 @@ absl::StatusOr<std::vector<Trajectory>> LoadSequences(const std::vector<std::str
                                                       const models::Model& model) {
   std::vector<Trajectory> out;
   for (const std::string& f : files) {
-    ASSIGN_OR_RETURN(models::Dataset d,
-                     models::LoadDataset(f, model.spec.codec, model.spec.timesteps));
+    GLEAN_ASSIGN_OR_RETURN(models::Dataset d,
+                           models::LoadDataset(f, model.spec.codec, model.spec.timesteps));
     for (auto& t : d.raw) out.push_back(std::move(t));
   }
   return out;
@@ -70,8 +70,8 @@ absl::Status GenerationRun(const models::Model& model, const BranchingExperiment
     req.samples = 60;
     req.target_sequence = ex.target_sequence;
     req.seed = run;
-    ASSIGN_OR_RETURN(models::Generation gen,
-                     models::Generate(model.spec, model.weights, model.a, model.sequences, req));
+    GLEAN_ASSIGN_OR_RETURN(models::Generation gen, models::Generate(model.spec, model.weights,
+                                                                    model.a, model.sequences, req));
     const GoalSplit split = CountGoals(gen.trajectories);
     const bool prior = mode == models::GenerationMode::kPrior;
     (prior ? r.prior_left : r.target_left).push_back(split.left_percent());
@@ -112,9 +112,9 @@ absl::Status PlanRun(const models::Model& model, const BranchingExperiment& ex, 
   };
   double rmse = 0, gd_raw = 0, gd_dec = 0, kld_sum = 0, kld_mean = 0;
   for (const Trajectory& truth : tests) {
-    ASSIGN_OR_RETURN(models::PlanResult plan, plan_for(truth));
+    GLEAN_ASSIGN_OR_RETURN(models::PlanResult plan, plan_for(truth));
     // The ground truth decoded the way plans are: encoded, then the expectation.
-    ASSIGN_OR_RETURN(models::MatR<double> enc, model.spec.codec.Encode(truth));
+    GLEAN_ASSIGN_OR_RETURN(models::MatR<double> enc, model.spec.codec.Encode(truth));
     const Trajectory truth_decoded = model.spec.codec.DecodeExpectation(enc);
     rmse += Rmse(plan.plan, truth);
     gd_raw += LastStepSquaredError(plan.plan, truth);
@@ -128,7 +128,7 @@ absl::Status PlanRun(const models::Model& model, const BranchingExperiment& ex, 
   r.rmse.push_back(rmse / n), r.gd_raw.push_back(gd_raw / n), r.gd_decoded.push_back(gd_dec / n);
   r.kld_sum.push_back(kld_sum / n), r.kld_mean.push_back(kld_mean / n);
   for (const Trajectory& truth : centers) {
-    ASSIGN_OR_RETURN(models::PlanResult plan, plan_for(truth));
+    GLEAN_ASSIGN_OR_RETURN(models::PlanResult plan, plan_for(truth));
     r.center_rmse.push_back(Rmse(plan.plan, truth));
     r.center_gd.push_back(LastStepSquaredError(plan.plan, truth));
     if (run == 0) r.center_plans.push_back(plan.plan);
@@ -143,25 +143,25 @@ absl::Status RunBranchingExperiment(const BranchingExperiment& ex) {
   if (ex.model_paths.empty()) return absl::InvalidArgumentError("--models: no model given");
   if (ex.runs < 1 || ex.runs > 1000)
     return absl::InvalidArgumentError(absl::StrCat("--runs = ", ex.runs, "; need 1..1000"));
-  RETURN_IF_ERROR(MakeDirectories(ex.out_dir));
-  ASSIGN_OR_RETURN(std::vector<std::string> test_files, CsvFiles(ex.test_dir));
+  GLEAN_RETURN_IF_ERROR(MakeDirectories(ex.out_dir));
+  GLEAN_ASSIGN_OR_RETURN(std::vector<std::string> test_files, CsvFiles(ex.test_dir));
   std::vector<std::string> center_files;
   if (!ex.center_dir.empty()) {
-    ASSIGN_OR_RETURN(center_files, CsvFiles(ex.center_dir));
+    GLEAN_ASSIGN_OR_RETURN(center_files, CsvFiles(ex.center_dir));
   }
   std::vector<models::Model> models;
   for (const std::string& path : ex.model_paths) {
-    ASSIGN_OR_RETURN(models::Model m, models::ReadModelFile(path));
+    GLEAN_ASSIGN_OR_RETURN(models::Model m, models::ReadModelFile(path));
     const auto& dims = m.spec.codec.dims();
     if (dims.size() != 2 || dims[0].name != "x" || dims[1].name != "y") {
       return absl::InvalidArgumentError(absl::StrCat(path, ": not a 2D model (dims x, y)"));
     }
     models.push_back(std::move(m));
   }
-  ASSIGN_OR_RETURN(std::vector<Trajectory> tests, LoadSequences(test_files, models[0]));
+  GLEAN_ASSIGN_OR_RETURN(std::vector<Trajectory> tests, LoadSequences(test_files, models[0]));
   std::vector<Trajectory> centers;
   if (!center_files.empty()) {
-    ASSIGN_OR_RETURN(centers, LoadSequences(center_files, models[0]));
+    GLEAN_ASSIGN_OR_RETURN(centers, LoadSequences(center_files, models[0]));
   }
 
   const int64_t total =
@@ -182,8 +182,8 @@ absl::Status RunBranchingExperiment(const BranchingExperiment& ex) {
     r.digest = model.provenance.dataset_digest;
     auto tick = [&] { progress.Update(++done, r.name); };
     for (int run = 0; run < ex.runs; ++run) {
-      RETURN_IF_ERROR(GenerationRun(model, ex, run, &r, tick));
-      RETURN_IF_ERROR(PlanRun(model, ex, run, tests, centers, &r, tick));
+      GLEAN_RETURN_IF_ERROR(GenerationRun(model, ex, run, &r, tick));
+      GLEAN_RETURN_IF_ERROR(PlanRun(model, ex, run, tests, centers, &r, tick));
     }
     results.push_back(std::move(r));
   }

@@ -212,21 +212,25 @@ absl::Status WritePlots(const BranchingExperiment& ex, const models::NetworkSpec
     kld.push_back(std::move(p));
   }
   if (!ex.train_data.empty()) {
-    ASSIGN_OR_RETURN(models::Dataset train,
-                     models::LoadDataset(ex.train_data, spec.codec, spec.timesteps));
+    GLEAN_ASSIGN_OR_RETURN(models::Dataset train,
+                           models::LoadDataset(ex.train_data, spec.codec, spec.timesteps));
     std::vector<Plot> data = {XyPlot("training data", train.raw, "#555555", 0.5),
                               OverTime("training data: x", train.raw, 0, "#555555", 0.5),
                               OverTime("training data: y", train.raw, 1, "#555555", 0.5)};
-    RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/training_data.svg", RenderSvg(data, 3)));
+    GLEAN_RETURN_IF_ERROR(
+        WriteFileAtomically(ex.out_dir + "/training_data.svg", RenderSvg(data, 3)));
   }
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/prior_generation.svg", RenderSvg(prior, 3)));
-  RETURN_IF_ERROR(
+  GLEAN_RETURN_IF_ERROR(
+      WriteFileAtomically(ex.out_dir + "/prior_generation.svg", RenderSvg(prior, 3)));
+  GLEAN_RETURN_IF_ERROR(
       WriteFileAtomically(ex.out_dir + "/target_regeneration.svg", RenderSvg(target, 3)));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/plans_xy.svg", RenderSvg(plans, 4)));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/plans_x.svg", RenderSvg(plans_x, 4)));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/target_kld.svg", RenderSvg(kld, 2, 480, 320)));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/plans_xy.svg", RenderSvg(plans, 4)));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/plans_x.svg", RenderSvg(plans_x, 4)));
+  GLEAN_RETURN_IF_ERROR(
+      WriteFileAtomically(ex.out_dir + "/target_kld.svg", RenderSvg(kld, 2, 480, 320)));
   if (!center.empty())
-    RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/center_plans.svg", RenderSvg(center, 4)));
+    GLEAN_RETURN_IF_ERROR(
+        WriteFileAtomically(ex.out_dir + "/center_plans.svg", RenderSvg(center, 4)));
   return absl::OkStatus();
 }
 
@@ -238,12 +242,12 @@ absl::Status WriteBranchingReport(const BranchingExperiment& ex, const models::N
                                   const std::vector<Trajectory>& centers) {
   std::string md, csv;
   WriteTables(ex, results, tests.size(), centers.size(), &md, &csv);
-  ASSIGN_OR_RETURN(const std::string json, ReportJson(ResultsMessage(ex, results)));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/tables.md", md));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/tables.csv", csv));
-  RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/results.json", json));
+  GLEAN_ASSIGN_OR_RETURN(const std::string json, ReportJson(ResultsMessage(ex, results)));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/tables.md", md));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/tables.csv", csv));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(ex.out_dir + "/results.json", json));
 
-  RETURN_IF_ERROR(WritePlots(ex, spec, results, tests, centers));
+  GLEAN_RETURN_IF_ERROR(WritePlots(ex, spec, results, tests, centers));
   std::printf("%s\nwritten to %s: tables.md, tables.csv, results.json, *.svg\n", md.c_str(),
               ex.out_dir.c_str());
   return absl::OkStatus();

@@ -124,15 +124,16 @@ absl::StatusOr<std::unique_ptr<ClosedLoopTrainer>> ClosedLoopTrainer::Create(
   if (kind == ModelKind::kGlean) {
     return absl::InvalidArgumentError("ClosedLoopTrainer trains fm and si models, not glean");
   }
-  if (absl::Status s = spec.Validate(kind); !s.ok()) return s;
+  GLEAN_RETURN_IF_ERROR(spec.Validate(kind));
   if (!(options.closed_loop_ratio >= 0 && options.closed_loop_ratio <= 1)) {
     return absl::InvalidArgumentError(
         absl::StrCat("closed_loop_ratio = ", options.closed_loop_ratio, "; need [0, 1]"));
   }
   std::unique_ptr<ClosedLoopTrainer> t(
       new ClosedLoopTrainer(kind, spec, options, static_cast<int>(targets.size())));
-  ASSIGN_OR_RETURN(t->loop_, TrainLoop::Create(t.get(), t->spec_, options, GradientNorm::kAlways,
-                                               targets, std::move(state)));
+  GLEAN_ASSIGN_OR_RETURN(
+      t->loop_, TrainLoop::Create(t.get(), t->spec_, options, GradientNorm::kAlways, targets,
+                                  std::move(state)));
   return t;
 }
 

@@ -144,7 +144,7 @@ std::string SequencesToCsv(const std::vector<Trajectory>& sequences) {
 }
 
 absl::StatusOr<std::vector<Trajectory>> ReadSequencesCsv(const std::string& path) {
-  ASSIGN_OR_RETURN(std::string text, ReadFile(path, kMaxDatasetBytes));
+  GLEAN_ASSIGN_OR_RETURN(std::string text, ReadFile(path, kMaxDatasetBytes));
   absl::StatusOr<CsvTable> table = ParseCsv(text);
   if (!table.ok()) {
     return absl::InvalidArgumentError(absl::StrCat(path, ": ", table.status().message()));

@@ -114,7 +114,7 @@ absl::StatusOr<Dataset> ParseDataset(absl::string_view name, absl::string_view b
 }
 
 absl::StatusOr<Dataset> LoadDataset(absl::string_view path, const Codec& codec, int timesteps) {
-  ASSIGN_OR_RETURN(std::string bytes, ReadFile(path, kMaxDatasetBytes));
+  GLEAN_ASSIGN_OR_RETURN(std::string bytes, ReadFile(path, kMaxDatasetBytes));
   return ParseDataset(path, bytes, codec, timesteps);
 }
 

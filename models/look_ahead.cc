@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "models/adam.h"
 #include "models/closed_loop_kernel.h"
 #include "models/closed_loop_trainer.h"
@@ -153,7 +154,7 @@ Trajectory ClosedLoopLookAhead(const Model& model, ModelKind kind, const MatR<do
 absl::StatusOr<Trajectory> PredictOneStepAhead(const Model& model, const Trajectory& truth,
                                                const LookAheadOptions& options) {
   const NetworkSpec& spec = model.spec;
-  if (absl::Status s = CheckOptions(options); !s.ok()) return s;
+  GLEAN_RETURN_IF_ERROR(CheckOptions(options));
   if (truth.rows() != spec.timesteps || truth.cols() != spec.codec.raw_dims()) {
     return absl::InvalidArgumentError(
         absl::StrCat("truth has shape [", truth.rows(), ", ", truth.cols(), "]; the model needs [",

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "base/thread_pool.h"
 #include "models/closed_loop_planner.h"
 #include "models/plan_frames.h"
@@ -51,7 +52,7 @@ Trajectory MeanCommands(const std::deque<Trajectory>& plans, int t) {
 
 absl::Status CheckOnlinePlanOptions(const OnlinePlanOptions& o, const PlanLimits& limits,
                                     int timesteps, int dims) {
-  if (absl::Status s = CheckPlanOptions(o.first, limits, timesteps, dims); !s.ok()) return s;
+  GLEAN_RETURN_IF_ERROR(CheckPlanOptions(o.first, limits, timesteps, dims));
   if (o.step_iterations < 1 || o.step_iterations > limits.max_iterations) {
     return absl::InvalidArgumentError(
         absl::StrCat("step_iterations = ", o.step_iterations, "; need 1..", limits.max_iterations));

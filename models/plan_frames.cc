@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 
 namespace glean::models {
 namespace {
@@ -40,9 +41,8 @@ absl::StatusOr<PlanFrames> EncodePlanFrames(const NetworkSpec& spec, const VecX<
   if (f.goal_dims.empty()) {
     for (int j = 0; j < D; ++j) f.goal_dims.push_back(j);
   }
-  if (absl::Status s = CheckFrame(initial, D, "initial"); !s.ok()) return s;
-  if (absl::Status s = CheckFrame(goal, static_cast<int>(f.goal_dims.size()), "goal"); !s.ok())
-    return s;
+  GLEAN_RETURN_IF_ERROR(CheckFrame(initial, D, "initial"));
+  GLEAN_RETURN_IF_ERROR(CheckFrame(goal, static_cast<int>(f.goal_dims.size()), "goal"));
   f.initial = initial;
   f.goal = goal;
 
@@ -71,7 +71,7 @@ absl::StatusOr<PlanFrames> EncodePlanFrames(const NetworkSpec& spec, const VecX<
 absl::Status AddObservedFrame(const NetworkSpec& spec, const VecX<double>& frame, int window,
                               PlanFrames* frames) {
   const int D = spec.codec.raw_dims();
-  if (absl::Status s = CheckFrame(frame, D, "observation"); !s.ok()) return s;
+  GLEAN_RETURN_IF_ERROR(CheckFrame(frame, D, "observation"));
   auto enc = spec.codec.Encode(frame.transpose());
   if (!enc.ok())
     return absl::InvalidArgumentError(absl::StrCat("observation: ", enc.status().message()));

@@ -31,14 +31,14 @@ PvrnnTrainer::PvrnnTrainer(const NetworkSpec& spec, const TrainOptions& options,
 absl::StatusOr<std::unique_ptr<PvrnnTrainer>> PvrnnTrainer::Create(
     const NetworkSpec& spec, const TrainOptions& options, const std::vector<MatR<double>>& targets,
     TrainingState state) {
-  if (absl::Status s = spec.Validate(); !s.ok()) return s;
+  GLEAN_RETURN_IF_ERROR(spec.Validate());
   if (!(options.initial_frame_weight > 0) || !std::isfinite(options.initial_frame_weight)) {
     return absl::InvalidArgumentError(
         absl::StrCat("initial_frame_weight = ", options.initial_frame_weight, "; need > 0"));
   }
   std::unique_ptr<PvrnnTrainer> t(
       new PvrnnTrainer(spec, options, static_cast<int>(targets.size())));
-  ASSIGN_OR_RETURN(
+  GLEAN_ASSIGN_OR_RETURN(
       t->loop_, TrainLoop::Create(t.get(), t->spec_, options, GradientNorm::kWhenClipping, targets,
                                   std::move(state)));
   return t;

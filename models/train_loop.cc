@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "models/stop_flag.h"
 
 namespace glean::models {
@@ -73,13 +74,13 @@ TrainLoop::TrainLoop(TrainFamily* family, int timesteps, const TrainOptions& opt
 absl::StatusOr<std::unique_ptr<TrainLoop>> TrainLoop::Create(
     TrainFamily* family, const NetworkSpec& spec, const TrainOptions& options, GradientNorm norm,
     const std::vector<MatR<double>>& targets, TrainingState state) {
-  if (absl::Status s = CheckTrainingInputs(spec, options, targets); !s.ok()) return s;
+  GLEAN_RETURN_IF_ERROR(CheckTrainingInputs(spec, options, targets));
   if (!(options.gradient_clip_norm >= 0) || !std::isfinite(options.gradient_clip_norm)) {
     return absl::InvalidArgumentError(absl::StrCat(
         "gradient_clip_norm = ", options.gradient_clip_norm, "; need >= 0 (0: no clipping)"));
   }
   const int weights = family->layout().total();
-  if (absl::Status s = CheckState(state, weights, family->adaptation_shapes()); !s.ok()) return s;
+  GLEAN_RETURN_IF_ERROR(CheckState(state, weights, family->adaptation_shapes()));
 
   state.weights_adam.set_options(MakeAdamOptions(options));
   state.a_adam.set_options(MakeAdamOptions(options));

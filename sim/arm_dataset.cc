@@ -156,7 +156,7 @@ absl::Status ParseScenesCsv(absl::string_view name, absl::string_view text,
 
 absl::Status WriteArmDataset(const std::string& dir, const std::string& name,
                              const std::vector<ArmSequence>& sequences) {
-  RETURN_IF_ERROR(MakeDirectories(dir));
+  GLEAN_RETURN_IF_ERROR(MakeDirectories(dir));
   const models::Codec codec = ArmCodec();
   std::vector<models::Trajectory> raw;
   models::NpyArray npy;
@@ -174,9 +174,11 @@ absl::Status WriteArmDataset(const std::string& dir, const std::string& name,
     }
     npy.values.insert(npy.values.end(), enc->data(), enc->data() + enc->size());
   }
-  RETURN_IF_ERROR(WriteFileAtomically(dir + "/" + name + ".csv", models::SequencesToCsv(raw)));
-  RETURN_IF_ERROR(WriteFileAtomically(dir + "/" + name + ".npy", models::SerializeNpy(npy)));
-  RETURN_IF_ERROR(WriteFileAtomically(dir + "/" + name + "_scenes.csv", ScenesToCsv(sequences)));
+  GLEAN_RETURN_IF_ERROR(
+      WriteFileAtomically(dir + "/" + name + ".csv", models::SequencesToCsv(raw)));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(dir + "/" + name + ".npy", models::SerializeNpy(npy)));
+  GLEAN_RETURN_IF_ERROR(
+      WriteFileAtomically(dir + "/" + name + "_scenes.csv", ScenesToCsv(sequences)));
   bool varied = false;
   for (const ArmSequence& s : sequences) varied = varied || s.variation.any();
   if (!varied) return absl::OkStatus();
@@ -197,12 +199,12 @@ absl::StatusOr<std::vector<ArmSequence>> ReadArmDataset(const std::string& dir,
     }
     out[i].frames = (*raw)[i];
   }
-  ASSIGN_OR_RETURN(std::string scenes, ReadFile(scenes_path));
-  RETURN_IF_ERROR(ParseScenesCsv(scenes_path, scenes, &out));
+  GLEAN_ASSIGN_OR_RETURN(std::string scenes, ReadFile(scenes_path));
+  GLEAN_RETURN_IF_ERROR(ParseScenesCsv(scenes_path, scenes, &out));
   const std::string variations_path = dir + "/" + name + "_variations.csv";
   if (std::filesystem::exists(variations_path)) {
-    ASSIGN_OR_RETURN(std::string variations, ReadFile(variations_path));
-    RETURN_IF_ERROR(ParseVariationsCsv(variations_path, variations, &out));
+    GLEAN_ASSIGN_OR_RETURN(std::string variations, ReadFile(variations_path));
+    GLEAN_RETURN_IF_ERROR(ParseVariationsCsv(variations_path, variations, &out));
   }
   return out;
 }

@@ -7,6 +7,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "base/status_macros.h"
 #include "flags/flag_types.h"
 #include "sim/generate_command.h"
 #include "sim/render_command.h"
@@ -24,7 +25,7 @@ struct GenerateFlags {
 
 absl::Status RunGenerateFlags(GenerateFlags& f) {
   GenerateCommand& c = f.command;
-  if (absl::Status s = ApplyEpisodeFlags(f.episode, &c.demo.episode); !s.ok()) return s;
+  GLEAN_RETURN_IF_ERROR(ApplyEpisodeFlags(f.episode, &c.demo.episode));
   const std::vector<std::string> range = absl::StrSplit(f.move_frames, '-');
   if (range.size() != 2 || !absl::SimpleAtoi(range[0], &c.variation.move_first_frame) ||
       !absl::SimpleAtoi(range[1], &c.variation.move_last_frame)) {

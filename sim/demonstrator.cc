@@ -178,8 +178,8 @@ absl::Status IkFailure(const Pose& target, const IkResult& r) {
 
 absl::StatusOr<Demonstration> Demonstrate(const ArmModel& arm, const Scene& scene,
                                           const DemoOptions& options) {
-  RETURN_IF_ERROR(ValidateScene(scene));
-  RETURN_IF_ERROR(ValidateEpisodeOptions(options.episode));
+  GLEAN_RETURN_IF_ERROR(ValidateScene(scene));
+  GLEAN_RETURN_IF_ERROR(ValidateEpisodeOptions(options.episode));
   if (!scene.task.given()) {
     return absl::InvalidArgumentError("scene.task: a demonstration needs a task (block and disc)");
   }
@@ -216,8 +216,8 @@ absl::StatusOr<Demonstration> Demonstrate(const ArmModel& arm, const Scene& scen
     return std::clamp(1 - (t - place_from_s) / place_s, 0.0, 1.0);
   };
 
-  ASSIGN_OR_RETURN(std::unique_ptr<Simulation> sim,
-                   Simulation::Create(arm, scene, eo.physics_dt_s, eo.contact_rule));
+  GLEAN_ASSIGN_OR_RETURN(std::unique_ptr<Simulation> sim,
+                         Simulation::Create(arm, scene, eo.physics_dt_s, eo.contact_rule));
   // Knot i's command, solved when the arm reaches knot i - 1 from the world as it then is.
   JointVector clean = ik.rest_rad;  // the last knot's joints before the noise: the IK's guess
   double gripper = 100;
@@ -257,15 +257,15 @@ absl::StatusOr<Demonstration> Demonstrate(const ArmModel& arm, const Scene& scen
   demo.frames.row(0) = sim->Observe().transpose();
   int recorded = 1;
   JointVector q0, q1;
-  RETURN_IF_ERROR(solve_knot(0, &q0));
-  RETURN_IF_ERROR(solve_knot(1, &q1));
+  GLEAN_RETURN_IF_ERROR(solve_knot(0, &q0));
+  GLEAN_RETURN_IF_ERROR(solve_knot(1, &q1));
   int knot = 0;  // the interval q0 -> q1 is knot..knot+1
   ArmCommand cmd;
   for (int64_t step = 1; step <= record_steps && recorded < eo.frames; ++step) {
     const int64_t i = std::min<int64_t>((step - 1) / steps_per_knot, knots - 2);
     if (i != knot) {
       q0 = q1;
-      RETURN_IF_ERROR(solve_knot(static_cast<int>(i) + 1, &q1));
+      GLEAN_RETURN_IF_ERROR(solve_knot(static_cast<int>(i) + 1, &q1));
       knot = static_cast<int>(i);
     }
     const double a = std::min(1.0, static_cast<double>(step - i * steps_per_knot) / steps_per_knot);

@@ -98,7 +98,7 @@ absl::Status ValidateCommand(const ArmModel& arm, const Eigen::Ref<const Eigen::
                                                    " (dims 0-7: joint_0..joint_6 deg, gripper)"));
   }
   for (int j = 0; j < kProprioDims; ++j)
-    RETURN_IF_ERROR(CheckFrameValue(arm, j, command(j), field));
+    GLEAN_RETURN_IF_ERROR(CheckFrameValue(arm, j, command(j), field));
   return absl::OkStatus();
 }
 
@@ -112,7 +112,7 @@ absl::Status ValidatePlan(const ArmModel& arm, const FrameMatrix& plan,
   for (Eigen::Index k = 0; k < plan.rows(); ++k) {
     const std::string prefix = absl::StrCat("plan[", k, "]");
     for (int j = 0; j < kFrameDims; ++j)
-      RETURN_IF_ERROR(CheckFrameValue(arm, j, plan(k, j), prefix));
+      GLEAN_RETURN_IF_ERROR(CheckFrameValue(arm, j, plan(k, j), prefix));
   }
   return absl::OkStatus();
 }
@@ -138,15 +138,15 @@ EpisodeReport FinishEpisode(const Scene& scene, const JointVector& hold_q_rad,
 absl::StatusOr<EpisodeReport> ExecutePlan(
     const ArmModel& arm, const Scene& scene, const FrameMatrix& plan, const EpisodeOptions& options,
     const std::function<absl::Status(int frame)>& interrupted) {
-  RETURN_IF_ERROR(ValidateEpisodeOptions(options));
-  RETURN_IF_ERROR(ValidatePlan(arm, plan, options));
-  if (interrupted) RETURN_IF_ERROR(interrupted(0));
-  ASSIGN_OR_RETURN(
+  GLEAN_RETURN_IF_ERROR(ValidateEpisodeOptions(options));
+  GLEAN_RETURN_IF_ERROR(ValidatePlan(arm, plan, options));
+  if (interrupted) GLEAN_RETURN_IF_ERROR(interrupted(0));
+  GLEAN_ASSIGN_OR_RETURN(
       std::unique_ptr<SteppedEpisode> episode,
       SteppedEpisode::Start(arm, scene, options, plan.row(0).head<kProprioDims>().transpose()));
   for (int k = 1; k < options.frames; ++k) {
-    if (interrupted) RETURN_IF_ERROR(interrupted(k));
-    RETURN_IF_ERROR(episode->Step(plan.row(k).head<kProprioDims>().transpose()).status());
+    if (interrupted) GLEAN_RETURN_IF_ERROR(interrupted(k));
+    GLEAN_RETURN_IF_ERROR(episode->Step(plan.row(k).head<kProprioDims>().transpose()).status());
   }
   return episode->Finish();
 }

@@ -45,8 +45,8 @@ absl::StatusOr<std::vector<ArmSequence>> GenerateSplit(const ArmModel& arm, uint
   std::vector<ArmSequence> out;
   const absl::Time start = absl::Now();
   for (int i = 0; i < count; ++i) {
-    ASSIGN_OR_RETURN(GeneratedSequence g,
-                     GenerateSequence(arm, seed, split, i, spread, demo, rejected, variation));
+    GLEAN_ASSIGN_OR_RETURN(GeneratedSequence g, GenerateSequence(arm, seed, split, i, spread, demo,
+                                                                 rejected, variation));
     out.push_back(std::move(g.sequence));
     if ((i + 1) % 10 == 0 || i + 1 == count) {
       const double s = absl::ToDoubleSeconds(absl::Now() - start);
@@ -64,17 +64,17 @@ absl::Status RunGenerate(const GenerateCommand& c) {
         absl::StrCat("--train ", c.train, " --test ", c.test, ": need counts >= 0, not both 0"));
   }
   if (c.out_dir.empty()) return absl::InvalidArgumentError("--out is required");
-  RETURN_IF_ERROR(ValidateSceneSpread(c.spread));
-  RETURN_IF_ERROR(ValidateDemoVariationRanges(c.variation, c.demo.episode.frames));
+  GLEAN_RETURN_IF_ERROR(ValidateSceneSpread(c.spread));
+  GLEAN_RETURN_IF_ERROR(ValidateDemoVariationRanges(c.variation, c.demo.episode.frames));
   const ArmModel arm;
   const std::pair<const char*, int> splits[] = {{"train", c.train}, {"test", c.test}};
   for (int split = 0; split < 2; ++split) {
     if (splits[split].second == 0) continue;
     int rejected = 0;
-    ASSIGN_OR_RETURN(std::vector<ArmSequence> seqs,
-                     GenerateSplit(arm, c.seed, split, splits[split].second, c.spread, c.demo,
-                                   &rejected, c.variation));
-    RETURN_IF_ERROR(WriteArmDataset(c.out_dir, splits[split].first, seqs));
+    GLEAN_ASSIGN_OR_RETURN(std::vector<ArmSequence> seqs,
+                           GenerateSplit(arm, c.seed, split, splits[split].second, c.spread, c.demo,
+                                         &rejected, c.variation));
+    GLEAN_RETURN_IF_ERROR(WriteArmDataset(c.out_dir, splits[split].first, seqs));
     int grasp_lo = 1 << 30, grasp_hi = -1, end_lo = 1 << 30, end_hi = -1;
     for (const ArmSequence& s : seqs) {
       grasp_lo = std::min(grasp_lo, s.grasp_frame), grasp_hi = std::max(grasp_hi, s.grasp_frame);

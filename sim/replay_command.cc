@@ -25,7 +25,7 @@ void PrintSummary(const std::string& what, const ReplaySummary& s) {
 
 absl::StatusOr<ReplaySummary> ReplaySplit(const std::string& data_dir, const std::string& split,
                                           const EpisodeOptions& options, bool through_codec) {
-  ASSIGN_OR_RETURN(std::vector<ArmSequence> seqs, ReadArmDataset(data_dir, split));
+  GLEAN_ASSIGN_OR_RETURN(std::vector<ArmSequence> seqs, ReadArmDataset(data_dir, split));
   const ArmModel arm;
   ReplaySummary sum;
   const absl::Time start = absl::Now();
@@ -33,7 +33,7 @@ absl::StatusOr<ReplaySummary> ReplaySplit(const std::string& data_dir, const std
   for (size_t i = 0; i < seqs.size(); ++i) {
     FrameMatrix plan = seqs[i].frames;
     if (through_codec) {
-      ASSIGN_OR_RETURN(models::MatR<double> encoded, codec.Encode(plan));
+      GLEAN_ASSIGN_OR_RETURN(models::MatR<double> encoded, codec.Encode(plan));
       plan = codec.DecodeExpectation(encoded);
       for (Eigen::Index k = 0; k < plan.rows(); ++k) {
         for (int j = 0; j < kJoints; ++j) {
@@ -75,7 +75,8 @@ absl::Status RunReplay(const ReplayCommand& c) {
   ReplaySummary all;
   for (const std::string& split : c.splits) {
     if (!std::filesystem::exists(c.data_dir + "/" + split + ".csv")) continue;
-    ASSIGN_OR_RETURN(ReplaySummary s, ReplaySplit(c.data_dir, split, c.episode, c.through_codec));
+    GLEAN_ASSIGN_OR_RETURN(ReplaySummary s,
+                           ReplaySplit(c.data_dir, split, c.episode, c.through_codec));
     PrintSummary(split, s);
     all.mean_placement_error_cm += s.mean_placement_error_cm * s.episodes;
     all.episodes += s.episodes;

@@ -113,7 +113,7 @@ absl::Status ValidateSceneSpread(const SceneSpread& spread) {
 
 absl::StatusOr<Scene> SampleScene(const ArmModel& arm, uint64_t seed, Task task,
                                   const SceneSpread& spread, double min_gap_cm) {
-  RETURN_IF_ERROR(ValidateSceneSpread(spread));
+  GLEAN_RETURN_IF_ERROR(ValidateSceneSpread(spread));
   const CounterRng rng(seed, /*stream=*/0x5ce9e);
   uint64_t index = 0;
   // A standard normal truncated at 2.5 sigma (Box-Muller, redrawn beyond the cut).

@@ -92,7 +92,7 @@ absl::StatusOr<GeneratedSequence> GenerateSequence(const ArmModel& arm, uint64_t
   for (int attempt = 0; attempt < 20; ++attempt) {
     const uint64_t scene_seed =
         Mix64(Mix64(Mix64(seed) ^ static_cast<uint64_t>(split)) ^ Mix64(index * 64 + attempt));
-    ASSIGN_OR_RETURN(Scene scene, SampleScene(arm, scene_seed, task, spread));
+    GLEAN_ASSIGN_OR_RETURN(Scene scene, SampleScene(arm, scene_seed, task, spread));
     DemoOptions options = demo;
     options.variation = DrawDemoVariation(variation, scene_seed, scene);
     absl::StatusOr<Demonstration> d = Demonstrate(arm, scene, options);

@@ -12,10 +12,11 @@ namespace glean::sim {
 absl::StatusOr<std::unique_ptr<SteppedEpisode>> SteppedEpisode::Start(
     const ArmModel& arm, const Scene& scene, const EpisodeOptions& options,
     const Proprioception& first_command) {
-  RETURN_IF_ERROR(ValidateEpisodeOptions(options));
-  RETURN_IF_ERROR(ValidateCommand(arm, first_command, "command"));
-  ASSIGN_OR_RETURN(std::unique_ptr<Simulation> sim,
-                   Simulation::Create(arm, scene, options.physics_dt_s, options.contact_rule));
+  GLEAN_RETURN_IF_ERROR(ValidateEpisodeOptions(options));
+  GLEAN_RETURN_IF_ERROR(ValidateCommand(arm, first_command, "command"));
+  GLEAN_ASSIGN_OR_RETURN(
+      std::unique_ptr<Simulation> sim,
+      Simulation::Create(arm, scene, options.physics_dt_s, options.contact_rule));
   return std::unique_ptr<SteppedEpisode>(
       new SteppedEpisode(arm, scene, options, first_command, std::move(sim)));
 }
@@ -89,7 +90,7 @@ absl::StatusOr<Frame> SteppedEpisode::Step(const Proprioception& command) {
         absl::StrCat("step for frame ", frame_ + 1, ": the episode has ", options_.frames,
                      " frames (0..", options_.frames - 1, "); finish it"));
   }
-  RETURN_IF_ERROR(ValidateCommand(arm_, command, "command"));
+  GLEAN_RETURN_IF_ERROR(ValidateCommand(arm_, command, "command"));
   RunFrame(last_command_, command);
   last_command_ = command;
   ++frame_;

@@ -41,26 +41,26 @@ absl::Status CheckInstallTarget(const std::string& target) {
 absl::StatusOr<std::string> InstallWinner(const std::string& dir, const glean::v1::SweepPlan& plan,
                                           const Selection& selection, const std::string& target,
                                           bool refit) {
-  RETURN_IF_ERROR(CheckInstallTarget(target));
+  GLEAN_RETURN_IF_ERROR(CheckInstallTarget(target));
   const size_t slash = target.rfind('/');
   const std::string repo = target.substr(0, slash), name = target.substr(slash + 1);
   const int index = refit ? RefitIndex(plan) : selection.winner_trial;
-  ASSIGN_OR_RETURN(models::Model model,
-                   models::ReadModelFile(train::ModelPath(TrialTrainDir(dir, index))));
-  ASSIGN_OR_RETURN(std::string config_text, ReadFile(TrialConfigPath(dir, index)));
+  GLEAN_ASSIGN_OR_RETURN(models::Model model,
+                         models::ReadModelFile(train::ModelPath(TrialTrainDir(dir, index))));
+  GLEAN_ASSIGN_OR_RETURN(std::string config_text, ReadFile(TrialConfigPath(dir, index)));
   glean::v1::TrainConfig base;
-  RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), "base config", &base));
+  GLEAN_RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), "base config", &base));
   model.name = name;
   model.provenance.sweep = {
       plan.id(),           selection.winner_trial, GridInWords(plan.config(), base),
       selection.criterion, selection.why,          refit};
   const std::string version_dir =
       absl::StrCat(repo, "/", name, "/", NextVersion(repo + "/" + name));
-  RETURN_IF_ERROR(MakeDirectories(version_dir));
+  GLEAN_RETURN_IF_ERROR(MakeDirectories(version_dir));
   // The config's train_data names the sweep's own data, relative to the trial's directory.
   const int sequences =
       refit ? plan.sequences() : plan.sequences() - plan.validation_sequences_size();
-  RETURN_IF_ERROR(WriteFileAtomically(
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(
       version_dir + "/config.textproto",
       absl::StrCat("# Installed by glean sweep: sweep ", plan.id(), ", trial ", index,
                    refit ? absl::StrCat(" (the refit of trial ", selection.winner_trial, ")") : "",
@@ -68,7 +68,7 @@ absl::StatusOr<std::string> InstallWinner(const std::string& dir, const glean::v
                    sequences, " of the ", plan.sequences(),
                    " sequences), relative to the trial's directory.\n", config_text)));
   const std::string path = version_dir + "/model.pb";
-  RETURN_IF_ERROR(models::WriteModelFile(path, model));
+  GLEAN_RETURN_IF_ERROR(models::WriteModelFile(path, model));
   return path;
 }
 

@@ -40,7 +40,7 @@ absl::Status RunTrialsLocally(const std::string& dir, const std::vector<int>& tr
     while (!stopping() && next < trials.size() && static_cast<int>(running.size()) < jobs) {
       const int trial = trials[next++];
       const std::string log = TrialLogPath(dir, trial);
-      ASSIGN_OR_RETURN(
+      GLEAN_ASSIGN_OR_RETURN(
           pid_t pid,
           StartProcess(TrialCommand(options.glean, dir, absl::StrCat(trial), threads), log));
       running[pid] = trial;
@@ -56,7 +56,7 @@ absl::Status RunTrialsLocally(const std::string& dir, const std::vector<int>& tr
     absl::SleepFor(absl::Milliseconds(100));
     for (auto it = running.begin(); it != running.end();) {
       int code = 0;
-      ASSIGN_OR_RETURN(bool ended, ProcessEnded(it->first, &code));
+      GLEAN_ASSIGN_OR_RETURN(bool ended, ProcessEnded(it->first, &code));
       if (!ended) {
         ++it;
         continue;

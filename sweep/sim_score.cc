@@ -28,15 +28,16 @@ absl::StatusOr<glean::v1::SweepTrialResult> ScoreInSimulator(
     const std::string& scenes_path, const glean::v1::SweepScoring& scoring, int threads,
     const std::string& sim_address) {
   const std::string csv_path = scenes_path.substr(0, scenes_path.rfind("_scenes.csv")) + ".csv";
-  ASSIGN_OR_RETURN(std::vector<experiments::ArmTestCase> cases,
-                   experiments::LoadArmCases(csv_path, scenes_path));
+  GLEAN_ASSIGN_OR_RETURN(std::vector<experiments::ArmTestCase> cases,
+                         experiments::LoadArmCases(csv_path, scenes_path));
   if (cases.size() != validation.size()) {
     return absl::FailedPreconditionError(absl::StrCat(scenes_path, ": ", cases.size(),
                                                       " scenes for ", validation.size(),
                                                       " validation sequences"));
   }
-  ASSIGN_OR_RETURN(std::unique_ptr<client::Simulator> sim, client::Simulator::Connect(sim_address));
-  ASSIGN_OR_RETURN(client::SimulatorInfo info, sim->Describe());
+  GLEAN_ASSIGN_OR_RETURN(std::unique_ptr<client::Simulator> sim,
+                         client::Simulator::Connect(sim_address));
+  GLEAN_ASSIGN_OR_RETURN(client::SimulatorInfo info, sim->Describe());
   if (model.spec.codec.raw_dims() != 17 || model.spec.timesteps != info.frames) {
     return absl::InvalidArgumentError(absl::StrCat(
         "--sim: the model has ", model.spec.codec.raw_dims(), " dims and ", model.spec.timesteps,
@@ -46,13 +47,13 @@ absl::StatusOr<glean::v1::SweepTrialResult> ScoreInSimulator(
   auto execute = [&](int sequence, const models::PlanResult& plan) -> absl::Status {
     client::Trajectory commands = ToClient(model, plan.plan);
     experiments::ClampCommands(info, &commands);
-    ASSIGN_OR_RETURN(client::EpisodeReport report,
-                     sim->ExecutePlan(cases[sequence].scene, commands));
+    GLEAN_ASSIGN_OR_RETURN(client::EpisodeReport report,
+                           sim->ExecutePlan(cases[sequence].scene, commands));
     if (report.success) ++successes;
     return absl::OkStatus();
   };
-  ASSIGN_OR_RETURN(glean::v1::SweepTrialResult result,
-                   ScoreOnValidation(model, validation, scoring, threads, execute));
+  GLEAN_ASSIGN_OR_RETURN(glean::v1::SweepTrialResult result,
+                         ScoreOnValidation(model, validation, scoring, threads, execute));
   result.set_successes(successes);
   result.set_episodes(result.plans());
   return result;

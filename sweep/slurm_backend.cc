@@ -38,8 +38,8 @@ absl::StatusOr<std::string> WriteScript(const std::string& dir, const SlurmOptio
   const std::string script =
       absl::StrCat("#!/bin/sh\n# One trial of a glean sweep, as a task of a Slurm array job.\n",
                    "exec ", absl::StrJoin(words, " "), "\n");
-  RETURN_IF_ERROR(MakeDirectories(dir + "/slurm"));
-  RETURN_IF_ERROR(WriteFileAtomically(path, script));
+  GLEAN_RETURN_IF_ERROR(MakeDirectories(dir + "/slurm"));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(path, script));
   return path;
 }
 
@@ -57,7 +57,7 @@ absl::StatusOr<std::string> JobId(const CommandOutput& out) {
 
 // True while squeue still lists the job.
 absl::StatusOr<bool> JobQueued(const std::string& job) {
-  ASSIGN_OR_RETURN(CommandOutput out, RunCommand({"squeue", "-h", "-j", job, "-o", "%i"}));
+  GLEAN_ASSIGN_OR_RETURN(CommandOutput out, RunCommand({"squeue", "-h", "-j", job, "-o", "%i"}));
   if (out.exit_code != 0) {
     // squeue refuses an id it no longer knows: the job ended and was purged.
     if (absl::StrContains(out.err, "Invalid job id")) return false;
@@ -99,7 +99,7 @@ absl::Status CheckNoJobRunning(const std::string& dir) {
   std::vector<std::string> lines = absl::StrSplit(*jobs, '\n', absl::SkipEmpty());
   if (lines.size() < 2) return absl::OkStatus();
   const std::string job = lines.back().substr(0, lines.back().find('\t'));
-  ASSIGN_OR_RETURN(bool queued, JobQueued(job));
+  GLEAN_ASSIGN_OR_RETURN(bool queued, JobQueued(job));
   if (!queued) return absl::OkStatus();
   return absl::FailedPreconditionError(absl::StrCat(
       "Slurm job ", job, " of this sweep is still queued or running; wait for it or scancel ", job,
@@ -161,18 +161,18 @@ std::vector<std::string> SbatchCommand(const std::string& dir, const std::string
 absl::Status RunTrialsOnSlurm(const std::string& dir, const std::string& sweep_id,
                               const std::vector<int>& trials, const SlurmOptions& options) {
   if (trials.empty()) return absl::OkStatus();
-  RETURN_IF_ERROR(CheckSbatchArgs(options.sbatch_args));
-  RETURN_IF_ERROR(CheckNoJobRunning(dir));
-  ASSIGN_OR_RETURN(std::string script, WriteScript(dir, options));
+  GLEAN_RETURN_IF_ERROR(CheckSbatchArgs(options.sbatch_args));
+  GLEAN_RETURN_IF_ERROR(CheckNoJobRunning(dir));
+  GLEAN_ASSIGN_OR_RETURN(std::string script, WriteScript(dir, options));
   const std::vector<std::string> argv = SbatchCommand(dir, sweep_id, trials, options, script);
-  ASSIGN_OR_RETURN(CommandOutput submitted, RunCommand(argv));
-  ASSIGN_OR_RETURN(std::string job, JobId(submitted));
+  GLEAN_ASSIGN_OR_RETURN(CommandOutput submitted, RunCommand(argv));
+  GLEAN_ASSIGN_OR_RETURN(std::string job, JobId(submitted));
   const std::string log_path = dir + "/slurm/jobs.tsv";
   std::string jobs = ReadFile(log_path).value_or("job\tarray\tsubmitted\tcommand\n");
   absl::StrAppend(&jobs, job, "\t", ArraySpec(trials), "\t",
                   absl::FormatTime(absl::RFC3339_sec, absl::Now(), absl::UTCTimeZone()), "\t",
                   absl::StrJoin(argv, " "), "\n");
-  RETURN_IF_ERROR(WriteFileAtomically(log_path, jobs));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(log_path, jobs));
   std::fprintf(stderr, "submitted Slurm job %s: array %s (%zu task%s)\n", job.c_str(),
                ArraySpec(trials).c_str(), trials.size(), trials.size() == 1 ? "" : "s");
 

@@ -46,9 +46,9 @@ absl::StatusOr<std::vector<LayerRule>> LayerRules(const SweepConfig& config,
     }
     if (l == 0) {
       if (!has_grid) return Bad(field, "layer 1 needs a grid (values or log_range)");
-      ASSIGN_OR_RETURN(rules[0].grid, GridValues(m.grid(), absl::StrCat(field, ".grid")));
+      GLEAN_ASSIGN_OR_RETURN(rules[0].grid, GridValues(m.grid(), absl::StrCat(field, ".grid")));
     } else if (has_grid) {
-      ASSIGN_OR_RETURN(rules[l].grid, GridValues(m.grid(), absl::StrCat(field, ".grid")));
+      GLEAN_ASSIGN_OR_RETURN(rules[l].grid, GridValues(m.grid(), absl::StrCat(field, ".grid")));
     } else if (m.times_layer_1() != 0) {
       if (!(m.times_layer_1() > 0 && m.times_layer_1() <= 1000)) {
         return Bad(field, absl::StrCat("times_layer_1 = ", m.times_layer_1(), "; need (0, 1000]"));
@@ -127,10 +127,10 @@ absl::StatusOr<std::vector<double>> GridValues(const glean::v1::ValueGrid& grid,
 
 absl::StatusOr<std::vector<SweepTrial>> ExpandTrials(const SweepConfig& config,
                                                      const TrainConfig& base) {
-  ASSIGN_OR_RETURN(std::vector<LayerRule> rules, LayerRules(config, base));
+  GLEAN_ASSIGN_OR_RETURN(std::vector<LayerRule> rules, LayerRules(config, base));
   std::vector<double> w_init = {base.architecture().w_init()};
   if (config.w_init().values_size() > 0 || config.w_init().has_log_range()) {
-    ASSIGN_OR_RETURN(w_init, GridValues(config.w_init(), "w_init"));
+    GLEAN_ASSIGN_OR_RETURN(w_init, GridValues(config.w_init(), "w_init"));
   }
   std::vector<uint64_t> seeds(config.seeds().begin(), config.seeds().end());
   if (seeds.empty()) seeds.push_back(base.seed());

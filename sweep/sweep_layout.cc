@@ -78,7 +78,7 @@ absl::StatusOr<std::string> HeldOutScenes(const std::string& train_data, int seq
   const size_t dot = train_data.rfind('.');
   const std::string path = absl::StrCat(train_data.substr(0, dot), "_scenes.csv");
   if (::access(path.c_str(), R_OK) != 0) return std::string();
-  ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  GLEAN_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
   std::vector<std::string> lines = absl::StrSplit(text, '\n', absl::SkipWhitespace());
   if (static_cast<int>(lines.size()) != sequences + 1) {
     return absl::InvalidArgumentError(absl::StrCat(path, ": ", lines.size() - 1, " scenes for ",
@@ -90,9 +90,10 @@ absl::StatusOr<std::string> HeldOutScenes(const std::string& train_data, int seq
 }
 
 absl::StatusOr<SweepConfig> ReadSweepConfig(const std::string& path, std::string* text) {
-  ASSIGN_OR_RETURN(*text, ReadFile(path));
+  GLEAN_ASSIGN_OR_RETURN(*text, ReadFile(path));
   SweepConfig config;
-  RETURN_IF_ERROR(models::ParseTextProto(*text, absl::StrCat("sweep config ", path), &config));
+  GLEAN_RETURN_IF_ERROR(
+      models::ParseTextProto(*text, absl::StrCat("sweep config ", path), &config));
   if (config.name().empty()) return absl::InvalidArgumentError("sweep config: name is empty");
   if (!IsPlainName(config.name())) {
     return absl::InvalidArgumentError(absl::StrCat("sweep config: name '", config.name(),
@@ -187,28 +188,30 @@ models::NpyArray Stack(const std::vector<models::MatR<double>>& sequences,
 absl::Status WriteLayout(const std::string& dir, const SweepPlan& plan,
                          const std::string& config_text, const glean::v1::TrainConfig& base,
                          const models::Dataset& data) {
-  RETURN_IF_ERROR(MakeDirectories(dir + "/data"));
-  RETURN_IF_ERROR(WriteFileAtomically(dir + "/sweep.textproto", config_text));
-  RETURN_IF_ERROR(WriteFileAtomically(dir + "/base_config.textproto", plan.base_config_text()));
+  GLEAN_RETURN_IF_ERROR(MakeDirectories(dir + "/data"));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(dir + "/sweep.textproto", config_text));
+  GLEAN_RETURN_IF_ERROR(
+      WriteFileAtomically(dir + "/base_config.textproto", plan.base_config_text()));
   std::vector<bool> held(data.encoded.size(), false);
   std::vector<models::Trajectory> validation;
   for (int i : plan.validation_sequences()) {
     held[i] = true;
     validation.push_back(data.raw[i]);
   }
-  RETURN_IF_ERROR(WriteFileAtomically(dir + "/data/train.npy",
-                                      models::SerializeNpy(Stack(data.encoded, held))));
-  RETURN_IF_ERROR(WriteFileAtomically(ValidationPath(dir), models::SequencesToCsv(validation)));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(dir + "/data/train.npy",
+                                            models::SerializeNpy(Stack(data.encoded, held))));
+  GLEAN_RETURN_IF_ERROR(
+      WriteFileAtomically(ValidationPath(dir), models::SequencesToCsv(validation)));
   std::vector<int> held_out(plan.validation_sequences().begin(), plan.validation_sequences().end());
-  ASSIGN_OR_RETURN(std::string scenes,
-                   HeldOutScenes(plan.train_data(), plan.sequences(), held_out));
+  GLEAN_ASSIGN_OR_RETURN(std::string scenes,
+                         HeldOutScenes(plan.train_data(), plan.sequences(), held_out));
   if (!scenes.empty()) {
-    RETURN_IF_ERROR(WriteFileAtomically(ValidationScenesPath(dir), scenes));
+    GLEAN_RETURN_IF_ERROR(WriteFileAtomically(ValidationScenesPath(dir), scenes));
   }
   for (const glean::v1::SweepTrial& t : plan.trials()) {
-    RETURN_IF_ERROR(MakeDirectories(TrialDir(dir, t.index())));
-    RETURN_IF_ERROR(WriteFileAtomically(TrialConfigPath(dir, t.index()),
-                                        TrialConfigText(base, plan.config(), t)));
+    GLEAN_RETURN_IF_ERROR(MakeDirectories(TrialDir(dir, t.index())));
+    GLEAN_RETURN_IF_ERROR(WriteFileAtomically(TrialConfigPath(dir, t.index()),
+                                              TrialConfigText(base, plan.config(), t)));
   }
   return WriteFileAtomically(PlanPath(dir), TextOf(plan));
 }
@@ -263,7 +266,7 @@ absl::Status PrepareRefit(const std::string& dir, const SweepPlan& plan, int win
         absl::StrCat("--refit: sweep ", plan.id(), " has no trial ", winner));
   }
   glean::v1::TrainConfig base;
-  RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), PlanPath(dir), &base));
+  GLEAN_RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), PlanPath(dir), &base));
   const std::string text =
       absl::StrCat("# The refit of trial ", winner, " of sweep ", plan.name(),
                    " on all its sequences (written by glean sweep --refit).\n",
@@ -280,29 +283,30 @@ absl::Status PrepareRefit(const std::string& dir, const SweepPlan& plan, int win
   // bits. The data is read only then, and checked against the id as it is.
   const std::string all = dir + "/data/all.npy";
   if (::access(all.c_str(), F_OK) != 0) {
-    ASSIGN_OR_RETURN(models::TrainConfig parsed,
-                     models::ParseTrainConfig(plan.base_config_text(), dir));
-    ASSIGN_OR_RETURN(models::Dataset data, models::LoadDataset(plan.train_data(), parsed.spec.codec,
-                                                               parsed.spec.timesteps));
+    GLEAN_ASSIGN_OR_RETURN(models::TrainConfig parsed,
+                           models::ParseTrainConfig(plan.base_config_text(), dir));
+    GLEAN_ASSIGN_OR_RETURN(
+        models::Dataset data,
+        models::LoadDataset(plan.train_data(), parsed.spec.codec, parsed.spec.timesteps));
     if (SweepId(plan.config(), plan.base_config_text(), DataDigest(plan.train_data(), data),
                 !plan.sim_address().empty()) != plan.id()) {
       return absl::FailedPreconditionError(absl::StrCat("--refit: ", plan.train_data(),
                                                         " is not the data sweep ", plan.id(),
                                                         " was made from (it changed since)"));
     }
-    RETURN_IF_ERROR(WriteFileAtomically(
+    GLEAN_RETURN_IF_ERROR(WriteFileAtomically(
         all,
         models::SerializeNpy(Stack(data.encoded, std::vector<bool>(data.encoded.size(), false)))));
   }
-  RETURN_IF_ERROR(MakeDirectories(refit_dir));
+  GLEAN_RETURN_IF_ERROR(MakeDirectories(refit_dir));
   return WriteFileAtomically(config_path, text);
 }
 
 absl::StatusOr<SweepPlan> ReadSweepPlan(const std::string& dir) {
   const std::string path = PlanPath(dir);
-  ASSIGN_OR_RETURN(std::string text, ReadFile(path));
+  GLEAN_ASSIGN_OR_RETURN(std::string text, ReadFile(path));
   SweepPlan plan;
-  RETURN_IF_ERROR(models::ParseTextProto(text, path, &plan));
+  GLEAN_RETURN_IF_ERROR(models::ParseTextProto(text, path, &plan));
   if (plan.id().empty() || plan.trials_size() == 0) {
     return absl::DataLossError(absl::StrCat(path, ": no sweep id or no trials"));
   }
@@ -311,24 +315,25 @@ absl::StatusOr<SweepPlan> ReadSweepPlan(const std::string& dir) {
 
 absl::StatusOr<SweepPlan> PrepareSweep(const SweepRequest& request) {
   std::string config_text;
-  ASSIGN_OR_RETURN(SweepConfig config, ReadSweepConfig(request.config_path, &config_text));
+  GLEAN_ASSIGN_OR_RETURN(SweepConfig config, ReadSweepConfig(request.config_path, &config_text));
   const std::string base_path = Resolve(DirOf(request.config_path), config.base_config());
-  ASSIGN_OR_RETURN(std::string base_text, ReadFile(base_path));
-  ASSIGN_OR_RETURN(models::TrainConfig base, models::ReadTrainConfig(base_path));
+  GLEAN_ASSIGN_OR_RETURN(std::string base_text, ReadFile(base_path));
+  GLEAN_ASSIGN_OR_RETURN(models::TrainConfig base, models::ReadTrainConfig(base_path));
   if (base.kind != models::ModelKind::kGlean) {
     return absl::InvalidArgumentError(absl::StrCat(
         base_path, ": kind is not 'glean'; a meta-prior sweep trains PV-RNNs (GLean)"));
   }
   glean::v1::TrainConfig base_proto;
-  RETURN_IF_ERROR(models::ParseTextProto(base_text, base_path, &base_proto));
-  ASSIGN_OR_RETURN(std::vector<glean::v1::SweepTrial> trials, ExpandTrials(config, base_proto));
+  GLEAN_RETURN_IF_ERROR(models::ParseTextProto(base_text, base_path, &base_proto));
+  GLEAN_ASSIGN_OR_RETURN(std::vector<glean::v1::SweepTrial> trials,
+                         ExpandTrials(config, base_proto));
   if (!config.train_data().empty()) {
     base.train_data = Resolve(DirOf(request.config_path), config.train_data());
   }
-  ASSIGN_OR_RETURN(models::Dataset data,
-                   models::LoadDataset(base.train_data, base.spec.codec, base.spec.timesteps));
+  GLEAN_ASSIGN_OR_RETURN(models::Dataset data, models::LoadDataset(base.train_data, base.spec.codec,
+                                                                   base.spec.timesteps));
   const int total = static_cast<int>(data.encoded.size());
-  ASSIGN_OR_RETURN(int held_out, HeldOutCount(config.validation(), total));
+  GLEAN_ASSIGN_OR_RETURN(int held_out, HeldOutCount(config.validation(), total));
 
   SweepPlan plan;
   plan.set_name(config.name());
@@ -378,12 +383,12 @@ absl::StatusOr<SweepPlan> PrepareSweep(const SweepRequest& request) {
     // The simulator may listen elsewhere now; the trials still to run score there.
     if (existing->sim_address() != request.sim_address) {
       existing->set_sim_address(request.sim_address);
-      RETURN_IF_ERROR(WriteFileAtomically(PlanPath(request.out_dir), TextOf(*existing)));
+      GLEAN_RETURN_IF_ERROR(WriteFileAtomically(PlanPath(request.out_dir), TextOf(*existing)));
     }
     return *existing;
   }
   if (!absl::IsNotFound(existing.status())) return existing.status();
-  RETURN_IF_ERROR(WriteLayout(request.out_dir, plan, config_text, base_proto, data));
+  GLEAN_RETURN_IF_ERROR(WriteLayout(request.out_dir, plan, config_text, base_proto, data));
   return plan;
 }
 

@@ -290,16 +290,16 @@ absl::Status WriteSweepReport(const std::string& dir, const SweepPlan& plan,
   std::string md = Markdown(plan, sorted, selection);
   if (refit != nullptr) {
     glean::v1::TrainConfig base;
-    RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), "base config", &base));
+    GLEAN_RETURN_IF_ERROR(models::ParseTextProto(plan.base_config_text(), "base config", &base));
     *report.mutable_refit() = *refit;
     report.set_refit_epochs(base.epochs());
     md = absl::StrCat(md, "\n", RefitMarkdown(plan, selection, *refit, base.epochs()));
   }
-  ASSIGN_OR_RETURN(std::string json, experiments::ReportJson(report));
-  RETURN_IF_ERROR(WriteFileAtomically(dir + "/report.json", json));
-  RETURN_IF_ERROR(
+  GLEAN_ASSIGN_OR_RETURN(std::string json, experiments::ReportJson(report));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(dir + "/report.json", json));
+  GLEAN_RETURN_IF_ERROR(
       WriteFileAtomically(dir + "/report.csv", SweepCsv(plan, sorted, selection.winner_trial)));
-  RETURN_IF_ERROR(WriteFileAtomically(dir + "/validation.svg", Svg(plan, sorted, selection)));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(dir + "/validation.svg", Svg(plan, sorted, selection)));
   return WriteFileAtomically(dir + "/report.md", md);
 }
 

@@ -40,7 +40,7 @@ absl::Status WriteTrainingFigures(const models::Model& model, int trial,
 }  // namespace
 
 absl::Status RunTrialJob(const TrialJob& job) {
-  ASSIGN_OR_RETURN(glean::v1::SweepPlan plan, ReadSweepPlan(job.dir));
+  GLEAN_ASSIGN_OR_RETURN(glean::v1::SweepPlan plan, ReadSweepPlan(job.dir));
   const bool refit = job.trial == RefitIndex(plan);
   const std::string config_path = TrialConfigPath(job.dir, job.trial);
   if (job.trial < 0 || job.trial > plan.trials_size() || (refit && !Exists(config_path))) {
@@ -61,29 +61,29 @@ absl::Status RunTrialJob(const TrialJob& job) {
     train.resume = Exists(train::CheckpointPath(train_dir));
     train.threads = job.threads;
     train.stop_requested = job.stop_requested;
-    RETURN_IF_ERROR(train::RunTrainJob(train));
+    GLEAN_RETURN_IF_ERROR(train::RunTrainJob(train));
   }
-  ASSIGN_OR_RETURN(models::Model model, models::ReadModelFile(train::ModelPath(train_dir)));
+  GLEAN_ASSIGN_OR_RETURN(models::Model model, models::ReadModelFile(train::ModelPath(train_dir)));
   if (refit) {
-    RETURN_IF_ERROR(WriteTrainingFigures(model, job.trial, {}, result_path));
+    GLEAN_RETURN_IF_ERROR(WriteTrainingFigures(model, job.trial, {}, result_path));
     std::fprintf(stderr, "refit (trial %d) of sweep %s: trained, REC/T %.4f\n", job.trial,
                  plan.id().c_str(), model.provenance.final_reconstruction);
     return absl::OkStatus();
   }
-  ASSIGN_OR_RETURN(std::vector<models::Trajectory> validation,
-                   models::ReadSequencesCsv(ValidationPath(job.dir)));
+  GLEAN_ASSIGN_OR_RETURN(std::vector<models::Trajectory> validation,
+                         models::ReadSequencesCsv(ValidationPath(job.dir)));
   const absl::Time start = absl::Now();
   glean::v1::SweepTrialResult result;
   if (plan.sim_address().empty()) {
-    ASSIGN_OR_RETURN(result,
-                     ScoreOnValidation(model, validation, plan.config().scoring(), job.threads));
+    GLEAN_ASSIGN_OR_RETURN(
+        result, ScoreOnValidation(model, validation, plan.config().scoring(), job.threads));
   } else {
-    ASSIGN_OR_RETURN(result,
-                     ScoreInSimulator(model, validation, ValidationScenesPath(job.dir),
-                                      plan.config().scoring(), job.threads, plan.sim_address()));
+    GLEAN_ASSIGN_OR_RETURN(
+        result, ScoreInSimulator(model, validation, ValidationScenesPath(job.dir),
+                                 plan.config().scoring(), job.threads, plan.sim_address()));
   }
   result.set_score_wall_s(absl::ToDoubleSeconds(absl::Now() - start));
-  RETURN_IF_ERROR(WriteTrainingFigures(model, job.trial, result, result_path));
+  GLEAN_RETURN_IF_ERROR(WriteTrainingFigures(model, job.trial, result, result_path));
   std::fprintf(stderr, "trial %d of sweep %s: validation RMSE %.4f, GD %.2e over %d plans\n",
                job.trial, plan.id().c_str(), result.rmse(), result.gd(), result.plans());
   return absl::OkStatus();

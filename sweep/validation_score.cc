@@ -53,12 +53,12 @@ absl::StatusOr<glean::v1::SweepTrialResult> ScoreOnValidation(
       if (scoring.iterations() > 0) options.iterations = scoring.iterations();
       options.seed = run;
       options.threads = threads;
-      ASSIGN_OR_RETURN(models::PlanResult plan,
-                       models::Plan(model, truth.row(0).transpose(), goal, options));
+      GLEAN_ASSIGN_OR_RETURN(models::PlanResult plan,
+                             models::Plan(model, truth.row(0).transpose(), goal, options));
       const PlanFigures f = ScorePlan(model, plan.plan, truth);
       rmse += f.rmse, gd += f.gd, kld += plan.kld_sum;
       ++plans;
-      if (visit) RETURN_IF_ERROR(visit(static_cast<int>(i), plan));
+      if (visit) GLEAN_RETURN_IF_ERROR(visit(static_cast<int>(i), plan));
       progress.Update(plans, absl::StrFormat("mean RMSE %.4f", rmse / plans));
     }
   }

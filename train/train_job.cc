@@ -34,21 +34,22 @@ std::string LossText(const models::EpochLoss& loss) {
 // A little over 80 lines, kept whole so that the order of the checkpoint writes and the two stop
 // checks (inside an epoch, between epochs) reads in one place.
 absl::Status RunTrainJob(const TrainJob& job) {
-  ASSIGN_OR_RETURN(models::TrainConfig config, models::ReadTrainConfig(job.config_path));
+  GLEAN_ASSIGN_OR_RETURN(models::TrainConfig config, models::ReadTrainConfig(job.config_path));
   config.options.threads = job.threads;
-  ASSIGN_OR_RETURN(models::Dataset data, models::LoadDataset(config.train_data, config.spec.codec,
-                                                             config.spec.timesteps));
-  RETURN_IF_ERROR(MakeDirectories(job.out_dir));
+  GLEAN_ASSIGN_OR_RETURN(
+      models::Dataset data,
+      models::LoadDataset(config.train_data, config.spec.codec, config.spec.timesteps));
+  GLEAN_RETURN_IF_ERROR(MakeDirectories(job.out_dir));
   const std::string checkpoint_path = CheckpointPath(job.out_dir);
   // A run killed mid-write leaves its temporaries; this run is the directory's one writer.
   for (const std::string& file : {checkpoint_path, ModelPath(job.out_dir), ConfigPath(job.out_dir)})
-    RETURN_IF_ERROR(RemoveStaleTemporaries(file).status());
+    GLEAN_RETURN_IF_ERROR(RemoveStaleTemporaries(file).status());
 
   models::TrainingState state;
   double previous_wall_s = 0;
   if (job.resume) {
-    ASSIGN_OR_RETURN(models::Checkpoint checkpoint,
-                     ReadResumableCheckpoint(checkpoint_path, job.config_path, config, data));
+    GLEAN_ASSIGN_OR_RETURN(models::Checkpoint checkpoint,
+                           ReadResumableCheckpoint(checkpoint_path, job.config_path, config, data));
     state = std::move(checkpoint.state);
     previous_wall_s = checkpoint.model.provenance.wall_time_s;
     std::fprintf(stderr, "resuming %s at epoch %lld\n", config.name.c_str(),
@@ -57,8 +58,9 @@ absl::Status RunTrainJob(const TrainJob& job) {
     state = models::InitialStateFor(config.kind, config.spec, static_cast<int>(data.encoded.size()),
                                     config.options);
   }
-  ASSIGN_OR_RETURN(auto trainer, models::CreateTrainer(config.kind, config.spec, config.options,
-                                                       data.encoded, std::move(state)));
+  GLEAN_ASSIGN_OR_RETURN(
+      auto trainer, models::CreateTrainer(config.kind, config.spec, config.options, data.encoded,
+                                          std::move(state)));
 
   const absl::Time start = absl::Now();
   auto wall = [&] { return previous_wall_s + absl::ToDoubleSeconds(absl::Now() - start); };
@@ -68,7 +70,7 @@ absl::Status RunTrainJob(const TrainJob& job) {
   int64_t saved_epoch = job.resume ? trainer->state().epoch : -1;
   auto save_checkpoint = [&](const models::EpochLoss& loss) {
     const models::Model m = TrainedModel(config, data, trainer->state(), loss, wall());
-    RETURN_IF_ERROR(
+    GLEAN_RETURN_IF_ERROR(
         WriteFileAtomically(checkpoint_path, models::SerializeCheckpoint(m, trainer->state())));
     saved_epoch = trainer->state().epoch;
     return absl::OkStatus();
@@ -84,7 +86,7 @@ absl::Status RunTrainJob(const TrainJob& job) {
     if (!ran.has_value()) {
       // The interrupted epoch left the state as the last one ended: that is what is kept.
       const int64_t kept = trainer->state().epoch;
-      if (saved_epoch != kept) RETURN_IF_ERROR(save_checkpoint(loss));
+      if (saved_epoch != kept) GLEAN_RETURN_IF_ERROR(save_checkpoint(loss));
       progress.Finish();
       return absl::CancelledError(absl::StrCat(
           "stopped during epoch ", kept + 1, ", which is not saved; checkpoint of epoch ", kept,
@@ -102,7 +104,7 @@ absl::Status RunTrainJob(const TrainJob& job) {
     const bool stop =
         stop_signal.load() || (job.stop_after_epoch > 0 && epoch >= job.stop_after_epoch);
     if ((config.checkpoint_interval > 0 && epoch % config.checkpoint_interval == 0) || stop) {
-      RETURN_IF_ERROR(save_checkpoint(loss));
+      GLEAN_RETURN_IF_ERROR(save_checkpoint(loss));
     }
     if (stop && epoch < config.epochs) {
       progress.Finish();
@@ -113,9 +115,9 @@ absl::Status RunTrainJob(const TrainJob& job) {
   progress.Finish();
   const models::EpochLoss final_loss = trainer->Evaluate();
   const models::Model model = TrainedModel(config, data, trainer->state(), final_loss, wall());
-  RETURN_IF_ERROR(save_checkpoint(final_loss));
-  RETURN_IF_ERROR(models::WriteModelFile(ModelPath(job.out_dir), model));
-  RETURN_IF_ERROR(WriteFileAtomically(ConfigPath(job.out_dir), config.text));
+  GLEAN_RETURN_IF_ERROR(save_checkpoint(final_loss));
+  GLEAN_RETURN_IF_ERROR(models::WriteModelFile(ModelPath(job.out_dir), model));
+  GLEAN_RETURN_IF_ERROR(WriteFileAtomically(ConfigPath(job.out_dir), config.text));
   std::fprintf(stderr, "trained %s: %lld epochs in %.1f s; final (no dropout) %s\n",
                config.name.c_str(), static_cast<long long>(trainer->state().epoch), wall(),
                LossText(final_loss).c_str());

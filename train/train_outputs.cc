@@ -37,7 +37,7 @@ absl::StatusOr<models::Checkpoint> ReadResumableCheckpoint(const std::string& pa
                                                            const std::string& config_path,
                                                            const models::TrainConfig& config,
                                                            const models::Dataset& data) {
-  ASSIGN_OR_RETURN(std::string bytes, ReadFile(path));
+  GLEAN_ASSIGN_OR_RETURN(std::string bytes, ReadFile(path));
   auto checkpoint = models::ParseCheckpoint(bytes);
   if (!checkpoint.ok()) {
     return absl::DataLossError(absl::StrCat(path, ": ", checkpoint.status().message()));

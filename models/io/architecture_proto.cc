@@ -1,5 +1,7 @@
 #include "models/io/architecture_proto.h"
 
+#include "base/status_macros.h"
+
 namespace glean::models {
 
 absl::StatusOr<NetworkSpec> SpecFromProto(const glean::v1::Architecture& proto, ModelKind kind) {
@@ -13,7 +15,7 @@ absl::StatusOr<NetworkSpec> SpecFromProto(const glean::v1::Architecture& proto, 
     dims.push_back({d.name(), d.unit(), d.min(), d.max(), d.sigma(), d.bins()});
   spec.codec = Codec(std::move(dims));
   spec.goal_dims.assign(proto.goal_dims().begin(), proto.goal_dims().end());
-  if (absl::Status s = spec.Validate(kind); !s.ok()) return s;
+  GLEAN_RETURN_IF_ERROR(spec.Validate(kind));
   if (!spec.codec.uniform_bins()) {
     return absl::InvalidArgumentError("architecture: every dim must have the same number of bins");
   }

@@ -116,7 +116,7 @@ absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
     const TensorSlot& s = slots[i];
     std::vector<int64_t> shape =
         s.name[0] == 'b' ? std::vector<int64_t>{s.cols} : std::vector<int64_t>{s.rows, s.cols};
-    RETURN_IF_ERROR(CheckTensor(p.weights(i), s.name, shape));
+    GLEAN_RETURN_IF_ERROR(CheckTensor(p.weights(i), s.name, shape));
   }
   m.weights.resize(slots.back().offset + slots.back().size());
   for (size_t i = 0; i < slots.size(); ++i) {
@@ -136,7 +136,7 @@ absl::StatusOr<Model> ModelFromProto(const glean::v1::Model& p) {
   for (int l = 0; l < a_layers; ++l) {
     const int cols = 2 * m.spec.layers[l].z_units;
     const std::vector<int64_t> shape = AdaptationShape(*kind, m.spec, m.sequences, cols);
-    RETURN_IF_ERROR(CheckTensor(p.adaptation(l), absl::StrCat("A", l + 1), shape));
+    GLEAN_RETURN_IF_ERROR(CheckTensor(p.adaptation(l), absl::StrCat("A", l + 1), shape));
     MatR<float> a(shape[0] * m.sequences, cols);
     std::copy(p.adaptation(l).values().begin(), p.adaptation(l).values().end(), a.data());
     m.a.push_back(std::move(a));
@@ -235,7 +235,7 @@ absl::StatusOr<Model> ParseModel(absl::string_view bytes) {
     return Corrupt(
         absl::StrCat("cannot parse ", bytes.size(), " bytes (truncated or not a model file)"));
   }
-  RETURN_IF_ERROR(CheckDigest(bytes, p));
+  GLEAN_RETURN_IF_ERROR(CheckDigest(bytes, p));
   return ModelFromProto(p);
 }
 
@@ -248,7 +248,7 @@ std::string SerializeModel(const Model& model) {
 }
 
 absl::StatusOr<Model> ReadModelFile(absl::string_view path) {
-  ASSIGN_OR_RETURN(std::string bytes, ReadFile(path, kMaxModelFileBytes));
+  GLEAN_ASSIGN_OR_RETURN(std::string bytes, ReadFile(path, kMaxModelFileBytes));
   auto model = ParseModel(bytes);
   if (!model.ok())
     return absl::Status(model.status().code(), absl::StrCat(path, ": ", model.status().message()));
@@ -268,9 +268,9 @@ absl::StatusOr<Checkpoint> ParseCheckpoint(absl::string_view bytes) {
   if (bytes.empty() || !p.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
     return absl::DataLossError(absl::StrCat("checkpoint: cannot parse ", bytes.size(), " bytes"));
   }
-  RETURN_IF_ERROR(CheckCheckpointWhole(bytes, p));
+  GLEAN_RETURN_IF_ERROR(CheckCheckpointWhole(bytes, p));
   Checkpoint c;
-  ASSIGN_OR_RETURN(c.model, ModelFromProto(p.model()));
+  GLEAN_ASSIGN_OR_RETURN(c.model, ModelFromProto(p.model()));
   TrainOptions options;  // only the shapes matter here; the Adam options come from the config
   c.state = InitialStateFor(c.model.kind, c.model.spec, c.model.sequences, options);
   c.state.epoch = p.epoch();
@@ -278,8 +278,8 @@ absl::StatusOr<Checkpoint> ParseCheckpoint(absl::string_view bytes) {
     return absl::DataLossError(absl::StrCat("checkpoint: epoch ", c.state.epoch));
   c.state.weights = Eigen::Map<const VecX<float>>(c.model.weights.data(), c.model.weights.size());
   c.state.a = c.model.a;
-  RETURN_IF_ERROR(AdamFromProto(p.weights_adam(), "weights", &c.state.weights_adam));
-  RETURN_IF_ERROR(AdamFromProto(p.adaptation_adam(), "adaptation", &c.state.a_adam));
+  GLEAN_RETURN_IF_ERROR(AdamFromProto(p.weights_adam(), "weights", &c.state.weights_adam));
+  GLEAN_RETURN_IF_ERROR(AdamFromProto(p.adaptation_adam(), "adaptation", &c.state.a_adam));
   return c;
 }
 

@@ -24,7 +24,7 @@ absl::Status Bad(absl::string_view what) {
 
 absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::string_view base_dir) {
   glean::v1::TrainConfig p;
-  RETURN_IF_ERROR(ParseTextProto(text, "training config", &p));
+  GLEAN_RETURN_IF_ERROR(ParseTextProto(text, "training config", &p));
 
   TrainConfig c;
   c.text = std::string(text);
@@ -98,7 +98,7 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::strin
 }
 
 absl::StatusOr<TrainConfig> ReadTrainConfig(absl::string_view path) {
-  ASSIGN_OR_RETURN(std::string text, ReadFile(path, kMaxTrainConfigBytes));
+  GLEAN_ASSIGN_OR_RETURN(std::string text, ReadFile(path, kMaxTrainConfigBytes));
   const size_t slash = path.rfind('/');
   const std::string dir =
       slash == absl::string_view::npos ? "." : std::string(path.substr(0, slash));

@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "base/status_macros.h"
 #include "rpc/status.h"
 #include "sim/service/episode_log.h"
 #include "sim/service/simulator_proto.h"
@@ -160,7 +161,7 @@ absl::Status EpisodeStream::Serve() {
     const int frame = (*episode)->frame();
     if (ReadResult r = Read(); r != ReadResult::kMessage) return EndedEarly(r, frame);
     if (request_.has_step()) {
-      if (absl::Status s = Step(**episode, request_.step(), start, &late_steps); !s.ok()) return s;
+      GLEAN_RETURN_IF_ERROR(Step(**episode, request_.step(), start, &late_steps));
       continue;
     }
     if (request_.has_start()) {

@@ -107,8 +107,9 @@ absl::StatusOr<EpisodeOptions> EpisodeStartFromProto(const ArmModel& arm,
   if (p.frames() != 0) o.frames = p.frames();
   if (p.frame_duration_s() != 0) o.frame_duration_s = p.frame_duration_s();
   o.record_frames = p.record_frames();
-  ASSIGN_OR_RETURN(o.contact_rule, ContactRuleFromProto(p.contact_rule(), defaults.contact_rule,
-                                                        "start.contact_rule"));
+  GLEAN_ASSIGN_OR_RETURN(
+      o.contact_rule,
+      ContactRuleFromProto(p.contact_rule(), defaults.contact_rule, "start.contact_rule"));
   o.perturbations = PerturbationsFromProto(p.perturbations());
   if (absl::Status valid = ValidateEpisodeOptions(o); !valid.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("start.", valid.message()));
@@ -131,8 +132,9 @@ absl::StatusOr<ExecuteInputs> ValidateExecutePlanRequest(const ArmModel& arm,
   in.options = defaults;
   if (p.frame_duration_s() != 0) in.options.frame_duration_s = p.frame_duration_s();
   in.options.record_frames = p.record_frames();
-  ASSIGN_OR_RETURN(in.options.contact_rule,
-                   ContactRuleFromProto(p.contact_rule(), defaults.contact_rule, "contact_rule"));
+  GLEAN_ASSIGN_OR_RETURN(
+      in.options.contact_rule,
+      ContactRuleFromProto(p.contact_rule(), defaults.contact_rule, "contact_rule"));
   if (absl::Status valid = ValidateEpisodeOptions(in.options); !valid.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("frame_duration_s: ", valid.message()));
   }
