@@ -5,4 +5,4 @@ glean_library(client
           simulator_client.cc internal/channel.cc internal/planner_convert.cc
           internal/sim_convert.cc
   PUBLIC absl::status absl::statusor absl::time
-  PRIVATE glean::grpc_services gRPC::grpc++ absl::strings absl::str_format)
+  PRIVATE glean::base glean::grpc_services gRPC::grpc++ absl::strings absl::str_format)

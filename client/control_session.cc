@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "client/internal/grpc_call_util.h"
 #include "client/internal/planner_convert.h"
 #include "glean/v1/planner.grpc.pb.h"
@@ -42,8 +43,7 @@ struct ControlSession::Impl {
   }
 
   absl::Status Ended(const char* what) {
-    absl::Status status = Close();
-    if (!status.ok()) return status;
+    GLEAN_RETURN_IF_ERROR(Close());
     return absl::InternalError(absl::StrCat("the control stream ended without the step of ", what));
   }
 };
@@ -100,9 +100,7 @@ absl::StatusOr<std::unique_ptr<ControlSession>> Planner::StartControl(
         internal::PrepareContext(impl_->options, settings.deadline, &impl->context);
         impl->stream = impl_->stub->Control(&impl->context);
         std::unique_ptr<ControlSession> session(new ControlSession(std::move(impl)));
-        absl::StatusOr<ControlStep> first = session->impl_->Exchange(request, "the start");
-        if (!first.ok()) return first.status();
-        session->last_ = *std::move(first);
+        GLEAN_ASSIGN_OR_RETURN(session->last_, session->impl_->Exchange(request, "the start"));
         return session;
       });
 }

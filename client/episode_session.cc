@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "client/internal/grpc_call_util.h"
 #include "client/internal/sim_convert.h"
 #include "glean/v1/simulator.grpc.pb.h"
@@ -75,8 +76,7 @@ absl::StatusOr<EpisodeReport> EpisodeSession::Finish() {
     return status.ok() ? absl::InternalError("the episode stream ended without a report") : status;
   }
   impl_->stream->WritesDone();
-  absl::Status status = Close();
-  if (!status.ok()) return status;
+  GLEAN_RETURN_IF_ERROR(Close());
   if (!response.has_report())
     return absl::InternalError("glean-sim answered finish without a report");
   return internal::FromProto(response.report());

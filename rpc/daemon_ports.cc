@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "base/status_macros.h"
 #include "rpc/serving_notice.h"
 
 namespace glean::rpc {
@@ -14,33 +15,26 @@ DaemonPortsOptions LoopbackPorts(int port, const std::string& metrics_address) {
 }
 
 absl::StatusOr<std::unique_ptr<DaemonPorts>> DaemonPorts::Open(const DaemonPortsOptions& options) {
-  if (absl::Status s = CheckExposure(options.host, options.metrics_address, options.security);
-      !s.ok()) {
-    return s;
-  }
-  absl::StatusOr<TokenAuth> auth = TokenAuth::Load(options.security.tokens);
-  if (!auth.ok()) return auth.status();
+  GLEAN_RETURN_IF_ERROR(CheckExposure(options.host, options.metrics_address, options.security));
+  GLEAN_ASSIGN_OR_RETURN(TokenAuth auth, TokenAuth::Load(options.security.tokens));
   std::unique_ptr<DaemonPorts> ports(new DaemonPorts(options));
-  ports->auth_ = *std::move(auth);
+  ports->auth_ = std::move(auth);
   return ports;
 }
 
 absl::Status DaemonPorts::Listen(std::shared_ptr<prometheus::Registry> registry,
                                  const std::vector<grpc::Service*>& services,
                                  const std::vector<std::string>& health_services) {
-  absl::StatusOr<std::unique_ptr<MetricsEndpoint>> metrics = MetricsEndpoint::Start(
-      options_.metrics_address, std::move(registry), options_.security.metrics_auth_file);
-  if (!metrics.ok()) return metrics.status();
-  metrics_ = *std::move(metrics);
+  GLEAN_ASSIGN_OR_RETURN(metrics_,
+                         MetricsEndpoint::Start(options_.metrics_address, std::move(registry),
+                                                options_.security.metrics_auth_file));
   GrpcServerOptions grpc;
   grpc.host = options_.host;
   grpc.port = options_.port;
   grpc.tls = options_.security.tls;
   grpc.health_services = health_services;
   grpc.max_receive_message_bytes = options_.max_receive_message_bytes;
-  absl::StatusOr<std::unique_ptr<GrpcServer>> server = GrpcServer::Start(grpc, services);
-  if (!server.ok()) return server.status();
-  server_ = *std::move(server);
+  GLEAN_ASSIGN_OR_RETURN(server_, GrpcServer::Start(grpc, services));
   return absl::OkStatus();
 }
 

@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "base/atomic_file.h"
+#include "base/status_macros.h"
 #include "rpc/auth.h"
 
 namespace glean::rpc {
@@ -81,9 +82,7 @@ absl::StatusOr<std::unique_ptr<MetricsEndpoint>> MetricsEndpoint::Start(
     const std::string& auth_file) {
   BasicAuth auth;
   if (!auth_file.empty()) {
-    absl::StatusOr<BasicAuth> read = ReadBasicAuth(auth_file);
-    if (!read.ok()) return read.status();
-    auth = *std::move(read);
+    GLEAN_ASSIGN_OR_RETURN(auth, ReadBasicAuth(auth_file));
   }
   // civetweb reports a failed bind by throwing; this is the one place that catches.
   std::unique_ptr<prometheus::Exposer> exposer;

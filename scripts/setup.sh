@@ -14,6 +14,7 @@ packages=(
   clang-format openssl libssl-dev libcli11-dev
   clang libclang-rt-14-dev libfuzzer-14-dev dpkg-dev  # the sanitizer builds and the fuzzers
   slurm-wlm slurm-client munge  # scripts/slurm_cluster.sh's cluster, for the Slurm sweeps
+  stress-ng  # scripts/test_under_load.sh: the suite with both cores kept busy
 )
 # kubectl for deploy/k8s's offline checks: Debian's, unless one is installed already (another
 # kubectl package owns /usr/bin/kubectl, and a newer one checks more).

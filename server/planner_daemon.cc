@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "base/log.h"
 #include "base/quote.h"
+#include "base/status_macros.h"
 #include "base/thread_pool.h"
 #include "rpc/drain.h"
 
@@ -66,10 +67,9 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
   }
   rpc::DaemonPortsOptions ports = options.ports;
   ports.max_receive_message_bytes = kMaxRequestBytes;
-  absl::StatusOr<std::unique_ptr<rpc::DaemonPorts>> opened = rpc::DaemonPorts::Open(ports);
-  if (!opened.ok()) return opened.status();
+  GLEAN_ASSIGN_OR_RETURN(std::unique_ptr<rpc::DaemonPorts> opened, rpc::DaemonPorts::Open(ports));
   std::unique_ptr<PlannerDaemon> d(new PlannerDaemon(options));
-  d->ports_ = *std::move(opened);
+  d->ports_ = std::move(opened);
   const rpc::TokenAuth* auth = d->ports_->auth();
   d->OnScan(d->repository_.Scan());
   if (d->repository_.loaded_models() == 0) {
@@ -95,12 +95,9 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
   PlannerDaemon* raw = d.get();
   d->admin_ = std::make_unique<AdminService>(
       &d->repository_, [raw](const ScanReport& report) { raw->OnScan(report); }, auth);
-  if (absl::Status s = d->ports_->Listen(
-          d->metrics_.shared_registry(), {d->planner_.get(), d->admin_.get()},
-          {glean::v1::Planner::service_full_name(), glean::v1::PlannerAdmin::service_full_name()});
-      !s.ok()) {
-    return s;
-  }
+  GLEAN_RETURN_IF_ERROR(d->ports_->Listen(
+      d->metrics_.shared_registry(), {d->planner_.get(), d->admin_.get()},
+      {glean::v1::Planner::service_full_name(), glean::v1::PlannerAdmin::service_full_name()}));
   d->trimmer_ = std::make_unique<MemoryTrimmer>(kTrimInterval, kTrimThresholdBytes);
   if (options.poll_interval > absl::ZeroDuration()) {
     d->poll_thread_ = std::thread([raw] { raw->PollLoop(); });

@@ -8,6 +8,7 @@
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "base/status_macros.h"
 #include "sim/ik.h"
 
 namespace glean::sim {
@@ -77,8 +78,7 @@ const char* ContactRuleName(ContactRule rule) {
 absl::StatusOr<std::unique_ptr<Simulation>> Simulation::Create(const ArmModel& arm,
                                                                const Scene& scene, double dt_s,
                                                                ContactRule contact_rule) {
-  absl::Status s = ValidateScene(scene);
-  if (!s.ok()) return s;
+  GLEAN_RETURN_IF_ERROR(ValidateScene(scene));
   if (!(dt_s > 0 && dt_s <= 0.01)) {
     return absl::InvalidArgumentError("physics dt_s must be in (0, 0.01]");
   }

@@ -769,13 +769,21 @@ TEST_F(ServerTest, ClientLibraryPlansWithProgressAndStops) {
   request.iterations = 100;
   request.candidates = 8;
   request.seed = 3;
-  int progress = 0;
+  int progress = 0, last_iteration = 0;
   std::string plan_id;
   absl::StatusOr<client::PlanResult> result = (*planner)->Plan(
-      request, [&](const client::PlanProgress&) { return ++progress > 0; },
+      request,
+      [&](const client::PlanProgress& p) {
+        last_iteration = p.iteration;
+        return ++progress > 0;
+      },
       [&](const client::PlanAccepted& a) { plan_id = a.plan_id; });
   ASSERT_TRUE(result.ok()) << result.status();
-  EXPECT_EQ(progress, 10);
+  // One report per 10 iterations; a reader slower than the plan (a busy machine) gets some of
+  // them coalesced into the newest, so it sees at most 10 and always the last.
+  EXPECT_GE(progress, 1);
+  EXPECT_LE(progress, 10);
+  EXPECT_EQ(last_iteration, 100);
   EXPECT_EQ(result->plan_id, plan_id);
   EXPECT_EQ(result->plan.steps, 30);
   EXPECT_EQ(result->plan.dims(), 2);

@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "base/log.h"
+#include "base/status_macros.h"
 #include "base/thread_pool.h"
 #include "rpc/drain.h"
 
@@ -35,21 +36,18 @@ absl::StatusOr<std::unique_ptr<SimDaemon>> SimDaemon::Start(const SimDaemonOptio
   if (absl::Status valid = ValidateEpisodeOptions(options.service.demo.episode); !valid.ok()) {
     return valid;
   }
-  absl::StatusOr<std::unique_ptr<rpc::DaemonPorts>> ports = rpc::DaemonPorts::Open(options.ports);
-  if (!ports.ok()) return ports.status();
+  GLEAN_ASSIGN_OR_RETURN(std::unique_ptr<rpc::DaemonPorts> ports,
+                         rpc::DaemonPorts::Open(options.ports));
   std::unique_ptr<SimDaemon> d(new SimDaemon(options));
-  d->ports_ = *std::move(ports);
+  d->ports_ = std::move(ports);
   const int threads =
       options.episode_threads > 0 ? options.episode_threads : ThreadPool::HardwareThreads();
   d->queue_ = std::make_unique<WorkQueue>(threads, options.queue_capacity);
   d->episodes_ = std::make_unique<WorkQueue>(options.max_episodes, /*queue_capacity=*/0);
   d->service_ = std::make_unique<SimulatorService>(
       d->queue_.get(), d->episodes_.get(), &d->metrics_, options.service, d->ports_->auth());
-  if (absl::Status s = d->ports_->Listen(d->metrics_.registry(), {d->service_.get()},
-                                         {glean::v1::Simulator::service_full_name()});
-      !s.ok()) {
-    return s;
-  }
+  GLEAN_RETURN_IF_ERROR(d->ports_->Listen(d->metrics_.registry(), {d->service_.get()},
+                                          {glean::v1::Simulator::service_full_name()}));
   return d;
 }
 
