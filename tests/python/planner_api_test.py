@@ -215,7 +215,12 @@ class PlannerApiTest(unittest.TestCase):
             if response.HasField('step'):
                 replies.append(response.step)
                 steps.put(response.step)
-        self.assertEqual(kinds[:11], ['accepted'] + ['progress'] * 10)
+        # The first plan's 100 iterations report every 10, before the first step; a reader
+        # slower than the plan (a busy machine) gets some reports coalesced into the newest.
+        first_step = kinds.index('step')
+        self.assertEqual(kinds[0], 'accepted')
+        self.assertEqual(set(kinds[1:first_step]), {'progress'})
+        self.assertLessEqual(first_step - 1, 10)
         self.assertEqual([r.frame for r in replies], list(range(30)))
         self.assertEqual(replies[0].iterations, 100)
         self.assertTrue(all(r.iterations == 10 for r in replies[1:]))
