@@ -12,6 +12,12 @@
 #include "server/call_util.h"
 
 namespace glean::server {
+namespace {
+
+// What a call the drain refuses hears, so that its client knows to try another replica.
+absl::Status ShuttingDown() { return absl::UnavailableError("glean-server is shutting down"); }
+
+}  // namespace
 
 void LogPlan(const std::string& plan_id, const std::string& model, int64_t version,
              const absl::Status& status, double queue_s, double planning_s, int iterations) {
@@ -76,7 +82,7 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
     grpc::CallbackServerContext* context, const glean::v1::PlanRequest* request) {
   if (absl::Status s = auth_->Check(*context, rpc::Scope::kUser); !s.ok()) return Reject("", s);
   if (shutting_down_.load()) {
-    return Reject("", absl::UnavailableError("glean-server is shutting down"));
+    return Reject("", ShuttingDown());
   }
   if (request->model().empty()) {
     return Reject("", absl::InvalidArgumentError("model: required (the served model's name)"));
@@ -101,6 +107,8 @@ grpc::ServerWriteReactor<glean::v1::PlanEvent>* PlannerService::Plan(
               [this, &call](const PlanCall::Outcome& outcome) { Ended(*call, outcome); });
   });
   if (!position.ok()) {
+    // A drain that began after the check above closed the queue: the same refusal as before it.
+    if (position.status().code() == absl::StatusCode::kUnavailable) position = ShuttingDown();
     Forget(id);
     metrics_->PlanEnded(served->name, rpc::OutcomeLabel(position.status().code()));
     LogPlan(id, served->name, served->version, position.status(), 0, 0, 0);
