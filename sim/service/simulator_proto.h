@@ -1,5 +1,6 @@
-// The one place on the simulator side that converts between simulator.proto messages and the
-// simulator's types; it validates every field of a request once.
+// The simulator side's conversion between simulator.proto messages and the simulator's types. It
+// checks every field of a request with errors that name the wire field; sim/ checks the episode
+// options and the plan again when it runs them.
 #ifndef GLEAN_SIM_SERVICE_SIMULATOR_PROTO_H_
 #define GLEAN_SIM_SERVICE_SIMULATOR_PROTO_H_
 
