@@ -1,6 +1,6 @@
 // The server side's conversion between planner.proto messages and the models' types. It checks
 // every field of a request with errors that name the wire field; models/ checks the options and
-// frames again when it plans (the double check the options vocabulary is to remove).
+// frames again when it plans.
 #ifndef GLEAN_SERVER_PLANNER_PROTO_H_
 #define GLEAN_SERVER_PLANNER_PROTO_H_
 
