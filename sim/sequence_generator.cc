@@ -75,9 +75,8 @@ DemoVariation DrawDemoVariation(const DemoVariationRanges& r, uint64_t scene_see
   v.grasp_offset_cm = r.grasp_offset_cm * (2 * rng.Uniform(2) - 1);
   if (rng.Uniform(3) <= r.move_fraction) {
     const double size = r.move_cm * (1 + 2 * rng.Uniform(4)) / 3;
-    const double drawn_sign = rng.Uniform(5) <= 0.5 ? 1 : -1;
-    v.move_dy_cm =
-        size * (r.move_away && scene.task.given() ? AwayFromOtherBlock(scene, size) : drawn_sign);
+    const bool away = r.move_away && scene.task.given();
+    v.move_dy_cm = size * (away ? AwayFromOtherBlock(scene, size) : rng.Uniform(5) <= 0.5 ? 1 : -1);
     const int span = r.move_last_frame - r.move_first_frame + 1;
     v.move_frame = r.move_first_frame + std::min(span - 1, static_cast<int>(rng.Uniform(6) * span));
   }
