@@ -120,7 +120,7 @@ if(GLEAN_BUILD_SIM)
     TIMEOUT 120)
   glean_test(arm_experiment_test
     SOURCES arm_experiment_test.cc
-    LIBS glean::experiments glean::base glean::proto GTest::gmock
+    LIBS glean::experiments glean::sim_tool glean::base glean::proto GTest::gmock
     DEPENDS glean glean-server glean-sim
     TIMEOUT 600)
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/match.h"
@@ -16,6 +17,7 @@
 #include "gmock/gmock.h"
 #include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
+#include "sim/arm_dataset.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
 #include "tests/testing/temp_dir.h"
@@ -36,27 +38,32 @@ v1::ArmResults ReadResults(const std::string& path) {
   return results;
 }
 
-// <dir>/repo serving the shipped arm_intermediate as version 1, and the daemons' work dirs;
-// whether they were made.
-bool PrepareDaemonDirs(const std::string& dir) {
-  const std::string repo = dir + "/repo/arm_intermediate/1";
-  absl::StatusOr<std::string> model =
-      ReadFile(GLEAN_SOURCE_DIR "/model_repository/arm_intermediate/1/model.pb");
-  EXPECT_TRUE(model.ok()) << model.status();
-  return model.ok() && MakeDirectories(repo).ok() &&
-         WriteFileAtomically(repo + "/model.pb", *model).ok() &&
+// <dir>/repo serving the shipped `model` as version 1, and the daemons' work dirs; whether they
+// were made.
+bool PrepareDaemonDirs(const std::string& dir, const std::string& model) {
+  const std::string repo = dir + "/repo/" + model + "/1";
+  absl::StatusOr<std::string> file =
+      ReadFile(GLEAN_SOURCE_DIR "/model_repository/" + model + "/1/model.pb");
+  EXPECT_TRUE(file.ok()) << file.status();
+  return file.ok() && MakeDirectories(repo).ok() &&
+         WriteFileAtomically(repo + "/model.pb", *file).ok() &&
          MakeDirectories(dir + "/server").ok() && MakeDirectories(dir + "/sim").ok();
 }
 
-// Both daemons on loopback under a fresh temporary dir: glean-server serving the shipped
-// arm_intermediate, and glean-sim.
+// Both daemons on loopback under a fresh temporary dir: glean-server serving the shipped `model`
+// (arm_intermediate unless named), and glean-sim with `sim_flags`.
 struct Daemons {
-  explicit Daemons(const std::string& dir)
+  explicit Daemons(const std::string& dir, const std::string& model = "arm_intermediate",
+                   std::vector<std::string> sim_flags = {})
       : dir(dir),
-        prepared(PrepareDaemonDirs(dir)),
+        prepared(PrepareDaemonDirs(dir, model)),
         server(GLEAN_BIN_DIR "/glean-server",
                {"--model_repository=" + dir + "/repo", "--poll_interval=0"}, dir + "/server"),
-        sim(GLEAN_BIN_DIR "/glean-sim", {"serve"}, dir + "/sim") {}
+        sim(GLEAN_BIN_DIR "/glean-sim", WithServe(std::move(sim_flags)), dir + "/sim") {}
+  static std::vector<std::string> WithServe(std::vector<std::string> flags) {
+    flags.insert(flags.begin(), "serve");
+    return flags;
+  }
   bool ok() const { return prepared && server.ok() && sim.ok(); }
   std::string log() const { return server.log() + sim.log(); }
 
@@ -314,6 +321,49 @@ TEST(ArmExperimentTest, ClosedLoopRunsBesideOpenLoopWithAMovedBlock) {
   EXPECT_EQ(RunGlean(unknown, log), 1);
   EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "goal_weight_schedule = 'sometimes'"))
       << ReadFile(log).value_or("");
+}
+
+// Test 6 of data/arm_refspread, where the served network's first plan comes down on the task
+// block: under the old contact rule the open loop stalls there and never grasps (in all 10 runs
+// of docs/experiments/closed_loop/arm/), while the closed loop over the same daemons, with the
+// default rule, replans from what it observes and puts the block on the disc (10 of 10 there).
+TEST(ArmExperimentTest, TheClosedLoopReachesTheGoalWhereTheOldRuleStalled) {
+  const std::string dir = MakeTempDir("arm_experiment_test_");
+  absl::StatusOr<std::vector<sim::ArmSequence>> tests =
+      sim::ReadArmDataset(GLEAN_SOURCE_DIR "/data/arm_refspread", "test");
+  ASSERT_TRUE(tests.ok()) << tests.status();
+  ASSERT_GT(tests->size(), 6u);
+  ASSERT_TRUE(sim::WriteArmDataset(dir + "/scene6", "test", {(*tests)[6]}).ok());
+  const std::vector<std::string> args = {"experiment",  "arm", "--test", dir + "/scene6",
+                                         "--models",    "arm", "--runs", "1",
+                                         "--in_flight", "1"};
+  const std::string log = dir + "/glean.log";
+
+  const Daemons stall(dir + "/stall", "arm", {"--contact_rule=stall"});
+  ASSERT_TRUE(stall.ok()) << stall.log();
+  std::vector<std::string> open = args;
+  open.insert(open.end(), {"--planner", stall.server.address(), "--sim", stall.sim.address(),
+                           "--out", dir + "/open"});
+  ASSERT_EQ(RunGlean(open, log), 0) << ReadFile(log).value_or("");
+  std::map<std::string, experiments::ArmRun> stalled = RunsByMode(dir + "/open/runs.tsv");
+  ASSERT_EQ(stalled.count("open"), 1u);
+  EXPECT_FALSE(stalled["open"].success);
+  EXPECT_TRUE(absl::StrContains(stalled["open"].failures, "hit_block")) << stalled["open"].failures;
+  EXPECT_TRUE(absl::StrContains(stalled["open"].failures, "no_grasp")) << stalled["open"].failures;
+
+  const Daemons slide(dir + "/slide", "arm");
+  ASSERT_TRUE(slide.ok()) << slide.log();
+  std::vector<std::string> closed = args;
+  closed.insert(closed.end(), {"--planner", slide.server.address(), "--sim", slide.sim.address(),
+                               "--out", dir + "/closed", "--closed_loop"});
+  ASSERT_EQ(RunGlean(closed, log), 0) << ReadFile(log).value_or("");
+  std::map<std::string, experiments::ArmRun> runs = RunsByMode(dir + "/closed/runs.tsv");
+  ASSERT_EQ(runs.count("closed"), 1u);
+  const experiments::ArmRun& reached = runs["closed"];
+  EXPECT_EQ(reached.steps, 79);
+  EXPECT_TRUE(reached.success) << reached.failures;
+  EXPECT_LT(reached.placement_error_cm, 2.5);  // 0.83-2.32 cm over the 10 runs of the docs
+  EXPECT_FALSE(absl::StrContains(reached.failures, "no_grasp")) << reached.failures;
 }
 
 }  // namespace
