@@ -2,11 +2,18 @@
 # Fails when a C++ file breaks the include rules of docs/architecture.md:
 #  * models/ (outside models/io/) and sim/ (outside sim/service/) see no gRPC and no generated
 #    proto header: the numerics and the physics stay free of the wire;
-#  * base/ includes nothing of the project's but base/;
-#  * models/ includes nothing from the daemons, the client side, the simulator or the training
-#    job above it (train/);
-#  * rpc/ includes nothing from models/ or sim/;
-#  * the client library's public headers (outside client/internal/) carry no gRPC types.
+#  * base/ and flags/ include nothing of the project's but themselves;
+#  * models/ includes nothing from the daemons, the client side, the simulator or the jobs above
+#    it (train/, sweep/);
+#  * train/ includes only models/, base/ and itself;
+#  * rpc/ includes nothing from models/, sim/ or anything built on it;
+#  * server/ and sim/ include nothing of each other's, of the client side, of the experiments,
+#    the sweep or the training job;
+#  * client/ includes only base/ and the generated proto headers, and its public headers (outside
+#    client/internal/) carry no gRPC types;
+#  * experiments/ includes nothing from cli/, sweep/, the daemons or the training job, and of
+#    sim/ only the frame layout (sim/layout.h);
+#  * sweep/ includes nothing from cli/ or the daemons.
 # Usage: check_includes.sh [ROOT] (default: the repository this script is in).
 set -euo pipefail
 root=${1:-"$(cd "$(dirname "$0")/.." && pwd)"}
@@ -29,14 +36,27 @@ rule() {
 }
 
 wire='grpc|grpcpp/|grpc\+\+/|google/protobuf/|[^">]*\.pb\.h|glean/v1/'
-ours='models/|train/|server/|sim/|client/|cli/|experiments/|rpc/|proto/|glean/v1/'
+ours='models/|train/|server/|sim/|client/|cli/|experiments/|rpc/|proto/|glean/v1/|flags/|sweep/'
 rule "models/ sees no gRPC or proto" models models/io '*.[ch]*' "$wire"
 rule "sim/ physics sees no gRPC or proto" sim sim/service '*.[ch]*' "$wire"
 rule "base/ includes only base/" base "" '*.[ch]*' "$ours"
-rule "models/ includes no daemon, client, simulator or training-job code" models "" '*.[ch]*' \
-  'train/|server/|sim/|client/|cli/|experiments/|rpc/'
-rule "rpc/ includes no models/ or sim/" rpc "" '*.[ch]*' 'models/|sim/'
+rule "flags/ includes only flags/" flags "" '*.[ch]*' "${ours/|flags\//}|base/"
+rule "models/ includes no daemon, client, simulator, training-job or sweep code" models "" \
+  '*.[ch]*' 'train/|server/|sim/|client/|cli/|experiments/|rpc/|sweep/|flags/'
+rule "train/ includes only models/, base/ and train/" train "" '*.[ch]*' \
+  'server/|sim/|client/|cli/|experiments/|rpc/|sweep/|flags/|glean/v1/'
+rule "rpc/ includes no models/, sim/ or what is built on rpc/" rpc "" '*.[ch]*' \
+  'models/|sim/|server/|client/|cli/|experiments/|sweep/|train/'
+rule "server/ includes no simulator, client, experiment, sweep or training-job code" server "" \
+  '*.[ch]*' 'sim/|client/|cli/|experiments/|sweep/|train/'
+rule "sim/ includes no planner, client, experiment, sweep or training-job code" sim "" '*.[ch]*' \
+  'server/|client/|cli/|experiments/|sweep/|train/'
+rule "client/ includes only base/, client/ and the generated proto headers" client "" '*.[ch]*' \
+  'models/|train/|server/|sim/|cli/|experiments/|rpc/|sweep/|flags/'
 rule "client/ headers carry no gRPC types" client client/internal '*.h' "$wire"
+rule "experiments/ includes no cli, sweep, daemon or training-job code" experiments "" '*.[ch]*' \
+  'cli/|sweep/|server/|rpc/|train/|flags/|sim/[^l]|sim/l[^a]'
+rule "sweep/ includes no cli or daemon code" sweep "" '*.[ch]*' 'cli/|server/|rpc/|flags/|sim/'
 
 if [ "$violations" -ne 0 ]; then
   echo "include rules: $violations broken"
