@@ -84,6 +84,8 @@ if(GLEAN_BUILD_TESTS)
 endif()
 
 add_subdirectory(base)
+# The test helpers (tests/testing/), which the tests and the benches' daemon runs share.
+add_subdirectory(tests/testing)
 add_subdirectory(flags)
 add_subdirectory(proto)
 add_subdirectory(models)

@@ -12,7 +12,8 @@ endif()
 # glean-load-bench: a bounded load run against the real glean-server on loopback.
 glean_executable(glean-load-bench
   SOURCES server_load_bench.cc
-  LIBS glean::client glean::models glean::model_io glean::base absl::flags absl::flags_parse)
+  LIBS glean::client glean::models glean::model_io glean::base glean::test_support absl::flags
+       absl::flags_parse)
 target_compile_definitions(glean-load-bench PRIVATE
   GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
@@ -21,6 +22,7 @@ add_dependencies(glean-load-bench glean-server)
 # The shipped arm test demonstrations as client scenes and plans, for the benches on glean-sim.
 if(TARGET glean_sim)
   glean_library(bench_arm_episodes
+    HEADERS soak/arm_episodes.h
     SOURCES soak/arm_episodes.cc
     PUBLIC glean::client absl::statusor
     PRIVATE glean::sim_tool absl::strings)
@@ -30,7 +32,8 @@ endif()
 if(TARGET glean_sim)
   glean_executable(glean-sim-step-bench
     SOURCES sim_step_bench.cc
-    LIBS glean::bench_arm_episodes glean::client glean::sim_tool glean::base absl::flags absl::flags_parse absl::time)
+    LIBS glean::bench_arm_episodes glean::client glean::sim_tool glean::base glean::test_support
+         absl::flags absl::flags_parse absl::time)
   target_compile_definitions(glean-sim-step-bench PRIVATE
     GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
@@ -41,12 +44,15 @@ endif()
 # and outcomes per interval (docs/performance.md, "Soak"; scripts/soak.sh).
 if(TARGET glean_sim)
   glean_library(soak_report
+    HEADERS soak/soak_recorder.h soak/proc_status.h soak/soak_report.h
     SOURCES soak/soak_recorder.cc soak/proc_status.cc soak/soak_report.cc
     PUBLIC absl::status absl::statusor absl::synchronization
     PRIVATE absl::strings absl::str_format)
   glean_executable(glean-soak
+    SUBDIRS soak
     SOURCES soak_main.cc soak/planner_streams.cc soak/sim_streams.cc
-    LIBS glean::soak_report glean::bench_arm_episodes glean::client glean::base absl::flags
+    LIBS glean::soak_report glean::bench_arm_episodes glean::client glean::base glean::test_support
+         absl::flags
          absl::flags_parse absl::time)
   target_compile_definitions(glean-soak PRIVATE
     GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

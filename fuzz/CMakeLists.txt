@@ -48,6 +48,7 @@ function(glean_fuzz_target name)
 
   add_executable(${target} ${name}_fuzzer.cc)
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} glean::warnings)
+  glean_expose_headers(${target} PRIVATE)
   target_compile_definitions(${target} PRIVATE GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(GLEAN_FUZZ)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)

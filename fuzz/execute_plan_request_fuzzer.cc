@@ -7,7 +7,7 @@
 
 #include "absl/status/statusor.h"
 #include "fuzz/fuzz_check.h"
-#include "fuzz/shipped_model.h"
+#include "fuzz/protobuf_logs.h"
 #include "glean/v1/simulator.pb.h"
 #include "sim/arm_model.h"
 #include "sim/episode.h"

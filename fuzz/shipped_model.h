@@ -1,14 +1,15 @@
 // What the fuzz targets set up once: the shipped models they check requests and datasets
-// against, and quiet protobuf logs.
+// against, and quiet protobuf logs (fuzz/protobuf_logs.h).
 #ifndef GLEAN_FUZZ_SHIPPED_MODEL_H_
 #define GLEAN_FUZZ_SHIPPED_MODEL_H_
 
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
 
 #include "absl/status/statusor.h"
-#include "google/protobuf/stubs/logging.h"
+#include "fuzz/protobuf_logs.h"
 #include "models/io/model_file.h"
 
 namespace glean::fuzz {
@@ -25,12 +26,6 @@ inline const models::Model& ShippedModel(const std::string& name) {
   }
   // Never freed: the fuzz targets keep it in a global pointer for the whole run.
   return *new models::Model(*std::move(model));
-}
-
-// Protobuf logs every string field that is not UTF-8 as it parses; a fuzzer parses millions.
-inline void SilenceProtobufLogs() {
-  google::protobuf::SetLogHandler(
-      [](google::protobuf::LogLevel, const char*, int, const std::string&) {});
 }
 
 }  // namespace glean::fuzz

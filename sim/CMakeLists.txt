@@ -1,5 +1,5 @@
 # The 17-dim frame of the arm task (layout.h): constants only, for whoever speaks in frames.
-glean_library(sim_layout PUBLIC Eigen3::Eigen)
+glean_library(sim_layout HEADERS layout.h PUBLIC Eigen3::Eigen)
 if(NOT GLEAN_BUILD_SIM)
   return()
 endif()
@@ -7,16 +7,19 @@ endif()
 # The ODE simulation of the paper's arm task (physics: ODE + Eigen + abseil + base, no gRPC, no
 # proto, no models) and the glean-sim tool.
 glean_library(sim
+  HEADERS arm_model.h demonstrator.h episode.h ik.h ode_handles.h render.h report.h scene.h
+          sequence_generator.h servo.h simulation.h stepped_episode.h
   SOURCES arm_model.cc demonstrator.cc episode.cc ik.cc ode_handles.cc render.cc report.cc stepped_episode.cc
           scene.cc sequence_generator.cc servo.cc simulation.cc
   # PUBLIC: public headers hold Eigen types and ODE handles; Eigen users share the vector width.
-  PUBLIC glean::base Eigen3::Eigen PkgConfig::ODE absl::status absl::statusor absl::strings
-         absl::str_format glean::native
+  PUBLIC glean::sim_layout glean::base Eigen3::Eigen PkgConfig::ODE absl::status absl::statusor
+         absl::strings absl::str_format glean::native
   OPTIMIZE -O2)
 
 # The commands of glean-sim. Only this tool links glean::models (its codec and .npy writer), for
 # the dataset files.
 glean_library(sim_tool
+  HEADERS arm_dataset.h generate_command.h render_command.h replay_command.h
   SOURCES arm_dataset.cc generate_command.cc render_command.cc replay_command.cc
   PUBLIC glean::sim glean::models glean::base absl::status absl::statusor absl::strings
          absl::str_format absl::time)
