@@ -10,7 +10,8 @@
 #   passes more `glean experiment arm` flags (the step options), CONTACT_RULE=stall runs glean-sim
 #   with the old contact rule, NOMINAL=0 runs only the disturbed ones.
 # Writes build/experiment_closed_loop/<model>[_perturb]/. Needs a built tree (scripts/build.sh;
-# BIN=DIR takes the binaries from another, e.g. BIN=build-pinned/bin).
+# BIN=DIR takes the binaries from another, e.g. BIN=build-pinned/bin; REPO=DIR serves that model
+# repository).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 models=${MODELS:-arm_refspread_intermediate,arm_refspread_weak,arm_refspread_strong,arm_refspread_si,arm_refspread_fm}

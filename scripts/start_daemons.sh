@@ -1,11 +1,13 @@
-# Sourced by the experiment scripts: starts glean-server (every shipped model) and glean-sim on
-# free loopback ports, logging to $run/server.log and $run/sim.log, and stops both (SIGTERM,
-# drained) however the sourcing script ends. Needs $run (a directory) and, optionally, the array
-# sim_flags (more glean-sim serve flags). Sets $server and $sim (host:port).
+# Sourced by the experiment scripts: starts glean-server (every shipped model, or those of the
+# repository REPO names) and glean-sim on free loopback ports, logging to $run/server.log and
+# $run/sim.log, and stops both (SIGTERM, drained) however the sourcing script ends. Needs $run (a
+# directory) and, optionally, the array sim_flags (more glean-sim serve flags). Sets $server and
+# $sim (host:port).
 mkdir -p "$run"
 rm -f "$run"/server.ports "$run"/sim.ports
-"${BIN:-./build/bin}"/glean-server --model_repository model_repository --host 127.0.0.1 --port 0 \
-  --metrics_address 127.0.0.1:0 --port_file "$run/server.ports" 2> "$run/server.log" &
+"${BIN:-./build/bin}"/glean-server --model_repository "${REPO:-model_repository}" \
+  --host 127.0.0.1 --port 0 --metrics_address 127.0.0.1:0 --port_file "$run/server.ports" \
+  2> "$run/server.log" &
 server_pid=$!
 "${BIN:-./build/bin}"/glean-sim serve --host 127.0.0.1 --port 0 --metrics_address 127.0.0.1:0 \
   --port_file "$run/sim.ports" ${sim_flags[@]+"${sim_flags[@]}"} 2> "$run/sim.log" &
