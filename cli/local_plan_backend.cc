@@ -79,8 +79,8 @@ absl::StatusOr<client::PlanResult> LocalPlanBackend::Plan(
   GLEAN_ASSIGN_OR_RETURN(
       models::PlanResult plan,
       models::Plan(model_, initial, goal, options, [&](const models::PlanProgress& p) {
-        return progress == nullptr || progress({p.iteration, p.best_loss, p.mean_loss, p.goal_error,
-                                                p.kld, client::Trajectory()});
+        return progress == nullptr || progress({p.iteration, p.best_loss, p.mean_loss,
+                                                p.goal_deviation, p.kld, client::Trajectory()});
       }));
   client::PlanResult result;
   result.plan = ToClientTrajectory(plan.plan, info_);
@@ -89,7 +89,7 @@ absl::StatusOr<client::PlanResult> LocalPlanBackend::Plan(
   result.complexity = plan.complexity;
   result.kld_pq_sum = plan.kld_sum;
   result.kld_pq_mean = plan.kld_mean;
-  result.goal_deviation = plan.goal_error;
+  result.goal_deviation = plan.goal_deviation;
   result.iterations = plan.iterations;
   result.wall_time_s = absl::ToDoubleSeconds(absl::Now() - start);
   result.model = model_.name;
@@ -103,7 +103,7 @@ std::string LocalPlanBackend::Summary(const client::PlanRequest& request,
                                       const client::PlanResult& r) const {
   const int candidates = request.candidates > 0 ? request.candidates : info_.default_candidates;
   return absl::StrFormat(
-      "plan with %s (seed %d): candidate %d of %d, loss %.4f, goal error %.3e, KLD_pq %.3f "
+      "plan with %s (seed %d): candidate %d of %d, loss %.4f, goal deviation %.3e, KLD_pq %.3f "
       "(%.4f per step), %d iterations in %.0f ms",
       r.model, r.seed, r.best_candidate, candidates, r.loss, r.goal_deviation, r.kld_pq_sum,
       r.kld_pq_mean, r.iterations, r.wall_time_s * 1e3);

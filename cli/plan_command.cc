@@ -99,8 +99,9 @@ absl::Status RunPlan(const PlanCommand& command, PlanBackend* backend) {
   ProgressLine line(0, iterations, "iteration");
   absl::StatusOr<client::PlanResult> result =
       backend->Plan(request, [&](const client::PlanProgress& p) {
-        line.Update(p.iteration, absl::StrFormat("best %.4f  mean %.4f  goal error %.2e  kld %.3f",
-                                                 p.best_loss, p.mean_loss, p.goal_error, p.kld));
+        line.Update(p.iteration,
+                    absl::StrFormat("best %.4f  mean %.4f  goal deviation %.2e  kld %.3f",
+                                    p.best_loss, p.mean_loss, p.goal_deviation, p.kld));
         return command.stop_requested == nullptr || !command.stop_requested->load();
       });
   line.Finish();

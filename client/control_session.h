@@ -71,7 +71,7 @@ struct ControlStep {
   int iterations = 0;
   double loss = 0;
   double reconstruction = 0;
-  double goal_error = 0;  // squared error of the plan's last frame on the goal dims
+  double goal_deviation = 0;  // squared error of the plan's last frame on the goal dims
   double kld_pq_sum = 0;
   double observed_rmse = 0;  // of the reconstruction on the scored observed frames
   double step_time_s = 0;    // on the server, from the observation's arrival to the reply

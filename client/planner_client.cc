@@ -167,8 +167,8 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
             accepted({a.plan_id(), a.queue_position(), a.model(), a.version()});
           } else if (event.has_progress() && progress) {
             const v1::PlanProgress& p = event.progress();
-            return progress({p.iteration(), p.best_loss(), p.mean_loss(), p.goal_error(), p.kld(),
-                             FromProto(p.best_plan())});
+            return progress({p.iteration(), p.best_loss(), p.mean_loss(), p.goal_deviation(),
+                             p.kld(), FromProto(p.best_plan())});
           } else if (event.has_result()) {
             result = FromProto(event.result());
           }

@@ -110,7 +110,7 @@ struct PlanProgress {
   int iteration = 0;
   double best_loss = 0;
   double mean_loss = 0;
-  double goal_error = 0;
+  double goal_deviation = 0;
   double kld = 0;
   Trajectory best_plan;  // only with include_best_plan
 };

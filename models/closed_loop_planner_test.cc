@@ -72,13 +72,14 @@ TEST_P(ClosedLoopPlannerTest, PlanningReducesThePlanLoss) {
   EXPECT_EQ(reports.back().iteration, 150);
   double mean = 0;
   for (double l : result->candidate_loss) mean += l / result->candidate_loss.size();
-  std::printf("%s plan: best loss %.4f -> %.4f, mean %.4f -> %.4f, goal error %.2e -> %.2e\n",
+  std::printf("%s plan: best loss %.4f -> %.4f, mean %.4f -> %.4f, goal deviation %.2e -> %.2e\n",
               ModelKindName(m.kind), reports.front().best_loss, result->loss,
-              reports.front().mean_loss, mean, reports.front().goal_error, result->goal_error);
+              reports.front().mean_loss, mean, reports.front().goal_deviation,
+              result->goal_deviation);
   // Measured: fm best 1.63 -> 0.022, mean 1.64 -> 0.21; si best 0.25 -> 0.07, mean 0.98 -> 0.09.
   EXPECT_LT(result->loss, 0.5 * reports.front().best_loss);
   EXPECT_LT(mean, 0.5 * reports.front().mean_loss);
-  EXPECT_LT(result->goal_error, reports.front().goal_error);
+  EXPECT_LT(result->goal_deviation, reports.front().goal_deviation);
   for (const PlanProgress& p : reports) EXPECT_LE(p.best_loss, p.mean_loss);
 
   // The result's fields, as GLean fills them.
@@ -92,9 +93,9 @@ TEST_P(ClosedLoopPlannerTest, PlanningReducesThePlanLoss) {
   double complexity = 0;
   for (double c : result->complexity) complexity += c;
   EXPECT_NEAR(result->reconstruction + complexity, result->loss, 1e-9);
-  const double goal_error =
+  const double goal_deviation =
       std::pow(result->plan(11, 1) - r.goal[0], 2) + std::pow(result->plan(11, 2) - r.goal[1], 2);
-  EXPECT_DOUBLE_EQ(result->goal_error, goal_error);
+  EXPECT_DOUBLE_EQ(result->goal_deviation, goal_deviation);
   if (GetParam() == ModelKind::kFm) {
     // FM has no z: no KL terms; its plan starts at the given initial frame exactly.
     EXPECT_EQ(result->kld_sum, 0);
@@ -178,9 +179,10 @@ TEST_P(ClosedLoopPlannerTest, HeldFramesPullTheHeldDimsToTheInitialFrame) {
     for (int k = 1; k <= 4; ++k) d = std::max(d, std::abs(plan(k, 1) - r.initial[1]));
     return d;
   };
-  std::printf("%s: follow's drift over frames 1-4 %.4f free, %.4f held; goal error %.2e, %.2e\n",
-              ModelKindName(m.kind), drift(free->plan), drift(held->plan), free->goal_error,
-              held->goal_error);
+  std::printf(
+      "%s: follow's drift over frames 1-4 %.4f free, %.4f held; goal deviation %.2e, %.2e\n",
+      ModelKindName(m.kind), drift(free->plan), drift(held->plan), free->goal_deviation,
+      held->goal_deviation);
   // Measured: fm 0.31 -> 0.06; si 0.29 -> 0.17 (its one latent also has the goal to meet).
   EXPECT_LT(drift(held->plan), 0.75 * drift(free->plan));
 }

@@ -184,9 +184,9 @@ TEST(OnlineTargetsTest, TheGoalWeightScalesTheGoalTerm) {
   s.inputs.frame_weight.setZero();
   const double complexity_only = s.Loss();
   s.inputs.frame_weight.segment((kSteps - 1) * kRows, kRows).setOnes();
-  const double goal_error = s.Loss() - complexity_only;
+  const double goal_deviation = s.Loss() - complexity_only;
   s.inputs.frame_weight = weights;
-  ASSERT_GT(goal_error, 0);
+  ASSERT_GT(goal_deviation, 0);
   for (GoalWeightSchedule schedule :
        {GoalWeightSchedule::kConstant, GoalWeightSchedule::kPerObservedFrame}) {
     s.frames.goal_weight = 3;
@@ -196,7 +196,7 @@ TEST(OnlineTargetsTest, TheGoalWeightScalesTheGoalTerm) {
     EXPECT_DOUBLE_EQ(weight, schedule == GoalWeightSchedule::kConstant
                                  ? 3 * s.frames.frame_weight
                                  : 3 * 2 * 4 * s.frames.frame_weight);
-    EXPECT_NEAR(s.Loss() - base, (weight - base_weight) * goal_error, 1e-9 * std::abs(base));
+    EXPECT_NEAR(s.Loss() - base, (weight - base_weight) * goal_deviation, 1e-9 * std::abs(base));
   }
 }
 

@@ -196,7 +196,7 @@ absl::StatusOr<OnlineStep> OnlinePlanner::Observe(const VecX<double>& frame,
   s.last.result = s.loop->Result(iterations, false);
   if (s.options.decode_posterior_mean) {
     s.last.result.plan = s.loop->DecodeBestAtMean();
-    s.last.result.goal_error = GoalError(s.frames, s.last.result.plan);
+    s.last.result.goal_deviation = GoalDeviation(s.frames, s.last.result.plan);
   }
   s.RecordPlan();
   return s.last;

@@ -62,9 +62,9 @@ struct PlanProgress {
   int iteration = 0;     // iterations done
   double best_loss = 0;  // lowest candidate loss (negative estimated lower bound)
   double mean_loss = 0;
-  double goal_error = 0;  // squared error of the best candidate's last frame on the goal dims
-  double kld = 0;         // the best candidate's KL(q||p), summed over units, layers and steps
-  Trajectory best_plan;   // [T, D] raw, after this iteration's update; only with progress_plan
+  double goal_deviation = 0;  // GD: the best candidate's squared error at the last frame, goal dims
+  double kld = 0;             // the best candidate's KL(q||p), summed over units, layers and steps
+  Trajectory best_plan;       // [T, D] raw, after this iteration's update; only with progress_plan
 };
 
 // Returns false to stop the plan (it then ends CANCELLED).
@@ -81,7 +81,7 @@ struct PlanResult {
   double kld_sum = 0;              // KLD_pq: unweighted KL(q||p) over units, layers and steps
   double kld_mean = 0;             // the same averaged over steps
   MatR<double> kld_per_step;       // [T, L] unweighted KL per step and layer
-  double goal_error = 0;           // squared Euclidean error at the last step, goal dims
+  double goal_deviation = 0;       // GD: squared Euclidean error at the last step, goal dims
   int iterations = 0;
   std::vector<double> candidate_loss;  // per candidate
   std::vector<Trajectory> candidates;  // every candidate's plan, if asked

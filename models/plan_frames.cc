@@ -84,7 +84,7 @@ absl::Status AddObservedFrame(const NetworkSpec& spec, const VecX<double>& frame
   return absl::OkStatus();
 }
 
-double GoalError(const PlanFrames& frames, const Trajectory& plan) {
+double GoalDeviation(const PlanFrames& frames, const Trajectory& plan) {
   double e = 0;
   for (size_t g = 0; g < frames.goal_dims.size(); ++g) {
     const double diff = plan(plan.rows() - 1, frames.goal_dims[g]) - frames.goal[g];

@@ -73,8 +73,9 @@ absl::StatusOr<PlanFrames> EncodePlanFrames(const NetworkSpec& spec, const VecX<
 absl::Status AddObservedFrame(const NetworkSpec& spec, const VecX<double>& frame, int window,
                               PlanFrames* frames);
 
-// The squared Euclidean error of the last row of `plan` ([k, D] raw) on the goal dims.
-double GoalError(const PlanFrames& frames, const Trajectory& plan);
+// GD, the goal deviation: the squared Euclidean error of the last row of `plan` ([k, D] raw) on
+// the goal dims.
+double GoalDeviation(const PlanFrames& frames, const Trajectory& plan);
 
 }  // namespace glean::models
 

@@ -41,7 +41,7 @@ PlanProgress Report(const Shards& shards, const PlanFrames& frames, int candidat
   p.iteration = done;
   const CandidateIndex b = BestOf(shards, candidates, &p.best_loss, &p.mean_loss);
   PlanShard& shard = *shards[b.shard];
-  p.goal_error = GoalError(frames, shard.Decode(b.row, timesteps - 1));
+  p.goal_deviation = GoalDeviation(frames, shard.Decode(b.row, timesteps - 1));
   p.kld = shard.Kld(b.row).sum();
   if (progress_plan) {
     // A forward pass of the best candidate's shard after the update, with the draws the next
@@ -99,7 +99,7 @@ PlanResult PlanLoop::Result(int iterations, bool all_candidates) const {
   result.best_candidate = b.row;
   for (int s = 0; s < b.shard; ++s) result.best_candidate += shards[s]->row_loss().size();
   result.plan = shards[b.shard]->Decode(b.row, 0);
-  result.goal_error = GoalError(frames_, result.plan);
+  result.goal_deviation = GoalDeviation(frames_, result.plan);
   result.kld_per_step = shards[b.shard]->Kld(b.row);
   result.kld_sum = result.kld_per_step.sum();
   result.kld_mean = result.kld_sum / T;

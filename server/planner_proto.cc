@@ -176,7 +176,7 @@ void ControlStepToProto(const models::OnlineStep& step, const models::NetworkSpe
   proto->set_iterations(step.result.iterations);
   proto->set_loss(step.result.loss);
   proto->set_reconstruction(step.result.reconstruction);
-  proto->set_goal_error(step.result.goal_error);
+  proto->set_goal_deviation(step.result.goal_deviation);
   proto->set_kld_pq_sum(step.result.kld_sum);
   proto->set_observed_rmse(step.observed_rmse);
 }
@@ -221,7 +221,7 @@ void PlanResultToProto(const models::PlanResult& r, const models::NetworkSpec& s
   for (double c : r.complexity) proto->add_complexity(c);
   proto->set_kld_pq_sum(r.kld_sum);
   proto->set_kld_pq_mean(r.kld_mean);
-  proto->set_goal_deviation(r.goal_error);
+  proto->set_goal_deviation(r.goal_deviation);
   proto->set_iterations(r.iterations);
   proto->set_best_candidate(r.best_candidate);
   for (size_t i = 0; i < r.candidate_loss.size(); ++i) {
@@ -238,7 +238,7 @@ void PlanProgressToProto(const models::PlanProgress& p, const models::NetworkSpe
   proto->set_iteration(p.iteration);
   proto->set_best_loss(p.best_loss);
   proto->set_mean_loss(p.mean_loss);
-  proto->set_goal_error(p.goal_error);
+  proto->set_goal_deviation(p.goal_deviation);
   proto->set_kld(p.kld);
   if (p.best_plan.size() > 0) TrajectoryToProto(p.best_plan, spec, proto->mutable_best_plan());
 }

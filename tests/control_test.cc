@@ -223,7 +223,7 @@ TEST_F(ControlTest, APerfectExecutorReachesTheGoal) {
     }
     EXPECT_TRUE(std::isfinite(s.loss));
     EXPECT_GT(s.reconstruction, 0);
-    EXPECT_GE(s.goal_error, 0);
+    EXPECT_GE(s.goal_deviation, 0);
     EXPECT_GT(s.kld_pq_sum, 0);
     EXPECT_GE(s.observed_rmse, 0);
     EXPECT_GT(s.step_time_s, 0);
@@ -231,7 +231,7 @@ TEST_F(ControlTest, APerfectExecutorReachesTheGoal) {
     EXPECT_EQ(s.plan.steps, 0);  // not asked for
   }
   // The executed frames follow the plan, so the last plan's last frame is on the goal.
-  EXPECT_LT(run.steps.back().goal_error, 0.01);
+  EXPECT_LT(run.steps.back().goal_deviation, 0.01);
   EXPECT_LT(run.steps.back().observed_rmse, 0.05);
   // After the last frame there is nothing to observe.
   EXPECT_TRUE(HasError((*session)->Observe(first_frame_).status(),

@@ -224,7 +224,7 @@ TEST(OnlinePlannerTest, FollowsTheObservedFramesToTheGoal) {
   EXPECT_LT(step.observed_rmse, 0.1);  // the 2D task spans about [0, 1]
   for (int k = 11; k < T - 1; ++k) ASSERT_TRUE((*planner)->Observe(Row(truth, k)).ok());
   EXPECT_TRUE((*planner)->open());
-  EXPECT_LT((*planner)->last().result.goal_error, 0.01);
+  EXPECT_LT((*planner)->last().result.goal_deviation, 0.01);
   ASSERT_TRUE((*planner)->Observe(Row(truth, T - 1)).ok());
   EXPECT_FALSE((*planner)->open());
   auto after = (*planner)->Observe(Row(truth, T - 1));

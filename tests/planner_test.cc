@@ -51,9 +51,9 @@ TEST(PlannerTest, ReachesTheGoalsOfLeftAndRightTestSequences) {
     auto plan = Plan(model, init, goal, DefaultPlanOptions(model));
     ASSERT_TRUE(plan.ok()) << plan.status();
     ASSERT_EQ(plan->plan.rows(), 30);
-    // Measured with seed 0: goal errors 5.5e-5 and 3.6e-5, RMSE 0.015 and 0.080 (test 10's
+    // Measured with seed 0: goal deviations 5.5e-5 and 3.6e-5, RMSE 0.015 and 0.080 (test 10's
     // plan takes the right branch along a path of its own).
-    EXPECT_LT(plan->goal_error, 1e-3) << "test " << index;
+    EXPECT_LT(plan->goal_deviation, 1e-3) << "test " << index;
     const double rmse = std::sqrt((plan->plan - truth).array().square().mean());
     EXPECT_LT(rmse, 0.1) << "test " << index;
     EXPECT_NEAR(plan->plan(0, 0), truth(0, 0), 0.03);
@@ -154,9 +154,9 @@ TEST(PlannerTest, HeldFramesKeepTheSceneWhereTheInitialFrameShowsIt) {
   EXPECT_EQ(free->candidate_loss, unheld->candidate_loss);
   const double drift_free = DriftFromInitial(free->plan, init, blocks, 17);
   const double drift_held = DriftFromInitial(held->plan, init, blocks, 17);
-  // Measured: 4.2 cm without holding, 1.4 cm held; goal errors 2.8 and 2.2 cm^2.
+  // Measured: 4.2 cm without holding, 1.4 cm held; goal deviations 2.8 and 2.2 cm^2.
   EXPECT_LT(drift_held, 0.5 * drift_free) << drift_free << " cm without holding";
-  EXPECT_LT(held->goal_error, 2 * free->goal_error) << "the goal still binds";
+  EXPECT_LT(held->goal_deviation, 2 * free->goal_deviation) << "the goal still binds";
 }
 
 TEST(PlannerTest, RejectsBadRequestsNamingTheField) {

@@ -249,7 +249,7 @@ TEST_F(ServerTest, PlanOverGrpcEqualsTheLibraryPlanner) {
     for (int d = 0; d < 2; ++d) EXPECT_EQ(r.plan().values(k * 2 + d), local->plan(k, d));
   }
   EXPECT_EQ(r.loss(), local->loss);
-  EXPECT_EQ(r.goal_deviation(), local->goal_error);
+  EXPECT_EQ(r.goal_deviation(), local->goal_deviation);
   EXPECT_EQ(r.kld_pq_sum(), local->kld_sum);
   EXPECT_EQ(r.best_candidate(), local->best_candidate);
   EXPECT_EQ(r.iterations(), 200);

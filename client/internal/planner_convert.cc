@@ -44,7 +44,7 @@ ControlStep FromProto(const glean::v1::ControlStep& p) {
   s.iterations = p.iterations();
   s.loss = p.loss();
   s.reconstruction = p.reconstruction();
-  s.goal_error = p.goal_error();
+  s.goal_deviation = p.goal_deviation();
   s.kld_pq_sum = p.kld_pq_sum();
   s.observed_rmse = p.observed_rmse();
   s.step_time_s = p.step_time_s();

@@ -83,7 +83,7 @@ class PlanProgress:
     iteration: int
     best_loss: float
     mean_loss: float
-    goal_error: float
+    goal_deviation: float
     kld: float
     best_plan: Optional[Trajectory]  # only with include_best_plan
 
@@ -116,7 +116,7 @@ def plan_event_from_proto(event):
         return PlanAccepted(a.plan_id, a.queue_position, a.model, a.version)
     if kind == 'progress':
         p = event.progress
-        return PlanProgress(p.iteration, p.best_loss, p.mean_loss, p.goal_error, p.kld,
+        return PlanProgress(p.iteration, p.best_loss, p.mean_loss, p.goal_deviation, p.kld,
                             Trajectory.from_proto(p.best_plan) if p.HasField('best_plan') else None)
     if kind == 'result':
         r = event.result

@@ -227,7 +227,7 @@ class PlannerApiTest(unittest.TestCase):
         self.assertTrue(all(r.commands.steps == 1 for r in replies[:-1]))
         self.assertEqual(replies[-1].commands.steps, 0)
         self.assertEqual(list(replies[0].commands.names), ['x', 'y'])
-        self.assertLess(replies[-1].goal_error, 0.01)
+        self.assertLess(replies[-1].goal_deviation, 0.01)
         self.assertTrue(all(r.step_time_s > 0 for r in replies))
 
         after = self.wait_sessions_closed()
