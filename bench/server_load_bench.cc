@@ -140,11 +140,11 @@ int main(int argc, char** argv) {
         r.model = name;
         r.initial.assign(initial.data(), initial.data() + D);
         r.goal.assign(goal.data(), goal.data() + D);
-        r.iterations = options.iterations;
-        r.candidates = options.candidates;
-        r.progress_interval = options.iterations;
+        r.options.iterations = options.iterations;
+        r.options.candidates = options.candidates;
+        r.options.progress_interval = options.iterations;
         for (int i = 0; i < plans; ++i) {
-          r.seed = c * 100000 + i;
+          r.options.seed = c * 100000 + i;
           const absl::Time t0 = absl::Now();
           absl::StatusOr<glean::client::PlanResult> result = (*planner)->Plan(r);
           if (!result.ok()) {

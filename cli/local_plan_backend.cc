@@ -7,7 +7,8 @@
 #include "base/status_macros.h"
 #include "models/io/model_file.h"
 #include "models/plan.h"
-#include "models/plan_request.h"
+#include "models/plan_frames.h"
+#include "models/plan_options_request.h"
 
 namespace glean::cli {
 namespace {
@@ -44,6 +45,21 @@ client::Trajectory ToClientTrajectory(const models::Trajectory& t, const client:
   return out;
 }
 
+// The client's options (glean.v1.PlanOptions' fields) in the models' terms.
+models::PlanOptionsRequest ToModels(const client::PlanOptions& o) {
+  models::PlanOptionsRequest r;
+  r.iterations = o.iterations;
+  r.rate = o.rate;
+  r.candidates = o.candidates;
+  r.seed = o.seed;
+  r.progress_interval = o.progress_interval;
+  r.include_best_plan = o.include_best_plan;
+  r.return_all_candidates = o.return_all_candidates;
+  r.hold_frames = o.hold_frames;
+  r.hold_dims = o.hold_dims;
+  return r;
+}
+
 }  // namespace
 
 LocalPlanBackend::LocalPlanBackend(models::Model model, int threads)
@@ -57,18 +73,16 @@ absl::StatusOr<std::unique_ptr<LocalPlanBackend>> LocalPlanBackend::Open(
 
 absl::StatusOr<client::PlanResult> LocalPlanBackend::Plan(
     const client::PlanRequest& request, const client::ProgressCallback& progress) {
-  // The service's own construction and check of the options, with its default limits, so a
-  // value it would refuse is refused here in the same words.
-  models::RequestedOptions requested;
-  requested.iterations = request.iterations;
-  requested.rate = request.rate;
-  requested.candidates = request.candidates;
-  requested.seed = request.seed;
-  requested.progress_interval = request.progress_interval;
-  requested.hold_frames = request.hold_frames;
-  requested.hold_dims = request.hold_dims;
-  GLEAN_ASSIGN_OR_RETURN(models::PlanOptions options,
-                         models::RequestedPlanOptions(model_, requested, models::PlanLimits()));
+  // The service's own checks of the frames and the options, in its order and with its default
+  // limits, so a request it would refuse is refused here in the same words.
+  const models::NetworkSpec& spec = model_.spec;
+  GLEAN_RETURN_IF_ERROR(
+      models::CheckRawFrame(spec.codec, models::AllDims(spec), request.initial, "initial"));
+  GLEAN_RETURN_IF_ERROR(
+      models::CheckRawFrame(spec.codec, models::GoalDims(spec), request.goal, "goal"));
+  GLEAN_ASSIGN_OR_RETURN(
+      models::PlanOptions options,
+      models::ResolvePlanOptions(model_, ToModels(request.options), models::PlanLimits()));
   options.threads = threads_;
   const models::VecX<double> initial =
       Eigen::Map<const models::VecX<double>>(request.initial.data(), request.initial.size());
@@ -79,8 +93,10 @@ absl::StatusOr<client::PlanResult> LocalPlanBackend::Plan(
   GLEAN_ASSIGN_OR_RETURN(
       models::PlanResult plan,
       models::Plan(model_, initial, goal, options, [&](const models::PlanProgress& p) {
-        return progress == nullptr || progress({p.iteration, p.best_loss, p.mean_loss,
-                                                p.goal_deviation, p.kld, client::Trajectory()});
+        if (progress == nullptr) return true;
+        client::Trajectory best;
+        if (p.best_plan.size() > 0) best = ToClientTrajectory(p.best_plan, info_);
+        return progress({p.iteration, p.best_loss, p.mean_loss, p.goal_deviation, p.kld, best});
       }));
   client::PlanResult result;
   result.plan = ToClientTrajectory(plan.plan, info_);
@@ -93,15 +109,19 @@ absl::StatusOr<client::PlanResult> LocalPlanBackend::Plan(
   result.iterations = plan.iterations;
   result.wall_time_s = absl::ToDoubleSeconds(absl::Now() - start);
   result.model = model_.name;
-  result.seed = request.seed;
+  result.seed = request.options.seed;
   result.best_candidate = plan.best_candidate;
   result.candidate_loss = plan.candidate_loss;
+  for (const models::Trajectory& c : plan.candidates) {
+    result.candidates.push_back(ToClientTrajectory(c, info_));
+  }
   return result;
 }
 
 std::string LocalPlanBackend::Summary(const client::PlanRequest& request,
                                       const client::PlanResult& r) const {
-  const int candidates = request.candidates > 0 ? request.candidates : info_.default_candidates;
+  const int candidates =
+      request.options.candidates > 0 ? request.options.candidates : info_.default_candidates;
   return absl::StrFormat(
       "plan with %s (seed %d): candidate %d of %d, loss %.4f, goal deviation %.3e, KLD_pq %.3f "
       "(%.4f per step), %d iterations in %.0f ms",

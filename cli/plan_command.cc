@@ -43,16 +43,14 @@ absl::StatusOr<client::PlanRequest> MakeRequest(const PlanCommand& command,
   request.version = info.version;
   for (int d = 0; d < D; ++d) request.initial.push_back(init(0, d));
   for (int g : info.goal_dims) request.goal.push_back(goal(goal.rows() - 1, g));
-  request.iterations = command.iterations;
-  request.rate = command.rate;
-  request.candidates = command.candidates;
-  request.seed = command.seed;
+  request.options = command.options;
   std::vector<std::string> names;
   for (const client::DimensionInfo& d : info.dims) names.push_back(d.name);
-  request.hold_frames = command.hold_frames;
-  GLEAN_ASSIGN_OR_RETURN(request.hold_dims, ParseDimList(command.hold_dims, names, "hold_dims"));
-  const int iterations = command.iterations > 0 ? command.iterations : info.default_iterations;
-  request.progress_interval = std::max(1, iterations / 50);
+  GLEAN_ASSIGN_OR_RETURN(request.options.hold_dims,
+                         ParseDimList(command.hold_dims, names, "hold_dims"));
+  const int iterations =
+      command.options.iterations > 0 ? command.options.iterations : info.default_iterations;
+  request.options.progress_interval = std::max(1, iterations / 50);
   return request;
 }
 
@@ -95,7 +93,8 @@ absl::StatusOr<std::vector<std::string>> WritePlanFiles(const PlanCommand& comma
 absl::Status RunPlan(const PlanCommand& command, PlanBackend* backend) {
   const client::ModelInfo& info = backend->model();
   GLEAN_ASSIGN_OR_RETURN(const client::PlanRequest request, MakeRequest(command, info));
-  const int iterations = command.iterations > 0 ? command.iterations : info.default_iterations;
+  const int iterations =
+      command.options.iterations > 0 ? command.options.iterations : info.default_iterations;
   ProgressLine line(0, iterations, "iteration");
   absl::StatusOr<client::PlanResult> result =
       backend->Plan(request, [&](const client::PlanProgress& p) {

@@ -5,22 +5,20 @@
 #define GLEAN_CLI_PLAN_COMMAND_H_
 
 #include <atomic>
-#include <cstdint>
 #include <string>
 
 #include "absl/status/status.h"
 #include "cli/plan_backend.h"
+#include "client/planner_client.h"
 
 namespace glean::cli {
 
 struct PlanCommand {
   std::string init_csv;  // a trajectory CSV; its first row is the initial frame
   std::string goal_csv;  // a trajectory CSV; its last row gives the goal (the model's goal dims)
-  uint64_t seed = 0;
-  int iterations = 0;  // 0: the model's default
-  double rate = 0;
-  int candidates = 0;
-  int hold_frames = 0;    // frames 1..hold_frames also score hold_dims at their initial values
+  // The plan's options as the flags set them; hold_dims and progress_interval are set from the
+  // model when the plan starts.
+  client::PlanOptions options;
   std::string hold_dims;  // dim names or indices, comma-separated
   std::string out_csv;    // the plan, T rows of the model's dims; empty: not written
   // Also the result as JSON and a plot beside the CSV (plan.csv: plan.json, plan.svg).

@@ -57,16 +57,17 @@ Subcommand AddPlan(CLI::App* parent) {
   app->add_option("--out", c.out_csv,
                   "the plan's CSV (default: none; with --server: plan.csv, with its .json and "
                   ".svg beside it)");
-  app->add_option("--seed", c.seed, "noise seed")
+  app->add_option("--seed", c.options.seed, "noise seed")
       ->check(flags::NotNegative())
       ->capture_default_str();
-  app->add_option("--iterations", c.iterations, "optimiser iterations (0: the model's default)")
+  app->add_option("--iterations", c.options.iterations,
+                  "optimiser iterations (0: the model's default)")
       ->capture_default_str();
-  app->add_option("--rate", c.rate, "plan adaptation rate (0: the model's default)")
+  app->add_option("--rate", c.options.rate, "plan adaptation rate (0: the model's default)")
       ->capture_default_str();
-  app->add_option("--candidates", c.candidates, "candidate plans (0: the model's default)")
+  app->add_option("--candidates", c.options.candidates, "candidate plans (0: the model's default)")
       ->capture_default_str();
-  app->add_option("--hold_frames", c.hold_frames,
+  app->add_option("--hold_frames", c.options.hold_frames,
                   "frames 1..N also score --hold_dims at their initial values, for a scene that "
                   "stays put until the plan reaches it (0: the paper's plan)")
       ->capture_default_str();

@@ -31,15 +31,9 @@ struct ControlSettings {
   int64_t version = 0;              // 0: the highest
   std::vector<double> first_frame;  // frame 0 as observed, every dim, raw
   std::vector<double> goal;         // the model's goal dims, raw
-  // The first plan, made before the robot moves.
-  int iterations = 0;
-  int candidates = 0;
-  double rate = 0;
-  uint64_t seed = 0;
-  // The first plan, and every later step until those frames are observed, also scores
-  // hold_dims at their frame-0 values over frames 1..hold_frames (0: none).
-  int hold_frames = 0;
-  std::vector<int> hold_dims;
+  // The first plan, made before the robot moves, as a plan's (return_all_candidates is refused).
+  // Its hold_frames also hold in every later step until those frames are observed.
+  PlanOptions options;
   // Every later step.
   int step_iterations = 0;
   int step_candidates = 0;

@@ -78,16 +78,7 @@ v1::PlanRequest ToProto(const PlanRequest& r) {
   p.set_version(r.version);
   for (double v : r.initial) p.add_initial(v);
   for (double v : r.goal) p.add_goal(v);
-  v1::PlanOptions* o = p.mutable_options();
-  o->set_iterations(r.iterations);
-  o->set_rate(r.rate);
-  o->set_candidates(r.candidates);
-  o->set_seed(r.seed);
-  o->set_progress_interval(r.progress_interval);
-  o->set_include_best_plan(r.include_best_plan);
-  o->set_return_all_candidates(r.return_all_candidates);
-  o->set_hold_frames(r.hold_frames);
-  for (int d : r.hold_dims) o->add_hold_dims(d);
+  internal::ToProto(r.options, p.mutable_options());
   return p;
 }
 

@@ -80,22 +80,27 @@ struct ModelInfo {
   std::string dataset_digest;
 };
 
-// Options left at 0 take the model's defaults.
-struct PlanRequest {
-  std::string model;
-  int64_t version = 0;          // 0: the highest
-  std::vector<double> initial;  // every dim, raw
-  std::vector<double> goal;     // the model's goal dims, raw
+// A plan's options, as glean.v1.PlanOptions carries them; those left at 0 take the model's
+// defaults. A plan request's, and a control session's first plan's.
+struct PlanOptions {
   int iterations = 0;
   double rate = 0;
   int candidates = 0;
   uint64_t seed = 0;
-  int progress_interval = 0;
+  int progress_interval = 0;  // iterations between progress reports (0: 10)
   bool include_best_plan = false;
   bool return_all_candidates = false;
   // Frames 1..hold_frames also score hold_dims at their initial values (0: the paper's plan).
   int hold_frames = 0;
   std::vector<int> hold_dims;
+};
+
+struct PlanRequest {
+  std::string model;
+  int64_t version = 0;          // 0: the highest
+  std::vector<double> initial;  // every dim, raw
+  std::vector<double> goal;     // the model's goal dims, raw
+  PlanOptions options;
   absl::Duration deadline = absl::ZeroDuration();  // 0: the connection's deadline
 };
 

@@ -121,8 +121,8 @@ client::ControlSettings SessionSettings(const ArmExperiment& ex, const client::M
   s.version = m.version;
   s.first_frame = first_frame;
   for (int g : m.goal_dims) s.goal.push_back(test.truth(test.truth.rows() - 1, g));
-  s.iterations = ex.iterations;
-  s.seed = job.run;
+  // The first plan is the open run's: the same options, so the same plan.
+  s.options = ArmPlanOptions(ex, job);
   s.step_iterations = ex.step_iterations;
   s.step_candidates = ex.step_candidates;
   s.window = ex.window;
@@ -131,10 +131,6 @@ client::ControlSettings SessionSettings(const ArmExperiment& ex, const client::M
   s.goal_weight_schedule = ex.goal_weight_schedule;
   s.command_smoothing = ex.command_smoothing;
   if (ex.decode_posterior_mean) s.decode_posterior_mean = true;
-  // The first plan holds the blocks as the open-loop plans do, and the later steps until the
-  // frames are observed.
-  s.hold_frames = ex.hold_frames;
-  if (ex.hold_frames > 0) s.hold_dims = ArmHeldDims();
   s.commands_ahead = 1;
   // Every reply carries its plan: the first is the open run's, the last is the closed run's
   // scored plan, and the ones between are the replanned futures of the plot.

@@ -187,10 +187,7 @@ absl::StatusOr<std::vector<ArmRun>> RunOpenLoopJob(const ArmExperiment& ex,
   request.version = m.version;
   for (int d = 0; d < kFrameDims; ++d) request.initial.push_back(test.truth(0, d));
   for (int g : m.goal_dims) request.goal.push_back(test.truth(test.truth.rows() - 1, g));
-  request.iterations = ex.iterations;
-  request.seed = job.run;
-  request.hold_frames = ex.hold_frames;
-  if (ex.hold_frames > 0) request.hold_dims = ArmHeldDims();
+  request.options = ArmPlanOptions(ex, job);
   absl::StatusOr<client::PlanResult> plan = daemons.planner->Plan(request);
   if (!plan.ok()) return JobError(job, plan.status());
   ArmRun run;
@@ -309,6 +306,15 @@ std::vector<int> ArmHeldDims() {
     for (int j = 0; j < 3; ++j) dims.push_back(sim::BlockXyzDim(b) + j);
   }
   return dims;
+}
+
+client::PlanOptions ArmPlanOptions(const ArmExperiment& ex, const ArmJob& job) {
+  client::PlanOptions o;
+  o.iterations = ex.iterations;
+  o.seed = job.run;
+  o.hold_frames = ex.hold_frames;
+  if (ex.hold_frames > 0) o.hold_dims = ArmHeldDims();
+  return o;
 }
 
 absl::StatusOr<client::GoalWeightSchedule> ParseGoalWeightSchedule(absl::string_view name) {

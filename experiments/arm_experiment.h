@@ -14,6 +14,7 @@
 #include "absl/time/time.h"
 #include "client/control_session.h"
 #include "client/planner_client.h"
+#include "experiments/arm_job.h"
 #include "experiments/arm_perturbation.h"
 
 namespace glean::experiments {
@@ -65,6 +66,10 @@ struct ArmExperiment {
 
 // The dims that ArmExperiment::hold_frames holds: both blocks' xyz.
 std::vector<int> ArmHeldDims();
+
+// A job's plan options, of its open-loop plan and of its session's first plan alike: the
+// experiment's iterations and held frames (ArmHeldDims), the run as the seed.
+client::PlanOptions ArmPlanOptions(const ArmExperiment& ex, const ArmJob& job);
 
 // A goal weight schedule as --goal_weight_schedule spells it: "constant", "per_observed_frame"
 // ("": the server's default). INVALID_ARGUMENT names the value.

@@ -4,12 +4,13 @@
 glean_library(models
   SOURCES closed_loop_kernel.cc closed_loop_planner.cc closed_loop_trainer.cc codec.cc csv.cc
           dataset.cc generator.cc look_ahead.cc motor_inputs.cc network_spec.cc noise.cc npy.cc
-          online_planner.cc plan_request.cc
+          online_planner.cc plan_options_request.cc
           plan.cc plan_frames.cc plan_loop.cc pvrnn_kernel.cc pvrnn_planner.cc pvrnn_trainer.cc
           train_loop.cc training.cc
   # PUBLIC: every user of Eigen types must be compiled for the same vector width, or Eigen's
   # aligned allocations and struct layouts differ between translation units.
-  PUBLIC glean::base Eigen3::Eigen absl::status absl::statusor absl::strings glean::native
+  PUBLIC glean::base Eigen3::Eigen absl::status absl::statusor absl::strings absl::span
+         glean::native
   OPTIMIZE -O3)
 
 add_subdirectory(io)

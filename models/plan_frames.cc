@@ -9,20 +9,6 @@
 namespace glean::models {
 namespace {
 
-absl::Status CheckFrame(const VecX<double>& v, int expected, const char* field) {
-  if (v.size() != expected) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, " has ", v.size(), " values; the model needs ", expected));
-  }
-  for (int j = 0; j < v.size(); ++j) {
-    if (!std::isfinite(v[j])) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(field, "[", j, "] = ", v[j], " is not finite"));
-    }
-  }
-  return absl::OkStatus();
-}
-
 // 1 on the channels of `dims`, 0 elsewhere.
 VecX<float> ChannelMask(const Codec& codec, const std::vector<int>& dims) {
   VecX<float> mask = VecX<float>::Zero(codec.channels());
@@ -32,17 +18,48 @@ VecX<float> ChannelMask(const Codec& codec, const std::vector<int>& dims) {
 
 }  // namespace
 
+std::vector<int> AllDims(const NetworkSpec& spec) {
+  std::vector<int> dims(spec.codec.raw_dims());
+  for (int d = 0; d < static_cast<int>(dims.size()); ++d) dims[d] = d;
+  return dims;
+}
+
+std::vector<int> GoalDims(const NetworkSpec& spec) {
+  return spec.goal_dims.empty() ? AllDims(spec) : spec.goal_dims;
+}
+
+absl::Status CheckRawFrame(const Codec& codec, const std::vector<int>& dims,
+                           absl::Span<const double> values, absl::string_view field) {
+  if (values.size() != dims.size()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": ", values.size(), " values given; the model needs ", dims.size()));
+  }
+  for (size_t i = 0; i < values.size(); ++i) {
+    const double v = values[i];
+    const DimCodec& dim = codec.dim(dims[i]);
+    if (!std::isfinite(v)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, "[", i, "] (", dim.name, ") = ", v, " is not finite"));
+    }
+    if (v < dim.min || v > dim.max) {
+      return absl::InvalidArgumentError(absl::StrCat(field, "[", i, "] (", dim.name, ") = ", v,
+                                                     " is outside the codec range [", dim.min, ", ",
+                                                     dim.max, "]"));
+    }
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<PlanFrames> EncodePlanFrames(const NetworkSpec& spec, const VecX<double>& initial,
                                             const VecX<double>& goal, int hold_frames,
                                             const std::vector<int>& hold_dims) {
   const int T = spec.timesteps, D = spec.codec.raw_dims(), C = spec.codec.channels();
   PlanFrames f;
-  f.goal_dims = spec.goal_dims;
-  if (f.goal_dims.empty()) {
-    for (int j = 0; j < D; ++j) f.goal_dims.push_back(j);
-  }
-  GLEAN_RETURN_IF_ERROR(CheckFrame(initial, D, "initial"));
-  GLEAN_RETURN_IF_ERROR(CheckFrame(goal, static_cast<int>(f.goal_dims.size()), "goal"));
+  f.goal_dims = GoalDims(spec);
+  GLEAN_RETURN_IF_ERROR(CheckRawFrame(
+      spec.codec, AllDims(spec), absl::MakeConstSpan(initial.data(), initial.size()), "initial"));
+  GLEAN_RETURN_IF_ERROR(CheckRawFrame(spec.codec, f.goal_dims,
+                                      absl::MakeConstSpan(goal.data(), goal.size()), "goal"));
   f.initial = initial;
   f.goal = goal;
 
@@ -71,7 +88,9 @@ absl::StatusOr<PlanFrames> EncodePlanFrames(const NetworkSpec& spec, const VecX<
 absl::Status AddObservedFrame(const NetworkSpec& spec, const VecX<double>& frame, int window,
                               PlanFrames* frames) {
   const int D = spec.codec.raw_dims();
-  GLEAN_RETURN_IF_ERROR(CheckFrame(frame, D, "observation"));
+  GLEAN_RETURN_IF_ERROR(CheckRawFrame(spec.codec, AllDims(spec),
+                                      absl::MakeConstSpan(frame.data(), frame.size()),
+                                      "observation.values"));
   auto enc = spec.codec.Encode(frame.transpose());
   if (!enc.ok())
     return absl::InvalidArgumentError(absl::StrCat("observation: ", enc.status().message()));

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "absl/types/span.h"
 #include "models/eigen_types.h"
 #include "models/network_spec.h"
 
@@ -60,16 +62,28 @@ struct PlanFrames {
   }
 };
 
-// `initial`: all D dims, raw; `goal`: the values of the spec's goal dims (all D when it names
-// none). Checks sizes, finiteness and the codec range; errors name the field and the value.
+// The dims a frame gives (every dim, 0..D-1) and a goal gives (the spec's goal dims, or every
+// dim when it names none), in request order.
+std::vector<int> AllDims(const NetworkSpec& spec);
+std::vector<int> GoalDims(const NetworkSpec& spec);
+
+// The one check of every frame a plan or a session is given, local or served: one value per dim
+// of `dims` (raw dim indices, in that order), each finite and inside its dim's codec range.
+// INVALID_ARGUMENT names `field`, the index, the dim and the value: "goal: 3 values given; the
+// model needs 2", "goal[1] (y) = 1.5 is outside the codec range [0, 1]".
+absl::Status CheckRawFrame(const Codec& codec, const std::vector<int>& dims,
+                           absl::Span<const double> values, absl::string_view field);
+
+// `initial`: all D dims, raw; `goal`: the values of GoalDims(spec). Checks both with
+// CheckRawFrame ("initial", "goal").
 // REQUIRES: hold_frames and hold_dims already checked (CheckPlanOptions).
 absl::StatusOr<PlanFrames> EncodePlanFrames(const NetworkSpec& spec, const VecX<double>& initial,
                                             const VecX<double>& goal, int hold_frames,
                                             const std::vector<int>& hold_dims);
 
 // Appends `frame` (all D dims, raw) as frame t + 1 and slides the window to its last `window`
-// frames (0: every frame). Checks size, finiteness and the codec range; errors name
-// "observation" and the value. REQUIRES: t + 1 < T.
+// frames (0: every frame). Checks it with CheckRawFrame ("observation.values"). REQUIRES:
+// t + 1 < T.
 absl::Status AddObservedFrame(const NetworkSpec& spec, const VecX<double>& frame, int window,
                               PlanFrames* frames);
 

@@ -5,49 +5,26 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/types/span.h"
+#include "base/status_macros.h"
 #include "models/io/architecture_proto.h"
-#include "models/plan_request.h"
+#include "models/plan_frames.h"
 
 namespace glean::server {
 namespace {
 
-absl::Status CheckFrame(const google::protobuf::RepeatedField<double>& values,
-                        const std::vector<int>& dims, const models::Codec& codec,
-                        const std::string& field, models::VecX<double>* out) {
-  if (values.size() != static_cast<int>(dims.size())) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, ": ", values.size(), " values given; the model needs ", dims.size()));
-  }
-  out->resize(values.size());
-  for (int i = 0; i < values.size(); ++i) {
-    const double v = values[i];
-    const models::DimCodec& dim = codec.dim(dims[i]);
-    if (!std::isfinite(v)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(field, "[", i, "] (", dim.name, ") = ", v, " is not finite"));
-    }
-    if (v < dim.min || v > dim.max) {
-      return absl::InvalidArgumentError(absl::StrCat(field, "[", i, "] (", dim.name, ") = ", v,
-                                                     " is outside the codec range [", dim.min, ", ",
-                                                     dim.max, "]"));
-    }
-    (*out)[i] = v;
-  }
+// A repeated field of raw values as models::CheckRawFrame checks it, copied out.
+absl::Status ReadFrame(const google::protobuf::RepeatedField<double>& values,
+                       const std::vector<int>& dims, const models::Codec& codec,
+                       absl::string_view field, models::VecX<double>* out) {
+  GLEAN_RETURN_IF_ERROR(
+      models::CheckRawFrame(codec, dims, absl::MakeConstSpan(values.data(), values.size()), field));
+  *out = Eigen::Map<const models::VecX<double>>(values.data(), values.size());
   return absl::OkStatus();
 }
 
 absl::Status OutOfRange(const std::string& field, double value, const std::string& limit) {
   return absl::InvalidArgumentError(absl::StrCat(field, " = ", value, "; need ", limit));
-}
-
-std::vector<int> AllDims(const models::NetworkSpec& spec) {
-  std::vector<int> dims(spec.codec.raw_dims());
-  for (int d = 0; d < static_cast<int>(dims.size()); ++d) dims[d] = d;
-  return dims;
-}
-
-std::vector<int> GoalDims(const models::NetworkSpec& spec) {
-  return spec.goal_dims.empty() ? AllDims(spec) : spec.goal_dims;
 }
 
 glean::v1::ModelKind KindOf(models::ModelKind kind) {
@@ -64,34 +41,30 @@ glean::v1::ModelKind KindOf(models::ModelKind kind) {
 
 }  // namespace
 
+models::PlanOptionsRequest PlanOptionsFromProto(const glean::v1::PlanOptions& proto) {
+  models::PlanOptionsRequest r;
+  r.iterations = proto.iterations();
+  r.rate = proto.rate();
+  r.candidates = proto.candidates();
+  r.seed = proto.seed();
+  r.progress_interval = proto.progress_interval();
+  r.include_best_plan = proto.include_best_plan();
+  r.return_all_candidates = proto.return_all_candidates();
+  r.hold_frames = proto.hold_frames();
+  r.hold_dims.assign(proto.hold_dims().begin(), proto.hold_dims().end());
+  return r;
+}
+
 absl::Status ValidatePlanRequest(const glean::v1::PlanRequest& request, const models::Model& model,
                                  const models::PlanLimits& limits, PlanInputs* inputs) {
   const models::NetworkSpec& spec = model.spec;
-  if (absl::Status s =
-          CheckFrame(request.initial(), AllDims(spec), spec.codec, "initial", &inputs->initial);
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s =
-          CheckFrame(request.goal(), GoalDims(spec), spec.codec, "goal", &inputs->goal);
-      !s.ok()) {
-    return s;
-  }
-  const glean::v1::PlanOptions& o = request.options();
-  models::RequestedOptions requested;
-  requested.iterations = o.iterations();
-  requested.rate = o.rate();
-  requested.candidates = o.candidates();
-  requested.seed = o.seed();
-  requested.progress_interval = o.progress_interval();
-  requested.hold_frames = o.hold_frames();
-  requested.hold_dims.assign(o.hold_dims().begin(), o.hold_dims().end());
-  absl::StatusOr<models::PlanOptions> options =
-      models::RequestedPlanOptions(model, requested, limits);
-  if (!options.ok()) return options.status();
-  inputs->options = *std::move(options);
-  inputs->options.all_candidates = o.return_all_candidates();
-  inputs->options.progress_plan = o.include_best_plan();
+  GLEAN_RETURN_IF_ERROR(
+      ReadFrame(request.initial(), models::AllDims(spec), spec.codec, "initial", &inputs->initial));
+  GLEAN_RETURN_IF_ERROR(
+      ReadFrame(request.goal(), models::GoalDims(spec), spec.codec, "goal", &inputs->goal));
+  GLEAN_ASSIGN_OR_RETURN(
+      inputs->options,
+      models::ResolvePlanOptions(model, PlanOptionsFromProto(request.options()), limits));
   inputs->limits = limits;
   return absl::OkStatus();
 }
@@ -100,21 +73,22 @@ absl::Status ValidateControlStart(const glean::v1::ControlStart& start, const mo
                                   const models::PlanLimits& limits, ControlInputs* inputs) {
   const models::NetworkSpec& spec = model.spec;
   const int T = spec.timesteps;
-  if (absl::Status s = CheckFrame(start.first_frame(), AllDims(spec), spec.codec,
-                                  "start.first_frame", &inputs->first_frame);
-      !s.ok()) {
-    return s;
-  }
-  if (absl::Status s =
-          CheckFrame(start.goal(), GoalDims(spec), spec.codec, "start.goal", &inputs->goal);
-      !s.ok()) {
-    return s;
+  GLEAN_RETURN_IF_ERROR(ReadFrame(start.first_frame(), models::AllDims(spec), spec.codec,
+                                  "start.first_frame", &inputs->first_frame));
+  GLEAN_RETURN_IF_ERROR(
+      ReadFrame(start.goal(), models::GoalDims(spec), spec.codec, "start.goal", &inputs->goal));
+  if (start.options().return_all_candidates()) {
+    return absl::InvalidArgumentError(
+        "start.options.return_all_candidates = true; a session returns no candidates");
   }
   models::OnlinePlanOptions& o = inputs->options;
   o = models::OnlinePlanOptions{};
-  o.first =
-      models::ApplyRequestedOptions(model, start.iterations(), start.rate(), start.candidates(),
-                                    start.seed(), start.progress_interval());
+  absl::StatusOr<models::PlanOptions> first =
+      models::ResolvePlanOptions(model, PlanOptionsFromProto(start.options()), limits);
+  if (!first.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("start.", first.status().message()));
+  }
+  o.first = *std::move(first);
   if (start.step_iterations() != 0) o.step_iterations = start.step_iterations();
   if (start.step_candidates() != 0) o.step_candidates = start.step_candidates();
   o.window = start.window();
@@ -135,16 +109,9 @@ absl::Status ValidateControlStart(const glean::v1::ControlStart& start, const mo
   }
   if (start.command_smoothing() != 0) o.command_smoothing = start.command_smoothing();
   if (start.has_decode_posterior_mean()) o.decode_posterior_mean = start.decode_posterior_mean();
-  o.first.hold_frames = start.hold_frames();
-  o.first.hold_dims.assign(start.hold_dims().begin(), start.hold_dims().end());
   if (absl::Status s = models::CheckOnlinePlanOptions(o, limits, T, spec.codec.raw_dims());
       !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("start.", s.message()));
-  }
-  if (absl::Status s = models::CheckProgressInterval("start.progress_interval",
-                                                     start.progress_interval(), o.first.iterations);
-      !s.ok()) {
-    return s;
   }
   inputs->commands_ahead = start.commands_ahead() == 0 ? 1 : start.commands_ahead();
   if (inputs->commands_ahead < 1 || inputs->commands_ahead > T - 1) {
@@ -163,8 +130,8 @@ absl::Status ValidateControlStart(const glean::v1::ControlStart& start, const mo
 
 absl::Status ValidateObservationValues(const glean::v1::ControlObservation& observation,
                                        const models::Model& model, models::VecX<double>* frame) {
-  return CheckFrame(observation.values(), AllDims(model.spec), model.spec.codec,
-                    "observation.values", frame);
+  return ReadFrame(observation.values(), models::AllDims(model.spec), model.spec.codec,
+                   "observation.values", frame);
 }
 
 void ControlStepToProto(const models::OnlineStep& step, const models::NetworkSpec& spec,

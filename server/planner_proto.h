@@ -1,6 +1,7 @@
-// The server side's conversion between planner.proto messages and the models' types. It checks
-// every field of a request with errors that name the wire field; models/ checks the options and
-// frames again when it plans.
+// The server side's conversion between planner.proto messages and the models' types. Frames and
+// plan options are checked by the models' own checks (models::CheckRawFrame,
+// models::ResolvePlanOptions), which name the wire field, so a local plan is refused in the same
+// words; this file checks the fields only a served session has.
 #ifndef GLEAN_SERVER_PLANNER_PROTO_H_
 #define GLEAN_SERVER_PLANNER_PROTO_H_
 
@@ -14,6 +15,7 @@
 #include "models/input_limits.h"
 #include "models/online_planner.h"
 #include "models/plan.h"
+#include "models/plan_options_request.h"
 #include "server/model_repository.h"
 
 namespace glean::server {
@@ -36,9 +38,13 @@ struct PlanInputs {
   models::PlanLimits limits;  // what the options were checked against
 };
 
-// Checks every field against the model and the limits: frame sizes, finiteness, the codec range
-// of each dim, and the options (models::CheckPlanOptions with `limits`, the server's flags).
-// INVALID_ARGUMENT names the field, the value and the limit.
+// A PlanOptions message in the models' terms, unchecked: the one conversion of the wire's plan
+// options, for a PlanRequest's and a ControlStart's.
+models::PlanOptionsRequest PlanOptionsFromProto(const glean::v1::PlanOptions& proto);
+
+// Checks every field against the model and the limits: the frames (models::CheckRawFrame) and
+// the options (models::ResolvePlanOptions with `limits`, the server's flags). INVALID_ARGUMENT
+// names the field, the value and the limit.
 absl::Status ValidatePlanRequest(const glean::v1::PlanRequest& request, const models::Model& model,
                                  const models::PlanLimits& limits, PlanInputs* inputs);
 
@@ -54,9 +60,10 @@ struct ControlInputs {
 };
 
 // Checks every field of a session's start as ValidatePlanRequest does ("start.first_frame",
-// "start.goal"), and the online options with models::CheckOnlinePlanOptions against `limits`
-// ("start.goal_weight = -1; need (0, 1000]", "start.hold_frames = 40; need 0..28 ..."). Options
-// left at 0 (decode_posterior_mean: unset) take models::OnlinePlanOptions' defaults.
+// "start.goal", "start.options.hold_frames = 40; need 0..28 ..."; return_all_candidates is
+// refused), and the step options with models::CheckOnlinePlanOptions against `limits`
+// ("start.goal_weight = -1; need (0, 1000]"). Options left at 0 (decode_posterior_mean: unset)
+// take models::OnlinePlanOptions' defaults.
 absl::Status ValidateControlStart(const glean::v1::ControlStart& start, const models::Model& model,
                                   const models::PlanLimits& limits, ControlInputs* inputs);
 

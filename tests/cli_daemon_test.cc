@@ -146,27 +146,48 @@ TEST_F(CliDaemonTest, HealthRefusesHalfAClientCertificate) {
 }
 
 TEST_F(CliDaemonTest, LocalAndServedPlansRefuseBadOptionsInTheSameWords) {
-  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"--iterations", "-5"}, "glean: options.iterations = -5; need 1..20000"},
-      {{"--iterations", "20001"}, "glean: options.iterations = 20001; need 1..20000"},
-      {{"--rate", "-0.5"}, "glean: options.rate = -0.5; need (0, 1]"},
-      {{"--candidates", "-3"}, "glean: options.candidates = -3; need 1..1024"},
-      {{"--hold_frames", "-2"}, "glean: options.hold_frames = -2; need 0..28"},
-      {{"--hold_frames", "40", "--hold_dims", "x"}, "glean: options.hold_frames = 40; need 0..28"},
+  // Frames outside the codec range, and options outside the limits.
+  const std::string outside_init = *dir_ + "/outside_init.csv";
+  const std::string outside_goal = *dir_ + "/outside_goal.csv";
+  ASSERT_TRUE(WriteFileAtomically(outside_init, "t,s0_d0,s0_d1\n0,1.5,0.2\n").ok());
+  ASSERT_TRUE(WriteFileAtomically(outside_goal, "t,s0_d0,s0_d1\n0,0.5,0.5\n1,0.3,-0.5\n").ok());
+  struct Case {
+    std::string init, goal;
+    std::vector<std::string> options;
+    std::string message;
   };
-  for (const auto& [options, message] : cases) {
-    std::vector<std::string> local = {"plan", "--model", kIntermediate, "--init",
-                                      kTest0, "--goal",  kTest0};
-    std::vector<std::string> served = ServedPlan(server_->address(), *dir_ + "/never.csv");
-    local.insert(local.end(), options.begin(), options.end());
-    served.insert(served.end(), options.begin(), options.end());
+  const std::vector<Case> cases = {
+      {outside_init, kTest0, {}, "glean: initial[0] (x) = 1.5 is outside the codec range [0, 1]"},
+      {kTest0, outside_goal, {}, "glean: goal[1] (y) = -0.5 is outside the codec range [0, 1]"},
+      {kTest0, kTest0, {"--iterations", "-5"}, "glean: options.iterations = -5; need 1..20000"},
+      {kTest0,
+       kTest0,
+       {"--iterations", "20001"},
+       "glean: options.iterations = 20001; need 1..20000"},
+      {kTest0, kTest0, {"--rate", "-0.5"}, "glean: options.rate = -0.5; need (0, 1]"},
+      {kTest0, kTest0, {"--candidates", "-3"}, "glean: options.candidates = -3; need 1..1024"},
+      {kTest0, kTest0, {"--hold_frames", "-2"}, "glean: options.hold_frames = -2; need 0..28"},
+      {kTest0,
+       kTest0,
+       {"--hold_frames", "40", "--hold_dims", "x"},
+       "glean: options.hold_frames = 40; need 0..28"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> local = {"plan", "--model", kIntermediate};
+    std::vector<std::string> served = {
+        "plan",  "--server",          server_->address(), "--model", "branching_intermediate",
+        "--out", *dir_ + "/never.csv"};
+    for (std::vector<std::string>* args : {&local, &served}) {
+      args->insert(args->end(), {"--init", c.init, "--goal", c.goal});
+      args->insert(args->end(), c.options.begin(), c.options.end());
+    }
     const Finished local_run = Glean(*dir_, local);
     const Finished served_run = Glean(*dir_, served);
-    EXPECT_EQ(local_run.exit_code, 1) << message << "\n" << local_run.output;
-    EXPECT_EQ(served_run.exit_code, 1) << message << "\n" << served_run.output;
+    EXPECT_EQ(local_run.exit_code, 1) << c.message << "\n" << local_run.output;
+    EXPECT_EQ(served_run.exit_code, 1) << c.message << "\n" << served_run.output;
     const std::vector<std::string> local_errors = ErrorLines(local_run.output);
     ASSERT_EQ(local_errors.size(), 1u) << local_run.output;
-    EXPECT_TRUE(absl::StartsWith(local_errors[0], message)) << local_errors[0];
+    EXPECT_TRUE(absl::StartsWith(local_errors[0], c.message)) << local_errors[0];
     EXPECT_EQ(ErrorLines(served_run.output), local_errors) << served_run.output;
   }
   EXPECT_FALSE(ReadFile(*dir_ + "/never.csv").ok()) << "a refused plan writes nothing";

@@ -98,9 +98,9 @@ class ControlTest : public ::testing::Test {
     s.model = "branching";
     s.first_frame = first_frame_;
     s.goal = goal_;
-    s.iterations = 300;
-    s.candidates = 16;
-    s.seed = seed;
+    s.options.iterations = 300;
+    s.options.candidates = 16;
+    s.options.seed = seed;
     s.step_iterations = 20;
     s.step_candidates = 2;
     return s;
@@ -112,8 +112,8 @@ class ControlTest : public ::testing::Test {
     s->set_model("branching");
     for (double v : first_frame_) s->add_first_frame(v);
     for (double v : goal_) s->add_goal(v);
-    s->set_iterations(iterations);
-    s->set_candidates(candidates);
+    s->mutable_options()->set_iterations(iterations);
+    s->mutable_options()->set_candidates(candidates);
     s->set_step_iterations(2);
     return r;
   }
@@ -386,8 +386,8 @@ TEST_F(ControlTest, TheStepOptionsReachThePlanner) {
 
   // Held frames change the first plan (it holds frames 1..5 at frame 0's values).
   s = base;
-  s.hold_frames = 5;
-  s.hold_dims = {0, 1};
+  s.options.hold_frames = 5;
+  s.options.hold_dims = {0, 1};
   steps = run(s);
   ASSERT_EQ(steps.size(), static_cast<size_t>(kSteps));
   EXPECT_NE(steps[0].plan.values, plain[0].plan.values);
@@ -502,8 +502,8 @@ TEST_F(ControlTest, AnIdleSessionTimesOut) {
 TEST_F(ControlTest, TheClientsDeadlineEndsTheSession) {
   Start();
   client::ControlSettings settings = Settings();
-  settings.iterations = 20000;
-  settings.candidates = 60;
+  settings.options.iterations = 20000;
+  settings.options.candidates = 60;
   settings.deadline = absl::Milliseconds(1000);
   EXPECT_EQ(planner_->StartControl(settings).status().code(), absl::StatusCode::kDeadlineExceeded);
   ASSERT_TRUE(AllSessionsClose());
@@ -668,8 +668,25 @@ TEST_F(ControlTest, EveryBadMessageIsRefusedNamingTheField) {
   r.mutable_start()->set_step_candidates(9);
   cases.push_back({{r}, absl::StatusCode::kInvalidArgument, {"start.step_candidates = 9"}});
   r = start;
-  r.mutable_start()->set_iterations(20001);
-  cases.push_back({{r}, absl::StatusCode::kInvalidArgument, {"iterations = 20001"}});
+  r.mutable_start()->mutable_options()->set_iterations(20001);
+  cases.push_back({{r},
+                   absl::StatusCode::kInvalidArgument,
+                   {"start.options.iterations = 20001; need 1..20000"}});
+  r = start;
+  r.mutable_start()->mutable_options()->set_candidates(-3);
+  cases.push_back(
+      {{r}, absl::StatusCode::kInvalidArgument, {"start.options.candidates = -3; need 1..1024"}});
+  r = start;
+  r.mutable_start()->mutable_options()->set_progress_interval(51);
+  cases.push_back({{r},
+                   absl::StatusCode::kInvalidArgument,
+                   {"start.options.progress_interval = 51; need 0..50"}});
+  r = start;
+  r.mutable_start()->mutable_options()->set_return_all_candidates(true);
+  cases.push_back(
+      {{r},
+       absl::StatusCode::kInvalidArgument,
+       {"start.options.return_all_candidates = true; a session returns no candidates"}});
   r = start;
   r.mutable_start()->set_observed_weight(-1);
   cases.push_back({{r}, absl::StatusCode::kInvalidArgument, {"start.observed_weight = -1"}});
@@ -691,19 +708,20 @@ TEST_F(ControlTest, EveryBadMessageIsRefusedNamingTheField) {
   cases.push_back(
       {{r}, absl::StatusCode::kInvalidArgument, {"start.command_smoothing = -1; need 1..10"}});
   r = start;
-  r.mutable_start()->set_hold_frames(40);
-  r.mutable_start()->add_hold_dims(0);
+  r.mutable_start()->mutable_options()->set_hold_frames(40);
+  r.mutable_start()->mutable_options()->add_hold_dims(0);
   cases.push_back(
-      {{r}, absl::StatusCode::kInvalidArgument, {"start.hold_frames = 40; need 0..28"}});
+      {{r}, absl::StatusCode::kInvalidArgument, {"start.options.hold_frames = 40; need 0..28"}});
   r = start;
-  r.mutable_start()->set_hold_frames(3);
+  r.mutable_start()->mutable_options()->set_hold_frames(3);
   cases.push_back({{r},
                    absl::StatusCode::kInvalidArgument,
-                   {"start.hold_dims is empty; hold_frames = 3 needs the dims to hold"}});
+                   {"start.options.hold_dims is empty; hold_frames = 3 needs the dims to hold"}});
   r = start;
-  r.mutable_start()->set_hold_frames(3);
-  r.mutable_start()->add_hold_dims(2);
-  cases.push_back({{r}, absl::StatusCode::kInvalidArgument, {"start.hold_dims[0] = 2; need 0..1"}});
+  r.mutable_start()->mutable_options()->set_hold_frames(3);
+  r.mutable_start()->mutable_options()->add_hold_dims(2);
+  cases.push_back(
+      {{r}, absl::StatusCode::kInvalidArgument, {"start.options.hold_dims[0] = 2; need 0..1"}});
   r = start;
   r.mutable_start()->set_commands_ahead(30);
   cases.push_back({{r}, absl::StatusCode::kInvalidArgument, {"start.commands_ahead = 30"}});

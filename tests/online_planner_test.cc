@@ -240,10 +240,11 @@ TEST(OnlinePlannerTest, BadObservationsAreNamedAndChangeNothing) {
   nan[1] = std::nan("");
   auto s = (*planner)->Observe(nan);
   EXPECT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_NE(s.status().message().find("observation[1] = nan is not finite"), std::string::npos)
+  EXPECT_NE(s.status().message().find("observation.values[1] (y) = nan is not finite"),
+            std::string::npos)
       << s.status();
   s = (*planner)->Observe(VecX<double>::Zero(3));
-  EXPECT_NE(s.status().message().find("observation has 3 values; the model needs 2"),
+  EXPECT_NE(s.status().message().find("observation.values: 3 values given; the model needs 2"),
             std::string::npos)
       << s.status();
   VecX<double> outside = Row(truth, 1);

@@ -169,12 +169,14 @@ TEST(PlannerTest, RejectsBadRequestsNamingTheField) {
     EXPECT_NE(p.status().message().find(needle), std::string::npos) << p.status();
   };
   PlanOptions o = Quick(model);
-  expect(VecX<double>::Constant(3, 0.2), ok, o, "initial has 3 values");
-  expect(ok, VecX<double>::Constant(1, 0.2), o, "goal has 1 values");
+  // The words glean-server answers a PlanRequest with (models::CheckRawFrame).
+  expect(VecX<double>::Constant(3, 0.2), ok, o, "initial: 3 values given; the model needs 2");
+  expect(ok, VecX<double>::Constant(1, 0.2), o, "goal: 1 values given; the model needs 2");
   VecX<double> nan = ok;
   nan[1] = std::nan("");
-  expect(nan, ok, o, "initial[1] = nan");
-  expect(ok, VecX<double>::Constant(2, 1.5), o, "goal: step 0 dim 0 ('x'): value 1.5 outside");
+  expect(nan, ok, o, "initial[1] (y) = nan is not finite");
+  expect(ok, VecX<double>::Constant(2, 1.5), o,
+         "goal[0] (x) = 1.5 is outside the codec range [0, 1]");
   PlanOptions bad = o;
   bad.iterations = 0;
   expect(ok, ok, bad, "iterations = 0");

@@ -122,9 +122,9 @@ class SecurityTest : public ::testing::Test {
     r.model = "branching";
     r.initial = {0.5, 0.1};
     r.goal = {0.2, 0.9};
-    r.iterations = 20;
-    r.candidates = 4;
-    r.seed = 1;
+    r.options.iterations = 20;
+    r.options.candidates = 4;
+    r.options.seed = 1;
     return r;
   }
 
@@ -292,8 +292,8 @@ TEST_F(SecurityTest, WithTokensPlansBelongToTheTokensName) {
   std::unique_ptr<client::Planner> alice = Planner(*server, Options("ca.pem", kUserToken));
   std::unique_ptr<client::Planner> root = Planner(*server, Options("ca.pem", kAdminToken));
   client::PlanRequest long_plan = SmallPlan();
-  long_plan.iterations = 20000;
-  long_plan.candidates = 60;
+  long_plan.options.iterations = 20000;
+  long_plan.options.candidates = 60;
   absl::Notification accepted;
   std::string plan_id;
   absl::Status long_status;
@@ -330,8 +330,8 @@ TEST_F(SecurityTest, HealthAnswersWithoutATokenAndDrainTurnsEveryNameNotServing)
   client::ConnectionOptions o = Options("ca.pem", kUserToken);
   std::unique_ptr<client::Planner> planner = Planner(*server, o);
   client::PlanRequest long_plan = SmallPlan();
-  long_plan.iterations = 20000;
-  long_plan.candidates = 60;
+  long_plan.options.iterations = 20000;
+  long_plan.options.candidates = 60;
   absl::Notification accepted;
   std::thread plan([&] {
     planner->Plan(long_plan, nullptr, [&](const client::PlanAccepted&) { accepted.Notify(); })

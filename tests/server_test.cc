@@ -766,9 +766,9 @@ TEST_F(ServerTest, ClientLibraryPlansWithProgressAndStops) {
   request.model = "branching";
   request.initial = initial_;
   request.goal = goal_;
-  request.iterations = 100;
-  request.candidates = 8;
-  request.seed = 3;
+  request.options.iterations = 100;
+  request.options.candidates = 8;
+  request.options.seed = 3;
   int progress = 0, last_iteration = 0;
   std::string plan_id;
   absl::StatusOr<client::PlanResult> result = (*planner)->Plan(
@@ -789,8 +789,8 @@ TEST_F(ServerTest, ClientLibraryPlansWithProgressAndStops) {
   EXPECT_EQ(result->plan.dims(), 2);
 
   // A callback that says stop cancels the plan.
-  request.iterations = 20000;
-  request.candidates = 60;
+  request.options.iterations = 20000;
+  request.options.candidates = 60;
   absl::StatusOr<client::PlanResult> stopped =
       (*planner)->Plan(request, [](const client::PlanProgress& p) { return p.iteration < 30; });
   EXPECT_EQ(stopped.status().code(), absl::StatusCode::kCancelled);
@@ -862,14 +862,14 @@ TEST_F(ServerTest, BoundedLoadHasNoErrorsButTheProvokedOnes) {
   request.model = "branching";
   request.initial = initial_;
   request.goal = goal_;
-  request.iterations = 20;
-  request.candidates = 8;
+  request.options.iterations = 20;
+  request.options.candidates = 8;
   // 8 clients x 50 plans, each client with one plan in flight: the queue never overflows.
   std::atomic<int> ok{0}, exhausted{0}, other{0};
   auto run = [&](int plans, int client) {
     client::PlanRequest r = request;
     for (int i = 0; i < plans; ++i) {
-      r.seed = client * 1000 + i;
+      r.options.seed = client * 1000 + i;
       absl::StatusOr<client::PlanResult> result = (*planner)->Plan(r);
       if (result.ok()) {
         ++ok;
@@ -891,7 +891,7 @@ TEST_F(ServerTest, BoundedLoadHasNoErrorsButTheProvokedOnes) {
 
   // 32 clients at once on 2 planner threads and 4 queue slots: some are refused, nothing fails.
   ok = exhausted = other = 0;
-  request.iterations = 2000;
+  request.options.iterations = 2000;
   {
     absl::Notification go;
     std::vector<std::thread> clients;
@@ -977,8 +977,8 @@ TEST_F(ServerTest, APlanStreamRefusedUnavailableIsStartedAgainOnlyWhenAsked) {
   request.model = "branching";
   request.initial = initial_;
   request.goal = goal_;
-  request.iterations = 10;
-  request.candidates = 4;
+  request.options.iterations = 10;
+  request.options.candidates = 4;
   for (bool retry : {false, true}) {
     options.retry_plan_streams = retry;
     absl::StatusOr<std::unique_ptr<client::Planner>> planner =

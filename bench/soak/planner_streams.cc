@@ -14,9 +14,9 @@ absl::StatusOr<PlannerWorkload> MakePlannerWorkload(client::Planner* planner,
   PlannerWorkload w;
   client::PlanRequest& r = w.request;
   r.model = model;
-  r.iterations = iterations;
-  r.candidates = candidates;
-  r.progress_interval = std::max(1, iterations / 5);
+  r.options.iterations = iterations;
+  r.options.candidates = candidates;
+  r.options.progress_interval = std::max(1, iterations / 5);
   for (const client::DimensionInfo& d : info->dims) {
     r.initial.push_back(d.min + 0.5 * (d.max - d.min));
   }
@@ -43,7 +43,7 @@ void RunPlannerStream(client::Planner* planner, const PlannerWorkload& workload,
   client::PlanRequest request = workload.request;
   for (int i = 0; !stop.load(); ++i) {
     const CallKind kind = KindOfCall(i);
-    request.seed = static_cast<uint64_t>(stream) * 1000000 + static_cast<uint64_t>(i);
+    request.options.seed = static_cast<uint64_t>(stream) * 1000000 + static_cast<uint64_t>(i);
     std::string plan_id;
     bool stopped = false;
     // The stop happens once, at the first progress event: the plan is then surely running.

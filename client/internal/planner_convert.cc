@@ -2,15 +2,24 @@
 
 namespace glean::client::internal {
 
+void ToProto(const PlanOptions& o, glean::v1::PlanOptions* p) {
+  p->set_iterations(o.iterations);
+  p->set_rate(o.rate);
+  p->set_candidates(o.candidates);
+  p->set_seed(o.seed);
+  p->set_progress_interval(o.progress_interval);
+  p->set_include_best_plan(o.include_best_plan);
+  p->set_return_all_candidates(o.return_all_candidates);
+  p->set_hold_frames(o.hold_frames);
+  p->mutable_hold_dims()->Add(o.hold_dims.begin(), o.hold_dims.end());
+}
+
 void ToProto(const ControlSettings& s, glean::v1::ControlStart* p) {
   p->set_model(s.model);
   p->set_version(s.version);
   p->mutable_first_frame()->Add(s.first_frame.begin(), s.first_frame.end());
   p->mutable_goal()->Add(s.goal.begin(), s.goal.end());
-  p->set_iterations(s.iterations);
-  p->set_candidates(s.candidates);
-  p->set_rate(s.rate);
-  p->set_seed(s.seed);
+  ToProto(s.options, p->mutable_options());
   p->set_step_iterations(s.step_iterations);
   p->set_step_candidates(s.step_candidates);
   p->set_window(s.window);
@@ -29,8 +38,6 @@ void ToProto(const ControlSettings& s, glean::v1::ControlStart* p) {
   }
   p->set_command_smoothing(s.command_smoothing);
   if (s.decode_posterior_mean.has_value()) p->set_decode_posterior_mean(*s.decode_posterior_mean);
-  p->set_hold_frames(s.hold_frames);
-  p->mutable_hold_dims()->Add(s.hold_dims.begin(), s.hold_dims.end());
   p->set_commands_ahead(s.commands_ahead);
   p->set_include_plan(s.include_plan);
   p->set_step_deadline_s(absl::ToDoubleSeconds(s.step_deadline));

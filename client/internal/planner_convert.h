@@ -1,5 +1,5 @@
-// Internal to the client library: the Planner's connection, and the conversions between the
-// Control messages of planner.proto and the client's types.
+// Internal to the client library: the Planner's connection, and the conversions between
+// planner.proto's options and Control messages and the client's types.
 #ifndef GLEAN_CLIENT_INTERNAL_PLANNER_CONVERT_H_
 #define GLEAN_CLIENT_INTERNAL_PLANNER_CONVERT_H_
 
@@ -18,6 +18,8 @@ struct Planner::Impl : internal::Connection<glean::v1::Planner> {};
 
 namespace glean::client::internal {
 
+// The one conversion of a plan's options to the wire, for a PlanRequest's and a ControlStart's.
+void ToProto(const PlanOptions& options, glean::v1::PlanOptions* proto);
 void ToProto(const ControlSettings& settings, glean::v1::ControlStart* proto);
 ControlStep FromProto(const glean::v1::ControlStep& proto);
 

@@ -181,8 +181,9 @@ class PlannerApiTest(unittest.TestCase):
     def control_start(self):
         from glean.v1 import planner_pb2
         return planner_pb2.ControlRequest(start=planner_pb2.ControlStart(
-            model='branching', first_frame=[0.5, 0.05], goal=[0.2, 0.8], iterations=100,
-            candidates=8, seed=5, step_iterations=10, step_candidates=2))
+            model='branching', first_frame=[0.5, 0.05], goal=[0.2, 0.8],
+            options=planner_pb2.PlanOptions(iterations=100, candidates=8, seed=5),
+            step_iterations=10, step_candidates=2))
 
     def wait_sessions_closed(self):
         """Waits (at most 10 s) until glean_control_sessions is 0; returns the samples."""
@@ -335,7 +336,8 @@ call = channel.stream_stream('/glean.v1.Planner/Control',
                              response_deserializer=planner_pb2.ControlResponse.FromString)
 def requests():
     yield planner_pb2.ControlRequest(start=planner_pb2.ControlStart(
-        model='branching', first_frame=[0.5, 0.05], goal=[0.2, 0.8], iterations=20, candidates=4))
+        model='branching', first_frame=[0.5, 0.05], goal=[0.2, 0.8],
+        options=planner_pb2.PlanOptions(iterations=20, candidates=4)))
     time.sleep(120)
 for response in call(requests(), timeout=120):
     if response.HasField('step'):

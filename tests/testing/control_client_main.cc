@@ -37,8 +37,8 @@ int main(int argc, char** argv) {
   settings.model = argv[2];
   settings.first_frame = Values(argv[3]);
   settings.goal = Values(argv[4]);
-  settings.iterations = 50;
-  settings.candidates = 8;
+  settings.options.iterations = 50;
+  settings.options.candidates = 8;
   absl::StatusOr<std::unique_ptr<glean::client::ControlSession>> session =
       (*planner)->StartControl(settings);
   if (!session.ok()) {
