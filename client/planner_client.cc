@@ -78,16 +78,7 @@ v1::PlanRequest ToProto(const PlanRequest& r) {
   p.set_version(r.version);
   for (double v : r.initial) p.add_initial(v);
   for (double v : r.goal) p.add_goal(v);
-  v1::PlanOptions* o = p.mutable_options();
-  o->set_iterations(r.iterations);
-  o->set_rate(r.rate);
-  o->set_candidates(r.candidates);
-  o->set_seed(r.seed);
-  o->set_progress_interval(r.progress_interval);
-  o->set_include_best_plan(r.include_best_plan);
-  o->set_return_all_candidates(r.return_all_candidates);
-  o->set_hold_frames(r.hold_frames);
-  for (int d : r.hold_dims) o->add_hold_dims(d);
+  internal::ToProto(r.options, p.mutable_options());
   return p;
 }
 
@@ -167,8 +158,8 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
             accepted({a.plan_id(), a.queue_position(), a.model(), a.version()});
           } else if (event.has_progress() && progress) {
             const v1::PlanProgress& p = event.progress();
-            return progress({p.iteration(), p.best_loss(), p.mean_loss(), p.goal_error(), p.kld(),
-                             FromProto(p.best_plan())});
+            return progress({p.iteration(), p.best_loss(), p.mean_loss(), p.goal_deviation(),
+                             p.kld(), FromProto(p.best_plan())});
           } else if (event.has_result()) {
             result = FromProto(event.result());
           }
