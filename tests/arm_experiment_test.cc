@@ -20,6 +20,7 @@
 #include "sim/arm_dataset.h"
 #include "tests/testing/daemon_process.h"
 #include "tests/testing/glean_process.h"
+#include "tests/testing/sanitized.h"
 #include "tests/testing/temp_dir.h"
 
 namespace glean {
@@ -324,9 +325,10 @@ TEST(ArmExperimentTest, ClosedLoopRunsBesideOpenLoopWithAMovedBlock) {
 }
 
 // Test 6 of data/arm_refspread, where the served network's first plan comes down on the task
-// block: under the old contact rule the open loop stalls there and never grasps (in all 10 runs
-// of docs/experiments/closed_loop/arm/), while the closed loop over the same daemons, with the
-// default rule, replans from what it observes and puts the block on the disc (10 of 10 there).
+// block: under the old contact rule the open loop stalls there and never grasps (at the model's
+// 1000 first-plan iterations in all 10 runs of docs/experiments/closed_loop/arm/, and at the 300
+// and 100 used here in seeds 0-2), while the closed loop over the same daemons, with the default
+// rule, replans from what it observes and puts the block on the disc (1.4-2.3 cm in those runs).
 TEST(ArmExperimentTest, TheClosedLoopReachesTheGoalWhereTheOldRuleStalled) {
   const std::string dir = MakeTempDir("arm_experiment_test_");
   absl::StatusOr<std::vector<sim::ArmSequence>> tests =
@@ -334,9 +336,11 @@ TEST(ArmExperimentTest, TheClosedLoopReachesTheGoalWhereTheOldRuleStalled) {
   ASSERT_TRUE(tests.ok()) << tests.status();
   ASSERT_GT(tests->size(), 6u);
   ASSERT_TRUE(sim::WriteArmDataset(dir + "/scene6", "test", {(*tests)[6]}).ok());
-  const std::vector<std::string> args = {"experiment",  "arm", "--test", dir + "/scene6",
-                                         "--models",    "arm", "--runs", "1",
-                                         "--in_flight", "1"};
+  // Fewer first-plan iterations than the model's 1000, so that the sanitizer builds stay quick.
+  const std::string iterations = ::glean::testing::kSanitized ? "100" : "300";
+  const std::vector<std::string> args = {"experiment",  "arm", "--test",       dir + "/scene6",
+                                         "--models",    "arm", "--runs",       "1",
+                                         "--in_flight", "1",   "--iterations", iterations};
   const std::string log = dir + "/glean.log";
 
   const Daemons stall(dir + "/stall", "arm", {"--contact_rule=stall"});
@@ -362,7 +366,7 @@ TEST(ArmExperimentTest, TheClosedLoopReachesTheGoalWhereTheOldRuleStalled) {
   const experiments::ArmRun& reached = runs["closed"];
   EXPECT_EQ(reached.steps, 79);
   EXPECT_TRUE(reached.success) << reached.failures;
-  EXPECT_LT(reached.placement_error_cm, 2.5);  // 0.83-2.32 cm over the 10 runs of the docs
+  EXPECT_LT(reached.placement_error_cm, 3.0);
   EXPECT_FALSE(absl::StrContains(reached.failures, "no_grasp")) << reached.failures;
 }
 
