@@ -40,7 +40,8 @@ ours='models/|train/|server/|sim/|client/|cli/|experiments/|rpc/|proto/|glean/v1
 rule "models/ sees no gRPC or proto" models models/io '*.[ch]*' "$wire"
 rule "sim/ physics sees no gRPC or proto" sim sim/service '*.[ch]*' "$wire"
 rule "base/ includes only base/" base "" '*.[ch]*' "$ours"
-rule "flags/ includes only flags/" flags "" '*.[ch]*' "${ours/|flags\//}|base/"
+rule "flags/ includes only flags/" flags "" '*.[ch]*' \
+  'base/|models/|train/|server/|sim/|client/|cli/|experiments/|rpc/|proto/|glean/v1/|sweep/'
 rule "models/ includes no daemon, client, simulator, training-job or sweep code" models "" \
   '*.[ch]*' 'train/|server/|sim/|client/|cli/|experiments/|rpc/|sweep/|flags/'
 rule "train/ includes only models/, base/ and train/" train "" '*.[ch]*' \
@@ -55,7 +56,7 @@ rule "client/ includes only base/, client/ and the generated proto headers" clie
   'models/|train/|server/|sim/|cli/|experiments/|rpc/|sweep/|flags/'
 rule "client/ headers carry no gRPC types" client client/internal '*.h' "$wire"
 rule "experiments/ includes no cli, sweep, daemon or training-job code" experiments "" '*.[ch]*' \
-  'cli/|sweep/|server/|rpc/|train/|flags/|sim/[^l]|sim/l[^a]'
+  'cli/|sweep/|server/|rpc/|train/|flags/|sim/[^l]|sim/l[^a]'  # sim/ but sim/layout.h
 rule "sweep/ includes no cli or daemon code" sweep "" '*.[ch]*' 'cli/|server/|rpc/|flags/|sim/'
 
 if [ "$violations" -ne 0 ]; then
