@@ -8,8 +8,9 @@ glean_library(cli
   PRIVATE glean::experiments glean::sweep glean::model_io glean::proto absl::str_format)
 
 glean_executable(glean
-  SOURCES glean_main.cc command_line.cc connection_flags.cc experiment_flags.cc
-          generate_flags.cc health_flags.cc plan_flags.cc sweep_flags.cc train_flags.cc
-  LIBS glean::cli glean::experiments glean::sweep glean::train glean::flags CLI11::CLI11)
+  SOURCES glean_main.cc command_line.cc connection_flags.cc defaults_flags.cc
+          experiment_flags.cc generate_flags.cc health_flags.cc plan_flags.cc sweep_flags.cc train_flags.cc
+  LIBS glean::cli glean::experiments glean::sweep glean::train glean::model_io glean::flags
+       CLI11::CLI11)
 
 glean_test(cli_unit_test SOURCES dim_list_test.cc LIBS glean::cli)

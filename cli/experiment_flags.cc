@@ -52,8 +52,9 @@ void AddClosedLoopFlags(CLI::App* app, ArmFlags* f) {
                 "also run every job closed loop (replanning at every frame through a control "
                 "session, driving a stepped episode), beside its first plan executed open loop")
       ->group(group);
-  app->add_option("--step_iterations", e.step_iterations,
-                  "iterations of every control step (0: the server's)")
+  app->add_option(
+         "--step_iterations", e.step_iterations,
+         "iterations of every control step after the first (0: the model's plan defaults')")
       ->capture_default_str()
       ->group(group);
   app->add_option("--step_candidates", e.step_candidates,

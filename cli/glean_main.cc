@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
       glean::cli::AddExperimentBranching(experiment),
       glean::cli::AddExperimentArm(experiment),
       glean::cli::AddHealth(&app),
+      glean::cli::AddDefaults(&app),
       glean::cli::AddSweep(&app),
       glean::cli::AddSweepTrial(&app),
   };

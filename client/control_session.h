@@ -34,7 +34,7 @@ struct ControlSettings {
   // The first plan, made before the robot moves, as a plan's (return_all_candidates is refused).
   // Its hold_frames also hold in every later step until those frames are observed.
   PlanOptions options;
-  // Every later step.
+  // Every later step: its iterations (0: the model's plan defaults') and candidates carried on.
   int step_iterations = 0;
   int step_candidates = 0;
   double observed_weight = 0;  // each observed frame's weight against the goal (0: the server's)

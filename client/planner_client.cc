@@ -66,6 +66,7 @@ ModelInfo FromProto(const v1::ModelInfo& p) {
   m.default_iterations = p.plan_defaults().iterations();
   m.default_rate = p.plan_defaults().rate();
   m.default_candidates = p.plan_defaults().candidates();
+  m.default_step_iterations = p.plan_defaults().step_iterations();
   m.trained_epochs = p.provenance().epochs();
   m.trained_seed = p.provenance().seed();
   m.dataset_digest = p.provenance().dataset_digest();

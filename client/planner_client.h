@@ -75,6 +75,7 @@ struct ModelInfo {
   int default_iterations = 0;
   double default_rate = 0;
   int default_candidates = 0;
+  int default_step_iterations = 0;  // of a control session's steps after the first
   int64_t trained_epochs = 0;
   uint64_t trained_seed = 0;
   std::string dataset_digest;

@@ -12,10 +12,13 @@
 
 namespace glean::models {
 
+// What a plan gets for the options it leaves unset; step_iterations is online planning's, for
+// every control step after the first (OnlinePlanOptions::step_iterations).
 struct PlanDefaults {
   int iterations = 500;
   double rate = 0.05;
   int candidates = 60;
+  int step_iterations = 20;
 };
 
 // Set when a meta-prior sweep chose the model (`glean sweep --install`); empty id otherwise.

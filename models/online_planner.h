@@ -50,9 +50,10 @@ struct OnlinePlanOptions {
   // the held frames (hold_frames, hold_dims): frames 1..hold_frames score the held dims at their
   // values in frame 0 until each is observed, from when it is scored as observed instead.
   PlanOptions first;
-  int step_iterations = 20;  // iterations of every later step
-  int step_candidates = 1;   // candidates carried on after the first step, the best ones
-  int window = 0;            // observed frames scored: 0 every one, else the last `window`
+  // Iterations of every later step; a session gets its model's plan_defaults.step_iterations.
+  int step_iterations = PlanDefaults().step_iterations;
+  int step_candidates = 1;  // candidates carried on after the first step, the best ones
+  int window = 0;           // observed frames scored: 0 every one, else the last `window`
   // Each observed frame's weight in the later steps, as a multiple of the initial frame's in
   // the plan objective (docs/numerics.md sec. 14).
   double observed_weight = 10;

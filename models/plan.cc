@@ -74,7 +74,12 @@ absl::Status CheckPlanDefaults(const PlanDefaults& defaults) {
   o.rate = defaults.rate;
   o.candidates = defaults.candidates;
   o.batch_shards = 1;  // not a default a model carries
-  const absl::Status s = CheckPlanOptions(o, PlanLimits(), 2, 1);
+  absl::Status s = CheckPlanOptions(o, PlanLimits(), 2, 1);
+  const int max_iterations = PlanLimits().max_iterations;
+  if (s.ok() && (defaults.step_iterations < 1 || defaults.step_iterations > max_iterations)) {
+    s = absl::InvalidArgumentError(
+        absl::StrCat("step_iterations = ", defaults.step_iterations, "; need 1..", max_iterations));
+  }
   if (s.ok()) return s;
   return absl::InvalidArgumentError(absl::StrCat("plan_defaults.", s.message()));
 }

@@ -89,6 +89,7 @@ absl::Status ValidateControlStart(const glean::v1::ControlStart& start, const mo
     return absl::InvalidArgumentError(absl::StrCat("start.", first.status().message()));
   }
   o.first = *std::move(first);
+  o.step_iterations = model.plan_defaults.step_iterations;
   if (start.step_iterations() != 0) o.step_iterations = start.step_iterations();
   if (start.step_candidates() != 0) o.step_candidates = start.step_candidates();
   o.window = start.window();

@@ -63,7 +63,7 @@ struct ControlInputs {
 // "start.goal", "start.options.hold_frames = 40; need 0..28 ..."; return_all_candidates is
 // refused), and the step options with models::CheckOnlinePlanOptions against `limits`
 // ("start.goal_weight = -1; need (0, 1000]"). Options left at 0 (decode_posterior_mean: unset)
-// take models::OnlinePlanOptions' defaults.
+// take models::OnlinePlanOptions' defaults, step_iterations the model's plan defaults'.
 absl::Status ValidateControlStart(const glean::v1::ControlStart& start, const models::Model& model,
                                   const models::PlanLimits& limits, ControlInputs* inputs);
 

@@ -286,6 +286,34 @@ TEST(PlanCliTest, WritesAPlanThatReachesTheGoal) {
   EXPECT_LT(dx * dx + dy * dy, 1e-3) << "the plan ends at the goal";
 }
 
+// `glean defaults` prints a model's plan defaults and writes a copy with one changed, weights,
+// A and provenance as they were; a value beyond the plan limits writes nothing.
+TEST(DefaultsCliTest, ChangesOnlyThePlanDefaults) {
+  const std::string dir = MakeTempDir("defaults_cli_");
+  const std::string out = dir + "/model.pb";
+  EXPECT_EQ(RunToExit({kGlean, "defaults", kIntermediate}), 0);
+  ASSERT_EQ(RunToExit({kGlean, "defaults", kIntermediate, "--step_iterations", "200",
+                       "--candidates", "30", "--out", out}),
+            0);
+  absl::StatusOr<models::Model> before = models::ReadModelFile(kIntermediate);
+  absl::StatusOr<models::Model> after = models::ReadModelFile(out);
+  ASSERT_TRUE(before.ok() && after.ok());
+  EXPECT_EQ(after->plan_defaults.step_iterations, 200);
+  EXPECT_EQ(after->plan_defaults.candidates, 30);
+  EXPECT_EQ(after->plan_defaults.iterations, before->plan_defaults.iterations);
+  EXPECT_EQ(after->weights, before->weights);
+  ASSERT_EQ(after->a.size(), before->a.size());
+  for (size_t l = 0; l < before->a.size(); ++l) EXPECT_EQ(after->a[l], before->a[l]) << l;
+  EXPECT_EQ(after->provenance.config_text, before->provenance.config_text);
+  EXPECT_EQ(after->provenance.dataset_digest, before->provenance.dataset_digest);
+  EXPECT_EQ(RunToExit({kGlean, "defaults", out, "--step_iterations", "0"}), 1);
+  EXPECT_EQ(RunToExit({kGlean, "defaults", out, "--rate", "nan"}), 1);
+  absl::StatusOr<models::Model> kept = models::ReadModelFile(out);
+  ASSERT_TRUE(kept.ok());
+  EXPECT_EQ(kept->plan_defaults.step_iterations, 200);
+  EXPECT_EQ(kept->plan_defaults.rate, before->plan_defaults.rate);
+}
+
 TEST(PlanCliTest, RejectsBadInput) {
   const std::string dir = MakeTempDir("train_cli_");
   ASSERT_TRUE(WriteFileAtomically(dir + "/three.csv", "a,b,c\n0.1,0.2,0.3\n").ok());

@@ -244,6 +244,32 @@ TEST_F(ControlTest, APerfectExecutorReachesTheGoal) {
   EXPECT_EQ(Metric("glean_control_sessions_total{outcome=\"error\"}"), 1);
 }
 
+// A session that leaves step_iterations unset gets the model's plan defaults'; one that sets it,
+// its own.
+TEST_F(ControlTest, StepsTakeTheModelsStepIterationsUnlessTheSessionSetsThem) {
+  absl::StatusOr<models::Model> model = models::ReadModelFile(kModel);
+  ASSERT_TRUE(model.ok()) << model.status();
+  model->plan_defaults.step_iterations = 7;
+  ASSERT_TRUE(models::WriteModelFile(dir_ + "/repo/branching/1/model.pb", *model).ok());
+  Start();
+  absl::StatusOr<client::ModelInfo> info = planner_->GetModel("branching");
+  ASSERT_TRUE(info.ok()) << info.status();
+  EXPECT_EQ(info->default_step_iterations, 7);
+  for (const int asked : {0, 5}) {
+    SCOPED_TRACE(asked);
+    client::ControlSettings settings = Settings();
+    settings.step_iterations = asked;
+    absl::StatusOr<std::unique_ptr<client::ControlSession>> session =
+        planner_->StartControl(settings);
+    ASSERT_TRUE(session.ok()) << session.status();
+    EXPECT_EQ((*session)->last_step().iterations, 300);  // the first plan's
+    absl::StatusOr<client::ControlStep> step = ObserveCommanded(**session);
+    ASSERT_TRUE(step.ok()) << step.status();
+    EXPECT_EQ(step->iterations, asked == 0 ? 7 : asked);
+    EXPECT_TRUE((*session)->Finish().ok());
+  }
+}
+
 TEST_F(ControlTest, SameSeedAndObservationsGiveTheSameCommands) {
   Start();
   client::ControlSettings settings = Settings(/*seed=*/11);

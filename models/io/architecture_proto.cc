@@ -50,6 +50,7 @@ PlanDefaults PlanDefaultsFromProto(const glean::v1::PlanDefaults& proto) {
   if (proto.iterations() > 0) d.iterations = proto.iterations();
   if (proto.rate() > 0) d.rate = proto.rate();
   if (proto.candidates() > 0) d.candidates = proto.candidates();
+  if (proto.step_iterations() > 0) d.step_iterations = proto.step_iterations();
   return d;
 }
 
@@ -57,6 +58,7 @@ void PlanDefaultsToProto(const PlanDefaults& d, glean::v1::PlanDefaults* proto) 
   proto->set_iterations(d.iterations);
   proto->set_rate(d.rate);
   proto->set_candidates(d.candidates);
+  proto->set_step_iterations(d.step_iterations);
 }
 
 void ProvenanceToProto(const Model& m, glean::v1::TrainingProvenance* pv) {

@@ -387,6 +387,15 @@ TEST(ModelFileTest, RejectsHugeWeightsAndPlanDefaultsBeyondThePlanLimits) {
   iterations.mutable_plan_defaults()->set_iterations(2000000000);
   ExpectDataLoss(ParseModel(iterations.SerializeAsString()),
                  "plan_defaults.iterations = 2000000000");
+  glean::v1::Model step = p;
+  step.mutable_plan_defaults()->set_step_iterations(30000);
+  ExpectDataLoss(ParseModel(step.SerializeAsString()),
+                 "plan_defaults.step_iterations = 30000; need 1..20000");
+  glean::v1::Model unset = p;
+  unset.mutable_plan_defaults()->clear_step_iterations();  // as files were before the field
+  absl::StatusOr<Model> old = ParseModel(unset.SerializeAsString());
+  ASSERT_TRUE(old.ok()) << old.status();
+  EXPECT_EQ(old->plan_defaults.step_iterations, 20);
 }
 
 // Every model that ships loads, its weights and A well inside kMaxAbsWeight.

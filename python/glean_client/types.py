@@ -59,6 +59,7 @@ class ModelInfo:
     default_iterations: int
     default_rate: float
     default_candidates: int
+    default_step_iterations: int  # of a control session's steps after the first
 
     @classmethod
     def from_proto(cls, m):
@@ -67,7 +68,8 @@ class ModelInfo:
                    dims=[Dimension(d.name, d.unit, d.min, d.max) for d in m.architecture.dims],
                    goal_dims=list(m.goal_dims), default_iterations=m.plan_defaults.iterations,
                    default_rate=m.plan_defaults.rate,
-                   default_candidates=m.plan_defaults.candidates)
+                   default_candidates=m.plan_defaults.candidates,
+                   default_step_iterations=m.plan_defaults.step_iterations)
 
 
 @dataclasses.dataclass
