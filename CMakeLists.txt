@@ -92,7 +92,7 @@ add_subdirectory(models)
 add_subdirectory(train)
 add_subdirectory(rpc)
 add_subdirectory(client)
-# sim/ always: the arm frame layout (glean::sim_layout) is a data convention the experiments use;
+# sim/ always: the arm frame (glean::sim_arm_frame) is a data convention the experiments use;
 # the simulator itself is built only with GLEAN_BUILD_SIM.
 add_subdirectory(sim)
 add_subdirectory(experiments)

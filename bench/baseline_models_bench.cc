@@ -5,7 +5,7 @@
 
 #include "bench/bench_models.h"
 #include "benchmark/benchmark.h"
-#include "models/closed_loop_trainer.h"
+#include "models/autoregressive_trainer.h"
 #include "models/plan.h"
 
 namespace glean::models {
@@ -42,9 +42,9 @@ void TrainEpochs(benchmark::State& st, ModelKind kind) {
   TrainOptions options;
   options.threads = static_cast<int>(st.range(0));
   options.gradient_clip_norm = kind == ModelKind::kSi ? 50 : 0;
-  auto trainer = *ClosedLoopTrainer::Create(
+  auto trainer = *AutoregressiveTrainer::Create(
       kind, spec, options, targets,
-      ClosedLoopInitialState(kind, spec, static_cast<int>(targets.size()), options));
+      AutoregressiveInitialState(kind, spec, static_cast<int>(targets.size()), options));
   for (int i = 0; i < 5; ++i) trainer->RunEpoch();  // warm up
   for (auto _ : st) benchmark::DoNotOptimize(trainer->RunEpoch().reconstruction);
 }
@@ -57,9 +57,9 @@ void PlanIterations(benchmark::State& st, ModelKind kind) {
   const NetworkSpec spec = ArmSpecOf(kind);
   const auto targets = ArmTargets(spec);
   TrainOptions options;
-  auto trainer = *ClosedLoopTrainer::Create(
+  auto trainer = *AutoregressiveTrainer::Create(
       kind, spec, options, targets,
-      ClosedLoopInitialState(kind, spec, static_cast<int>(targets.size()), options));
+      AutoregressiveInitialState(kind, spec, static_cast<int>(targets.size()), options));
   for (int i = 0; i < 5; ++i) trainer->RunEpoch();
   Model model;
   model.kind = kind;

@@ -12,7 +12,7 @@
 #include "sweep/local_backend.h"
 #include "sweep/selection.h"
 #include "sweep/slurm_backend.h"
-#include "sweep/sweep_layout.h"
+#include "sweep/sweep_directory.h"
 #include "sweep/sweep_report.h"
 #include "sweep/trial_runner.h"
 

@@ -8,7 +8,7 @@ glean_library(experiments
           report_json.cc svg_plot.cc
   # PUBLIC: the headers speak in client, models and frame-layout types; report_json.h takes any
   # protobuf message.
-  PUBLIC glean::client glean::models glean::sim_layout glean::base protobuf::libprotobuf
+  PUBLIC glean::client glean::models glean::sim_arm_frame glean::base protobuf::libprotobuf
          absl::status absl::statusor absl::strings
   PRIVATE glean::model_io glean::proto absl::str_format absl::synchronization absl::time)
 

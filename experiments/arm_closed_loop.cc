@@ -15,7 +15,7 @@
 #include "experiments/arm_closed_loop_plot.h"
 #include "experiments/arm_plots.h"
 #include "experiments/arm_scoring.h"
-#include "sim/layout.h"
+#include "sim/arm_frame.h"
 
 namespace glean::experiments {
 namespace {

@@ -10,7 +10,7 @@
 #include "experiments/arm_plots.h"
 #include "experiments/svg_plot.h"
 #include "models/csv.h"
-#include "sim/layout.h"
+#include "sim/arm_frame.h"
 
 namespace glean::experiments {
 namespace {

@@ -28,7 +28,7 @@
 #include "experiments/arm_runs.h"
 #include "experiments/arm_scoring.h"
 #include "models/csv.h"
-#include "sim/layout.h"
+#include "sim/arm_frame.h"
 
 namespace glean::experiments {
 namespace {

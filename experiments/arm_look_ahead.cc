@@ -18,7 +18,7 @@
 #include "base/thread_pool.h"
 #include "models/io/model_file.h"
 #include "models/look_ahead.h"
-#include "sim/layout.h"
+#include "sim/arm_frame.h"
 
 namespace glean::experiments {
 namespace {

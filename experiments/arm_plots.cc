@@ -9,7 +9,7 @@
 #include "base/status_macros.h"
 #include "experiments/svg_plot.h"
 #include "models/csv.h"
-#include "sim/layout.h"
+#include "sim/arm_frame.h"
 
 namespace glean::experiments {
 namespace {

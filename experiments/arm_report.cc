@@ -21,7 +21,7 @@
 #include "experiments/report_json.h"
 #include "glean/v1/report.pb.h"
 #include "models/look_ahead.h"
-#include "sim/layout.h"
+#include "sim/arm_frame.h"
 
 namespace glean::experiments {
 namespace {

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "absl/strings/str_join.h"
-#include "sim/layout.h"
+#include "sim/arm_frame.h"
 
 namespace glean::experiments {
 namespace {

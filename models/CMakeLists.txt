@@ -2,7 +2,7 @@
 # readers. Eigen + abseil + base only: no gRPC, no generated proto code
 # (scripts/check_includes.sh).
 glean_library(models
-  SOURCES closed_loop_kernel.cc closed_loop_planner.cc closed_loop_trainer.cc codec.cc csv.cc
+  SOURCES autoregressive_kernel.cc autoregressive_planner.cc autoregressive_trainer.cc codec.cc csv.cc
           dataset.cc generator.cc look_ahead.cc motor_inputs.cc network_spec.cc noise.cc npy.cc
           online_planner.cc plan_options_request.cc
           plan.cc plan_frames.cc plan_loop.cc pvrnn_kernel.cc pvrnn_planner.cc pvrnn_trainer.cc
@@ -16,7 +16,7 @@ glean_library(models
 add_subdirectory(io)
 
 glean_test(models_test
-  SOURCES closed_loop_gradient_test.cc closed_loop_planner_test.cc closed_loop_trainer_test.cc
+  SOURCES autoregressive_gradient_test.cc autoregressive_planner_test.cc autoregressive_trainer_test.cc
           codec_test.cc csv_test.cc dataset_test.cc npy_test.cc online_gradient_test.cc
           pvrnn_golden_test.cc
           pvrnn_gradient_test.cc pvrnn_trainer_test.cc

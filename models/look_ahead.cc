@@ -6,8 +6,8 @@
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 #include "models/adam.h"
-#include "models/closed_loop_kernel.h"
-#include "models/closed_loop_trainer.h"
+#include "models/autoregressive_kernel.h"
+#include "models/autoregressive_trainer.h"
 #include "models/generator.h"
 #include "models/noise.h"
 #include "models/pvrnn_kernel.h"
@@ -101,24 +101,24 @@ Trajectory GleanLookAhead(const Model& model, const MatR<double>& enc,
   return predicted;
 }
 
-// FM and SI read the true frames as they did in training (closed_loop_trainer.h): on the
+// FM and SI read the true frames as they did in training (autoregressive_trainer.h): on the
 // sensory channels blended with their own previous output by the closed-loop ratio, FM's motor
 // channels as they are. FM: one pass; output s predicts frame s+1 from frames 0..s. SI: per window,
 // the initial latent by error regression on frames 0..t; output t+1 is the prediction.
-Trajectory ClosedLoopLookAhead(const Model& model, ModelKind kind, const MatR<double>& enc,
-                               const LookAheadOptions& options) {
+Trajectory AutoregressiveLookAhead(const Model& model, ModelKind kind, const MatR<double>& enc,
+                                   const LookAheadOptions& options) {
   const NetworkSpec& spec = model.spec;
   const bool si = kind == ModelKind::kSi;
   const int T = spec.timesteps, C = spec.codec.channels(), L = spec.num_layers(),
-            S = ClosedLoopSteps(kind, spec);
-  const ClosedLoopLayout layout(kind, spec);
-  ClosedLoopFused<float> fused;
+            S = AutoregressiveSteps(kind, spec);
+  const AutoregressiveLayout layout(kind, spec);
+  AutoregressiveFused<float> fused;
   fused.Compute(kind, spec, layout, model.weights.data());
-  ClosedLoopInputs<float> in;
+  AutoregressiveInputs<float> in;
   SetTrainingInputs(kind, spec, options.closed_loop_ratio, {enc}, 0, 1, &in);
   in.frame_weight.setZero(S);
   in.scored.assign(S, false);
-  ClosedLoopKernel<float> kernel(kind, spec, layout, 1);
+  AutoregressiveKernel<float> kernel(kind, spec, layout, 1);
   MatR<double> out(T, C);
   out.row(0) = enc.row(0);
   if (!si) {
@@ -164,7 +164,7 @@ absl::StatusOr<Trajectory> PredictOneStepAhead(const Model& model, const Traject
   if (!enc.ok()) return absl::InvalidArgumentError(absl::StrCat("truth: ", enc.status().message()));
   Trajectory predicted = model.kind == ModelKind::kGlean
                              ? GleanLookAhead(model, *enc, options)
-                             : ClosedLoopLookAhead(model, model.kind, *enc, options);
+                             : AutoregressiveLookAhead(model, model.kind, *enc, options);
   predicted.row(0) = truth.row(0);
   return predicted;
 }

@@ -47,7 +47,7 @@ struct Model {
   std::string name;
   ModelKind kind = ModelKind::kGlean;  // the file names it "glean", "fm" or "si"
   NetworkSpec spec;
-  std::vector<float> weights;  // ParamLayout order (FM, SI: ClosedLoopLayout order)
+  std::vector<float> weights;  // ParamLayout order (FM, SI: AutoregressiveLayout order)
   int sequences = 0;           // trained sequences
   std::vector<MatR<float>> a;  // per layer [T * sequences, 2 Z_l], row k * sequences + n
                                // (SI: [sequences, 2 Z_l], the initial latent; FM: none)

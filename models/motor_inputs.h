@@ -1,6 +1,6 @@
 // FM's plan variables: one u per motor dim and step, the raw value x = min + (max - min)
 // sigmoid(u), encoded by the model's codec, so that every motor input is a valid encoded value
-// inside the codec range (closed_loop_planner.h).
+// inside the codec range (autoregressive_planner.h).
 #ifndef GLEAN_MODELS_MOTOR_INPUTS_H_
 #define GLEAN_MODELS_MOTOR_INPUTS_H_
 

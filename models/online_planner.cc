@@ -7,7 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 #include "base/thread_pool.h"
-#include "models/closed_loop_planner.h"
+#include "models/autoregressive_planner.h"
 #include "models/plan_frames.h"
 #include "models/plan_loop.h"
 #include "models/pvrnn_planner.h"
@@ -138,7 +138,7 @@ absl::StatusOr<std::unique_ptr<OnlinePlanner>> OnlinePlanner::Start(
     state->family = MakePvrnnFamily(model, state->frames, first);
   } else {
     absl::StatusOr<std::unique_ptr<PlanFamily>> family =
-        MakeClosedLoopFamily(model, state->frames, first);
+        MakeAutoregressiveFamily(model, state->frames, first);
     if (!family.ok()) return family.status();
     state->family = *std::move(family);
   }

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "models/closed_loop_planner.h"
+#include "models/autoregressive_planner.h"
 #include "models/plan_frames.h"
 #include "models/plan_loop.h"
 #include "models/pvrnn_planner.h"
@@ -106,7 +106,7 @@ absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,
   if (!frames.ok()) return frames.status();
   absl::StatusOr<std::unique_ptr<PlanFamily>> family =
       model.kind == ModelKind::kGlean ? MakePvrnnFamily(model, *frames, options)
-                                      : MakeClosedLoopFamily(model, *frames, options);
+                                      : MakeAutoregressiveFamily(model, *frames, options);
   if (!family.ok()) return family.status();
   absl::StatusOr<PlanResult> result = RunPlanLoop(**family, *frames, options, progress, cancelled);
   // A plan of NaN or Inf is no plan: the model's numbers overflowed, and no caller can use it.

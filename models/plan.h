@@ -2,7 +2,7 @@
 // with every weight frozen, infer the adaptation variables A of K candidate plans that maximise
 // the estimated lower bound on the initial frame and the goal, then decode the best candidate's
 // whole sequence. The baseline kinds FM and SI plan through the same entry point with their own
-// plan variables (closed_loop_planner.h); all kinds run on one loop (plan_loop.h).
+// plan variables (autoregressive_planner.h); all kinds run on one loop (plan_loop.h).
 #ifndef GLEAN_MODELS_PLAN_H_
 #define GLEAN_MODELS_PLAN_H_
 

@@ -2,7 +2,7 @@
 // run on a thread pool, each shard's forward and backward pass, the stop check before any update,
 // the loss and the weight gradients summed over the shards in a fixed order, clipping by the
 // global norm, and Adam on the weights. A family (the PV-RNN's PvrnnTrainer, FM's and SI's
-// ClosedLoopTrainer) brings its shards' passes and its adaptation variables A as a TrainFamily.
+// AutoregressiveTrainer) brings its shards' passes and its adaptation variables A as a TrainFamily.
 #ifndef GLEAN_MODELS_TRAIN_LOOP_H_
 #define GLEAN_MODELS_TRAIN_LOOP_H_
 

@@ -4,7 +4,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
-#include "models/closed_loop_trainer.h"
+#include "models/autoregressive_trainer.h"
 #include "models/noise.h"
 #include "models/pvrnn_trainer.h"
 
@@ -70,7 +70,7 @@ VecX<float> GlorotNormalWeights(const std::vector<TensorSlot>& slots, int total,
 TrainingState InitialStateFor(ModelKind kind, const NetworkSpec& spec, int sequences,
                               const TrainOptions& options) {
   if (kind == ModelKind::kGlean) return InitialState(spec, sequences, options);
-  return ClosedLoopInitialState(kind, spec, sequences, options);
+  return AutoregressiveInitialState(kind, spec, sequences, options);
 }
 
 absl::StatusOr<std::unique_ptr<EpochTrainer>> CreateTrainer(
@@ -81,7 +81,7 @@ absl::StatusOr<std::unique_ptr<EpochTrainer>> CreateTrainer(
     if (!t.ok()) return t.status();
     return std::unique_ptr<EpochTrainer>(*std::move(t));
   }
-  auto t = ClosedLoopTrainer::Create(kind, spec, options, targets, std::move(state));
+  auto t = AutoregressiveTrainer::Create(kind, spec, options, targets, std::move(state));
   if (!t.ok()) return t.status();
   return std::unique_ptr<EpochTrainer>(*std::move(t));
 }

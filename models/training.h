@@ -1,7 +1,7 @@
 // The training API for any model kind: its options, the state a checkpoint holds, the losses of
 // an epoch and the EpochTrainer interface that glean train drives, with the PV-RNN's trainer
-// (pvrnn_trainer.h) for GLean and ClosedLoopTrainer (closed_loop_trainer.h) for FM and SI behind
-// it, both on the one epoch loop of train_loop.h.
+// (pvrnn_trainer.h) for GLean and AutoregressiveTrainer (autoregressive_trainer.h) for FM and SI
+// behind it, both on the one epoch loop of train_loop.h.
 #ifndef GLEAN_MODELS_TRAINING_H_
 #define GLEAN_MODELS_TRAINING_H_
 
@@ -28,7 +28,7 @@ struct TrainOptions {
   uint64_t seed = 0;
   int batch_shards = 2;  // fixed split of the batch; results do not depend on `threads`
   int threads = 0;       // 0: the hardware threads
-  // FM and SI only (closed_loop_trainer.h): the weight of the network's own prediction in its
+  // FM and SI only (autoregressive_trainer.h): the weight of the network's own prediction in its
   // next sensory input, r in X = r predicted + (1 - r) ground truth (the paper's 0.9).
   double closed_loop_ratio = 0.9;
   // The global gradient norm above which every gradient is scaled down (train_loop.h; 0: no
@@ -40,7 +40,7 @@ struct TrainOptions {
 // Everything that a checkpoint holds: the trainable variables and Adam's state.
 struct TrainingState {
   int64_t epoch = 0;
-  VecX<float> weights;         // flat, ParamLayout order (FM, SI: ClosedLoopLayout order)
+  VecX<float> weights;         // flat, ParamLayout order (FM, SI: AutoregressiveLayout order)
   std::vector<MatR<float>> a;  // per layer [T * sequences, 2 Z_l], row k * sequences + n
                                // (SI: [sequences, 2 Z_l], the initial latent; FM: none)
   Adam<float> weights_adam;
@@ -56,8 +56,8 @@ struct EpochLoss {
 };
 
 // What drives training epoch by epoch, whatever the model kind (the PV-RNN's PvrnnTrainer,
-// FM's and SI's ClosedLoopTrainer); CreateTrainer below makes the one a config asks for. Owned by
-// its caller; implementations are not thread-safe (one caller drives them).
+// FM's and SI's AutoregressiveTrainer); CreateTrainer below makes the one a config asks for. Owned
+// by its caller; implementations are not thread-safe (one caller drives them).
 class EpochTrainer {
  public:
   virtual ~EpochTrainer() = default;

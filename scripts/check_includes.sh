@@ -12,7 +12,7 @@
 #  * client/ includes only base/ and the generated proto headers, and its public headers (outside
 #    client/internal/) carry no gRPC types;
 #  * experiments/ includes nothing from cli/, sweep/, the daemons or the training job, and of
-#    sim/ only the frame layout (sim/layout.h);
+#    sim/ only the arm frame (sim/arm_frame.h);
 #  * sweep/ includes nothing from cli/ or the daemons.
 # Usage: check_includes.sh [ROOT] (default: the repository this script is in).
 set -euo pipefail
@@ -56,7 +56,7 @@ rule "client/ includes only base/, client/ and the generated proto headers" clie
   'models/|train/|server/|sim/|cli/|experiments/|rpc/|sweep/|flags/'
 rule "client/ headers carry no gRPC types" client client/internal '*.h' "$wire"
 rule "experiments/ includes no cli, sweep, daemon or training-job code" experiments "" '*.[ch]*' \
-  'cli/|sweep/|server/|rpc/|train/|flags/|sim/[^l]|sim/l[^a]'  # sim/ but sim/layout.h
+  'cli/|sweep/|server/|rpc/|train/|flags/|sim/([^a]|a[^r]|ar[^m]|arm[^_]|arm_[^f])'  # but arm_frame.h
 rule "sweep/ includes no cli or daemon code" sweep "" '*.[ch]*' 'cli/|server/|rpc/|flags/|sim/'
 
 if [ "$violations" -ne 0 ]; then

@@ -1,5 +1,5 @@
-# The 17-dim frame of the arm task (layout.h): constants only, for whoever speaks in frames.
-glean_library(sim_layout HEADERS layout.h PUBLIC Eigen3::Eigen)
+# The 17-dim frame of the arm task (arm_frame.h): constants only, for whoever speaks in frames.
+glean_library(sim_arm_frame HEADERS arm_frame.h PUBLIC Eigen3::Eigen)
 if(NOT GLEAN_BUILD_SIM)
   return()
 endif()
@@ -12,7 +12,7 @@ glean_library(sim
   SOURCES arm_model.cc demonstrator.cc episode.cc ik.cc ode_handles.cc render.cc report.cc stepped_episode.cc
           scene.cc sequence_generator.cc servo.cc simulation.cc
   # PUBLIC: public headers hold Eigen types and ODE handles; Eigen users share the vector width.
-  PUBLIC glean::sim_layout glean::base Eigen3::Eigen PkgConfig::ODE absl::status absl::statusor
+  PUBLIC glean::sim_arm_frame glean::base Eigen3::Eigen PkgConfig::ODE absl::status absl::statusor
          absl::strings absl::str_format glean::native
   OPTIMIZE -O2)
 

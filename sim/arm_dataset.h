@@ -18,7 +18,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "models/codec.h"
-#include "sim/layout.h"
+#include "sim/arm_frame.h"
 #include "sim/scene.h"
 #include "sim/sequence_generator.h"
 

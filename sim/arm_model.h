@@ -26,7 +26,7 @@
 #include <Eigen/Core>
 #include <array>
 
-#include "sim/layout.h"
+#include "sim/arm_frame.h"
 
 namespace glean::sim {
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/layout.h"
+#include "sim/arm_frame.h"
 #include "sim/scene.h"
 #include "sim/simulation.h"
 

@@ -15,8 +15,8 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "sim/arm_frame.h"
 #include "sim/arm_model.h"
-#include "sim/layout.h"
 
 namespace glean::sim {
 

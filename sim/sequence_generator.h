@@ -7,9 +7,9 @@
 #include <cstdint>
 
 #include "absl/status/statusor.h"
+#include "sim/arm_frame.h"
 #include "sim/arm_model.h"
 #include "sim/demonstrator.h"
-#include "sim/layout.h"
 #include "sim/report.h"
 #include "sim/scene.h"
 

@@ -35,8 +35,8 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "sim/arm_frame.h"
 #include "sim/arm_model.h"
-#include "sim/layout.h"
 #include "sim/ode_handles.h"
 #include "sim/scene.h"
 #include "sim/servo.h"

@@ -20,9 +20,9 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "sim/arm_frame.h"
 #include "sim/arm_model.h"
 #include "sim/episode.h"
-#include "sim/layout.h"
 #include "sim/report.h"
 #include "sim/scene.h"
 #include "sim/simulation.h"

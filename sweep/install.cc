@@ -8,8 +8,8 @@
 #include "base/status_macros.h"
 #include "models/io/model_file.h"
 #include "models/io/text_proto.h"
+#include "sweep/sweep_directory.h"
 #include "sweep/sweep_grid.h"
-#include "sweep/sweep_layout.h"
 #include "train/train_outputs.h"
 
 namespace glean::sweep {

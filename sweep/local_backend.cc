@@ -12,7 +12,7 @@
 #include "base/progress_line.h"
 #include "base/status_macros.h"
 #include "base/subprocess.h"
-#include "sweep/sweep_layout.h"
+#include "sweep/sweep_directory.h"
 #include "sweep/trial_runner.h"
 
 namespace glean::sweep {

@@ -14,7 +14,7 @@
 #include "base/quote.h"
 #include "base/status_macros.h"
 #include "base/subprocess.h"
-#include "sweep/sweep_layout.h"
+#include "sweep/sweep_directory.h"
 #include "sweep/trial_runner.h"
 
 namespace glean::sweep {

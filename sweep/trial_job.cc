@@ -14,7 +14,7 @@
 #include "models/csv.h"
 #include "models/io/model_file.h"
 #include "sweep/sim_score.h"
-#include "sweep/sweep_layout.h"
+#include "sweep/sweep_directory.h"
 #include "sweep/validation_score.h"
 #include "train/train_job.h"
 #include "train/train_outputs.h"

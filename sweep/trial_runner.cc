@@ -2,7 +2,7 @@
 
 #include <unistd.h>
 
-#include "sweep/sweep_layout.h"
+#include "sweep/sweep_directory.h"
 
 namespace glean::sweep {
 

@@ -39,6 +39,7 @@ expect_broken sim/demonstrator.cc '#include "experiments/arm_runs.h"'
 expect_broken client/internal/planner_convert.cc '#include "server/planner_proto.h"'
 expect_broken experiments/arm_runs.cc '#include "cli/plan_files.h"'
 expect_broken experiments/arm_closed_loop.cc '#include "sim/scene.h"'
+expect_broken experiments/arm_report.cc '#include "sim/arm_model.h"'
 expect_broken sweep/trial_job.cc '#include "cli/plan_files.h"'
 
 # What the rules allow: the proto side of models/ and sim/, and the client's private headers.
@@ -48,7 +49,7 @@ echo '#include "glean/v1/model.pb.h"' > "$tree/models/io/model_file.cc"
 echo '#include "grpcpp/grpcpp.h"' > "$tree/sim/service/simulator_service.h"
 echo '#include "grpcpp/channel.h"' > "$tree/client/internal/grpc_call_util.h"
 mkdir -p "$tree/experiments" "$tree/train"
-echo '#include "sim/layout.h"' > "$tree/experiments/arm_runs.cc"
+echo '#include "sim/arm_frame.h"' > "$tree/experiments/arm_runs.cc"
 echo '#include "models/train_loop.h"' > "$tree/train/train_job.cc"
 bash "$check" "$tree"
 echo "include rules test: 20 passed, 0 failed"

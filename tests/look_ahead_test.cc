@@ -7,7 +7,7 @@
 #include <string>
 
 #include "gtest/gtest.h"
-#include "models/closed_loop_test_data.h"
+#include "models/autoregressive_test_data.h"
 #include "models/dataset.h"
 #include "models/generator.h"
 #include "models/io/model_file.h"
@@ -77,7 +77,7 @@ TEST_P(LookAheadCausalityTest, PredictionsReadOnlyThePast) {
   const ModelKind kind = GetParam();
   const Model m = kind == ModelKind::kGlean ? BranchingModel() : SmallTrained(kind);
   const Trajectory truth =
-      kind == ModelKind::kGlean ? BranchingTest(12) : SmallClosedLoopData(m.spec, 15)[5];
+      kind == ModelKind::kGlean ? BranchingTest(12) : SmallAutoregressiveData(m.spec, 15)[5];
   const int k0 = truth.rows() / 2;
   Trajectory changed = truth;
   for (int k = k0 + 1; k < truth.rows(); ++k) {
@@ -104,7 +104,7 @@ INSTANTIATE_TEST_SUITE_P(Kinds, LookAheadCausalityTest,
 TEST(LookAheadTest, TrainedBaselinesPredictTheNextFrame) {
   for (ModelKind kind : {ModelKind::kFm, ModelKind::kSi}) {
     const Model m = SmallTrained(kind);
-    const Trajectory truth = SmallClosedLoopData(m.spec, 15)[6];  // between trained sequences
+    const Trajectory truth = SmallAutoregressiveData(m.spec, 15)[6];  // between trained sequences
     auto predicted = PredictOneStepAhead(m, truth, Quick());
     ASSERT_TRUE(predicted.ok()) << predicted.status();
     // Holding the last frame is the naive one-step predictor; the models must beat it.

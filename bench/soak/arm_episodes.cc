@@ -2,7 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "sim/arm_dataset.h"
-#include "sim/layout.h"
+#include "sim/arm_frame.h"
 
 namespace glean::soak {
 

@@ -9,7 +9,7 @@
 #include "base/atomic_file.h"
 #include "base/status_macros.h"
 #include "glean/v1/model.pb.h"
-#include "models/closed_loop_kernel.h"
+#include "models/autoregressive_kernel.h"
 #include "models/input_limits.h"
 #include "models/io/architecture_proto.h"
 #include "models/plan.h"
@@ -57,7 +57,7 @@ absl::Status CheckTensor(const glean::v1::Tensor& t, const std::string& name,
 // The weight tensors of a model of `kind`, in file order.
 std::vector<TensorSlot> WeightSlots(ModelKind kind, const NetworkSpec& spec) {
   if (kind == ModelKind::kGlean) return ParamLayout(spec).slots();
-  return ClosedLoopLayout(kind, spec).slots();
+  return AutoregressiveLayout(kind, spec).slots();
 }
 
 // The shape of one layer's A: [T, sequences, 2Z] for glean, [1, sequences, 2Z] for si (the

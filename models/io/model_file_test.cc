@@ -14,8 +14,8 @@
 #include "absl/base/config.h"
 #include "glean/v1/model.pb.h"
 #include "gtest/gtest.h"
-#include "models/closed_loop_test_data.h"
-#include "models/closed_loop_trainer.h"
+#include "models/autoregressive_test_data.h"
+#include "models/autoregressive_trainer.h"
 #include "models/input_limits.h"
 #include "models/pvrnn_trainer.h"
 #include "models/reference_specs.h"
@@ -115,15 +115,15 @@ TEST(ModelFileTest, RejectsInconsistentFiles) {
   ExpectDataLoss(ParseModel(no_layers.SerializeAsString()), "layers is empty");
 }
 
-Model SmallClosedLoopModel(ModelKind kind) {
+Model SmallAutoregressiveModel(ModelKind kind) {
   Model m;
   m.name = std::string("small_") + ModelKindName(kind);
   m.kind = kind;
-  m.spec = SmallClosedLoopSpec(kind);
+  m.spec = SmallAutoregressiveSpec(kind);
   m.sequences = 5;
   TrainOptions options;
   options.seed = 2;
-  TrainingState s = ClosedLoopInitialState(kind, m.spec, m.sequences, options);
+  TrainingState s = AutoregressiveInitialState(kind, m.spec, m.sequences, options);
   m.weights.assign(s.weights.data(), s.weights.data() + s.weights.size());
   for (MatR<float>& a : s.a) a.setRandom();
   m.a = s.a;
@@ -133,7 +133,7 @@ Model SmallClosedLoopModel(ModelKind kind) {
 
 TEST(ModelFileTest, RoundTripsFmAndSiModels) {
   for (ModelKind kind : {ModelKind::kFm, ModelKind::kSi}) {
-    const Model m = SmallClosedLoopModel(kind);
+    const Model m = SmallAutoregressiveModel(kind);
     auto back = ParseModel(SerializeModel(m));
     ASSERT_TRUE(back.ok()) << back.status();
     EXPECT_EQ(back->kind, m.kind);
@@ -146,7 +146,7 @@ TEST(ModelFileTest, RoundTripsFmAndSiModels) {
     EXPECT_EQ(SerializeModel(*back), SerializeModel(m));
   }
   glean::v1::Model p;
-  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallClosedLoopModel(ModelKind::kSi))));
+  ASSERT_TRUE(p.ParseFromString(SerializeModel(SmallAutoregressiveModel(ModelKind::kSi))));
   p.clear_content_sha256();  // edited below, as files were before digests
   EXPECT_EQ(p.weights(0).name(), "Win");
   EXPECT_EQ(p.weights(2).name(), "Wz1");
@@ -156,10 +156,10 @@ TEST(ModelFileTest, RoundTripsFmAndSiModels) {
 
 TEST(ModelFileTest, RejectsInconsistentFmAndSiFiles) {
   glean::v1::Model si;
-  ASSERT_TRUE(si.ParseFromString(SerializeModel(SmallClosedLoopModel(ModelKind::kSi))));
+  ASSERT_TRUE(si.ParseFromString(SerializeModel(SmallAutoregressiveModel(ModelKind::kSi))));
   si.clear_content_sha256();  // edited below, as files were before digests
   glean::v1::Model fm;
-  ASSERT_TRUE(fm.ParseFromString(SerializeModel(SmallClosedLoopModel(ModelKind::kFm))));
+  ASSERT_TRUE(fm.ParseFromString(SerializeModel(SmallAutoregressiveModel(ModelKind::kFm))));
   fm.clear_content_sha256();  // edited below, as files were before digests
 
   glean::v1::Model unknown = fm;
@@ -188,9 +188,9 @@ TEST(ModelFileTest, RejectsInconsistentFmAndSiFiles) {
 }
 
 TEST(CheckpointTest, RoundTripsAnSiCheckpoint) {
-  const Model m = SmallClosedLoopModel(ModelKind::kSi);
+  const Model m = SmallAutoregressiveModel(ModelKind::kSi);
   TrainOptions options;
-  TrainingState s = ClosedLoopInitialState(ModelKind::kSi, m.spec, m.sequences, options);
+  TrainingState s = AutoregressiveInitialState(ModelKind::kSi, m.spec, m.sequences, options);
   s.weights = Eigen::Map<const VecX<float>>(m.weights.data(), m.weights.size());
   s.a = m.a;
   s.epoch = 3;

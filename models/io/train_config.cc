@@ -35,16 +35,16 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::strin
     if (!kind.ok()) return Bad(kind.status().message());
     c.kind = *kind;
   }
-  const bool closed_loop = c.kind != ModelKind::kGlean;
+  const bool autoregressive = c.kind != ModelKind::kGlean;
   if (p.has_closed_loop_ratio()) {
-    if (!closed_loop) return Bad("closed_loop_ratio applies to kind 'fm' and 'si' only");
+    if (!autoregressive) return Bad("closed_loop_ratio applies to kind 'fm' and 'si' only");
     if (!(p.closed_loop_ratio() >= 0 && p.closed_loop_ratio() <= 1)) {
       return Bad(absl::StrCat("closed_loop_ratio = ", p.closed_loop_ratio(), "; need [0, 1]"));
     }
     c.options.closed_loop_ratio = p.closed_loop_ratio();
   }
   if (p.gradient_clip_norm() != 0) {
-    if (!closed_loop) return Bad("gradient_clip_norm applies to kind 'fm' and 'si' only");
+    if (!autoregressive) return Bad("gradient_clip_norm applies to kind 'fm' and 'si' only");
     if (!(p.gradient_clip_norm() > 0) || !std::isfinite(p.gradient_clip_norm())) {
       return Bad(absl::StrCat("gradient_clip_norm = ", p.gradient_clip_norm(),
                               "; need >= 0 (0: no clipping)"));
@@ -52,7 +52,7 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view text, absl::strin
     c.options.gradient_clip_norm = p.gradient_clip_norm();
   }
   if (p.has_initial_frame_weight()) {
-    if (closed_loop) return Bad("initial_frame_weight applies to kind 'glean' only");
+    if (autoregressive) return Bad("initial_frame_weight applies to kind 'glean' only");
     if (!(p.initial_frame_weight() > 0) || !std::isfinite(p.initial_frame_weight())) {
       return Bad(absl::StrCat("initial_frame_weight = ", p.initial_frame_weight(), "; need > 0"));
     }

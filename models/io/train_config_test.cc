@@ -96,7 +96,7 @@ TEST(TrainConfigTest, ReportsTextFormatErrorsWithTheirPosition) {
   ExpectInvalid(With("epochs: 100", "epoch_count: 100"), "epoch_count");
 }
 
-// The small FM network of the closed-loop tests as a config; each test edits it.
+// The small FM network of the autoregressive family's tests as a config; each test edits it.
 const std::string kFm =
     "name: \"tiny_fm\"\n"
     "kind: \"fm\"\n"

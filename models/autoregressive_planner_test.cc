@@ -1,5 +1,5 @@
 // Planning with FM and SI through models::Plan, on small models trained on the synthetic task.
-#include "models/closed_loop_planner.h"
+#include "models/autoregressive_planner.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "gtest/gtest.h"
-#include "models/closed_loop_test_data.h"
+#include "models/autoregressive_test_data.h"
 #include "models/plan.h"
 
 namespace glean::models {
@@ -37,7 +37,7 @@ struct Request {
 };
 Request RequestOf(const Model& m) {
   const int index = m.kind == ModelKind::kFm ? 9 : 13;
-  const Trajectory t = SmallClosedLoopData(m.spec, 2 * kSequences - 1)[index];
+  const Trajectory t = SmallAutoregressiveData(m.spec, 2 * kSequences - 1)[index];
   Request r;
   r.initial = t.row(0).transpose();
   r.goal = VecX<double>(2);
@@ -55,9 +55,9 @@ PlanOptions SmallOptions() {
   return o;
 }
 
-class ClosedLoopPlannerTest : public ::testing::TestWithParam<ModelKind> {};
+class AutoregressivePlannerTest : public ::testing::TestWithParam<ModelKind> {};
 
-TEST_P(ClosedLoopPlannerTest, PlanningReducesThePlanLoss) {
+TEST_P(AutoregressivePlannerTest, PlanningReducesThePlanLoss) {
   const Model& m = ModelOf(GetParam());
   const Request r = RequestOf(m);
   std::vector<PlanProgress> reports;
@@ -113,7 +113,7 @@ TEST_P(ClosedLoopPlannerTest, PlanningReducesThePlanLoss) {
   }
 }
 
-TEST_P(ClosedLoopPlannerTest, SameSeedSamePlanWhateverTheThreadsOrProgress) {
+TEST_P(AutoregressivePlannerTest, SameSeedSamePlanWhateverTheThreadsOrProgress) {
   const Model& m = ModelOf(GetParam());
   const Request r = RequestOf(m);
   PlanOptions a = SmallOptions(), b = a, c = a;
@@ -139,7 +139,7 @@ TEST_P(ClosedLoopPlannerTest, SameSeedSamePlanWhateverTheThreadsOrProgress) {
   EXPECT_EQ(progress_plans.back().rows(), m.spec.timesteps);
 }
 
-TEST_P(ClosedLoopPlannerTest, CancellationEndsThePlan) {
+TEST_P(AutoregressivePlannerTest, CancellationEndsThePlan) {
   const Model& m = ModelOf(GetParam());
   const Request r = RequestOf(m);
   int asked = 0;
@@ -152,7 +152,7 @@ TEST_P(ClosedLoopPlannerTest, CancellationEndsThePlan) {
   EXPECT_NE(stopped.status().message().find("after iteration 20"), std::string::npos);
 }
 
-TEST_P(ClosedLoopPlannerTest, RejectsBadRequestsNamingTheField) {
+TEST_P(AutoregressivePlannerTest, RejectsBadRequestsNamingTheField) {
   const Model& m = ModelOf(GetParam());
   const Request r = RequestOf(m);
   VecX<double> short_goal = r.goal.head(1);
@@ -165,7 +165,7 @@ TEST_P(ClosedLoopPlannerTest, RejectsBadRequestsNamingTheField) {
   EXPECT_NE(p.status().message().find("weights"), std::string::npos) << p.status();
 }
 
-TEST_P(ClosedLoopPlannerTest, HeldFramesPullTheHeldDimsToTheInitialFrame) {
+TEST_P(AutoregressivePlannerTest, HeldFramesPullTheHeldDimsToTheInitialFrame) {
   const Model& m = ModelOf(GetParam());
   const Request r = RequestOf(m);
   PlanOptions o = SmallOptions();
@@ -187,11 +187,11 @@ TEST_P(ClosedLoopPlannerTest, HeldFramesPullTheHeldDimsToTheInitialFrame) {
   EXPECT_LT(drift(held->plan), 0.75 * drift(free->plan));
 }
 
-INSTANTIATE_TEST_SUITE_P(Kinds, ClosedLoopPlannerTest,
+INSTANTIATE_TEST_SUITE_P(Kinds, AutoregressivePlannerTest,
                          ::testing::Values(ModelKind::kFm, ModelKind::kSi),
                          [](const auto& info) { return std::string(ModelKindName(info.param)); });
 
-TEST(ClosedLoopPlannerTest, FmCandidatesStartFromTheHeldInitialPoseWithSeededNoise) {
+TEST(AutoregressivePlannerTest, FmCandidatesStartFromTheHeldInitialPoseWithSeededNoise) {
   const Model& m = ModelOf(ModelKind::kFm);
   const Request r = RequestOf(m);
   PlanOptions o = SmallOptions();
@@ -209,7 +209,7 @@ TEST(ClosedLoopPlannerTest, FmCandidatesStartFromTheHeldInitialPoseWithSeededNoi
 }
 
 }  // namespace
-TEST_P(ClosedLoopPlannerTest, APlanThatIsNotFiniteIsAnError) {
+TEST_P(AutoregressivePlannerTest, APlanThatIsNotFiniteIsAnError) {
   Model overflowing = ModelOf(GetParam());
   std::fill(overflowing.weights.begin(), overflowing.weights.end(), 3.4e38f);
   const Request r = RequestOf(overflowing);

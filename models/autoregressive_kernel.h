@@ -1,5 +1,7 @@
-// The closed-loop MTRNN of the paper's two baseline models (sec. 3.3, Fig. FW and SI): the
-// forward model FM and the stochastic-initial-state model SI. Both are the PV-RNN's MTRNN
+// The autoregressive MTRNN of the paper's two baseline models (sec. 3.3, Fig. FW and SI): the
+// forward model FM and the stochastic-initial-state model SI. (The paper says "closed loop" for
+// a network fed its own output, as in "partially closed loop" training below; glean keeps "closed
+// loop" for online control, experiments/arm_closed_loop.h.) Both are the PV-RNN's MTRNN
 // (docs/numerics.md sec. 2.2: the same cell with its inner map Wh, the same per-dimension
 // softmax output) that also reads a sensory input, the softmax-encoded frame, into its fastest
 // layer; its own output is fed back as the next input. The forward pass, the loss and a
@@ -35,8 +37,8 @@
 //
 // Storage: batch row i at step s is row (or column) r = s*B + i. The stacked d and h are
 // [S*B, Ntot]; per-channel values (X, G, Y, targets, gradients) are [C, S*B].
-#ifndef GLEAN_MODELS_CLOSED_LOOP_KERNEL_H_
-#define GLEAN_MODELS_CLOSED_LOOP_KERNEL_H_
+#ifndef GLEAN_MODELS_AUTOREGRESSIVE_KERNEL_H_
+#define GLEAN_MODELS_AUTOREGRESSIVE_KERNEL_H_
 
 #include <cmath>
 #include <string>
@@ -51,14 +53,14 @@ namespace glean::models {
 
 // The steps S the network runs for a T-step sequence: T - 1 for FM (it predicts frames 1..T-1
 // from frames 0..T-2), T for SI.
-int ClosedLoopSteps(ModelKind kind, const NetworkSpec& spec);
+int AutoregressiveSteps(ModelKind kind, const NetworkSpec& spec);
 
 // Where each weight tensor of an FM or SI network sits in the flat vector: Win bin; per layer
 // [Wz bz (SI)] Wcl bcl [Whl bhl] Wh bh; then Wout bout. A value type.
-class ClosedLoopLayout : public WeightLayout {
+class AutoregressiveLayout : public WeightLayout {
  public:
   // REQUIRES: kind is kFm or kSi.
-  ClosedLoopLayout(ModelKind kind, const NetworkSpec& spec);
+  AutoregressiveLayout(ModelKind kind, const NetworkSpec& spec);
 
   int Win() const { return w_in_; }
   int bin() const { return b_in_; }
@@ -70,7 +72,7 @@ class ClosedLoopLayout : public WeightLayout {
 // Products of weights that the passes use, computed once per weight update and shared by every
 // shard. Owned by the caller; read-only during a pass.
 template <typename S>
-struct ClosedLoopFused {
+struct AutoregressiveFused {
   MatR<S> forward;   // [N, N]: stacked d_{s-1} -> h_s increment, [Wcl Wh | Whl Wh] / tau
   MatR<S> backward;  // its transpose
   RowVecX<S> decay;  // 1 - 1/tau per stacked unit (padding 0)
@@ -84,13 +86,13 @@ struct ClosedLoopFused {
   std::vector<MatR<S>> z_to_h, z_to_u;
   std::vector<RowVecX<S>> bz_to_h;
 
-  void Compute(ModelKind kind, const NetworkSpec& spec, const ClosedLoopLayout& layout,
+  void Compute(ModelKind kind, const NetworkSpec& spec, const AutoregressiveLayout& layout,
                const S* weights);
 };
 
 // The inputs of one shard. Owned by the caller; constant during a pass.
 template <typename S>
-struct ClosedLoopInputs {
+struct AutoregressiveInputs {
   int rows = 0;              // B
   MatR<S> given;             // [C, S*B]: G
   VecX<S> feedback;          // [C]: alpha
@@ -107,7 +109,7 @@ struct ClosedLoopInputs {
 
 // Sets one target value (channel c, column r) and its logarithm; a zero target has no log.
 template <typename S>
-void SetClosedLoopTarget(ClosedLoopInputs<S>* in, int c, int r, S value) {
+void SetAutoregressiveTarget(AutoregressiveInputs<S>* in, int c, int r, S value) {
   in->weighted_target(c, r) = value;
   in->log_target(c, r) = value > 0 ? std::log(value) : S(0);
 }
@@ -119,20 +121,21 @@ using ArrayR = Eigen::Array<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 // REQUIRES: every dim has the same number of bins Q, so that bin q of every dim (rows q, Q + q,
 // ...) is one strided [D, columns] view and the per-dim softmax runs on D rows at once.
 template <typename S>
-class ClosedLoopKernel {
+class AutoregressiveKernel {
  public:
-  ClosedLoopKernel(ModelKind kind, const NetworkSpec& spec, const ClosedLoopLayout& layout,
-                   int rows);
+  AutoregressiveKernel(ModelKind kind, const NetworkSpec& spec, const AutoregressiveLayout& layout,
+                       int rows);
 
   // The forward pass and the loss. REQUIRES: inputs.rows == rows(), shapes as documented.
-  void Forward(const S* weights, const ClosedLoopFused<S>& fused, const ClosedLoopInputs<S>& in);
+  void Forward(const S* weights, const AutoregressiveFused<S>& fused,
+               const AutoregressiveInputs<S>& in);
 
   // BPTT of the loss of the last Forward (once per Forward). Adds weight gradients to
   // `weight_grad` (flat, the layout's size; nullptr skips them, as planning does) and, for SI,
   // writes the A gradients to `a_grad` (per layer [2Z, B]; nullptr skips them). dL/dX for every
   // step is input_grad() afterwards.
-  void Backward(const S* weights, const ClosedLoopFused<S>& fused, const ClosedLoopInputs<S>& in,
-                S* weight_grad, std::vector<MatR<S>>* a_grad);
+  void Backward(const S* weights, const AutoregressiveFused<S>& fused,
+                const AutoregressiveInputs<S>& in, S* weight_grad, std::vector<MatR<S>>* a_grad);
 
   int rows() const { return rows_; }
   int steps() const { return steps_; }
@@ -149,14 +152,14 @@ class ClosedLoopKernel {
  private:
   // The softmax of step s's logits in x_ (with the logsumexp and, if scored, ln(target) - logit
   // kept for the loss).
-  void OutputStep(const ClosedLoopInputs<S>& in, int s);
+  void OutputStep(const AutoregressiveInputs<S>& in, int s);
   // The loss and its logit gradient (into go_) on the columns [r0, r0 + n) of scored steps.
-  void OutputLoss(const ClosedLoopInputs<S>& in, int r0, int n);
-  void AddWeightGradients(const S* weights, const ClosedLoopInputs<S>& in, S* weight_grad);
+  void OutputLoss(const AutoregressiveInputs<S>& in, int r0, int n);
+  void AddWeightGradients(const S* weights, const AutoregressiveInputs<S>& in, S* weight_grad);
 
   const ModelKind kind_;
   const NetworkSpec& spec_;
-  const ClosedLoopLayout& layout_;
+  const AutoregressiveLayout& layout_;
   int rows_, steps_, L_, N_, N1_, C_, D_, Q_;
   std::vector<MatR<S>> sq_, mq_, z_;  // SI, per layer [Z, B]
   MatR<S> h_;                         // [S*B, N]; dL/dh, then dL/du, in Backward
@@ -175,11 +178,11 @@ class ClosedLoopKernel {
   ShardLoss<S> loss_;
 };
 
-extern template struct ClosedLoopFused<float>;
-extern template struct ClosedLoopFused<double>;
-extern template class ClosedLoopKernel<float>;
-extern template class ClosedLoopKernel<double>;
+extern template struct AutoregressiveFused<float>;
+extern template struct AutoregressiveFused<double>;
+extern template class AutoregressiveKernel<float>;
+extern template class AutoregressiveKernel<double>;
 
 }  // namespace glean::models
 
-#endif  // GLEAN_MODELS_CLOSED_LOOP_KERNEL_H_
+#endif  // GLEAN_MODELS_AUTOREGRESSIVE_KERNEL_H_

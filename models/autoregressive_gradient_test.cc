@@ -1,4 +1,4 @@
-// Central finite differences in float64 against the hand-written BPTT of the closed-loop MTRNN
+// Central finite differences in float64 against the hand-written BPTT of the autoregressive MTRNN
 // (FM and SI), for every weight tensor, for the inputs (so the fed-back outputs of the partially
 // closed loop), for SI's initial A and for FM's motor logits, on a small random three-layer
 // network, in the training form and in the plan forms.
@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "gtest/gtest.h"
-#include "models/closed_loop_kernel.h"
+#include "models/autoregressive_kernel.h"
 #include "models/motor_inputs.h"
 
 namespace glean::models {
@@ -25,9 +25,9 @@ constexpr int kObservedFrames = 2;
 struct RandomSetup {
   ModelKind kind;
   NetworkSpec spec;
-  std::unique_ptr<ClosedLoopLayout> layout;
+  std::unique_ptr<AutoregressiveLayout> layout;
   std::vector<double> weights;
-  ClosedLoopInputs<double> inputs;
+  AutoregressiveInputs<double> inputs;
   std::vector<int> motor_dims = {0};  // FM plan form: dim 0 is the motor input
   MatR<double> motor_logits;          // FM plan form: u, [motor dims, S*B]
   int S = 0;
@@ -40,8 +40,8 @@ struct RandomSetup {
     spec.codec = Codec({{"a", "", -1, 1, 0.3, 4}, {"b", "", 0, 10, 8, 4}, {"c", "", 0, 1, 0.1, 4}});
     spec.goal_dims = {1, 2};
     EXPECT_TRUE(spec.Validate(kind).ok()) << spec.Validate(kind);
-    layout = std::make_unique<ClosedLoopLayout>(kind, spec);
-    S = ClosedLoopSteps(kind, spec);
+    layout = std::make_unique<AutoregressiveLayout>(kind, spec);
+    S = AutoregressiveSteps(kind, spec);
     const int C = spec.codec.channels(), SB = S * kRows;
     std::mt19937_64 rng(11);
     std::normal_distribution<double> normal(0, 0.6);
@@ -108,9 +108,9 @@ struct RandomSetup {
   double Loss() {
     if (motor_logits.size() > 0)
       SetMotorInputs(spec.codec, motor_dims, motor_logits, kRows, &inputs.given);
-    ClosedLoopFused<double> fused;
+    AutoregressiveFused<double> fused;
     fused.Compute(kind, spec, *layout, weights.data());
-    ClosedLoopKernel<double> kernel(kind, spec, *layout, kRows);
+    AutoregressiveKernel<double> kernel(kind, spec, *layout, kRows);
     kernel.Forward(weights.data(), fused, inputs);
     double total = kernel.loss().reconstruction;
     for (double r : kernel.loss().complexity) total -= r;
@@ -120,9 +120,9 @@ struct RandomSetup {
 
 void CheckAllGradients(ModelKind kind, Form form, double logit_scale = 1) {
   RandomSetup s(kind, form, logit_scale);
-  ClosedLoopFused<double> fused;
+  AutoregressiveFused<double> fused;
   fused.Compute(kind, s.spec, *s.layout, s.weights.data());
-  ClosedLoopKernel<double> kernel(kind, s.spec, *s.layout, kRows);
+  AutoregressiveKernel<double> kernel(kind, s.spec, *s.layout, kRows);
   kernel.Forward(s.weights.data(), fused, s.inputs);
   ASSERT_TRUE(kernel.output().allFinite());
   // The loss reported per row adds up to the total.
@@ -141,7 +141,7 @@ void CheckAllGradients(ModelKind kind, Form form, double logit_scale = 1) {
 
   // Skipping the weight gradients, as planning does, leaves the other gradients as they are.
   {
-    ClosedLoopKernel<double> lean(kind, s.spec, *s.layout, kRows);
+    AutoregressiveKernel<double> lean(kind, s.spec, *s.layout, kRows);
     lean.Forward(s.weights.data(), fused, s.inputs);
     std::vector<MatR<double>> ag_lean = s.inputs.a;
     lean.Backward(s.weights.data(), fused, s.inputs, nullptr, &ag_lean);
@@ -196,31 +196,31 @@ void CheckAllGradients(ModelKind kind, Form form, double logit_scale = 1) {
               form_name, worst);
 }
 
-TEST(ClosedLoopGradientTest, FmTrainingFormMatchesFiniteDifferences) {
+TEST(AutoregressiveGradientTest, FmTrainingFormMatchesFiniteDifferences) {
   CheckAllGradients(ModelKind::kFm, Form::kTraining);
 }
 
-TEST(ClosedLoopGradientTest, SiTrainingFormMatchesFiniteDifferences) {
+TEST(AutoregressiveGradientTest, SiTrainingFormMatchesFiniteDifferences) {
   CheckAllGradients(ModelKind::kSi, Form::kTraining);
 }
 
-TEST(ClosedLoopGradientTest, FmPlanFormMatchesFiniteDifferences) {
+TEST(AutoregressiveGradientTest, FmPlanFormMatchesFiniteDifferences) {
   CheckAllGradients(ModelKind::kFm, Form::kPlan);
 }
 
-TEST(ClosedLoopGradientTest, SiPlanFormMatchesFiniteDifferences) {
+TEST(AutoregressiveGradientTest, SiPlanFormMatchesFiniteDifferences) {
   CheckAllGradients(ModelKind::kSi, Form::kPlan);
 }
 
-TEST(ClosedLoopGradientTest, FmOnlineFormMatchesFiniteDifferences) {
+TEST(AutoregressiveGradientTest, FmOnlineFormMatchesFiniteDifferences) {
   CheckAllGradients(ModelKind::kFm, Form::kOnline);
 }
 
-TEST(ClosedLoopGradientTest, SiOnlineFormMatchesFiniteDifferences) {
+TEST(AutoregressiveGradientTest, SiOnlineFormMatchesFiniteDifferences) {
   CheckAllGradients(ModelKind::kSi, Form::kOnline);
 }
 
-TEST(ClosedLoopGradientTest, LargeLogitsMatchFiniteDifferences) {
+TEST(AutoregressiveGradientTest, LargeLogitsMatchFiniteDifferences) {
   CheckAllGradients(ModelKind::kFm, Form::kTraining, 30);
   CheckAllGradients(ModelKind::kSi, Form::kTraining, 30);
 }

@@ -1,4 +1,4 @@
-#include "sweep/sweep_layout.h"
+#include "sweep/sweep_directory.h"
 
 #include <unistd.h>
 
@@ -21,10 +21,10 @@ namespace {
 using ::glean::testing::MakeTempDir;
 using ::testing::HasSubstr;
 
-class SweepLayoutTest : public ::testing::Test {
+class SweepDirectoryTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = MakeTempDir("sweep_layout_test.");
+    dir_ = MakeTempDir("sweep_directory_test.");
     const std::string base =
         absl::StrCat(GLEAN_SOURCE_DIR, "/models/configs/branching_intermediate.textproto");
     ASSERT_TRUE(WriteFileAtomically(dir_ + "/sweep.textproto",
@@ -50,7 +50,7 @@ TEST(ValidationIndicesTest, SortedDistinctAndAPureFunctionOfTheSeed) {
   EXPECT_LT(a.back(), 60);
 }
 
-TEST_F(SweepLayoutTest, HoldsOutTheValidationSequencesAndWritesEachTrialsConfig) {
+TEST_F(SweepDirectoryTest, HoldsOutTheValidationSequencesAndWritesEachTrialsConfig) {
   auto plan = PrepareSweep(Request());
   ASSERT_TRUE(plan.ok()) << plan.status();
   EXPECT_EQ(plan->trials_size(), 4);
@@ -85,7 +85,7 @@ TEST_F(SweepLayoutTest, HoldsOutTheValidationSequencesAndWritesEachTrialsConfig)
   }
 }
 
-TEST_F(SweepLayoutTest, ADirectoryWithASweepIsContinuedOnlyWithResumeAndOnlyTheSameSweep) {
+TEST_F(SweepDirectoryTest, ADirectoryWithASweepIsContinuedOnlyWithResumeAndOnlyTheSameSweep) {
   auto first = PrepareSweep(Request());
   ASSERT_TRUE(first.ok()) << first.status();
   auto again = PrepareSweep(Request());
@@ -125,7 +125,7 @@ TEST(SweepResumeTest, ASweepScoredInGleanSimResumesOnlyWithSim) {
   EXPECT_EQ(ReadSweepPlan(out)->sim_address(), "127.0.0.1:2");
 }
 
-TEST_F(SweepLayoutTest, RefusesAConfigThatCannotBeSweptNamingTheField) {
+TEST_F(SweepDirectoryTest, RefusesAConfigThatCannotBeSweptNamingTheField) {
   auto text = ReadFile(dir_ + "/sweep.textproto");
   std::string all_held_out = *text;
   all_held_out.replace(all_held_out.find("sequences: 12"), 13, "sequences: 60");

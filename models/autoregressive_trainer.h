@@ -1,5 +1,5 @@
 // Training the baseline models FM and SI (the paper's sec. 3.3): every epoch is one full-batch
-// step over all sequences in the partially closed loop of closed_loop_kernel.h, each sensory
+// step over all sequences in the partially closed loop of autoregressive_kernel.h, each sensory
 // input X = r Y + (1 - r) ground truth in the encoded space (r = TrainOptions::closed_loop_ratio,
 // the paper's 0.9; FM's motor inputs are the demonstrated ones), the reconstruction loss of the
 // PV-RNN (docs/numerics.md sec. 3.1: KL of the softmax outputs with clipping, / C, error-signal
@@ -7,8 +7,8 @@
 // (sec. 4) on the weights and, for SI, on the per-sequence A of the initial latent. With
 // gradient_clip_norm > 0 the epoch loop (train_loop.h) scales every gradient (weights and A
 // together) by clip / max(global norm, clip), as TF's clip_by_global_norm.
-#ifndef GLEAN_MODELS_CLOSED_LOOP_TRAINER_H_
-#define GLEAN_MODELS_CLOSED_LOOP_TRAINER_H_
+#ifndef GLEAN_MODELS_AUTOREGRESSIVE_TRAINER_H_
+#define GLEAN_MODELS_AUTOREGRESSIVE_TRAINER_H_
 
 #include <cstdint>
 #include <memory>
@@ -17,7 +17,7 @@
 
 #include "absl/status/statusor.h"
 #include "base/thread_pool.h"
-#include "models/closed_loop_kernel.h"
+#include "models/autoregressive_kernel.h"
 #include "models/network_spec.h"
 #include "models/train_loop.h"
 #include "models/training.h"
@@ -26,8 +26,8 @@ namespace glean::models {
 
 // Glorot-normal kernels (as the PV-RNN's InitialState), zero biases and, for SI, zero A
 // ([sequences, 2 Z_l] per layer), all from `seed`. REQUIRES: kind is kFm or kSi.
-TrainingState ClosedLoopInitialState(ModelKind kind, const NetworkSpec& spec, int sequences,
-                                     const TrainOptions& options);
+TrainingState AutoregressiveInitialState(ModelKind kind, const NetworkSpec& spec, int sequences,
+                                         const TrainOptions& options);
 
 // The epoch-independent inputs of the sequences [first, first + rows): the targets of every step
 // (FM: frame s + 1, SI: frame s) and the inputs. FM: frame 0 whole at s = 0; then the motor dims
@@ -38,21 +38,21 @@ TrainingState ClosedLoopInitialState(ModelKind kind, const NetworkSpec& spec, in
 template <typename S>
 void SetTrainingInputs(ModelKind kind, const NetworkSpec& spec, double closed_loop_ratio,
                        const std::vector<MatR<double>>& targets, int first, int rows,
-                       ClosedLoopInputs<S>* in);
+                       AutoregressiveInputs<S>* in);
 
 // The draws of one epoch for those rows of `total`: the frame weights (1 / C, error-signal
 // dropout when training) and SI's posterior noise.
 template <typename S>
 void SetEpochDraws(ModelKind kind, const NetworkSpec& spec, const TrainOptions& options, int first,
-                   int total, uint64_t epoch, bool train, ClosedLoopInputs<S>* in);
+                   int total, uint64_t epoch, bool train, AutoregressiveInputs<S>* in);
 
 // Owns the training loop and, as its family, the per-shard workspaces and SI's A step; not
 // thread-safe (one caller drives it).
-class ClosedLoopTrainer : public EpochTrainer, private TrainFamily {
+class AutoregressiveTrainer : public EpochTrainer, private TrainFamily {
  public:
   // `targets`: per sequence, the encoded [T, C] training sequence. Takes `state` as the start (a
-  // fresh ClosedLoopInitialState or a restored checkpoint); checks that its shapes fit.
-  static absl::StatusOr<std::unique_ptr<ClosedLoopTrainer>> Create(
+  // fresh AutoregressiveInitialState or a restored checkpoint); checks that its shapes fit.
+  static absl::StatusOr<std::unique_ptr<AutoregressiveTrainer>> Create(
       ModelKind kind, const NetworkSpec& spec, const TrainOptions& options,
       const std::vector<MatR<double>>& targets, TrainingState state);
 
@@ -65,8 +65,8 @@ class ClosedLoopTrainer : public EpochTrainer, private TrainFamily {
   const std::vector<MatR<float>>& a_gradient() const { return a_grad_; }
 
  private:
-  ClosedLoopTrainer(ModelKind kind, const NetworkSpec& spec, const TrainOptions& options,
-                    int sequences);
+  AutoregressiveTrainer(ModelKind kind, const NetworkSpec& spec, const TrainOptions& options,
+                        int sequences);
   std::optional<EpochLoss> Pass(bool train, const std::atomic<bool>* stop) override {
     return loop_->Pass(train, stop);
   }
@@ -84,18 +84,18 @@ class ClosedLoopTrainer : public EpochTrainer, private TrainFamily {
 
   struct Shard {
     int first = 0;
-    ClosedLoopInputs<float> inputs;
-    std::unique_ptr<ClosedLoopKernel<float>> kernel;
+    AutoregressiveInputs<float> inputs;
+    std::unique_ptr<AutoregressiveKernel<float>> kernel;
     std::vector<MatR<float>> a_grad;  // SI, per layer [2Z, B]
   };
 
   ModelKind kind_;
   NetworkSpec spec_;
-  ClosedLoopLayout layout_;
+  AutoregressiveLayout layout_;
   TrainOptions options_;
   int sequences_;
   std::vector<Shard> shards_;
-  ClosedLoopFused<float> fused_;
+  AutoregressiveFused<float> fused_;
   // SI: every shard's A gradients gathered, per layer [sequences, 2 Z_l], so that the clip and
   // the A step see one matrix per layer.
   std::vector<MatR<float>> a_grad_;
@@ -104,4 +104,4 @@ class ClosedLoopTrainer : public EpochTrainer, private TrainFamily {
 
 }  // namespace glean::models
 
-#endif  // GLEAN_MODELS_CLOSED_LOOP_TRAINER_H_
+#endif  // GLEAN_MODELS_AUTOREGRESSIVE_TRAINER_H_

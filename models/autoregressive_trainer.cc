@@ -1,4 +1,4 @@
-#include "models/closed_loop_trainer.h"
+#include "models/autoregressive_trainer.h"
 
 #include <memory>
 #include <utility>
@@ -12,8 +12,8 @@ namespace glean::models {
 namespace {
 
 // SI, per layer, the initial latent's A: [sequences, 2 Z_l]; FM none.
-std::vector<AdaptationShape> ClosedLoopAdaptationShapes(ModelKind kind, const NetworkSpec& spec,
-                                                        int sequences) {
+std::vector<AdaptationShape> AutoregressiveAdaptationShapes(ModelKind kind, const NetworkSpec& spec,
+                                                            int sequences) {
   std::vector<AdaptationShape> shapes;
   if (kind != ModelKind::kSi) return shapes;
   for (const LayerSpec& l : spec.layers) shapes.push_back({sequences, 2 * l.z_units});
@@ -22,17 +22,17 @@ std::vector<AdaptationShape> ClosedLoopAdaptationShapes(ModelKind kind, const Ne
 
 }  // namespace
 
-TrainingState ClosedLoopInitialState(ModelKind kind, const NetworkSpec& spec, int sequences,
-                                     const TrainOptions& options) {
-  return FreshTrainingState(ClosedLoopLayout(kind, spec),
-                            ClosedLoopAdaptationShapes(kind, spec, sequences), options);
+TrainingState AutoregressiveInitialState(ModelKind kind, const NetworkSpec& spec, int sequences,
+                                         const TrainOptions& options) {
+  return FreshTrainingState(AutoregressiveLayout(kind, spec),
+                            AutoregressiveAdaptationShapes(kind, spec, sequences), options);
 }
 
 template <typename S>
 void SetTrainingInputs(ModelKind kind, const NetworkSpec& spec, double closed_loop_ratio,
                        const std::vector<MatR<double>>& targets, int first, int rows,
-                       ClosedLoopInputs<S>* in) {
-  const int steps = ClosedLoopSteps(kind, spec), C = spec.codec.channels();
+                       AutoregressiveInputs<S>* in) {
+  const int steps = AutoregressiveSteps(kind, spec), C = spec.codec.channels();
   const bool fm = kind == ModelKind::kFm;
   const double r = closed_loop_ratio;
   in->rows = rows;
@@ -61,7 +61,7 @@ void SetTrainingInputs(ModelKind kind, const NetworkSpec& spec, double closed_lo
       for (int c = 0; c < C; ++c) {
         // The reference feeds float32 data; tiny probabilities underflow to 0 there too.
         const float t = static_cast<float>(seq(fm ? s + 1 : s, c));
-        SetClosedLoopTarget(in, c, col, static_cast<S>(t));
+        SetAutoregressiveTarget(in, c, col, static_cast<S>(t));
         if (fm && (s == 0 || motor[c])) {
           in->given(c, col) = static_cast<S>(static_cast<float>(seq(s, c)));
         } else if (s > 0) {
@@ -82,8 +82,8 @@ void SetTrainingInputs(ModelKind kind, const NetworkSpec& spec, double closed_lo
 
 template <typename S>
 void SetEpochDraws(ModelKind kind, const NetworkSpec& spec, const TrainOptions& options, int first,
-                   int total, uint64_t epoch, bool train, ClosedLoopInputs<S>* in) {
-  const int steps = ClosedLoopSteps(kind, spec), B = in->rows;
+                   int total, uint64_t epoch, bool train, AutoregressiveInputs<S>* in) {
+  const int steps = AutoregressiveSteps(kind, spec), B = in->rows;
   const double inv_channels = 1.0 / spec.codec.channels(), keep = 1.0 - options.dropout;
   const CounterRng dropout = NoiseStream(options.seed, NoisePurpose::kDropout, epoch);
   for (int s = 0; s < steps; ++s) {
@@ -102,65 +102,65 @@ void SetEpochDraws(ModelKind kind, const NetworkSpec& spec, const TrainOptions& 
 
 template void SetTrainingInputs<float>(ModelKind, const NetworkSpec&, double,
                                        const std::vector<MatR<double>>&, int, int,
-                                       ClosedLoopInputs<float>*);
+                                       AutoregressiveInputs<float>*);
 template void SetTrainingInputs<double>(ModelKind, const NetworkSpec&, double,
                                         const std::vector<MatR<double>>&, int, int,
-                                        ClosedLoopInputs<double>*);
+                                        AutoregressiveInputs<double>*);
 template void SetEpochDraws<float>(ModelKind, const NetworkSpec&, const TrainOptions&, int, int,
-                                   uint64_t, bool, ClosedLoopInputs<float>*);
+                                   uint64_t, bool, AutoregressiveInputs<float>*);
 template void SetEpochDraws<double>(ModelKind, const NetworkSpec&, const TrainOptions&, int, int,
-                                    uint64_t, bool, ClosedLoopInputs<double>*);
+                                    uint64_t, bool, AutoregressiveInputs<double>*);
 
-ClosedLoopTrainer::ClosedLoopTrainer(ModelKind kind, const NetworkSpec& spec,
-                                     const TrainOptions& options, int sequences)
+AutoregressiveTrainer::AutoregressiveTrainer(ModelKind kind, const NetworkSpec& spec,
+                                             const TrainOptions& options, int sequences)
     : kind_(kind), spec_(spec), layout_(kind, spec_), options_(options), sequences_(sequences) {
-  for (const AdaptationShape& a : ClosedLoopAdaptationShapes(kind, spec, sequences))
+  for (const AdaptationShape& a : AutoregressiveAdaptationShapes(kind, spec, sequences))
     a_grad_.push_back(MatR<float>::Zero(a.rows, a.cols));
 }
 
-absl::StatusOr<std::unique_ptr<ClosedLoopTrainer>> ClosedLoopTrainer::Create(
+absl::StatusOr<std::unique_ptr<AutoregressiveTrainer>> AutoregressiveTrainer::Create(
     ModelKind kind, const NetworkSpec& spec, const TrainOptions& options,
     const std::vector<MatR<double>>& targets, TrainingState state) {
   if (kind == ModelKind::kGlean) {
-    return absl::InvalidArgumentError("ClosedLoopTrainer trains fm and si models, not glean");
+    return absl::InvalidArgumentError("AutoregressiveTrainer trains fm and si models, not glean");
   }
   GLEAN_RETURN_IF_ERROR(spec.Validate(kind));
   if (!(options.closed_loop_ratio >= 0 && options.closed_loop_ratio <= 1)) {
     return absl::InvalidArgumentError(
         absl::StrCat("closed_loop_ratio = ", options.closed_loop_ratio, "; need [0, 1]"));
   }
-  std::unique_ptr<ClosedLoopTrainer> t(
-      new ClosedLoopTrainer(kind, spec, options, static_cast<int>(targets.size())));
+  std::unique_ptr<AutoregressiveTrainer> t(
+      new AutoregressiveTrainer(kind, spec, options, static_cast<int>(targets.size())));
   GLEAN_ASSIGN_OR_RETURN(
       t->loop_, TrainLoop::Create(t.get(), t->spec_, options, GradientNorm::kAlways, targets,
                                   std::move(state)));
   return t;
 }
 
-std::vector<AdaptationShape> ClosedLoopTrainer::adaptation_shapes() const {
-  return ClosedLoopAdaptationShapes(kind_, spec_, sequences_);
+std::vector<AdaptationShape> AutoregressiveTrainer::adaptation_shapes() const {
+  return AutoregressiveAdaptationShapes(kind_, spec_, sequences_);
 }
 
-void ClosedLoopTrainer::AddShard(ShardRange range, const std::vector<MatR<double>>& targets) {
+void AutoregressiveTrainer::AddShard(ShardRange range, const std::vector<MatR<double>>& targets) {
   Shard shard;
   shard.first = range.first;
   SetTrainingInputs(kind_, spec_, options_.closed_loop_ratio, targets, range.first, range.rows,
                     &shard.inputs);
   for (const AdaptationShape& a : adaptation_shapes())
     shard.a_grad.emplace_back(a.cols, range.rows);
-  shard.kernel = std::make_unique<ClosedLoopKernel<float>>(kind_, spec_, layout_, range.rows);
+  shard.kernel = std::make_unique<AutoregressiveKernel<float>>(kind_, spec_, layout_, range.rows);
   shards_.push_back(std::move(shard));
 }
 
-void ClosedLoopTrainer::BeginPass(const TrainingState& state) {
+void AutoregressiveTrainer::BeginPass(const TrainingState& state) {
   fused_.Compute(kind_, spec_, layout_, state.weights.data());
 }
 
-void ClosedLoopTrainer::RunShard(int s, const TrainingState& state, bool train,
-                                 const std::atomic<bool>* stop, float* weight_grad) {
+void AutoregressiveTrainer::RunShard(int s, const TrainingState& state, bool train,
+                                     const std::atomic<bool>* stop, float* weight_grad) {
   const bool si = kind_ == ModelKind::kSi;
   Shard& shard = shards_[s];
-  ClosedLoopInputs<float>& in = shard.inputs;
+  AutoregressiveInputs<float>& in = shard.inputs;
   if (si) {
     for (int l = 0; l < spec_.num_layers(); ++l)
       in.a[l] = state.a[l].middleRows(shard.first, in.rows).transpose();
@@ -174,7 +174,7 @@ void ClosedLoopTrainer::RunShard(int s, const TrainingState& state, bool train,
                          si ? &shard.a_grad : nullptr);
 }
 
-void ClosedLoopTrainer::AdaptationGradients(std::vector<GradientGroup>* groups) {
+void AutoregressiveTrainer::AdaptationGradients(std::vector<GradientGroup>* groups) {
   for (size_t l = 0; l < a_grad_.size(); ++l) {
     for (const Shard& shard : shards_)
       a_grad_[l].middleRows(shard.first, shard.inputs.rows) = shard.a_grad[l].transpose();
@@ -182,7 +182,7 @@ void ClosedLoopTrainer::AdaptationGradients(std::vector<GradientGroup>* groups) 
   }
 }
 
-void ClosedLoopTrainer::StepAdaptation(ThreadPool* pool, TrainingState* state) {
+void AutoregressiveTrainer::StepAdaptation(ThreadPool* pool, TrainingState* state) {
   if (a_grad_.empty()) return;  // FM has no A
   const float a_step = state->a_adam.BeginStep();
   int offset = 0;

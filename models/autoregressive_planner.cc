@@ -1,4 +1,4 @@
-#include "models/closed_loop_planner.h"
+#include "models/autoregressive_planner.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "models/adam.h"
-#include "models/closed_loop_kernel.h"
+#include "models/autoregressive_kernel.h"
 #include "models/motor_inputs.h"
 #include "models/noise.h"
 
@@ -21,14 +21,14 @@ constexpr double kMotorFractionMargin = 1e-3;
 constexpr double kMotorInitNoise = 0.3;
 
 // The frozen FM or SI network and the request every shard plans from. Constant during the loop.
-class ClosedLoopFamily final : public PlanFamily {
+class AutoregressiveFamily final : public PlanFamily {
  public:
-  ClosedLoopFamily(const Model& model, std::vector<int> motor_dims, const PlanFrames& frames,
-                   const PlanOptions& options)
+  AutoregressiveFamily(const Model& model, std::vector<int> motor_dims, const PlanFrames& frames,
+                       const PlanOptions& options)
       : PlanFamily(model.spec.timesteps),
         model_(model),
         si_(model.kind == ModelKind::kSi),
-        steps_(ClosedLoopSteps(model.kind, model.spec)),
+        steps_(AutoregressiveSteps(model.kind, model.spec)),
         layout_(model.kind, model.spec),
         motor_dims_(std::move(motor_dims)),
         frames_(frames),
@@ -51,22 +51,22 @@ class ClosedLoopFamily final : public PlanFamily {
   }
 
  private:
-  friend class ClosedLoopShard;
+  friend class AutoregressiveShard;
   const Model& model_;
   const bool si_;
   const int steps_;  // S
-  const ClosedLoopLayout layout_;
+  const AutoregressiveLayout layout_;
   const std::vector<int> motor_dims_;  // FM: the dims a goal does not give
   const PlanFrames& frames_;
   const PlanOptions& options_;
-  ClosedLoopFused<float> fused_;
+  AutoregressiveFused<float> fused_;
   AdamOptions adam_;
 };
 
 // One shard's candidates: SI's A per layer [2Z, B] or FM's u [motor dims, S*B], and Adam.
-class ClosedLoopShard final : public PlanShard {
+class AutoregressiveShard final : public PlanShard {
  public:
-  ClosedLoopShard(const ClosedLoopFamily& family, ShardRange range, int candidates)
+  AutoregressiveShard(const AutoregressiveFamily& family, ShardRange range, int candidates)
       : f_(family), first_(range.first), candidates_(candidates) {
     const NetworkSpec& spec = f_.model_.spec;
     const int C = spec.codec.channels(), B = range.rows, SB = f_.steps_ * B;
@@ -79,7 +79,7 @@ class ClosedLoopShard final : public PlanShard {
       InitMotor();
     }
     Retarget();
-    kernel_ = std::make_unique<ClosedLoopKernel<float>>(f_.model_.kind, spec, f_.layout_, B);
+    kernel_ = std::make_unique<AutoregressiveKernel<float>>(f_.model_.kind, spec, f_.layout_, B);
   }
 
   void Step(uint64_t iteration) override {
@@ -143,7 +143,7 @@ class ClosedLoopShard final : public PlanShard {
     const NetworkSpec& spec = f_.model_.spec;
     const int S = f_.steps_, C = spec.codec.channels(), B = inputs_.rows, SB = S * B;
     const int T = spec.timesteps, t = fr.last_observed();
-    ClosedLoopInputs<float>& in = inputs_;
+    AutoregressiveInputs<float>& in = inputs_;
     in.weighted_target.setZero(C, SB);
     in.log_target.setZero(C, SB);
     in.frame_weight.setZero(SB);
@@ -152,7 +152,8 @@ class ClosedLoopShard final : public PlanShard {
       in.scored[step] = true;
       in.frame_weight.segment(step * B, B).setConstant(static_cast<float>(weight));
       for (int i = 0; i < B; ++i) {
-        for (int c = 0; c < C; ++c) SetClosedLoopTarget(&in, c, step * B + i, target_of_channel(c));
+        for (int c = 0; c < C; ++c)
+          SetAutoregressiveTarget(&in, c, step * B + i, target_of_channel(c));
       }
     };
     auto observed = [&](int k) {
@@ -176,7 +177,7 @@ class ClosedLoopShard final : public PlanShard {
   }
 
   void CopyRow(const PlanShard& from_shard, int from_row, int to_row) override {
-    const auto& from = static_cast<const ClosedLoopShard&>(from_shard);
+    const auto& from = static_cast<const AutoregressiveShard&>(from_shard);
     const int B = inputs_.rows, Bf = from.inputs_.rows, S = f_.steps_;
     if (f_.si_) {
       for (size_t l = 0; l < inputs_.a.size(); ++l) {
@@ -233,7 +234,7 @@ class ClosedLoopShard final : public PlanShard {
   // SI: A starts at 0.
   void InitLatent() {
     const NetworkSpec& spec = f_.model_.spec;
-    ClosedLoopInputs<float>& in = inputs_;
+    AutoregressiveInputs<float>& in = inputs_;
     const int B = in.rows;
     for (const LayerSpec& l : spec.layers) {
       in.a.push_back(MatR<float>::Zero(2 * l.z_units, B));
@@ -298,10 +299,10 @@ class ClosedLoopShard final : public PlanShard {
     return plan;
   }
 
-  const ClosedLoopFamily& f_;
+  const AutoregressiveFamily& f_;
   const int first_, candidates_;
-  ClosedLoopInputs<float> inputs_;
-  std::unique_ptr<ClosedLoopKernel<float>> kernel_;
+  AutoregressiveInputs<float> inputs_;
+  std::unique_ptr<AutoregressiveKernel<float>> kernel_;
   std::vector<MatR<float>> a_grad_;  // SI, per layer [2Z, B]
   std::vector<Adam<float>> adam_;    // SI: per layer over A; FM: one over the motor variables
   MatR<float> motor_;                // FM: u, [motor dims, S*B]
@@ -309,17 +310,17 @@ class ClosedLoopShard final : public PlanShard {
   MatR<float> frozen_motor_;  // FM online: u of steps 0..forced_steps, the observed commands
 };
 
-std::unique_ptr<PlanShard> ClosedLoopFamily::MakeShard(ShardRange range, int candidates) const {
-  return std::make_unique<ClosedLoopShard>(*this, range, candidates);
+std::unique_ptr<PlanShard> AutoregressiveFamily::MakeShard(ShardRange range, int candidates) const {
+  return std::make_unique<AutoregressiveShard>(*this, range, candidates);
 }
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<PlanFamily>> MakeClosedLoopFamily(const Model& model,
-                                                                 const PlanFrames& frames,
-                                                                 const PlanOptions& options) {
+absl::StatusOr<std::unique_ptr<PlanFamily>> MakeAutoregressiveFamily(const Model& model,
+                                                                     const PlanFrames& frames,
+                                                                     const PlanOptions& options) {
   const NetworkSpec& spec = model.spec;
-  const int weights = ClosedLoopLayout(model.kind, spec).total();
+  const int weights = AutoregressiveLayout(model.kind, spec).total();
   if (static_cast<int>(model.weights.size()) != weights) {
     return absl::InvalidArgumentError(absl::StrCat("model: ", model.weights.size(), " weights; an ",
                                                    ModelKindName(model.kind),
@@ -336,7 +337,7 @@ absl::StatusOr<std::unique_ptr<PlanFamily>> MakeClosedLoopFamily(const Model& mo
     return absl::InvalidArgumentError(
         "model: the goal gives every dim, so an fm model has no motor inputs to plan");
   }
-  return std::make_unique<ClosedLoopFamily>(model, std::move(motor_dims), frames, options);
+  return std::make_unique<AutoregressiveFamily>(model, std::move(motor_dims), frames, options);
 }
 
 }  // namespace glean::models

@@ -11,8 +11,8 @@
 //   DIR/trials/<n>/                  with --refit, n the number of trials: the winner's setting
 //                                    trained again on DIR/data/all.npy (every sequence) for the
 //                                    base config's epochs; result.textproto its training figures
-#ifndef GLEAN_SWEEP_SWEEP_LAYOUT_H_
-#define GLEAN_SWEEP_SWEEP_LAYOUT_H_
+#ifndef GLEAN_SWEEP_SWEEP_DIRECTORY_H_
+#define GLEAN_SWEEP_SWEEP_DIRECTORY_H_
 
 #include <string>
 #include <vector>
@@ -38,7 +38,7 @@ absl::StatusOr<glean::v1::SweepPlan> PrepareSweep(const SweepRequest& request);
 // DIR/plan.textproto as written by PrepareSweep.
 absl::StatusOr<glean::v1::SweepPlan> ReadSweepPlan(const std::string& dir);
 
-// The paths of the layout above, for the files more than one step reads or writes.
+// The paths of the directory above, for the files more than one step reads or writes.
 std::string TrialDir(const std::string& dir, int index);
 std::string TrialConfigPath(const std::string& dir, int index);
 std::string TrialTrainDir(const std::string& dir, int index);  // the trial's TrainJob out_dir
@@ -63,4 +63,4 @@ std::vector<int> ValidationIndices(int sequences, int count, uint64_t seed);
 
 }  // namespace glean::sweep
 
-#endif  // GLEAN_SWEEP_SWEEP_LAYOUT_H_
+#endif  // GLEAN_SWEEP_SWEEP_DIRECTORY_H_

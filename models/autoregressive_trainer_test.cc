@@ -1,4 +1,4 @@
-#include "models/closed_loop_trainer.h"
+#include "models/autoregressive_trainer.h"
 
 #include <atomic>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "gtest/gtest.h"
-#include "models/closed_loop_test_data.h"
+#include "models/autoregressive_test_data.h"
 #include "models/training.h"
 
 namespace glean::models {
@@ -15,11 +15,11 @@ namespace {
 
 constexpr int kSequences = 8;
 
-std::unique_ptr<ClosedLoopTrainer> MakeTrainer(ModelKind kind, const TrainOptions& options) {
-  const NetworkSpec spec = SmallClosedLoopSpec(kind);
-  const auto targets = EncodeAll(spec, SmallClosedLoopData(spec, kSequences));
-  auto t = ClosedLoopTrainer::Create(kind, spec, options, targets,
-                                     ClosedLoopInitialState(kind, spec, kSequences, options));
+std::unique_ptr<AutoregressiveTrainer> MakeTrainer(ModelKind kind, const TrainOptions& options) {
+  const NetworkSpec spec = SmallAutoregressiveSpec(kind);
+  const auto targets = EncodeAll(spec, SmallAutoregressiveData(spec, kSequences));
+  auto t = AutoregressiveTrainer::Create(
+      kind, spec, options, targets, AutoregressiveInitialState(kind, spec, kSequences, options));
   EXPECT_TRUE(t.ok()) << t.status();
   return *std::move(t);
 }
@@ -33,9 +33,9 @@ bool SameState(const TrainingState& a, const TrainingState& b) {
          a.a_adam.m() == b.a_adam.m() && a.a_adam.v() == b.a_adam.v();
 }
 
-class ClosedLoopTrainerTest : public ::testing::TestWithParam<ModelKind> {};
+class AutoregressiveTrainerTest : public ::testing::TestWithParam<ModelKind> {};
 
-TEST_P(ClosedLoopTrainerTest, ReconstructionFalls) {
+TEST_P(AutoregressiveTrainerTest, ReconstructionFalls) {
   TrainOptions options;
   options.seed = 3;
   options.learning_rate = 0.01;
@@ -53,7 +53,7 @@ TEST_P(ClosedLoopTrainerTest, ReconstructionFalls) {
   for (double c : after.complexity) EXPECT_GT(c, 0);
 }
 
-TEST_P(ClosedLoopTrainerTest, SeededRunsAreReproducibleAndDoNotDependOnThreads) {
+TEST_P(AutoregressiveTrainerTest, SeededRunsAreReproducibleAndDoNotDependOnThreads) {
   TrainOptions one, two, other;
   one.seed = two.seed = 1;
   one.threads = 1;
@@ -72,24 +72,24 @@ TEST_P(ClosedLoopTrainerTest, SeededRunsAreReproducibleAndDoNotDependOnThreads) 
   EXPECT_FALSE(SameState(a->state(), c->state()));
 }
 
-TEST_P(ClosedLoopTrainerTest, ContinuingFromAStateIsBitIdentical) {
+TEST_P(AutoregressiveTrainerTest, ContinuingFromAStateIsBitIdentical) {
   TrainOptions options;
   options.seed = 5;
   auto whole = MakeTrainer(GetParam(), options);
   for (int e = 0; e < 30; ++e) whole->RunEpoch();
   auto first = MakeTrainer(GetParam(), options);
   for (int e = 0; e < 15; ++e) first->RunEpoch();
-  const NetworkSpec spec = SmallClosedLoopSpec(GetParam());
+  const NetworkSpec spec = SmallAutoregressiveSpec(GetParam());
   auto second =
       CreateTrainer(GetParam(), spec, options,
-                    EncodeAll(spec, SmallClosedLoopData(spec, kSequences)), first->state());
+                    EncodeAll(spec, SmallAutoregressiveData(spec, kSequences)), first->state());
   ASSERT_TRUE(second.ok()) << second.status();
   for (int e = 0; e < 15; ++e) (*second)->RunEpoch();
   EXPECT_TRUE(SameState(whole->state(), (*second)->state()));
 }
 
 // A stop seen inside an epoch drops it whole: the state is as before, Adam's step counts too.
-TEST_P(ClosedLoopTrainerTest, AStoppedEpochLeavesTheStateAsItWas) {
+TEST_P(AutoregressiveTrainerTest, AStoppedEpochLeavesTheStateAsItWas) {
   TrainOptions options;
   options.seed = 5;
   auto whole = MakeTrainer(GetParam(), options);
@@ -106,18 +106,18 @@ TEST_P(ClosedLoopTrainerTest, AStoppedEpochLeavesTheStateAsItWas) {
 
 // The gradient the trainer hands to Adam, clipped or not, against central finite differences in
 // float64 of the same epoch's loss (the same inputs, noise and blend), clipped by the same rule.
-TEST_P(ClosedLoopTrainerTest, ClippedGradientMatchesFiniteDifferences) {
+TEST_P(AutoregressiveTrainerTest, ClippedGradientMatchesFiniteDifferences) {
   const ModelKind kind = GetParam();
-  const NetworkSpec spec = SmallClosedLoopSpec(kind);
-  const auto targets = EncodeAll(spec, SmallClosedLoopData(spec, kSequences));
-  const ClosedLoopLayout layout(kind, spec);
+  const NetworkSpec spec = SmallAutoregressiveSpec(kind);
+  const auto targets = EncodeAll(spec, SmallAutoregressiveData(spec, kSequences));
+  const AutoregressiveLayout layout(kind, spec);
   TrainOptions options;
   options.seed = 4;
   options.dropout = 0.5;
   options.closed_loop_ratio = 0.8;
-  const TrainingState start = ClosedLoopInitialState(kind, spec, kSequences, options);
+  const TrainingState start = AutoregressiveInitialState(kind, spec, kSequences, options);
 
-  ClosedLoopInputs<double> in;
+  AutoregressiveInputs<double> in;
   SetTrainingInputs(kind, spec, options.closed_loop_ratio, targets, 0, kSequences, &in);
   SetEpochDraws(kind, spec, options, 0, kSequences, 0, true, &in);
   std::vector<double> w(start.weights.data(), start.weights.data() + start.weights.size());
@@ -125,9 +125,9 @@ TEST_P(ClosedLoopTrainerTest, ClippedGradientMatchesFiniteDifferences) {
   for (const MatR<float>& al : start.a) a.push_back(al.transpose().cast<double>());
   auto loss = [&]() {
     in.a = a;
-    ClosedLoopFused<double> fused;
+    AutoregressiveFused<double> fused;
     fused.Compute(kind, spec, layout, w.data());
-    ClosedLoopKernel<double> kernel(kind, spec, layout, kSequences);
+    AutoregressiveKernel<double> kernel(kind, spec, layout, kSequences);
     kernel.Forward(w.data(), fused, in);
     double total = kernel.loss().reconstruction;
     for (double r : kernel.loss().complexity) total -= r;
@@ -156,7 +156,7 @@ TEST_P(ClosedLoopTrainerTest, ClippedGradientMatchesFiniteDifferences) {
 
   for (const double clip : {0.0, 0.25 * norm}) {
     options.gradient_clip_norm = clip;
-    auto trainer = ClosedLoopTrainer::Create(kind, spec, options, targets, start);
+    auto trainer = AutoregressiveTrainer::Create(kind, spec, options, targets, start);
     ASSERT_TRUE(trainer.ok()) << trainer.status();
     (*trainer)->RunEpoch();
     EXPECT_NEAR((*trainer)->last_gradient_norm(), norm, 1e-4 * norm);
@@ -187,18 +187,18 @@ TEST_P(ClosedLoopTrainerTest, ClippedGradientMatchesFiniteDifferences) {
   }
 }
 
-TEST_P(ClosedLoopTrainerTest, RejectsBadOptionsAndStates) {
+TEST_P(AutoregressiveTrainerTest, RejectsBadOptionsAndStates) {
   const ModelKind kind = GetParam();
-  const NetworkSpec spec = SmallClosedLoopSpec(kind);
-  const auto targets = EncodeAll(spec, SmallClosedLoopData(spec, kSequences));
+  const NetworkSpec spec = SmallAutoregressiveSpec(kind);
+  const auto targets = EncodeAll(spec, SmallAutoregressiveData(spec, kSequences));
   TrainOptions options;
   auto expect_error = [&](const TrainOptions& o, const TrainingState& s, const std::string& what) {
-    auto t = ClosedLoopTrainer::Create(kind, spec, o, targets, s);
+    auto t = AutoregressiveTrainer::Create(kind, spec, o, targets, s);
     ASSERT_FALSE(t.ok()) << what;
     EXPECT_EQ(t.status().code(), absl::StatusCode::kInvalidArgument);
     EXPECT_NE(t.status().message().find(what), std::string::npos) << t.status();
   };
-  const TrainingState good = ClosedLoopInitialState(kind, spec, kSequences, options);
+  const TrainingState good = AutoregressiveInitialState(kind, spec, kSequences, options);
   TrainOptions bad = options;
   bad.closed_loop_ratio = 1.5;
   expect_error(bad, good, "closed_loop_ratio = 1.5");
@@ -206,20 +206,20 @@ TEST_P(ClosedLoopTrainerTest, RejectsBadOptionsAndStates) {
   bad.gradient_clip_norm = -1;
   expect_error(bad, good, "gradient_clip_norm = -1");
   if (kind == ModelKind::kSi) {  // FM's state does not depend on the sequences
-    expect_error(options, ClosedLoopInitialState(kind, spec, kSequences - 1, options), "state");
+    expect_error(options, AutoregressiveInitialState(kind, spec, kSequences - 1, options), "state");
   }
-  expect_error(
-      options,
-      InitialStateFor(ModelKind::kGlean, SmallClosedLoopSpec(ModelKind::kSi), kSequences, options),
-      "state");
+  expect_error(options,
+               InitialStateFor(ModelKind::kGlean, SmallAutoregressiveSpec(ModelKind::kSi),
+                               kSequences, options),
+               "state");
 }
 
-INSTANTIATE_TEST_SUITE_P(Kinds, ClosedLoopTrainerTest,
+INSTANTIATE_TEST_SUITE_P(Kinds, AutoregressiveTrainerTest,
                          ::testing::Values(ModelKind::kFm, ModelKind::kSi),
                          [](const auto& info) { return std::string(ModelKindName(info.param)); });
 
-TEST(ClosedLoopSpecTest, ValidationNamesTheField) {
-  NetworkSpec fm = SmallClosedLoopSpec(ModelKind::kFm);
+TEST(AutoregressiveSpecTest, ValidationNamesTheField) {
+  NetworkSpec fm = SmallAutoregressiveSpec(ModelKind::kFm);
   EXPECT_TRUE(fm.Validate(ModelKind::kFm).ok()) << fm.Validate(ModelKind::kFm);
   // An fm architecture is no PV-RNN (no z units), and the other way round.
   EXPECT_NE(fm.Validate().message().find("layer 1 z_units = 0"), std::string::npos);
@@ -235,7 +235,7 @@ TEST(ClosedLoopSpecTest, ValidationNamesTheField) {
   s = fm;
   s.w_init = 0.1;
   EXPECT_NE(s.Validate(ModelKind::kFm).message().find("w_init = 0.1"), std::string::npos);
-  NetworkSpec si = SmallClosedLoopSpec(ModelKind::kSi);
+  NetworkSpec si = SmallAutoregressiveSpec(ModelKind::kSi);
   EXPECT_TRUE(si.Validate(ModelKind::kSi).ok()) << si.Validate(ModelKind::kSi);
   s = si;
   s.layers[2].z_units = 1;

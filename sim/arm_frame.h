@@ -2,8 +2,8 @@
 // layout: dims 0-6 joint angles (deg), dim 7 gripper (0 closed .. 100 open), dims 8-10 gripper
 // centre xyz, 11-13 block 1 centre xyz, 14-16 block 2 centre xyz (cm, world frame). Dims 0-7 are
 // the proprioception, which a plan commands; dims 8-16 the exteroception.
-#ifndef GLEAN_SIM_LAYOUT_H_
-#define GLEAN_SIM_LAYOUT_H_
+#ifndef GLEAN_SIM_ARM_FRAME_H_
+#define GLEAN_SIM_ARM_FRAME_H_
 
 #include <Eigen/Core>
 
@@ -35,4 +35,4 @@ using Frame = Eigen::Matrix<double, kFrameDims, 1>;
 
 }  // namespace glean::sim
 
-#endif  // GLEAN_SIM_LAYOUT_H_
+#endif  // GLEAN_SIM_ARM_FRAME_H_

@@ -1,4 +1,4 @@
-#include "sweep/sweep_layout.h"
+#include "sweep/sweep_directory.h"
 
 #include <openssl/sha.h>
 #include <unistd.h>

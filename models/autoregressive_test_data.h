@@ -1,14 +1,14 @@
 // A small synthetic sensory-motor task for the FM and SI tests: one motor dim (0) drives two
 // sensory dims (1 follows the motor value with a lag, 2 integrates it), so that the sensory dims
 // at the last frame depend on the motor sequence as an arm's exteroception does.
-#ifndef GLEAN_MODELS_CLOSED_LOOP_TEST_DATA_H_
-#define GLEAN_MODELS_CLOSED_LOOP_TEST_DATA_H_
+#ifndef GLEAN_MODELS_AUTOREGRESSIVE_TEST_DATA_H_
+#define GLEAN_MODELS_AUTOREGRESSIVE_TEST_DATA_H_
 
 #include <cmath>
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "models/closed_loop_trainer.h"
+#include "models/autoregressive_trainer.h"
 #include "models/eigen_types.h"
 #include "models/model.h"
 #include "models/network_spec.h"
@@ -17,7 +17,7 @@ namespace glean::models {
 
 // 3 dims on [0, 1], 10 bins each, sigma 0.01; T = 12; the goal gives dims 1 and 2. Layers
 // 12/8/6 neurons, tau 2/4/8; SI has z_units = neurons and w_I = 0.01.
-inline NetworkSpec SmallClosedLoopSpec(ModelKind kind) {
+inline NetworkSpec SmallAutoregressiveSpec(ModelKind kind) {
   const bool si = kind == ModelKind::kSi;
   NetworkSpec spec;
   spec.layers = {{12, si ? 12 : 0, 2.0, 0}, {8, si ? 8 : 0, 4.0, 0}, {6, si ? 6 : 0, 8.0, 0}};
@@ -31,7 +31,7 @@ inline NetworkSpec SmallClosedLoopSpec(ModelKind kind) {
 }
 
 // `count` raw sequences [T, 3]: the motor value rises from 0.2 to a per-sequence level.
-inline std::vector<Trajectory> SmallClosedLoopData(const NetworkSpec& spec, int count) {
+inline std::vector<Trajectory> SmallAutoregressiveData(const NetworkSpec& spec, int count) {
   const int T = spec.timesteps;
   std::vector<Trajectory> out;
   for (int n = 0; n < count; ++n) {
@@ -63,15 +63,15 @@ inline std::vector<MatR<double>> EncodeAll(const NetworkSpec& spec,
 inline absl::StatusOr<Model> SmallTrainedModel(ModelKind kind, int sequences) {
   Model m;
   m.kind = kind;
-  m.spec = SmallClosedLoopSpec(kind);
+  m.spec = SmallAutoregressiveSpec(kind);
   TrainOptions options;
   options.seed = 7;
   options.learning_rate = 0.01;
   options.dropout = 0;
   options.closed_loop_ratio = 0.9;
-  const auto targets = EncodeAll(m.spec, SmallClosedLoopData(m.spec, sequences));
-  auto trainer = ClosedLoopTrainer::Create(
-      kind, m.spec, options, targets, ClosedLoopInitialState(kind, m.spec, sequences, options));
+  const auto targets = EncodeAll(m.spec, SmallAutoregressiveData(m.spec, sequences));
+  auto trainer = AutoregressiveTrainer::Create(
+      kind, m.spec, options, targets, AutoregressiveInitialState(kind, m.spec, sequences, options));
   if (!trainer.ok()) return trainer.status();
   for (int e = 0; e < 300; ++e) (*trainer)->RunEpoch();
   const TrainingState& s = (*trainer)->state();
@@ -83,4 +83,4 @@ inline absl::StatusOr<Model> SmallTrainedModel(ModelKind kind, int sequences) {
 
 }  // namespace glean::models
 
-#endif  // GLEAN_MODELS_CLOSED_LOOP_TEST_DATA_H_
+#endif  // GLEAN_MODELS_AUTOREGRESSIVE_TEST_DATA_H_

@@ -1,4 +1,4 @@
-#include "models/closed_loop_kernel.h"
+#include "models/autoregressive_kernel.h"
 
 #include <algorithm>
 #include <cassert>
@@ -61,11 +61,11 @@ void AddLhsTransposedProduct32(const S* lhs, Eigen::Index lhs_stride, int C, int
 
 }  // namespace
 
-int ClosedLoopSteps(ModelKind kind, const NetworkSpec& spec) {
+int AutoregressiveSteps(ModelKind kind, const NetworkSpec& spec) {
   return kind == ModelKind::kFm ? spec.timesteps - 1 : spec.timesteps;
 }
 
-ClosedLoopLayout::ClosedLoopLayout(ModelKind kind, const NetworkSpec& spec) {
+AutoregressiveLayout::AutoregressiveLayout(ModelKind kind, const NetworkSpec& spec) {
   assert(kind != ModelKind::kGlean);
   w_in_ = Add("Win", spec.codec.channels(), spec.layers[0].neurons);
   b_in_ = Add("bin", 1, spec.layers[0].neurons);
@@ -79,8 +79,8 @@ ClosedLoopLayout::ClosedLoopLayout(ModelKind kind, const NetworkSpec& spec) {
 }
 
 template <typename S>
-void ClosedLoopFused<S>::Compute(ModelKind kind, const NetworkSpec& spec,
-                                 const ClosedLoopLayout& layout, const S* w) {
+void AutoregressiveFused<S>::Compute(ModelKind kind, const NetworkSpec& spec,
+                                     const AutoregressiveLayout& layout, const S* w) {
   const int N = StackedWidth(spec), L = spec.num_layers();
   const bool si = kind == ModelKind::kSi;
   forward.setZero(N, N);
@@ -128,13 +128,13 @@ void ClosedLoopFused<S>::Compute(ModelKind kind, const NetworkSpec& spec,
 }
 
 template <typename S>
-ClosedLoopKernel<S>::ClosedLoopKernel(ModelKind kind, const NetworkSpec& spec,
-                                      const ClosedLoopLayout& layout, int rows)
+AutoregressiveKernel<S>::AutoregressiveKernel(ModelKind kind, const NetworkSpec& spec,
+                                              const AutoregressiveLayout& layout, int rows)
     : kind_(kind),
       spec_(spec),
       layout_(layout),
       rows_(rows),
-      steps_(ClosedLoopSteps(kind, spec)),
+      steps_(AutoregressiveSteps(kind, spec)),
       L_(spec.num_layers()),
       N_(StackedWidth(spec)),
       N1_(spec.layers[0].neurons),
@@ -168,8 +168,8 @@ ClosedLoopKernel<S>::ClosedLoopKernel(ModelKind kind, const NetworkSpec& spec,
 }
 
 template <typename S>
-void ClosedLoopKernel<S>::Forward(const S* w, const ClosedLoopFused<S>& fused,
-                                  const ClosedLoopInputs<S>& in) {
+void AutoregressiveKernel<S>::Forward(const S* w, const AutoregressiveFused<S>& fused,
+                                      const AutoregressiveInputs<S>& in) {
   assert(in.rows == rows_);
   assert(in.given.rows() == C_ && in.given.cols() == steps_ * rows_);
   const int B = rows_;
@@ -247,7 +247,7 @@ void ClosedLoopKernel<S>::Forward(const S* w, const ClosedLoopFused<S>& fused,
 }
 
 template <typename S>
-void ClosedLoopKernel<S>::OutputStep(const ClosedLoopInputs<S>& in, int s) {
+void AutoregressiveKernel<S>::OutputStep(const AutoregressiveInputs<S>& in, int s) {
   const int B = rows_, r0 = s * B, Q = Q_;
   // Softmax over the bins of every dim at once; ln(target / x) = ln target - logit + logsumexp,
   // its last term added in OutputLoss.
@@ -262,7 +262,7 @@ void ClosedLoopKernel<S>::OutputStep(const ClosedLoopInputs<S>& in, int s) {
 }
 
 template <typename S>
-void ClosedLoopKernel<S>::OutputLoss(const ClosedLoopInputs<S>& in, int r0, int n) {
+void AutoregressiveKernel<S>::OutputLoss(const AutoregressiveInputs<S>& in, int r0, int n) {
   const int Q = Q_;
   // e = sum target * ln clip(target / x); the gradient passes only where the ratio is unclipped:
   // de/dlogit_q = -t_q [in_q] + x_q sum_q' t_q' [in_q'].
@@ -288,9 +288,9 @@ void ClosedLoopKernel<S>::OutputLoss(const ClosedLoopInputs<S>& in, int r0, int 
 }
 
 template <typename S>
-void ClosedLoopKernel<S>::Backward(const S* w, const ClosedLoopFused<S>& fused,
-                                   const ClosedLoopInputs<S>& in, S* wg,
-                                   std::vector<MatR<S>>* a_grad) {
+void AutoregressiveKernel<S>::Backward(const S* w, const AutoregressiveFused<S>& fused,
+                                       const AutoregressiveInputs<S>& in, S* wg,
+                                       std::vector<MatR<S>>* a_grad) {
   const int B = rows_;
   const bool feedback = (in.feedback.array() != S(0)).any();
   const auto Wout = WeightTensor(layout_, w, layout_.Wout());
@@ -347,7 +347,8 @@ void ClosedLoopKernel<S>::Backward(const S* w, const ClosedLoopFused<S>& fused,
 }
 
 template <typename S>
-void ClosedLoopKernel<S>::AddWeightGradients(const S* w, const ClosedLoopInputs<S>& in, S* wg) {
+void AutoregressiveKernel<S>::AddWeightGradients(const S* w, const AutoregressiveInputs<S>& in,
+                                                 S* wg) {
   const int B = rows_, m = (steps_ - 1) * B;
   // The output layer, over every step at once.
   WeightTensor(layout_, wg, layout_.Wout()).noalias() +=
@@ -396,9 +397,9 @@ void ClosedLoopKernel<S>::AddWeightGradients(const S* w, const ClosedLoopInputs<
   }
 }
 
-template struct ClosedLoopFused<float>;
-template struct ClosedLoopFused<double>;
-template class ClosedLoopKernel<float>;
-template class ClosedLoopKernel<double>;
+template struct AutoregressiveFused<float>;
+template struct AutoregressiveFused<double>;
+template class AutoregressiveKernel<float>;
+template class AutoregressiveKernel<double>;
 
 }  // namespace glean::models

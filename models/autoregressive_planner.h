@@ -15,8 +15,8 @@
 // A = 0); fresh posterior noise every iteration. The loss is GLean's: the reconstruction of the
 // initial frame (all dims) and of the goal dims at the last frame, both weighted (T/3 [+ 1]) / C,
 // plus w_I (2 / Z_l) KL(q || N(0, I)) of the initial latent. Fully closed loop.
-#ifndef GLEAN_MODELS_CLOSED_LOOP_PLANNER_H_
-#define GLEAN_MODELS_CLOSED_LOOP_PLANNER_H_
+#ifndef GLEAN_MODELS_AUTOREGRESSIVE_PLANNER_H_
+#define GLEAN_MODELS_AUTOREGRESSIVE_PLANNER_H_
 
 #include <memory>
 
@@ -31,10 +31,10 @@ namespace glean::models {
 // The family for RunPlanLoop; it refers to all three arguments, which must outlive it. Errors
 // when the weights do not fit the architecture or an FM model's goal leaves no motor dims.
 // REQUIRES: model.kind is kFm or kSi; options checked; `frames` encoded for model.spec.
-absl::StatusOr<std::unique_ptr<PlanFamily>> MakeClosedLoopFamily(const Model& model,
-                                                                 const PlanFrames& frames,
-                                                                 const PlanOptions& options);
+absl::StatusOr<std::unique_ptr<PlanFamily>> MakeAutoregressiveFamily(const Model& model,
+                                                                     const PlanFrames& frames,
+                                                                     const PlanOptions& options);
 
 }  // namespace glean::models
 
-#endif  // GLEAN_MODELS_CLOSED_LOOP_PLANNER_H_
+#endif  // GLEAN_MODELS_AUTOREGRESSIVE_PLANNER_H_
