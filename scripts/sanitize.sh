@@ -16,8 +16,9 @@ presets=("$@")
 # The threaded tests, by GoogleTest suite.
 tsan_suites='WorkQueueTest|ThreadPoolTest|PlannerTest|GrpcServerTest|DrainTest|StopSignalsTest'
 tsan_suites+='|ServerTest|ClientLibraryTest|ControlTest|SimServiceTest|ConcurrencyTest'
-tsan_targets=(base_test planner_test rpc_test server_test control_test control_test_client glean
-              sim_service_test sim_test glean-server glean-sim)
+tsan_suites+='|PlannerDaemonTest|ModelRepositoryTest'
+tsan_targets=(base_test planner_test rpc_test server_test server_unit_test control_test
+              control_test_client glean sim_service_test sim_test glean-server glean-sim)
 
 # Fails when a sanitizer wrote a report; prints the first lines of each.
 check_reports() {

@@ -12,3 +12,8 @@ glean_library(server
 glean_executable(glean-server
   SOURCES server_main.cc
   LIBS glean::server glean::rpc glean::flags CLI11::CLI11)
+
+glean_test(server_unit_test
+  SOURCES model_repository_test.cc planner_daemon_test.cc planner_proto_test.cc
+  LIBS glean::server glean::model_io glean::grpc_services glean::base absl::strings
+  TIMEOUT 300)
