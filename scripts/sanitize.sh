@@ -16,7 +16,8 @@ presets=("$@")
 # The threaded tests, by GoogleTest suite.
 tsan_suites='WorkQueueTest|ThreadPoolTest|PlannerTest|GrpcServerTest|DrainTest|StopSignalsTest'
 tsan_suites+='|ServerTest|ClientLibraryTest|ControlTest|SimServiceTest|ConcurrencyTest'
-tsan_targets=(base_test planner_test rpc_test server_test control_test control_test_client glean
+tsan_targets=(base_test planner_test rpc_test server_plan_test server_requests_test
+              server_limits_test server_lifecycle_test control_test control_test_client glean
               sim_service_test sim_test glean-server glean-sim)
 
 # Fails when a sanitizer wrote a report; prints the first lines of each.

@@ -11,9 +11,24 @@ glean_test(planner_test SOURCES planner_test.cc LIBS glean::model_io)
 glean_test(look_ahead_test SOURCES look_ahead_test.cc LIBS glean::model_io)
 glean_test(online_planner_test SOURCES online_planner_test.cc LIBS glean::model_io)
 
-# glean-server on loopback, through the generated stubs and the client library.
-glean_test(server_test
-  SOURCES server_test.cc
+# glean-server on loopback, through the generated stubs and the client library, one concern a
+# target, all on the ServerTest fixture (tests/testing/server_fixture.h): plans and the models
+# served; what becomes of bad, hostile and oversized requests; limits and cancellation; drain,
+# reload and the client's retries across them.
+glean_test(server_plan_test
+  SOURCES server_plan_test.cc
+  LIBS glean::client glean::grpc_services glean::model_io glean::base
+  DEPENDS glean-server glean)
+glean_test(server_requests_test
+  SOURCES server_requests_test.cc
+  LIBS glean::client glean::grpc_services glean::model_io glean::base
+  DEPENDS glean-server)
+glean_test(server_limits_test
+  SOURCES server_limits_test.cc
+  LIBS glean::client glean::grpc_services glean::model_io glean::base
+  DEPENDS glean-server glean)
+glean_test(server_lifecycle_test
+  SOURCES server_lifecycle_test.cc
   LIBS glean::client glean::grpc_services glean::model_io glean::base
   DEPENDS glean-server)
 
