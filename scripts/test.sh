@@ -2,6 +2,7 @@
 # Sets up the machine, builds, and runs every test: the Release build, then the same suite under
 # AddressSanitizer and UndefinedBehaviorSanitizer with a short fuzz run, and the threaded tests
 # under ThreadSanitizer (scripts/sanitize.sh). --no-sanitizers stops after the Release tests.
+# Ends with the time each phase took.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sanitizers=1
@@ -11,11 +12,21 @@ for arg in "$@"; do
     *) echo "test.sh: unknown argument '$arg' (--no-sanitizers)" >&2; exit 2 ;;
   esac
 done
-bash scripts/setup.sh
-bash scripts/check_format.sh
-bash scripts/check_includes.sh
-bash scripts/build.sh
-ctest --test-dir build --output-on-failure -j 2
+timings=()
+# phase NAME COMMAND...: runs the command and records how long it took.
+phase() {
+  local name=$1 start
+  shift
+  start=$(date +%s)
+  "$@"
+  timings+=("$name $(( $(date +%s) - start )) s")
+}
+phase setup bash scripts/setup.sh
+phase checks bash -c 'bash scripts/check_format.sh && bash scripts/check_includes.sh'
+phase release-build bash scripts/build.sh
+phase release-tests ctest --test-dir build --output-on-failure -j 2
 if [ "$sanitizers" -eq 1 ]; then
-  bash scripts/sanitize.sh
+  phase asan-ubsan bash scripts/sanitize.sh asan-ubsan
+  phase tsan bash scripts/sanitize.sh tsan
 fi
+for t in "${timings[@]}"; do echo "test.sh: $t"; done
