@@ -15,9 +15,10 @@ promtool check config docker/prometheus.yml
 packages=$(sed -n '/FROM debian:12-slim AS runtime/,/rm -rf/p' docker/Dockerfile |
   grep -oE '\blib[a-z0-9+.-]+\b' | grep -v '^lib/apt' | sort -u)
 [ -n "$packages" ] || { echo "no runtime packages found in docker/Dockerfile"; exit 1; }
-for p in $packages; do
-  apt-cache show "$p" > /dev/null 2>&1 || { echo "Dockerfile: no Debian package '$p'"; exit 1; }
-done
+# One apt-cache call for them all (one per package takes seconds); it names the packages it knows.
+known=$(apt-cache show --no-all-versions $packages 2> /dev/null | sed -n 's/^Package: //p' | sort -u)
+missing=$(comm -23 <(echo "$packages" | tr ' ' '\n') <(echo "$known"))
+[ -z "$missing" ] || { echo "Dockerfile: no Debian package: $missing"; exit 1; }
 echo "Dockerfile: runtime packages known to apt: $(echo $packages | wc -w)"
 
 # Sources of COPY lines that come from the build context (not --from=...).
