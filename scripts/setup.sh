@@ -13,6 +13,7 @@ packages=(
   prometheus docker-compose
   clang-format openssl libssl-dev libcli11-dev
   clang libclang-rt-14-dev libfuzzer-14-dev dpkg-dev  # the sanitizer builds and the fuzzers
+  clang-tidy  # scripts/tidy.sh
   slurm-wlm slurm-client munge  # scripts/slurm_cluster.sh's cluster, for the Slurm sweeps
   stress-ng  # scripts/test_under_load.sh: the suite with both cores kept busy
 )

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# clang-tidy with the project's check set (.clang-tidy: bugprone, performance and a few
+# modernize and readability checks, each exclusion with its reason) over the sources of the
+# libraries and binaries, not the tests, with the compile commands of the asan-ubsan build
+# (clang's flags; its generated protobuf headers must exist: scripts/sanitize.sh builds them, or
+# `cmake --preset asan-ubsan && cmake --build --preset asan-ubsan --target glean_proto
+# glean_grpc_services`). Fails on any finding, naming the file, line and check.
+# Usage: scripts/tidy.sh [FILE...]   (default: every non-test .cc of the project's folders)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tree=build-asan-ubsan
+[ -f "$tree/compile_commands.json" ] || { echo "tidy: no $tree/compile_commands.json" >&2; exit 2; }
+files=("$@")
+if [ ${#files[@]} -eq 0 ]; then
+  mapfile -t files < <(find base flags models train rpc server sim client cli experiments sweep \
+    -name '*.cc' ! -name '*_test.cc' | sort)
+fi
+# run-clang-tidy takes regular expressions: each file's path, anchored.
+patterns=()
+for f in "${files[@]}"; do patterns+=("$PWD/${f//./\\.}\$"); done
+log=$tree/tidy.log
+start=$(date +%s)
+status=0
+run-clang-tidy -quiet -j "$(nproc)" -p "$tree" "${patterns[@]}" > "$log" 2>&1 || status=$?
+findings=$(grep -cE '(warning|error): .*\[[a-z]' "$log" || true)
+if [ "$status" -ne 0 ] || [ "$findings" -ne 0 ]; then
+  grep -E -A3 '(warning|error): ' "$log" | head -200
+  echo "tidy: $findings finding(s) in ${#files[@]} files; the whole output is in $log"
+  exit 1
+fi
+echo "tidy: ${#files[@]} files clean in $(( $(date +%s) - start )) s"
