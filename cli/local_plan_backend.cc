@@ -46,8 +46,9 @@ client::Trajectory ToClientTrajectory(const models::Trajectory& t, const client:
   return out;
 }
 
-// The client's options (glean.v1.PlanOptions' fields) in the models' terms.
-models::PlanOptionsRequest ToModels(const client::PlanOptions& o) {
+}  // namespace
+
+models::PlanOptionsRequest PlanOptionsToModels(const client::PlanOptions& o) {
   models::PlanOptionsRequest r;
   r.iterations = o.iterations;
   r.rate = o.rate;
@@ -60,8 +61,6 @@ models::PlanOptionsRequest ToModels(const client::PlanOptions& o) {
   r.hold_dims = o.hold_dims;
   return r;
 }
-
-}  // namespace
 
 LocalPlanBackend::LocalPlanBackend(models::Model model, int threads)
     : model_(std::move(model)), threads_(threads), info_(DescribeModel(model_)) {}
@@ -81,9 +80,9 @@ absl::StatusOr<client::PlanResult> LocalPlanBackend::Plan(
       models::CheckRawFrame(spec.codec, models::AllDims(spec), request.initial, "initial"));
   GLEAN_RETURN_IF_ERROR(
       models::CheckRawFrame(spec.codec, models::GoalDims(spec), request.goal, "goal"));
-  GLEAN_ASSIGN_OR_RETURN(
-      models::PlanOptions options,
-      models::ResolvePlanOptions(model_, ToModels(request.options), models::PlanLimits()));
+  GLEAN_ASSIGN_OR_RETURN(models::PlanOptions options,
+                         models::ResolvePlanOptions(model_, PlanOptionsToModels(request.options),
+                                                    models::PlanLimits()));
   options.threads = threads_;
   const models::VecX<double> initial =
       Eigen::Map<const models::VecX<double>>(request.initial.data(), request.initial.size());

@@ -7,9 +7,16 @@
 
 #include "absl/status/statusor.h"
 #include "cli/plan_backend.h"
+#include "client/planner_client.h"
 #include "models/model.h"
+#include "models/plan_options_request.h"
 
 namespace glean::cli {
+
+// The client's plan options (glean.v1.PlanOptions' fields) in the models' terms, as
+// server::PlanOptionsFromProto reads the wire's: what a local plan resolves and checks
+// (tests/plan_options_paths_test.cc holds the two to the same result for every field).
+models::PlanOptionsRequest PlanOptionsToModels(const client::PlanOptions& options);
 
 // Owns the model read from the file; not thread-safe.
 class LocalPlanBackend : public PlanBackend {

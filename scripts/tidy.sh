@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # clang-tidy with the project's check set (.clang-tidy: bugprone, performance and a few
 # modernize and readability checks, each exclusion with its reason) over the sources of the
-# libraries and binaries, not the tests, with the compile commands of the asan-ubsan build
-# (clang's flags; its generated protobuf headers must exist: scripts/sanitize.sh builds them, or
-# `cmake --preset asan-ubsan && cmake --build --preset asan-ubsan --target glean_proto
-# glean_grpc_services`). Fails on any finding, naming the file, line and check.
+# libraries and binaries, not the tests, with the compile commands of a build tree (TREE, default
+# build/, scripts/build.sh's: its generated protobuf headers must exist; GCC's warning flags that
+# clang lacks are ignored). Fails on any finding, naming the file, line and check. It takes about
+# 8 CPU-seconds a file (clang-tidy matches over the gRPC and protobuf headers' syntax trees too),
+# some 10 minutes for the whole tree on 2 cores, which is why scripts/test.sh does not run it.
 # Usage: scripts/tidy.sh [FILE...]   (default: every non-test .cc of the project's folders)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tree=build-asan-ubsan
+tree=${TREE:-build}
 [ -f "$tree/compile_commands.json" ] || { echo "tidy: no $tree/compile_commands.json" >&2; exit 2; }
 files=("$@")
 if [ ${#files[@]} -eq 0 ]; then
@@ -21,7 +22,7 @@ for f in "${files[@]}"; do patterns+=("$PWD/${f//./\\.}\$"); done
 log=$tree/tidy.log
 start=$(date +%s)
 status=0
-run-clang-tidy -quiet -j "$(nproc)" -p "$tree" "${patterns[@]}" > "$log" 2>&1 || status=$?
+run-clang-tidy -quiet -j "$(nproc)" -p "$tree" -extra-arg=-Wno-unknown-warning-option "${patterns[@]}" > "$log" 2>&1 || status=$?
 findings=$(grep -cE '(warning|error): .*\[[a-z]' "$log" || true)
 if [ "$status" -ne 0 ] || [ "$findings" -ne 0 ]; then
   grep -E -A3 '(warning|error): ' "$log" | head -200

@@ -124,6 +124,9 @@ if(GLEAN_BUILD_SIM)
   glean_test(cli_daemon_test SOURCES cli_daemon_test.cc LIBS glean::base absl::strings
     DEPENDS glean glean-server glean-sim)
 
+  glean_test(plan_options_paths_test SOURCES plan_options_paths_test.cc
+    LIBS glean::cli glean::server glean::client glean::grpc_services glean::models)
+
   glean_test(sim_service_test
     SOURCES sim_service_test.cc
     LIBS glean::client glean::grpc_services glean::models glean::base
