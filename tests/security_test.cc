@@ -20,6 +20,7 @@
 #include "client/planner_client.h"
 #include "client/simulator_client.h"
 #include "glean/v1/planner.grpc.pb.h"
+#include "grpc/grpc.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "grpcpp/channel.h"
 #include "grpcpp/client_context.h"
@@ -32,6 +33,18 @@
 
 namespace glean {
 namespace {
+
+// gRPC frees a TLS channel's state on its own threads after the channel is gone; a test process
+// that exits before they are done leaves it to LeakSanitizer as a leak (seen on a busy machine).
+// A gRPC reference held for the whole run and released with grpc_shutdown_blocking makes the
+// process wait for that cleanup.
+class GrpcCleanupBeforeExit : public ::testing::Environment {
+ public:
+  void SetUp() override { grpc_init(); }
+  void TearDown() override { grpc_shutdown_blocking(); }
+};
+::testing::Environment* const kGrpcCleanup =
+    ::testing::AddGlobalTestEnvironment(new GrpcCleanupBeforeExit);
 
 namespace v1 = glean::v1;
 using ::glean::testing::DaemonProcess;
