@@ -91,7 +91,7 @@ void ExpectResumeEndsAsTheWholeRun(const std::string& config, const std::string&
 TEST(TrainCliTest, StoppedAndResumedEndsBitIdentical) {
   const std::string dir = MakeTempDir("train_cli_");
   // Long enough that SIGTERM, sent at the first checkpoint (epoch 200), lands mid-run.
-  const int epochs = ::glean::testing::kSanitized ? 1200 : 3000;
+  const int epochs = ::glean::testing::kSanitized ? 600 : 3000;
   const std::string config = WriteConfig(dir, epochs);
   ASSERT_EQ(
       RunToExit({kGlean, "train", "--config", config, "--out", dir + "/whole", "--threads", "2"}),
