@@ -185,6 +185,12 @@ TEST_F(PlannerDaemonTest, ADrainStopsARunningPlanAtItsTimeoutAndRefusesNewOnes) 
   std::thread shutdown([this] { daemon_->Shutdown(); });
   EXPECT_TRUE(EndedWith(Drain(*reader), grpc::StatusCode::UNAVAILABLE,
                         "the server is shutting down and stopped plan " + plan_id));
+  // A plan asked for now is refused: by the draining service, or once it has stopped, by the
+  // closed port; UNAVAILABLE either way, which a client retries elsewhere.
+  grpc::ClientContext late_context;
+  late_context.set_deadline(In(std::chrono::milliseconds(30000)));
+  std::unique_ptr<PlanReader> late = stub_->Plan(&late_context, Request(5, 2));
+  EXPECT_EQ(Drain(*late).error_code(), grpc::StatusCode::UNAVAILABLE);
   shutdown.join();
 }
 
