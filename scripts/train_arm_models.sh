@@ -12,8 +12,9 @@
 #    joint noise, off-centre grasps and moved blocks): GLean intermediate weighted as above, SI
 #    and FM;
 #  * on data/arm_moves (those scenes, closed to the end, 240 demonstrations, in three of four the
-#    task block moved 1.5-4.5 cm away from the other block before the grasp): GLean intermediate
-#    weighted as above.
+#    task block moved 1.5-4.5 cm away from the other block before the grasp), and on
+#    data/arm_moves25 (the same, the block moved in one of four): GLean intermediate weighted as
+#    above.
 # Resumable: rerun after an interruption and each training continues from its last checkpoint.
 # MODELS="arm_intermediate" bash scripts/train_arm_models.sh trains only the named ones. Training
 # and data generation use the build pinned to x86-64-v3 (the "pinned" preset, built here when
@@ -32,7 +33,7 @@ models=${MODELS:-arm_intermediate arm_weak arm_strong arm_stronger arm_fm arm_si
   arm_refspread_weak arm_refspread_intermediate_init20 arm_intermediate_init20 \
   arm_refspread_strong_init20 arm_refspread_closed_intermediate \
   arm_refspread_closed_intermediate_init20 arm_recover_intermediate_init20 arm_recover_si \
-  arm_recover_fm arm_moves_intermediate_init20}
+  arm_recover_fm arm_moves_intermediate_init20 arm_moves25_intermediate_init20}
 
 # The arguments each dataset was generated with: its generation.txt where it has one (glean-sim
 # generate writes it), else the recipes of the datasets made before it did.
