@@ -35,6 +35,18 @@ std::chrono::system_clock::time_point In(std::chrono::milliseconds ms) {
   return std::chrono::system_clock::now() + ms;
 }
 
+using PlanReader = grpc::ClientReader<v1::PlanEvent>;
+
+// Reads until the plan's first progress (at most 1000 events); its id from the accepted event.
+bool ReadToFirstProgress(PlanReader& reader, std::string* plan_id) {
+  v1::PlanEvent event;
+  for (int i = 0; i < 1000 && reader.Read(&event); ++i) {
+    if (event.has_accepted()) *plan_id = event.accepted().plan_id();
+    if (event.has_progress()) return true;
+  }
+  return false;
+}
+
 class PlannerDaemonTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -76,6 +88,14 @@ class PlannerDaemonTest : public ::testing::Test {
     return r;
   }
 
+  // A plan of minutes, read up to its first progress (so it is running); null if none came.
+  std::unique_ptr<PlanReader> StartLongPlan(grpc::ClientContext* context, std::string* plan_id) {
+    context->set_deadline(In(std::chrono::milliseconds(60000)));
+    std::unique_ptr<PlanReader> reader = stub_->Plan(context, Request(20000, 60));
+    if (!ReadToFirstProgress(*reader, plan_id)) return nullptr;
+    return reader;
+  }
+
   static v1::ControlRequest StartRequest(int iterations) {
     v1::ControlRequest r;
     v1::ControlStart* s = r.mutable_start();
@@ -104,18 +124,7 @@ class PlannerDaemonTest : public ::testing::Test {
   std::unique_ptr<v1::Planner::Stub> stub_;
 };
 
-using PlanReader = grpc::ClientReader<v1::PlanEvent>;
 using ControlStream = grpc::ClientReaderWriter<v1::ControlRequest, v1::ControlResponse>;
-
-// Reads until the plan's first progress (at most 1000 events); its id from the accepted event.
-bool ReadToFirstProgress(PlanReader& reader, std::string* plan_id) {
-  v1::PlanEvent event;
-  for (int i = 0; i < 1000 && reader.Read(&event); ++i) {
-    if (event.has_accepted()) *plan_id = event.accepted().plan_id();
-    if (event.has_progress()) return true;
-  }
-  return false;
-}
 
 // Reads what is left of a stream and its status.
 grpc::Status Drain(PlanReader& reader) {
@@ -138,10 +147,9 @@ grpc::Status Drain(PlanReader& reader) {
 TEST_F(PlannerDaemonTest, APlanStoppedByCancelPlanSaysSoAndTheIteration) {
   Start();
   grpc::ClientContext context;
-  context.set_deadline(In(std::chrono::milliseconds(60000)));
-  std::unique_ptr<PlanReader> reader = stub_->Plan(&context, Request(20000, 60));
   std::string plan_id;
-  ASSERT_TRUE(ReadToFirstProgress(*reader, &plan_id));
+  std::unique_ptr<PlanReader> reader = StartLongPlan(&context, &plan_id);
+  ASSERT_NE(reader, nullptr) << "no progress";
   grpc::ClientContext cancel_context;
   v1::CancelPlanRequest cancel;
   cancel.set_plan_id(plan_id);
@@ -178,10 +186,9 @@ TEST_F(PlannerDaemonTest, ADrainStopsARunningPlanAtItsTimeoutAndRefusesNewOnes) 
   options_.drain_timeout = absl::Milliseconds(100);
   Start();
   grpc::ClientContext context;
-  context.set_deadline(In(std::chrono::milliseconds(60000)));
-  std::unique_ptr<PlanReader> reader = stub_->Plan(&context, Request(20000, 60));
   std::string plan_id;
-  ASSERT_TRUE(ReadToFirstProgress(*reader, &plan_id));
+  std::unique_ptr<PlanReader> reader = StartLongPlan(&context, &plan_id);
+  ASSERT_NE(reader, nullptr) << "no progress";
   std::thread shutdown([this] { daemon_->Shutdown(); });
   EXPECT_TRUE(EndedWith(Drain(*reader), grpc::StatusCode::UNAVAILABLE,
                         "the server is shutting down and stopped plan " + plan_id));

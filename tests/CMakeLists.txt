@@ -15,21 +15,14 @@ glean_test(online_planner_test SOURCES online_planner_test.cc LIBS glean::model_
 # target, all on the ServerTest fixture (tests/testing/server_fixture.h): plans and the models
 # served; what becomes of bad, hostile and oversized requests; limits and cancellation; drain,
 # reload and the client's retries across them.
-glean_test(server_plan_test
-  SOURCES server_plan_test.cc
-  LIBS glean::client glean::grpc_services glean::model_io glean::base
+set(server_test_libs glean::client glean::grpc_services glean::model_io glean::base)
+glean_test(server_plan_test SOURCES server_plan_test.cc LIBS ${server_test_libs}
   DEPENDS glean-server glean)
-glean_test(server_requests_test
-  SOURCES server_requests_test.cc
-  LIBS glean::client glean::grpc_services glean::model_io glean::base
+glean_test(server_requests_test SOURCES server_requests_test.cc LIBS ${server_test_libs}
   DEPENDS glean-server)
-glean_test(server_limits_test
-  SOURCES server_limits_test.cc
-  LIBS glean::client glean::grpc_services glean::model_io glean::base
+glean_test(server_limits_test SOURCES server_limits_test.cc LIBS ${server_test_libs}
   DEPENDS glean-server glean)
-glean_test(server_lifecycle_test
-  SOURCES server_lifecycle_test.cc
-  LIBS glean::client glean::grpc_services glean::model_io glean::base
+glean_test(server_lifecycle_test SOURCES server_lifecycle_test.cc LIBS ${server_test_libs}
   DEPENDS glean-server)
 
 # TLS, mutual TLS and tokens on glean-server and glean-sim, with certificates made by
