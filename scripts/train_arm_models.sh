@@ -14,7 +14,9 @@
 #  * on data/arm_moves (those scenes, closed to the end, 240 demonstrations, in three of four the
 #    task block moved 1.5-4.5 cm away from the other block before the grasp), and on
 #    data/arm_moves25 (the same, the block moved in one of four): GLean intermediate weighted as
-#    above.
+#    above;
+#  * on data/arm_refwide (data/arm_refspread_closed's 120 demonstrations and data/arm_widespread's
+#    240, whose blocks spread 4 cm along y): GLean intermediate weighted as above.
 # Resumable: rerun after an interruption and each training continues from its last checkpoint.
 # MODELS="arm_intermediate" bash scripts/train_arm_models.sh trains only the named ones. Training
 # and data generation use the build pinned to x86-64-v3 (the "pinned" preset, built here when
@@ -33,7 +35,8 @@ models=${MODELS:-arm_intermediate arm_weak arm_strong arm_stronger arm_fm arm_si
   arm_refspread_weak arm_refspread_intermediate_init20 arm_intermediate_init20 \
   arm_refspread_strong_init20 arm_refspread_closed_intermediate \
   arm_refspread_closed_intermediate_init20 arm_recover_intermediate_init20 arm_recover_si \
-  arm_recover_fm arm_moves_intermediate_init20 arm_moves25_intermediate_init20}
+  arm_recover_fm arm_moves_intermediate_init20 arm_moves25_intermediate_init20 \
+  arm_refwide_intermediate_init20}
 
 # The arguments each dataset was generated with: its generation.txt where it has one (glean-sim
 # generate writes it), else the recipes of the datasets made before it did.
@@ -69,8 +72,9 @@ ensure_train_npy() {
 for name in $models; do
   config=models/configs/$name.textproto
   [ -f "$config" ] || { echo "train_arm_models: no $config" >&2; exit 1; }
+  # A .csv training file is tracked; a .npy one is regenerated when missing.
   data_dir=$(sed -n 's#^train_data: "\.\./\.\./\(.*\)/train\.npy"#\1#p' "$config")
-  ensure_train_npy "$data_dir"
+  [ -z "$data_dir" ] || ensure_train_npy "$data_dir"
   work=build/training/$name
   resume=()
   [ -f "$work/checkpoint.pb" ] && resume=(--resume)
