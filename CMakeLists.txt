@@ -16,6 +16,8 @@ option(GLEAN_NATIVE "Tune the numeric code for this machine's CPU (-march=native
 set(GLEAN_MARCH "native" CACHE STRING "-march of the numeric code when GLEAN_NATIVE is on")
 option(GLEAN_BUILD_TESTS "Build the tests" ON)
 option(GLEAN_BUILD_BENCHMARKS "Build glean-bench" ON)
+option(GLEAN_TEST_PCH "Compile the headers the tests share once (tests/testing/precompiled_headers.h)"
+       ON)
 option(GLEAN_BUILD_SIM "Build the arm simulator glean-sim" ON)
 option(GLEAN_FUZZ "Link the fuzz targets with libFuzzer (clang; fuzz/README.md)" OFF)
 set(GLEAN_SANITIZE "" CACHE STRING
@@ -83,9 +85,10 @@ if(GLEAN_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
-add_subdirectory(base)
-# The test helpers (tests/testing/), which the tests and the benches' daemon runs share.
+# The test helpers (tests/testing/), which the tests and the benches' daemon runs share; first,
+# since every test reuses the precompiled headers defined there.
 add_subdirectory(tests/testing)
+add_subdirectory(base)
 add_subdirectory(flags)
 add_subdirectory(proto)
 add_subdirectory(models)

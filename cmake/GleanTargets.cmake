@@ -74,12 +74,23 @@ function(glean_library name)
   add_library(glean::${name} ALIAS ${target})
 endfunction()
 
+# The definitions every test is compiled with (and the precompiled headers they share), which
+# also link glean::native: a precompiled header serves only translation units compiled with the
+# same -march and -pthread (gRPC's targets bring -pthread, in re2's pkg-config flags).
+function(glean_test_definitions name)
+  target_compile_definitions(${name} PRIVATE
+    GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  target_compile_options(${name} PRIVATE -pthread)
+endfunction()
+
 # glean_test(<name> SOURCES <files...> LIBS <deps...> [DEPENDS <targets...>] [TIMEOUT <s>]
 #            [LABELS <labels...>] [RESOURCE_LOCK <name>] [SUBDIRS <dirs...>])
 # A GoogleTest executable linked with gtest_main and the test helpers (glean::test_support,
 # tests/testing/), seeing its own folder's headers, compiled with GLEAN_SOURCE_DIR and
 # GLEAN_BIN_DIR (where the project's binaries are built), each test case a CTest test. DEPENDS
-# names the binaries it runs, so that they are built first.
+# names the binaries it runs, so that they are built first. With GLEAN_TEST_PCH it reuses the
+# precompiled headers of tests/testing/precompiled_headers.h.
 function(glean_test name)
   if(NOT GLEAN_BUILD_TESTS)
     return()
@@ -88,11 +99,12 @@ function(glean_test name)
                         ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} glean::test_support glean::warnings
-                        GTest::gtest_main)
+                        glean::native GTest::gtest_main)
   glean_expose_headers(${name} PRIVATE SUBDIRS ${ARG_SUBDIRS})
-  target_compile_definitions(${name} PRIVATE
-    GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  glean_test_definitions(${name})
+  if(GLEAN_TEST_PCH)
+    target_precompile_headers(${name} REUSE_FROM glean_test_pch)
+  endif()
   if(ARG_DEPENDS)
     add_dependencies(${name} ${ARG_DEPENDS})
   endif()

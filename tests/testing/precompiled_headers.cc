@@ -1,0 +1,1 @@
+// The translation unit that compiles tests/testing/precompiled_headers.h for every test target.
