@@ -75,6 +75,11 @@ add_test(NAME pvrnn_statement_python
     --test_dir ${PROJECT_SOURCE_DIR}/data/branching_path/test)
 set_tests_properties(pvrnn_statement_python PROPERTIES TIMEOUT 300)
 
+# scripts/concat_datasets.py, which makes data/arm_refwide from two generated datasets.
+add_test(NAME concat_datasets_python
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/concat_datasets_test.py
+    --script ${PROJECT_SOURCE_DIR}/scripts/concat_datasets.py)
+
 # docker/: compose and Prometheus configs validated by docker-compose and promtool, the images'
 # rules, and (with the simulator built, as the image builds it) the runtime packages against the
 # libraries the binaries load.
