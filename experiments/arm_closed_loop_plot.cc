@@ -77,6 +77,7 @@ absl::Status SaveClosedLoopTrajectories(const std::string& out_dir, const ArmRun
       RunTrajectoryPath(out_dir, run.model, run.version, run.test, "closedloop_executed"),
       models::TrajectoryToCsv(ToMatrix(executed), executed.names)));
   std::vector<models::Trajectory> matrices;
+  matrices.reserve(plans.size());
   for (const client::Trajectory& p : plans) matrices.push_back(ToMatrix(p));
   return WriteFileAtomically(
       RunTrajectoryPath(out_dir, run.model, run.version, run.test, "closedloop_steps"),

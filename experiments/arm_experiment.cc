@@ -257,6 +257,7 @@ absl::Status RunJobs(const ArmExperiment& ex, const ArmDaemons& daemons,
     }
   };
   std::vector<std::thread> threads;
+  threads.reserve(ex.in_flight);
   for (int i = 0; i < ex.in_flight; ++i) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
   progress.Finish();
@@ -371,7 +372,7 @@ absl::Status RunArmExperiment(const ArmExperiment& ex) {
                ex.closed_loop ? " (open and closed loop)" : "", models.size(), tests.size(),
                ex.runs, jobs.size(), done.size());
   std::vector<ArmRun> results = done;
-  const absl::Status failure = RunJobs(ex, daemons, tests, jobs, log, &results);
+  absl::Status failure = RunJobs(ex, daemons, tests, jobs, log, &results);
   std::fclose(log);
   if (!failure.ok()) return failure;
   if (ex.stop_requested != nullptr && ex.stop_requested->load()) {

@@ -22,6 +22,7 @@ const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
 std::string PlanGenerationSvg(const std::vector<std::pair<std::string, models::Trajectory>>& plans,
                               const models::Trajectory& truth) {
   std::vector<std::pair<std::string, const models::Trajectory*>> columns;
+  columns.reserve(plans.size() + 1);
   for (const auto& [name, t] : plans) columns.push_back({name, &t});
   columns.push_back({"ground truth", &truth});
   std::vector<Plot> row_sensory, row_motor;

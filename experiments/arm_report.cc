@@ -465,6 +465,7 @@ absl::Status WriteArmReport(const ArmExperiment& ex, const std::vector<client::M
                             const std::vector<LookAheadRun>& look_ahead) {
   const std::vector<client::ModelInfo> ordered = TableOrder(models);
   std::vector<ModelSummary> summaries;
+  summaries.reserve(ordered.size());
   for (const client::ModelInfo& m : ordered) summaries.push_back(Summarise(m, runs));
   const std::vector<client::ModelInfo> comparison = ComparisonSet(ex, ordered);
   std::vector<const ModelSummary*> compared;

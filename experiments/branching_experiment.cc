@@ -85,6 +85,7 @@ absl::Status GenerationRun(const models::Model& model, const BranchingExperiment
         for (int k = 0; k < T; ++k) {
           for (int l = 0; l < L; ++l) {
             std::vector<double> v;
+            v.reserve(B);
             for (int n = 0; n < B; ++n) v.push_back(gen.kl(k * B + n, l));
             const MeanSd s = Stats(v);
             r.target_kld_mean(k, l) = s.mean, r.target_kld_sd(k, l) = s.sd;

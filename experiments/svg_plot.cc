@@ -154,8 +154,9 @@ std::string RenderSvg(const std::vector<Plot>& plots, int columns, int width, in
       "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
       columns * width, rows * height, columns * width, rows * height);
   for (size_t i = 0; i < plots.size(); ++i) {
-    s += Panel(plots[i], static_cast<double>(i % columns) * width,
-               static_cast<double>(i / columns) * height, width, height);
+    const size_t row = i / columns, column = i % columns;
+    s += Panel(plots[i], static_cast<double>(column) * width, static_cast<double>(row) * height,
+               width, height);
   }
   return s + "</svg>\n";
 }

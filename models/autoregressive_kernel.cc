@@ -95,29 +95,21 @@ void AutoregressiveFused<S>::Compute(ModelKind kind, const NetworkSpec& spec,
     const auto& ix = layout.layer(l);
     const auto Wh = WeightTensor(layout, w, ix.Wh);
     const S inv_tau_l = static_cast<S>(1.0 / spec.layers[l].tau);
-    forward.block(off, off, n, n).noalias() = WeightTensor(layout, w, ix.Wcl) * Wh;
     RowVecX<S> bias = WeightTensor(layout, w, ix.bcl).row(0);
     if (l == 0) {
       bias += WeightTensor(layout, w, layout.bin()).row(0);
       in_to_h.noalias() = WeightTensor(layout, w, layout.Win()) * Wh;
       in_to_h *= inv_tau_l;
     }
-    if (l + 1 < L) {
-      const int up = spec.neuron_offset(l + 1), nu = spec.layers[l + 1].neurons;
-      forward.block(up, off, nu, n).noalias() = WeightTensor(layout, w, ix.Whl) * Wh;
-      bias += WeightTensor(layout, w, ix.bhl).row(0);
-    }
+    AddRecurrenceBlocks(spec, layout, l, w, &forward, &bias);
     bias_to_h.segment(off, n) = (bias * Wh + WeightTensor(layout, w, ix.bh).row(0)) * inv_tau_l;
     if (si) {
       z_to_u[l].noalias() = WeightTensor(layout, w, ix.Wz) * Wh;
       z_to_h[l] = z_to_u[l] * inv_tau_l;
       bz_to_h[l] = (WeightTensor(layout, w, ix.bz).row(0) * Wh) * inv_tau_l;
     }
-    inv_tau.segment(off, n).setConstant(inv_tau_l);
-    decay.segment(off, n).setConstant(S(1) - inv_tau_l);
   }
-  forward.array().rowwise() *= inv_tau.array();
-  backward = forward.transpose();
+  FinishRecurrence(spec, &forward, &backward, &inv_tau, &decay);
   const int C = spec.codec.channels(), N1 = spec.layers[0].neurons;
   if (N1 <= 32) {
     in_to_h32.setZero(C, 32);

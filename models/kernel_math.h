@@ -62,6 +62,40 @@ void AddClippedRatioTerm(const LogRatio& lr, const Weighted& weighted, Grad&& gr
   rec += weighted * lr.max(S(kLogClipLo)).min(S(kLogClipHi));
 }
 
+// The MTRNN recurrence's part of the fused weights, which both kernels share: layer l's own
+// block Wcl Wh of `forward` (rows and columns of its units) and, below the top layer, the block
+// Whl Wh from the layer above (its rows, l's columns); adds bhl to `bias`, the sum of the biases
+// that enter before Wh. `forward` is scaled by FinishRecurrence once every layer is in.
+template <typename S>
+void AddRecurrenceBlocks(const NetworkSpec& spec, const WeightLayout& layout, int l, const S* w,
+                         MatR<S>* forward, RowVecX<S>* bias) {
+  const int off = spec.neuron_offset(l), n = spec.layers[l].neurons;
+  const WeightLayout::Layer& ix = layout.layer(l);
+  const auto Wh = WeightTensor(layout, w, ix.Wh);
+  forward->block(off, off, n, n).noalias() = WeightTensor(layout, w, ix.Wcl) * Wh;
+  if (l + 1 < spec.num_layers()) {
+    const int up = spec.neuron_offset(l + 1), nu = spec.layers[l + 1].neurons;
+    forward->block(up, off, nu, n).noalias() = WeightTensor(layout, w, ix.Whl) * Wh;
+    *bias += WeightTensor(layout, w, ix.bhl).row(0);
+  }
+}
+
+// After AddRecurrenceBlocks for every layer: 1/tau and 1 - 1/tau of every stacked unit (padding
+// units keep the 0s they were given), `forward`'s columns scaled by 1/tau (the increment of h
+// per step) and `backward` its transpose.
+template <typename S>
+void FinishRecurrence(const NetworkSpec& spec, MatR<S>* forward, MatR<S>* backward,
+                      RowVecX<S>* inv_tau, RowVecX<S>* decay) {
+  for (int l = 0; l < spec.num_layers(); ++l) {
+    const int off = spec.neuron_offset(l), n = spec.layers[l].neurons;
+    const S inv_tau_l = static_cast<S>(1.0 / spec.layers[l].tau);
+    inv_tau->segment(off, n).setConstant(inv_tau_l);
+    decay->segment(off, n).setConstant(S(1) - inv_tau_l);
+  }
+  forward->array().rowwise() *= inv_tau->array();
+  *backward = forward->transpose();
+}
+
 // The MTRNN recurrence's part of layer l's weight gradients, which both kernels share: with dU
 // the gradient on u (layer l's columns), d_du the block of d_{k-1}^T dU summed over steps for
 // this layer's own d (rows off..off+n of `dd`) and the layer above's, and b_du = 1^T dU, adds
@@ -77,7 +111,7 @@ RowVecX<S> AddRecurrenceGradients(const NetworkSpec& spec, const WeightLayout& l
   const auto d_du = dd.block(off, off, n, n);
   dWh.noalias() += WeightTensor(layout, w, ix.Wcl).transpose() * d_du;
   WeightTensor(layout, wg, ix.Wcl).noalias() += d_du * Wh.transpose();
-  const RowVecX<S> db = b_du * Wh.transpose();
+  RowVecX<S> db = b_du * Wh.transpose();
   WeightTensor(layout, wg, ix.bcl) += db;
   if (ix.Whl >= 0) {
     const int up = spec.neuron_offset(l + 1), nu = spec.layers[l + 1].neurons;

@@ -34,18 +34,13 @@ void FusedWeights<S>::Compute(const NetworkSpec& spec, const ParamLayout& layout
   prior.resize(L);
   prior_bias.resize(L);
   for (int l = 0; l < L; ++l) {
-    const int off = spec.neuron_offset(l), n = spec.layers[l].neurons;
+    const int n = spec.layers[l].neurons;
     const auto& ix = layout.layer(l);
     const auto Wh = WeightTensor(layout, w, ix.Wh);
     const S inv_tau_l = static_cast<S>(1.0 / spec.layers[l].tau);
-    forward.block(off, off, n, n).noalias() = WeightTensor(layout, w, ix.Wcl) * Wh;
     RowVecX<S> bias =
         WeightTensor(layout, w, ix.bz).row(0) + WeightTensor(layout, w, ix.bcl).row(0);
-    if (l + 1 < L) {
-      const int up = spec.neuron_offset(l + 1), nu = spec.layers[l + 1].neurons;
-      forward.block(up, off, nu, n).noalias() = WeightTensor(layout, w, ix.Whl) * Wh;
-      bias += WeightTensor(layout, w, ix.bhl).row(0);
-    }
+    AddRecurrenceBlocks(spec, layout, l, w, &forward, &bias);
     z_to_u[l].noalias() = WeightTensor(layout, w, ix.Wz) * Wh;
     const int z = spec.layers[l].z_units;
     prior[l].resize(n, 2 * z);
@@ -54,11 +49,8 @@ void FusedWeights<S>::Compute(const NetworkSpec& spec, const ParamLayout& layout
     prior_bias[l] << WeightTensor(layout, w, ix.bpm).row(0), WeightTensor(layout, w, ix.bps).row(0);
     z_to_h[l] = z_to_u[l] * inv_tau_l;
     bias_to_h[l] = (bias * Wh + WeightTensor(layout, w, ix.bh).row(0)) * inv_tau_l;
-    inv_tau.segment(off, n).setConstant(inv_tau_l);
-    decay.segment(off, n).setConstant(S(1) - inv_tau_l);
   }
-  forward.array().rowwise() *= inv_tau.array();
-  backward = forward.transpose();
+  FinishRecurrence(spec, &forward, &backward, &inv_tau, &decay);
 }
 
 template <typename S>

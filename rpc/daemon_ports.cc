@@ -22,12 +22,11 @@ absl::StatusOr<std::unique_ptr<DaemonPorts>> DaemonPorts::Open(const DaemonPorts
   return ports;
 }
 
-absl::Status DaemonPorts::Listen(std::shared_ptr<prometheus::Registry> registry,
+absl::Status DaemonPorts::Listen(const std::shared_ptr<prometheus::Registry>& registry,
                                  const std::vector<grpc::Service*>& services,
                                  const std::vector<std::string>& health_services) {
-  GLEAN_ASSIGN_OR_RETURN(metrics_,
-                         MetricsEndpoint::Start(options_.metrics_address, std::move(registry),
-                                                options_.security.metrics_auth_file));
+  GLEAN_ASSIGN_OR_RETURN(metrics_, MetricsEndpoint::Start(options_.metrics_address, registry,
+                                                          options_.security.metrics_auth_file));
   GrpcServerOptions grpc;
   grpc.host = options_.host;
   grpc.port = options_.port;

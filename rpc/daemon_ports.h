@@ -47,7 +47,7 @@ class DaemonPorts {
   // Serves `registry` on /metrics, then `services` on host:port, with health SERVING for the
   // server ("") and for each of `health_services` by name. The services must outlive this.
   // UNAVAILABLE when an address cannot be bound. Call once.
-  absl::Status Listen(std::shared_ptr<prometheus::Registry> registry,
+  absl::Status Listen(const std::shared_ptr<prometheus::Registry>& registry,
                       const std::vector<grpc::Service*>& services,
                       const std::vector<std::string>& health_services);
 

@@ -78,7 +78,7 @@ absl::StatusOr<BasicAuth> ReadBasicAuth(const std::string& path) {
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<MetricsEndpoint>> MetricsEndpoint::Start(
-    const std::string& address, std::shared_ptr<prometheus::Registry> registry,
+    const std::string& address, const std::shared_ptr<prometheus::Registry>& registry,
     const std::string& auth_file) {
   BasicAuth auth;
   if (!auth_file.empty()) {

@@ -43,7 +43,7 @@ class MetricsEndpoint {
   // line is "user:password") /metrics asks for HTTP basic auth. UNAVAILABLE naming the address
   // when it cannot bind; INVALID_ARGUMENT naming --metrics_auth_file when the file will not do.
   static absl::StatusOr<std::unique_ptr<MetricsEndpoint>> Start(
-      const std::string& address, std::shared_ptr<prometheus::Registry> registry,
+      const std::string& address, const std::shared_ptr<prometheus::Registry>& registry,
       const std::string& auth_file = "");
 
   // The port it listens on (the chosen one when asked for port 0).

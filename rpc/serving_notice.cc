@@ -17,8 +17,7 @@ absl::Status AnnounceServing(const ServingNotice& notice) {
   LogInfo(absl::StrCat(notice.version, " serving ", notice.host, ":", notice.grpc_port,
                        ", metrics on http://", metrics_host, ":", notice.metrics_port, "/metrics"));
   if (notice.port_file.empty()) return absl::OkStatus();
-  const absl::Status written =
-      WritePortFile(notice.port_file, notice.grpc_port, notice.metrics_port);
+  absl::Status written = WritePortFile(notice.port_file, notice.grpc_port, notice.metrics_port);
   if (written.ok()) return written;
   return absl::Status(written.code(), absl::StrCat("port_file: ", written.message()));
 }

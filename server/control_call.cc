@@ -46,7 +46,7 @@ ControlCall::~ControlCall() {
   if (on_closed_) on_closed_();
 }
 
-void ControlCall::Attach(ControlReactor* reactor, std::shared_ptr<ControlCall> self) {
+void ControlCall::Attach(ControlReactor* reactor, const std::shared_ptr<ControlCall>& self) {
   self_ = self;
   outbox_.Attach(reactor);
   outbox_.StartRead(&request_);

@@ -50,7 +50,7 @@ class ControlCall {
   const std::string& id() const { return id_; }
 
   // For the reactor. Attach starts the first read; `self` is what the plan jobs hold.
-  void Attach(ControlReactor* reactor, std::shared_ptr<ControlCall> self);
+  void Attach(ControlReactor* reactor, const std::shared_ptr<ControlCall>& self);
   void OnReadDone(bool ok);
   void OnWriteDone(bool ok) { outbox_.OnWriteDone(ok); }
   void OnCancel();

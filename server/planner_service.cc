@@ -36,7 +36,7 @@ PlannerService::PlannerService(ModelRepository* repository, WorkQueue* scheduler
       scheduler_(scheduler),
       control_(control),
       metrics_(metrics),
-      options_(std::move(options)),
+      options_(options),
       auth_(auth) {}
 
 grpc::ServerUnaryReactor* PlannerService::ListModels(grpc::CallbackServerContext* context,

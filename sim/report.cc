@@ -75,19 +75,20 @@ void RecordStallsAndInstability(const Simulation& sim, double frame_duration_s, 
                                 EpisodeReport* r) {
   if (sim.first_table_stall_s() >= 0) {
     const int frame = FrameOf(sim.first_table_stall_s(), frame_duration_s, plan_frames);
-    r->failures.push_back(Failure{
-        FailureKind::kHitTable, frame, -1,
-        absl::StrFormat("the arm was driven into the table from frame %d (%d ms of stall)", frame,
-                        static_cast<int>(sim.table_stall_steps() * sim.dt_s() * 1000 + 0.5))});
+    r->failures.push_back(
+        Failure{FailureKind::kHitTable, frame, -1,
+                absl::StrFormat(
+                    "the arm was driven into the table from frame %d (%d ms of stall)", frame,
+                    static_cast<int>(std::lround(sim.table_stall_steps() * sim.dt_s() * 1000)))});
   }
   for (int b = 0; b < kBlocks; ++b) {
     if (sim.first_block_stall_s(b) < 0) continue;
     const int frame = FrameOf(sim.first_block_stall_s(b), frame_duration_s, plan_frames);
     r->failures.push_back(Failure{
         FailureKind::kHitBlock, frame, b,
-        absl::StrFormat("the arm was driven down onto block %d from frame %d (%d ms of stall)", b,
-                        frame,
-                        static_cast<int>(sim.block_stall_steps(b) * sim.dt_s() * 1000 + 0.5))});
+        absl::StrFormat(
+            "the arm was driven down onto block %d from frame %d (%d ms of stall)", b, frame,
+            static_cast<int>(std::lround(sim.block_stall_steps(b) * sim.dt_s() * 1000)))});
   }
   for (const auto& [time_s, b] : sim.unstable_events()) {
     bool seen = false;

@@ -23,7 +23,11 @@ enum GeomId : int {
   kPalmId = 6,
 };
 
+// ODE's user data is a void*; a geom's id rides in it as an integer and is never dereferenced.
 int IdOf(dGeomID g) { return static_cast<int>(reinterpret_cast<intptr_t>(dGeomGetData(g))); }
+void SetId(dGeomID g, int id) {
+  dGeomSetData(g, reinterpret_cast<void*>(intptr_t{id}));  // NOLINT(performance-no-int-to-ptr)
+}
 bool IsBlock(int id) { return id == kBlock0Id || id == kBlock0Id + 1; }
 bool IsGripper(int id) { return id >= kFinger0Id && id <= kPalmId; }
 
@@ -114,9 +118,9 @@ Simulation::Simulation(const ArmModel& arm, const Scene& scene, double dt_s,
   table_geom_.reset(dCreateBox(space_.get(), tx, ty, 0.04));
   dGeomSetPosition(table_geom_.get(), (t.x_min_cm + t.x_max_cm) / 200,
                    (t.y_min_cm + t.y_max_cm) / 200, t.top_z_cm / 100 - 0.02);
-  dGeomSetData(table_geom_.get(), reinterpret_cast<void*>(intptr_t{kTableId}));
+  SetId(table_geom_.get(), kTableId);
   floor_geom_.reset(dCreatePlane(space_.get(), 0, 0, 1, 0));
-  dGeomSetData(floor_geom_.get(), reinterpret_cast<void*>(intptr_t{kFloorId}));
+  SetId(floor_geom_.get(), kFloorId);
 
   const double side_m = kBlockSizeCm / 100;
   for (int b = 0; b < kBlocks; ++b) {
@@ -128,7 +132,7 @@ Simulation::Simulation(const ArmModel& arm, const Scene& scene, double dt_s,
                      scene.block_xy_cm[b].y() / 100, t.top_z_cm / 100 + side_m / 2);
     block_geoms_[b].reset(dCreateBox(space_.get(), side_m, side_m, side_m));
     dGeomSetBody(block_geoms_[b].get(), block_bodies_[b].get());
-    dGeomSetData(block_geoms_[b].get(), reinterpret_cast<void*>(intptr_t{kBlock0Id + b}));
+    SetId(block_geoms_[b].get(), kBlock0Id + b);
   }
   for (int f = 0; f < 2; ++f) {
     finger_bodies_[f].reset(dBodyCreate(world_.get()));
@@ -137,7 +141,7 @@ Simulation::Simulation(const ArmModel& arm, const Scene& scene, double dt_s,
     finger_geoms_[f].reset(
         dCreateBox(space_.get(), g.finger_width_m, g.finger_thickness_m, g.finger_length_m));
     dGeomSetBody(finger_geoms_[f].get(), finger_bodies_[f].get());
-    dGeomSetData(finger_geoms_[f].get(), reinterpret_cast<void*>(intptr_t{kFinger0Id + f}));
+    SetId(finger_geoms_[f].get(), kFinger0Id + f);
   }
   palm_body_.reset(dBodyCreate(world_.get()));
   dBodySetKinematic(palm_body_.get());
@@ -145,7 +149,7 @@ Simulation::Simulation(const ArmModel& arm, const Scene& scene, double dt_s,
   palm_geom_.reset(dCreateBox(space_.get(), kPalmDepthM,
                               g.open_width_m + 2 * g.finger_thickness_m + 0.01, kPalmThicknessM));
   dGeomSetBody(palm_geom_.get(), palm_body_.get());
-  dGeomSetData(palm_geom_.get(), reinterpret_cast<void*>(intptr_t{kPalmId}));
+  SetId(palm_geom_.get(), kPalmId);
   PlaceGripperBodies(frames_.gripper, width_m_);
   for (int b = 0; b < kBlocks; ++b) last_sane_[b] = block(b);
   contacts_.reserve(64);

@@ -32,6 +32,7 @@ absl::StatusOr<std::string> WriteScript(const std::string& dir, const SlurmOptio
   const std::vector<std::string> command =
       TrialCommand(options.glean, dir, "-1", "-1");  // placeholders replaced below
   std::vector<std::string> words;
+  words.reserve(command.size());
   for (const std::string& w : command) words.push_back(ShellQuote(w));
   words[5] = "\"$SLURM_ARRAY_TASK_ID\"";
   words[7] = "\"${SLURM_CPUS_PER_TASK:-1}\"";

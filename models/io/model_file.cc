@@ -24,7 +24,7 @@ absl::Status Corrupt(absl::string_view what) {
   return absl::DataLossError(absl::StrCat("model file: ", what));
 }
 
-void TensorToProto(const std::string& name, std::vector<int64_t> shape, const float* values,
+void TensorToProto(const std::string& name, const std::vector<int64_t>& shape, const float* values,
                    int64_t n, glean::v1::Tensor* t) {
   t->set_name(name);
   for (int64_t s : shape) t->add_shape(s);

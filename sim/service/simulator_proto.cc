@@ -239,7 +239,7 @@ void DescribeToProto(const ArmModel& arm, const EpisodeOptions& options,
     info->set_max_torque_nm(spec.max_torque_nm);
   }
   // The home frame with the blocks at their nominal places.
-  const JointVector home_deg = arm.home_deg();
+  const JointVector& home_deg = arm.home_deg();
   const Eigen::Vector3d gripper_cm = arm.GripperPose(DegToRad(home_deg)).position_m * 100;
   const Eigen::Vector2d centre = WorkspaceCentreCm(arm);
   const double block_z_cm = Table().top_z_cm + kBlockSizeCm / 2;
