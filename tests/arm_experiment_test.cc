@@ -324,11 +324,12 @@ TEST(ArmExperimentTest, ClosedLoopRunsBesideOpenLoopWithAMovedBlock) {
       << ReadFile(log).value_or("");
 }
 
-// Test 6 of data/arm_refspread, where the served network's first plan comes down on the task
-// block: under the old contact rule the open loop stalls there and never grasps (at the model's
-// 1000 first-plan iterations in all 10 runs of docs/experiments/closed_loop/arm/, and at the 300
-// and 100 used here in seeds 0-2), while the closed loop over the same daemons, with the default
-// rule, replans from what it observes and puts the block on the disc (1.4-2.3 cm in those runs).
+// Test 6 of data/arm_refspread, where the first plan of arm_refspread_closed_intermediate_init20
+// (served as `arm` version 1) comes down on the task block: under the old contact rule the open
+// loop stalls there and never grasps (at the model's 1000 first-plan iterations in all 10 runs of
+// docs/experiments/closed_loop/arm/, and at the 300 and 100 used here in seeds 0-2), while the
+// closed loop over the same daemons, with the default rule, replans from what it observes and
+// puts the block on the disc (1.4-2.3 cm in those runs).
 TEST(ArmExperimentTest, TheClosedLoopReachesTheGoalWhereTheOldRuleStalled) {
   const std::string dir = MakeTempDir("arm_experiment_test_");
   absl::StatusOr<std::vector<sim::ArmSequence>> tests =
@@ -338,12 +339,13 @@ TEST(ArmExperimentTest, TheClosedLoopReachesTheGoalWhereTheOldRuleStalled) {
   ASSERT_TRUE(sim::WriteArmDataset(dir + "/scene6", "test", {(*tests)[6]}).ok());
   // Fewer first-plan iterations than the model's 1000, so that the sanitizer builds stay quick.
   const std::string iterations = ::glean::testing::kSanitized ? "100" : "300";
+  const std::string model = "arm_refspread_closed_intermediate_init20";
   const std::vector<std::string> args = {"experiment",  "arm", "--test",       dir + "/scene6",
-                                         "--models",    "arm", "--runs",       "1",
+                                         "--models",    model, "--runs",       "1",
                                          "--in_flight", "1",   "--iterations", iterations};
   const std::string log = dir + "/glean.log";
 
-  const Daemons stall(dir + "/stall", "arm", {"--contact_rule=stall"});
+  const Daemons stall(dir + "/stall", model, {"--contact_rule=stall"});
   ASSERT_TRUE(stall.ok()) << stall.log();
   std::vector<std::string> open = args;
   open.insert(open.end(), {"--planner", stall.server.address(), "--sim", stall.sim.address(),
@@ -355,7 +357,7 @@ TEST(ArmExperimentTest, TheClosedLoopReachesTheGoalWhereTheOldRuleStalled) {
   EXPECT_TRUE(absl::StrContains(stalled["open"].failures, "hit_block")) << stalled["open"].failures;
   EXPECT_TRUE(absl::StrContains(stalled["open"].failures, "no_grasp")) << stalled["open"].failures;
 
-  const Daemons slide(dir + "/slide", "arm");
+  const Daemons slide(dir + "/slide", model);
   ASSERT_TRUE(slide.ok()) << slide.log();
   std::vector<std::string> closed = args;
   closed.insert(closed.end(), {"--planner", slide.server.address(), "--sim", slide.sim.address(),
