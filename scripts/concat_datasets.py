@@ -6,8 +6,8 @@
 train.csv (the wide layout, columns s<k>_d<d>) and train_scenes.csv are the inputs' in the order
 given, sequences renumbered; the test files are the first input's, copied unchanged. The output's
 generation.txt names the inputs, so the directory is remade bit for bit from them. Files are
-written to a temporary directory beside the output and moved into place, so an interrupted run
-leaves no half-written dataset. Standard library only.
+written to a temporary directory beside the output, which then takes the output's name (an old
+output moved aside first), so the output is always a whole dataset. Standard library only.
 """
 
 import argparse
@@ -41,6 +41,26 @@ def read_wide(path):
     return [row[0] for row in body], ordered
 
 
+def write_dataset(directory, times, sequences, dims, scene_header, scenes, inputs):
+    """Writes the concatenated dataset's files into `directory`."""
+    with open(os.path.join(directory, "train.csv"), "w", newline="") as f:
+        writer = csv.writer(f, lineterminator="\n")
+        writer.writerow(["t"] + [f"s{k}_d{d}" for k in range(len(sequences)) for d in range(dims)])
+        for step, t in enumerate(times):
+            writer.writerow([t] + [value for seq in sequences for value in seq[step]])
+    with open(os.path.join(directory, "train_scenes.csv"), "w", newline="") as f:
+        writer = csv.writer(f, lineterminator="\n")
+        writer.writerow(scene_header)
+        for index, row in enumerate(scenes):
+            writer.writerow([index] + row[1:])
+    for name in ("test.csv", "test.npy", "test_scenes.csv"):
+        if os.path.exists(os.path.join(inputs[0], name)):
+            shutil.copyfile(os.path.join(inputs[0], name), os.path.join(directory, name))
+    with open(os.path.join(directory, "generation.txt"), "w") as f:
+        f.write("# scripts/concat_datasets.py: the command that made this dataset from the datasets it names\n")
+        f.write("python3 scripts/concat_datasets.py --out DIR " + " ".join(inputs) + "\n")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", required=True, help="the dataset directory to write")
@@ -67,26 +87,20 @@ def main():
     parent = os.path.dirname(os.path.abspath(args.out))
     os.makedirs(parent, exist_ok=True)
     staging = tempfile.mkdtemp(dir=parent, prefix=".concat_datasets.")
-    with open(os.path.join(staging, "train.csv"), "w", newline="") as f:
-        writer = csv.writer(f, lineterminator="\n")
-        writer.writerow(["t"] + [f"s{k}_d{d}" for k in range(len(sequences)) for d in range(dims)])
-        for step, t in enumerate(times):
-            writer.writerow([t] + [value for seq in sequences for value in seq[step]])
-    with open(os.path.join(staging, "train_scenes.csv"), "w", newline="") as f:
-        writer = csv.writer(f, lineterminator="\n")
-        writer.writerow(scene_header)
-        for index, row in enumerate(scenes):
-            writer.writerow([index] + row[1:])
-    first = args.inputs[0]
-    for name in ("test.csv", "test.npy", "test_scenes.csv"):
-        if os.path.exists(os.path.join(first, name)):
-            shutil.copyfile(os.path.join(first, name), os.path.join(staging, name))
-    with open(os.path.join(staging, "generation.txt"), "w") as f:
-        f.write("# scripts/concat_datasets.py: the command that made this dataset from the datasets it names\n")
-        f.write("python3 scripts/concat_datasets.py --out DIR " + " ".join(args.inputs) + "\n")
+    try:
+        write_dataset(staging, times, sequences, dims, scene_header, scenes, args.inputs)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+    # The old output goes aside before the new one takes its name, so that the directory is
+    # always a whole dataset, the old one or the new one.
+    old = None
     if os.path.exists(args.out):
-        shutil.rmtree(args.out)
+        old = tempfile.mkdtemp(dir=parent, prefix=".concat_datasets.old.")
+        os.rename(args.out, os.path.join(old, "dataset"))
     os.rename(staging, args.out)
+    if old is not None:
+        shutil.rmtree(old)
     print(f"{args.out}: {len(sequences)} sequences of {len(times)} frames x {dims} dims")
 
 

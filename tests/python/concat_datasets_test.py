@@ -6,6 +6,7 @@ test files copied, the command recorded, and inputs that do not fit refused with
 import argparse
 import csv
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -46,6 +47,9 @@ class ConcatDatasetsTest(unittest.TestCase):
         write_dataset(os.path.join(self.dir, "a"), self.a, [11, 12])
         write_dataset(os.path.join(self.dir, "b"), self.b, [13])
 
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
     def read(self, name, out="out"):
         with open(os.path.join(self.dir, out, name), newline="") as f:
             return list(csv.reader(f))
@@ -78,6 +82,17 @@ class ConcatDatasetsTest(unittest.TestCase):
                 os.path.join(self.dir, "two", name), "rb"
             ) as f2:
                 self.assertEqual(f1.read(), f2.read(), name)
+
+    def test_a_rerun_replaces_the_output_whole(self):
+        out = os.path.join(self.dir, "out")
+        inputs = [os.path.join(self.dir, "a"), os.path.join(self.dir, "b")]
+        self.assertEqual(run("--out", out, *inputs).returncode, 0)
+        with open(os.path.join(out, "stale.txt"), "w") as f:
+            f.write("from before\n")
+        self.assertEqual(run("--out", out, inputs[1], inputs[0]).returncode, 0)
+        self.assertFalse(os.path.exists(os.path.join(out, "stale.txt")))
+        self.assertEqual([r[2] for r in self.read("train_scenes.csv")[1:]], ["13", "11", "12"])
+        self.assertEqual([n for n in os.listdir(self.dir) if n.startswith(".concat")], [])
 
     def test_inputs_that_do_not_fit_are_refused_and_nothing_is_written(self):
         write_dataset(os.path.join(self.dir, "short"), [[["1", "2"]]], [14])
