@@ -19,6 +19,14 @@ option(GLEAN_BUILD_BENCHMARKS "Build glean-bench" ON)
 option(GLEAN_TEST_PCH "Compile the headers the tests share once (tests/testing/precompiled_headers.h)"
        ON)
 option(GLEAN_BUILD_SIM "Build the arm simulator glean-sim" ON)
+# A target's sources compiled in batches of 8 (CMake's unity build): each batch parses the gRPC,
+# protobuf and Eigen headers once instead of once a file, which cuts a fresh build's CPU time
+# several times over (docs/reliability.md). The bits are the same either way: no file-local name
+# is defined twice in a target, and no multiply-add is fused, so inlining across a batch rounds
+# as before (scripts/compare_builds.sh). OFF rebuilds an edited file alone. The kernels and the
+# generated protobuf code always compile alone.
+option(GLEAN_UNITY_BUILD "Compile each target's sources in batches (CMake unity build)" ON)
+set(CMAKE_UNITY_BUILD ${GLEAN_UNITY_BUILD})
 option(GLEAN_FUZZ "Link the fuzz targets with libFuzzer (clang; fuzz/README.md)" OFF)
 set(GLEAN_SANITIZE "" CACHE STRING
     "Sanitizers for every target, as -fsanitize takes them: address,undefined or thread")

@@ -23,19 +23,6 @@ NetworkSpec ArmSpecOf(ModelKind kind) {
 
 // Smooth synthetic trajectories of the demonstrations' shape; the timings do not depend on the
 // values.
-std::vector<MatR<double>> ArmTargets(const NetworkSpec& spec) {
-  std::vector<MatR<double>> out;
-  for (int n = 0; n < 120; ++n) {
-    Trajectory raw(spec.timesteps, 17);
-    for (int k = 0; k < spec.timesteps; ++k) {
-      for (int j = 0; j < 17; ++j)
-        raw(k, j) = 45 + 40 * std::sin(0.05 * k * (1 + j % 5) + 0.3 * n + j);
-    }
-    out.push_back(*spec.codec.Encode(raw));
-  }
-  return out;
-}
-
 void TrainEpochs(benchmark::State& st, ModelKind kind) {
   const NetworkSpec spec = ArmSpecOf(kind);
   const auto targets = ArmTargets(spec);

@@ -2,9 +2,11 @@
 #ifndef GLEAN_BENCH_BENCH_MODELS_H_
 #define GLEAN_BENCH_BENCH_MODELS_H_
 
+#include <cmath>
 #include <string>
 #include <vector>
 
+#include "models/eigen_types.h"
 #include "models/network_spec.h"
 
 namespace glean::models {
@@ -21,6 +23,21 @@ inline NetworkSpec ArmBenchSpec() {
   spec.codec = Codec(dims);
   for (int j = 8; j < 17; ++j) spec.goal_dims.push_back(j);
   return spec;
+}
+
+// 120 encoded training sequences for an arm-shaped spec: smooth synthetic trajectories of the
+// demonstrations' shape (an epoch's cost does not depend on the values).
+inline std::vector<MatR<double>> ArmTargets(const NetworkSpec& spec) {
+  std::vector<MatR<double>> out;
+  for (int n = 0; n < 120; ++n) {
+    Trajectory raw(spec.timesteps, 17);
+    for (int k = 0; k < spec.timesteps; ++k) {
+      for (int j = 0; j < 17; ++j)
+        raw(k, j) = 45 + 40 * std::sin(0.05 * k * (1 + j % 5) + 0.3 * n + j);
+    }
+    out.push_back(*spec.codec.Encode(raw));
+  }
+  return out;
 }
 
 }  // namespace glean::models

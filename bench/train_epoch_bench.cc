@@ -13,19 +13,6 @@
 namespace glean::models {
 namespace {
 
-std::vector<MatR<double>> ArmTargets(const NetworkSpec& spec) {
-  std::vector<MatR<double>> out;
-  for (int n = 0; n < 120; ++n) {
-    Trajectory raw(spec.timesteps, 17);
-    for (int k = 0; k < spec.timesteps; ++k) {
-      for (int j = 0; j < 17; ++j)
-        raw(k, j) = 45 + 40 * std::sin(0.05 * k * (1 + j % 5) + 0.3 * n + j);
-    }
-    out.push_back(*spec.codec.Encode(raw));
-  }
-  return out;
-}
-
 // Multiply-adds of one forward pass per (sequence, step), counted on the unfused network; an
 // epoch is counted as three forward passes (forward + backward), the usual convention.
 double ForwardFlopsPerRowStep(const NetworkSpec& spec) {

@@ -54,6 +54,9 @@ function(glean_fuzz_target name)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   else()
     target_sources(${target} PRIVATE replay_main.cc)
+    # Alone: beside a target's definition of LLVMFuzzerInitialize, its test of the weak
+    # declaration would be a comparison the compiler refuses.
+    set_source_files_properties(replay_main.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   endif()
   add_dependencies(${target} ${target}-seeds)
   add_dependencies(glean-fuzzers ${target})

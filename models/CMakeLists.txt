@@ -12,6 +12,10 @@ glean_library(models
   PUBLIC glean::base Eigen3::Eigen absl::status absl::statusor absl::strings absl::span
          glean::native
   OPTIMIZE -O3)
+# The kernels are the slowest files to compile by far: merged into one unity source they would
+# make one file that the whole build waits for.
+set_source_files_properties(autoregressive_kernel.cc pvrnn_kernel.cc
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 add_subdirectory(io)
 

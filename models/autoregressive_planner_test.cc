@@ -14,10 +14,10 @@
 namespace glean::models {
 namespace {
 
-constexpr int kSequences = 8;
+constexpr int kTrainedSequences = 8;
 
 Model TrainedModel(ModelKind kind) {
-  absl::StatusOr<Model> m = SmallTrainedModel(kind, kSequences);
+  absl::StatusOr<Model> m = SmallTrainedModel(kind, kTrainedSequences);
   EXPECT_TRUE(m.ok()) << m.status();
   return *std::move(m);
 }
@@ -37,7 +37,7 @@ struct Request {
 };
 Request RequestOf(const Model& m) {
   const int index = m.kind == ModelKind::kFm ? 9 : 13;
-  const Trajectory t = SmallAutoregressiveData(m.spec, 2 * kSequences - 1)[index];
+  const Trajectory t = SmallAutoregressiveData(m.spec, 2 * kTrainedSequences - 1)[index];
   Request r;
   r.initial = t.row(0).transpose();
   r.goal = VecX<double>(2);
@@ -208,7 +208,6 @@ TEST(AutoregressivePlannerTest, FmCandidatesStartFromTheHeldInitialPoseWithSeede
   }
 }
 
-}  // namespace
 TEST_P(AutoregressivePlannerTest, APlanThatIsNotFiniteIsAnError) {
   Model overflowing = ModelOf(GetParam());
   std::fill(overflowing.weights.begin(), overflowing.weights.end(), 3.4e38f);
@@ -220,4 +219,5 @@ TEST_P(AutoregressivePlannerTest, APlanThatIsNotFiniteIsAnError) {
   EXPECT_NE(p.status().message().find("not finite"), std::string::npos) << p.status();
 }
 
+}  // namespace
 }  // namespace glean::models

@@ -13,13 +13,14 @@
 namespace glean::models {
 namespace {
 
-constexpr int kSequences = 8;
+constexpr int kTrainingSequences = 8;
 
 std::unique_ptr<AutoregressiveTrainer> MakeTrainer(ModelKind kind, const TrainOptions& options) {
   const NetworkSpec spec = SmallAutoregressiveSpec(kind);
-  const auto targets = EncodeAll(spec, SmallAutoregressiveData(spec, kSequences));
+  const auto targets = EncodeAll(spec, SmallAutoregressiveData(spec, kTrainingSequences));
   auto t = AutoregressiveTrainer::Create(
-      kind, spec, options, targets, AutoregressiveInitialState(kind, spec, kSequences, options));
+      kind, spec, options, targets,
+      AutoregressiveInitialState(kind, spec, kTrainingSequences, options));
   EXPECT_TRUE(t.ok()) << t.status();
   return *std::move(t);
 }
@@ -80,9 +81,9 @@ TEST_P(AutoregressiveTrainerTest, ContinuingFromAStateIsBitIdentical) {
   auto first = MakeTrainer(GetParam(), options);
   for (int e = 0; e < 15; ++e) first->RunEpoch();
   const NetworkSpec spec = SmallAutoregressiveSpec(GetParam());
-  auto second =
-      CreateTrainer(GetParam(), spec, options,
-                    EncodeAll(spec, SmallAutoregressiveData(spec, kSequences)), first->state());
+  auto second = CreateTrainer(GetParam(), spec, options,
+                              EncodeAll(spec, SmallAutoregressiveData(spec, kTrainingSequences)),
+                              first->state());
   ASSERT_TRUE(second.ok()) << second.status();
   for (int e = 0; e < 15; ++e) (*second)->RunEpoch();
   EXPECT_TRUE(SameState(whole->state(), (*second)->state()));
@@ -109,17 +110,17 @@ TEST_P(AutoregressiveTrainerTest, AStoppedEpochLeavesTheStateAsItWas) {
 TEST_P(AutoregressiveTrainerTest, ClippedGradientMatchesFiniteDifferences) {
   const ModelKind kind = GetParam();
   const NetworkSpec spec = SmallAutoregressiveSpec(kind);
-  const auto targets = EncodeAll(spec, SmallAutoregressiveData(spec, kSequences));
+  const auto targets = EncodeAll(spec, SmallAutoregressiveData(spec, kTrainingSequences));
   const AutoregressiveLayout layout(kind, spec);
   TrainOptions options;
   options.seed = 4;
   options.dropout = 0.5;
   options.closed_loop_ratio = 0.8;
-  const TrainingState start = AutoregressiveInitialState(kind, spec, kSequences, options);
+  const TrainingState start = AutoregressiveInitialState(kind, spec, kTrainingSequences, options);
 
   AutoregressiveInputs<double> in;
-  SetTrainingInputs(kind, spec, options.closed_loop_ratio, targets, 0, kSequences, &in);
-  SetEpochDraws(kind, spec, options, 0, kSequences, 0, true, &in);
+  SetTrainingInputs(kind, spec, options.closed_loop_ratio, targets, 0, kTrainingSequences, &in);
+  SetEpochDraws(kind, spec, options, 0, kTrainingSequences, 0, true, &in);
   std::vector<double> w(start.weights.data(), start.weights.data() + start.weights.size());
   std::vector<MatR<double>> a;  // per layer [2Z, sequences]; A starts at 0
   for (const MatR<float>& al : start.a) a.push_back(al.transpose().cast<double>());
@@ -127,7 +128,7 @@ TEST_P(AutoregressiveTrainerTest, ClippedGradientMatchesFiniteDifferences) {
     in.a = a;
     AutoregressiveFused<double> fused;
     fused.Compute(kind, spec, layout, w.data());
-    AutoregressiveKernel<double> kernel(kind, spec, layout, kSequences);
+    AutoregressiveKernel<double> kernel(kind, spec, layout, kTrainingSequences);
     kernel.Forward(w.data(), fused, in);
     double total = kernel.loss().reconstruction;
     for (double r : kernel.loss().complexity) total -= r;
@@ -174,7 +175,7 @@ TEST_P(AutoregressiveTrainerTest, ClippedGradientMatchesFiniteDifferences) {
     }
     for (size_t l = 0; l < ga.size(); ++l) {
       const MatR<float>& ta = (*trainer)->a_gradient()[l];  // [sequences, 2Z]
-      for (int n = 0; n < kSequences; ++n) {
+      for (int n = 0; n < kTrainingSequences; ++n) {
         for (int j = 0; j < ta.cols(); ++j) {
           const double expected = scale * ga[l](j, n);
           EXPECT_NEAR(ta(n, j), expected, 2e-5 * scale * norm + 1e-4 * std::abs(expected))
@@ -190,7 +191,7 @@ TEST_P(AutoregressiveTrainerTest, ClippedGradientMatchesFiniteDifferences) {
 TEST_P(AutoregressiveTrainerTest, RejectsBadOptionsAndStates) {
   const ModelKind kind = GetParam();
   const NetworkSpec spec = SmallAutoregressiveSpec(kind);
-  const auto targets = EncodeAll(spec, SmallAutoregressiveData(spec, kSequences));
+  const auto targets = EncodeAll(spec, SmallAutoregressiveData(spec, kTrainingSequences));
   TrainOptions options;
   auto expect_error = [&](const TrainOptions& o, const TrainingState& s, const std::string& what) {
     auto t = AutoregressiveTrainer::Create(kind, spec, o, targets, s);
@@ -198,7 +199,7 @@ TEST_P(AutoregressiveTrainerTest, RejectsBadOptionsAndStates) {
     EXPECT_EQ(t.status().code(), absl::StatusCode::kInvalidArgument);
     EXPECT_NE(t.status().message().find(what), std::string::npos) << t.status();
   };
-  const TrainingState good = AutoregressiveInitialState(kind, spec, kSequences, options);
+  const TrainingState good = AutoregressiveInitialState(kind, spec, kTrainingSequences, options);
   TrainOptions bad = options;
   bad.closed_loop_ratio = 1.5;
   expect_error(bad, good, "closed_loop_ratio = 1.5");
@@ -206,11 +207,12 @@ TEST_P(AutoregressiveTrainerTest, RejectsBadOptionsAndStates) {
   bad.gradient_clip_norm = -1;
   expect_error(bad, good, "gradient_clip_norm = -1");
   if (kind == ModelKind::kSi) {  // FM's state does not depend on the sequences
-    expect_error(options, AutoregressiveInitialState(kind, spec, kSequences - 1, options), "state");
+    expect_error(options, AutoregressiveInitialState(kind, spec, kTrainingSequences - 1, options),
+                 "state");
   }
   expect_error(options,
                InitialStateFor(ModelKind::kGlean, SmallAutoregressiveSpec(ModelKind::kSi),
-                               kSequences, options),
+                               kTrainingSequences, options),
                "state");
 }
 

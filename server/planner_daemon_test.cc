@@ -17,15 +17,16 @@
 #include "grpcpp/create_channel.h"
 #include "grpcpp/security/credentials.h"
 #include "gtest/gtest.h"
+#include "tests/testing/shipped_models.h"
 #include "tests/testing/temp_dir.h"
 
 namespace glean::server {
 namespace {
 
 namespace v1 = glean::v1;
+using ::glean::testing::kBranchingIntermediatePath;
 using ::glean::testing::MakeTempDir;
 
-const std::string kModel = GLEAN_SOURCE_DIR "/model_repository/branching_intermediate/1/model.pb";
 // The first and last frames of the 2D task's test 0.
 constexpr double kFirst[] = {0.0, 0.0};
 constexpr double kGoal[] = {0.09, 0.83};
@@ -52,7 +53,7 @@ class PlannerDaemonTest : public ::testing::Test {
   void SetUp() override {
     dir_ = MakeTempDir("planner_daemon_test_");
     ASSERT_TRUE(MakeDirectories(dir_ + "/repo/branching/1").ok());
-    absl::StatusOr<std::string> bytes = ReadFile(kModel);
+    absl::StatusOr<std::string> bytes = ReadFile(kBranchingIntermediatePath);
     ASSERT_TRUE(bytes.ok()) << bytes.status();
     model_bytes_ = *bytes;
     ASSERT_TRUE(WriteFileAtomically(dir_ + "/repo/branching/1/model.pb", model_bytes_).ok());

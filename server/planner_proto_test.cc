@@ -9,6 +9,7 @@
 
 #include "gtest/gtest.h"
 #include "models/io/model_file.h"
+#include "tests/testing/shipped_models.h"
 #include "tests/testing/status_testing.h"
 
 namespace glean::server {
@@ -16,13 +17,12 @@ namespace {
 
 namespace v1 = glean::v1;
 using ::glean::testing::HasError;
-
-const std::string kModel = GLEAN_SOURCE_DIR "/model_repository/branching_intermediate/1/model.pb";
+using ::glean::testing::kBranchingIntermediatePath;
 
 class PlannerProtoTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    absl::StatusOr<models::Model> model = models::ReadModelFile(kModel);
+    absl::StatusOr<models::Model> model = models::ReadModelFile(kBranchingIntermediatePath);
     ASSERT_TRUE(model.ok()) << model.status();
     model_ = *std::move(model);
   }

@@ -12,6 +12,10 @@
 
 namespace glean::testing {
 
+// The 2D task's intermediate network, the one most daemon tests serve.
+inline constexpr char kBranchingIntermediatePath[] =
+    GLEAN_SOURCE_DIR "/model_repository/branching_intermediate/1/model.pb";
+
 // model_repository/<name>/1/model.pb; a failed read fails the test.
 inline models::Model ShippedModel(const std::string& name) {
   auto m = models::ReadModelFile(std::string(GLEAN_SOURCE_DIR "/model_repository/") + name +
