@@ -3,9 +3,9 @@
 # modernize and readability checks, each exclusion with its reason) over the sources of the
 # libraries and binaries, not the tests, with the compile commands of a build tree (TREE, default
 # build/, scripts/build.sh's: its generated protobuf headers must exist; GCC's warning flags that
-# clang lacks are ignored). Fails on any finding, naming the file, line and check. It takes about
-# 8 CPU-seconds a file (clang-tidy matches over the gRPC and protobuf headers' syntax trees too),
-# some 10 minutes for the whole tree on 2 cores, which is why scripts/test.sh does not run it.
+# clang lacks are ignored). Fails on any finding, naming the file, line and check. scripts/test.sh
+# runs it over the whole tree. A file takes several CPU-seconds: clang-tidy matches over the gRPC
+# and protobuf headers' syntax trees too.
 # Usage: scripts/tidy.sh [FILE...]   (default: every non-test .cc of the project's folders)
 set -euo pipefail
 cd "$(dirname "$0")/.."

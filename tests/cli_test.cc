@@ -27,12 +27,17 @@ using ::glean::testing::MakeTempDir;
 
 const std::string kGlean = GLEAN_BIN_DIR "/glean";
 
-std::string WriteConfig(const std::string& dir, int epochs) {
+std::string WriteConfig(const std::string& dir, int epochs, int checkpoint_interval = 200) {
   const std::string path = dir + "/tiny.textproto";
+  const std::string interval = std::to_string(checkpoint_interval);
   const std::string text = std::string(::glean::testing::kBranchingConfigHead) +
                            "seed: 11\n"
-                           "checkpoint_interval: 200\n"
-                           "progress_interval: 200\n"
+                           "checkpoint_interval: " +
+                           interval +
+                           "\n"
+                           "progress_interval: " +
+                           interval +
+                           "\n"
                            "train_data: \"" GLEAN_SOURCE_DIR
                            "/data/branching_path/train/path_2g_60_softmax10.npy\"\n"
                            "epochs: " +
@@ -90,9 +95,11 @@ void ExpectResumeEndsAsTheWholeRun(const std::string& config, const std::string&
 
 TEST(TrainCliTest, StoppedAndResumedEndsBitIdentical) {
   const std::string dir = MakeTempDir("train_cli_");
-  // Long enough that SIGTERM, sent at the first checkpoint (epoch 200), lands mid-run.
-  const int epochs = ::glean::testing::kSanitized ? 600 : 3000;
-  const std::string config = WriteConfig(dir, epochs);
+  // Long enough that SIGTERM, sent at the first checkpoint (epoch 200; 50 under the sanitizers,
+  // which train 10-30 times slower), lands mid-run.
+  const bool sanitized = ::glean::testing::kSanitized;
+  const int epochs = sanitized ? 150 : 3000;
+  const std::string config = WriteConfig(dir, epochs, sanitized ? 50 : 200);
   ASSERT_EQ(
       RunToExit({kGlean, "train", "--config", config, "--out", dir + "/whole", "--threads", "2"}),
       0);
