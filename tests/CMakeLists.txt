@@ -80,6 +80,14 @@ add_test(NAME concat_datasets_python
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/concat_datasets_test.py
     --script ${PROJECT_SOURCE_DIR}/scripts/concat_datasets.py)
 
+# scripts/bench_side_by_side.py, which compares two glean-bench builds, with the real glean-bench.
+if(GLEAN_BUILD_BENCHMARKS)
+  add_test(NAME bench_side_by_side_python
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/bench_side_by_side_test.py
+      --script ${PROJECT_SOURCE_DIR}/scripts/bench_side_by_side.py
+      --bench $<TARGET_FILE:glean-bench>)
+endif()
+
 # docker/: compose and Prometheus configs validated by docker-compose and promtool, the images'
 # rules, and (with the simulator built, as the image builds it) the runtime packages against the
 # libraries the binaries load.
