@@ -16,7 +16,7 @@
 #    data/arm_moves25 (the same, the block moved in one of four): GLean intermediate weighted as
 #    above;
 #  * on data/arm_refwide (data/arm_refspread_closed's 120 demonstrations and data/arm_widespread's
-#    240, whose blocks spread 4 cm along y): GLean intermediate weighted as above.
+#    240, whose blocks spread 4 cm along y): GLean intermediate weighted as above, SI and FM.
 # Resumable: rerun after an interruption and each training continues from its last checkpoint.
 # MODELS="arm_intermediate" bash scripts/train_arm_models.sh trains only the named ones. Training
 # and data generation use the build pinned to x86-64-v3 (the "pinned" preset, built here when
@@ -36,7 +36,7 @@ models=${MODELS:-arm_intermediate arm_weak arm_strong arm_stronger arm_fm arm_si
   arm_refspread_strong_init20 arm_refspread_closed_intermediate \
   arm_refspread_closed_intermediate_init20 arm_recover_intermediate_init20 arm_recover_si \
   arm_recover_fm arm_moves_intermediate_init20 arm_moves25_intermediate_init20 \
-  arm_refwide_intermediate_init20}
+  arm_refwide_intermediate_init20 arm_refwide_si arm_refwide_fm}
 
 # The arguments each dataset was generated with: its generation.txt where it has one (glean-sim
 # generate writes it), else the recipes of the datasets made before it did.
