@@ -137,9 +137,22 @@ Subcommand AddExperimentArm(CLI::App* experiment) {
   app->add_option("--iterations", e.iterations,
                   "optimiser iterations per plan (0: each model's default)")
       ->capture_default_str();
+  app->add_option("--candidates", e.candidates,
+                  "candidates per plan and first plan (0: each model's default)")
+      ->capture_default_str();
   app->add_option("--hold_frames", e.hold_frames,
                   "frames 1..N also score the blocks at their initial values (0: the paper's "
                   "plan)")
+      ->capture_default_str();
+  app->add_flag("--warm_start", e.warm_start,
+                "plans start from the model's training sequences nearest the scene and the goal "
+                "(GLean, SI)");
+  app->add_option("--stop_window", e.stop_window,
+                  "plans stop once the lowest loss improved by under --stop_tolerance of itself "
+                  "over this many iterations (0: every iteration runs)")
+      ->capture_default_str();
+  app->add_option("--stop_tolerance", e.stop_tolerance,
+                  "the relative improvement --stop_window asks for (0: 0.001)")
       ->capture_default_str();
   app->add_option("--in_flight", e.in_flight, "plans requested at once")->capture_default_str();
   app->add_option("--model_repository", e.model_repository,

@@ -59,6 +59,9 @@ models::PlanOptionsRequest PlanOptionsToModels(const client::PlanOptions& o) {
   r.return_all_candidates = o.return_all_candidates;
   r.hold_frames = o.hold_frames;
   r.hold_dims = o.hold_dims;
+  r.warm_start = o.warm_start;
+  r.stop_window = o.stop_window;
+  r.stop_tolerance = o.stop_tolerance;
   return r;
 }
 
@@ -107,6 +110,7 @@ absl::StatusOr<client::PlanResult> LocalPlanBackend::Plan(
   result.kld_pq_mean = plan.kld_mean;
   result.goal_deviation = plan.goal_deviation;
   result.iterations = plan.iterations;
+  result.converged = plan.stop_reason == models::StopReason::kConverged;
   result.wall_time_s = absl::ToDoubleSeconds(absl::Now() - start);
   result.model = model_.name;
   result.seed = request.options.seed;
@@ -124,9 +128,9 @@ std::string LocalPlanBackend::Summary(const client::PlanRequest& request,
       request.options.candidates > 0 ? request.options.candidates : info_.default_candidates;
   return absl::StrFormat(
       "plan with %s (seed %d): candidate %d of %d, loss %.4f, goal deviation %.3e, KLD_pq %.3f "
-      "(%.4f per step), %d iterations in %.0f ms",
+      "(%.4f per step), %d iterations%s in %.0f ms",
       r.model, r.seed, r.best_candidate, candidates, r.loss, r.goal_deviation, r.kld_pq_sum,
-      r.kld_pq_mean, r.iterations, r.wall_time_s * 1e3);
+      r.kld_pq_mean, r.iterations, r.converged ? " (converged)" : "", r.wall_time_s * 1e3);
 }
 
 }  // namespace glean::cli

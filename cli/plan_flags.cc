@@ -72,6 +72,16 @@ Subcommand AddPlan(CLI::App* parent) {
                   "stays put until the plan reaches it (0: the paper's plan)")
       ->capture_default_str();
   app->add_option("--hold_dims", c.hold_dims, "the dims --hold_frames holds, names or indices");
+  app->add_flag("--warm_start", c.options.warm_start,
+                "start the candidates from the model's training sequences nearest the initial "
+                "frame and the goal (GLean, SI)");
+  app->add_option("--stop_window", c.options.stop_window,
+                  "stop once the lowest loss improved by under --stop_tolerance of itself over "
+                  "this many iterations (0: run every iteration)")
+      ->capture_default_str();
+  app->add_option("--stop_tolerance", c.options.stop_tolerance,
+                  "the relative improvement --stop_window asks for (0: 0.001)")
+      ->capture_default_str();
   app->add_option("--threads", f->threads, "local plan: worker threads (0: all cores)")
       ->capture_default_str();
   app->add_option("--server", f->server, "plan on this glean-server (host:port) instead of locally")

@@ -38,9 +38,10 @@ std::string RemotePlanBackend::Summary(const client::PlanRequest& request,
                                        const client::PlanResult& r) const {
   return absl::StrFormat(
       "plan %s with %s v%d (seed %d): candidate %d, loss %.4f, goal deviation %.3e, KLD_pq %.3f "
-      "(%.4f per step), %d iterations in %.0f ms (queued %.0f ms)",
+      "(%.4f per step), %d iterations%s in %.0f ms (queued %.0f ms)",
       r.plan_id, r.model, r.version, r.seed, r.best_candidate, r.loss, r.goal_deviation,
-      r.kld_pq_sum, r.kld_pq_mean, r.iterations, r.wall_time_s * 1e3, r.queue_time_s * 1e3);
+      r.kld_pq_sum, r.kld_pq_mean, r.iterations, r.converged ? " (converged)" : "",
+      r.wall_time_s * 1e3, r.queue_time_s * 1e3);
 }
 
 }  // namespace glean::cli

@@ -94,6 +94,7 @@ PlanResult FromProto(const v1::PlanResult& p) {
   r.kld_pq_mean = p.kld_pq_mean();
   r.goal_deviation = p.goal_deviation();
   r.iterations = p.iterations();
+  r.converged = p.stop_reason() == v1::STOP_REASON_CONVERGED;
   r.wall_time_s = p.wall_time_s();
   r.queue_time_s = p.queue_time_s();
   r.model = p.model();

@@ -94,6 +94,12 @@ struct PlanOptions {
   // Frames 1..hold_frames also score hold_dims at their initial values (0: the paper's plan).
   int hold_frames = 0;
   std::vector<int> hold_dims;
+  // Candidates start from the model's nearest trained sequences (GLean, SI).
+  bool warm_start = false;
+  // Stop once the lowest loss improved by less than stop_tolerance (0: 0.001) x its magnitude
+  // over the last stop_window iterations (0: run every iteration).
+  int stop_window = 0;
+  double stop_tolerance = 0;
 };
 
 struct PlanRequest {
@@ -130,7 +136,8 @@ struct PlanResult {
   double kld_pq_sum = 0;
   double kld_pq_mean = 0;
   double goal_deviation = 0;
-  int iterations = 0;
+  int iterations = 0;      // the iterations run
+  bool converged = false;  // the stop rule (stop_window) ended them before `iterations`
   double wall_time_s = 0;
   double queue_time_s = 0;
   std::string model;

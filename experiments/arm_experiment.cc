@@ -79,6 +79,13 @@ absl::Status CheckPlanSettings(const ArmExperiment& ex) {
     }
     if (ex.decode_posterior_mean) absl::StrAppend(&settings, "decode_posterior_mean\t1\n");
   }
+  // Runs that leave these at the defaults keep the settings file they always had.
+  if (ex.candidates != 0) absl::StrAppend(&settings, "candidates\t", ex.candidates, "\n");
+  if (ex.warm_start) absl::StrAppend(&settings, "warm_start\t1\n");
+  if (ex.stop_window != 0) {
+    absl::StrAppend(&settings, "stop_window\t", ex.stop_window, "\nstop_tolerance\t",
+                    ex.stop_tolerance, "\n");
+  }
   if (ex.perturb.frame > 0) {
     absl::StrAppend(&settings, "perturb\t", ex.perturb.frame, ":", ex.perturb.cm, "\n");
   }
@@ -312,7 +319,11 @@ std::vector<int> ArmHeldDims() {
 client::PlanOptions ArmPlanOptions(const ArmExperiment& ex, const ArmJob& job) {
   client::PlanOptions o;
   o.iterations = ex.iterations;
+  o.candidates = ex.candidates;
   o.seed = job.run;
+  o.warm_start = ex.warm_start;
+  o.stop_window = ex.stop_window;
+  o.stop_tolerance = ex.stop_tolerance;
   o.hold_frames = ex.hold_frames;
   if (ex.hold_frames > 0) o.hold_dims = ArmHeldDims();
   return o;

@@ -34,6 +34,12 @@ struct ArmExperiment {
   int runs = 10;       // seeds 0..runs-1 per test sequence
   int max_tests = 0;   // 0: every test sequence
   int iterations = 0;  // 0: each model's default
+  int candidates = 0;  // 0: each model's default
+  // Beyond the paper: plans (and a session's first plan) start from the model's nearest trained
+  // sequences, and stop early by the stop rule (PlanOptions' stop_window, stop_tolerance).
+  bool warm_start = false;
+  int stop_window = 0;
+  double stop_tolerance = 0;
   // Beyond the paper: plans also score the blocks' xyz (dims 11-16) at their initial values over
   // frames 1..hold_frames, since the blocks stay put until the arm reaches them; closed loop,
   // the control session holds them too until they are observed. 0: the paper's.

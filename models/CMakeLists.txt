@@ -6,7 +6,7 @@ glean_library(models
           dataset.cc generator.cc look_ahead.cc motor_inputs.cc network_spec.cc noise.cc npy.cc
           online_planner.cc plan_options_request.cc
           plan.cc plan_frames.cc plan_loop.cc pvrnn_kernel.cc pvrnn_planner.cc pvrnn_trainer.cc
-          train_loop.cc training.cc
+          train_loop.cc training.cc warm_start.cc
   # PUBLIC: every user of Eigen types must be compiled for the same vector width, or Eigen's
   # aligned allocations and struct layouts differ between translation units.
   PUBLIC glean::base Eigen3::Eigen absl::status absl::statusor absl::strings absl::span
@@ -23,5 +23,5 @@ glean_test(models_test
   SOURCES autoregressive_gradient_test.cc autoregressive_planner_test.cc autoregressive_trainer_test.cc
           codec_test.cc csv_test.cc dataset_test.cc npy_test.cc online_gradient_test.cc
           pvrnn_golden_test.cc
-          pvrnn_gradient_test.cc pvrnn_trainer_test.cc
+          pvrnn_gradient_test.cc pvrnn_trainer_test.cc warm_start_test.cc
   LIBS glean::models glean::native)

@@ -40,6 +40,9 @@ class AutoregressiveFamily final : public PlanFamily {
 
   std::unique_ptr<PlanShard> MakeShard(ShardRange range, int candidates) const override;
 
+  // SI: its trained initial latents; FM plans motor commands and holds none.
+  int trained_sequences() const override { return si_ && !model_.a.empty() ? model_.sequences : 0; }
+
   // SI: w_I (2 / Z_l) KL of the initial latent; FM has no latent.
   std::vector<double> Complexity(const MatR<double>& kld) const override {
     const NetworkSpec& spec = model_.spec;
@@ -118,6 +121,13 @@ class AutoregressiveShard final : public PlanShard {
       SetMotorInputs(f_.model_.spec.codec, f_.motor_dims_, motor_, inputs_.rows, &inputs_.given);
     }
     kernel_->Forward(f_.model_.weights.data(), f_.fused_, inputs_);
+  }
+
+  // SI: the model's A is [N, 2Z] per layer; a shard's [2Z, B].
+  void LoadTrained(int row, int sequence) override {
+    for (size_t l = 0; l < inputs_.a.size(); ++l) {
+      inputs_.a[l].col(row) = f_.model_.a[l].row(sequence).transpose();
+    }
   }
 
   const VecX<float>& row_loss() const override { return kernel_->loss().row_loss; }

@@ -11,6 +11,7 @@
 #include "models/plan_frames.h"
 #include "models/plan_loop.h"
 #include "models/pvrnn_planner.h"
+#include "models/warm_start.h"
 
 namespace glean::models {
 namespace {
@@ -146,16 +147,20 @@ absl::StatusOr<std::unique_ptr<OnlinePlanner>> OnlinePlanner::Start(
   const int threads = first.threads > 0 ? first.threads : ThreadPool::HardwareThreads();
   state->loop = std::make_unique<PlanLoop>(*state->family, state->frames, first.candidates,
                                            first.batch_shards, threads);
-  if (absl::Status s = state->loop->Iterate(0, first.iterations, first.progress_interval,
-                                            first.progress_plan, progress, cancelled);
-      !s.ok()) {
-    return s;
+  if (first.warm_start) {
+    GLEAN_RETURN_IF_ERROR(
+        StartFromNearestTrained(*state->family, state->frames, state->loop.get()));
   }
-  state->loop->Score(first.iterations);
+  GLEAN_ASSIGN_OR_RETURN(
+      const int ran,
+      state->loop->Iterate(0, first.iterations, first.progress_interval, first.progress_plan,
+                           progress, cancelled, StopRule{first.stop_window, first.stop_tolerance}));
+  state->loop->Score(ran);
   state->last.frame = 0;
-  state->last.result = state->loop->Result(first.iterations, first.all_candidates);
+  state->last.result = state->loop->Result(ran, first.all_candidates);
+  if (ran < first.iterations) state->last.result.stop_reason = StopReason::kConverged;
   state->RecordPlan();
-  state->next_iteration = first.iterations + 1;
+  state->next_iteration = ran + 1;
   // Later steps refine the best few: each has only a few iterations, too few to carry many
   // candidates, and the first step's ranking already says which are worth it.
   state->loop->Narrow(options.step_candidates);
@@ -185,7 +190,8 @@ absl::StatusOr<OnlineStep> OnlinePlanner::Observe(const VecX<double>& frame,
   s.loop->Retarget();
   const int iterations = s.options.step_iterations;
   if (absl::Status st =
-          s.loop->Iterate(s.next_iteration, iterations, iterations, false, nullptr, cancelled);
+          s.loop->Iterate(s.next_iteration, iterations, iterations, false, nullptr, cancelled)
+              .status();
       !st.ok()) {
     s.spent = true;
     return st;

@@ -43,6 +43,10 @@ absl::Status CheckHoldOptions(const PlanOptions& o, int timesteps, int dims) {
 
 }  // namespace
 
+const char* StopReasonName(StopReason reason) {
+  return reason == StopReason::kConverged ? "converged" : "iterations";
+}
+
 absl::Status CheckPlanOptions(const PlanOptions& o, const PlanLimits& limits, int timesteps,
                               int dims) {
   if (o.iterations < 1 || o.iterations > limits.max_iterations) {
@@ -64,6 +68,15 @@ absl::Status CheckPlanOptions(const PlanOptions& o, const PlanLimits& limits, in
   if (o.batch_shards < 1 || o.batch_shards > o.candidates) {
     return absl::InvalidArgumentError(absl::StrCat("batch_shards = ", o.batch_shards, "; need 1..",
                                                    o.candidates, " (the candidates)"));
+  }
+  if (o.stop_window < 0 || o.stop_window > o.iterations) {
+    return absl::InvalidArgumentError(absl::StrCat("stop_window = ", o.stop_window, "; need 0..",
+                                                   o.iterations,
+                                                   " (the iterations; 0: no early stop)"));
+  }
+  if (!(o.stop_tolerance >= 0 && o.stop_tolerance < 1)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("stop_tolerance = ", o.stop_tolerance, "; need [0, 1)"));
   }
   return CheckHoldOptions(o, timesteps, dims);
 }

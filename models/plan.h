@@ -17,9 +17,26 @@
 
 namespace glean::models {
 
+// When a plan's iterations end before `iterations` (PlanOptions::stop_window): once the lowest
+// loss seen has improved by less than tolerance x its magnitude over the last `window`
+// iterations. window 0: every iteration runs.
+struct StopRule {
+  int window = 0;
+  double tolerance = 1e-3;
+};
+
+// Why a plan's iterations ended.
+enum class StopReason {
+  kIterations,  // all the iterations asked for ran
+  kConverged,   // the stop rule ended them early
+};
+
+// "iterations" or "converged", as the wire and the CLI say it.
+const char* StopReasonName(StopReason reason);
+
 struct PlanOptions {
-  int iterations = 500;
-  double rate = 0.05;  // Adam learning rate for the plan variables; epsilon is rate / 10
+  int iterations = 500;  // the most a plan runs (the stop rule may end it sooner)
+  double rate = 0.05;    // Adam learning rate for the plan variables; epsilon is rate / 10
   int candidates = 60;
   uint64_t seed = 0;
   int progress_interval = 10;   // iterations between progress reports (and cancellation checks)
@@ -31,6 +48,13 @@ struct PlanOptions {
   // scene known to stay put until the plan reaches it (0: frames 0 and T-1 only, the paper's).
   int hold_frames = 0;
   std::vector<int> hold_dims;
+  // Beyond the paper (warm_start.h): the candidates start from the plan variables the model
+  // inferred for its training sequences nearest the request, candidate k from the k-th nearest,
+  // instead of from A = 0. GLean and SI; an FM model holds none.
+  bool warm_start = false;
+  // The stop rule (StopRule): 0 runs every iteration, as the paper.
+  int stop_window = 0;
+  double stop_tolerance = StopRule().tolerance;
 };
 
 // What a plan may ask for. The defaults are what a service can expose to any caller: a plan at
@@ -45,8 +69,9 @@ struct PlanLimits {
 };
 
 // The options against the limits and the model's T steps and D dims: iterations, rate,
-// candidates, progress_interval, batch_shards, hold_frames and hold_dims. The error names the
-// field, the value and the range.
+// candidates, progress_interval, batch_shards, hold_frames, hold_dims, stop_window (0..
+// iterations) and stop_tolerance ([0, 1)). The error names the field, the value and the range.
+// Whether the model can warm start is the plan's check (Plan, OnlinePlanner::Start).
 absl::Status CheckPlanOptions(const PlanOptions& options, const PlanLimits& limits, int timesteps,
                               int dims);
 
@@ -82,7 +107,8 @@ struct PlanResult {
   double kld_mean = 0;             // the same averaged over steps
   MatR<double> kld_per_step;       // [T, L] unweighted KL per step and layer
   double goal_deviation = 0;       // GD: squared Euclidean error at the last step, goal dims
-  int iterations = 0;
+  int iterations = 0;              // the iterations run
+  StopReason stop_reason = StopReason::kIterations;
   std::vector<double> candidate_loss;  // per candidate
   std::vector<Trajectory> candidates;  // every candidate's plan, if asked
 };

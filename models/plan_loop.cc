@@ -1,11 +1,14 @@
 #include "models/plan_loop.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "base/thread_pool.h"
+#include "models/warm_start.h"
 
 namespace glean::models {
 namespace {
@@ -66,23 +69,45 @@ PlanLoop::PlanLoop(const PlanFamily& family, const PlanFrames& frames, int candi
 
 PlanLoop::~PlanLoop() = default;
 
-absl::Status PlanLoop::Iterate(uint64_t first, int count, int progress_interval, bool progress_plan,
-                               const PlanProgressCallback& progress,
-                               const PlanCancelled& cancelled) {
+void PlanLoop::StartFromTrained(const std::vector<int>& sequences) {
   const int shard_count = static_cast<int>(shards_.size());
+  const int n = static_cast<int>(sequences.size());
+  for (int s = 0; s < shard_count; ++s) {
+    const ShardRange range = ShardOf(s, shard_count, candidates_);
+    for (int i = 0; i < range.rows; ++i)
+      shards_[s]->LoadTrained(i, sequences[(range.first + i) % n]);
+  }
+}
+
+absl::StatusOr<int> PlanLoop::Iterate(uint64_t first, int count, int progress_interval,
+                                      bool progress_plan, const PlanProgressCallback& progress,
+                                      const PlanCancelled& cancelled, const StopRule& stop) {
+  const int shard_count = static_cast<int>(shards_.size());
+  std::vector<double> lowest;  // with a stop rule: the lowest loss seen after each iteration
   for (int it = 0; it < count; ++it) {
     if (cancelled && cancelled()) {
       return absl::CancelledError(absl::StrCat("plan cancelled before iteration ", it + 1));
     }
     pool_->ParallelFor(shard_count, [&](int s) { shards_[s]->Step(first + it); });
-    const bool report = (it + 1) % progress_interval == 0 || it + 1 == count;
+    bool converged = false;
+    if (stop.window > 0) {
+      double best, mean;
+      BestOf(shards_, candidates_, &best, &mean);
+      lowest.push_back(lowest.empty() ? best : std::min(lowest.back(), best));
+      if (it + 1 > stop.window) {
+        const double now = lowest.back(), before = lowest[it - stop.window];
+        converged = before - now < stop.tolerance * std::abs(now);
+      }
+    }
+    const bool report = (it + 1) % progress_interval == 0 || it + 1 == count || converged;
     if (progress && report &&
         !progress(Report(shards_, frames_, candidates_, progress_plan, family_.timesteps(), first,
                          it + 1))) {
       return absl::CancelledError(absl::StrCat("plan cancelled after iteration ", it + 1));
     }
+    if (converged) return it + 1;
   }
-  return absl::OkStatus();
+  return count;
 }
 
 void PlanLoop::Score(uint64_t iteration) {
@@ -163,14 +188,16 @@ absl::StatusOr<PlanResult> RunPlanLoop(const PlanFamily& family, const PlanFrame
                                        const PlanCancelled& cancelled) {
   const int threads = options.threads > 0 ? options.threads : ThreadPool::HardwareThreads();
   PlanLoop loop(family, frames, options.candidates, options.batch_shards, threads);
-  if (absl::Status s = loop.Iterate(0, options.iterations, options.progress_interval,
-                                    options.progress_plan, progress, cancelled);
-      !s.ok()) {
-    return s;
-  }
+  if (options.warm_start) GLEAN_RETURN_IF_ERROR(StartFromNearestTrained(family, frames, &loop));
+  GLEAN_ASSIGN_OR_RETURN(
+      const int ran,
+      loop.Iterate(0, options.iterations, options.progress_interval, options.progress_plan,
+                   progress, cancelled, StopRule{options.stop_window, options.stop_tolerance}));
   // Score every candidate once more after the last update, computing every frame this time.
-  loop.Score(options.iterations);
-  return loop.Result(options.iterations, options.all_candidates);
+  loop.Score(ran);
+  PlanResult result = loop.Result(ran, options.all_candidates);
+  if (ran < options.iterations) result.stop_reason = StopReason::kConverged;
+  return result;
 }
 
 }  // namespace glean::models

@@ -47,6 +47,10 @@ class PlanShard {
   // Online planning: row `to_row` takes row `from_row` of `from` (a shard of the same family):
   // its plan variables and their optimiser state.
   virtual void CopyRow(const PlanShard& from, int from_row, int to_row) = 0;
+  // Warm starts (warm_start.h): row `row` takes the plan variables the model inferred for its
+  // training sequence `sequence`. Before the first Step only; only where the family's
+  // has_trained_variables().
+  virtual void LoadTrained(int row, int sequence) = 0;
 };
 
 // A model family's side of the loop: it makes the shards and weighs the KL into complexity.
@@ -60,6 +64,9 @@ class PlanFamily {
   virtual std::unique_ptr<PlanShard> MakeShard(ShardRange range, int candidates) const = 0;
   // Per layer, the weighted complexity term of a candidate with this KL ([T, L]).
   virtual std::vector<double> Complexity(const MatR<double>& kld_per_step) const = 0;
+  // The trained sequences whose plan variables a shard can load (PlanShard::LoadTrained): the
+  // model's sequences where it holds their A (GLean, SI), else 0 (FM plans motor commands).
+  virtual int trained_sequences() const = 0;
 
  private:
   const int timesteps_;
@@ -78,12 +85,20 @@ class PlanLoop {
 
   int candidates() const { return candidates_; }
 
+  // Candidate c starts from the trained sequence sequences[c % sequences.size()]
+  // (PlanShard::LoadTrained). Before the first Iterate; REQUIRES: sequences not empty, each
+  // below the family's trained_sequences().
+  void StartFromTrained(const std::vector<int>& sequences);
+
   // Iterations first..first+count-1 of every shard (the draws of each iteration number),
   // reporting progress every progress_interval iterations and at the last (iteration counts
-  // from 1 within this call). CANCELLED when `cancelled` says so before an iteration or
+  // from 1 within this call). With stop.window > 0 it ends early once the lowest loss seen has
+  // improved by less than stop.tolerance x its magnitude over the last stop.window iterations.
+  // Returns the iterations run. CANCELLED when `cancelled` says so before an iteration or
   // `progress` returns false.
-  absl::Status Iterate(uint64_t first, int count, int progress_interval, bool progress_plan,
-                       const PlanProgressCallback& progress, const PlanCancelled& cancelled);
+  absl::StatusOr<int> Iterate(uint64_t first, int count, int progress_interval, bool progress_plan,
+                              const PlanProgressCallback& progress, const PlanCancelled& cancelled,
+                              const StopRule& stop = {});
   // A forward pass of every shard with the draws of `iteration`, computing every frame.
   void Score(uint64_t iteration);
   // The result from the last Score; `iterations` is reported as done.
@@ -107,9 +122,11 @@ class PlanLoop {
   std::unique_ptr<ThreadPool> pool_;
 };
 
-// An offline plan: options.iterations iterations on a PlanLoop of options.candidates in
-// options.batch_shards shards and min(threads, batch_shards) threads, then every candidate
-// scored once more after the last update, and the result.
+// An offline plan: up to options.iterations iterations (fewer when options.stop_window stops
+// them) on a PlanLoop of options.candidates in options.batch_shards shards and
+// min(threads, batch_shards) threads, the candidates started from the nearest trained sequences
+// with options.warm_start, then every candidate scored once more after the last update, and
+// the result.
 // REQUIRES: options checked (CheckPlanOptions); `frames` the request the family plans for.
 absl::StatusOr<PlanResult> RunPlanLoop(const PlanFamily& family, const PlanFrames& frames,
                                        const PlanOptions& options,

@@ -20,6 +20,9 @@ absl::StatusOr<PlanOptions> ResolvePlanOptions(const Model& model,
   p.all_candidates = request.return_all_candidates;
   p.hold_frames = request.hold_frames;
   p.hold_dims = request.hold_dims;
+  p.warm_start = request.warm_start;
+  p.stop_window = request.stop_window;
+  if (request.stop_tolerance != 0) p.stop_tolerance = request.stop_tolerance;
   p.batch_shards = std::min(p.batch_shards, p.candidates);
   if (absl::Status s =
           CheckPlanOptions(p, limits, model.spec.timesteps, model.spec.codec.raw_dims());

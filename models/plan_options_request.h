@@ -25,6 +25,9 @@ struct PlanOptionsRequest {
   bool return_all_candidates = false;
   int hold_frames = 0;
   std::vector<int> hold_dims;
+  bool warm_start = false;
+  int stop_window = 0;
+  double stop_tolerance = 0;  // 0: StopRule's default
 };
 
 // The model's defaults (DefaultPlanOptions) with every field `request` sets in their place,

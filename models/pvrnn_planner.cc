@@ -28,6 +28,8 @@ class PvrnnFamily final : public PlanFamily {
 
   std::unique_ptr<PlanShard> MakeShard(ShardRange range, int candidates) const override;
 
+  int trained_sequences() const override { return model_.a.empty() ? 0 : model_.sequences; }
+
   std::vector<double> Complexity(const MatR<double>& kld) const override {
     const NetworkSpec& spec = model_.spec;
     std::vector<double> out;
@@ -128,6 +130,16 @@ class PvrnnShard final : public PlanShard {
         }
       }
       adam_[l].Restore(from.adam_[l].step(), m, v);
+    }
+  }
+
+  // The model's A is [T * N, 2Z] with row k * N + n; a shard's [2Z, T * B] with column k * B + i.
+  void LoadTrained(int row, int sequence) override {
+    const Model& m = f_.model_;
+    const int T = m.spec.timesteps, B = inputs_.rows, N = m.sequences;
+    for (size_t l = 0; l < inputs_.a.size(); ++l) {
+      for (int k = 0; k < T; ++k)
+        inputs_.a[l].col(k * B + row) = m.a[l].row(k * N + sequence).transpose();
     }
   }
 

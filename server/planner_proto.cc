@@ -52,6 +52,9 @@ models::PlanOptionsRequest PlanOptionsFromProto(const glean::v1::PlanOptions& pr
   r.return_all_candidates = proto.return_all_candidates();
   r.hold_frames = proto.hold_frames();
   r.hold_dims.assign(proto.hold_dims().begin(), proto.hold_dims().end());
+  r.warm_start = proto.warm_start();
+  r.stop_window = proto.stop_window();
+  r.stop_tolerance = proto.stop_tolerance();
   return r;
 }
 
@@ -191,6 +194,9 @@ void PlanResultToProto(const models::PlanResult& r, const models::NetworkSpec& s
   proto->set_kld_pq_mean(r.kld_mean);
   proto->set_goal_deviation(r.goal_deviation);
   proto->set_iterations(r.iterations);
+  proto->set_stop_reason(r.stop_reason == models::StopReason::kConverged
+                             ? glean::v1::STOP_REASON_CONVERGED
+                             : glean::v1::STOP_REASON_ITERATIONS);
   proto->set_best_candidate(r.best_candidate);
   for (size_t i = 0; i < r.candidate_loss.size(); ++i) {
     glean::v1::PlanCandidate* c = proto->add_candidates();

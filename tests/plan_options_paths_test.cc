@@ -48,6 +48,12 @@ const std::vector<Field>& Fields() {
          p->add_hold_dims(1);
          p->add_hold_dims(0);
        }},
+      {"warm_start", [](client::PlanOptions* o) { o->warm_start = true; },
+       [](glean::v1::PlanOptions* p) { p->set_warm_start(true); }},
+      {"stop_window", [](client::PlanOptions* o) { o->stop_window = 25; },
+       [](glean::v1::PlanOptions* p) { p->set_stop_window(25); }},
+      {"stop_tolerance", [](client::PlanOptions* o) { o->stop_tolerance = 0.02; },
+       [](glean::v1::PlanOptions* p) { p->set_stop_tolerance(0.02); }},
   };
   return fields;
 }
@@ -57,7 +63,8 @@ bool Same(const models::PlanOptionsRequest& a, const models::PlanOptionsRequest&
          a.seed == b.seed && a.progress_interval == b.progress_interval &&
          a.include_best_plan == b.include_best_plan &&
          a.return_all_candidates == b.return_all_candidates && a.hold_frames == b.hold_frames &&
-         a.hold_dims == b.hold_dims;
+         a.hold_dims == b.hold_dims && a.warm_start == b.warm_start &&
+         a.stop_window == b.stop_window && a.stop_tolerance == b.stop_tolerance;
 }
 
 TEST(PlanOptionsPathsTest, TheTableNamesEveryWireField) {

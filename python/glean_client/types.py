@@ -108,6 +108,7 @@ class PlanResult:
     seed: int
     best_candidate: int
     candidate_losses: List[float]
+    converged: bool = False  # the stop rule (stop_window) ended the iterations early
 
 
 def plan_event_from_proto(event):
@@ -128,7 +129,8 @@ def plan_event_from_proto(event):
             kld_pq_sum=r.kld_pq_sum, kld_pq_mean=r.kld_pq_mean, goal_deviation=r.goal_deviation,
             iterations=r.iterations, wall_time_s=r.wall_time_s, queue_time_s=r.queue_time_s,
             model=r.model, version=r.version, seed=r.seed, best_candidate=r.best_candidate,
-            candidate_losses=[c.loss for c in r.candidates])
+            candidate_losses=[c.loss for c in r.candidates],
+            converged=r.stop_reason == planner_pb2.STOP_REASON_CONVERGED)
     raise ValueError('PlanEvent: no event set (%r)' % kind)
 
 
