@@ -16,9 +16,13 @@ if [ ${#files[@]} -eq 0 ]; then
   mapfile -t files < <(find base flags models train rpc server sim client cli experiments sweep \
     -name '*.cc' ! -name '*_test.cc' | sort)
 fi
-# run-clang-tidy takes regular expressions: each file's path, anchored.
+# The translation units that compile them: the files themselves, or the unity batches that
+# include them (each batch checked once; .clang-tidy's header filter covers the included .cc).
+unit_list=$(python3 scripts/tidy_sources.py "$tree" "${files[@]}")
+mapfile -t units <<< "$unit_list"
+# run-clang-tidy takes regular expressions: each unit's path, anchored.
 patterns=()
-for f in "${files[@]}"; do patterns+=("$PWD/${f//./\\.}\$"); done
+for f in "${units[@]}"; do patterns+=("^${f//./\\.}\$"); done
 log=$tree/tidy.log
 start=$(date +%s)
 status=0
@@ -29,4 +33,4 @@ if [ "$status" -ne 0 ] || [ "$findings" -ne 0 ]; then
   echo "tidy: $findings finding(s) in ${#files[@]} files; the whole output is in $log"
   exit 1
 fi
-echo "tidy: ${#files[@]} files clean in $(( $(date +%s) - start )) s"
+echo "tidy: ${#files[@]} files (${#units[@]} translation units) clean in $(( $(date +%s) - start )) s"

@@ -80,6 +80,11 @@ add_test(NAME concat_datasets_python
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/concat_datasets_test.py
     --script ${PROJECT_SOURCE_DIR}/scripts/concat_datasets.py)
 
+# scripts/tidy_sources.py, which finds the translation units clang-tidy checks (scripts/tidy.sh).
+add_test(NAME tidy_sources_python
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/tidy_sources_test.py
+    --script ${PROJECT_SOURCE_DIR}/scripts/tidy_sources.py)
+
 # scripts/bench_side_by_side.py, which compares two glean-bench builds, with the real glean-bench.
 if(GLEAN_BUILD_BENCHMARKS)
   add_test(NAME bench_side_by_side_python
