@@ -337,12 +337,16 @@ TEST(ArmExperimentTest, TheClosedLoopReachesTheGoalWhereTheOldRuleStalled) {
   ASSERT_TRUE(tests.ok()) << tests.status();
   ASSERT_GT(tests->size(), 6u);
   ASSERT_TRUE(sim::WriteArmDataset(dir + "/scene6", "test", {(*tests)[6]}).ok());
-  // Fewer first-plan iterations than the model's 1000, so that the sanitizer builds stay quick.
-  const std::string iterations = ::glean::testing::kSanitized ? "100" : "300";
+  // Smaller first plans than the model's 1000 iterations of 120 candidates, so that the
+  // sanitizer builds stay quick.
+  const bool sanitized = ::glean::testing::kSanitized;
+  const std::string iterations = sanitized ? "100" : "300";
+  const std::string candidates = sanitized ? "24" : "0";
   const std::string model = "arm_refspread_closed_intermediate_init20";
-  const std::vector<std::string> args = {"experiment",  "arm", "--test",       dir + "/scene6",
-                                         "--models",    model, "--runs",       "1",
-                                         "--in_flight", "1",   "--iterations", iterations};
+  const std::vector<std::string> args = {"experiment",   "arm",     "--test",       dir + "/scene6",
+                                         "--models",     model,     "--runs",       "1",
+                                         "--in_flight",  "1",       "--iterations", iterations,
+                                         "--candidates", candidates};
   const std::string log = dir + "/glean.log";
 
   const Daemons stall(dir + "/stall", model, {"--contact_rule=stall"});

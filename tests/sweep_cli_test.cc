@@ -220,15 +220,18 @@ TEST(SweepCliTest, AFailedTrialIsNamedWithItsLogAndResumeRunsOnlyWhatIsLeft) {
 
 TEST(SweepCliTest, AStoppedSweepKeepsItsCheckpointsAndResumesToTheUninterruptedReport) {
   const std::string dir = TempDir();
-  // Long enough to be stopped after the first checkpoint (every 100 epochs), well before the end.
-  const std::string config = testing::WriteTinySweep(dir, testing::kSanitized ? 400 : 2000);
+  // Long enough to be stopped after the first checkpoint (every 100 epochs; 25 under the
+  // sanitizers, which train 10-30 times slower), well before the end.
+  const bool sanitized = testing::kSanitized;
+  const std::string config =
+      testing::WriteTinySweep(dir, sanitized ? 100 : 2000, sanitized ? 25 : 100);
   auto whole = Sweep(dir, {"--config", config, "--out", dir + "/whole"});
   ASSERT_EQ(whole.exit_code, 0) << whole.output;
 
   const std::string out = dir + "/stopped";
   const pid_t sweep =
       testing::SpawnGlean({"sweep", "--config", config, "--out", out}, dir + "/stopped.log");
-  // Stop it once both running trials have written a checkpoint (every 100 epochs).
+  // Stop it once both running trials have written their first checkpoint.
   bool checkpointed = false;
   for (int i = 0; i < 600 && !checkpointed; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));

@@ -22,11 +22,15 @@ inline constexpr char kArmSweepHead[] =
     "/models/configs/arm_refspread_intermediate.textproto'\n"
     "train_data: '" GLEAN_SOURCE_DIR "/data/arm_refspread/train.csv'\n";
 
-// Writes dir/base.textproto and dir/sweep.textproto; returns the sweep config's path.
-inline std::string WriteTinySweep(const std::string& dir, int epochs = kTinySweepEpochs) {
+// Writes dir/base.textproto and dir/sweep.textproto, the trials checkpointing every
+// `checkpoint_interval` epochs; returns the sweep config's path.
+inline std::string WriteTinySweep(const std::string& dir, int epochs = kTinySweepEpochs,
+                                  int checkpoint_interval = 100) {
+  const std::string interval = std::to_string(checkpoint_interval);
   const std::string base = std::string(kBranchingConfigHead) +
-                           "seed: 0\nepochs: 1000\ncheckpoint_interval: 100\n"
-                           "progress_interval: 100\nbatch_shards: 2\n"
+                           "seed: 0\nepochs: 1000\ncheckpoint_interval: " + interval +
+                           "\nprogress_interval: " + interval +
+                           "\nbatch_shards: 2\n"
                            "train_data: \"" GLEAN_SOURCE_DIR
                            "/data/branching_path/train/path_2g_60_softmax10.npy\"\n"
                            "plan_defaults { iterations: 40 rate: 0.05 candidates: 8 }\n";
