@@ -29,6 +29,11 @@ absl::StatusOr<PlanOptions> ResolvePlanOptions(const Model& model,
       !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("options.", s.message()));
   }
+  if (p.warm_start && (model.kind == ModelKind::kFm || model.a.empty() || model.sequences == 0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.warm_start = true; the ", ModelKindName(model.kind), " model '",
+                     model.name, "' holds no trained plan variables to start from"));
+  }
   // 0 asks for the default; CheckPlanOptions knows only the value it was given.
   if (request.progress_interval < 0 || request.progress_interval > p.iterations) {
     return absl::InvalidArgumentError(

@@ -16,6 +16,7 @@
 #include "models/autoregressive_test_data.h"
 #include "models/generator.h"
 #include "models/plan.h"
+#include "models/plan_options_request.h"
 #include "models/pvrnn_kernel.h"
 #include "models/pvrnn_planner.h"
 
@@ -158,6 +159,15 @@ TEST(WarmStartTest, AnFmModelIsRefusedNamingWarmStart) {
   ASSERT_FALSE(plan.ok());
   EXPECT_EQ(plan.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_TRUE(absl::StartsWith(plan.status().message(), "warm_start:")) << plan.status();
+  // A request is refused before it is planned, in the wire's words.
+  m->name = "small_fm";
+  PlanOptionsRequest request;
+  request.warm_start = true;
+  absl::StatusOr<PlanOptions> resolved = ResolvePlanOptions(*m, request, PlanLimits());
+  EXPECT_EQ(resolved.status().message(),
+            "options.warm_start = true; the fm model 'small_fm' holds no trained plan variables "
+            "to start from");
+  EXPECT_TRUE(ResolvePlanOptions(HandMadeModel(), request, PlanLimits()).ok());
 }
 
 TEST(WarmStartTest, AWarmPlanStartsFromItsSequenceAndBeatsAColdOneOfTheSameIterations) {
