@@ -8,16 +8,30 @@
 
 namespace glean::models {
 
+namespace {
+
+// Sequences reconstructed per forward pass: one shard of this many rows is reused for all N, so
+// that its buffers (the targets and the kernel's workspace, sized for a plan's whole window) are
+// allocated and cleared once rather than for all N rows at once.
+constexpr int kRowsPerPass = 32;
+
+}  // namespace
+
 TrainedNeighbours NearestTrained(const PlanFamily& family, const PlanFrames& frames) {
   const int n = family.trained_sequences();
-  std::unique_ptr<PlanShard> shard = family.MakeShard(ShardRange{0, n}, n);
-  for (int i = 0; i < n; ++i) shard->LoadTrained(i, i);
-  shard->ForwardAtMean();
+  const int rows = std::min(n, kRowsPerPass);
+  std::unique_ptr<PlanShard> shard = family.MakeShard(ShardRange{0, rows}, rows);
   std::vector<double> distance(n);
-  for (int i = 0; i < n; ++i) {
-    const Trajectory reconstruction = shard->Decode(i, 0);
-    const double initial = (reconstruction.row(0).transpose() - frames.initial).squaredNorm();
-    distance[i] = initial + GoalDeviation(frames, reconstruction);
+  for (int first = 0; first < n; first += rows) {
+    const int count = std::min(rows, n - first);
+    // The rows past the last sequence repeat it; they are not read.
+    for (int i = 0; i < rows; ++i) shard->LoadTrained(i, first + std::min(i, count - 1));
+    shard->ForwardAtMean();
+    for (int i = 0; i < count; ++i) {
+      const Trajectory reconstruction = shard->Decode(i, 0);
+      const double initial = (reconstruction.row(0).transpose() - frames.initial).squaredNorm();
+      distance[first + i] = initial + GoalDeviation(frames, reconstruction);
+    }
   }
   TrainedNeighbours out;
   out.sequences.resize(n);
