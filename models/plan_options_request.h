@@ -32,8 +32,9 @@ struct PlanOptionsRequest {
 
 // The model's defaults (DefaultPlanOptions) with every field `request` sets in their place,
 // checked against `limits` and the model (CheckPlanOptions), progress_interval against the
-// iterations, and warm_start against what the model holds (an FM model holds no trained A). INVALID_ARGUMENT names the field as glean.v1.PlanRequest carries it, the value
-// and the range: "options.iterations = -5; need 1..20000".
+// iterations, and warm_start against what the model holds (an FM model holds no trained A).
+// INVALID_ARGUMENT names the field as glean.v1.PlanRequest carries it, the value and the range:
+// "options.iterations = -5; need 1..20000".
 absl::StatusOr<PlanOptions> ResolvePlanOptions(const Model& model,
                                                const PlanOptionsRequest& request,
                                                const PlanLimits& limits);
