@@ -23,11 +23,12 @@
 namespace glean::models {
 namespace {
 
-constexpr int kHandMadeSequences = 5;
+// More than the 32 sequences NearestTrained reconstructs per pass, and not a multiple of them.
+constexpr int kHandMadeSequences = 37;
 
 // A GLean model made by hand: two layers, T = 8, two dims on [0, 1] (the goal gives dim 1), seeded
-// random weights, and each sequence's A pushed its own way (sequence n's mu at n - 2), so that
-// their reconstructions differ.
+// random weights, and each sequence's A pushed its own way (sequence n's mu around
+// 0.15 (n - 18)), so that their reconstructions differ.
 Model HandMadeModel() {
   Model m;
   m.name = "hand_made";
@@ -50,7 +51,7 @@ Model HandMadeModel() {
         for (int u = 0; u < l.z_units; ++u) {
           // A small sigma (pre-activation -4), so that a noise draw stays near the mean.
           a(k * N + n, u) = -4.0f + 0.1f * normal(rng);
-          a(k * N + n, l.z_units + u) = static_cast<float>(n - 2) + normal(rng);  // mu
+          a(k * N + n, l.z_units + u) = 0.15f * static_cast<float>(n - 18) + normal(rng);
         }
       }
     }
@@ -103,8 +104,9 @@ TEST(WarmStartTest, TheNearestTrainedSequencesAreThoseWhoseReconstructionsStartA
   for (int n : nearest.sequences) seen[n] = true;
   EXPECT_EQ(std::count(seen.begin(), seen.end(), true), kHandMadeSequences);
 
-  // A request at one sequence's own start and goal finds that sequence first, at distance ~0.
-  for (int n = 0; n < kHandMadeSequences; ++n) {
+  // A request at one sequence's own start and goal finds that sequence first, at distance ~0,
+  // in the first pass, the second and the last, partial one.
+  for (int n : {0, 20, 33, kHandMadeSequences - 1}) {
     VecX<double> own_goal(1);
     own_goal << recon[n](T - 1, 1);
     const PlanFrames own = FramesOf(m, recon[n].row(0).transpose(), own_goal);
