@@ -11,7 +11,6 @@
 #include "models/plan_frames.h"
 #include "models/plan_loop.h"
 #include "models/pvrnn_planner.h"
-#include "models/warm_start.h"
 
 namespace glean::models {
 namespace {
@@ -143,24 +142,16 @@ absl::StatusOr<std::unique_ptr<OnlinePlanner>> OnlinePlanner::Start(
     if (!family.ok()) return family.status();
     state->family = *std::move(family);
   }
-  // The first step is the offline plan (RunPlanLoop's calls, so the same plan bit for bit).
+  // The first step is the offline plan, made by the same call, so the same plan bit for bit.
   const int threads = first.threads > 0 ? first.threads : ThreadPool::HardwareThreads();
   state->loop = std::make_unique<PlanLoop>(*state->family, state->frames, first.candidates,
                                            first.batch_shards, threads);
-  if (first.warm_start) {
-    GLEAN_RETURN_IF_ERROR(
-        StartFromNearestTrained(*state->family, state->frames, state->loop.get()));
-  }
-  GLEAN_ASSIGN_OR_RETURN(
-      const int ran,
-      state->loop->Iterate(0, first.iterations, first.progress_interval, first.progress_plan,
-                           progress, cancelled, StopRule{first.stop_window, first.stop_tolerance}));
-  state->loop->Score(ran);
+  GLEAN_ASSIGN_OR_RETURN(state->last.result, RunFirstPlan(*state->family, state->frames, first,
+                                                          progress, cancelled, state->loop.get()));
   state->last.frame = 0;
-  state->last.result = state->loop->Result(ran, first.all_candidates);
-  if (ran < first.iterations) state->last.result.stop_reason = StopReason::kConverged;
   state->RecordPlan();
-  state->next_iteration = ran + 1;
+  // The first plan's iterations and its scoring pass drew the noise of 0..iterations.
+  state->next_iteration = state->last.result.iterations + 1;
   // Later steps refine the best few: each has only a few iterations, too few to carry many
   // candidates, and the first step's ranking already says which are worth it.
   state->loop->Narrow(options.step_candidates);

@@ -188,14 +188,21 @@ absl::StatusOr<PlanResult> RunPlanLoop(const PlanFamily& family, const PlanFrame
                                        const PlanCancelled& cancelled) {
   const int threads = options.threads > 0 ? options.threads : ThreadPool::HardwareThreads();
   PlanLoop loop(family, frames, options.candidates, options.batch_shards, threads);
-  if (options.warm_start) GLEAN_RETURN_IF_ERROR(StartFromNearestTrained(family, frames, &loop));
+  return RunFirstPlan(family, frames, options, progress, cancelled, &loop);
+}
+
+absl::StatusOr<PlanResult> RunFirstPlan(const PlanFamily& family, const PlanFrames& frames,
+                                        const PlanOptions& options,
+                                        const PlanProgressCallback& progress,
+                                        const PlanCancelled& cancelled, PlanLoop* loop) {
+  if (options.warm_start) GLEAN_RETURN_IF_ERROR(StartFromNearestTrained(family, frames, loop));
   GLEAN_ASSIGN_OR_RETURN(
       const int ran,
-      loop.Iterate(0, options.iterations, options.progress_interval, options.progress_plan,
-                   progress, cancelled, StopRule{options.stop_window, options.stop_tolerance}));
+      loop->Iterate(0, options.iterations, options.progress_interval, options.progress_plan,
+                    progress, cancelled, StopRule{options.stop_window, options.stop_tolerance}));
   // Score every candidate once more after the last update, computing every frame this time.
-  loop.Score(ran);
-  PlanResult result = loop.Result(ran, options.all_candidates);
+  loop->Score(ran);
+  PlanResult result = loop->Result(ran, options.all_candidates);
   if (ran < options.iterations) result.stop_reason = StopReason::kConverged;
   return result;
 }

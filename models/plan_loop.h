@@ -122,6 +122,16 @@ class PlanLoop {
   std::unique_ptr<ThreadPool> pool_;
 };
 
+// The offline plan on `loop` (made for options.candidates in options.batch_shards shards): its
+// candidates started from the nearest trained sequences with options.warm_start, up to
+// options.iterations iterations from iteration 0 (fewer when options.stop_window stops them),
+// every candidate scored once more after the last update, and the result. An online planner's
+// first step is this call, so that it is the offline plan bit for bit.
+absl::StatusOr<PlanResult> RunFirstPlan(const PlanFamily& family, const PlanFrames& frames,
+                                        const PlanOptions& options,
+                                        const PlanProgressCallback& progress,
+                                        const PlanCancelled& cancelled, PlanLoop* loop);
+
 // An offline plan: up to options.iterations iterations (fewer when options.stop_window stops
 // them) on a PlanLoop of options.candidates in options.batch_shards shards and
 // min(threads, batch_shards) threads, the candidates started from the nearest trained sequences
