@@ -31,6 +31,14 @@
 #include "tests/testing/metric_value.h"
 #include "tests/testing/temp_dir.h"
 
+// What is left of that race: on a busy machine about 1 run in 12 of the TLS tests still ends with
+// 904 bytes from libcrypto that nothing points to (a refused or finished TLS channel's, freed by
+// gRPC 1.51 on its threads too late or not at all; the stack ends in CRYPTO_zalloc, libcrypto
+// carries no frame to unwind further). Suppressed for this binary only, whose allocations from
+// libcrypto are all gRPC's TLS: a leak anywhere else in glean still fails its test.
+// NOLINTNEXTLINE(bugprone-reserved-identifier): the name is LeakSanitizer's hook.
+extern "C" const char* __lsan_default_suppressions() { return "leak:CRYPTO_zalloc\n"; }
+
 namespace glean {
 namespace {
 
