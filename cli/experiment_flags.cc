@@ -146,7 +146,8 @@ Subcommand AddExperimentArm(CLI::App* experiment) {
       ->capture_default_str();
   app->add_flag("--warm_start", e.warm_start,
                 "plans start from the model's training sequences nearest the scene and the goal "
-                "(GLean, SI)");
+                "(GLean, SI); --warm_start=false keeps sessions cold (unset: plans cold, sessions "
+                "as their model's defaults say)");
   app->add_option("--stop_window", e.stop_window,
                   "plans stop once the lowest loss improved by under --stop_tolerance of itself "
                   "over this many iterations (0: every iteration runs)")

@@ -29,6 +29,8 @@ client::ModelInfo DescribeModel(const models::Model& model) {
   info.default_rate = defaults.rate;
   info.default_candidates = defaults.candidates;
   info.default_step_iterations = model.plan_defaults.step_iterations;
+  info.default_warm_candidates = model.plan_defaults.warm_candidates;
+  info.default_warm_iterations = model.plan_defaults.warm_iterations;
   info.trained_epochs = model.provenance.epochs;
   info.trained_seed = model.provenance.seed;
   info.dataset_digest = model.provenance.dataset_digest;

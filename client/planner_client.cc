@@ -67,6 +67,8 @@ ModelInfo FromProto(const v1::ModelInfo& p) {
   m.default_rate = p.plan_defaults().rate();
   m.default_candidates = p.plan_defaults().candidates();
   m.default_step_iterations = p.plan_defaults().step_iterations();
+  m.default_warm_candidates = p.plan_defaults().warm_candidates();
+  m.default_warm_iterations = p.plan_defaults().warm_iterations();
   m.trained_epochs = p.provenance().epochs();
   m.trained_seed = p.provenance().seed();
   m.dataset_digest = p.provenance().dataset_digest();

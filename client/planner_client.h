@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,10 @@ struct ModelInfo {
   double default_rate = 0;
   int default_candidates = 0;
   int default_step_iterations = 0;  // of a control session's steps after the first
+  // A warm-started plan's (0: the cold ones); default_warm_iterations set, the model's control
+  // sessions start warm unless they say otherwise.
+  int default_warm_candidates = 0;
+  int default_warm_iterations = 0;
   int64_t trained_epochs = 0;
   uint64_t trained_seed = 0;
   std::string dataset_digest;
@@ -94,8 +99,9 @@ struct PlanOptions {
   // Frames 1..hold_frames also score hold_dims at their initial values (0: the paper's plan).
   int hold_frames = 0;
   std::vector<int> hold_dims;
-  // Candidates start from the model's nearest trained sequences (GLean, SI).
-  bool warm_start = false;
+  // Candidates start from the model's nearest trained sequences (GLean, SI). Unset: cold for a
+  // plan; a control session starts warm when its model carries warm defaults.
+  std::optional<bool> warm_start;
   // Stop once the lowest loss improved by less than stop_tolerance (0: 0.001) x its magnitude
   // over the last stop_window iterations (0: run every iteration).
   int stop_window = 0;

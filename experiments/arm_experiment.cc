@@ -81,7 +81,9 @@ absl::Status CheckPlanSettings(const ArmExperiment& ex) {
   }
   // Runs that leave these at the defaults keep the settings file they always had.
   if (ex.candidates != 0) absl::StrAppend(&settings, "candidates\t", ex.candidates, "\n");
-  if (ex.warm_start) absl::StrAppend(&settings, "warm_start\t1\n");
+  if (ex.warm_start.has_value()) {
+    absl::StrAppend(&settings, "warm_start\t", *ex.warm_start ? 1 : 0, "\n");
+  }
   if (ex.stop_window != 0) {
     absl::StrAppend(&settings, "stop_window\t", ex.stop_window, "\nstop_tolerance\t",
                     ex.stop_tolerance, "\n");

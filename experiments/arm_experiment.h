@@ -5,6 +5,7 @@
 #define GLEAN_EXPERIMENTS_ARM_EXPERIMENT_H_
 
 #include <atomic>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,8 @@ struct ArmExperiment {
   int candidates = 0;  // 0: each model's default
   // Beyond the paper: plans (and a session's first plan) start from the model's nearest trained
   // sequences, and stop early by the stop rule (PlanOptions' stop_window, stop_tolerance).
-  bool warm_start = false;
+  // Unset: plans cold, sessions as their model's defaults say (models::WarmStartsByDefault).
+  std::optional<bool> warm_start;
   int stop_window = 0;
   double stop_tolerance = 0;
   // Beyond the paper: plans also score the blocks' xyz (dims 11-16) at their initial values over

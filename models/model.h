@@ -19,6 +19,10 @@ struct PlanDefaults {
   double rate = 0.05;
   int candidates = 60;
   int step_iterations = 20;
+  // A warm-started plan's, where the request leaves them 0 (0: the cold ones above); a model
+  // with warm_iterations set starts its control sessions warm by default (WarmStartsByDefault).
+  int warm_candidates = 0;
+  int warm_iterations = 0;
 };
 
 // Set when a meta-prior sweep chose the model (`glean sweep --install`); empty id otherwise.

@@ -154,7 +154,7 @@ absl::StatusOr<std::unique_ptr<OnlinePlanner>> OnlinePlanner::Start(
   state->next_iteration = state->last.result.iterations + 1;
   // Later steps refine the best few: each has only a few iterations, too few to carry many
   // candidates, and the first step's ranking already says which are worth it.
-  state->loop->Narrow(options.step_candidates);
+  state->loop->Narrow(options.step_candidates, std::max(1, options.step_threads));
   return std::unique_ptr<OnlinePlanner>(new OnlinePlanner(std::move(state)));
 }
 

@@ -53,7 +53,11 @@ struct OnlinePlanOptions {
   // Iterations of every later step; a session gets its model's plan_defaults.step_iterations.
   int step_iterations = PlanDefaults().step_iterations;
   int step_candidates = 1;  // candidates carried on after the first step, the best ones
-  int window = 0;           // observed frames scored: 0 every one, else the last `window`
+  // Threads of every step after the first (first.threads is the first plan's): a step of a few
+  // iterations on a few candidates spends more handing shards to a second thread than it saves.
+  // Steps do not depend on it.
+  int step_threads = 1;
+  int window = 0;  // observed frames scored: 0 every one, else the last `window`
   // Each observed frame's weight in the later steps, as a multiple of the initial frame's in
   // the plan objective (docs/numerics.md sec. 14).
   double observed_weight = 10;

@@ -93,6 +93,15 @@ absl::Status CheckPlanDefaults(const PlanDefaults& defaults) {
     s = absl::InvalidArgumentError(
         absl::StrCat("step_iterations = ", defaults.step_iterations, "; need 1..", max_iterations));
   }
+  const int max_candidates = PlanLimits().max_candidates;
+  if (s.ok() && (defaults.warm_candidates < 0 || defaults.warm_candidates > max_candidates)) {
+    s = absl::InvalidArgumentError(absl::StrCat("warm_candidates = ", defaults.warm_candidates,
+                                                "; need 0..", max_candidates, " (0: candidates)"));
+  }
+  if (s.ok() && (defaults.warm_iterations < 0 || defaults.warm_iterations > max_iterations)) {
+    s = absl::InvalidArgumentError(absl::StrCat("warm_iterations = ", defaults.warm_iterations,
+                                                "; need 0..", max_iterations, " (0: iterations)"));
+  }
   if (s.ok()) return s;
   return absl::InvalidArgumentError(absl::StrCat("plan_defaults.", s.message()));
 }
@@ -103,6 +112,11 @@ PlanOptions DefaultPlanOptions(const Model& model) {
   o.rate = model.plan_defaults.rate;
   o.candidates = model.plan_defaults.candidates;
   return o;
+}
+
+bool WarmStartsByDefault(const Model& model) {
+  return model.plan_defaults.warm_iterations > 0 && model.kind != ModelKind::kFm &&
+         !model.a.empty() && model.sequences > 0;
 }
 
 absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,

@@ -75,13 +75,18 @@ struct PlanLimits {
 absl::Status CheckPlanOptions(const PlanOptions& options, const PlanLimits& limits, int timesteps,
                               int dims);
 
-// A model's plan defaults against the default PlanLimits (iterations, rate, candidates), so
+// A model's plan defaults against the default PlanLimits (iterations, rate, candidates,
+// step_iterations; warm_candidates and warm_iterations may be 0), so
 // that a model file never carries a plan no server would run. The error names
 // "plan_defaults.<field>" and the value.
 absl::Status CheckPlanDefaults(const PlanDefaults& defaults);
 
-// The options a model carries (PlanDefaults) as PlanOptions.
+// The options a model carries (PlanDefaults) as PlanOptions, cold.
 PlanOptions DefaultPlanOptions(const Model& model);
+
+// Whether the model's control sessions start warm when a ControlStart does not say: it carries
+// warm defaults (plan_defaults.warm_iterations) and trained plan variables (not FM).
+bool WarmStartsByDefault(const Model& model);
 
 struct PlanProgress {
   int iteration = 0;     // iterations done

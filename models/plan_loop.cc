@@ -154,7 +154,7 @@ Trajectory PlanLoop::DecodeBestAtMean() {
   return shards_[b.shard]->Decode(b.row, 0);
 }
 
-void PlanLoop::Narrow(int keep) {
+void PlanLoop::Narrow(int keep, int threads) {
   // Every candidate by its last loss, the first of equals in candidate order first.
   std::vector<std::pair<float, CandidateIndex>> ranked;
   for (int s = 0; s < static_cast<int>(shards_.size()); ++s) {
@@ -175,6 +175,7 @@ void PlanLoop::Narrow(int keep) {
   }
   shards_ = std::move(kept);
   candidates_ = keep;
+  threads_ = threads;
   pool_ = std::make_unique<ThreadPool>(std::min(threads_, shard_count));
 }
 

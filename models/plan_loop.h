@@ -108,8 +108,9 @@ class PlanLoop {
   // shard's losses are then the mean pass's: call it after Result, before Narrow.
   Trajectory DecodeBestAtMean();
   // Keeps the `keep` candidates of lowest loss in the last pass, best first, in
-  // min(keep, shards) shards on at most that many threads. REQUIRES: 1 <= keep <= candidates().
-  void Narrow(int keep);
+  // min(keep, shards) shards on at most min(that, threads) threads from then on.
+  // REQUIRES: 1 <= keep <= candidates(); threads >= 1.
+  void Narrow(int keep, int threads);
   // Every shard re-reads the family's frames (PlanShard::Retarget).
   void Retarget();
 

@@ -10,6 +10,10 @@ absl::StatusOr<PlanOptions> ResolvePlanOptions(const Model& model,
                                                const PlanOptionsRequest& request,
                                                const PlanLimits& limits) {
   PlanOptions p = DefaultPlanOptions(model);
+  p.warm_start = request.warm_start.value_or(false);
+  const PlanDefaults& defaults = model.plan_defaults;
+  if (p.warm_start && defaults.warm_candidates > 0) p.candidates = defaults.warm_candidates;
+  if (p.warm_start && defaults.warm_iterations > 0) p.iterations = defaults.warm_iterations;
   // A negative value is kept, for the check to refuse.
   if (request.iterations != 0) p.iterations = request.iterations;
   if (request.rate != 0) p.rate = request.rate;
@@ -20,7 +24,6 @@ absl::StatusOr<PlanOptions> ResolvePlanOptions(const Model& model,
   p.all_candidates = request.return_all_candidates;
   p.hold_frames = request.hold_frames;
   p.hold_dims = request.hold_dims;
-  p.warm_start = request.warm_start;
   p.stop_window = request.stop_window;
   if (request.stop_tolerance != 0) p.stop_tolerance = request.stop_tolerance;
   p.batch_shards = std::min(p.batch_shards, p.candidates);

@@ -5,6 +5,7 @@
 #define GLEAN_MODELS_PLAN_OPTIONS_REQUEST_H_
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -25,12 +26,15 @@ struct PlanOptionsRequest {
   bool return_all_candidates = false;
   int hold_frames = 0;
   std::vector<int> hold_dims;
-  bool warm_start = false;
+  // Unset: cold for a plan, and for a control session WarmStartsByDefault (the caller says
+  // which; ResolvePlanOptions reads unset as cold).
+  std::optional<bool> warm_start;
   int stop_window = 0;
   double stop_tolerance = 0;  // 0: StopRule's default
 };
 
-// The model's defaults (DefaultPlanOptions) with every field `request` sets in their place,
+// The model's defaults (DefaultPlanOptions; warm-started, the model's warm_candidates and
+// warm_iterations where it carries them) with every field `request` sets in their place,
 // checked against `limits` and the model (CheckPlanOptions), progress_interval against the
 // iterations, and warm_start against what the model holds (an FM model holds no trained A).
 // INVALID_ARGUMENT names the field as glean.v1.PlanRequest carries it, the value and the range:

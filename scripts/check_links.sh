@@ -10,20 +10,21 @@ import os, re, sys
 LINK = re.compile(r'!?\[(?:[^\]`]|`[^`]*`)*\]\(([^()\s]+)(?:\s+"[^"]*")?\)')
 
 
-def prose(path):
-    """The file's lines outside fenced code blocks, with inline code removed."""
+def prose(path, keep_code=False):
+    """The file's lines outside fenced code blocks, with inline code removed unless keep_code."""
     fenced = False
     for number, line in enumerate(open(path, encoding="utf-8"), 1):
         if line.lstrip().startswith("```"):
             fenced = not fenced
             continue
         if not fenced:
-            yield number, re.sub(r"`[^`]*`", "``", line)
+            yield number, line if keep_code else re.sub(r"`[^`]*`", "``", line)
 
 
 def heading_ids(path):
     ids, seen = set(), {}
-    for _, line in prose(path):
+    # A heading's code is part of its id, as on GitHub: "### `glean defaults MODEL`".
+    for _, line in prose(path, keep_code=True):
         m = re.match(r"#{1,6}\s+(.*?)\s*#*\s*$", line)
         if not m:
             continue

@@ -115,11 +115,11 @@ void ControlCall::HandleStart(const v1::ControlStart& start, absl::Time arrived)
     End(s, kError);
     return;
   }
-  // One thread for the whole session: the planner keeps the threads it starts with for every
-  // step, and a step (a few iterations of a few candidates, milliseconds) would spend more on
-  // handing each iteration's shards to a second thread than it saves; the sessions side by side
-  // use the cores instead. Plans do not depend on the threads.
-  inputs_.options.first.threads = 1;
+  // The first plan, what a robot waits for before it moves, on every planner thread (as many as
+  // its candidate shards use); every later step on one (OnlinePlanOptions::step_threads), the
+  // sessions side by side using the cores instead. Plans do not depend on the threads.
+  inputs_.options.first.threads = env_.first_plan_threads;
+  inputs_.options.step_threads = 1;
   v1::ControlResponse response;
   v1::ControlAccepted* a = response.mutable_accepted();
   a->set_session_id(id_);

@@ -33,6 +33,7 @@ struct ControlEnv {
   WorkQueue* steps = nullptr;  // where the plans run (control_sessions.h)
   models::PlanLimits limits;
   absl::Duration idle_timeout = absl::Seconds(30);
+  int first_plan_threads = 1;
 };
 
 // The state of one session, shared by its reactor (gRPC threads), its plan jobs (a step thread)

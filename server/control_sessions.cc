@@ -21,6 +21,7 @@ ControlSessions::ControlSessions(ModelRepository* repository, ServerMetrics* met
   env_.steps = &steps_;
   env_.limits = options.limits;
   env_.idle_timeout = options.idle_timeout;
+  env_.first_plan_threads = options.first_plan_threads;
   watcher_ = std::thread([this] { WatchIdle(); });
 }
 

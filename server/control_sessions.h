@@ -25,6 +25,7 @@ struct ControlOptions {
   int max_sessions = 8;
   absl::Duration idle_timeout = absl::Seconds(30);
   models::PlanLimits limits;
+  int first_plan_threads = 1;  // a session's first plan's threads (the daemon: its planner threads)
 };
 
 // Every open session. A session computes on a step thread of its own (as many threads as

@@ -84,6 +84,7 @@ absl::StatusOr<std::unique_ptr<PlannerDaemon>> PlannerDaemon::Start(const Daemon
   control.max_sessions = options.max_sessions;
   control.idle_timeout = options.control_idle_timeout;
   control.limits = options.limits;
+  control.first_plan_threads = threads;
   d->control_ = std::make_unique<ControlSessions>(&d->repository_, &d->metrics_, control);
   PlannerServiceOptions service;
   service.limits = options.limits;

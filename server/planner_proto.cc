@@ -52,7 +52,7 @@ models::PlanOptionsRequest PlanOptionsFromProto(const glean::v1::PlanOptions& pr
   r.return_all_candidates = proto.return_all_candidates();
   r.hold_frames = proto.hold_frames();
   r.hold_dims.assign(proto.hold_dims().begin(), proto.hold_dims().end());
-  r.warm_start = proto.warm_start();
+  if (proto.has_warm_start()) r.warm_start = proto.warm_start();
   r.stop_window = proto.stop_window();
   r.stop_tolerance = proto.stop_tolerance();
   return r;
@@ -86,8 +86,9 @@ absl::Status ValidateControlStart(const glean::v1::ControlStart& start, const mo
   }
   models::OnlinePlanOptions& o = inputs->options;
   o = models::OnlinePlanOptions{};
-  absl::StatusOr<models::PlanOptions> first =
-      models::ResolvePlanOptions(model, PlanOptionsFromProto(start.options()), limits);
+  models::PlanOptionsRequest requested = PlanOptionsFromProto(start.options());
+  if (!requested.warm_start.has_value()) requested.warm_start = models::WarmStartsByDefault(model);
+  absl::StatusOr<models::PlanOptions> first = models::ResolvePlanOptions(model, requested, limits);
   if (!first.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("start.", first.status().message()));
   }

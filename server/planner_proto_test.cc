@@ -94,6 +94,53 @@ TEST_F(PlannerProtoTest, TheSessionsOwnStepOptionsWin) {
   EXPECT_EQ(inputs.step_deadline, absl::Milliseconds(250));
 }
 
+// A model carrying warm defaults starts its sessions warm with them unless the start says
+// otherwise; a plan request left unset plans cold, with the cold defaults, as before the option.
+TEST_F(PlannerProtoTest, AModelsWarmDefaultsStartItsSessionsWarmAndLeavePlansCold) {
+  model_.plan_defaults.iterations = 321;
+  model_.plan_defaults.candidates = 7;
+  ControlInputs inputs;
+  ASSERT_TRUE(Validate(Start(), &inputs).ok());
+  EXPECT_FALSE(inputs.options.first.warm_start) << "no warm defaults: cold, as before";
+  model_.plan_defaults.warm_candidates = 3;
+  model_.plan_defaults.warm_iterations = 40;
+  ASSERT_TRUE(Validate(Start(), &inputs).ok());
+  EXPECT_TRUE(inputs.options.first.warm_start);
+  EXPECT_EQ(inputs.options.first.candidates, 3);
+  EXPECT_EQ(inputs.options.first.iterations, 40);
+  v1::ControlStart set = Start();
+  set.mutable_options()->set_iterations(55);
+  ASSERT_TRUE(Validate(set, &inputs).ok());
+  EXPECT_EQ(inputs.options.first.iterations, 55) << "the start's own value wins";
+  EXPECT_EQ(inputs.options.first.candidates, 3);
+  v1::ControlStart cold = Start();
+  cold.mutable_options()->set_warm_start(false);
+  ASSERT_TRUE(Validate(cold, &inputs).ok());
+  EXPECT_FALSE(inputs.options.first.warm_start);
+  EXPECT_EQ(inputs.options.first.candidates, 7);
+  EXPECT_EQ(inputs.options.first.iterations, 321);
+
+  v1::PlanRequest r;
+  r.set_model("branching");
+  r.add_initial(0.1);
+  r.add_initial(0.2);
+  r.add_goal(0.5);
+  r.add_goal(0.6);
+  PlanInputs plan;
+  ASSERT_TRUE(ValidatePlanRequest(r, model_, models::PlanLimits(), &plan).ok());
+  EXPECT_FALSE(plan.options.warm_start);
+  EXPECT_EQ(plan.options.iterations, 321);
+  r.mutable_options()->set_warm_start(true);
+  ASSERT_TRUE(ValidatePlanRequest(r, model_, models::PlanLimits(), &plan).ok());
+  EXPECT_TRUE(plan.options.warm_start);
+  EXPECT_EQ(plan.options.candidates, 3);
+  EXPECT_EQ(plan.options.iterations, 40);
+
+  // An FM model holds no plan variables: its sessions stay cold whatever it carries.
+  model_.kind = models::ModelKind::kFm;
+  EXPECT_FALSE(models::WarmStartsByDefault(model_));
+}
+
 TEST_F(PlannerProtoTest, EveryBadStartFieldIsNamedWithItsValueAndRange) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   struct Case {

@@ -299,14 +299,18 @@ TEST(DefaultsCliTest, ChangesOnlyThePlanDefaults) {
   const std::string dir = MakeTempDir("defaults_cli_");
   const std::string out = dir + "/model.pb";
   EXPECT_EQ(RunToExit({kGlean, "defaults", kIntermediate}), 0);
-  ASSERT_EQ(RunToExit({kGlean, "defaults", kIntermediate, "--step_iterations", "200",
-                       "--candidates", "30", "--out", out}),
-            0);
+  ASSERT_EQ(
+      RunToExit({kGlean, "defaults", kIntermediate, "--step_iterations", "200", "--candidates",
+                 "30", "--warm_candidates", "8", "--warm_iterations", "150", "--out", out}),
+      0);
   absl::StatusOr<models::Model> before = models::ReadModelFile(kIntermediate);
   absl::StatusOr<models::Model> after = models::ReadModelFile(out);
   ASSERT_TRUE(before.ok() && after.ok());
   EXPECT_EQ(after->plan_defaults.step_iterations, 200);
   EXPECT_EQ(after->plan_defaults.candidates, 30);
+  EXPECT_EQ(after->plan_defaults.warm_candidates, 8);
+  EXPECT_EQ(after->plan_defaults.warm_iterations, 150);
+  EXPECT_EQ(before->plan_defaults.warm_iterations, 0) << "a model carries no warm defaults unset";
   EXPECT_EQ(after->plan_defaults.iterations, before->plan_defaults.iterations);
   EXPECT_EQ(after->weights, before->weights);
   ASSERT_EQ(after->a.size(), before->a.size());
@@ -315,10 +319,13 @@ TEST(DefaultsCliTest, ChangesOnlyThePlanDefaults) {
   EXPECT_EQ(after->provenance.dataset_digest, before->provenance.dataset_digest);
   EXPECT_EQ(RunToExit({kGlean, "defaults", out, "--step_iterations", "0"}), 1);
   EXPECT_EQ(RunToExit({kGlean, "defaults", out, "--rate", "nan"}), 1);
+  EXPECT_EQ(RunToExit({kGlean, "defaults", out, "--warm_iterations", "-1"}), 1);
+  EXPECT_EQ(RunToExit({kGlean, "defaults", out, "--warm_candidates", "5000"}), 1);
   absl::StatusOr<models::Model> kept = models::ReadModelFile(out);
   ASSERT_TRUE(kept.ok());
   EXPECT_EQ(kept->plan_defaults.step_iterations, 200);
   EXPECT_EQ(kept->plan_defaults.rate, before->plan_defaults.rate);
+  EXPECT_EQ(kept->plan_defaults.warm_iterations, 150);
 }
 
 TEST(PlanCliTest, RejectsBadInput) {

@@ -201,6 +201,36 @@ TEST(OnlinePlannerTest, SameSeedAndObservationsGiveTheSamePlans) {
   }
 }
 
+// A first plan on two threads and steps on one, or the other way round, give the session of one
+// thread throughout: the threads split work, never the numbers. Warm-started, too.
+TEST(OnlinePlannerTest, ThePlansDoNotDependOnTheFirstPlansOrTheStepsThreads) {
+  const Model model = ShippedModel("branching_intermediate");
+  const Trajectory truth = TestSequence(model, 10);
+  for (const bool warm : {false, true}) {
+    OnlinePlanOptions one = Quick(model);
+    one.first.warm_start = warm;
+    one.first.threads = 1;
+    one.step_threads = 1;
+    OnlinePlanOptions first_on_two = one;
+    first_on_two.first.threads = 2;
+    OnlinePlanOptions steps_on_two = one;
+    steps_on_two.step_threads = 2;
+    auto a = OnlinePlanner::Start(model, Row(truth, 0), GoalOf(model, truth), one, {});
+    auto b = OnlinePlanner::Start(model, Row(truth, 0), GoalOf(model, truth), first_on_two, {});
+    auto c = OnlinePlanner::Start(model, Row(truth, 0), GoalOf(model, truth), steps_on_two, {});
+    ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+    EXPECT_EQ((*a)->last().result.plan, (*b)->last().result.plan) << "warm " << warm;
+    for (int k = 1; k < 4; ++k) {
+      auto sa = (*a)->Observe(Row(truth, k));
+      auto sb = (*b)->Observe(Row(truth, k));
+      auto sc = (*c)->Observe(Row(truth, k));
+      ASSERT_TRUE(sa.ok() && sb.ok() && sc.ok());
+      EXPECT_EQ(sa->result.plan, sb->result.plan) << "warm " << warm << ", step " << k;
+      EXPECT_EQ(sa->result.plan, sc->result.plan) << "warm " << warm << ", step " << k;
+    }
+  }
+}
+
 // Observing a demonstration frame by frame, the plan comes to reconstruct what was observed
 // and still plans for the goal.
 TEST(OnlinePlannerTest, FollowsTheObservedFramesToTheGoal) {

@@ -12,7 +12,7 @@ void ToProto(const PlanOptions& o, glean::v1::PlanOptions* p) {
   p->set_return_all_candidates(o.return_all_candidates);
   p->set_hold_frames(o.hold_frames);
   p->mutable_hold_dims()->Add(o.hold_dims.begin(), o.hold_dims.end());
-  p->set_warm_start(o.warm_start);
+  if (o.warm_start.has_value()) p->set_warm_start(*o.warm_start);
   p->set_stop_window(o.stop_window);
   p->set_stop_tolerance(o.stop_tolerance);
 }

@@ -51,6 +51,10 @@ PlanDefaults PlanDefaultsFromProto(const glean::v1::PlanDefaults& proto) {
   if (proto.rate() > 0) d.rate = proto.rate();
   if (proto.candidates() > 0) d.candidates = proto.candidates();
   if (proto.step_iterations() > 0) d.step_iterations = proto.step_iterations();
+  // 0 (and files from before the fields) keeps the cold defaults; a negative value is kept for
+  // CheckPlanDefaults to refuse.
+  d.warm_candidates = proto.warm_candidates();
+  d.warm_iterations = proto.warm_iterations();
   return d;
 }
 
@@ -59,6 +63,8 @@ void PlanDefaultsToProto(const PlanDefaults& d, glean::v1::PlanDefaults* proto) 
   proto->set_rate(d.rate);
   proto->set_candidates(d.candidates);
   proto->set_step_iterations(d.step_iterations);
+  proto->set_warm_candidates(d.warm_candidates);
+  proto->set_warm_iterations(d.warm_iterations);
 }
 
 void ProvenanceToProto(const Model& m, glean::v1::TrainingProvenance* pv) {

@@ -48,19 +48,20 @@ class Planner(Connection):
 
     def plan_events(self, model, initial, goal, version=0, iterations=0, rate=0.0, candidates=0,
                     seed=0, progress_interval=0, include_best_plan=False,
-                    return_all_candidates=False, hold_frames=0, hold_dims=(), warm_start=False,
+                    return_all_candidates=False, hold_frames=0, hold_dims=(), warm_start=None,
                     stop_window=0, stop_tolerance=0.0, timeout_s=None):
         """Starts a plan; returns its PlanStream. Options left at 0 take the model's defaults.
 
         initial is the first frame (every dim, raw units); goal the values of the model's
-        goal_dims in that order.
+        goal_dims in that order. warm_start None plans cold, as False does.
         """
         options = planner_pb2.PlanOptions(
             iterations=iterations, rate=rate, candidates=candidates, seed=seed,
             progress_interval=progress_interval, include_best_plan=include_best_plan,
             return_all_candidates=return_all_candidates, hold_frames=hold_frames,
-            hold_dims=list(hold_dims), warm_start=warm_start, stop_window=stop_window,
-            stop_tolerance=stop_tolerance)
+            hold_dims=list(hold_dims), stop_window=stop_window, stop_tolerance=stop_tolerance)
+        if warm_start is not None:
+            options.warm_start = warm_start
         request = planner_pb2.PlanRequest(model=model, version=version, initial=list(initial),
                                           goal=list(goal), options=options)
         return PlanStream(self._stub.Plan(request, **self._call_options(timeout_s)))

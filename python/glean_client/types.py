@@ -60,6 +60,10 @@ class ModelInfo:
     default_rate: float
     default_candidates: int
     default_step_iterations: int  # of a control session's steps after the first
+    # A warm-started plan's (0: the cold ones); default_warm_iterations set, the model's control
+    # sessions start warm unless they say otherwise.
+    default_warm_candidates: int = 0
+    default_warm_iterations: int = 0
 
     @classmethod
     def from_proto(cls, m):
@@ -69,7 +73,9 @@ class ModelInfo:
                    goal_dims=list(m.goal_dims), default_iterations=m.plan_defaults.iterations,
                    default_rate=m.plan_defaults.rate,
                    default_candidates=m.plan_defaults.candidates,
-                   default_step_iterations=m.plan_defaults.step_iterations)
+                   default_step_iterations=m.plan_defaults.step_iterations,
+                   default_warm_candidates=m.plan_defaults.warm_candidates,
+                   default_warm_iterations=m.plan_defaults.warm_iterations)
 
 
 @dataclasses.dataclass
