@@ -74,3 +74,20 @@ if(TARGET glean-soak)
     endforeach()
   endif()
 endif()
+
+# glean-fleet-bench: N control sessions stepped at a fixed frame rate on the real glean-server.
+glean_executable(glean-fleet-bench
+  SOURCES fleet_bench.cc
+  LIBS glean::client glean::models glean::base glean::test_support absl::flags absl::flags_parse
+       absl::synchronization absl::time)
+target_compile_definitions(glean-fleet-bench PRIVATE
+  GLEAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GLEAN_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(glean-fleet-bench glean-server)
+if(GLEAN_BUILD_TESTS)
+  # The bench's own run, small: two sessions of five frames on the 2D network.
+  add_test(NAME fleet_bench_smoke
+           COMMAND glean-fleet-bench --model=branching_intermediate --test=${PROJECT_SOURCE_DIR}/data/branching_path/test/path_2g_test_0_softmax10.csv
+                   --sessions=1,2 --frames=5 --openings=2 --rate_hz=20)
+  set_tests_properties(fleet_bench_smoke PROPERTIES TIMEOUT 300)
+endif()

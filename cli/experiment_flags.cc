@@ -22,6 +22,10 @@ struct ArmFlags {
   int step_deadline_ms = 100;
   std::string goal_weight_schedule;
   std::string perturb;
+  // Read only when given (--warm_start, --warm_start=false): unset leaves sessions to their
+  // model's defaults.
+  bool warm_start = false;
+  CLI::Option* warm_start_flag = nullptr;
   ConnectionFlags connection;
 };
 
@@ -30,6 +34,7 @@ int RunArm(ArmFlags& f) {
   e.planners = CommaList(f.planners);
   e.models = CommaList(f.models);
   e.step_deadline = absl::Milliseconds(f.step_deadline_ms);
+  if (f.warm_start_flag->count() > 0) e.warm_start = f.warm_start;
   absl::StatusOr<client::GoalWeightSchedule> schedule =
       experiments::ParseGoalWeightSchedule(f.goal_weight_schedule);
   if (!schedule.ok()) return Report(schedule.status());
@@ -110,6 +115,19 @@ Subcommand AddExperimentBranching(CLI::App* experiment) {
   app->add_option("--runs", e.runs, "runs (seeds 0..runs-1) per test sequence")
       ->capture_default_str();
   app->add_option("--threads", e.threads, "worker threads (0: all cores)")->capture_default_str();
+  app->add_option("--iterations", e.iterations,
+                  "iterations per plan (0: each model's default; warm, its warm default)")
+      ->capture_default_str();
+  app->add_option("--candidates", e.candidates,
+                  "candidates per plan (0: each model's default; warm, its warm default)")
+      ->capture_default_str();
+  app->add_flag("--warm_start", e.warm_start,
+                "plans start from the model's training sequences nearest the first frame and "
+                "the goal");
+  app->add_option("--stop_window", e.stop_window,
+                  "plans stop once the lowest loss improved by under 0.001 of itself over this "
+                  "many iterations (0: every iteration runs)")
+      ->capture_default_str();
   return {app, [f] {
             f->experiment.model_paths = CommaList(f->models);
             return Report(experiments::RunBranchingExperiment(f->experiment));
@@ -144,10 +162,11 @@ Subcommand AddExperimentArm(CLI::App* experiment) {
                   "frames 1..N also score the blocks at their initial values (0: the paper's "
                   "plan)")
       ->capture_default_str();
-  app->add_flag("--warm_start", e.warm_start,
-                "plans start from the model's training sequences nearest the scene and the goal "
-                "(GLean, SI); --warm_start=false keeps sessions cold (unset: plans cold, sessions "
-                "as their model's defaults say)");
+  f->warm_start_flag = app->add_flag(
+      "--warm_start", f->warm_start,
+      "plans start from the model's training sequences nearest the scene and the goal "
+      "(GLean, SI); --warm_start=false keeps sessions cold (unset: plans cold, sessions "
+      "as their model's defaults say)");
   app->add_option("--stop_window", e.stop_window,
                   "plans stop once the lowest loss improved by under --stop_tolerance of itself "
                   "over this many iterations (0: every iteration runs)")

@@ -19,12 +19,15 @@ struct PlanFlags {
   int64_t model_version = 0;
   absl::Duration deadline = absl::Minutes(10);
   int threads = 0;
+  bool warm_start = false;  // sent only when given: unset, the request says nothing (cold)
+  CLI::Option* warm_start_flag = nullptr;
   ConnectionFlags connection;
 };
 
 int RunPlanFlags(PlanFlags& f) {
   PlanCommand& c = f.command;
   c.stop_requested = StopOnSignals();
+  if (f.warm_start_flag->count() > 0) c.options.warm_start = f.warm_start;
   absl::StatusOr<std::unique_ptr<PlanBackend>> backend;
   if (f.server.empty()) {
     backend = LocalPlanBackend::Open(f.model, f.threads);
@@ -72,9 +75,10 @@ Subcommand AddPlan(CLI::App* parent) {
                   "stays put until the plan reaches it (0: the paper's plan)")
       ->capture_default_str();
   app->add_option("--hold_dims", c.hold_dims, "the dims --hold_frames holds, names or indices");
-  app->add_flag("--warm_start", c.options.warm_start,
-                "start the candidates from the model's training sequences nearest the initial "
-                "frame and the goal (GLean, SI)");
+  f->warm_start_flag =
+      app->add_flag("--warm_start", f->warm_start,
+                    "start the candidates from the model's training sequences nearest the initial "
+                    "frame and the goal (GLean, SI)");
   app->add_option("--stop_window", c.options.stop_window,
                   "stop once the lowest loss improved by under --stop_tolerance of itself over "
                   "this many iterations (0: run every iteration)")

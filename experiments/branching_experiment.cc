@@ -18,6 +18,7 @@
 #include "models/generator.h"
 #include "models/io/model_file.h"
 #include "models/plan.h"
+#include "models/plan_options_request.h"
 
 namespace glean::experiments {
 namespace {
@@ -104,10 +105,16 @@ absl::Status PlanRun(const models::Model& model, const BranchingExperiment& ex, 
                      const std::vector<Trajectory>& tests, const std::vector<Trajectory>& centers,
                      ModelResults* result, const std::function<void()>& tick) {
   ModelResults& r = *result;
+  models::PlanOptionsRequest request;
+  request.iterations = ex.iterations;
+  request.candidates = ex.candidates;
+  request.seed = run;
+  request.warm_start = ex.warm_start;
+  request.stop_window = ex.stop_window;
+  GLEAN_ASSIGN_OR_RETURN(models::PlanOptions o,
+                         models::ResolvePlanOptions(model, request, models::PlanLimits()));
+  o.threads = ex.threads;
   auto plan_for = [&](const Trajectory& truth) {
-    models::PlanOptions o = models::DefaultPlanOptions(model);
-    o.seed = run;
-    o.threads = ex.threads;
     return models::Plan(model, truth.row(0).transpose(), truth.row(truth.rows() - 1).transpose(),
                         o);
   };

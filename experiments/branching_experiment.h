@@ -18,6 +18,12 @@ struct BranchingExperiment {
   int runs = 10;
   int target_sequence = 0;  // a left-goal training sequence, for target regeneration
   int threads = 0;
+  // Beyond the paper: the plans' iterations and candidates (0: the model's defaults; warm, its
+  // warm defaults where it has them), started warm (models/warm_start.h), stopped by the rule.
+  int iterations = 0;
+  int candidates = 0;
+  bool warm_start = false;
+  int stop_window = 0;
 };
 
 // Writes <out>/tables.md, tables.csv, results.json and SVG plots; prints the tables.

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "base/atomic_file.h"
 #include "gtest/gtest.h"
 #include "models/csv.h"
@@ -377,6 +378,20 @@ TEST(ExperimentCliTest, WritesTablesResultsAndPlots) {
   EXPECT_EQ(RunToExit({kGlean, "experiment", "branching", "--models", kIntermediate, "--test",
                        dir + "/nowhere", "--out", dir + "/out2"}),
             1);
+  // Warm-started plans of a stated size; a size no plan may have is refused by its field.
+  ASSERT_EQ(RunToExit({kGlean, "experiment", "branching", "--models", kIntermediate, "--test",
+                       dir + "/tests", "--out", dir + "/warm", "--runs", "1", "--warm_start",
+                       "--candidates", "4", "--iterations", "30"}),
+            0);
+  auto warm = ReadFile(dir + "/warm/results.json");
+  ASSERT_TRUE(warm.ok());
+  EXPECT_NE(warm->find("\"rmse\": ["), std::string::npos);
+  const std::string log = dir + "/bad.log";
+  EXPECT_EQ(Wait(Spawn({kGlean, "experiment", "branching", "--models", kIntermediate, "--test",
+                        dir + "/tests", "--out", dir + "/bad", "--candidates", "-3"},
+                       log)),
+            1);
+  EXPECT_TRUE(absl::StrContains(ReadFile(log).value_or(""), "options.candidates = -3"));
 }
 
 }  // namespace
