@@ -38,6 +38,7 @@ ABSL_FLAG(std::vector<std::string>, sessions, kFleetSizes,
           "fleet sizes, comma-separated; each runs on its own");
 ABSL_FLAG(double, rate_hz, 10, "frames per second of every session");
 ABSL_FLAG(int, frames, 0, "observations per session (0: every frame of the episode)");
+ABSL_FLAG(int, step_iterations, 0, "iterations of every step after the first (0: the model's)");
 ABSL_FLAG(int, openings, 10, "sessions opened one at a time first, for the time to first command");
 ABSL_FLAG(std::string, warm_start, "",
           "the sessions' first plans: true, false, or empty for the model's defaults");
@@ -91,6 +92,7 @@ ControlSettings Settings(const std::string& model, const Scene& scene, uint64_t 
   s.options.seed = seed;
   const std::string warm = absl::GetFlag(FLAGS_warm_start);
   if (!warm.empty()) s.options.warm_start = warm == "true";
+  s.step_iterations = absl::GetFlag(FLAGS_step_iterations);
   s.step_deadline = period;
   return s;
 }
@@ -175,6 +177,11 @@ int main(int argc, char** argv) {
     fleet.push_back(n);
   }
   const int largest = *std::max_element(fleet.begin(), fleet.end());
+  const std::string warm = absl::GetFlag(FLAGS_warm_start);
+  if (!warm.empty() && warm != "true" && warm != "false") {
+    std::fprintf(stderr, "--warm_start: '%s'; need true, false or empty\n", warm.c_str());
+    return 2;
+  }
 
   std::unique_ptr<glean::testing::DaemonProcess> daemon;
   std::string address = absl::GetFlag(FLAGS_server);
@@ -221,10 +228,16 @@ int main(int argc, char** argv) {
     first.push_back(absl::ToDoubleSeconds(absl::Now() - start));
     (*s)->Cancel();
   }
-  std::printf("fleet of %s v%lld at %g Hz, %d frames per session, warm_start %s\n", model.c_str(),
-              static_cast<long long>(info->version), absl::GetFlag(FLAGS_rate_hz), frames,
-              absl::GetFlag(FLAGS_warm_start).empty() ? "as the model's defaults"
-                                                      : absl::GetFlag(FLAGS_warm_start).c_str());
+  const int step_iterations = absl::GetFlag(FLAGS_step_iterations) > 0
+                                  ? absl::GetFlag(FLAGS_step_iterations)
+                                  : info->default_step_iterations;
+  std::printf(
+      "fleet of %s v%lld at %g Hz, %d frames per session, %d iterations per step, "
+      "warm_start %s\n",
+      model.c_str(), static_cast<long long>(info->version), absl::GetFlag(FLAGS_rate_hz), frames,
+      step_iterations,
+      absl::GetFlag(FLAGS_warm_start).empty() ? "as the model's defaults"
+                                              : absl::GetFlag(FLAGS_warm_start).c_str());
   if (!first.empty()) {
     std::printf(
         "ControlStart to first command, one session at a time (%zu): p50 %.0f ms, "

@@ -2,8 +2,8 @@
 // iterations) and an arm-sized plan (an untrained 30/20/10 network, 17 dims x 10 bins,
 // 120 candidates x 1000 iterations), on 1 and 2 threads; the arm plan also with the blocks' 6 dims
 // held over frames 1..17. The shipped arm network (arm version 2) on a test scene, the first plan
-// a session waits for: cold (its defaults, 120 x 1000) against warm (32 x 300 from the nearest
-// trained sequences), and the nearest-sequence search alone.
+// a session waits for: cold (its defaults, 120 x 1000) against warm (its warm defaults, 32 x 500,
+// from the nearest trained sequences), and the nearest-sequence search alone.
 #include <string>
 #include <utility>
 #include <vector>
@@ -94,9 +94,10 @@ void BM_FirstPlanArm(benchmark::State& st) {
   PlanOptions options = DefaultPlanOptions(scene->model);
   options.threads = static_cast<int>(st.range(0));
   options.warm_start = st.range(1) != 0;
-  if (options.warm_start) {
-    options.candidates = 32;
-    options.iterations = 300;
+  if (options.warm_start) {  // the model's warm defaults, what its control sessions start with
+    const PlanDefaults& d = scene->model.plan_defaults;
+    options.candidates = d.warm_candidates > 0 ? d.warm_candidates : 32;
+    options.iterations = d.warm_iterations > 0 ? d.warm_iterations : 500;
   }
   for (auto _ : st) {
     auto plan = Plan(scene->model, scene->initial, scene->goal, options);

@@ -23,5 +23,5 @@ glean_test(models_test
   SOURCES autoregressive_gradient_test.cc autoregressive_planner_test.cc autoregressive_trainer_test.cc
           codec_test.cc csv_test.cc dataset_test.cc npy_test.cc online_gradient_test.cc
           pvrnn_golden_test.cc
-          pvrnn_gradient_test.cc pvrnn_trainer_test.cc warm_start_test.cc
+          pvrnn_gradient_test.cc pvrnn_trainer_test.cc warm_start_test.cc kernel_rows_test.cc
   LIBS glean::models glean::native)
