@@ -25,6 +25,22 @@ inline NetworkSpec ArmBenchSpec() {
   return spec;
 }
 
+// Flops (2 per multiply-add) of one forward pass per (row, step), counted on the unfused network:
+// the layers' recurrence, z and prior, and apart the output layer, which a plan runs only at the
+// frames it scores.
+inline double RecurrentFlopsPerRowStep(const NetworkSpec& spec) {
+  double f = 0;
+  for (int l = 0; l < spec.num_layers(); ++l) {
+    const double n = spec.layers[l].neurons, z = spec.layers[l].z_units;
+    const double up = l + 1 < spec.num_layers() ? spec.layers[l + 1].neurons : 0;
+    f += 2 * z * n + 2 * n * n + 2 * up * n + 2 * n * n + 4 * n * z;
+  }
+  return f;
+}
+inline double OutputFlopsPerRowStep(const NetworkSpec& spec) {
+  return 2.0 * spec.layers[0].neurons * spec.codec.channels();
+}
+
 // 120 encoded training sequences for an arm-shaped spec: smooth synthetic trajectories of the
 // demonstrations' shape (an epoch's cost does not depend on the values).
 inline std::vector<MatR<double>> ArmTargets(const NetworkSpec& spec) {

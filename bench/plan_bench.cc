@@ -21,6 +21,15 @@
 namespace glean::models {
 namespace {
 
+// An iteration counted as three forward passes of every candidate (forward + backward, as a
+// training epoch is counted), the output layer at the scored frames only (frame 0, the goal and
+// the held ones).
+double PlanFlops(const NetworkSpec& spec, const PlanOptions& options) {
+  const int scored = 2 + options.hold_frames;
+  return 3.0 * options.candidates * options.iterations *
+         (RecurrentFlopsPerRowStep(spec) * spec.timesteps + OutputFlopsPerRowStep(spec) * scored);
+}
+
 void RunPlan(benchmark::State& st, const Model& model, const VecX<double>& init,
              const VecX<double>& goal, int hold_frames = 0, std::vector<int> hold_dims = {}) {
   PlanOptions options = DefaultPlanOptions(model);
@@ -35,6 +44,8 @@ void RunPlan(benchmark::State& st, const Model& model, const VecX<double>& init,
   st.counters["candidate_iterations_per_s"] =
       benchmark::Counter(static_cast<double>(options.candidates) * options.iterations,
                          benchmark::Counter::kIsIterationInvariantRate);
+  st.counters["GFLOPs"] = benchmark::Counter(PlanFlops(model.spec, options) * 1e-9,
+                                             benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_Plan2D(benchmark::State& st) {
@@ -107,6 +118,8 @@ void BM_FirstPlanArm(benchmark::State& st) {
   st.counters["candidate_iterations_per_s"] =
       benchmark::Counter(static_cast<double>(options.candidates) * options.iterations,
                          benchmark::Counter::kIsIterationInvariantRate);
+  st.counters["GFLOPs"] = benchmark::Counter(PlanFlops(scene->model.spec, options) * 1e-9,
+                                             benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_NearestTrainedArm(benchmark::State& st) {

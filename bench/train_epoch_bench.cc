@@ -13,18 +13,6 @@
 namespace glean::models {
 namespace {
 
-// Multiply-adds of one forward pass per (sequence, step), counted on the unfused network; an
-// epoch is counted as three forward passes (forward + backward), the usual convention.
-double ForwardFlopsPerRowStep(const NetworkSpec& spec) {
-  double f = 0;
-  for (int l = 0; l < spec.num_layers(); ++l) {
-    const double n = spec.layers[l].neurons, z = spec.layers[l].z_units;
-    const double up = l + 1 < spec.num_layers() ? spec.layers[l + 1].neurons : 0;
-    f += 2 * z * n + 2 * n * n + 2 * up * n + 2 * n * n + 4 * n * z;
-  }
-  return f + 2.0 * spec.layers[0].neurons * spec.codec.channels();
-}
-
 void RunEpochs(benchmark::State& st, const NetworkSpec& spec,
                const std::vector<MatR<double>>& targets) {
   TrainOptions options;
@@ -34,7 +22,9 @@ void RunEpochs(benchmark::State& st, const NetworkSpec& spec,
       *PvrnnTrainer::Create(spec, options, targets, InitialState(spec, targets.size(), options));
   for (int i = 0; i < 20; ++i) trainer->RunEpoch();  // warm up
   for (auto _ : st) benchmark::DoNotOptimize(trainer->RunEpoch().reconstruction);
-  const double flops = 3 * ForwardFlopsPerRowStep(spec) * spec.timesteps * targets.size();
+  // An epoch is counted as three forward passes (forward + backward), the usual convention.
+  const double flops = 3 * (RecurrentFlopsPerRowStep(spec) + OutputFlopsPerRowStep(spec)) *
+                       spec.timesteps * targets.size();
   st.counters["GFLOPs"] =
       benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
