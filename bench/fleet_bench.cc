@@ -189,9 +189,10 @@ int main(int argc, char** argv) {
   if (address.empty()) {
     std::string dir_template = "/tmp/glean_fleet_XXXXXX";
     dir = ::mkdtemp(dir_template.data());
-    std::vector<std::string> flags = {"--model_repository=" + absl::GetFlag(FLAGS_model_repository),
-                                      "--poll_interval=0",
-                                      absl::StrCat("--max_sessions=", largest)};
+    std::vector<std::string> flags = {
+        "--model_repository=" + absl::GetFlag(FLAGS_model_repository), "--poll_interval=0",
+        // Room for sessions the server is still closing.
+        absl::StrCat("--max_sessions=", largest + absl::GetFlag(FLAGS_openings) + 1)};
     for (const std::string& f : absl::GetFlag(FLAGS_server_flags)) flags.push_back(f);
     daemon =
         std::make_unique<glean::testing::DaemonProcess>(GLEAN_BIN_DIR "/glean-server", flags, dir);

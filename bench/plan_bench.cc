@@ -21,12 +21,12 @@
 namespace glean::models {
 namespace {
 
-// An iteration counted as three forward passes of every candidate (forward + backward, as a
-// training epoch is counted), the output layer at the scored frames only (frame 0, the goal and
-// the held ones).
+// An iteration counted as two forward passes of every candidate: the forward and the backward to
+// A, which needs no weight gradients (a training epoch counts three); the output layer at the
+// scored frames only (frame 0, the goal and the held ones).
 double PlanFlops(const NetworkSpec& spec, const PlanOptions& options) {
   const int scored = 2 + options.hold_frames;
-  return 3.0 * options.candidates * options.iterations *
+  return 2.0 * options.candidates * options.iterations *
          (RecurrentFlopsPerRowStep(spec) * spec.timesteps + OutputFlopsPerRowStep(spec) * scored);
 }
 

@@ -1,10 +1,12 @@
 // A shard row's numbers are its own: the PV-RNN kernel's forward pass, loss and A gradients of a
 // row alone (a shard of one row) and beside other rows agree to float32 rounding, on the arm
 // network's shape (stacked width 64, 170 channels, T = 80) with control steps' targets (frames
-// 0..t observed, the goal at T-1), rows at different frames as concurrent sessions are. Not bit
-// for bit: the recurrence's product sums each element in one order whatever the rows
-// (AddProductFixed), but Eigen's GEMM, which makes the others, picks its kernels and their
-// accumulators by the matrix sizes. A row reading another's numbers would be off by far more.
+// 0..t observed, the goal at T-1), rows at different frames as concurrent sessions are. A row
+// reading another's numbers would be off by far more. Not bit for bit: the recurrence's product
+// sums each element in one order whatever the rows (AddProductFixed), but Eigen's GEMM, which
+// makes the others, picks its kernels and their accumulators by the matrix sizes; and over a
+// control step's iterations Adam carries differences this small into different arm plans, so a
+// step batched with other sessions' needs products whose rows do not depend on the batch.
 #include <cmath>
 #include <random>
 #include <string>
