@@ -5,7 +5,8 @@ glean_library(cli
           remote_plan_backend.cc sweep_command.cc
   PUBLIC glean::client glean::models glean::base absl::status absl::statusor absl::strings
          absl::time
-  PRIVATE glean::experiments glean::sweep glean::model_io glean::proto absl::str_format)
+  PRIVATE glean::experiments glean::sweep glean::server glean::model_io glean::proto
+          glean::grpc_services absl::str_format)
 
 glean_executable(glean
   SOURCES glean_main.cc command_line.cc connection_flags.cc defaults_flags.cc

@@ -1,5 +1,6 @@
 #include "cli/local_plan_backend.h"
 
+#include <cassert>
 #include <utility>
 
 #include "absl/strings/str_format.h"
@@ -9,6 +10,7 @@
 #include "models/plan.h"
 #include "models/plan_frames.h"
 #include "models/plan_options_request.h"
+#include "server/planner_proto.h"
 
 namespace glean::cli {
 namespace {
@@ -50,21 +52,12 @@ client::Trajectory ToClientTrajectory(const models::Trajectory& t, const client:
 
 }  // namespace
 
-models::PlanOptionsRequest PlanOptionsToModels(const client::PlanOptions& o) {
-  models::PlanOptionsRequest r;
-  r.iterations = o.iterations;
-  r.rate = o.rate;
-  r.candidates = o.candidates;
-  r.seed = o.seed;
-  r.progress_interval = o.progress_interval;
-  r.include_best_plan = o.include_best_plan;
-  r.return_all_candidates = o.return_all_candidates;
-  r.hold_frames = o.hold_frames;
-  r.hold_dims = o.hold_dims;
-  r.warm_start = o.warm_start;
-  r.stop_window = o.stop_window;
-  r.stop_tolerance = o.stop_tolerance;
-  return r;
+models::PlanOptionsRequest PlanOptionsToModels(const client::PlanOptions& options) {
+  glean::v1::PlanOptions wire;
+  // The client library wrote these bytes from a value it holds; they parse.
+  [[maybe_unused]] const bool parsed = wire.ParseFromString(client::SerializePlanOptions(options));
+  assert(parsed);
+  return server::PlanOptionsFromProto(wire);
 }
 
 LocalPlanBackend::LocalPlanBackend(models::Model model, int threads)

@@ -13,9 +13,10 @@
 
 namespace glean::cli {
 
-// The client's plan options (glean.v1.PlanOptions' fields) in the models' terms, as
-// server::PlanOptionsFromProto reads the wire's: what a local plan resolves and checks
-// (tests/plan_options_paths_test.cc holds the two to the same result for every field).
+// The client's plan options in the models' terms by way of the wire, through the conversions a
+// served plan takes: the client library's to glean.v1.PlanOptions (client::SerializePlanOptions)
+// and the server's from it (server::PlanOptionsFromProto). What a local plan resolves and checks
+// (tests/plan_options_paths_test.cc holds the two roads to one result for every field).
 models::PlanOptionsRequest PlanOptionsToModels(const client::PlanOptions& options);
 
 // Owns the model read from the file; not thread-safe.

@@ -188,4 +188,10 @@ absl::Status Planner::CancelPlan(const std::string& plan_id) {
       .status();
 }
 
+std::string SerializePlanOptions(const PlanOptions& options) {
+  v1::PlanOptions proto;
+  internal::ToProto(options, &proto);
+  return proto.SerializeAsString();
+}
+
 }  // namespace glean::client

@@ -108,6 +108,11 @@ struct PlanOptions {
   double stop_tolerance = 0;
 };
 
+// `options` as the glean.v1.PlanOptions message Plan and StartControl send, serialized: for a
+// caller that plans without the network (`glean plan`'s local backend) to read them as the server
+// does, through the one conversion each way.
+std::string SerializePlanOptions(const PlanOptions& options);
+
 struct PlanRequest {
   std::string model;
   int64_t version = 0;          // 0: the highest

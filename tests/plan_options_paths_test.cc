@@ -1,7 +1,8 @@
 // The two roads a plan's options take into the models, held to one result field by field: a
-// served plan's (client::PlanOptions -> glean.v1.PlanOptions -> server::PlanOptionsFromProto) and
-// a local plan's (cli::PlanOptionsToModels). Every field of glean.v1.PlanOptions must be in the
-// table below, so a field added to the wire fails here until both roads carry it.
+// served plan's (a glean.v1.PlanOptions message -> server::PlanOptionsFromProto) and a local
+// plan's (cli::PlanOptionsToModels: the client library writes the message, the same function
+// reads it). Every field of glean.v1.PlanOptions must be in the table below, so a field added to
+// the wire fails here until the client library writes it.
 #include <functional>
 #include <set>
 #include <string>
