@@ -155,6 +155,21 @@ class PlannerApiTest(unittest.TestCase):
         drift = lambda plan: max(abs(plan.values[2 * k + 1] - 0.05) for k in range(1, 9))
         self.assertLess(drift(held.plan), drift(result.plan))
 
+    def test_warm_start_is_sent_only_when_set(self):
+        from glean.v1 import planner_pb2
+        self.assertFalse(planner_pb2.PlanOptions().HasField('warm_start'))
+        warm_request = self.request()
+        warm_request.options.warm_start = True
+        self.assertTrue(warm_request.options.HasField('warm_start'))
+        warm = self.plan(warm_request)[-1].result
+        cold_request = self.request()
+        cold_request.options.warm_start = False  # said, and the same as unset for a plan
+        cold = self.plan(cold_request)[-1].result
+        unset = self.plan(self.request())[-1].result
+        self.assertEqual(warm.iterations, 40)
+        self.assertEqual(list(cold.plan.values), list(unset.plan.values))
+        self.assertNotEqual(list(warm.plan.values), list(unset.plan.values))
+
     def test_bad_request_names_the_field(self):
         import grpc
         request = self.request()
