@@ -12,7 +12,7 @@ namespace glean::models {
 namespace {
 
 NetworkSpec ArmSpecOf(ModelKind kind) {
-  NetworkSpec spec = ArmBenchSpec();
+  NetworkSpec spec = ArmSpec();
   for (LayerSpec& l : spec.layers) {
     l.z_units = kind == ModelKind::kSi ? l.neurons : 0;
     l.w = 0;

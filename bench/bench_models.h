@@ -1,29 +1,16 @@
-// Network shapes the benchmarks share.
+// What the benchmarks share beside the reference networks (models/reference_specs.h): the arm's
+// synthetic training targets and the flop counts of a pass.
 #ifndef GLEAN_BENCH_BENCH_MODELS_H_
 #define GLEAN_BENCH_BENCH_MODELS_H_
 
 #include <cmath>
-#include <string>
 #include <vector>
 
 #include "models/eigen_types.h"
 #include "models/network_spec.h"
+#include "models/reference_specs.h"
 
 namespace glean::models {
-
-// The paper's arm network (Table exp2rnn): 30/20/10 neurons, 3/2/1 z-units, tau 2/4/8, 17 dims x
-// 10 bins on [-30, 120], T = 80; the goal gives dims 8-16.
-inline NetworkSpec ArmBenchSpec() {
-  NetworkSpec spec;
-  spec.layers = {{30, 3, 2.0, 0.0008}, {20, 2, 4.0, 0.0004}, {10, 1, 8.0, 0.0002}};
-  spec.w_init = 0.001;
-  spec.timesteps = 80;
-  std::vector<DimCodec> dims;
-  for (int j = 0; j < 17; ++j) dims.push_back({"d" + std::to_string(j), "", -30, 120, 220, 10});
-  spec.codec = Codec(dims);
-  for (int j = 8; j < 17; ++j) spec.goal_dims.push_back(j);
-  return spec;
-}
 
 // Flops (2 per multiply-add) of one forward pass per (row, step), counted on the unfused network:
 // the layers' recurrence, z and prior, and apart the output layer, which a plan runs only at the

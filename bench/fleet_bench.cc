@@ -24,6 +24,7 @@
 #include "absl/synchronization/notification.h"
 #include "absl/time/clock.h"
 #include "base/parse_flags.h"
+#include "bench/percentile.h"
 #include "client/control_session.h"
 #include "client/planner_client.h"
 #include "models/csv.h"
@@ -50,16 +51,12 @@ ABSL_FLAG(std::vector<std::string>, server_flags, {},
 
 namespace {
 
+using glean::bench::Percentile;
+
 using glean::client::ControlSession;
 using glean::client::ControlSettings;
 using glean::client::ControlStep;
 using glean::client::Planner;
-
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
-}
 
 struct Scene {
   std::vector<double> first_frame, goal;

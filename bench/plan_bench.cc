@@ -64,7 +64,7 @@ void BM_Plan2D(benchmark::State& st) {
 void BM_PlanArm(benchmark::State& st) {
   Model model;
   model.name = "arm_untrained";
-  model.spec = ArmBenchSpec();
+  model.spec = ArmSpec();
   model.sequences = 1;
   TrainOptions options;
   const TrainingState state = InitialState(model.spec, 1, options);

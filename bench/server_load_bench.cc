@@ -18,6 +18,7 @@
 #include "absl/time/clock.h"
 #include "base/atomic_file.h"
 #include "base/parse_flags.h"
+#include "bench/percentile.h"
 #include "client/planner_client.h"
 #include "models/io/model_file.h"
 #include "models/plan.h"
@@ -34,11 +35,7 @@ ABSL_FLAG(std::vector<std::string>, transports, {"plaintext"},
 
 namespace {
 
-double Percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5));
-  return v[i];
-}
+using glean::bench::Percentile;
 
 constexpr char kBenchToken[] = "load-bench-token-0123456789";
 

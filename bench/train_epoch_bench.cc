@@ -38,7 +38,7 @@ void BM_TrainEpoch2D(benchmark::State& st) {
 }
 
 void BM_TrainEpochArm(benchmark::State& st) {
-  const NetworkSpec spec = ArmBenchSpec();
+  const NetworkSpec spec = ArmSpec();
   RunEpochs(st, spec, ArmTargets(spec));
 }
 

@@ -16,21 +16,10 @@
 #include "models/plan_frames.h"
 #include "models/pvrnn_kernel.h"
 #include "models/pvrnn_planner.h"
+#include "models/reference_specs.h"
 
 namespace glean::models {
 namespace {
-
-NetworkSpec ArmShapedSpec() {
-  NetworkSpec spec;
-  spec.layers = {{30, 3, 2.0, 0.0008}, {20, 2, 4.0, 0.0004}, {10, 1, 8.0, 0.0002}};
-  spec.w_init = 0.001;
-  spec.timesteps = 80;
-  std::vector<DimCodec> dims;
-  for (int j = 0; j < 17; ++j) dims.push_back({"d" + std::to_string(j), "", -30, 120, 8, 10});
-  spec.codec = Codec(dims);
-  for (int j = 8; j < 17; ++j) spec.goal_dims.push_back(j);
-  return spec;
-}
 
 // One row's inputs: A and eps per layer [.., T], and its request's frames.
 struct RowInputs {
@@ -132,7 +121,7 @@ RowResults RunShard(const NetworkSpec& spec, const ParamLayout& layout,
 }
 
 TEST(KernelRowsTest, ARowAloneAndBesideOthersAgreesToFloatRounding) {
-  const NetworkSpec spec = ArmShapedSpec();
+  const NetworkSpec spec = ArmSpec();
   const ParamLayout layout(spec);
   std::mt19937_64 rng(11);
   std::normal_distribution<float> normal(0, 0.3f);

@@ -114,9 +114,12 @@ PlanOptions DefaultPlanOptions(const Model& model) {
   return o;
 }
 
+bool HoldsTrainedPlanVariables(const Model& model) {
+  return model.kind != ModelKind::kFm && !model.a.empty() && model.sequences > 0;
+}
+
 bool WarmStartsByDefault(const Model& model) {
-  return model.plan_defaults.warm_iterations > 0 && model.kind != ModelKind::kFm &&
-         !model.a.empty() && model.sequences > 0;
+  return model.plan_defaults.warm_iterations > 0 && HoldsTrainedPlanVariables(model);
 }
 
 absl::StatusOr<PlanResult> Plan(const Model& model, const VecX<double>& initial,

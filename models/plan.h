@@ -84,8 +84,12 @@ absl::Status CheckPlanDefaults(const PlanDefaults& defaults);
 // The options a model carries (PlanDefaults) as PlanOptions, cold.
 PlanOptions DefaultPlanOptions(const Model& model);
 
+// Whether the model holds the plan variables it inferred for its training sequences, which a
+// warm start starts from (GLean and SI do; FM plans motor commands).
+bool HoldsTrainedPlanVariables(const Model& model);
+
 // Whether the model's control sessions start warm when a ControlStart does not say: it carries
-// warm defaults (plan_defaults.warm_iterations) and trained plan variables (not FM).
+// warm defaults (plan_defaults.warm_iterations) and trained plan variables.
 bool WarmStartsByDefault(const Model& model);
 
 struct PlanProgress {

@@ -32,7 +32,7 @@ absl::StatusOr<PlanOptions> ResolvePlanOptions(const Model& model,
       !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("options.", s.message()));
   }
-  if (p.warm_start && (model.kind == ModelKind::kFm || model.a.empty() || model.sequences == 0)) {
+  if (p.warm_start && !HoldsTrainedPlanVariables(model)) {
     return absl::InvalidArgumentError(
         absl::StrCat("options.warm_start = true; the ", ModelKindName(model.kind), " model '",
                      model.name, "' holds no trained plan variables to start from"));

@@ -2,6 +2,9 @@
 #ifndef GLEAN_MODELS_REFERENCE_SPECS_H_
 #define GLEAN_MODELS_REFERENCE_SPECS_H_
 
+#include <string>
+#include <vector>
+
 #include "models/network_spec.h"
 
 namespace glean::models {
@@ -14,6 +17,20 @@ inline NetworkSpec Branching2dSpec(double w1, double w2, double w_init) {
   spec.w_init = w_init;
   spec.timesteps = 30;
   spec.codec = Codec({{"x", "", 0, 1, 0.005, 10}, {"y", "", 0, 1, 0.005, 10}});
+  return spec;
+}
+
+// The arm network: 30/20/10 neurons, 3/2/1 z-units, tau 2/4/8, 17 dims x 10 bins on [-30, 120]
+// with sigma 220, T = 80; the goal gives dims 8-16 (the gripper's and the blocks' positions).
+inline NetworkSpec ArmSpec() {
+  NetworkSpec spec;
+  spec.layers = {{30, 3, 2.0, 0.0008}, {20, 2, 4.0, 0.0004}, {10, 1, 8.0, 0.0002}};
+  spec.w_init = 0.001;
+  spec.timesteps = 80;
+  std::vector<DimCodec> dims;
+  for (int j = 0; j < 17; ++j) dims.push_back({"d" + std::to_string(j), "", -30, 120, 220, 10});
+  spec.codec = Codec(dims);
+  for (int j = 8; j < 17; ++j) spec.goal_dims.push_back(j);
   return spec;
 }
 

@@ -38,6 +38,17 @@ class PlannerProtoTest : public ::testing::Test {
     return s;
   }
 
+  // A plan request of the same frame 0 and goal.
+  static v1::PlanRequest Request() {
+    v1::PlanRequest r;
+    r.set_model("branching");
+    r.add_initial(0.1);
+    r.add_initial(0.2);
+    r.add_goal(0.5);
+    r.add_goal(0.6);
+    return r;
+  }
+
   absl::Status Validate(const v1::ControlStart& start, ControlInputs* inputs = nullptr) const {
     ControlInputs scratch;
     return ValidateControlStart(start, model_, models::PlanLimits(), inputs ? inputs : &scratch);
@@ -120,12 +131,7 @@ TEST_F(PlannerProtoTest, AModelsWarmDefaultsStartItsSessionsWarmAndLeavePlansCol
   EXPECT_EQ(inputs.options.first.candidates, 7);
   EXPECT_EQ(inputs.options.first.iterations, 321);
 
-  v1::PlanRequest r;
-  r.set_model("branching");
-  r.add_initial(0.1);
-  r.add_initial(0.2);
-  r.add_goal(0.5);
-  r.add_goal(0.6);
+  v1::PlanRequest r = Request();
   PlanInputs plan;
   ASSERT_TRUE(ValidatePlanRequest(r, model_, models::PlanLimits(), &plan).ok());
   EXPECT_FALSE(plan.options.warm_start);
@@ -184,12 +190,7 @@ TEST_F(PlannerProtoTest, EveryBadStartFieldIsNamedWithItsValueAndRange) {
 }
 
 TEST_F(PlannerProtoTest, APlanRequestTakesTheModelsDefaultsAndNamesABadField) {
-  v1::PlanRequest r;
-  r.set_model("branching");
-  r.add_initial(0.1);
-  r.add_initial(0.2);
-  r.add_goal(0.5);
-  r.add_goal(0.6);
+  v1::PlanRequest r = Request();
   PlanInputs inputs;
   ASSERT_TRUE(ValidatePlanRequest(r, model_, models::PlanLimits(), &inputs).ok());
   EXPECT_EQ(inputs.options.iterations, model_.plan_defaults.iterations);
