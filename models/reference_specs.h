@@ -28,6 +28,7 @@ inline NetworkSpec ArmSpec() {
   spec.w_init = 0.001;
   spec.timesteps = 80;
   std::vector<DimCodec> dims;
+  dims.reserve(17);
   for (int j = 0; j < 17; ++j) dims.push_back({"d" + std::to_string(j), "", -30, 120, 220, 10});
   spec.codec = Codec(dims);
   for (int j = 8; j < 17; ++j) spec.goal_dims.push_back(j);
